@@ -1,0 +1,36 @@
+cmake_minimum_required(VERSION 3.22)
+project(gripsim VERSION 0.1.0 LANGUAGES C CXX)
+
+# Layers, one way only (DESIGN 1): core (Eigen) <- core/io (OpenCV, assimp, files)
+# <- sim (Bullet, OSMesa, campaigns) <- tools (the gripsim command line).
+option(GRIPSIM_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(GRIPSIM_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(GRIPSIM_CORE_ONLY "Build only the Eigen-only core and its tests" OFF)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+add_compile_options(-Wall -Wextra -Wpedantic)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(PkgConfig REQUIRED)
+
+if(GRIPSIM_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+
+add_subdirectory(core)
+if(NOT GRIPSIM_CORE_ONLY)
+  add_subdirectory(core/io)
+  add_subdirectory(sim)
+  add_subdirectory(tools)
+endif()
+if(GRIPSIM_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()

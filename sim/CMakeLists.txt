@@ -1,0 +1,1 @@
+# Physics (Bullet), rendering (OSMesa) and campaigns. Filled in by the physics issues.

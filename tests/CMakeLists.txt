@@ -1,0 +1,29 @@
+# One test file per source file (style note 7). Test data lives in tests/data, copied into
+# the repository (nothing here reads ../shared).
+set(GRIPSIM_TEST_DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)
+
+function(gripsim_test name)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE GRIPSIM_TEST_DATA="${GRIPSIM_TEST_DATA}"
+    GRIPSIM_EXE="$<$<TARGET_EXISTS:gripsim>:$<TARGET_FILE:gripsim>>")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+# core: Eigen only
+gripsim_test(test_contour gripsim_core)
+gripsim_test(test_regions gripsim_core)
+gripsim_test(test_grasp gripsim_core)
+gripsim_test(test_barrett gripsim_core)
+gripsim_test(test_configuration gripsim_core)
+gripsim_test(test_criteria gripsim_core)
+gripsim_test(test_ranking gripsim_core)
+
+if(NOT GRIPSIM_CORE_ONLY)
+  gripsim_test(test_contour_file gripsim_io)
+  gripsim_test(test_image gripsim_io)
+  gripsim_test(test_mesh gripsim_io)
+  gripsim_test(test_shape_source gripsim_io)
+  gripsim_test(test_cli gripsim_io)
+  add_dependencies(test_cli gripsim)
+endif()

@@ -1,0 +1,21 @@
+# The gripsim command line (CLI11). Each command lives in its own cmd_*.cpp.
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+
+add_executable(gripsim
+  gripsim/main.cpp
+  gripsim/cmd_shapes.cpp
+  gripsim/cmd_rank.cpp
+  gripsim/output.cpp
+)
+target_include_directories(gripsim PRIVATE gripsim)
+target_link_libraries(gripsim PRIVATE gripsim_io gripsim_core CLI11::CLI11 nlohmann_json::nlohmann_json)
+# build/gripsim, as DESIGN 6 promises.
+set_target_properties(gripsim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+if(GRIPSIM_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_executable(bench_rank bench/bench_rank.cpp)
+  target_link_libraries(bench_rank PRIVATE gripsim_io gripsim_core benchmark::benchmark)
+  target_compile_definitions(bench_rank PRIVATE GRIPSIM_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
+endif()

@@ -1,0 +1,12 @@
+// One registration function per gripsim command; each lives in its own cmd_*.cpp and
+// throws gripsim::InputError for bad input (main turns it into exit code 2).
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace gripsim::cli {
+
+void addShapesCommand(CLI::App& app);
+void addRankCommand(CLI::App& app);
+
+}  // namespace gripsim::cli
