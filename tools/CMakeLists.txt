@@ -6,6 +6,7 @@ add_executable(gripsim
   gripsim/main.cpp
   gripsim/cmd_shapes.cpp
   gripsim/cmd_rank.cpp
+  gripsim/options.cpp
   gripsim/output.cpp
 )
 target_include_directories(gripsim PRIVATE gripsim)

@@ -1,0 +1,29 @@
+// Options every command that starts from a shape shares: the shape itself, its scale when it
+// is an image, and the selection parameters of the ranking.
+#pragma once
+
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "gripsim/io/shape_source.hpp"
+#include "gripsim/ranking.hpp"
+
+namespace gripsim::cli {
+
+struct ShapeOptions {
+  std::string shape;              // built-in name or file
+  io::ImageScale scale;           // for images
+  SelectionParams params;         // thesis parameters and generation thresholds
+};
+
+// Adds SHAPE, --mm-per-px, --size-mm, --mu, --pos-error-mm, --weight, --eta-mm,
+// --generation-mu, --min-region-mm to a command.
+void addShapeOptions(CLI::App& cmd, ShapeOptions& opts);
+
+// Loads the contour (printing the loader's notes on stderr) and validates the parameters;
+// throws InputError on either.
+Contour loadShapeContour(const ShapeOptions& opts);
+Ranking loadAndRank(const ShapeOptions& opts);
+
+}  // namespace gripsim::cli
