@@ -1,15 +1,19 @@
-# Physics (Bullet), rendering (OSMesa) and campaigns. Filled in by the physics issues.
+# Physics (Bullet), rendering (OSMesa) and campaigns. Sources are listed one by one (no glob);
+# each engineer adds their own files to gripsim_sim.
 
-# Off-screen renderer: OSMesa only (never libGL, toolchain note), no Bullet; PNGs via OpenCV.
-# core/io's opencv:: targets are not visible in this sibling directory: same definitions here.
-pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
-foreach(m core imgproc imgcodecs)
-  if(NOT TARGET opencv::${m})
-    add_library(opencv::${m} UNKNOWN IMPORTED)
-    set_target_properties(opencv::${m} PROPERTIES IMPORTED_LOCATION ${OPENCV_${m}_LIB}
-      INTERFACE_INCLUDE_DIRECTORIES ${OPENCV_INCLUDE_DIR} INTERFACE_SYSTEM_INCLUDE_DIRECTORIES ${OPENCV_INCLUDE_DIR})
-  endif()
-endforeach()
-add_library(gripsim_render src/renderer.cpp)
-target_include_directories(gripsim_render PUBLIC include)
-target_link_libraries(gripsim_render PRIVATE PkgConfig::OSMESA opencv::core opencv::imgproc opencv::imgcodecs)
+# Single-precision Bullet (bullet.pc), not bullet-float64: toolchain.md measured it about
+# 1.5-2 times faster per step on this hand-and-object scene, trials are short and everything
+# is metre-sized, so float's 1e-7 relative resolution is sub-micron. Every user of the sim
+# headers gets the matching BT_USE_DOUBLE_PRECISION setting (none) from the imported target.
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet)
+pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
+pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
+
+add_library(gripsim_sim
+  src/hand_model.cpp
+)
+target_include_directories(gripsim_sim PUBLIC include)
+target_link_libraries(gripsim_sim PUBLIC gripsim_io gripsim_core PkgConfig::BULLET
+  PRIVATE PkgConfig::URDFDOM PkgConfig::ASSIMP)
+# The hand description of this source tree (models/barrett), used when no URDF is given.
+target_compile_definitions(gripsim_sim PRIVATE GRIPSIM_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
