@@ -15,11 +15,13 @@ pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
 
 file(GLOB SHAPE_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/models/objects/*.txt)
 set(BUILTIN_CPP ${CMAKE_CURRENT_BINARY_DIR}/builtin_shapes_data.cpp)
+# A list's ';' would split the command (or end it, in the shell): pass it '|'-separated.
+string(REPLACE ";" "|" SHAPE_FILES_ARG "${SHAPE_FILES}")
 add_custom_command(OUTPUT ${BUILTIN_CPP}
-  COMMAND ${CMAKE_COMMAND} -DOUT=${BUILTIN_CPP} "-DFILES=${SHAPE_FILES}"
+  COMMAND ${CMAKE_COMMAND} -DOUT=${BUILTIN_CPP} "-DFILES=${SHAPE_FILES_ARG}"
           -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_shapes.cmake
   DEPENDS ${SHAPE_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/embed_shapes.cmake
-  COMMENT "Embedding built-in shapes")
+  COMMENT "Embedding built-in shapes" VERBATIM)
 
 add_library(gripsim_io
   src/contour_file.cpp

@@ -1,6 +1,7 @@
 # Writes OUT, a C++ file holding every built-in shape file of FILES as a string, so that the
 # gripsim executable needs no data directory at run time.
 set(body "#include <map>\n#include <string>\nnamespace gripsim::io::detail {\nconst std::map<std::string, std::string>& builtinShapeTexts() {\n  static const std::map<std::string, std::string> texts = {\n")
+string(REPLACE "|" ";" FILES "${FILES}")
 foreach(f ${FILES})
   get_filename_component(name ${f} NAME_WE)
   file(READ ${f} text)
