@@ -17,3 +17,6 @@ target_link_libraries(gripsim_sim PUBLIC gripsim_io gripsim_core PkgConfig::BULL
   PRIVATE PkgConfig::URDFDOM PkgConfig::ASSIMP)
 # The hand description of this source tree (models/barrett), used when no URDF is given.
 target_compile_definitions(gripsim_sim PRIVATE GRIPSIM_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+# Snapshots of trial moments and contact sheets (the renderer fed with the hand and object).
+target_sources(gripsim_sim PRIVATE src/snapshot.cpp)
+target_link_libraries(gripsim_sim PUBLIC gripsim_render PRIVATE opencv::core opencv::imgproc)

@@ -385,25 +385,29 @@ RenderResult Renderer::render(const RenderScene& scene, const Camera& camera) {
   glMatrixMode(GL_MODELVIEW);
   glLoadMatrixd(view.data());
 
-  // Two directional lights fixed in the world: a key light high above front-left (it also
-  // casts the table shadows) and a weaker fill from the back-right.
+  // Two directional lights: a key light fixed in the world, high above front-left (it also
+  // casts the table shadows), and a fill light riding with the camera from its upper right,
+  // so that faces turned to the viewer are never black.
   const Vec3d key_dir = normalized({-0.35, -0.45, 1.0});
   const GLfloat key_pos[] = {float(key_dir[0]), float(key_dir[1]), float(key_dir[2]), 0.f};
-  const GLfloat fill_pos[] = {0.6f, 0.7f, 0.45f, 0.f};
-  const GLfloat key_diffuse[] = {0.75f, 0.75f, 0.72f, 1.f}, fill_diffuse[] = {0.32f, 0.34f, 0.38f, 1.f};
-  const GLfloat key_spec[] = {0.35f, 0.35f, 0.35f, 1.f}, no_spec[] = {0, 0, 0, 1};
-  const GLfloat ambient[] = {0.24f, 0.24f, 0.26f, 1.f};
+  const GLfloat fill_pos[] = {0.35f, 0.45f, 1.0f, 0.f};  // eye coordinates
+  const GLfloat key_diffuse[] = {0.62f, 0.62f, 0.60f, 1.f}, fill_diffuse[] = {0.42f, 0.43f, 0.46f, 1.f};
+  const GLfloat key_spec[] = {0.35f, 0.35f, 0.35f, 1.f}, fill_spec[] = {0.1f, 0.1f, 0.1f, 1.f},
+                no_spec[] = {0, 0, 0, 1};
+  const GLfloat ambient[] = {0.2f, 0.2f, 0.22f, 1.f};
   glEnable(GL_LIGHTING);
   glLightModelfv(GL_LIGHT_MODEL_AMBIENT, ambient);
   glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_TRUE);  // meshes of either winding shade correctly
+  glEnable(GL_LIGHT1);
+  glLoadIdentity();  // the fill light's position is given in eye coordinates
+  glLightfv(GL_LIGHT1, GL_POSITION, fill_pos);
+  glLightfv(GL_LIGHT1, GL_DIFFUSE, fill_diffuse);
+  glLightfv(GL_LIGHT1, GL_SPECULAR, fill_spec);
+  glLoadMatrixd(view.data());
   glEnable(GL_LIGHT0);
   glLightfv(GL_LIGHT0, GL_POSITION, key_pos);
   glLightfv(GL_LIGHT0, GL_DIFFUSE, key_diffuse);
   glLightfv(GL_LIGHT0, GL_SPECULAR, key_spec);
-  glEnable(GL_LIGHT1);
-  glLightfv(GL_LIGHT1, GL_POSITION, fill_pos);
-  glLightfv(GL_LIGHT1, GL_DIFFUSE, fill_diffuse);
-  glLightfv(GL_LIGHT1, GL_SPECULAR, no_spec);
   glEnable(GL_COLOR_MATERIAL);
   glColorMaterial(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE);
   const GLfloat mat_spec[] = {0.4f, 0.4f, 0.4f, 1.f};
@@ -462,10 +466,33 @@ RenderResult Renderer::render(const RenderScene& scene, const Camera& camera) {
     glDisable(GL_STENCIL_TEST);
   }
 
+  // Opaque items, then see-through ones far to near without depth writes.
+  std::vector<std::pair<double, const SceneItem*>> translucent;
   for (const auto& item : scene.items) {
     if (!item.mesh) continue;
+    if (item.opacity < 1.0f) {
+      const auto& m = *item.mesh;
+      const Vec3d mid = transformPoint(item.world_from_mesh, {0.5 * (m.min_mm[0] + m.max_mm[0]),
+                                                              0.5 * (m.min_mm[1] + m.max_mm[1]),
+                                                              0.5 * (m.min_mm[2] + m.max_mm[2])});
+      translucent.push_back({dot(sub(mid, camera.eye_mm), fwd), &item});
+      continue;
+    }
     glColor3f(item.colour[0], item.colour[1], item.colour[2]);
     drawItem(*item.mesh, item.world_from_mesh);
+  }
+  if (!translucent.empty()) {
+    std::sort(translucent.begin(), translucent.end(),
+              [](const auto& a, const auto& b) { return a.first > b.first; });
+    glEnable(GL_BLEND);
+    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    glDepthMask(GL_FALSE);
+    for (const auto& [depth, item] : translucent) {
+      glColor4f(item->colour[0], item->colour[1], item->colour[2], std::max(item->opacity, 0.0f));
+      drawItem(*item->mesh, item->world_from_mesh);
+    }
+    glDepthMask(GL_TRUE);
+    glDisable(GL_BLEND);
   }
 
   // Markers: a faint pass where they are hidden (x-ray), then the normal depth-tested pass.

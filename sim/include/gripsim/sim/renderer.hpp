@@ -41,6 +41,7 @@ struct SceneItem {
   Mat4d world_from_mesh = identityMat4();  // column-major, translation in mm
   Rgb colour{0.7f, 0.7f, 0.7f};
   bool casts_shadow = true;
+  float opacity = 1.0f;  // < 1: drawn see-through after the opaque items (a hand over the object)
 };
 
 // Overlay markers drawn on top of the shaded scene (depth-tested, unlit-ish bright colours).
