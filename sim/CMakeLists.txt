@@ -17,6 +17,20 @@ target_link_libraries(gripsim_sim PUBLIC gripsim_io gripsim_core PkgConfig::BULL
   PRIVATE PkgConfig::URDFDOM PkgConfig::ASSIMP)
 # The hand description of this source tree (models/barrett), used when no URDF is given.
 target_compile_definitions(gripsim_sim PRIVATE GRIPSIM_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+
+# Off-screen renderer: OSMesa only (never libGL, toolchain note), no Bullet; PNGs via OpenCV.
+# core/io's opencv:: targets are not visible in this sibling directory: same definitions here.
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+foreach(m core imgproc imgcodecs)
+  if(NOT TARGET opencv::${m})
+    add_library(opencv::${m} UNKNOWN IMPORTED)
+    set_target_properties(opencv::${m} PROPERTIES IMPORTED_LOCATION ${OPENCV_${m}_LIB}
+      INTERFACE_INCLUDE_DIRECTORIES ${OPENCV_INCLUDE_DIR} INTERFACE_SYSTEM_INCLUDE_DIRECTORIES ${OPENCV_INCLUDE_DIR})
+  endif()
+endforeach()
+add_library(gripsim_render src/renderer.cpp)
+target_include_directories(gripsim_render PUBLIC include)
+target_link_libraries(gripsim_render PRIVATE PkgConfig::OSMESA opencv::core opencv::imgproc opencv::imgcodecs)
 # Snapshots of trial moments and contact sheets (the renderer fed with the hand and object).
 target_sources(gripsim_sim PRIVATE src/snapshot.cpp)
 target_link_libraries(gripsim_sim PUBLIC gripsim_render PRIVATE opencv::core opencv::imgproc)
