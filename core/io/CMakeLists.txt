@@ -6,7 +6,7 @@
 find_path(OPENCV_INCLUDE_DIR opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)
 foreach(m core imgproc imgcodecs)
   find_library(OPENCV_${m}_LIB opencv_${m} REQUIRED)
-  add_library(opencv::${m} UNKNOWN IMPORTED)
+  add_library(opencv::${m} UNKNOWN IMPORTED GLOBAL)  # GLOBAL: tests draw images too
   set_target_properties(opencv::${m} PROPERTIES IMPORTED_LOCATION ${OPENCV_${m}_LIB}
     INTERFACE_INCLUDE_DIRECTORIES ${OPENCV_INCLUDE_DIR})
 endforeach()
