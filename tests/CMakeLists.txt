@@ -28,6 +28,7 @@ if(NOT GRIPSIM_CORE_ONLY)
   gripsim_test(test_shape_source gripsim_io)
   gripsim_test(test_cli gripsim_io)
   add_dependencies(test_cli gripsim)
+  gripsim_test(test_hand_model gripsim_sim gripsim_hand_description)
   gripsim_test(test_renderer gripsim_render)
 endif()
 

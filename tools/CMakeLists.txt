@@ -2,6 +2,8 @@
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 
+add_subdirectory(make_hand)  # gripsim-make-hand: models/barrett from BarrettGeometry
+
 add_executable(gripsim
   gripsim/main.cpp
   gripsim/cmd_shapes.cpp
@@ -19,4 +21,12 @@ if(GRIPSIM_BUILD_BENCH)
   add_executable(bench_rank bench/bench_rank.cpp)
   target_link_libraries(bench_rank PRIVATE gripsim_io gripsim_core benchmark::benchmark)
   target_compile_definitions(bench_rank PRIVATE GRIPSIM_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
+endif()
+
+# gripsim snapshot (issue 6): trials rendered off-screen; the renderer's frame-rate benchmark.
+target_sources(gripsim PRIVATE gripsim/cmd_snapshot.cpp)
+target_link_libraries(gripsim PRIVATE gripsim_sim)
+if(GRIPSIM_BUILD_BENCH)
+  add_executable(bench_render bench/bench_render.cpp)
+  target_link_libraries(bench_render PRIVATE gripsim_render benchmark::benchmark)
 endif()

@@ -19,6 +19,7 @@
 
 #include <BulletCollision/BroadphaseCollision/btBroadphaseProxy.h>
 #include <BulletCollision/CollisionShapes/btConvexHullShape.h>
+#include <BulletCollision/CollisionShapes/btSphereShape.h>
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 #include <BulletDynamics/Featherstone/btMultiBodyJointLimitConstraint.h>
@@ -261,7 +262,7 @@ struct HandInstance::Impl {
   btMultiBodyDynamicsWorld& world;
   const HandModel& model;
   std::unique_ptr<btMultiBody> body;
-  std::vector<std::unique_ptr<btConvexHullShape>> shapes;
+  std::vector<std::unique_ptr<btCollisionShape>> shapes;
   std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;
   std::vector<std::unique_ptr<btMultiBodyConstraint>> constraints;  // motors and limits
   std::vector<int> link_finger;                                       // per multibody link
@@ -407,6 +408,23 @@ HandInstance::HandInstance(btMultiBodyDynamicsWorld& world, const HandModel& mod
     mb.getLink(mb_link).m_collider = col.get();
     d.shapes.push_back(std::move(shape));
     d.colliders.push_back(std::move(col));
+  }
+
+  // The carriages get colliders that touch nothing (filter group and mask 0): Bullet solves a
+  // multibody constraint only inside the simulation island of its link's collider, and drops
+  // the motors of a link that has none.
+  {
+    auto dot = std::make_unique<btSphereShape>(kColliderMargin_m);
+    for (int k = 0; k < kMountLinks; ++k) {
+      auto col = std::make_unique<btMultiBodyLinkCollider>(&mb, k);
+      col->setCollisionShape(dot.get());
+      col->setCollisionFlags(col->getCollisionFlags() | btCollisionObject::CF_NO_CONTACT_RESPONSE);
+      col->setActivationState(DISABLE_DEACTIVATION);
+      world.addCollisionObject(col.get(), 0, 0);
+      mb.getLink(k).m_collider = col.get();
+      d.colliders.push_back(std::move(col));
+    }
+    d.shapes.push_back(std::move(dot));
   }
 
   // Motors: mount position servos, spread and distal position servos, proximal velocity motors.
