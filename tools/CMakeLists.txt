@@ -22,11 +22,3 @@ if(GRIPSIM_BUILD_BENCH)
   target_link_libraries(bench_rank PRIVATE gripsim_io gripsim_core benchmark::benchmark)
   target_compile_definitions(bench_rank PRIVATE GRIPSIM_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
 endif()
-
-# gripsim snapshot (issue 6): trials rendered off-screen; the renderer's frame-rate benchmark.
-target_sources(gripsim PRIVATE gripsim/cmd_snapshot.cpp)
-target_link_libraries(gripsim PRIVATE gripsim_sim)
-if(GRIPSIM_BUILD_BENCH)
-  add_executable(bench_render bench/bench_render.cpp)
-  target_link_libraries(bench_render PRIVATE gripsim_render benchmark::benchmark)
-endif()
