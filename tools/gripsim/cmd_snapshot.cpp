@@ -1,0 +1,240 @@
+// gripsim snapshot: off-screen rendered PNGs of one physics trial's key moments, or (--top N)
+// a contact sheet of the N best configurations of a shape with their trial outcomes.
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <regex>
+#include <sstream>
+
+#include "commands.hpp"
+#include "gripsim/error.hpp"
+#include "gripsim/sim/hand_model.hpp"
+#include "gripsim/sim/snapshot.hpp"
+#include "gripsim/sim/trial.hpp"
+#include "options.hpp"
+
+namespace gripsim::cli {
+
+namespace {
+
+struct SnapshotCliOptions {
+  ShapeOptions shape;
+  std::string config = "best";
+  std::string moments;                 // comma-separated; empty: all
+  std::string camera = "oblique";
+  std::string eye, target;             // "x,y,z" mm: a camera of one's own
+  double fov_deg = 35;
+  std::string size = "640x480";
+  bool overlay_contacts = false, overlay_planned = false;
+  std::string out = ".";
+  int top = 0;                         // > 0: contact sheet of the top N configurations
+  std::string sheet_moment = "lifted";
+  std::uint64_t seed = 1;
+  double object_height_mm = sim::PhysicsSettings{}.object_height_mm;
+  std::string hand_urdf;
+};
+
+std::vector<std::string> splitList(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ','))
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+sim::Vec3d parseVec3(const std::string& text, const std::string& option) {
+  const auto parts = splitList(text);
+  sim::Vec3d v{};
+  if (parts.size() != 3) throw InputError(option, "expected x,y,z in mm, got '" + text + "'");
+  for (int i = 0; i < 3; ++i) {
+    try {
+      std::size_t used = 0;
+      v[i] = std::stod(parts[i], &used);
+      if (used != parts[i].size() || !std::isfinite(v[i])) throw std::invalid_argument(parts[i]);
+    } catch (const std::exception&) {
+      throw InputError(option, "not a number: '" + parts[i] + "'");
+    }
+  }
+  return v;
+}
+
+void checkMoment(const std::string& m, const std::string& option) {
+  const auto& names = sim::trialMomentNames();
+  if (std::find(names.begin(), names.end(), m) == names.end())
+    throw InputError(option, "unknown moment '" + m + "' (before_closing, closed, lifted, end)");
+}
+
+// A file-name-safe stem of the shape: its name, or a file's name without directory or extension.
+std::string shapeStem(const std::string& shape) {
+  std::string stem = std::filesystem::path(shape).stem().string();
+  for (char& c : stem)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_') c = '_';
+  return stem.empty() ? "shape" : stem;
+}
+
+std::string outcome(const sim::TrialResult& r) {
+  std::string s = sim::statusName(r.status);
+  if (r.status == sim::TrialStatus::Failure && !r.failure_reason.empty()) s += ": " + r.failure_reason;
+  if (r.status == sim::TrialStatus::Unstable && !r.unstable_reason.empty()) s += ": " + r.unstable_reason;
+  return s;
+}
+
+void run(const SnapshotCliOptions& o) {
+  sim::SnapshotOptions snap;
+  {
+    static const std::regex size_re(R"((\d{1,5})x(\d{1,5}))");
+    std::smatch m;
+    if (!std::regex_match(o.size, m, size_re)) throw InputError("--size", "expected WIDTHxHEIGHT, got '" + o.size + "'");
+    snap.width = std::stoi(m[1]);
+    snap.height = std::stoi(m[2]);
+    if (snap.width < 16 || snap.height < 16 || snap.width > 8192 || snap.height > 8192)
+      throw InputError("--size", "each side must be 16..8192 pixels, got " + o.size);
+  }
+  if (!sim::parseCameraPreset(o.camera, &snap.preset))
+    throw InputError("--camera", "unknown camera '" + o.camera + "' (top, oblique, side)");
+  snap.overlay_contacts = o.overlay_contacts;
+  snap.overlay_planned = o.overlay_planned;
+  for (const auto& m : splitList(o.moments)) {
+    checkMoment(m, "--moments");
+    snap.moments.push_back(m);
+  }
+  if (o.top < 0) throw InputError("--top", "must be positive");
+  if (o.top > 0) checkMoment(o.sheet_moment, "--sheet-moment");
+  if (!(o.fov_deg > 1 && o.fov_deg < 170)) throw InputError("--fov-deg", "must be between 1 and 170 degrees");
+
+  sim::PhysicsSettings physics;
+  physics.object_height_mm = o.object_height_mm;
+  physics.hand_urdf = o.hand_urdf;
+  if (const std::string problem = physics.validate(); !problem.empty()) throw InputError("physics", problem);
+
+  const Ranking ranking = loadAndRank(o.shape);
+  if (ranking.config_order.empty()) throw InputError(o.shape.shape, "no feasible configuration to simulate");
+
+  if (!o.eye.empty()) {
+    sim::Camera cam;
+    cam.eye_mm = parseVec3(o.eye, "--eye");
+    const Vec2& c = ranking.contour.centroid_mm;
+    cam.target_mm = o.target.empty() ? sim::Vec3d{c.x(), c.y(), 0.5 * o.object_height_mm}
+                                     : parseVec3(o.target, "--target");
+    cam.fov_y_deg = o.fov_deg;
+    snap.camera = cam;
+  }
+
+  // The configurations to run: one (an id or the best), or the top N by rank.
+  std::vector<int> ids;
+  if (o.top > 0) {
+    for (int i = 0; i < o.top && i < int(ranking.config_order.size()); ++i) ids.push_back(ranking.config_order[i]);
+    snap.moments.clear();  // all kept; the sheet picks one
+  } else if (o.config == "best") {
+    ids.push_back(ranking.config_order.front());
+  } else {
+    int id = -1;
+    try {
+      std::size_t used = 0;
+      id = std::stoi(o.config, &used);
+      if (used != o.config.size()) id = -1;
+    } catch (const std::exception&) {
+      id = -1;
+    }
+    if (id < 0 || id >= int(ranking.configs.size()))
+      throw InputError("--config", "no configuration '" + o.config + "' (ids 0.." +
+                                       std::to_string(ranking.configs.size() - 1) + " or best)");
+    ids.push_back(id);
+  }
+
+  std::error_code ec;
+  std::filesystem::create_directories(o.out, ec);
+  if (!std::filesystem::is_directory(o.out)) throw InputError(o.out, "cannot create the output directory");
+
+  const sim::HandModel hand = sim::loadHandModel(physics.hand_urdf.empty() ? sim::defaultHandUrdf() : physics.hand_urdf);
+  const sim::SnapshotModels models = sim::makeSnapshotModels(hand, ranking.contour, physics.object_height_mm);
+  sim::TrialConditions conditions;
+  conditions.mu = ranking.params.criteria.mu;        // the friction the selection assumed
+  conditions.weight = ranking.params.criteria.weight;
+  conditions.seed = o.seed;
+
+  const std::string stem = shapeStem(o.shape.shape);
+  std::vector<sim::SheetCell> cells;
+  int written = 0, failed = 0;
+  for (const int id : ids) {
+    const auto& rc = ranking.configs[id];
+    sim::TrialSnapshotter snapshotter(models, snap, rc.config);
+    const sim::TrialResult result = sim::runTrial(ranking.contour, rc.config, conditions, physics, snapshotter.observer());
+    char title[128];
+    std::snprintf(title, sizeof title, "rank %d  config %d  Q %.2f", rc.rank, id, rc.quality);
+    std::cout << stem << " config " << id << " (rank " << rc.rank << "): " << outcome(result) << "\n";
+    if (o.top > 0) {
+      // The sheet moment, or the last one the trial reached when it ended early.
+      const std::vector<sim::Snapshot> shots = snapshotter.render();
+      const sim::Snapshot* shown = shots.empty() ? nullptr : &shots.back();
+      for (const auto& s : shots)
+        if (s.moment == o.sheet_moment) shown = &s;
+      sim::SheetCell cell;
+      cell.title = title;
+      cell.caption = outcome(result);
+      cell.good = result.status == sim::TrialStatus::Success;
+      if (shown && shown->ok) cell.image = shown->image;
+      else std::cerr << "gripsim: warning: config " << id << " not rendered: "
+                     << (shown ? shown->failure : "the trial reported no moment") << "\n";
+      cells.push_back(std::move(cell));
+      continue;
+    }
+    const std::string prefix = stem + "_config" + std::to_string(id) + "_";
+    for (const auto& s : snapshotter.render(o.out, prefix)) {
+      if (s.ok) {
+        std::printf("wrote %s (%s at %.2f s)\n", s.path.c_str(), s.moment.c_str(), s.time_s);
+        ++written;
+      } else {
+        std::cerr << "gripsim: warning: snapshot " << s.moment << " not written: " << s.failure << "\n";
+        ++failed;
+      }
+    }
+  }
+  if (o.top > 0) {
+    char heading[256];
+    std::snprintf(heading, sizeof heading, "%s: top %zu grips at mu %.2f, weight %.2g (%s)", stem.c_str(),
+                  cells.size(), conditions.mu, conditions.weight, o.sheet_moment.c_str());
+    const std::string path = o.out + "/" + stem + "_sheet.png";
+    std::string why;
+    if (sim::writePngAtomic(path, sim::composeContactSheet(cells, heading), &why)) {
+      std::printf("wrote %s\n", path.c_str());
+      ++written;
+    } else {
+      std::cerr << "gripsim: warning: contact sheet not written: " << why << "\n";
+      ++failed;
+    }
+  }
+  if (failed > 0) std::cerr << "gripsim: " << written << " written, " << failed << " failed\n";
+}
+
+}  // namespace
+
+void addSnapshotCommand(CLI::App& app) {
+  auto* cmd = app.add_subcommand("snapshot", "off-screen rendered PNGs of a physics trial's key moments");
+  auto o = std::make_shared<SnapshotCliOptions>();
+  addShapeOptions(*cmd, o->shape);
+  cmd->add_option("--config", o->config, "configuration id (config_id of configurations.csv) or best")
+      ->capture_default_str();
+  cmd->add_option("--moments", o->moments, "comma-separated: before_closing,closed,lifted,end (default all)");
+  cmd->add_option("--camera", o->camera, "camera preset: top, oblique, side")->capture_default_str();
+  cmd->add_option("--eye", o->eye, "camera position x,y,z in mm (overrides --camera)");
+  cmd->add_option("--target", o->target, "point looked at x,y,z in mm (default: object centre)");
+  cmd->add_option("--fov-deg", o->fov_deg, "vertical field of view of --eye, degrees")->capture_default_str();
+  cmd->add_option("--size", o->size, "image size WIDTHxHEIGHT in pixels")->capture_default_str();
+  cmd->add_flag("--overlay-contacts", o->overlay_contacts, "draw measured contact points and force arrows");
+  cmd->add_flag("--overlay-planned", o->overlay_planned, "draw the configuration's planned contact points");
+  cmd->add_option("--out", o->out, "output directory")->capture_default_str();
+  cmd->add_option("--top", o->top, "contact sheet of the N best configurations instead (DIR/<shape>_sheet.png)");
+  cmd->add_option("--sheet-moment", o->sheet_moment, "moment shown in the contact sheet")->capture_default_str();
+  cmd->add_option("--seed", o->seed, "trial seed")->capture_default_str();
+  cmd->add_option("--object-height-mm", o->object_height_mm, "extrusion height of the object")->capture_default_str();
+  cmd->add_option("--hand", o->hand_urdf, "hand URDF (default models/barrett/barrett.urdf)");
+  cmd->callback([o] { run(*o); });
+}
+
+}  // namespace gripsim::cli
