@@ -299,3 +299,18 @@ TEST(HandModel, BadDescriptionsAreInputErrors) {
   }
   fs::remove_all(tmp);
 }
+
+// A description whose kinematics differ from the planner's hand is refused, not simulated.
+TEST(HandModel, DisagreementWithTheCoreGeometryIsAnInputError) {
+  World w;
+  BarrettGeometry longer;
+  longer.proximal_mm = 72;
+  EXPECT_THROW(HandInstance(w.world, model(), longer), InputError);
+  BarrettGeometry wider;
+  wider.knuckle_offset_mm = 52;
+  EXPECT_THROW(HandInstance(w.world, model(), wider), InputError);
+  BarrettGeometry coupled;
+  coupled.distal_coupling = 0.4;
+  EXPECT_THROW(HandInstance(w.world, model(), coupled), InputError);
+  EXPECT_NO_THROW(HandInstance(w.world, model(), BarrettGeometry{}));
+}

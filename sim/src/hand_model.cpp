@@ -250,6 +250,52 @@ const char* const kSpreadNames[2] = {"f1_spread", "f2_spread"};
 const char* const kProximalNames[3] = {"f1_proximal", "f2_proximal", "f3_proximal"};
 const char* const kDistalNames[3] = {"f1_distal", "f2_distal", "f3_distal"};
 
+// The planner and the physics must see one hand: the description's knuckles, spread axes,
+// link length and distal coupling must be BarrettGeometry's (DESIGN 3). Empty when they are.
+std::string disagreement(const HandModel& model, const BarrettGeometry& g) {
+  auto jointTransform = [&](const std::string& name, double q) {
+    const HandModel::Joint& j = model.joints[model.jointIndex(name)];
+    const btTransform motion(j.type == HandModel::Joint::Type::Prismatic ? btQuaternion::getIdentity() : btQuaternion(j.axis, q),
+                             j.type == HandModel::Joint::Type::Prismatic ? j.axis * q : btVector3(0, 0, 0));
+    return j.type == HandModel::Joint::Type::Fixed ? j.origin : j.origin * motion;
+  };
+  // The chain from the palm to a finger's base link (fixed and spread joints).
+  auto palmToLink = [&](std::string link, double spread) {
+    btTransform t = btTransform::getIdentity();
+    while (link != model.links[0].name) {
+      const auto it = std::find_if(model.joints.begin(), model.joints.end(), [&](const auto& j) { return j.child == link; });
+      const auto& jt = *it;
+      const double q = jt.mimic_of.empty() ? spread : jt.mimic_multiplier * spread + jt.mimic_offset_rad;
+      t = jointTransform(jt.name, q) * t;
+      link = jt.parent;
+    }
+    return t;
+  };
+  std::ostringstream why;
+  for (double spread : {0.0, kPi / 3}) {
+    for (int f = 0; f < 3; ++f) {
+      const std::string prox = kProximalNames[f];
+      const HandModel::Joint& pj = model.joints[model.jointIndex(prox)];
+      const btTransform knuckle = palmToLink(pj.parent, spread) * pj.origin;
+      const FingerLine line = fingerLine(g, f, spread);
+      const double error_mm = std::hypot(knuckle.getOrigin().x() * 1e3 - line.knuckle_mm.x(),
+                                         knuckle.getOrigin().y() * 1e3 - line.knuckle_mm.y());
+      if (error_mm > 0.1) {
+        why << prox << " sits " << error_mm << " mm from BarrettGeometry's knuckle";
+        return why.str();
+      }
+    }
+  }
+  for (int f = 0; f < 3; ++f) {
+    const HandModel::Joint& d = model.joints[model.jointIndex(kDistalNames[f])];
+    if (std::abs(d.origin.getOrigin().length() * 1e3 - g.proximal_mm) > 0.1)
+      return std::string(kDistalNames[f]) + " is not proximal_mm from its knuckle";
+    if (std::abs(d.mimic_multiplier - g.distal_coupling) > 1e-6 || std::abs(d.mimic_offset_rad - g.distal_offset_rad) > 1e-6)
+      return std::string(kDistalNames[f]) + "'s mimic is not BarrettGeometry's distal coupling";
+  }
+  return {};
+}
+
 btQuaternion rotationOf(const btMatrix3x3& m) {
   btQuaternion q;
   m.getRotation(q);
@@ -312,7 +358,6 @@ struct HandInstance::Impl {
 
 HandInstance::HandInstance(btMultiBodyDynamicsWorld& world, const HandModel& model, const BarrettGeometry& geometry)
     : impl_(std::make_unique<Impl>(world, model)) {
-  (void)geometry;  // the dimensions come from the URDF, which make_hand generates from it
   Impl& d = *impl_;
   auto need = [&](const char* name) {
     const int j = model.jointIndex(name);
@@ -324,8 +369,13 @@ HandInstance::HandInstance(btMultiBodyDynamicsWorld& world, const HandModel& mod
     d.proximal_joint[f] = need(kProximalNames[f]);
     d.distal_joint[f] = need(kDistalNames[f]);
   }
-  if (model.joints[d.distal_joint[0]].mimic_of.empty())
-    throw InputError(model.urdf_path, "joint f1_distal must mimic its proximal joint");
+  for (int f = 0; f < 3; ++f)
+    if (model.joints[d.distal_joint[f]].mimic_of != kProximalNames[f])
+      throw InputError(model.urdf_path, std::string("joint ") + kDistalNames[f] + " must mimic " + kProximalNames[f]);
+  if (model.joints[d.spread_joint[1]].mimic_of != kSpreadNames[0])
+    throw InputError(model.urdf_path, "joint f2_spread must mimic f1_spread");
+  if (const std::string why = disagreement(model, geometry); !why.empty())
+    throw InputError(model.urdf_path, "disagrees with gripsim::BarrettGeometry: " + why);
 
   const int n_links = kMountLinks + static_cast<int>(model.links.size());
   d.body = std::make_unique<btMultiBody>(n_links, 0.0, btVector3(0, 0, 0), true, false);

@@ -63,6 +63,8 @@ std::string defaultHandUrdf();
 // f{1,2,3}_proximal, f{1,2,3}_distal (models/barrett/README.md).
 class HandInstance {
 public:
+  // Throws InputError(model.urdf_path, ...) when the model lacks those joints or its knuckles,
+  // link lengths or distal coupling disagree with `geometry` (the planner's hand).
   HandInstance(btMultiBodyDynamicsWorld& world, const HandModel& model, const BarrettGeometry& geometry);
   ~HandInstance();
   HandInstance(const HandInstance&) = delete;
