@@ -1,0 +1,175 @@
+// Mesh silhouettes: meshes written by the test itself (STL, OBJ, PLY) with known top views,
+// and bad meshes.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <unistd.h>
+#include <vector>
+
+#include "gripsim/error.hpp"
+#include "gripsim/io/shape_source.hpp"
+
+namespace fs = std::filesystem;
+using gripsim::Contour;
+using gripsim::InputError;
+using gripsim::Vec2;
+using gripsim::io::LoadNotes;
+using gripsim::io::readMeshSilhouette;
+
+namespace {
+
+struct V3 {
+  double x, y, z;
+};
+
+// The 12 triangles of an axis-aligned box, as an ASCII STL solid.
+std::string stlBox(V3 lo, V3 hi, const std::string& name) {
+  const V3 c[8] = {{lo.x, lo.y, lo.z}, {hi.x, lo.y, lo.z}, {hi.x, hi.y, lo.z}, {lo.x, hi.y, lo.z},
+                   {lo.x, lo.y, hi.z}, {hi.x, lo.y, hi.z}, {hi.x, hi.y, hi.z}, {lo.x, hi.y, hi.z}};
+  const int quads[6][4] = {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4},
+                           {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}};
+  std::ostringstream s;
+  s << "solid " << name << "\n";
+  for (const auto& q : quads)
+    for (const auto& t : {std::array<int, 3>{q[0], q[1], q[2]}, std::array<int, 3>{q[0], q[2], q[3]}}) {
+      s << " facet normal 0 0 0\n  outer loop\n";
+      for (int k : t) s << "   vertex " << c[k].x << " " << c[k].y << " " << c[k].z << "\n";
+      s << "  endloop\n endfacet\n";
+    }
+  s << "endsolid " << name << "\n";
+  return s.str();
+}
+
+// A polygon (counter-clockwise, xy) extruded from z = 0 to height, as OBJ: the caps are
+// single n-gons that the loader must triangulate, the walls quads.
+std::string objExtrusion(const std::vector<Vec2>& poly, double height) {
+  std::ostringstream s;
+  const size_t n = poly.size();
+  for (double z : {0.0, height})
+    for (const Vec2& p : poly) s << "v " << p.x() << " " << p.y() << " " << z << "\n";
+  s << "f";
+  for (size_t i = n; i-- > 0;) s << " " << i + 1;  // bottom, facing down
+  s << "\nf";
+  for (size_t i = 0; i < n; ++i) s << " " << n + i + 1;
+  s << "\n";
+  for (size_t i = 0; i < n; ++i) {
+    const size_t j = (i + 1) % n;
+    s << "f " << i + 1 << " " << j + 1 << " " << n + j + 1 << " " << n + i + 1 << "\n";
+  }
+  return s.str();
+}
+
+double longestSide(const Contour& c) {
+  double min_x = INFINITY, max_x = -INFINITY, min_y = INFINITY, max_y = -INFINITY;
+  for (const auto& p : c.vertices) {
+    min_x = std::min(min_x, p.x()), max_x = std::max(max_x, p.x());
+    min_y = std::min(min_y, p.y()), max_y = std::max(max_y, p.y());
+  }
+  return std::max(max_x - min_x, max_y - min_y);
+}
+
+class Mesh : public ::testing::Test {
+protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("gripsim_test_mesh_" + std::to_string(getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string write(const std::string& name, const std::string& text) const {
+    const std::string p = (dir_ / name).string();
+    std::ofstream(p, std::ios::binary) << text;
+    return p;
+  }
+  static std::string problemOf(const std::string& path) {
+    try {
+      readMeshSilhouette(path, nullptr);
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.source(), path);
+      return e.problem();
+    }
+    return "";
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(Mesh, BoxStlTopView) {
+  LoadNotes notes;
+  const Contour c = readMeshSilhouette(write("box.stl", stlBox({10, 20, 0}, {110, 70, 30}, "box")), &notes);
+  EXPECT_NEAR(c.area_mm2, 5000, 0.01 * 5000);
+  EXPECT_NEAR(longestSide(c), 100, 1.0);
+  EXPECT_NEAR(c.centroid_mm.x(), 60, 0.2) << "mesh coordinates are kept";
+  EXPECT_NEAR(c.centroid_mm.y(), 45, 0.2);
+  EXPECT_LE(c.vertices.size(), 8u) << "the sides are straight";
+  EXPECT_TRUE(notes.lines.empty());
+}
+
+TEST_F(Mesh, ExtrudedLObj) {
+  const std::vector<Vec2> l = {{0, 0}, {80, 0}, {80, 20}, {20, 20}, {20, 60}, {0, 60}};
+  const Contour c = readMeshSilhouette(write("l.obj", objExtrusion(l, 10)), nullptr);
+  EXPECT_NEAR(c.area_mm2, 2400, 0.01 * 2400);
+  EXPECT_NEAR(longestSide(c), 80, 0.8);
+  // Area-weighted centroid of the two rectangles: (1600 (40, 10) + 800 (10, 40)) / 2400.
+  EXPECT_NEAR(c.centroid_mm.x(), 30, 0.3);
+  EXPECT_NEAR(c.centroid_mm.y(), 20, 0.3);
+  EXPECT_LE(c.vertices.size(), 12u);
+}
+
+TEST_F(Mesh, FrameHasAHoleAndTwoBodiesTakeTheLarger) {
+  // A square frame: outer 100 mm, inner 50 mm, as four boxes.
+  std::string frame = stlBox({0, 0, 0}, {100, 25, 5}, "a") + stlBox({0, 75, 0}, {100, 100, 5}, "b") +
+                      stlBox({0, 25, 0}, {25, 75, 5}, "c") + stlBox({75, 25, 0}, {100, 75, 5}, "d");
+  LoadNotes notes;
+  const Contour c = readMeshSilhouette(write("frame.stl", frame), &notes);
+  EXPECT_NEAR(c.area_mm2, 10000, 0.01 * 10000) << "the outer contour, hole not subtracted";
+  ASSERT_EQ(notes.lines.size(), 1u);
+  EXPECT_EQ(notes.lines[0], "1 hole ignored: the outer contour is the grasping contour");
+
+  LoadNotes two;
+  const Contour big = readMeshSilhouette(
+      write("two.stl", stlBox({0, 0, 0}, {60, 40, 5}, "big") + stlBox({100, 0, 0}, {120, 20, 5}, "small")),
+      &two);
+  EXPECT_NEAR(big.area_mm2, 2400, 0.01 * 2400);
+  ASSERT_EQ(two.lines.size(), 1u);
+  EXPECT_EQ(two.lines[0].rfind("took the largest of 2 objects", 0), 0u) << two.lines[0];
+}
+
+TEST_F(Mesh, AsciiPly) {
+  // A triangle 0..100 x 0..60 as a thin prism's top face only: one face is enough to have a
+  // silhouette.
+  const std::string ply =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
+      "0 0 0\n100 0 0\n0 60 0\n3 0 1 2\n";
+  const Contour c = readMeshSilhouette(write("tri.ply", ply), nullptr);
+  EXPECT_NEAR(c.area_mm2, 3000, 0.01 * 3000);
+  EXPECT_EQ(c.vertices.size(), 3u);
+}
+
+TEST_F(Mesh, BadMeshes) {
+  EXPECT_EQ(problemOf((dir_ / "missing.stl").string()), "no such file");
+  EXPECT_EQ(problemOf(dir_.string()), "is a directory, not a file");
+  EXPECT_EQ(problemOf(write("empty.stl", "")).rfind("cannot read the mesh: ", 0), 0u);
+  std::string junk;
+  for (int i = 0; i < 3000; ++i) junk += static_cast<char>((i * 131 + 7) & 0xff);
+  EXPECT_EQ(problemOf(write("junk.obj", junk)).rfind("cannot read the mesh", 0), 0u)
+      << problemOf(write("junk2.obj", junk));
+  EXPECT_EQ(problemOf(write("lines.obj", "v 0 0 0\nv 10 0 0\nv 0 10 0\nl 1 2\nl 2 3\n")),
+            "the mesh contains no triangles");
+  // A wall standing on the x axis: seen from above it is a line.
+  EXPECT_EQ(problemOf(write("wall.obj", "v 0 0 0\nv 50 0 0\nv 50 0 30\nv 0 0 30\nf 1 2 3 4\n")),
+            "the mesh is degenerate: it covers no area seen from above (zero xy extent)");
+  // A box in metres, read as mm, is 0.1 mm across.
+  EXPECT_NE(problemOf(write("metres.stl", stlBox({0, 0, 0}, {0.1, 0.05, 0.03}, "m"))).find("absurd scale"),
+            std::string::npos);
+}
+
+}  // namespace
