@@ -34,3 +34,11 @@ target_link_libraries(gripsim_render PRIVATE PkgConfig::OSMESA opencv::core open
 # Snapshots of trial moments and contact sheets (the renderer fed with the hand and object).
 target_sources(gripsim_sim PRIVATE src/snapshot.cpp)
 target_link_libraries(gripsim_sim PUBLIC gripsim_render PRIVATE opencv::core opencv::imgproc)
+
+# Campaigns (issue 5): campaign files (yaml-cpp), the SQLite store, the threaded runner.
+find_package(yaml-cpp REQUIRED)
+find_package(SQLite3 REQUIRED)
+find_package(Threads REQUIRED)
+target_sources(gripsim_sim PRIVATE src/campaign_file.cpp src/campaign_plan.cpp src/campaign_store.cpp
+  src/campaign_runner.cpp)
+target_link_libraries(gripsim_sim PRIVATE yaml-cpp SQLite::SQLite3 PUBLIC Threads::Threads)

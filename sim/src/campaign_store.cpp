@@ -1,0 +1,399 @@
+// The campaign store on SQLite's C API: schema, resume, batched inserts, CSV export, merge.
+#include <sqlite3.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <functional>
+#include <memory>
+#include <ostream>
+#include <sstream>
+
+#include "campaign_util.hpp"
+#include "gripsim/error.hpp"
+#include "gripsim/sim/campaign_store.hpp"
+
+namespace gripsim::sim {
+namespace {
+
+constexpr const char* kFormat = "gripsim-campaign-db 1";
+
+const char* statusText(const TrialRecord& r) {
+  if (!r.error.empty()) return "error";
+  switch (r.result.status) {
+    case TrialStatus::Success: return "success";
+    case TrialStatus::Failure: return "failure";
+    case TrialStatus::Unstable: return "unstable";
+  }
+  return "failure";
+}
+
+// One column of the trials table: its name, SQL type and how a record fills it.
+struct Column {
+  std::string name;
+  const char* type;
+  std::function<void(sqlite3_stmt*, int, const TrialRecord&)> bind;
+  bool exported = true;
+};
+
+void bindReal(sqlite3_stmt* s, int i, double x) {
+  if (std::isfinite(x)) sqlite3_bind_double(s, i, x);
+  else sqlite3_bind_null(s, i);
+}
+void bindText(sqlite3_stmt* s, int i, const std::string& t) {
+  sqlite3_bind_text(s, i, t.c_str(), static_cast<int>(t.size()), SQLITE_TRANSIENT);
+}
+
+const std::vector<Column>& columns() {
+  static const std::vector<Column> cols = [] {
+    std::vector<Column> c;
+    auto integer = [&c](std::string n, std::function<long long(const TrialRecord&)> f) {
+      c.push_back({std::move(n), "INTEGER NOT NULL",
+                   [f](sqlite3_stmt* s, int i, const TrialRecord& r) { sqlite3_bind_int64(s, i, f(r)); }});
+    };
+    auto real = [&c](std::string n, std::function<double(const TrialRecord&)> f) {
+      c.push_back({std::move(n), "REAL", [f](sqlite3_stmt* s, int i, const TrialRecord& r) { bindReal(s, i, f(r)); }});
+    };
+    auto text = [&c](std::string n, std::function<std::string(const TrialRecord&)> f) {
+      c.push_back({std::move(n), "TEXT NOT NULL",
+                   [f](sqlite3_stmt* s, int i, const TrialRecord& r) { bindText(s, i, f(r)); }});
+    };
+    // The trial key.
+    text("shape", [](const TrialRecord& r) { return r.trial.key.shape; });
+    integer("config_id", [](const TrialRecord& r) { return r.trial.key.config_id; });
+    integer("condition_index", [](const TrialRecord& r) { return r.trial.key.condition; });
+    integer("repeat_index", [](const TrialRecord& r) { return r.trial.key.repeat; });
+    // Inputs: the configuration and its criteria.
+    integer("rank", [](const TrialRecord& r) { return r.trial.rank; });
+    integer("grasp_id", [](const TrialRecord& r) { return r.trial.grasp_id; });
+    integer("two_finger", [](const TrialRecord& r) { return r.trial.two_finger ? 1 : 0; });
+    real("quality", [](const TrialRecord& r) { return r.trial.quality; });
+    real("grasp_quality", [](const TrialRecord& r) { return r.trial.grasp_quality; });
+    for (int k = 0; k < kNumCriteria; ++k)
+      real(criterionName(k), [k](const TrialRecord& r) { return r.trial.criteria[static_cast<std::size_t>(k)]; });
+    real("epsilon", [](const TrialRecord& r) { return r.trial.epsilon ? *r.trial.epsilon : NAN; });
+    // Inputs: the conditions.
+    real("mu", [](const TrialRecord& r) { return r.trial.conditions.mu; });
+    real("weight", [](const TrialRecord& r) { return r.trial.conditions.weight; });
+    real("pos_error_mm", [](const TrialRecord& r) { return r.trial.conditions.pos_error_mm; });
+    real("yaw_error_deg", [](const TrialRecord& r) { return r.trial.conditions.yaw_error_deg; });
+    integer("seed", [](const TrialRecord& r) { return static_cast<long long>(r.trial.conditions.seed); });
+    // Outcome and measures (thesis 7.3.1).
+    text("status", [](const TrialRecord& r) { return std::string(statusText(r)); });
+    integer("success", [](const TrialRecord& r) { return r.error.empty() && r.result.success ? 1 : 0; });
+    text("failure_reason", [](const TrialRecord& r) { return r.error.empty() ? r.result.failure_reason : r.error; });
+    real("slip_time_s", [](const TrialRecord& r) { return r.result.slip_time_s; });
+    real("drop_time_s", [](const TrialRecord& r) { return r.result.drop_time_s; });
+    real("com_displacement_grasp_mm", [](const TrialRecord& r) { return r.result.com_displacement_grasp_mm; });
+    real("com_displacement_transport_mm", [](const TrialRecord& r) { return r.result.com_displacement_transport_mm; });
+    real("rotation_out_of_plane_deg", [](const TrialRecord& r) { return r.result.rotation_out_of_plane_deg; });
+    for (std::size_t f = 0; f < 3; ++f) {
+      const std::string fn = "f" + std::to_string(f + 1);
+      real("finger_slide_" + fn + "_mm", [f](const TrialRecord& r) { return r.result.finger_slide_mm[f]; });
+      real("contact_force_" + fn + "_n", [f](const TrialRecord& r) { return r.result.contact_force_n[f]; });
+      real("contact_error_" + fn + "_mm", [f](const TrialRecord& r) { return r.result.contact_error_mm[f]; });
+    }
+    real("applied_palm_offset_mm", [](const TrialRecord& r) { return r.result.applied_palm_offset_mm; });
+    real("applied_yaw_offset_deg", [](const TrialRecord& r) { return r.result.applied_yaw_offset_deg; });
+    integer("steps", [](const TrialRecord& r) { return r.result.steps; });
+    real("simulated_s", [](const TrialRecord& r) { return r.result.simulated_s; });
+    text("unstable_reason", [](const TrialRecord& r) { return r.result.unstable_reason; });
+    // Wall-clock time: for benchmarks only, never exported (exports must be reproducible).
+    real("wall_s", [](const TrialRecord& r) { return r.wall_s; });
+    c.back().exported = false;
+    return c;
+  }();
+  return cols;
+}
+
+std::string columnList(bool exported_only) {
+  std::string s;
+  for (const auto& c : columns())
+    if (c.exported || !exported_only) s += (s.empty() ? "" : ", ") + c.name;
+  return s;
+}
+
+bool fileExists(const std::string& p) {
+  struct stat st {};
+  return ::stat(p.c_str(), &st) == 0;
+}
+
+// An open database with errors turned into InputError(path, ...).
+class Db {
+public:
+  Db(const std::string& path, int flags) : path_(path) {
+    if (sqlite3_open_v2(path.c_str(), &db_, flags, nullptr) != SQLITE_OK) {
+      const std::string msg = db_ ? sqlite3_errmsg(db_) : "out of memory";
+      sqlite3_close(db_);
+      db_ = nullptr;
+      throw InputError(path, "cannot open the database: " + msg);
+    }
+    sqlite3_busy_timeout(db_, 10000);
+  }
+  ~Db() {
+    if (db_) sqlite3_close(db_);
+  }
+  Db(const Db&) = delete;
+  Db& operator=(const Db&) = delete;
+  sqlite3* release() {
+    sqlite3* d = db_;
+    db_ = nullptr;
+    return d;
+  }
+  sqlite3* get() const { return db_; }
+  void exec(const std::string& sql) const { execOn(db_, path_, sql); }
+  static void execOn(sqlite3* db, const std::string& path, const std::string& sql) {
+    char* err = nullptr;
+    if (sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &err) != SQLITE_OK) {
+      const std::string msg = err ? err : sqlite3_errmsg(db);
+      sqlite3_free(err);
+      throw InputError(path, msg);
+    }
+  }
+
+private:
+  std::string path_;
+  sqlite3* db_ = nullptr;
+};
+
+// A prepared statement, finalised on scope exit.
+struct Stmt {
+  Stmt(sqlite3* db, const std::string& path, const std::string& sql) {
+    if (sqlite3_prepare_v2(db, sql.c_str(), -1, &s, nullptr) != SQLITE_OK)
+      throw InputError(path, std::string(sqlite3_errmsg(db)) + " (is it a gripsim campaign database?)");
+  }
+  ~Stmt() { sqlite3_finalize(s); }
+  Stmt(const Stmt&) = delete;
+  Stmt& operator=(const Stmt&) = delete;
+  sqlite3_stmt* s = nullptr;
+};
+
+std::string columnText(sqlite3_stmt* s, int i) {
+  const unsigned char* t = sqlite3_column_text(s, i);
+  return t ? reinterpret_cast<const char*>(t) : "";
+}
+
+StoreMeta readMeta(sqlite3* db, const std::string& path) {
+  StoreMeta m;
+  std::string format;
+  {
+    Stmt st(db, path, "SELECT key, value FROM meta");
+    int rc;
+    while ((rc = sqlite3_step(st.s)) == SQLITE_ROW) {
+      const std::string k = columnText(st.s, 0), v = columnText(st.s, 1);
+      if (k == "format") format = v;
+      if (k == "definition") m.definition = v;
+      if (k == "version") m.version = v;
+      if (k == "selection") m.selection = v;
+      if (k == "campaign") m.campaign = v;
+      if (k == "shard") m.shard = v;
+    }
+    if (rc != SQLITE_DONE) throw InputError(path, sqlite3_errmsg(db));
+  }
+  if (format != kFormat) throw InputError(path, "not a gripsim campaign database (no '" + std::string(kFormat) + "' meta)");
+  return m;
+}
+
+void createSchema(sqlite3* db, const std::string& path, const StoreMeta& m) {
+  std::string sql = "CREATE TABLE meta(key TEXT PRIMARY KEY, value TEXT NOT NULL);\nCREATE TABLE trials(";
+  for (const auto& c : columns()) sql += c.name + " " + c.type + ", ";
+  sql += "UNIQUE(shape, config_id, condition_index, repeat_index));";
+  Db::execOn(db, path, "BEGIN");
+  Db::execOn(db, path, sql);
+  Stmt st(db, path, "INSERT INTO meta(key, value) VALUES(?, ?)");
+  const std::pair<const char*, std::string> rows[] = {{"format", kFormat},         {"definition", m.definition},
+                                                       {"version", m.version},     {"selection", m.selection},
+                                                       {"campaign", m.campaign},   {"shard", m.shard}};
+  for (const auto& [k, v] : rows) {
+    sqlite3_reset(st.s);
+    bindText(st.s, 1, k);
+    bindText(st.s, 2, v);
+    if (sqlite3_step(st.s) != SQLITE_DONE) throw InputError(path, sqlite3_errmsg(db));
+  }
+  Db::execOn(db, path, "COMMIT");
+}
+
+bool hasTable(sqlite3* db, const std::string& path, const char* name) {
+  Stmt st(db, path, "SELECT count(*) FROM sqlite_master WHERE type='table' AND name=?");
+  bindText(st.s, 1, name);
+  return sqlite3_step(st.s) == SQLITE_ROW && sqlite3_column_int(st.s, 0) > 0;
+}
+
+void checkSameCampaign(const StoreMeta& have, const StoreMeta& want, const std::string& path,
+                       const std::string& other) {
+  if (have.definition != want.definition)
+    throw InputError(path, "holds campaign '" + have.campaign + "' with a different definition than " + other +
+                               "; use another database or delete this one");
+  if (have.version != want.version)
+    throw InputError(path, "was written by " + have.version + ", not " + want.version + " (" + other +
+                               "); results would not be comparable");
+}
+
+}  // namespace
+
+StoreMeta makeStoreMeta(const Campaign& c, const std::string& version, int shard_k, int shard_n) {
+  StoreMeta m;
+  m.definition = c.canonical();
+  m.version = version;
+  const auto& p = c.selection;
+  m.selection = "mu=" + formatNumber(p.criteria.mu) + " pos_error_mm=" + formatNumber(p.criteria.pos_error_mm) +
+                " weight=" + formatNumber(p.criteria.weight) + " eta_mm=" + formatNumber(p.criteria.eta_mm) +
+                " generation_mu=" + formatNumber(p.grasps.generation_mu) +
+                " min_region_mm=" + formatNumber(p.regions.min_region_mm);
+  m.campaign = c.name;
+  m.shard = std::to_string(shard_k) + "/" + std::to_string(shard_n);
+  return m;
+}
+
+CampaignStore::CampaignStore(const std::string& path, const StoreMeta& meta) : path_(path) {
+  const bool existed = fileExists(path);
+  Db db(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
+  // WAL + synchronous=NORMAL: a committed batch survives the process being killed.
+  db.exec("PRAGMA journal_mode=WAL; PRAGMA synchronous=NORMAL;");
+  if (!existed || !hasTable(db.get(), path, "meta")) {
+    if (existed && hasTable(db.get(), path, "trials"))
+      throw InputError(path, "not a gripsim campaign database (no meta table)");
+    createSchema(db.get(), path, meta);
+  } else {
+    checkSameCampaign(readMeta(db.get(), path), meta, path, "the campaign being run");
+  }
+  std::string sql = "INSERT INTO trials(" + columnList(false) + ") VALUES(";
+  for (std::size_t i = 0; i < columns().size(); ++i) sql += i ? ", ?" : "?";
+  sql += ")";
+  if (sqlite3_prepare_v2(db.get(), sql.c_str(), -1, &insert_, nullptr) != SQLITE_OK)
+    throw InputError(path, std::string(sqlite3_errmsg(db.get())) + " (trials table of another layout?)");
+  db_ = db.release();
+}
+
+CampaignStore::~CampaignStore() {
+  sqlite3_finalize(insert_);
+  if (db_) sqlite3_close(db_);
+}
+
+std::set<TrialKey> CampaignStore::finishedKeys() const {
+  std::set<TrialKey> keys;
+  Stmt st(db_, path_, "SELECT shape, config_id, condition_index, repeat_index FROM trials");
+  while (sqlite3_step(st.s) == SQLITE_ROW)
+    keys.insert({columnText(st.s, 0), sqlite3_column_int(st.s, 1), sqlite3_column_int(st.s, 2),
+                 sqlite3_column_int(st.s, 3)});
+  return keys;
+}
+
+long CampaignStore::trialCount() const {
+  Stmt st(db_, path_, "SELECT count(*) FROM trials");
+  return sqlite3_step(st.s) == SQLITE_ROW ? static_cast<long>(sqlite3_column_int64(st.s, 0)) : 0;
+}
+
+void CampaignStore::insert(const std::vector<TrialRecord>& records) {
+  if (records.empty()) return;
+  Db::execOn(db_, path_, "BEGIN IMMEDIATE");
+  const auto& cols = columns();
+  for (const auto& r : records) {
+    sqlite3_reset(insert_);
+    sqlite3_clear_bindings(insert_);
+    for (std::size_t i = 0; i < cols.size(); ++i) cols[i].bind(insert_, static_cast<int>(i + 1), r);
+    if (sqlite3_step(insert_) != SQLITE_DONE) {
+      const std::string msg = sqlite3_errmsg(db_);
+      sqlite3_reset(insert_);
+      Db::execOn(db_, path_, "ROLLBACK");
+      throw std::runtime_error(path_ + ": storing trial " + r.trial.key.text() + ": " + msg);
+    }
+  }
+  Db::execOn(db_, path_, "COMMIT");
+}
+
+StoreMeta readStoreMeta(const std::string& path) {
+  if (!fileExists(path)) throw InputError(path, "no such database");
+  Db db(path, SQLITE_OPEN_READONLY);
+  return readMeta(db.get(), path);
+}
+
+void exportCsv(const std::string& db_path, std::ostream& out) {
+  if (!fileExists(db_path)) throw InputError(db_path, "no such database");
+  Db db(db_path, SQLITE_OPEN_READONLY);
+  readMeta(db.get(), db_path);
+  Stmt st(db.get(), db_path,
+          "SELECT " + columnList(true) + " FROM trials ORDER BY shape, config_id, condition_index, repeat_index");
+  const int n = sqlite3_column_count(st.s);
+  for (int i = 0; i < n; ++i) out << (i ? "," : "") << sqlite3_column_name(st.s, i);
+  out << "\n";
+  int rc;
+  while ((rc = sqlite3_step(st.s)) == SQLITE_ROW) {
+    for (int i = 0; i < n; ++i) {
+      if (i) out << ',';
+      switch (sqlite3_column_type(st.s, i)) {
+        case SQLITE_NULL: break;
+        case SQLITE_INTEGER: out << sqlite3_column_int64(st.s, i); break;
+        case SQLITE_FLOAT: out << formatNumber(sqlite3_column_double(st.s, i)); break;
+        default: {
+          const std::string t = columnText(st.s, i);
+          if (t.find_first_of(",\"\n\r") == std::string::npos) {
+            out << t;
+          } else {  // RFC 4180 quoting
+            out << '"';
+            for (char ch : t) out << (ch == '"' ? "\"\"" : std::string(1, ch));
+            out << '"';
+          }
+        }
+      }
+    }
+    out << "\n";
+  }
+  if (rc != SQLITE_DONE) throw InputError(db_path, sqlite3_errmsg(db.get()));
+}
+
+long mergeStores(const std::string& out_path, const std::vector<std::string>& shard_paths, bool overwrite) {
+  if (shard_paths.empty()) throw InputError(out_path, "merge needs at least one shard database");
+  std::vector<StoreMeta> metas;
+  for (const auto& p : shard_paths) {
+    if (p == out_path) throw InputError(p, "is both the output and a shard");
+    metas.push_back(readStoreMeta(p));
+  }
+  for (std::size_t i = 1; i < metas.size(); ++i) checkSameCampaign(metas[i], metas[0], shard_paths[i], shard_paths[0]);
+  if (fileExists(out_path)) {
+    if (!overwrite) throw InputError(out_path, "exists; merge writes a new database (remove it first)");
+    for (const char* suffix : {"", "-wal", "-shm"}) ::unlink((out_path + suffix).c_str());
+  }
+  StoreMeta m = metas[0];
+  m.shard = "merged from " + std::to_string(shard_paths.size()) + " shards";
+  long total = 0;
+  try {
+    Db db(out_path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
+    db.exec("PRAGMA journal_mode=WAL; PRAGMA synchronous=NORMAL;");
+    createSchema(db.get(), out_path, m);
+    const std::string cols = columnList(false);
+    for (const auto& p : shard_paths) {
+      Stmt attach(db.get(), out_path, "ATTACH DATABASE ? AS shard");
+      bindText(attach.s, 1, p);
+      if (sqlite3_step(attach.s) != SQLITE_DONE) throw InputError(p, sqlite3_errmsg(db.get()));
+      db.exec("BEGIN");
+      {
+        Stmt dup(db.get(), p,
+                 "SELECT s.shape, s.config_id, s.condition_index, s.repeat_index FROM shard.trials s JOIN main.trials m "
+                 "USING(shape, config_id, condition_index, repeat_index) LIMIT 1");
+        if (sqlite3_step(dup.s) == SQLITE_ROW) {
+          const TrialKey k{columnText(dup.s, 0), sqlite3_column_int(dup.s, 1), sqlite3_column_int(dup.s, 2),
+                           sqlite3_column_int(dup.s, 3)};
+          throw InputError(p, "trial " + k.text() + " is also in an earlier shard; refusing to merge duplicates");
+        }
+      }
+      db.exec("INSERT INTO main.trials(" + cols + ") SELECT " + cols + " FROM shard.trials");
+      total += sqlite3_changes(db.get());
+      db.exec("COMMIT");
+      db.exec("DETACH DATABASE shard");
+    }
+  } catch (...) {
+    for (const char* suffix : {"", "-wal", "-shm"}) ::unlink((out_path + suffix).c_str());
+    throw;
+  }
+  return total;
+}
+
+std::string integrityCheck(const std::string& db_path) {
+  if (!fileExists(db_path)) throw InputError(db_path, "no such database");
+  Db db(db_path, SQLITE_OPEN_READONLY);
+  Stmt st(db.get(), db_path, "PRAGMA integrity_check");
+  return sqlite3_step(st.s) == SQLITE_ROW ? columnText(st.s, 0) : std::string(sqlite3_errmsg(db.get()));
+}
+
+}  // namespace gripsim::sim

@@ -1,0 +1,268 @@
+// Campaign files: parsing, located errors, condition grids and draws, canonical text, trial
+// keys, seeds, configuration selection and shards.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+#include <unistd.h>
+
+#include "gripsim/error.hpp"
+#include "gripsim/sim/campaign.hpp"
+
+using namespace gripsim;
+using namespace gripsim::sim;
+namespace fs = std::filesystem;
+
+namespace {
+
+Campaign parse(const std::string& text, const std::string& dir = ".") {
+  return parseCampaign(text, "t.yaml", dir);
+}
+
+// The InputError message parse() throws, or "" when it does not throw.
+std::string errorOf(const std::string& text, const std::string& dir = ".") {
+  try {
+    parse(text, dir);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+fs::path tempDir(const std::string& name) {
+  fs::path d = fs::temp_directory_path() / ("gripsim_campaign_file_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+void writeFile(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
+
+const char* kSquare = "0 0\n60 0\n60 40\n0 40\n";
+
+}  // namespace
+
+TEST(CampaignFile, ReadsEverySection) {
+  const Campaign c = parse(R"(
+name: demo
+seed: 42
+shapes: [disk, square]
+configurations: {top: 3, sample: 2}
+selection: {mu: 0.5, pos_error_mm: 3, weight: 2}
+physics: {object_height_mm: 40, solver_iterations: 30, hold_s: 0.25}
+conditions:
+  mu: [0.3, 0.6]
+  weight: [0.5, 1, 2]
+  pos_error_mm: 1.5
+  repeats: 2
+)");
+  EXPECT_EQ(c.name, "demo");
+  EXPECT_EQ(c.seed, 42u);
+  ASSERT_EQ(c.shapes.size(), 2u);
+  EXPECT_EQ(c.shapes[0].name, "disk");
+  EXPECT_EQ(c.shapes[1].source, "square");
+  EXPECT_EQ(c.shapes[1].configs.top, 3);
+  EXPECT_EQ(c.shapes[1].configs.sample, 2);
+  EXPECT_FALSE(c.shapes[1].configs.all);
+  EXPECT_DOUBLE_EQ(c.selection.criteria.mu, 0.5);
+  EXPECT_DOUBLE_EQ(c.selection.criteria.pos_error_mm, 3);
+  EXPECT_DOUBLE_EQ(c.selection.criteria.weight, 2);
+  EXPECT_DOUBLE_EQ(c.physics.object_height_mm, 40);
+  EXPECT_EQ(c.physics.solver_iterations, 30);
+  EXPECT_DOUBLE_EQ(c.physics.hold_s, 0.25);
+  EXPECT_EQ(c.repeats, 2);
+  // Grid order: mu outermost, then weight.
+  ASSERT_EQ(c.conditions.size(), 6u);
+  EXPECT_DOUBLE_EQ(c.conditions[0].mu, 0.3);
+  EXPECT_DOUBLE_EQ(c.conditions[0].weight, 0.5);
+  EXPECT_DOUBLE_EQ(c.conditions[1].weight, 1);
+  EXPECT_DOUBLE_EQ(c.conditions[3].mu, 0.6);
+  EXPECT_DOUBLE_EQ(c.conditions[3].weight, 0.5);
+  for (const auto& cs : c.conditions) EXPECT_DOUBLE_EQ(cs.pos_error_mm, 1.5);
+}
+
+TEST(CampaignFile, PerShapeSelectionAndAll) {
+  const Campaign c = parse("shapes:\n  - disk\n  - {builtin: star, configurations: all}\n"
+                           "  - {builtin: duck, configurations: {top: 1}}\n");
+  ASSERT_EQ(c.shapes.size(), 3u);
+  EXPECT_EQ(c.shapes[0].configs.top, 5);  // default
+  EXPECT_TRUE(c.shapes[1].configs.all);
+  EXPECT_EQ(c.shapes[2].configs.top, 1);
+  EXPECT_EQ(c.shapes[2].configs.sample, 0);
+  ASSERT_EQ(c.conditions.size(), 1u);  // no conditions section: one default set
+  EXPECT_EQ(c.repeats, 1);
+}
+
+TEST(CampaignFile, BuiltinAllExpandsToEveryShape) {
+  const Campaign c = parse("shapes: [{builtin: all}]\n");
+  const auto names = io::builtinShapeNames();
+  ASSERT_EQ(c.shapes.size(), names.size());
+  for (std::size_t i = 0; i < names.size(); ++i) EXPECT_EQ(c.shapes[i].name, names[i]);
+}
+
+TEST(CampaignFile, ErrorsNameFileLineAndKey) {
+  EXPECT_EQ(errorOf("shapes: [disk]\nconditions:\n  mu: fast\n"),
+            "t.yaml:3: key 'mu': expected a number, a list of numbers or {uniform|normal|choice: [...]}");
+  EXPECT_EQ(errorOf("shapes: [disk]\nconditions:\n  mu: [0.3, x]\n"),
+            "t.yaml:3: key 'mu': expected a number or a list of numbers");
+  EXPECT_NE(errorOf("shapes: [disk]\ncolour: red\n").find("t.yaml:2: key 'colour': unknown key"), std::string::npos);
+  EXPECT_NE(errorOf("shapes: [disk]\nphysics:\n  hold: 1\n").find("t.yaml:3: key 'hold': unknown key in 'physics'"),
+            std::string::npos);
+  EXPECT_EQ(errorOf("shapes: [disk]\nseed: -3\n"), "t.yaml:2: key 'seed': expected a non-negative integer");
+  EXPECT_EQ(errorOf("shapes: [disk]\nconditions: {repeats: 0}\n"), "t.yaml:2: key 'repeats': must be at least 1");
+  EXPECT_EQ(errorOf("shapes: [disk]\nconditions: {repeats: 1.5}\n"), "t.yaml:2: key 'repeats': expected an integer");
+  EXPECT_EQ(errorOf("shapes: [disk]\nconditions:\n  weight: [1, -1]\n"),
+            "t.yaml:3: key 'weight': value -1, which is not > 0");
+  EXPECT_EQ(errorOf("seed: 1\n"), "t.yaml: key 'shapes': missing (a list of built-in names, files or globs)");
+  EXPECT_EQ(errorOf("shapes: [disk]\nseed: 1\nseed: 2\n"), "t.yaml:3: key 'seed': given twice");
+  EXPECT_EQ(errorOf("shapes: [disk, disk]\n"), "t.yaml:1: key 'shapes': shape 'disk' is listed twice");
+  EXPECT_NE(errorOf("shapes: [nosuchshape.txt]\n").find("t.yaml:1: key 'shapes': 'nosuchshape.txt' is neither"),
+            std::string::npos);
+  EXPECT_NE(errorOf("shapes: [{builtin: teapot}]\n").find("t.yaml:1: key 'builtin': 'teapot' is not a built-in"),
+            std::string::npos);
+  EXPECT_EQ(errorOf("shapes: [\"*.nothing\"]\n"), "t.yaml:1: key 'shapes': no file matches '*.nothing'");
+  EXPECT_EQ(errorOf("shapes: [disk]\nselection: {mu: \"0.4\"}\n"), "t.yaml:2: key 'mu': expected a number");
+  EXPECT_EQ(errorOf("shapes: [disk]\nphysics: {hand_urdf: nowhere.urdf}\n"),
+            "t.yaml:2: key 'hand_urdf': file not found: nowhere.urdf");
+  // Syntax errors keep their line.
+  EXPECT_EQ(errorOf("shapes: [disk\nseed: 1\n").rfind("t.yaml:", 0), 0u);
+  EXPECT_EQ(errorOf("- a\n- b\n"), "t.yaml: a campaign file is a YAML mapping (name, seed, shapes, ...)");
+}
+
+TEST(CampaignFile, InvalidParametersAreLocated) {
+  const std::string sel = errorOf("shapes: [disk]\nselection:\n  mu: -1\n");
+  EXPECT_EQ(sel.rfind("t.yaml:2: key 'selection': ", 0), 0u) << sel;
+  const std::string phys = errorOf("shapes: [disk]\nphysics:\n  time_step_s: 0\n");
+  EXPECT_EQ(phys.rfind("t.yaml:2: key 'physics': ", 0), 0u) << phys;
+}
+
+TEST(CampaignFile, FilesAndGlobsRelativeToTheCampaign) {
+  const fs::path d = tempDir("glob");
+  fs::create_directories(d / "shapes");
+  writeFile(d / "shapes" / "b.txt", kSquare);
+  writeFile(d / "shapes" / "a.txt", kSquare);
+  writeFile(d / "one.contour", kSquare);
+  writeFile(d / "c.yaml", "shapes:\n  - shapes/*.txt\n  - {file: one.contour}\n");
+  const Campaign c = loadCampaignFile((d / "c.yaml").string());
+  ASSERT_EQ(c.shapes.size(), 3u);
+  EXPECT_EQ(c.shapes[0].name, "shapes/a.txt");  // glob matches sorted
+  EXPECT_EQ(c.shapes[1].name, "shapes/b.txt");
+  EXPECT_EQ(c.shapes[2].name, "one.contour");
+  EXPECT_EQ(c.shapes[2].source, (d / "one.contour").string());
+  EXPECT_EQ(c.name, "c");
+  fs::remove_all(d);
+}
+
+TEST(CampaignFile, ImageScaleNeedsOneOfTwo) {
+  const fs::path d = tempDir("image");
+  writeFile(d / "x.png", "not really a png");
+  EXPECT_EQ(errorOf("shapes:\n  - {file: x.png, mm_per_px: 0.5, size_mm: 100}\n", d.string()),
+            "t.yaml:2: key 'size_mm': give either mm_per_px or size_mm, not both");
+  EXPECT_EQ(errorOf("shapes:\n  - {file: x.png, mm_per_px: 0}\n", d.string()),
+            "t.yaml:2: key 'mm_per_px': must be positive");
+  const Campaign c = parse("shapes:\n  - {file: x.png, size_mm: 120}\n", d.string());
+  EXPECT_DOUBLE_EQ(c.shapes[0].scale.size_mm, 120);
+  fs::remove_all(d);
+}
+
+TEST(CampaignFile, DistributionsAreSeededAndBounded) {
+  const std::string text = "shapes: [disk]\nseed: 7\nconditions:\n  mu: {uniform: [0.3, 0.9]}\n"
+                           "  weight: {choice: [0.5, 2]}\n  pos_error_mm: {normal: [2, 1], min: 0}\n"
+                           "  yaw_error_deg: [0, 5]\n  samples: 50\n";
+  const Campaign a = parse(text), b = parse(text);
+  ASSERT_EQ(a.conditions.size(), 100u);  // yaw grid of 2 x 50 samples
+  std::set<double> weights, mus;
+  for (std::size_t i = 0; i < a.conditions.size(); ++i) {
+    const auto& c = a.conditions[i];
+    EXPECT_EQ(c.mu, b.conditions[i].mu);
+    EXPECT_EQ(c.pos_error_mm, b.conditions[i].pos_error_mm);
+    EXPECT_GE(c.mu, 0.3);
+    EXPECT_LE(c.mu, 0.9);
+    EXPECT_GE(c.pos_error_mm, 0);
+    EXPECT_DOUBLE_EQ(c.yaw_error_deg, i < 50 ? 0 : 5);
+    weights.insert(c.weight);
+    mus.insert(c.mu);
+  }
+  EXPECT_EQ(weights, (std::set<double>{0.5, 2}));
+  EXPECT_GT(mus.size(), 90u);
+  std::string other = text;
+  other.replace(other.find("seed: 7"), 7, "seed: 8");
+  EXPECT_NE(parse(other).conditions[0].mu, a.conditions[0].mu);
+
+  EXPECT_EQ(errorOf("shapes: [disk]\nconditions:\n  mu: {uniform: [0.3, 0.9]}\n"),
+            "t.yaml:2: key 'samples': required when a condition is a distribution (draws per grid point)");
+  EXPECT_EQ(errorOf("shapes: [disk]\nconditions:\n  mu: {uniform: [0.9, 0.3]}\n  samples: 2\n"),
+            "t.yaml:3: key 'uniform': low must not exceed high");
+  EXPECT_EQ(errorOf("shapes: [disk]\nconditions:\n  mu: [0.3]\n  samples: 2\n"),
+            "t.yaml:4: key 'samples': only meaningful when a condition is a distribution");
+}
+
+TEST(CampaignFile, CanonicalTextIgnoresLayoutButNotValues) {
+  const Campaign a = parse("shapes: [disk, star]\nseed: 3\nconditions: {mu: [0.3, 0.6]}\n");
+  const Campaign b = parse("# a comment\nseed:   3\nshapes:\n  - disk   # first\n  - star\nconditions:\n"
+                           "  mu:\n    - 0.30\n    - 0.6\n");
+  EXPECT_EQ(a.canonical(), b.canonical());
+  EXPECT_NE(a.canonical(), parse("shapes: [disk, star]\nseed: 3\nconditions: {mu: [0.3, 0.7]}\n").canonical());
+  EXPECT_NE(a.canonical(), parse("shapes: [disk, star]\nseed: 4\nconditions: {mu: [0.3, 0.6]}\n").canonical());
+  EXPECT_NE(a.canonical(), parse("shapes: [star, disk]\nseed: 3\nconditions: {mu: [0.3, 0.6]}\n").canonical());
+}
+
+TEST(CampaignPlan, TrialSeedsDependOnlyOnSeedAndKey) {
+  const TrialKey k{"disk", 3, 1, 0};
+  EXPECT_EQ(trialSeed(5, k), trialSeed(5, TrialKey{"disk", 3, 1, 0}));
+  std::set<std::uint64_t> seeds;
+  for (int cfg = 0; cfg < 10; ++cfg)
+    for (int cond = 0; cond < 10; ++cond)
+      for (int rep = 0; rep < 3; ++rep) {
+        const std::uint64_t s = trialSeed(5, TrialKey{"disk", cfg, cond, rep});
+        EXPECT_LT(s, 1ULL << 63);
+        EXPECT_NE(s, 0u);
+        seeds.insert(s);
+      }
+  EXPECT_EQ(seeds.size(), 300u);
+  EXPECT_NE(trialSeed(5, k), trialSeed(6, k));
+  EXPECT_EQ(k.text(), "disk|3|1|0");
+}
+
+TEST(CampaignPlan, SelectsTopAndOnePerStratum) {
+  Ranking r;
+  for (int i = 0; i < 23; ++i) r.config_order.push_back(100 + i);  // ids in rank order
+  ConfigSelection sel;
+  sel.top = 3;
+  sel.sample = 4;
+  const auto ids = selectConfigurations(r, sel, 11);
+  ASSERT_EQ(ids.size(), 7u);
+  EXPECT_EQ(ids[0], 100);
+  EXPECT_EQ(ids[2], 102);
+  // Remaining 20 ranks in 4 strata of 5: one pick in each.
+  for (int j = 0; j < 4; ++j) {
+    EXPECT_GE(ids[3 + j], 103 + 5 * j);
+    EXPECT_LT(ids[3 + j], 108 + 5 * j);
+  }
+  EXPECT_EQ(ids, selectConfigurations(r, sel, 11));
+  bool differs = false;
+  for (std::uint64_t s = 12; s < 20 && !differs; ++s) differs = selectConfigurations(r, sel, s) != ids;
+  EXPECT_TRUE(differs);
+  sel.all = true;
+  EXPECT_EQ(selectConfigurations(r, sel, 1), r.config_order);
+  sel = {};
+  sel.top = 40;
+  sel.sample = 5;
+  EXPECT_EQ(selectConfigurations(r, sel, 1).size(), 23u);  // never more than there are
+}
+
+TEST(CampaignPlan, ShardsPartitionTheTrials) {
+  EXPECT_EQ(parseShard("2/3"), std::make_pair(2, 3));
+  EXPECT_THROW(parseShard("0/3"), InputError);
+  EXPECT_THROW(parseShard("4/3"), InputError);
+  EXPECT_THROW(parseShard("1/3x"), InputError);
+  EXPECT_THROW(parseShard("13"), InputError);
+  for (std::size_t i = 0; i < 50; ++i) {
+    int owners = 0;
+    for (int k = 1; k <= 3; ++k) owners += inShard(i, k, 3);
+    EXPECT_EQ(owners, 1);
+  }
+}

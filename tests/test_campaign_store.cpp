@@ -1,0 +1,202 @@
+// The SQLite campaign store: schema and meta, refusal of other campaigns, resume keys, CSV
+// export order and content, merge of shards.
+#include <gtest/gtest.h>
+
+#include <sqlite3.h>
+
+#include <algorithm>
+#include <sstream>
+
+#include "campaign_fakes.hpp"
+#include "gripsim/error.hpp"
+
+using namespace gripsim;
+using namespace gripsim::sim;
+using namespace gripsim::sim::testing;
+
+namespace {
+
+std::vector<TrialRecord> records(const Plan& plan, std::size_t from, std::size_t to) {
+  std::vector<TrialRecord> out;
+  for (std::size_t i = from; i < to; ++i) {
+    TrialRecord r;
+    r.trial = plan.trials[i];
+    r.result = fakeTrialResult(plan.rankings[static_cast<std::size_t>(r.trial.shape_index)]
+                                   .configs[static_cast<std::size_t>(r.trial.key.config_id)].config,
+                               r.trial.conditions);
+    r.wall_s = 0.001 * static_cast<double>(i);
+    out.push_back(r);
+  }
+  return out;
+}
+
+std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string l; std::getline(in, l);) out.push_back(l);
+  return out;
+}
+
+std::string errorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(CampaignStore, ReopensAndResumesFinishedKeys) {
+  const auto db = tempPath("reopen.db").string();
+  const Campaign c = fakeCampaign();
+  const Plan plan = fakePlan(c);
+  ASSERT_EQ(plan.trials.size(), 240u);
+  const StoreMeta meta = makeStoreMeta(c, "gripsim test", 1, 1);
+  {
+    CampaignStore s(db, meta);
+    EXPECT_EQ(s.trialCount(), 0);
+    s.insert(records(plan, 0, 50));
+    s.insert(records(plan, 100, 120));
+  }
+  CampaignStore s(db, meta);
+  EXPECT_EQ(s.trialCount(), 70);
+  const auto keys = s.finishedKeys();
+  ASSERT_EQ(keys.size(), 70u);
+  EXPECT_TRUE(keys.count(plan.trials[0].key));
+  EXPECT_TRUE(keys.count(plan.trials[119].key));
+  EXPECT_FALSE(keys.count(plan.trials[50].key));
+  // A key stored twice is a bug, refused by the UNIQUE key.
+  EXPECT_THROW(s.insert(records(plan, 10, 11)), std::runtime_error);
+  EXPECT_EQ(s.trialCount(), 70);
+
+  const StoreMeta read = readStoreMeta(db);
+  EXPECT_EQ(read.definition, c.canonical());
+  EXPECT_EQ(read.version, "gripsim test");
+  EXPECT_EQ(read.campaign, "fake");
+  EXPECT_NE(read.selection.find("mu=0.4"), std::string::npos);
+  EXPECT_EQ(integrityCheck(db), "ok");
+}
+
+TEST(CampaignStore, UsesWriteAheadLogging) {
+  const auto db = tempPath("wal.db").string();
+  const Campaign c = fakeCampaign();
+  CampaignStore s(db, makeStoreMeta(c, "v", 1, 1));
+  sqlite3* h = nullptr;
+  ASSERT_EQ(sqlite3_open_v2(db.c_str(), &h, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
+  sqlite3_stmt* st = nullptr;
+  ASSERT_EQ(sqlite3_prepare_v2(h, "PRAGMA journal_mode", -1, &st, nullptr), SQLITE_OK);
+  ASSERT_EQ(sqlite3_step(st), SQLITE_ROW);
+  EXPECT_STREQ(reinterpret_cast<const char*>(sqlite3_column_text(st, 0)), "wal");
+  sqlite3_finalize(st);
+  sqlite3_close(h);
+}
+
+TEST(CampaignStore, RefusesAnotherCampaignOrVersion) {
+  const auto db = tempPath("refuse.db").string();
+  const Campaign c = fakeCampaign();
+  { CampaignStore s(db, makeStoreMeta(c, "gripsim 1", 1, 1)); }
+  std::string other_text = fakeCampaignText();
+  other_text.replace(other_text.find("seed: 99"), 8, "seed: 98");
+  const Campaign other = parseCampaign(other_text, "fake.yaml", ".");
+  const std::string e1 = errorOf([&] { CampaignStore s(db, makeStoreMeta(other, "gripsim 1", 1, 1)); });
+  EXPECT_EQ(e1, db + ": holds campaign 'fake' with a different definition than the campaign being run; "
+                     "use another database or delete this one");
+  const std::string e2 = errorOf([&] { CampaignStore s(db, makeStoreMeta(c, "gripsim 2", 1, 1)); });
+  EXPECT_NE(e2.find("was written by gripsim 1, not gripsim 2"), std::string::npos) << e2;
+  // Another shard of the same campaign is the same definition: accepted.
+  EXPECT_NO_THROW(CampaignStore(db, makeStoreMeta(c, "gripsim 1", 2, 3)));
+}
+
+TEST(CampaignStore, RefusesFilesThatAreNotCampaignDatabases) {
+  const auto junk = tempPath("junk.db").string();
+  std::ofstream(junk) << "this is not sqlite, not at all; it is long enough to have a header........";
+  const Campaign c = fakeCampaign();
+  EXPECT_NE(errorOf([&] { CampaignStore s(junk, makeStoreMeta(c, "v", 1, 1)); }).find(junk + ": "), std::string::npos);
+  EXPECT_NE(errorOf([&] { exportText(junk); }).find(junk + ": "), std::string::npos);
+  EXPECT_EQ(errorOf([&] { exportText("/nonexistent/x.db"); }), "/nonexistent/x.db: no such database");
+  // An SQLite file of some other program.
+  const auto foreign = tempPath("foreign.db").string();
+  sqlite3* h = nullptr;
+  sqlite3_open(foreign.c_str(), &h);
+  sqlite3_exec(h, "CREATE TABLE meta(key, value)", nullptr, nullptr, nullptr);
+  sqlite3_close(h);
+  EXPECT_NE(errorOf([&] { exportText(foreign); }).find("not a gripsim campaign database"), std::string::npos);
+}
+
+TEST(CampaignStore, ExportIsOrderedByKeyWithTheIssueColumns) {
+  const auto db = tempPath("export.db").string();
+  const Campaign c = fakeCampaign();
+  const Plan plan = fakePlan(c);
+  {
+    CampaignStore s(db, makeStoreMeta(c, "v", 1, 1));
+    auto recs = records(plan, 0, plan.trials.size());
+    std::reverse(recs.begin(), recs.end());  // insertion order must not matter
+    s.insert(recs);
+  }
+  const auto rows = lines(exportText(db));
+  ASSERT_EQ(rows.size(), 241u);
+  const std::string header = rows[0];
+  // The columns issue 5 asks for, in its order, among the others.
+  std::size_t at = 0;
+  for (const char* col : {"shape", "config_id", "rank", "quality", "grasp_quality", "c1", "c2", "c3", "c4", "c5", "c6",
+                          "s1", "s2", "s3", "s4", "g1", "g2", "mu", "weight", "pos_error_mm", "seed", "status",
+                          "success"}) {
+    const std::size_t p = ("," + header + ",").find("," + std::string(col) + ",", at);
+    ASSERT_NE(p, std::string::npos) << col << " in " << header;
+    at = p;
+  }
+  EXPECT_EQ(header.find("wall"), std::string::npos);  // no wall-clock values
+  EXPECT_NE(header.find("com_displacement_grasp_mm"), std::string::npos);
+  EXPECT_NE(header.find("epsilon"), std::string::npos);
+  // Rows in trial-key order: the plan's order.
+  for (std::size_t i = 0; i < plan.trials.size(); ++i) {
+    const auto& k = plan.trials[i].key;
+    EXPECT_EQ(rows[i + 1].rfind(k.shape + "," + std::to_string(k.config_id) + "," + std::to_string(k.condition) + "," +
+                                    std::to_string(k.repeat) + ",",
+                                0),
+              0u)
+        << rows[i + 1];
+  }
+  // Quoted reasons, success as 0/1, empty epsilon (none computed here).
+  const std::string all = exportText(db);
+  EXPECT_NE(all.find(",failure,0,\"slipped, then \"\"dropped\"\" during lift\","), std::string::npos);
+  EXPECT_NE(all.find(",success,1,,"), std::string::npos);
+}
+
+TEST(CampaignStore, MergesShardsAndRefusesDuplicatesAndStrangers) {
+  const Campaign c = fakeCampaign();
+  const Plan plan = fakePlan(c);
+  const auto whole = tempPath("whole.db").string(), a = tempPath("a.db").string(), b = tempPath("b.db").string(),
+             out = tempPath("merged.db").string();
+  {
+    CampaignStore s(whole, makeStoreMeta(c, "v", 1, 1));
+    s.insert(records(plan, 0, plan.trials.size()));
+    CampaignStore sa(a, makeStoreMeta(c, "v", 1, 2));
+    sa.insert(records(plan, 0, 100));
+    CampaignStore sb(b, makeStoreMeta(c, "v", 2, 2));
+    sb.insert(records(plan, 100, plan.trials.size()));
+  }
+  EXPECT_EQ(mergeStores(out, {b, a}), 240);
+  EXPECT_EQ(exportText(out), exportText(whole));
+  EXPECT_EQ(readStoreMeta(out).definition, c.canonical());
+  EXPECT_EQ(integrityCheck(out), "ok");
+  // The output exists now: refused unless overwriting.
+  EXPECT_EQ(errorOf([&] { mergeStores(out, {a, b}); }), out + ": exists; merge writes a new database (remove it first)");
+  EXPECT_EQ(mergeStores(out, {a, b}, true), 240);
+
+  const auto out2 = tempPath("dup.db").string();
+  const std::string dup = errorOf([&] { mergeStores(out2, {a, whole}); });
+  EXPECT_NE(dup.find(whole + ": trial "), std::string::npos) << dup;
+  EXPECT_NE(dup.find("is also in an earlier shard"), std::string::npos) << dup;
+  EXPECT_FALSE(std::filesystem::exists(out2));  // nothing half-merged left behind
+
+  std::string other_text = fakeCampaignText();
+  other_text.replace(other_text.find("repeats: 2"), 10, "repeats: 3");
+  const Campaign other = parseCampaign(other_text, "fake.yaml", ".");
+  const auto stranger = tempPath("stranger.db").string();
+  { CampaignStore s(stranger, makeStoreMeta(other, "v", 1, 1)); }
+  const std::string e = errorOf([&] { mergeStores(out2, {a, stranger}); });
+  EXPECT_NE(e.find(stranger + ": holds campaign 'fake' with a different definition than " + a), std::string::npos) << e;
+}
