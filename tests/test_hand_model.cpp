@@ -156,7 +156,11 @@ TEST(HandModel, FingerLinesFromAboveMatchTheCore) {
     EXPECT_NEAR(palm.getBasis().getColumn(2).z(), 1.0, 1e-9);  // palm faces -z
     EXPECT_NEAR(std::atan2(palm.getBasis().getColumn(0).y(), palm.getBasis().getColumn(0).x()), yaw, 1e-6);
     const btTransform to_palm = palm.inverse();
+    EXPECT_EQ(hand.fingerOfLink(kMountLinks), -1);  // the palm
+    EXPECT_EQ(hand.fingerOfLink(0), -1);            // a mount carriage
     for (int f = 0; f < 3; ++f) {
+      const int distal_link = kMountLinks + model().linkIndex(std::string(kFinger[f]) + "_distal_link");
+      EXPECT_EQ(hand.fingerOfLink(distal_link), f);
       SCOPED_TRACE(kFinger[f]);
       const FingerLine line = fingerLine(g, f, spread);
       const btTransform knuckle = to_palm * linkWorld(hand, std::string(kFinger[f]) + "_proximal_link");
@@ -259,12 +263,13 @@ TEST(HandModel, ClosesToTheLimitInAnEmptyWorld) {
   EXPECT_LT(worst_mimic_deg, 2.0);
   for (int f = 0; f < 3; ++f) {
     SCOPED_TRACE(kFinger[f]);
-    EXPECT_NEAR(hand.proximalAngle(f) / kDeg, 140.0, 1.0);
+    EXPECT_NEAR(hand.proximalAngle(f) / kDeg, 140.0, 0.5);
   }
   EXPECT_NEAR(hand.spreadAngle() / kDeg, 45.0, 0.5);
   EXPECT_LT((hand.palmCentre() - centre).length() * 1e3, 1.0);
-  std::printf("worst distal mimic error %.3f deg; palm sag %.3f mm\n", worst_mimic_deg,
-              (hand.palmCentre() - centre).length() * 1e3);
+  std::printf("proximal %.2f %.2f %.2f deg; worst distal mimic error %.3f deg; palm sag %.3f mm\n",
+              hand.proximalAngle(0) / kDeg, hand.proximalAngle(1) / kDeg, hand.proximalAngle(2) / kDeg,
+              worst_mimic_deg, (hand.palmCentre() - centre).length() * 1e3);
 
   // Opening again returns the fingers to 0.
   hand.openFingers();

@@ -570,8 +570,12 @@ void HandInstance::preStep(double dt_s) {
     btMultiBodyJointMotor* motor = d.proximal_motor[f];
     if (d.closing) {
       // Torque-limited velocity motor: stalls at contact like the real hand's (toolchain.md).
+      // The commanded speed tapers to zero at the upper limit (the real hand's motor stops
+      // there) instead of pressing the soft limit constraint, which then gives about 1 deg.
+      const double q = mb.getJointPos(Impl::mbLinkOfJoint(d.proximal_joint[f]));
+      const double speed = std::min(d.close_velocity, std::max(0.0, prox.upper_rad - q) / kJointTimeConstantS);
       motor->setPositionTarget(0.0, 0.0);
-      motor->setVelocityTarget(d.close_velocity, 1.0);
+      motor->setVelocityTarget(speed, 1.0);
       motor->setMaxAppliedImpulse(d.close_torque[f] * dt_s);
     } else {
       motor->setPositionTarget(prox.lower_rad, kp_joint);
