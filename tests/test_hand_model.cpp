@@ -215,7 +215,7 @@ TEST(HandModel, FingertipReachMatchesTheCore) {
   const btTransform to_palm = hand.palmTransform().inverse();
   const btVector3 tip_open = to_palm * linkWorld(hand, "f3_distal_link") * btVector3(z_tip_mm * 1e-3, 0, 0);
   const double open_reach_mm = tip_open.y() * 1e3;
-  EXPECT_NEAR(open_reach_mm, g.knuckle_offset_mm + g.maxReach(), 0.1);
+  EXPECT_NEAR(open_reach_mm, g.knuckle_offset_mm + g.tipReach(0.0), 0.1);
   constexpr double kEtaMm = 101.5;  // thesis 4.3.6, C6's optimal maximum extension
   // Mechanically the open finger reaches about 60 mm past eta, but its pad then faces down
   // and inward at 42 deg: eta is no reach limit. The largest extension at which the distal pad
