@@ -362,6 +362,8 @@ HandInstance::HandInstance(btMultiBodyDynamicsWorld& world, const HandModel& mod
   auto need = [&](const char* name) {
     const int j = model.jointIndex(name);
     if (j < 0) throw InputError(model.urdf_path, std::string("the hand has no joint ") + name);
+    if (model.joints[j].type != HandModel::Joint::Type::Revolute)
+      throw InputError(model.urdf_path, std::string("joint ") + name + " must be revolute");
     return j;
   };
   for (int f = 0; f < 2; ++f) d.spread_joint[f] = need(kSpreadNames[f]);
