@@ -101,7 +101,7 @@ TEST_F(ContourFile, WrongFieldCounts) {
   EXPECT_EQ(errorOf("0 0\n1 2 3\n"),
             ": line 2: expected two numbers \"x y\" or \"x,y\", found 3 fields in '1 2 3'");
   EXPECT_EQ(errorOf("0 0\n\n7\n"),
-            ": line 3: expected two numbers \"x y\" or \"x,y\", found 1 fields in '7'");
+            ": line 3: expected two numbers \"x y\" or \"x,y\", found 1 field in '7'");
   EXPECT_EQ(errorOf("1,,2\n"),
             ": line 1: expected two numbers \"x y\" or \"x,y\", found 3 fields in '1,,2'");
   EXPECT_EQ(errorOf("1,\n"), ": line 1: empty field in '1,'");

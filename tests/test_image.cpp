@@ -154,6 +154,19 @@ TEST_F(Image, DarkObjectOnWhiteAndYFlip) {
   EXPECT_NEAR(c.centroid_mm.y(), 124.5 - 100.0 / 3, 0.5);
 }
 
+TEST_F(Image, TransparentBackgroundAndSixteenBits) {
+  // An icon-style silhouette: black everywhere, the object only in the alpha channel.
+  cv::Mat rgba(200, 300, CV_8UC4, cv::Scalar(0, 0, 0, 0));
+  cv::rectangle(rgba, {50, 40}, {249, 139}, cv::Scalar(0, 0, 0, 255), cv::FILLED);
+  const Contour a = readSilhouetteImage(save("alpha.png", rgba), mmPerPx(1), nullptr);
+  EXPECT_NEAR(a.area_mm2, 199 * 99, 1e-6);
+  // 16-bit grey, object darker than the background.
+  cv::Mat deep(200, 300, CV_16U, cv::Scalar(60000));
+  cv::rectangle(deep, {50, 40}, {249, 139}, cv::Scalar(1000), cv::FILLED);
+  const Contour d = readSilhouetteImage(save("deep.png", deep), mmPerPx(1), nullptr);
+  EXPECT_NEAR(d.area_mm2, 199 * 99, 1e-6);
+}
+
 TEST_F(Image, TakesTheLargestOfSeveralObjects) {
   cv::Mat img(400, 400, CV_8U, cv::Scalar(0));
   cv::rectangle(img, {20, 20}, {219, 119}, cv::Scalar(255), cv::FILLED);  // 200 x 100 px
@@ -236,6 +249,14 @@ TEST_F(Image, BrokenFilesAreErrors) {
   ::testing::internal::CaptureStderr();
   EXPECT_EQ(problemOf(truncated, sizeMm(100)), "truncated PNG (no IEND chunk at the end)");
   EXPECT_EQ(::testing::internal::GetCapturedStderr(), "") << "the decoder must stay quiet";
+
+  // Damaged in the middle, its end intact: libpng complains, the loader alone reports it.
+  std::string damaged = png;
+  for (size_t i = 40; i < 60; ++i) damaged[i] = static_cast<char>(damaged[i] ^ 0x5a);
+  ::testing::internal::CaptureStderr();
+  EXPECT_EQ(problemOf(writeBytes("damaged.png", damaged), sizeMm(100)),
+            "cannot decode the image (truncated or corrupt)");
+  EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
 
   cv::Mat img(200, 200, CV_8U, cv::Scalar(0));
   cv::circle(img, {100, 100}, 50, cv::Scalar(255), cv::FILLED);

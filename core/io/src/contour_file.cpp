@@ -104,7 +104,8 @@ Contour parseStream(std::istream& in, const std::string& source) {
     const std::vector<std::string> fields = splitFields(data);
     if (fields.size() != 2)
       throw InputError(source, lineTag(line) + "expected two numbers \"x y\" or \"x,y\", found " +
-                                   std::to_string(fields.size()) + " fields in " + quoted(data));
+                                   std::to_string(fields.size()) +
+                                   (fields.size() == 1 ? " field in " : " fields in ") + quoted(data));
     for (const auto& f : fields)
       if (f.empty()) throw InputError(source, lineTag(line) + "empty field in " + quoted(data));
     if (vertices.size() >= kMaxVertices)

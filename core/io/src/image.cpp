@@ -2,10 +2,16 @@
 // most of the border, outer contour of the largest object, y flipped to counter-clockwise.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
+#include <mutex>
 #include <sstream>
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <opencv2/core.hpp>
+#include <opencv2/core/utils/logger.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -183,6 +189,78 @@ void checkNotTruncated(const std::string& path) {
     throw InputError(path, "truncated JPEG (no end-of-image marker)");
 }
 
+// Decoders report problems through OpenCV's log as well as by returning nothing; the caller
+// reports them on one line, so the log stays quiet while an image is decoded.
+struct QuietOpenCvLog {
+  QuietOpenCvLog() : previous(cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT)) {}
+  ~QuietOpenCvLog() { cv::utils::logging::setLogLevel(previous); }
+  QuietOpenCvLog(const QuietOpenCvLog&) = delete;
+  QuietOpenCvLog& operator=(const QuietOpenCvLog&) = delete;
+  cv::utils::logging::LogLevel previous;
+};
+
+// libpng prints what it finds wrong in a corrupt file straight to stderr; the loader reports
+// the failure itself, on one line, so stderr points at /dev/null during decoding. Decoding
+// happens while a command loads its shape, before any worker threads; the lock keeps two
+// loaders from restoring each other's descriptor.
+class SilencedStderr {
+public:
+  SilencedStderr() : lock_(mutex()) {
+    std::fflush(stderr);
+    saved_ = ::dup(STDERR_FILENO);
+    const int null_fd = ::open("/dev/null", O_WRONLY);
+    if (saved_ >= 0 && null_fd >= 0) ::dup2(null_fd, STDERR_FILENO);
+    if (null_fd >= 0) ::close(null_fd);
+  }
+  ~SilencedStderr() {
+    std::fflush(stderr);
+    if (saved_ >= 0) {
+      ::dup2(saved_, STDERR_FILENO);
+      ::close(saved_);
+    }
+  }
+  SilencedStderr(const SilencedStderr&) = delete;
+  SilencedStderr& operator=(const SilencedStderr&) = delete;
+
+private:
+  static std::mutex& mutex() {
+    static std::mutex m;
+    return m;
+  }
+  std::lock_guard<std::mutex> lock_;
+  int saved_ = -1;
+};
+
+// 8-bit grey levels of a decoded image. A silhouette saved with a transparent background
+// carries the object in its alpha channel (its colours may be uniform): use the alpha then.
+cv::Mat toGray8(const cv::Mat& raw) {
+  if (raw.empty()) return raw;
+  cv::Mat img = raw;
+  if (img.channels() == 4) {
+    cv::Mat alpha;
+    cv::extractChannel(img, alpha, 3);
+    double lo = 0, hi = 0;
+    cv::minMaxLoc(alpha, &lo, &hi);
+    if (lo != hi) {
+      img = alpha;
+    } else {
+      cv::cvtColor(img, img, cv::COLOR_BGRA2GRAY);
+    }
+  } else if (img.channels() == 3) {
+    cv::cvtColor(img, img, cv::COLOR_BGR2GRAY);
+  } else if (img.channels() != 1) {
+    return cv::Mat();
+  }
+  if (img.depth() == CV_8U) return img;
+  cv::Mat out;
+  if (img.depth() == CV_16U) {
+    img.convertTo(out, CV_8U, 1.0 / 257.0);
+  } else {
+    cv::normalize(img, out, 0, 255, cv::NORM_MINMAX, CV_8U);  // float or signed data
+  }
+  return out;
+}
+
 }  // namespace
 
 Contour readSilhouetteImage(const std::string& path, const ImageScale& scale, LoadNotes* notes) {
@@ -197,15 +275,19 @@ Contour readSilhouetteImage(const std::string& path, const ImageScale& scale, Lo
     throw InputError(path, "--size-mm must be a positive number");
   if (has_size) detail::checkObjectSize(scale.size_mm, path);
 
-  cv::Mat gray;
-  try {
-    if (!cv::haveImageReader(path))
-      throw InputError(path, "not an image format OpenCV can read");
+  cv::Mat raw;
+  {
+    const QuietOpenCvLog quiet;
+    if (!cv::haveImageReader(path)) throw InputError(path, "not an image format OpenCV can read");
     checkNotTruncated(path);
-    gray = cv::imread(path, cv::IMREAD_GRAYSCALE);
-  } catch (const cv::Exception&) {
-    gray.release();
+    try {
+      const SilencedStderr silenced;
+      raw = cv::imread(path, cv::IMREAD_UNCHANGED);
+    } catch (const cv::Exception&) {
+      raw.release();
+    }
   }
+  const cv::Mat gray = toGray8(raw);
   if (gray.empty()) throw InputError(path, "cannot decode the image (truncated or corrupt)");
   if (gray.rows < 3 || gray.cols < 3) throw InputError(path, "image is smaller than 3 x 3 pixels");
 
