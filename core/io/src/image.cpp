@@ -74,7 +74,10 @@ bool touchesItself(std::vector<cv::Point> chain) {
 cv::Mat cleanMask(const cv::Mat& mask) {
   cv::Mat m;
   cv::morphologyEx(mask, m, cv::MORPH_OPEN, cv::getStructuringElement(cv::MORPH_RECT, {3, 3}));
-  for (bool changed = true; changed;) {
+  // Each pass can create new pinches next to the ones it widened; real images settle in one
+  // or two passes, and the caller checks the result, so a bounded number is enough.
+  bool changed = true;
+  for (int pass = 0; changed && pass < 8; ++pass) {
     changed = false;
     for (int y = 0; y + 1 < m.rows; ++y) {
       uchar* r0 = m.ptr<uchar>(y);
