@@ -215,11 +215,56 @@ PrismMassProperties prismMassProperties(const std::vector<Vec2>& polygon_mm, dou
   return r;
 }
 
+// Douglas-Peucker on the closed outline, split at vertex 0 and the vertex farthest from it.
+std::vector<Vec2> simplifyOutline(const std::vector<Vec2>& poly, double tolerance_mm) {
+  const int n = static_cast<int>(poly.size());
+  if (n < 4 || tolerance_mm <= 0) return poly;
+  int far = 0;
+  for (int i = 1; i < n; ++i)
+    if ((poly[i] - poly[0]).squaredNorm() > (poly[far] - poly[0]).squaredNorm()) far = i;
+  std::vector<char> keep(n, 0);
+  keep[0] = keep[far] = 1;
+  std::vector<std::pair<int, int>> stack = {{0, far}, {far, n}};  // index ranges along the cycle
+  while (!stack.empty()) {
+    const auto [a, b] = stack.back();
+    stack.pop_back();
+    const Vec2 A = poly[a % n], d = poly[b % n] - A;
+    const double len = d.norm();
+    int worst = -1;
+    double worst_mm = tolerance_mm;
+    for (int i = a + 1; i < b; ++i) {
+      const Vec2 v = poly[i % n] - A;
+      const double dist = len > 0 ? std::abs(cross(d, v)) / len : v.norm();
+      if (dist > worst_mm) worst_mm = dist, worst = i;
+    }
+    if (worst < 0) continue;
+    keep[worst % n] = 1;
+    stack.push_back({a, worst});
+    stack.push_back({worst, b});
+  }
+  std::vector<Vec2> out;
+  for (int i = 0; i < n; ++i)
+    if (keep[i]) out.push_back(poly[i]);
+  return out;
+}
+
+std::vector<std::vector<Vec2>> collisionPieces(const std::vector<Vec2>& ccw_polygon_mm, double tolerance_mm) {
+  const std::vector<Vec2> simple = simplifyOutline(ccw_polygon_mm, tolerance_mm);
+  // Simplification can, rarely, make a narrow outline touch itself: then partition it whole.
+  if (simple.size() >= 3 && simple.size() < ccw_polygon_mm.size() && polygonArea(simple) > 0) {
+    try {
+      return convexPartition(simple);
+    } catch (const InputError&) {
+    }
+  }
+  return convexPartition(ccw_polygon_mm);
+}
+
 ObjectModel makeObjectModel(const Contour& contour, double height_mm, double mass_kg) {
   ObjectModel m;
   m.height_mm = height_mm;
   m.mass = prismMassProperties(contour.vertices, height_mm, mass_kg);
-  m.pieces_mm = convexPartition(contour.vertices);
+  m.pieces_mm = collisionPieces(contour.vertices, m.outline_tolerance_mm);
   return m;
 }
 

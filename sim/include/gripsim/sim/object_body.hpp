@@ -28,6 +28,14 @@ std::vector<std::vector<Vec2>> convexPartition(const std::vector<Vec2>& ccw_poly
 // Signed area (mm^2) of a polygon, positive when counter-clockwise.
 double polygonArea(const std::vector<Vec2>& polygon_mm);
 
+// Douglas-Peucker simplification of a closed outline: every dropped vertex lies within
+// tolerance_mm of the kept outline.
+std::vector<Vec2> simplifyOutline(const std::vector<Vec2>& polygon_mm, double tolerance_mm);
+// The convex pieces of the collision shape: the outline simplified within tolerance_mm
+// (noisy silhouettes otherwise give a hundred slivers, and the solver pays for every piece on
+// the table), then partitioned exactly; the unsimplified outline if simplifying breaks it.
+std::vector<std::vector<Vec2>> collisionPieces(const std::vector<Vec2>& ccw_polygon_mm, double tolerance_mm);
+
 // Mass properties of a polygon extruded from z = 0 to z = height_mm with uniform density.
 struct PrismMassProperties {
   double mass_kg = 0;
@@ -39,11 +47,14 @@ struct PrismMassProperties {
 PrismMassProperties prismMassProperties(const std::vector<Vec2>& polygon_mm, double height_mm,
                                         double mass_kg);
 
-// Immutable description of the object built once per contour (style note 3).
+// Immutable description of the object built once per contour (style note 3). The mass
+// properties are those of the exact contour; the collision pieces follow it within
+// outline_tolerance_mm.
 struct ObjectModel {
   double height_mm = 0;
   PrismMassProperties mass;                 // at the mass it was built with
-  std::vector<std::vector<Vec2>> pieces_mm; // convex partition, contour frame
+  std::vector<std::vector<Vec2>> pieces_mm; // convex pieces (collisionPieces), contour frame
+  double outline_tolerance_mm = 0.25;       // collision outline vs contour; a quarter of the margin
   double margin_m = 0.001;                  // Bullet collision margin of every piece
 };
 ObjectModel makeObjectModel(const Contour& contour, double height_mm, double mass_kg);

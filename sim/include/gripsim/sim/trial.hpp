@@ -24,6 +24,10 @@ struct PhysicsSettings {
   double lift_mm = 100.0;
   double hold_s = 0.5;
   double shake_accel_mps2 = 5.0;       // peak acceleration of the shake after the hold
+  double shake_frequency_hz = 3.0;     // one cosine cycle along x, then one along y
+  double finger_torque_nm = 1.0;       // F1, F2 proximal motor torque (capped by the URDF effort)
+  double thumb_torque_nm = 2.0;        // F3: about twice F1/F2 (toolchain.md: tripods need it)
+  double close_velocity_radps = 2.0;   // proximal closing speed before contact
   std::string hand_urdf;               // empty: models/barrett/barrett.urdf of this build
   std::string validate() const;        // empty when valid
 };
@@ -58,7 +62,12 @@ struct TrialResult {
   long steps = 0;                           // simulated steps
   double simulated_s = 0;
   std::string unstable_reason;              // non-finite state, energy blow-up ... with its step
+  // Wall time of each phase (s): set-up (world, hand, object), settle, approach, close, lift,
+  // hold, shake. Not part of the measures: it differs from run to run.
+  std::array<double, 7> phase_wall_s{};
 };
+// Names of the phases of TrialResult::phase_wall_s, in order.
+const std::array<const char*, 7>& trialPhaseNames();
 
 // A key moment of the trial, for renderers: every body's pose when it happened.
 struct BodyPose {
