@@ -42,3 +42,4 @@ find_package(Threads REQUIRED)
 target_sources(gripsim_sim PRIVATE src/campaign_file.cpp src/campaign_plan.cpp src/campaign_store.cpp
   src/campaign_runner.cpp)
 target_link_libraries(gripsim_sim PRIVATE yaml-cpp SQLite::SQLite3 PUBLIC Threads::Threads)
+target_link_libraries(gripsim_sim PRIVATE gripsim_quality)  # Ferrari-Canny epsilon of each trial's grip

@@ -57,7 +57,7 @@ inline Campaign fakeCampaign() { return parseCampaign(fakeCampaignText(), "fake.
 inline Plan fakePlan(const Campaign& c) {
   std::vector<Ranking> rs;
   for (const auto& s : c.shapes) rs.push_back(fakeRanking(s.name, 17));
-  return buildPlan(c, std::move(rs));
+  return buildPlan(c, std::move(rs), false);  // no epsilon of the fake configurations
 }
 
 // Deterministic in its inputs; optionally slow, to leave time to interrupt a run.

@@ -22,3 +22,8 @@ if(GRIPSIM_BUILD_BENCH)
   target_link_libraries(bench_rank PRIVATE gripsim_io gripsim_core benchmark::benchmark)
   target_compile_definitions(bench_rank PRIVATE GRIPSIM_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
 endif()
+
+# gripsim campaign, export and merge (issue 5); the campaign throughput benchmark.
+target_sources(gripsim PRIVATE gripsim/cmd_campaign.cpp)
+target_link_libraries(gripsim PRIVATE gripsim_sim)
+target_compile_definitions(gripsim PRIVATE GRIPSIM_VERSION="${PROJECT_VERSION}")

@@ -7,6 +7,7 @@
 #include <tuple>
 
 #include "campaign_util.hpp"
+#include "gripsim/epsilon.hpp"
 #include "gripsim/error.hpp"
 #include "gripsim/sim/campaign.hpp"
 
@@ -76,7 +77,7 @@ std::vector<Ranking> rankCampaignShapes(const Campaign& c, int jobs) {
   return out;
 }
 
-Plan buildPlan(const Campaign& c, std::vector<Ranking> rankings) {
+Plan buildPlan(const Campaign& c, std::vector<Ranking> rankings, bool with_epsilon) {
   if (rankings.size() != c.shapes.size()) throw std::logic_error("buildPlan: one ranking per shape expected");
   Plan plan;
   for (std::size_t si = 0; si < c.shapes.size(); ++si) {
@@ -92,6 +93,7 @@ Plan buildPlan(const Campaign& c, std::vector<Ranking> rankings) {
       base.criteria = rc.criteria;
       base.quality = rc.quality;
       base.grasp_quality = r.grasps.at(static_cast<std::size_t>(rc.config.grasp_id)).quality;
+      if (with_epsilon) base.epsilon = configurationEpsilon(rc.config, r.contour, c.selection.criteria.mu).l1;
       for (std::size_t ci = 0; ci < c.conditions.size(); ++ci)
         for (int rep = 0; rep < c.repeats; ++rep) {
           PlannedTrial t = base;

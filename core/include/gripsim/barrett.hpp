@@ -22,9 +22,10 @@ struct BarrettGeometry {
   // Horizontal distance of the fingertip from the knuckle axis, outward positive, for a
   // proximal angle q (0 = finger flat and straight out, closing towards the palm normal).
   double tipReach(double proximal_rad) const;
-  // The range of horizontal contact distances from the knuckle a finger can reach.
-  double minReach() const { return tipReach(proximal_max_rad); }
-  double maxReach() const { return tipReach(0.0); }
+  // The range of horizontal contact distances from the knuckle a finger can reach over its
+  // proximal range (the tip curls back out near the end of the range, so not monotone).
+  double minReach() const;
+  double maxReach() const;
 };
 
 // Palm frame: origin at the palm centre, +y towards the thumb. The thumb F3's knuckle is at

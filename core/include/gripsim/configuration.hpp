@@ -15,7 +15,7 @@ struct ConfigurationParams {
   BarrettGeometry hand;
   double max_spread_rad = kPi / 2;   // thesis 4.1: the spread may not exceed 90 deg
   int search_samples = 37;           // coarse samples of the thumb direction over +-90 deg
-  int search_refinements = 24;       // golden-section steps around the best coarse sample
+  int search_refinements = 16;       // golden-section steps around the best coarse sample
   double coincide_mm = 1e-3;         // contact and mirrored contact closer than this coincide
   // Returns an empty string when valid, else a readable description of the first problem.
   std::string validate() const;
@@ -44,12 +44,14 @@ struct ConfigurationCounts {
   long contact_behind = 0;            // a finger would have to pull (force against the normal)
   long out_of_reach = 0;              // a contact beyond the finger's reach
   long same_side = 0;                 // the two non-thumb contacts are on one side of every thumb line
+  long parallel = 0;                  // finger lines parallel to the thumb line, not 25 mm beside it
   long produced = 0;
 };
 
 // The configuration of one grasp with the thumb on contact `thumb` and the thumb pushing
-// along thumb_push (unit, world); fails (returns false, sets *reason) when infeasible.
-enum class Infeasible { None, SpreadTooWide, ContactBehind, OutOfReach, SameSide };
+// along thumb_push (unit, world); returns why it is infeasible, or None and fills *out.
+// Two-finger grasps ignore thumb_push (their axis is fixed by the regions).
+enum class Infeasible { None, SpreadTooWide, ContactBehind, OutOfReach, SameSide, Parallel };
 Infeasible solveConfiguration(const Grasp& g, int thumb, const Vec2& thumb_push,
                               const ConfigurationParams& params, Configuration* out);
 

@@ -16,7 +16,7 @@ struct Contour {
   Vec2 centroid_mm{0, 0};        // area centroid (the thesis's C)
   double perimeter_mm = 0;
   double major_axis_rad = 0;     // direction of the major principal inertia axis
-  double semi_major_mm = 0;      // equivalent-ellipse semi-axes (same area and inertia)
+  double semi_major_mm = 0;      // semi-axes of the ellipse with the same second moments
   double semi_minor_mm = 0;      // (the thesis's l_axis, s_axis)
 };
 

@@ -54,7 +54,8 @@ struct Ranking {
 Ranking rankContour(const Contour& contour, const SelectionParams& params = {});
 
 // Scores and ranks an already generated set of grasps (used by the analyses, which
-// regenerate grasps with displaced foci).
+// regenerate grasps with displaced foci). Grasp ids are reassigned to their index in `grasps`;
+// match grips across rankings by their regions (and thumb), not by id.
 Ranking rankGrasps(const Contour& contour, const std::vector<Region>& regions,
                    std::vector<Grasp> grasps, const SelectionParams& params);
 

@@ -16,6 +16,7 @@ struct RegionParams {
   double max_turning_rad = 0.35;       // accumulated turning of one region (about 20 deg)
   double max_abs_curvature = 0.6;      // rad per window: sharper points never join a region
   double min_region_mm = 6.0;          // shortest usable region (finger contact zone)
+  double fit_tolerance_mm = 0.3;       // a run's segment extends over neighbouring samples this close to it
   // Returns an empty string when valid, else a readable description of the first problem.
   std::string validate() const;
 };

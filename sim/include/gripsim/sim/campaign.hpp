@@ -104,8 +104,9 @@ std::vector<int> selectConfigurations(const Ranking& r, const ConfigSelection& s
 // Loads and ranks every shape of the campaign on up to `jobs` threads.
 std::vector<Ranking> rankCampaignShapes(const Campaign& c, int jobs);
 
-// The trial list from the rankings (one per campaign shape).
-Plan buildPlan(const Campaign& c, std::vector<Ranking> rankings);
+// The trial list from the rankings (one per campaign shape). with_epsilon: compute each chosen
+// configuration's Ferrari-Canny epsilon (L1, with the selection's mu) for the store.
+Plan buildPlan(const Campaign& c, std::vector<Ranking> rankings, bool with_epsilon = true);
 
 // "K/N" with 1 <= K <= N; throws InputError("--shard", ...) otherwise.
 std::pair<int, int> parseShard(const std::string& text);
