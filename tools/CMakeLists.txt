@@ -23,6 +23,14 @@ if(GRIPSIM_BUILD_BENCH)
   target_compile_definitions(bench_rank PRIVATE GRIPSIM_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
 endif()
 
+# gripsim analyse and draw (issue 3): the thesis's analyses, the epsilon baseline, 2D figures.
+target_sources(gripsim PRIVATE gripsim/cmd_analyse.cpp gripsim/cmd_draw.cpp)
+target_link_libraries(gripsim PRIVATE gripsim_quality)
+if(GRIPSIM_BUILD_BENCH)
+  add_executable(bench_analyse bench/bench_analyse.cpp)
+  target_link_libraries(bench_analyse PRIVATE gripsim_io gripsim_quality benchmark::benchmark)
+endif()
+
 # gripsim campaign, export and merge (issue 5); the campaign throughput benchmark.
 target_sources(gripsim PRIVATE gripsim/cmd_campaign.cpp)
 target_link_libraries(gripsim PRIVATE gripsim_sim)

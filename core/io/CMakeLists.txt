@@ -33,3 +33,6 @@ add_library(gripsim_io
 target_include_directories(gripsim_io PUBLIC include)
 target_link_libraries(gripsim_io PUBLIC gripsim_core
   PRIVATE opencv::core opencv::imgproc opencv::imgcodecs PkgConfig::ASSIMP)
+
+# Grip figures (issue 3), OpenCV drawing.
+target_sources(gripsim_io PRIVATE src/draw.cpp)

@@ -1,0 +1,58 @@
+// 2D figures of grips in the style of the thesis's figures 2.1(d), 4.1-4.3 and 5.1, and the
+// region-space plot of its clustering (figure 5.7). Drawn with OpenCV, anti-aliased; OpenCV
+// stays inside draw.cpp, callers see a plain 8-bit image.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "gripsim/analysis.hpp"
+#include "gripsim/ranking.hpp"
+
+namespace gripsim::io {
+
+// 8-bit colour image, rows top to bottom, 3 bytes per pixel in B, G, R order.
+struct Image {
+  int width = 0, height = 0;
+  std::vector<std::uint8_t> bgr;
+};
+
+// Where the world (mm, y up) lands in a figure (px, y down): for tests and overlays.
+struct PixelMap {
+  double px_per_mm = 1;
+  Vec2 centre_mm{0, 0};   // this world point ...
+  Vec2 centre_px{0, 0};   // ... is drawn here
+  Vec2 toPixel(const Vec2& p_mm) const {
+    return {centre_px.x() + (p_mm.x() - centre_mm.x()) * px_per_mm,
+            centre_px.y() - (p_mm.y() - centre_mm.y()) * px_per_mm};
+  }
+};
+
+struct DrawStyle {
+  int width_px = 640;    // the whole figure, legend and caption included
+  int height_px = 640;
+  bool legend = true;    // symbol legend in the top-left corner
+};
+
+// One configuration: contour, grasping regions thicker and numbered, centroid and inertia
+// axes, contacts, ideal (normal) and real finger forces as arrows, force focus C_G and real
+// focus C_C, palm and finger lines with the thumb marked, a mm scale bar, and the rank and
+// overall quality as the caption under the grip.
+Image drawConfiguration(const Ranking& r, int config_id, const DrawStyle& style = {},
+                        PixelMap* map = nullptr);
+
+// The given configurations (ids, in order) as a grid of panel_px square panels.
+Image drawContactSheet(const Ranking& r, const std::vector<int>& config_ids, int columns,
+                       int panel_px);
+
+// Figure 5.7 as three 2D projections of the region space (F1-F2, F1-thumb, F2-thumb): each
+// configuration's rank in its cell, local minima in bold red, cells tinted by chain cluster.
+// clusters must come from clusterConfigurations(r).
+Image drawRegionSpace(const Ranking& r, const ClusterResult& clusters, int panel_px);
+
+// PNG files; InputError naming the file when it cannot be written or read.
+void writePng(const Image& image, const std::string& path);
+Image readImage(const std::string& path);
+
+}  // namespace gripsim::io
