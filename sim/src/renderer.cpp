@@ -242,7 +242,7 @@ Camera Camera::framing(CameraPreset preset, const Vec3d& min_mm, const Vec3d& ma
     const double toward = dot(c, dir);
     dist = std::max({dist, toward + std::abs(dot(c, right)) / tx, toward + std::abs(dot(c, up)) / ty});
   }
-  dist *= 1.12;
+  dist *= 1.05;
   cam.eye_mm = add(cam.target_mm, scale(dir, dist));
   return cam;
 }
@@ -484,14 +484,18 @@ RenderResult Renderer::render(const RenderScene& scene, const Camera& camera) {
   if (!translucent.empty()) {
     std::sort(translucent.begin(), translucent.end(),
               [](const auto& a, const auto& b) { return a.first > b.first; });
+    // Each see-through item blends only its nearest surface: a depth-only pass first.
     glEnable(GL_BLEND);
     glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
-    glDepthMask(GL_FALSE);
     for (const auto& [depth, item] : translucent) {
+      glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+      drawItem(*item->mesh, item->world_from_mesh);
+      glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+      glDepthFunc(GL_EQUAL);
       glColor4f(item->colour[0], item->colour[1], item->colour[2], std::max(item->opacity, 0.0f));
       drawItem(*item->mesh, item->world_from_mesh);
+      glDepthFunc(GL_LEQUAL);
     }
-    glDepthMask(GL_TRUE);
     glDisable(GL_BLEND);
   }
 

@@ -120,9 +120,10 @@ RenderScene sceneOfMoment(const SnapshotModels& models, const TrialMoment& momen
     if (it == models.links.end()) continue;  // the table (drawn by the renderer), the mount
     const bool palm = body.name.find("palm") != std::string::npos;
     const float opacity = options.hand_opacity >= 0 ? float(std::min(options.hand_opacity, 1.0))
-                          : options.preset == CameraPreset::Top && !options.camera ? 0.45f : 1.0f;
+                          : options.preset == CameraPreset::Top && !options.camera ? 0.3f : 1.0f;
+    // A see-through hand casts no shadow: it would darken the object's outline on the table.
     scene.items.push_back({it->second.mesh, multiply(body.world_from_body_mm, it->second.link_from_mesh),
-                           palm ? kPalmColour : kHandColour, true, opacity});
+                           palm ? kPalmColour : kHandColour, opacity >= 1.0f, opacity});
   }
   if (options.overlay_planned && planned && have_object) {
     // The planned contacts on the object as it is now, at mid-height of the prism.
@@ -133,13 +134,13 @@ RenderScene sceneOfMoment(const SnapshotModels& models, const TrialMoment& momen
   if (options.overlay_contacts) {
     for (const auto& c : moment.contacts) {
       const Vec3d p{c[0], c[1], c[2]}, f{c[3], c[4], c[5]};
-      scene.markers.push_back({Marker::Kind::Point, p, {0, 0, 0}, kContactColour, 2.5});
+      scene.markers.push_back({Marker::Kind::Point, p, {0, 0, 0}, kContactColour, 3.0});
       const double fn = std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
       if (!(fn > 1e-6) || !std::isfinite(fn)) continue;
       // The arrow ends at the contact, pointing along the force on the object.
-      const double len = std::clamp(fn * options.arrow_mm_per_n, 6.0, 80.0);
+      const double len = std::clamp(fn * options.arrow_mm_per_n, 8.0, 60.0);
       const Vec3d tail{p[0] - f[0] / fn * len, p[1] - f[1] / fn * len, p[2] - f[2] / fn * len};
-      scene.markers.push_back({Marker::Kind::Arrow, tail, p, kForceColour, 2.0});
+      scene.markers.push_back({Marker::Kind::Arrow, tail, p, kForceColour, 3.0});
     }
   }
   return scene;

@@ -42,7 +42,7 @@ Mat4d scaledAt(double sx, double sy, double sz, double x, double y, double z) {
 RenderScene typicalScene() {
   RenderScene s;
   s.items.push_back({objectMesh(), identityMat4(), {0.93f, 0.58f, 0.22f}});
-  const auto link = makeSphereMesh(1.0, 64);  // 64 x 32: about 4k triangles
+  const auto link = makeSphereMesh(1.0, 56);  // about 3k triangles
   const Rgb hand{0.55f, 0.60f, 0.70f};
   s.items.push_back({link, scaledAt(45, 45, 40, 0, 0, 150), hand});
   for (int f = 0; f < 3; ++f) {
@@ -68,7 +68,7 @@ Camera cameraFor(const RenderScene& s, CameraPreset p, int w, int h) {
 
 void BM_Render(benchmark::State& state) {
   const int w = int(state.range(0)), h = int(state.range(1));
-  Renderer r(w, h);
+  Renderer r(w, h, int(state.range(2)));  // samples per pixel
   const RenderScene s = typicalScene();
   const Camera cam = cameraFor(s, CameraPreset::Oblique, w, h);
   for (auto _ : state) {
@@ -105,7 +105,7 @@ void BM_PngOnly(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(BM_Render)->Args({640, 480})->Args({1280, 960})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Render)->Args({640, 480, 4})->Args({640, 480, 1})->Args({1280, 960, 4})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_RenderAndPng)->Args({640, 480})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_PngOnly)->Args({640, 480})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_MAIN();

@@ -178,6 +178,7 @@ void run(const SnapshotCliOptions& o) {
       cell.title = title;
       cell.caption = outcome(result);
       cell.good = result.status == sim::TrialStatus::Success;
+      if (shown && shown->moment != o.sheet_moment) cell.caption += " (" + shown->moment + ")";
       if (shown && shown->ok) cell.image = shown->image;
       else std::cerr << "gripsim: warning: config " << id << " not rendered: "
                      << (shown ? shown->failure : "the trial reported no moment") << "\n";

@@ -25,8 +25,8 @@ struct SnapshotOptions {
   std::optional<Camera> camera;           // overrides the preset when set
   bool overlay_contacts = false;          // measured contact points and force arrows
   bool overlay_planned = false;           // the configuration's planned contact points
-  double arrow_mm_per_n = 4.0;            // force arrow length per newton (clamped 6..80 mm)
-  double hand_opacity = -1;               // < 0: 0.45 from the top (the palm hides the grip), else 1
+  double arrow_mm_per_n = 1.5;            // force arrow length per newton (clamped 8..60 mm)
+  double hand_opacity = -1;               // < 0: 0.3 from the top (the palm hides the grip), else 1
   std::vector<std::string> moments;       // moments to keep; empty: all
 };
 
