@@ -15,6 +15,8 @@ add_library(gripsim_sim
 target_include_directories(gripsim_sim PUBLIC include)
 target_link_libraries(gripsim_sim PUBLIC gripsim_io gripsim_core PkgConfig::BULLET
   PRIVATE PkgConfig::URDFDOM PkgConfig::ASSIMP)
+# One physics trial (issue 4): the extruded object, the scene and the protocol.
+target_sources(gripsim_sim PRIVATE src/object_body.cpp src/scene.cpp src/trial.cpp)
 # The hand description of this source tree (models/barrett), used when no URDF is given.
 target_compile_definitions(gripsim_sim PRIVATE GRIPSIM_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 

@@ -40,3 +40,9 @@ if(NOT GRIPSIM_CORE_ONLY)
   gripsim_test(test_campaign_store gripsim_sim SQLite::SQLite3)
   gripsim_test(test_campaign_runner gripsim_sim)
 endif()
+
+# Physics trials (issue 4): the extruded object, the scene, the friction law, whole trials.
+if(NOT GRIPSIM_CORE_ONLY)
+  gripsim_test(test_object_body gripsim_sim)
+  gripsim_test(test_trial gripsim_sim)
+endif()

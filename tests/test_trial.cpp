@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <string>
 #include <memory>
 #include <vector>
 
@@ -12,8 +14,12 @@
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 #include <LinearMath/btDefaultMotionState.h>
 
+#include "gripsim/error.hpp"
+#include "gripsim/io/shape_source.hpp"
+#include "gripsim/ranking.hpp"
 #include "gripsim/sim/object_body.hpp"
 #include "gripsim/sim/scene.hpp"
+#include "gripsim/sim/trial.hpp"
 
 using gripsim::Vec2;
 using namespace gripsim::sim;
@@ -128,4 +134,130 @@ TEST(Scene, PinchHoldsExactlyUpToTwiceMuTimesTheGripForce) {
     EXPECT_GT(switch_ratio, 0.85);
     EXPECT_LE(switch_ratio, 1.15);
   }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Whole trials with the hand.
+
+namespace {
+
+struct Grip {
+  gripsim::Contour contour;
+  gripsim::Configuration config;
+};
+
+Grip bestGrip(const std::string& shape) {
+  Grip g;
+  g.contour = gripsim::io::builtinShape(shape);
+  g.config = gripsim::rankContour(g.contour).best().config;
+  return g;
+}
+
+TrialResult trial(const Grip& g, double mu, double weight, std::uint64_t seed = 1, double pos_error_mm = 0) {
+  TrialConditions c;
+  c.mu = mu;
+  c.weight = weight;
+  c.seed = seed;
+  c.pos_error_mm = pos_error_mm;
+  return runTrial(g.contour, g.config, c, PhysicsSettings{});
+}
+
+}  // namespace
+
+TEST(Trial, BrickBestGripHoldsThroughLiftAndShake) {
+  const Grip g = bestGrip("brick");
+  std::vector<TrialMoment> moments;
+  TrialConditions c;
+  const TrialResult r = runTrial(g.contour, g.config, c, PhysicsSettings{},
+                                 [&](const TrialMoment& m) { moments.push_back(m); });
+  ASSERT_EQ(r.status, TrialStatus::Success) << r.failure_reason << r.unstable_reason;
+  EXPECT_TRUE(r.success);
+  EXPECT_LT(r.drop_time_s, 0);
+  EXPECT_LT(r.com_displacement_grasp_mm, 5);
+  EXPECT_LT(r.rotation_out_of_plane_deg, 10);
+  for (int f = 0; f < 3; ++f) {
+    EXPECT_GT(r.contact_force_n[f], 1) << "finger " << f;
+    EXPECT_LT(r.contact_error_mm[f], 15) << "finger " << f;
+  }
+  ASSERT_EQ(moments.size(), 4u);
+  EXPECT_EQ(moments[0].name, "before_closing");
+  EXPECT_EQ(moments[1].name, "closed");
+  EXPECT_EQ(moments[2].name, "lifted");
+  EXPECT_EQ(moments[3].name, "end");
+  EXPECT_TRUE(moments[0].contacts.empty());
+  EXPECT_FALSE(moments[1].contacts.empty());
+  // The object's pose in the "lifted" moment is about lift_mm above where it stood.
+  double z_lifted = 0;
+  for (const auto& b : moments[2].bodies)
+    if (b.name == "object") z_lifted = b.world_from_body_mm[14];
+  EXPECT_NEAR(z_lifted, PhysicsSettings{}.lift_mm, 10);
+}
+
+// Success never drops as friction rises, for a fixed seed; with almost no friction nothing
+// holds, with plenty the best grip does.
+TEST(Trial, SuccessIsMonotoneInFriction) {
+  const Grip g = bestGrip("lshape");
+  bool previous = false;
+  std::vector<bool> outcome;
+  for (double mu : {0.05, 0.15, 0.3, 0.6, 1.0}) {
+    const TrialResult r = trial(g, mu, 1.0);
+    ASSERT_NE(r.status, TrialStatus::Unstable) << r.unstable_reason;
+    outcome.push_back(r.success);
+    EXPECT_TRUE(r.success || !previous) << "mu " << mu << " failed after a lower mu held: " << r.failure_reason;
+    previous = r.success;
+  }
+  EXPECT_FALSE(outcome.front()) << "mu 0.05 should not carry the object";
+  EXPECT_TRUE(outcome.back()) << "mu 1.0 should";
+}
+
+// Heavier objects never succeed more often than lighter ones (same seeds, same friction).
+TEST(Trial, HeavierNeverSucceedsMoreOften) {
+  const Grip g = bestGrip("triangle");
+  std::vector<int> successes;
+  for (double weight : {0.5, 2.0, 8.0}) {
+    int n = 0;
+    for (std::uint64_t seed : {1, 2, 3}) {
+      const TrialResult r = trial(g, 0.3, weight, seed, 2.0);
+      ASSERT_NE(r.status, TrialStatus::Unstable) << r.unstable_reason;
+      n += r.success ? 1 : 0;
+    }
+    successes.push_back(n);
+  }
+  for (std::size_t i = 1; i < successes.size(); ++i) EXPECT_LE(successes[i], successes[i - 1]);
+  EXPECT_GT(successes.front(), 0);
+  EXPECT_LT(successes.back(), 3);
+}
+
+TEST(Trial, SameSeedGivesBitIdenticalMeasures) {
+  const Grip g = bestGrip("duck");
+  const TrialResult a = trial(g, 0.5, 1.0, 7, 3.0), b = trial(g, 0.5, 1.0, 7, 3.0);
+  EXPECT_EQ(a.status, b.status);
+  EXPECT_EQ(a.steps, b.steps);
+  EXPECT_GT(a.applied_palm_offset_mm, 0);
+  auto same = [](double x, double y) { return std::memcmp(&x, &y, sizeof x) == 0; };
+  EXPECT_TRUE(same(a.com_displacement_grasp_mm, b.com_displacement_grasp_mm));
+  EXPECT_TRUE(same(a.com_displacement_transport_mm, b.com_displacement_transport_mm));
+  EXPECT_TRUE(same(a.rotation_out_of_plane_deg, b.rotation_out_of_plane_deg));
+  EXPECT_TRUE(same(a.applied_palm_offset_mm, b.applied_palm_offset_mm));
+  for (int f = 0; f < 3; ++f) {
+    EXPECT_TRUE(same(a.contact_force_n[f], b.contact_force_n[f]));
+    EXPECT_TRUE(same(a.finger_slide_mm[f], b.finger_slide_mm[f]));
+    EXPECT_TRUE(same(a.contact_error_mm[f], b.contact_error_mm[f]));
+  }
+  // A different seed draws a different positioning error.
+  EXPECT_NE(trial(g, 0.5, 1.0, 8, 3.0).applied_palm_offset_mm, a.applied_palm_offset_mm);
+}
+
+TEST(Trial, BadSettingsAreInputErrors) {
+  const Grip g = bestGrip("square");
+  PhysicsSettings p;
+  p.time_step_s = 0;
+  EXPECT_FALSE(p.validate().empty());
+  EXPECT_THROW(runTrial(g.contour, g.config, TrialConditions{}, p), gripsim::InputError);
+  TrialConditions c;
+  c.weight = -1;
+  EXPECT_THROW(runTrial(g.contour, g.config, c, PhysicsSettings{}), gripsim::InputError);
+  p = PhysicsSettings{};
+  p.hand_urdf = "/nonexistent/hand.urdf";
+  EXPECT_THROW(runTrial(g.contour, g.config, TrialConditions{}, p), gripsim::InputError);
 }

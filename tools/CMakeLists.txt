@@ -35,3 +35,11 @@ endif()
 target_sources(gripsim PRIVATE gripsim/cmd_campaign.cpp)
 target_link_libraries(gripsim PRIVATE gripsim_sim)
 target_compile_definitions(gripsim PRIVATE GRIPSIM_VERSION="${PROJECT_VERSION}")
+
+# gripsim simulate (issue 4): one physics trial; whole-trial throughput benchmark.
+target_sources(gripsim PRIVATE gripsim/cmd_simulate.cpp)
+target_link_libraries(gripsim PRIVATE gripsim_sim)
+if(GRIPSIM_BUILD_BENCH)
+  add_executable(bench_trial bench/bench_trial.cpp)
+  target_link_libraries(bench_trial PRIVATE gripsim_sim gripsim_io benchmark::benchmark)
+endif()

@@ -203,7 +203,7 @@ private:
   btVector3 grasped_in_palm_;           // object centre in the palm frame at "closed"
   std::array<btVector3, 3> closed_contact_obj_{};  // per finger, object contour frame, m
   std::array<btVector3, 3> last_contact_obj_{};
-  std::array<bool, 3> touched_at_close_{}, touched_{};
+  std::array<bool, 3> touched_at_close_{};
   std::array<double, 3> force_sum_{};
   long force_steps_ = 0;
   bool accumulate_forces_ = false;
@@ -319,12 +319,18 @@ void TrialRun::step() {
   hand_->preStep(dt_);
   scene_->step();
   last_contacts_ = contacts();
+  // Each finger's contact: the force-weighted centre of its contact points, object frame.
   std::array<double, 3> force{};
+  std::array<btVector3, 3> centre{btVector3(0, 0, 0), btVector3(0, 0, 0), btVector3(0, 0, 0)};
+  const btTransform contour_from_world = object_->contourFrame().inverse();
   for (const auto& c : last_contacts_) {
     force[c.finger] += c.normal_n;
-    touched_[c.finger] = true;
-    last_contact_obj_[c.finger] = object_->contourFrame().inverse() * c.point_world;
+    centre[c.finger] += contour_from_world * c.point_world * btScalar(c.normal_n);
   }
+  for (int f = 0; f < 3; ++f)
+    if (force[f] > 0) {
+      last_contact_obj_[f] = centre[f] / btScalar(force[f]);
+    }
   if (!last_contacts_.empty()) last_touch_s_ = scene_->timeS();
   if (accumulate_forces_) {
     for (int f = 0; f < 3; ++f) force_sum_[f] += force[f];
@@ -455,24 +461,14 @@ TrialResult TrialRun::run() {
   endPhase(3);
   ratchet_ = true;
   grasped_in_palm_ = objectInPalm();
-  for (const auto& c : last_contacts_) touched_at_close_[c.finger] = true;
   // Where the contacts landed (contour frame), against the plan.
-  const btTransform contour_from_world = object_->contourFrame().inverse();
+  std::array<bool, 3> touching{};
+  for (const auto& c : last_contacts_) touching[c.finger] = true;
   for (int f = 0; f < 3; ++f) {
-    btVector3 sum(0, 0, 0);
-    double weight = 0;
-    for (const auto& c : last_contacts_)
-      if (c.finger == f) {
-        sum += contour_from_world * c.point_world * btScalar(c.normal_n);
-        weight += c.normal_n;
-      }
-    if (weight > 0) {
-      closed_contact_obj_[f] = sum / btScalar(weight);
-      const Vec2 landed(closed_contact_obj_[f].x() / kMmToM, closed_contact_obj_[f].y() / kMmToM);
-      r_.contact_error_mm[f] = (landed - config_.contacts_mm[f]).norm();
-    } else {
-      r_.contact_error_mm[f] = kNaN;
-    }
+    touched_at_close_[f] = touching[f];
+    closed_contact_obj_[f] = last_contact_obj_[f];
+    const Vec2 landed(closed_contact_obj_[f].x() / kMmToM, closed_contact_obj_[f].y() / kMmToM);
+    r_.contact_error_mm[f] = touching[f] ? (landed - config_.contacts_mm[f]).norm() : kNaN;
   }
   moment("closed");
   const int fingers_on = int(touched_at_close_[0]) + int(touched_at_close_[1]) + int(touched_at_close_[2]);

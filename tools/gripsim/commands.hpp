@@ -8,6 +8,7 @@ namespace gripsim::cli {
 
 void addShapesCommand(CLI::App& app);
 void addRankCommand(CLI::App& app);
+void addSimulateCommand(CLI::App& app);
 void addAnalyseCommand(CLI::App& app);
 void addDrawCommand(CLI::App& app);
 void addCampaignCommand(CLI::App& app);  // also export and merge (cmd_campaign.cpp)

@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "gripsim 0.1.0");
   gripsim::cli::addShapesCommand(app);
   gripsim::cli::addRankCommand(app);
+  gripsim::cli::addSimulateCommand(app);
   gripsim::cli::addAnalyseCommand(app);
   gripsim::cli::addDrawCommand(app);
   gripsim::cli::addCampaignCommand(app);

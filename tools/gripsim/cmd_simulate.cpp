@@ -1,0 +1,175 @@
+// gripsim simulate: one physics trial of one ranked configuration (DESIGN 6, issue 4), printed
+// as a table or, with --json, as one JSON object with units in the key names.
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "gripsim/error.hpp"
+#include "gripsim/sim/trial.hpp"
+#include "options.hpp"
+
+namespace gripsim::cli {
+namespace {
+
+struct SimulateOptions {
+  ShapeOptions shape;
+  std::string config = "best";
+  double yaw_error_deg = 0;
+  std::uint64_t seed = 1;
+  bool json = false;
+  sim::PhysicsSettings physics;
+};
+
+int configId(const Ranking& ranking, const std::string& text) {
+  if (ranking.config_order.empty()) throw InputError(ranking.contour.name, "no feasible configuration to simulate");
+  if (text == "best") return ranking.config_order.front();
+  int id = -1;
+  try {
+    std::size_t used = 0;
+    id = std::stoi(text, &used);
+    if (used != text.size()) id = -1;
+  } catch (const std::exception&) {
+    id = -1;
+  }
+  if (id < 0 || id >= static_cast<int>(ranking.configs.size()))
+    throw InputError("--config", "no configuration '" + text + "' (ids 0.." +
+                                     std::to_string(ranking.configs.size() - 1) + " or best)");
+  return id;
+}
+
+// NaN (a finger that never touched) prints as "-".
+std::string num(double v, const char* fmt = "%.2f") {
+  if (!std::isfinite(v)) return "-";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, fmt, v);
+  return buf;
+}
+
+void printTable(const std::string& shape, const RankedConfiguration& rc, const sim::TrialConditions& c,
+                const sim::TrialResult& r) {
+  std::printf("%s, configuration %d (rank %d, quality %.3f, %s, spread %.1f deg)\n", shape.c_str(), rc.config.id,
+              rc.rank, rc.quality, rc.config.two_finger ? "two-finger" : "three-finger", rc.config.spread_rad * 180 / kPi);
+  std::printf("conditions: mu %.3g, weight %.3g, palm error spread %.3g mm / %.3g deg, seed %llu\n", c.mu, c.weight,
+              c.pos_error_mm, c.yaw_error_deg, static_cast<unsigned long long>(c.seed));
+  std::printf("\n%-34s %s\n", "outcome", sim::statusName(r.status));
+  if (!r.failure_reason.empty()) std::printf("%-34s %s\n", "failure", r.failure_reason.c_str());
+  if (!r.unstable_reason.empty()) std::printf("%-34s %s\n", "unstable", r.unstable_reason.c_str());
+  auto row = [](const char* name, const std::string& v) { std::printf("%-34s %s\n", name, v.c_str()); };
+  row("slip time (s)", r.slip_time_s < 0 ? "none" : num(r.slip_time_s, "%.3f"));
+  row("drop time (s)", r.drop_time_s < 0 ? "none" : num(r.drop_time_s, "%.3f"));
+  row("centre shift, closing-lifted (mm)", num(r.com_displacement_grasp_mm));
+  row("centre shift, lifted-end (mm)", num(r.com_displacement_transport_mm));
+  row("rotation out of plane (deg)", num(r.rotation_out_of_plane_deg));
+  row("applied palm offset (mm)", num(r.applied_palm_offset_mm));
+  row("applied yaw offset (deg)", num(r.applied_yaw_offset_deg));
+  row("simulated (s) / steps", num(r.simulated_s, "%.3f") + " / " + std::to_string(r.steps));
+  std::printf("\n%-34s %8s %8s %8s\n", "per finger", "F1", "F2", "F3");
+  auto fingers = [](const char* name, const std::array<double, 3>& v) {
+    std::printf("%-34s %8s %8s %8s\n", name, num(v[0]).c_str(), num(v[1]).c_str(), num(v[2]).c_str());
+  };
+  fingers("mean normal force held (N)", r.contact_force_n);
+  fingers("slide along the side (mm)", r.finger_slide_mm);
+  fingers("landed vs planned contact (mm)", r.contact_error_mm);
+}
+
+nlohmann::json toJson(const std::string& shape, const RankedConfiguration& rc, const sim::TrialConditions& c,
+                      const sim::PhysicsSettings& p, const sim::TrialResult& r) {
+  // NaN is not JSON: a finger that never touched gets null.
+  auto arr = [](const std::array<double, 3>& v) {
+    nlohmann::json a = nlohmann::json::array();
+    for (double x : v) a.push_back(std::isfinite(x) ? nlohmann::json(x) : nlohmann::json());
+    return a;
+  };
+  nlohmann::json j;
+  j["shape"] = shape;
+  j["config_id"] = rc.config.id;
+  j["rank"] = rc.rank;
+  j["quality"] = rc.quality;
+  j["status"] = sim::statusName(r.status);
+  j["success"] = r.success;
+  j["failure_reason"] = r.failure_reason;
+  j["unstable_reason"] = r.unstable_reason;
+  j["slip_time_s"] = r.slip_time_s;
+  j["drop_time_s"] = r.drop_time_s;
+  j["com_displacement_grasp_mm"] = r.com_displacement_grasp_mm;
+  j["com_displacement_transport_mm"] = r.com_displacement_transport_mm;
+  j["rotation_out_of_plane_deg"] = r.rotation_out_of_plane_deg;
+  j["finger_slide_mm"] = arr(r.finger_slide_mm);
+  j["contact_force_n"] = arr(r.contact_force_n);
+  j["contact_error_mm"] = arr(r.contact_error_mm);
+  j["applied_palm_offset_mm"] = r.applied_palm_offset_mm;
+  j["applied_yaw_offset_deg"] = r.applied_yaw_offset_deg;
+  j["steps"] = r.steps;
+  j["simulated_s"] = r.simulated_s;
+  j["conditions"] = {{"mu", c.mu},
+                     {"weight", c.weight},
+                     {"pos_error_mm", c.pos_error_mm},
+                     {"yaw_error_deg", c.yaw_error_deg},
+                     {"seed", c.seed}};
+  j["physics"] = {{"object_height_mm", p.object_height_mm}, {"base_mass_kg", p.base_mass_kg},
+                  {"time_step_s", p.time_step_s},           {"solver_iterations", p.solver_iterations},
+                  {"lift_mm", p.lift_mm},                   {"hold_s", p.hold_s},
+                  {"shake_accel_mps2", p.shake_accel_mps2}};
+  return j;
+}
+
+void run(SimulateOptions& o, bool pos_error_given) {
+  // --pos-error-mm is both the criteria's lambda and the trial's error spread; lambda must be
+  // positive, so a trial without error keeps the criteria's default lambda.
+  sim::TrialConditions cond;
+  cond.pos_error_mm = pos_error_given ? o.shape.params.criteria.pos_error_mm : 0.0;
+  if (pos_error_given && cond.pos_error_mm == 0) o.shape.params.criteria.pos_error_mm = CriteriaParams{}.pos_error_mm;
+  if (pos_error_given && !(cond.pos_error_mm >= 0 && cond.pos_error_mm <= 100))
+    throw InputError("--pos-error-mm", "must be in [0, 100] mm");
+  cond.mu = o.shape.params.criteria.mu;
+  cond.weight = o.shape.params.criteria.weight;
+  cond.yaw_error_deg = o.yaw_error_deg;
+  cond.seed = o.seed;
+  if (!(o.yaw_error_deg >= 0 && o.yaw_error_deg <= 90)) throw InputError("--yaw-error-deg", "must be in [0, 90] deg");
+  if (const std::string problem = o.physics.validate(); !problem.empty()) throw InputError("physics", problem);
+
+  const Ranking ranking = loadAndRank(o.shape);
+  const RankedConfiguration& rc = ranking.configs[configId(ranking, o.config)];
+  const sim::TrialResult r = sim::runTrial(ranking.contour, rc.config, cond, o.physics);
+  const std::string name = ranking.contour.name.empty() ? o.shape.shape : ranking.contour.name;
+  if (o.json) std::cout << toJson(name, rc, cond, o.physics, r).dump() << "\n";
+  else printTable(name, rc, cond, r);
+}
+
+}  // namespace
+
+void addSimulateCommand(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "simulate",
+      "one physics trial of a ranked configuration: the Barrett hand closes on the extruded object, lifts, holds "
+      "and shakes it (--mu and --weight are the trial's friction and weight index and also the criteria's; "
+      "--pos-error-mm is the spread of the palm's positioning error, 0 by default, and also the criteria's lambda "
+      "when positive)");
+  auto o = std::make_shared<SimulateOptions>();
+  o->shape.params.criteria.mu = 0.5;  // the trial's default friction (issue 4)
+  addShapeOptions(*cmd, o->shape);
+  cmd->add_option("--config", o->config, "configuration id (config_id of configurations.csv) or best")
+      ->capture_default_str();
+  cmd->add_option("--yaw-error-deg", o->yaw_error_deg, "spread (std dev) of the palm's yaw error, degrees")
+      ->capture_default_str();
+  cmd->add_option("--seed", o->seed, "seed of every random draw of the trial")->capture_default_str();
+  cmd->add_flag("--json", o->json, "print one JSON object instead of the table");
+  auto& p = o->physics;
+  cmd->add_option("--object-height-mm", p.object_height_mm, "extrusion height of the object")->capture_default_str();
+  cmd->add_option("--base-mass-kg", p.base_mass_kg, "object mass at weight index 1")->capture_default_str();
+  cmd->add_option("--lift-mm", p.lift_mm, "lift height")->capture_default_str();
+  cmd->add_option("--hold-s", p.hold_s, "hold time after the lift")->capture_default_str();
+  cmd->add_option("--shake-accel-mps2", p.shake_accel_mps2, "peak acceleration of the shake (0: none)")
+      ->capture_default_str();
+  cmd->add_option("--time-step-s", p.time_step_s, "physics time step")->capture_default_str();
+  cmd->add_option("--solver-iterations", p.solver_iterations, "constraint solver iterations")->capture_default_str();
+  cmd->add_option("--hand", p.hand_urdf, "hand URDF (default models/barrett/barrett.urdf)");
+  cmd->callback([o, cmd] { run(*o, cmd->count("--pos-error-mm") > 0); });
+}
+
+}  // namespace gripsim::cli
