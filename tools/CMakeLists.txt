@@ -43,3 +43,11 @@ if(GRIPSIM_BUILD_BENCH)
   add_executable(bench_trial bench/bench_trial.cpp)
   target_link_libraries(bench_trial PRIVATE gripsim_sim gripsim_io benchmark::benchmark)
 endif()
+
+# gripsim snapshot (issue 6): trials rendered off-screen; the renderer's frame-rate benchmark.
+target_sources(gripsim PRIVATE gripsim/cmd_snapshot.cpp)
+target_link_libraries(gripsim PRIVATE gripsim_sim)
+if(GRIPSIM_BUILD_BENCH)
+  add_executable(bench_render bench/bench_render.cpp)
+  target_link_libraries(bench_render PRIVATE gripsim_render benchmark::benchmark)
+endif()

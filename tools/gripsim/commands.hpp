@@ -14,5 +14,6 @@ void addDrawCommand(CLI::App& app);
 void addCampaignCommand(CLI::App& app);  // also export and merge (cmd_campaign.cpp)
 void addExportCommand(CLI::App& app);
 void addMergeCommand(CLI::App& app);
+void addSnapshotCommand(CLI::App& app);
 
 }  // namespace gripsim::cli

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   gripsim::cli::addCampaignCommand(app);
   gripsim::cli::addExportCommand(app);
   gripsim::cli::addMergeCommand(app);
+  gripsim::cli::addSnapshotCommand(app);
 
   try {
     app.parse(argc, argv);
