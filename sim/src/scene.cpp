@@ -86,6 +86,8 @@ void Scene::setMultiBodyFriction(btMultiBody& mb, double friction) {
     if (mb.getLinkCollider(i)) mb.getLinkCollider(i)->setFriction(btScalar(friction));
 }
 
+void Scene::setSolverIterations(int iterations) { world_->getSolverInfo().m_numIterations = iterations; }
+
 void Scene::step() {
   // maxSubSteps = 0: exactly one step of time_step_s, no interpolation (deterministic).
   world_->stepSimulation(btScalar(settings_.time_step_s), 0);

@@ -68,14 +68,15 @@ constexpr double kApproachHeightMm = 40;     // the open hand starts this far ab
 constexpr double kApproachS = 0.12;
 constexpr double kApproachRestS = 0.04;
 constexpr double kCloseMinS = 0.1, kCloseMaxS = 1.2;
-constexpr double kStallRadps = 0.05, kStallS = 0.04;  // all proximal joints slower than this, this long
-constexpr double kLiftS = 0.5;
+constexpr double kStallRad = 0.01, kStallS = 0.04;  // all proximal joints moved less than this, this long
+constexpr double kLiftS = 0.4;
 constexpr double kSlipMm = 10;               // TrialResult::slip_time_s
 constexpr double kDropMm = 40;               // object this far from its grasped pose in the palm: dropped
 constexpr double kLostContactS = 0.1;        // or no finger touching it this long: dropped
 constexpr double kMaxSpeedMps = 20, kMaxSpinRadps = 500;  // beyond: the state has exploded
 constexpr double kRatchetBacklashRad = 0.002;
-constexpr double kGuideOvershootRad = 0.25;  // paced closing runs this far past the plan
+constexpr int kIdleSolverIterations = 5;
+constexpr double kGuideOvershootRad = 0.15;  // paced closing runs this far past the plan
 constexpr double kMinPadHeightMm = 15;      // the deepest pad's middle above the table
 constexpr double kTopClearanceMm = 8;        // knuckles stay this far above the object's top
 
@@ -415,7 +416,9 @@ TrialResult TrialRun::run() {
     return r_;
   };
 
-  // Settle the object on the table, hand waiting above.
+  // Settle the object on the table, hand waiting above. Until the fingers close nothing
+  // touches the hand, and the object merely rests: a few solver iterations do.
+  scene_->setSolverIterations(std::min(kIdleSolverIterations, physics_.solver_iterations));
   for (long i = 0; i < steps(kSettleS); ++i) {
     step();
     if (unstable()) return finish();
@@ -441,21 +444,25 @@ TrialResult TrialRun::run() {
   moment("before_closing");
 
   // Close under torque control until every finger has stalled.
+  scene_->setSolverIterations(physics_.solver_iterations);
   close_start_s_ = scene_->timeS();
   startGuides(planned_rad, physics_.close_velocity_radps);
   hand_->closeFingers(physics_.close_velocity_radps,
                       {physics_.finger_torque_nm, physics_.finger_torque_nm, physics_.thumb_torque_nm});
   {
-    long stalled = 0;
+    // Stalled: every proximal angle has moved less than kStallRad over the last kStallS
+    // (joint velocities chatter at contact; the angles settle).
+    const long window = steps(kStallS);
+    std::vector<std::array<double, 3>> history;
     for (long i = 0; i < steps(kCloseMaxS); ++i) {
       step();
       if (unstable()) return finish();
-      const btMultiBody& mb = *hand_->body();
+      history.push_back({hand_->proximalAngle(0), hand_->proximalAngle(1), hand_->proximalAngle(2)});
+      if (i * dt_ < kCloseMinS || static_cast<long>(history.size()) <= window) continue;
+      const auto& then = history[history.size() - 1 - window];
       bool still = true;
-      for (int l = 0; l < mb.getNumLinks(); ++l)
-        if (hand_->fingerOfLink(l) >= 0 && std::abs(mb.getJointVel(l)) > kStallRadps) still = false;
-      stalled = still ? stalled + 1 : 0;
-      if (i * dt_ >= kCloseMinS && stalled * dt_ >= kStallS) break;
+      for (int f = 0; f < 3; ++f) still = still && std::abs(history.back()[f] - then[f]) < kStallRad;
+      if (still) break;
     }
   }
   endPhase(3);
@@ -481,7 +488,7 @@ TrialResult TrialRun::run() {
   bool gone = false;
   {
     // Half-cosine profile: no velocity step (a step jerks the object out of the grasp);
-    // peak acceleration lift * pi^2 / (2 T^2), 2 m/s^2 for 100 mm in 0.5 s.
+    // peak acceleration lift * pi^2 / (2 T^2), 3.1 m/s^2 for 100 mm in 0.4 s.
     const double lift_m = physics_.lift_mm * kMmToM, T = kLiftS;
     const long n = physics_.lift_mm > 0 ? steps(T) : 0;
     for (long i = 1; i <= n && !gone; ++i) {

@@ -55,6 +55,8 @@ public:
   // Gives every collider of a multibody (a hand) kHandFriction.
   static void setMultiBodyFriction(btMultiBody& mb, double friction);
 
+  // Solver effort where it matters: few iterations while nothing touches the hand.
+  void setSolverIterations(int iterations);
   // One fixed time step.
   void step();
   long steps() const { return steps_; }

@@ -27,7 +27,7 @@ struct PhysicsSettings {
   double shake_frequency_hz = 3.0;     // one cosine cycle along x, then one along y
   double finger_torque_nm = 1.0;       // F1, F2 proximal motor torque (capped by the URDF effort)
   double thumb_torque_nm = 2.0;        // F3: about twice F1/F2 (toolchain.md: tripods need it)
-  double close_velocity_radps = 2.0;   // proximal closing speed before contact
+  double close_velocity_radps = 2.5;   // proximal closing speed before contact (BH8: about 1 s to close)
   std::string hand_urdf;               // empty: models/barrett/barrett.urdf of this build
   std::string validate() const;        // empty when valid
 };
