@@ -11,6 +11,7 @@
 #include <BulletDynamics/Dynamics/btRigidBody.h>
 
 #include "gripsim/error.hpp"
+#include "gripsim/io/shape_source.hpp"
 #include "gripsim/sim/object_body.hpp"
 
 using gripsim::Vec2;
@@ -139,6 +140,44 @@ TEST(ObjectBody, PartitionPiecesAreConvexAndTileThePolygon) {
   const auto s = convexPartition(star(5, 60, 25));
   EXPECT_GE(s.size(), 3u);
   EXPECT_LE(s.size(), 12u);
+}
+
+TEST(ObjectBody, EveryBuiltinShapePartitionsExactly) {
+  for (const auto& name : gripsim::io::builtinShapeNames()) {
+    SCOPED_TRACE(name);
+    const gripsim::Contour c = gripsim::io::builtinShape(name);
+    expectValidPartition(c.vertices);
+  }
+}
+
+// Every dropped vertex lies within the tolerance of the simplified outline, and the collision
+// pieces of the simplified outline still tile it.
+TEST(ObjectBody, SimplifiedOutlineStaysWithinTolerance) {
+  const double tol = 0.25;
+  for (const auto& name : gripsim::io::builtinShapeNames()) {
+    SCOPED_TRACE(name);
+    const auto& v = gripsim::io::builtinShape(name).vertices;
+    const auto simple = gripsim::sim::simplifyOutline(v, tol);
+    ASSERT_GE(simple.size(), 3u);
+    ASSERT_LE(simple.size(), v.size());
+    for (const auto& p : v) {
+      double best = 1e9;
+      for (std::size_t i = 0; i < simple.size(); ++i) {
+        const Vec2 a = simple[i], b = simple[(i + 1) % simple.size()];
+        const double t = std::clamp((p - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0);
+        best = std::min(best, (a + t * (b - a) - p).norm());
+      }
+      EXPECT_LE(best, tol + 1e-9);
+    }
+    double sum = 0;
+    for (const auto& piece : gripsim::sim::collisionPieces(v, tol)) sum += polygonArea(piece);
+    EXPECT_NEAR(sum, polygonArea(v), tol * gripsim::io::builtinShape(name).perimeter_mm);
+  }
+  // A noisy circle loses most of its vertices.
+  std::vector<Vec2> noisy;
+  for (int i = 0; i < 720; ++i)
+    noisy.push_back((50 + 0.05 * ((i * 7919) % 3 - 1)) * gripsim::unitFromAngle(2 * gripsim::kPi * i / 720));
+  EXPECT_LT(gripsim::sim::simplifyOutline(noisy, tol).size(), 120u);
 }
 
 TEST(ObjectBody, ConvexPolygonWithCollinearPointsIsOnePiece) {
