@@ -45,5 +45,7 @@ endif()
 # Physics trials (issue 4): the extruded object, the scene, the friction law, whole trials.
 if(NOT GRIPSIM_CORE_ONLY)
   gripsim_test(test_object_body gripsim_sim)
-  gripsim_test(test_trial gripsim_sim)
+  find_package(nlohmann_json REQUIRED)
+  gripsim_test(test_trial gripsim_sim nlohmann_json::nlohmann_json)
+  add_dependencies(test_trial gripsim)  # runs gripsim simulate
 endif()

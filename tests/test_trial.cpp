@@ -2,6 +2,9 @@
 // law, and (with the hand) whole trials behave monotonically and deterministically.
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -13,6 +16,8 @@
 #include <BulletDynamics/Dynamics/btRigidBody.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 #include <LinearMath/btDefaultMotionState.h>
+
+#include <nlohmann/json.hpp>
 
 #include "gripsim/error.hpp"
 #include "gripsim/io/shape_source.hpp"
@@ -260,4 +265,61 @@ TEST(Trial, BadSettingsAreInputErrors) {
   p = PhysicsSettings{};
   p.hand_urdf = "/nonexistent/hand.urdf";
   EXPECT_THROW(runTrial(g.contour, g.config, TrialConditions{}, p), gripsim::InputError);
+}
+
+// ---------------------------------------------------------------------------------------------
+// gripsim simulate (DESIGN 6): one JSON object with units in the key names; bad input exits 2.
+
+namespace {
+
+struct CommandRun {
+  int exit_code;
+  std::string out;
+};
+
+CommandRun runGripsim(const std::string& args) {
+  const std::string cmd = std::string(GRIPSIM_EXE) + " " + args + " 2>&1";
+  CommandRun r{-1, ""};
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
+  char buf[4096];
+  while (std::fgets(buf, sizeof buf, p)) r.out += buf;
+  const int status = pclose(p);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+}  // namespace
+
+TEST(SimulateCommand, JsonHasStatusSuccessAndEveryMeasure) {
+  const CommandRun r = runGripsim("simulate brick --config best --mu 0.6 --seed 3 --pos-error-mm 1 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j.at("status"), "success");
+  EXPECT_EQ(j.at("success"), true);
+  for (const char* key : {"slip_time_s", "drop_time_s", "com_displacement_grasp_mm", "com_displacement_transport_mm",
+                          "rotation_out_of_plane_deg", "applied_palm_offset_mm", "simulated_s", "steps"})
+    EXPECT_TRUE(j.at(key).is_number()) << key;
+  for (const char* key : {"finger_slide_mm", "contact_force_n", "contact_error_mm"}) EXPECT_EQ(j.at(key).size(), 3u);
+  EXPECT_DOUBLE_EQ(j.at("conditions").at("mu").get<double>(), 0.6);
+  EXPECT_DOUBLE_EQ(j.at("conditions").at("pos_error_mm").get<double>(), 1.0);
+  EXPECT_GT(j.at("applied_palm_offset_mm").get<double>(), 0);
+}
+
+TEST(SimulateCommand, TablePrintsTheOutcome) {
+  const CommandRun r = runGripsim("simulate square");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find("outcome"), std::string::npos);
+  EXPECT_NE(r.out.find("mean normal force held (N)"), std::string::npos);
+}
+
+TEST(SimulateCommand, BadInputExitsTwoWithOneLine) {
+  for (const char* args : {"simulate brick --config 9999", "simulate brick --config x", "simulate no_such_shape",
+                           "simulate brick --weight -2", "simulate brick --time-step-s 0",
+                           "simulate brick --hand /nonexistent.urdf"}) {
+    const CommandRun r = runGripsim(args);
+    EXPECT_EQ(r.exit_code, 2) << args << ": " << r.out;
+    EXPECT_EQ(r.out.rfind("gripsim: error: ", 0), 0u) << args << ": " << r.out;
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << args << ": " << r.out;
+  }
 }
