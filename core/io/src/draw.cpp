@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <map>
 #include <sstream>
 
@@ -422,6 +423,8 @@ void writePng(const Image& image, const std::string& path) {
 
 Image readImage(const std::string& path) {
   cv::Mat m;
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path, "no such image file");
   try {
     m = cv::imread(path, cv::IMREAD_COLOR);
   } catch (const cv::Exception&) {
