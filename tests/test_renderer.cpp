@@ -67,7 +67,7 @@ bool reddish(const std::uint8_t* p) { return p[0] > 1.5 * p[1] && p[0] > 1.5 * p
 
 TEST_F(RendererTest, FixedSceneMatchesCommittedReference) {
   ASSERT_EQ(std::getenv("DISPLAY"), nullptr);
-  Renderer renderer(320, 240);
+  Renderer renderer(320, 240, 4);  // multisampled
   ASSERT_TRUE(renderer.ok()) << renderer.failure();
   const RenderResult r = renderer.render(boxScene(), fixedCamera());
   ASSERT_TRUE(r.ok) << r.failure;
@@ -85,6 +85,12 @@ TEST_F(RendererTest, FixedSceneMatchesCommittedReference) {
   ASSERT_EQ(ref.width, 320);
   ASSERT_EQ(ref.height, 240);
   EXPECT_LE(differingFraction(r.image, ref, 16), 0.03);
+  // Without multisampling only the edges change.
+  Renderer plain(320, 240, 1);
+  const RenderResult p = plain.render(boxScene(), fixedCamera());
+  ASSERT_TRUE(p.ok) << p.failure;
+  EXPECT_LE(differingFraction(p.image, ref, 16), 0.03);
+  EXPECT_GT(differingFraction(p.image, ref, 0), 0.0);  // but they do change: MSAA is on above
 
   // The comparison can fail: the same table without the box differs in many pixels.
   RenderScene empty = boxScene();

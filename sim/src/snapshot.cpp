@@ -189,7 +189,7 @@ std::vector<Snapshot> TrialSnapshotter::render(const std::string& out_dir, const
                                         : Camera::framing(options_.preset, lo, hi,
                                                           double(options_.width) / std::max(options_.height, 1));
 
-  Renderer renderer(options_.width, options_.height);
+  Renderer renderer(options_.width, options_.height, options_.samples);
   for (std::size_t i = 0; i < moments_.size(); ++i) {
     Snapshot snap;
     snap.moment = moments_[i].name;

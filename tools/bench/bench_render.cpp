@@ -1,11 +1,15 @@
 // Frames per second of the OSMesa renderer at 640x480 for a typical snapshot scene (a hand
-// and an object, about 20k triangles), with and without PNG encoding, on one core.
+// and an object, about 20k triangles), with and without PNG encoding, on one core; and the
+// real duck snapshot (URDF hand meshes) including PNG encoding.
 // Results: results/bench/bench_render.json (see results/bench/README.md).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
 
+#include "gripsim/io/shape_source.hpp"
+#include "gripsim/ranking.hpp"
 #include "gripsim/sim/renderer.hpp"
+#include "gripsim/sim/snapshot.hpp"
 
 using namespace gripsim::sim;
 
@@ -103,9 +107,32 @@ void BM_PngOnly(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(encodePng(res.image).data());
 }
 
+// The real thing: the duck's best grip at the "closed" moment of its trial, with the URDF
+// hand's meshes and the contact overlays, as `gripsim snapshot` renders it.
+void BM_DuckSnapshot(benchmark::State& state) {
+  const gripsim::Ranking ranking = gripsim::rankContour(gripsim::io::builtinShape("duck"));
+  const PhysicsSettings physics;
+  const HandModel hand = loadHandModel(defaultHandUrdf());
+  const SnapshotModels models = makeSnapshotModels(hand, ranking.contour, physics.object_height_mm);
+  SnapshotOptions opts;
+  opts.overlay_contacts = opts.overlay_planned = true;
+  TrialSnapshotter snap(models, opts, ranking.best().config);
+  runTrial(ranking.contour, ranking.best().config, TrialConditions{}, physics, snap.observer());
+  const RenderScene scene = sceneOfMoment(models, snap.moments().at(1), &ranking.best().config, opts);
+  Renderer r(640, 480, int(state.range(0)));
+  const Camera cam = cameraFor(scene, CameraPreset::Oblique, 640, 480);
+  for (auto _ : state) {
+    RenderResult res = r.render(scene, cam);
+    benchmark::DoNotOptimize(encodePng(res.image).data());
+  }
+  state.counters["triangles"] = double(triangles(scene));
+  state.counters["fps"] = benchmark::Counter(double(state.iterations()), benchmark::Counter::kIsRate);
+}
+
 }  // namespace
 
-BENCHMARK(BM_Render)->Args({640, 480, 4})->Args({640, 480, 1})->Args({1280, 960, 4})->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_RenderAndPng)->Args({640, 480})->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_PngOnly)->Args({640, 480})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_DuckSnapshot)->Arg(4)->Arg(1)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
+BENCHMARK(BM_Render)->Args({640, 480, 4})->Args({640, 480, 2})->Args({640, 480, 1})->Args({1280, 960, 4})->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
+BENCHMARK(BM_RenderAndPng)->Args({640, 480})->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
+BENCHMARK(BM_PngOnly)->Args({640, 480})->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 BENCHMARK_MAIN();

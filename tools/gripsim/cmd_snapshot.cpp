@@ -29,6 +29,7 @@ struct SnapshotCliOptions {
   std::string eye, target;             // "x,y,z" mm: a camera of one's own
   double fov_deg = 35;
   std::string size = "640x480";
+  int samples = sim::SnapshotOptions{}.samples;
   bool overlay_contacts = false, overlay_planned = false;
   std::string out = ".";
   int top = 0;                         // > 0: contact sheet of the top N configurations
@@ -95,6 +96,8 @@ void run(const SnapshotCliOptions& o) {
     if (snap.width < 16 || snap.height < 16 || snap.width > 8192 || snap.height > 8192)
       throw InputError("--size", "each side must be 16..8192 pixels, got " + o.size);
   }
+  if (o.samples < 1 || o.samples > 16) throw InputError("--samples", "must be 1..16");
+  snap.samples = o.samples;
   if (!sim::parseCameraPreset(o.camera, &snap.preset))
     throw InputError("--camera", "unknown camera '" + o.camera + "' (top, oblique, side)");
   snap.overlay_contacts = o.overlay_contacts;
@@ -227,6 +230,8 @@ void addSnapshotCommand(CLI::App& app) {
   cmd->add_option("--target", o->target, "point looked at x,y,z in mm (default: object centre)");
   cmd->add_option("--fov-deg", o->fov_deg, "vertical field of view of --eye, degrees")->capture_default_str();
   cmd->add_option("--size", o->size, "image size WIDTHxHEIGHT in pixels")->capture_default_str();
+  cmd->add_option("--samples", o->samples, "anti-aliasing samples per pixel (1 = off, fastest)")
+      ->capture_default_str();
   cmd->add_flag("--overlay-contacts", o->overlay_contacts, "draw measured contact points and force arrows");
   cmd->add_flag("--overlay-planned", o->overlay_planned, "draw the configuration's planned contact points");
   cmd->add_option("--out", o->out, "output directory")->capture_default_str();

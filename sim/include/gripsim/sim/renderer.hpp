@@ -98,7 +98,9 @@ struct RenderResult {
 // One Renderer per thread (OSMesa binds a context to the calling thread).
 class Renderer {
 public:
-  Renderer(int width = 640, int height = 480, int samples = 4);
+  // samples > 1: multisampled anti-aliasing (llvmpipe: about 3x the cost of a plain frame,
+  // see results/bench); 1 renders straight into the OSMesa buffer.
+  Renderer(int width = 640, int height = 480, int samples = 1);
   ~Renderer();
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;

@@ -21,6 +21,7 @@ const std::vector<std::string>& trialMomentNames();
 
 struct SnapshotOptions {
   int width = 640, height = 480;          // pixels
+  int samples = 1;                        // multisampling per pixel (4: smoother edges, 3x slower)
   CameraPreset preset = CameraPreset::Oblique;
   std::optional<Camera> camera;           // overrides the preset when set
   bool overlay_contacts = false;          // measured contact points and force arrows
