@@ -62,7 +62,8 @@ TEST(Ranking, InvariantUnderTranslationAndRotation) {
       const Contour moved = transformContour(c, angle, {250, -130});
       const std::vector<double> q = sortedQualities(rankContour(moved));
       ASSERT_EQ(q.size(), base.size()) << c.name << " rotated " << angle;
-      for (size_t i = 0; i < q.size(); ++i) EXPECT_NEAR(q[i], base[i], 1e-6 * (1 + base[i])) << c.name;
+      // Relative: grips with a contact almost on a region end have S3 near lambda / 0.001 mm.
+      for (size_t i = 0; i < q.size(); ++i) EXPECT_NEAR(q[i], base[i], 1e-5 * (1 + base[i])) << c.name;
     }
   }
 }

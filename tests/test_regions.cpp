@@ -17,7 +17,7 @@ TEST(Regions, RectangleGivesOneStraightRegionPerSide) {
   const auto regions = extractRegions(c);
   ASSERT_EQ(regions.size(), 4u);
   for (const Region& r : regions) {
-    EXPECT_NEAR(r.curvature, 0, 1e-9);
+    EXPECT_NEAR(r.curvature, 0, 0.01);  // flat, to the blur of the corners
     // The straight part runs into the corners (to within a sample).
     const bool long_side = std::abs(r.inward_normal.y()) > 0.5;
     EXPECT_NEAR(r.length_mm(), long_side ? 100.0 : 50.0, 1.5);

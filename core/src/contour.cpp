@@ -216,13 +216,30 @@ std::vector<ContourSample> sampleContour(const Contour& c, double spacing_mm,
     s[k].p_mm = a + t * (b - a);
     s[k].arc_mm = arc;
   }
-  // Tangents from chords a quarter window wide (robust to pixel staircases), curvature as the
-  // signed turning between the tangents half a window before and after.
+  // Tangents from chords a quarter window wide on the contour smoothed with a Gaussian of a
+  // quarter window (pixel staircases and vision noise are below that scale); curvature as the
+  // signed turning between the tangents half a window before and after. Positions stay raw.
   const auto wrap = [n](long i) { return static_cast<size_t>(((i % static_cast<long>(n)) + static_cast<long>(n)) % static_cast<long>(n)); };
   const long t = std::max(1L, std::lround(curvature_window_mm / 4.0 / step));
   const long m = std::max(1L, std::lround(curvature_window_mm / 2.0 / step));
+  const double sigma = curvature_window_mm / 4.0 / step;  // in samples
+  const long reach = std::min(static_cast<long>(n / 2), static_cast<long>(std::ceil(3 * sigma)));
+  std::vector<double> kernel(static_cast<size_t>(reach) + 1);
+  double total = 0;
+  for (long j = 0; j <= reach; ++j) {
+    kernel[static_cast<size_t>(j)] = std::exp(-0.5 * j * j / (sigma * sigma));
+    total += j == 0 ? kernel[0] : 2 * kernel[static_cast<size_t>(j)];
+  }
+  std::vector<Vec2> smooth(n, Vec2::Zero());
   for (size_t k = 0; k < n; ++k) {
-    const Vec2 d = s[wrap(static_cast<long>(k) + t)].p_mm - s[wrap(static_cast<long>(k) - t)].p_mm;
+    Vec2 acc = kernel[0] * s[k].p_mm;
+    for (long j = 1; j <= reach; ++j)
+      acc += kernel[static_cast<size_t>(j)] *
+             (s[wrap(static_cast<long>(k) + j)].p_mm + s[wrap(static_cast<long>(k) - j)].p_mm);
+    smooth[k] = acc / total;
+  }
+  for (size_t k = 0; k < n; ++k) {
+    const Vec2 d = smooth[wrap(static_cast<long>(k) + t)] - smooth[wrap(static_cast<long>(k) - t)];
     s[k].tangent = d.norm() > 0 ? Vec2(d.normalized()) : Vec2(1, 0);
   }
   for (size_t k = 0; k < n; ++k) {

@@ -12,7 +12,7 @@ namespace gripsim {
 struct RegionParams {
   double sample_spacing_mm = 1.0;      // contour resampling step
   double curvature_window_mm = 10.0;   // local curvature = turning over this arc length
-  double max_curvature_rate = 0.02;    // rad per mm: a faster change of curvature breaks a run
+  double max_curvature_rate = 0.04;    // rad per mm: a faster change of curvature breaks a run
   double max_turning_rad = 0.35;       // accumulated turning of one region (about 20 deg)
   double max_abs_curvature = 0.6;      // rad per window: sharper points never join a region
   double min_region_mm = 6.0;          // shortest usable region (finger contact zone)

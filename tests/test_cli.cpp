@@ -1,0 +1,152 @@
+// End-to-end checks of the gripsim command line: the DESIGN 6 contract as scripts see it.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <sys/wait.h>
+
+#include "gripsim/io/shape_source.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct CliResult {
+  int code = -1;
+  std::string out, err;
+};
+
+// Runs build/gripsim with arguments (shell-quoted by the caller), capturing both streams.
+CliResult runGripsim(const std::string& args) {
+  const fs::path dir = fs::temp_directory_path() / ("gripsim_cli_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string out = (dir / "out").string(), err = (dir / "err").string();
+  const std::string cmd = std::string(GRIPSIM_EXE) + " " + args + " >" + out + " 2>" + err + " </dev/null";
+  const int status = std::system(cmd.c_str());
+  CliResult r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  auto slurp = [](const std::string& p) {
+    std::ifstream f(p);
+    std::stringstream s;
+    s << f.rdbuf();
+    return s.str();
+  };
+  r.out = slurp(out);
+  r.err = slurp(err);
+  return r;
+}
+
+
+fs::path tempDir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("gripsim_cli_" + std::to_string(::getpid())) / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+void expectBadInput(const std::string& args, const std::string& source) {
+  const CliResult r = runGripsim(args);
+  EXPECT_EQ(r.code, 2) << args << "\n" << r.err;
+  EXPECT_EQ(r.err.find("gripsim: error: " + source), 0u) << args << ": " << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "one line: " << r.err;
+}
+
+}  // namespace
+
+TEST(Cli, ShapesListsEveryBuiltinNameFirst) {
+  const CliResult r = runGripsim("shapes");
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::istringstream lines(r.out);
+  std::string line;
+  std::vector<std::string> names;
+  while (std::getline(lines, line)) names.push_back(line.substr(0, line.find(' ')));
+  EXPECT_EQ(names, gripsim::io::builtinShapeNames());
+  for (const char* required : {"duck", "bridge", "ghost", "rabbit", "spoon", "star", "nut", "calliper",
+                               "shazia", "disk", "square", "triangle", "brick", "lshape"})
+    EXPECT_NE(std::find(names.begin(), names.end(), required), names.end()) << required;
+}
+
+TEST(Cli, RankWritesTheContractFiles) {
+  const fs::path dir = tempDir("rank_duck");
+  const CliResult r = runGripsim("rank duck --out " + dir.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("Rank  Config"), std::string::npos);
+  std::ifstream configs(dir / "configurations.csv");
+  std::string header;
+  std::getline(configs, header);
+  EXPECT_EQ(header.rfind("config_id,rank,grasp_id,two_finger,thumb,quality,c1,c2,c3,c4,c5,c6,s1,s2,s3,s4,g1,g2", 0), 0u)
+      << header;
+  std::string first;
+  std::getline(configs, first);
+  EXPECT_EQ(first.substr(first.find(',') + 1, 2), "1,");  // rank 1 first
+  std::ifstream grasps(dir / "grasps.csv");
+  std::getline(grasps, header);
+  EXPECT_EQ(header.rfind("grasp_id,rank,two_finger,quality,s1,s2,s3,s4,g1,g2", 0), 0u) << header;
+  std::ifstream summary(dir / "summary.json");
+  std::stringstream s;
+  s << summary.rdbuf();
+  for (const char* key : {"\"shape\"", "\"vertices\"", "\"area_mm2\"", "\"centroid_mm\"", "\"regions\"",
+                          "\"grasps\"", "\"configurations\"", "\"parameters\"", "\"best\""})
+    EXPECT_NE(s.str().find(key), std::string::npos) << key;
+}
+
+TEST(Cli, EveryBuiltinShapeRanks) {
+  for (const std::string& name : gripsim::io::builtinShapeNames()) {
+    const CliResult r = runGripsim("rank " + name + " --top 1 --table 0");
+    EXPECT_EQ(r.code, 0) << name << ": " << r.err;
+    EXPECT_NE(r.out.find("Rank  Config"), std::string::npos) << name << " has no grip:\n" << r.out;
+  }
+}
+
+TEST(Cli, EveryMpeg7SilhouetteRanksOrSaysNoGripExists) {
+  int ranked = 0, total = 0;
+  for (const auto& e : fs::directory_iterator(fs::path(GRIPSIM_TEST_DATA) / "mpeg7")) {
+    if (e.path().extension() != ".png") continue;
+    ++total;
+    const CliResult r = runGripsim("rank " + e.path().string() + " --size-mm 150 --top 1 --table 0");
+    ASSERT_EQ(r.code, 0) << e.path() << ": " << r.err;
+    const bool has = r.out.find("Rank  Config") != std::string::npos;
+    const bool none = r.out.find("no feasible configuration") != std::string::npos;
+    EXPECT_TRUE(has || none) << e.path() << "\n" << r.out;
+    ranked += has;
+  }
+  EXPECT_EQ(total, 32);
+  EXPECT_GE(ranked, 28) << "most real silhouettes have grips";
+}
+
+TEST(Cli, BadInputIsOneLineAndExitCodeTwo) {
+  const fs::path dir = tempDir("bad");
+  auto write = [&](const std::string& name, const std::string& text) {
+    std::ofstream(dir / name) << text;
+    return (dir / name).string();
+  };
+  expectBadInput("rank " + (dir / "missing.txt").string(), (dir / "missing.txt").string());
+  expectBadInput("rank " + write("empty.txt", ""), (dir / "empty.txt").string());
+  expectBadInput("rank " + write("two.txt", "0 0\n1 1\n"), (dir / "two.txt").string());
+  expectBadInput("rank " + write("word.txt", "0 0\n10 zero\n10 10\n"), (dir / "word.txt").string());
+  expectBadInput("rank " + write("bowtie.txt", "0 0\n10 10\n10 0\n0 10\n"), (dir / "bowtie.txt").string());
+  expectBadInput("rank " + write("nan.txt", "0 0\n10 nan\n10 10\n"), (dir / "nan.txt").string());
+  expectBadInput("rank " + dir.string(), dir.string());
+  expectBadInput("rank " + write("junk.png", "not a png at all"), (dir / "junk.png").string());
+  expectBadInput("rank duck --mu -1", "parameters");
+  expectBadInput("rank duck --weight 0", "parameters");
+  expectBadInput("rank", "command line");
+  expectBadInput("rank duck --no-such-option", "command line");
+  expectBadInput("frobnicate", "command line");
+  // An image needs a scale.
+  const std::string png = (fs::path(GRIPSIM_TEST_DATA) / "mpeg7" / "apple-1.png").string();
+  expectBadInput("rank " + png, png);
+  // An unwritable output directory is named.
+  expectBadInput("rank duck --out /proc/gripsim_nope", "/proc/gripsim_nope");
+}
+
+TEST(Cli, HelpAndVersionExitZero) {
+  for (const char* a : {"--help", "rank --help", "shapes --help", "--version"}) {
+    const CliResult r = runGripsim(a);
+    EXPECT_EQ(r.code, 0) << a;
+    EXPECT_FALSE(r.out.empty()) << a;
+  }
+}

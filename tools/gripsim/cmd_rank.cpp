@@ -1,0 +1,36 @@
+// gripsim rank: the selection pipeline on one shape (thesis chapters 2 and 4).
+#include <iostream>
+
+#include "commands.hpp"
+#include "options.hpp"
+#include "output.hpp"
+
+namespace gripsim::cli {
+
+void addRankCommand(CLI::App& app) {
+  struct Args {
+    ShapeOptions shape;
+    std::string out_dir;
+    int top = 10;
+    int table = 15;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand("rank", "Rank every feasible Barrett configuration of a shape");
+  addShapeOptions(*cmd, args->shape);
+  cmd->add_option("--out", args->out_dir, "write configurations.csv, grasps.csv and summary.json here");
+  cmd->add_option("--top", args->top, "rows of the rank and grasp tables")->capture_default_str()
+      ->check(CLI::Range(0, 1000000));
+  cmd->add_option("--table", args->table, "configurations in the criterion table (by id)")
+      ->capture_default_str()->check(CLI::Range(0, 1000000));
+  cmd->callback([args] {
+    const Ranking r = loadAndRank(args->shape);
+    if (!args->out_dir.empty()) {
+      writeFileAtomic(args->out_dir + "/configurations.csv", configurationsCsv(r));
+      writeFileAtomic(args->out_dir + "/grasps.csv", graspsCsv(r));
+      writeFileAtomic(args->out_dir + "/summary.json", summaryJson(r));
+    }
+    printRankTables(std::cout, r, args->top, args->table);
+  });
+}
+
+}  // namespace gripsim::cli

@@ -1,0 +1,230 @@
+#include "output.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "gripsim/error.hpp"
+
+namespace gripsim::cli {
+namespace {
+
+constexpr double kDeg = 180.0 / kPi;
+
+// Fixed six decimals: enough for mm and criteria, stable across runs; NaN stays empty.
+std::string num(double v) {
+  if (std::isnan(v)) return "";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.6f", v);
+  return buf;
+}
+
+const char* kFingers[3] = {"f1", "f2", "thumb"};
+
+}  // namespace
+
+void writeFileAtomic(const std::string& path, const std::string& content) {
+  namespace fs = std::filesystem;
+  const fs::path target(path);
+  std::error_code ec;
+  if (target.has_parent_path()) fs::create_directories(target.parent_path(), ec);
+  if (ec) throw InputError(target.parent_path().string(), "cannot create the directory: " + ec.message());
+  const fs::path tmp = target.string() + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw InputError(path, "cannot write the file");
+    out << content;
+    out.flush();
+    if (!out) {
+      fs::remove(tmp, ec);
+      throw InputError(path, "writing failed (disk full?)");
+    }
+  }
+  fs::rename(tmp, target, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    throw InputError(path, "cannot replace the file: " + ec.message());
+  }
+}
+
+std::string configurationsCsv(const Ranking& r) {
+  std::ostringstream o;
+  o << "config_id,rank,grasp_id,two_finger,thumb,quality";
+  for (int c = 0; c < kNumCriteria; ++c) o << "," << criterionName(c);
+  o << ",grasp_rank,grasp_quality";
+  for (const char* f : kFingers) o << ",region_" << f;
+  for (const char* f : kFingers) o << ",contact_" << f << "_x_mm,contact_" << f << "_y_mm";
+  for (const char* f : kFingers) o << ",force_" << f << "_deg";
+  for (const char* f : kFingers) o << ",deviation_" << f << "_deg";
+  for (const char* f : kFingers) o << ",extension_" << f << "_mm";
+  o << ",spread_deg,palm_x_mm,palm_y_mm,palm_yaw_deg,focus_x_mm,focus_y_mm,real_focus_x_mm,real_focus_y_mm\n";
+  for (int id : r.config_order) {
+    const RankedConfiguration& rc = r.configs[id];
+    const Configuration& c = rc.config;
+    const RankedGrasp& g = r.grasps[c.grasp_id];
+    o << c.id << "," << rc.rank << "," << c.grasp_id << "," << (c.two_finger ? 1 : 0) << "," << c.thumb
+      << "," << num(rc.quality);
+    for (double v : rc.criteria) o << "," << num(v);
+    o << "," << g.rank << "," << num(g.quality);
+    for (int f = 0; f < 3; ++f) o << "," << c.regions[f];
+    for (int f = 0; f < 3; ++f) o << "," << num(c.contacts_mm[f].x()) << "," << num(c.contacts_mm[f].y());
+    for (int f = 0; f < 3; ++f) o << "," << num(std::atan2(c.forces[f].y(), c.forces[f].x()) * kDeg);
+    for (int f = 0; f < 3; ++f) o << "," << num(c.deviation_rad[f] * kDeg);
+    for (int f = 0; f < 3; ++f) o << "," << num(c.extension_mm[f]);
+    o << "," << num(c.spread_rad * kDeg) << "," << num(c.palm.centre_mm.x()) << "," << num(c.palm.centre_mm.y())
+      << "," << num(c.palm.yaw_rad * kDeg) << "," << num(g.grasp.focus_mm.x()) << ","
+      << num(g.grasp.focus_mm.y()) << "," << num(c.real_focus_mm.x()) << "," << num(c.real_focus_mm.y()) << "\n";
+  }
+  return o.str();
+}
+
+std::string graspsCsv(const Ranking& r) {
+  std::ostringstream o;
+  o << "grasp_id,rank,two_finger,quality,s1,s2,s3,s4,g1,g2,region_1,region_2,region_3";
+  for (int i = 1; i <= 3; ++i) o << ",contact_" << i << "_x_mm,contact_" << i << "_y_mm";
+  o << ",focus_x_mm,focus_y_mm,config_ids,config_ranks\n";
+  for (int id : r.grasp_order) {
+    const RankedGrasp& g = r.grasps[id];
+    o << g.grasp.id << "," << g.rank << "," << (g.grasp.two_finger ? 1 : 0) << "," << num(g.quality);
+    for (int c : {S1, S2, S3, S4, G1, G2}) o << "," << num(g.criteria[c]);
+    for (int i = 0; i < 3; ++i) o << "," << g.grasp.regions[i];
+    for (int i = 0; i < 3; ++i) o << "," << num(g.grasp.contacts_mm[i].x()) << "," << num(g.grasp.contacts_mm[i].y());
+    o << "," << num(g.grasp.focus_mm.x()) << "," << num(g.grasp.focus_mm.y()) << ",";
+    // Lists inside one field, space-separated, best configuration first.
+    for (size_t k = 0; k < g.config_ids.size(); ++k) o << (k ? " " : "") << g.config_ids[k];
+    o << ",";
+    for (size_t k = 0; k < g.config_ids.size(); ++k) o << (k ? " " : "") << r.configs[g.config_ids[k]].rank;
+    o << "\n";
+  }
+  return o.str();
+}
+
+std::string summaryJson(const Ranking& r) {
+  using nlohmann::json;
+  const Contour& c = r.contour;
+  const SelectionParams& p = r.params;
+  json j;
+  j["shape"] = c.name;
+  j["vertices"] = c.vertices.size();
+  j["area_mm2"] = c.area_mm2;
+  j["perimeter_mm"] = c.perimeter_mm;
+  j["centroid_mm"] = {c.centroid_mm.x(), c.centroid_mm.y()};
+  j["major_axis_deg"] = c.major_axis_rad * kDeg;
+  j["semi_axes_mm"] = {c.semi_major_mm, c.semi_minor_mm};
+  const GraspCounts& gc = r.grasp_counts;
+  const ConfigurationCounts& cc = r.config_counts;
+  j["counts"] = {{"regions", r.regions.size()},
+                 {"triplets_tried", gc.triplets_tried},
+                 {"triplets_not_spanning", gc.not_spanning},
+                 {"triplets_cones_disjoint", gc.cones_disjoint},
+                 {"triplets_contact_off_region", gc.contact_off_region},
+                 {"pairs_tried", gc.pairs_tried},
+                 {"grasps", r.grasps.size()},
+                 {"three_finger_grasps", gc.three_finger},
+                 {"two_finger_grasps", gc.two_finger},
+                 {"configurations", r.configs.size()},
+                 {"configuration_attempts", cc.attempted},
+                 {"dropped_spread_over_limit", cc.spread_too_wide},
+                 {"dropped_contact_behind_finger", cc.contact_behind},
+                 {"dropped_out_of_reach", cc.out_of_reach},
+                 {"dropped_contacts_same_side", cc.same_side},
+                 {"dropped_parallel_finger_lines", cc.parallel}};
+  j["parameters"] = {{"mu", p.criteria.mu},
+                     {"pos_error_mm", p.criteria.pos_error_mm},
+                     {"weight", p.criteria.weight},
+                     {"eta_mm", p.criteria.eta_mm},
+                     {"s1_text_two_finger", p.criteria.s1_text_two_finger},
+                     {"generation_mu", p.grasps.generation_mu},
+                     {"finger_gap_mm", p.grasps.finger_gap_mm},
+                     {"sample_spacing_mm", p.regions.sample_spacing_mm},
+                     {"curvature_window_mm", p.regions.curvature_window_mm},
+                     {"max_curvature_rate", p.regions.max_curvature_rate},
+                     {"max_turning_deg", p.regions.max_turning_rad * kDeg},
+                     {"max_abs_curvature", p.regions.max_abs_curvature},
+                     {"min_region_mm", p.regions.min_region_mm},
+                     {"fit_tolerance_mm", p.regions.fit_tolerance_mm},
+                     {"max_spread_deg", p.configurations.max_spread_rad * kDeg},
+                     {"search_samples", p.configurations.search_samples},
+                     {"search_refinements", p.configurations.search_refinements}};
+  if (r.configs.empty()) {
+    j["best"] = nullptr;
+  } else {
+    const RankedConfiguration& b = r.best();
+    json crit;
+    for (int k = 0; k < kNumCriteria; ++k) crit[criterionName(k)] = b.criteria[k];
+    j["best"] = {{"config_id", b.config.id},
+                 {"grasp_id", b.config.grasp_id},
+                 {"two_finger", b.config.two_finger},
+                 {"quality", b.quality},
+                 {"criteria", crit},
+                 {"palm_mm", {b.config.palm.centre_mm.x(), b.config.palm.centre_mm.y()}},
+                 {"palm_yaw_deg", b.config.palm.yaw_rad * kDeg},
+                 {"spread_deg", b.config.spread_rad * kDeg},
+                 {"extension_mm", b.config.extension_mm}};
+  }
+  return j.dump(2) + "\n";
+}
+
+void printRankTables(std::ostream& out, const Ranking& r, int top, int table_rows) {
+  char line[512];
+  const auto& gc = r.grasp_counts;
+  const auto& cc = r.config_counts;
+  std::snprintf(line, sizeof line,
+                "%s: %zu vertices, area %.0f mm2, %zu regions, %zu grasps (%ld two-finger) from %ld "
+                "triplets, %zu configurations\n",
+                r.contour.name.c_str(), r.contour.vertices.size(), r.contour.area_mm2, r.regions.size(),
+                r.grasps.size(), gc.two_finger, gc.triplets_tried, r.configs.size());
+  out << line;
+  const long dropped = cc.attempted - cc.produced;
+  if (dropped > 0) {
+    std::snprintf(line, sizeof line,
+                  "dropped %ld of %ld (grasp, thumb) placements: %ld spread over 90 deg, %ld contact "
+                  "behind a finger, %ld out of reach, %ld contacts on one side, %ld parallel lines\n",
+                  dropped, cc.attempted, cc.spread_too_wide, cc.contact_behind, cc.out_of_reach, cc.same_side,
+                  cc.parallel);
+    out << line;
+  }
+  if (r.configs.empty()) {
+    out << "no feasible configuration: the Barrett hand cannot grasp this outline with these parameters\n";
+    return;
+  }
+  out << "\nRank  Config   Value\n";
+  for (int k = 0; k < std::min<int>(top, static_cast<int>(r.config_order.size())); ++k) {
+    const RankedConfiguration& c = r.configs[r.config_order[k]];
+    std::snprintf(line, sizeof line, "%4d  %6d  %6.3f\n", c.rank, c.config.id, c.quality);
+    out << line;
+  }
+  out << "\n  Cf   Rk 2F Th";
+  for (int c = 0; c < kNumCriteria; ++c) {
+    std::snprintf(line, sizeof line, " %6s", criterionName(c));
+    out << line;
+  }
+  out << "\n";
+  for (int id = 0; id < std::min<int>(table_rows, static_cast<int>(r.configs.size())); ++id) {
+    const RankedConfiguration& c = r.configs[id];
+    std::snprintf(line, sizeof line, "%4d %4d %2s %2d", id, c.rank, c.config.two_finger ? "x" : "", c.config.thumb);
+    out << line;
+    for (double v : c.criteria) {
+      std::snprintf(line, sizeof line, " %6.2f", v);
+      out << line;
+    }
+    out << "\n";
+  }
+  out << "\n  Gr   Value   Cf1 ( Rk)  Cf2 ( Rk)  Cf3 ( Rk)\n";
+  for (int k = 0; k < std::min<int>(top, static_cast<int>(r.grasp_order.size())); ++k) {
+    const RankedGrasp& g = r.grasps[r.grasp_order[k]];
+    std::snprintf(line, sizeof line, "%4d  %6.3f", g.rank, g.quality);
+    out << line;
+    for (int id : g.config_ids) {
+      std::snprintf(line, sizeof line, "  %3d (%3d)", id, r.configs[id].rank);
+      out << line;
+    }
+    out << "\n";
+  }
+}
+
+}  // namespace gripsim::cli

@@ -1,0 +1,24 @@
+// The rank command's outputs: the thesis-style tables on stdout and the files of DESIGN 6
+// (configurations.csv, grasps.csv, summary.json).
+#pragma once
+
+#include <ostream>
+#include <string>
+
+#include "gripsim/ranking.hpp"
+
+namespace gripsim::cli {
+
+// Writes `content` to `path` through a temporary file and a rename, so that a killed run never
+// leaves a truncated file. Throws InputError(path, ...) when the file cannot be written.
+void writeFileAtomic(const std::string& path, const std::string& content);
+
+std::string configurationsCsv(const Ranking& r);
+std::string graspsCsv(const Ranking& r);
+std::string summaryJson(const Ranking& r);
+
+// Thesis 5.1 and 5.2: the top configurations, the per-configuration criterion table and the
+// grasp table with the configurations each grasp produced.
+void printRankTables(std::ostream& out, const Ranking& r, int top, int table_rows);
+
+}  // namespace gripsim::cli
