@@ -76,6 +76,8 @@ constexpr double kLostContactS = 0.1;        // or no finger touching it this lo
 constexpr double kMaxSpeedMps = 20, kMaxSpinRadps = 500;  // beyond: the state has exploded
 constexpr double kRatchetBacklashRad = 0.002;
 constexpr int kIdleSolverIterations = 5;
+constexpr double kMinLeverMm = 10;           // a pad almost level with its knuckle
+constexpr double kMinThumbShare = 0.25;      // the thumb closes even at a 90 deg spread
 constexpr double kGuideOvershootRad = 0.15;  // paced closing runs this far past the plan
 constexpr double kMinPadHeightMm = 15;      // the deepest pad's middle above the table
 constexpr double kTopClearanceMm = 8;        // knuckles stay this far above the object's top
@@ -220,8 +222,25 @@ private:
   bool ratchet_ = false;
   double close_start_s_ = 0;
   void startGuides(const std::array<double, 3>& planned_rad, double velocity_radps);
+  std::array<double, 3> closingTorques(const std::array<double, 3>& planned_rad) const;
   void advanceGuides(double closing_s);
 };
+
+// Torques whose pad forces balance in the plan (thesis 2.3's force directions): F1 and F2 push
+// equally at the spread angle to the thumb line, so the thumb must push 2 cos(spread) times
+// as hard; each force is its torque over the pad's depth below the knuckle (the lever of a
+// horizontal push). At spread 0 this is thumb_torque = 2 finger_torque (toolchain.md);
+// unbalanced torques shove a light object across the table before the ratchets engage.
+std::array<double, 3> TrialRun::closingTorques(const std::array<double, 3>& planned_rad) const {
+  std::array<double, 3> lever_mm{};
+  for (int f = 0; f < 3; ++f) lever_mm[f] = std::max(kMinLeverMm, padDepthMm(geometry_, planned_rad[f]));
+  const double ref_mm = std::max(lever_mm[0], lever_mm[1]);
+  const double f1_f2_n = physics_.finger_torque_nm / (ref_mm * kMmToM);  // each of F1, F2
+  const double thumb_ratio = physics_.thumb_torque_nm / (2 * physics_.finger_torque_nm);
+  const double thumb_n = f1_f2_n * 2 * std::cos(config_.spread_rad) * thumb_ratio;
+  return {f1_f2_n * lever_mm[0] * kMmToM, f1_f2_n * lever_mm[1] * kMmToM,
+          std::max(kMinThumbShare * physics_.finger_torque_nm, thumb_n * lever_mm[2] * kMmToM)};
+}
 
 void TrialRun::startGuides(const std::array<double, 3>& planned_rad, double velocity_radps) {
   const char* names[3] = {"f1_proximal", "f2_proximal", "f3_proximal"};
@@ -447,8 +466,7 @@ TrialResult TrialRun::run() {
   scene_->setSolverIterations(physics_.solver_iterations);
   close_start_s_ = scene_->timeS();
   startGuides(planned_rad, physics_.close_velocity_radps);
-  hand_->closeFingers(physics_.close_velocity_radps,
-                      {physics_.finger_torque_nm, physics_.finger_torque_nm, physics_.thumb_torque_nm});
+  hand_->closeFingers(physics_.close_velocity_radps, closingTorques(planned_rad));
   {
     // Stalled: every proximal angle has moved less than kStallRad over the last kStallS
     // (joint velocities chatter at contact; the angles settle).

@@ -25,8 +25,11 @@ struct PhysicsSettings {
   double hold_s = 0.5;
   double shake_accel_mps2 = 5.0;       // peak acceleration of the shake after the hold
   double shake_frequency_hz = 3.0;     // one cosine cycle along x, then one along y
-  double finger_torque_nm = 1.0;       // F1, F2 proximal motor torque (capped by the URDF effort)
-  double thumb_torque_nm = 2.0;        // F3: about twice F1/F2 (toolchain.md: tripods need it)
+  // Proximal motor torques (capped by the URDF effort). F1/F2 get finger_torque_nm (the one
+  // with the longer lever exactly); the thumb gets thumb_torque_nm at spread 0, scaled by
+  // cos(spread) and the levers so that the planned pad forces balance (trial.cpp).
+  double finger_torque_nm = 1.0;
+  double thumb_torque_nm = 2.0;        // twice F1/F2 at spread 0 (toolchain.md)
   double close_velocity_radps = 2.5;   // proximal closing speed before contact (BH8: about 1 s to close)
   std::string hand_urdf;               // empty: models/barrett/barrett.urdf of this build
   std::string validate() const;        // empty when valid
