@@ -42,6 +42,11 @@ if(NOT GRIPSIM_CORE_ONLY)
   gripsim_test(test_campaign_file gripsim_sim)
   gripsim_test(test_campaign_store gripsim_sim SQLite::SQLite3)
   gripsim_test(test_campaign_runner gripsim_sim)
+  add_dependencies(test_campaign_runner gripsim)  # the end-to-end tests run the command
+  find_package(MPI COMPONENTS CXX QUIET)
+  if(MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE)  # gripsim has --mpi: test it with two local ranks
+    target_compile_definitions(test_campaign_runner PRIVATE GRIPSIM_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  endif()
 endif()
 
 # Physics trials (issue 4): the extruded object, the scene, the friction law, whole trials.

@@ -52,7 +52,7 @@ seed: 42
 shapes: [disk, square]
 configurations: {top: 3, sample: 2}
 selection: {mu: 0.5, pos_error_mm: 3, weight: 2}
-physics: {object_height_mm: 40, solver_iterations: 30, hold_s: 0.25}
+physics: {object_height_mm: 40, solver_iterations: 30, hold_s: 0.25, thumb_torque_nm: 2.5}
 conditions:
   mu: [0.3, 0.6]
   weight: [0.5, 1, 2]
@@ -73,6 +73,7 @@ conditions:
   EXPECT_DOUBLE_EQ(c.physics.object_height_mm, 40);
   EXPECT_EQ(c.physics.solver_iterations, 30);
   EXPECT_DOUBLE_EQ(c.physics.hold_s, 0.25);
+  EXPECT_DOUBLE_EQ(c.physics.thumb_torque_nm, 2.5);
   EXPECT_EQ(c.repeats, 2);
   // Grid order: mu outermost, then weight.
   ASSERT_EQ(c.conditions.size(), 6u);

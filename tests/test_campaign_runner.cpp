@@ -1,13 +1,15 @@
 // The campaign runner with a fake trial function: results independent of the thread count
 // and of sharding, clean stop and resume, SIGKILL part-way then resume, error handling;
-// and one end-to-end run of the real command when the physics trial works.
+// and end-to-end runs of the real command (jobs, shards, merge, bad input, SIGINT, MPI).
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdlib>
+#include <fstream>
 #include <sstream>
 
 #include "campaign_fakes.hpp"
@@ -193,4 +195,160 @@ TEST(CampaignRunner, OtherExceptionsAreStoredAsErrorTrials) {
   std::ostringstream summary;
   printSummary(summary, s, db);
   EXPECT_NE(summary.str().find("240 run now"), std::string::npos) << summary.str();
+}
+
+// ---- The real command and physics, on a tiny campaign ----
+
+namespace {
+
+int run(const std::string& cmd) {
+  const int rc = std::system(cmd.c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+}  // namespace
+
+// --jobs 1, --jobs 2 and three merged shards export byte-identical CSV.
+TEST(CampaignCommand, RealTrialsAreIndependentOfJobsAndShards) {
+  const std::string exe = GRIPSIM_EXE;
+  if (exe.empty()) GTEST_SKIP() << "gripsim executable not built";
+  const auto dir = tempPath("e2e");
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string yaml = (dir / "tiny.yaml").string();
+  std::ofstream(yaml) << "shapes: [disk, square]\nconfigurations: {top: 2}\nseed: 5\n"
+                         "conditions: {mu: [0.4, 0.9], pos_error_mm: 1}\nphysics: {hold_s: 0.2}\n";
+  auto db = [&](const std::string& n) { return (dir / (n + ".db")).string(); };
+  auto exportOf = [&](const std::string& n) {
+    const std::string csv = (dir / (n + ".csv")).string();
+    EXPECT_EQ(run(exe + " export " + db(n) + " --csv " + csv), 0);
+    return slurp(csv);
+  };
+  const std::string quiet = " -q 2>" + (dir / "stderr.txt").string();
+  ASSERT_EQ(run(exe + " campaign " + yaml + " --jobs 1 --db " + db("j1") + quiet), 0) << slurp((dir / "stderr.txt").string());
+  ASSERT_EQ(run(exe + " campaign " + yaml + " --jobs 2 --db " + db("j2") + quiet), 0);
+  std::string shards;
+  for (int k = 1; k <= 3; ++k) {
+    const std::string s = "shard" + std::to_string(k);
+    ASSERT_EQ(run(exe + " campaign " + yaml + " --jobs 2 --shard " + std::to_string(k) + "/3 --db " + db(s) + quiet), 0);
+    shards += " " + db(s);
+  }
+  ASSERT_EQ(run(exe + " merge " + db("merged") + shards + " 2>/dev/null"), 0);
+  const std::string one = exportOf("j1");
+  EXPECT_EQ(std::count(one.begin(), one.end(), '\n'), 9);  // header + 2 shapes x 2 configs x 2 mu
+  EXPECT_EQ(one, exportOf("j2"));
+  EXPECT_EQ(one, exportOf("merged"));
+  // Running again resumes: nothing left, same result.
+  ASSERT_EQ(run(exe + " campaign " + yaml + " --db " + db("j1") + quiet), 0);
+  EXPECT_EQ(one, exportOf("j1"));
+  EXPECT_EQ(integrityCheck(db("j1")), "ok");
+}
+
+TEST(CampaignCommand, BadInputIsOneLocatedLineAndExitTwo) {
+  const std::string exe = GRIPSIM_EXE;
+  if (exe.empty()) GTEST_SKIP() << "gripsim executable not built";
+  const auto dir = tempPath("e2e_bad");
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string bad = (dir / "bad.yaml").string(), err = (dir / "err.txt").string();
+  std::ofstream(bad) << "shapes: [disk]\nconditions:\n  mu: lots\n";
+  EXPECT_EQ(run(exe + " campaign " + bad + " 2>" + err), 2);
+  EXPECT_EQ(slurp(err), "gripsim: error: " + bad +
+                            ":3: key 'mu': expected a number, a list of numbers or {uniform|normal|choice: [...]}\n");
+  // A database of another campaign is refused before anything runs.
+  const std::string a = (dir / "a.yaml").string(), b = (dir / "b.yaml").string(), db = (dir / "x.db").string();
+  std::ofstream(a) << "shapes: [square]\nconfigurations: {top: 1}\nphysics: {hold_s: 0.1}\n";
+  std::ofstream(b) << "shapes: [square]\nconfigurations: {top: 1}\nphysics: {hold_s: 0.2}\n";
+  ASSERT_EQ(run(exe + " campaign " + a + " -q --db " + db + " 2>/dev/null"), 0);
+  EXPECT_EQ(run(exe + " campaign " + b + " -q --db " + db + " 2>" + err), 2);
+  EXPECT_NE(slurp(err).find("with a different definition than " + b), std::string::npos) << slurp(err);
+  EXPECT_EQ(run(exe + " export " + (dir / "none.db").string() + " --csv - 2>" + err), 2);
+  EXPECT_EQ(run(exe + " merge " + (dir / "m.db").string() + " " + db + " " + db + " 2>" + err), 2);
+  EXPECT_NE(slurp(err).find("is also in an earlier shard"), std::string::npos) << slurp(err);
+}
+
+// `mpirun -np 2 gripsim campaign FILE --mpi`: one shard per rank, merged by rank 0 into the
+// same database a single process writes.
+TEST(CampaignCommand, MpiTwoRanksGiveTheSingleProcessResult) {
+#ifndef GRIPSIM_MPIEXEC
+  GTEST_SKIP() << "built without OpenMPI";
+#else
+  const std::string exe = GRIPSIM_EXE;
+  if (exe.empty()) GTEST_SKIP() << "gripsim executable not built";
+  const auto dir = tempPath("e2e_mpi");
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string yaml = (dir / "tiny.yaml").string(), single = (dir / "single.db").string(),
+                    mpi = (dir / "mpi.db").string(), err = (dir / "err.txt").string();
+  std::ofstream(yaml) << "shapes: [square, star]\nconfigurations: {top: 2}\nseed: 9\n"
+                         "conditions: {mu: [0.5, 1.0]}\nphysics: {hold_s: 0.2}\n";
+  ASSERT_EQ(run(exe + " campaign " + yaml + " -q --jobs 1 --db " + single + " 2>" + err), 0) << slurp(err);
+  const std::string mpirun = std::string(GRIPSIM_MPIEXEC) +
+                             " --allow-run-as-root --oversubscribe -np 2 --mca btl self,vader "
+                             "--mca btl_vader_single_copy_mechanism none ";
+  ASSERT_EQ(run(mpirun + exe + " campaign " + yaml + " --mpi -q --jobs 1 --db " + mpi + " >" + err + " 2>&1"), 0)
+      << slurp(err);
+  for (const std::string& db : {single, mpi}) EXPECT_EQ(integrityCheck(db), "ok");
+  const auto csvOf = [&](const std::string& db) {
+    std::ostringstream out;
+    exportCsv(db, out);
+    return out.str();
+  };
+  const std::string a = csvOf(single);
+  EXPECT_EQ(std::count(a.begin(), a.end(), '\n'), 9);
+  EXPECT_EQ(a, csvOf(mpi));
+  EXPECT_NE(readStoreMeta(mpi).shard.find("merged from 2"), std::string::npos);
+#endif
+}
+
+// Ctrl-C on the real command: the trials in flight finish, exit 130, and a second run
+// completes the campaign to the uninterrupted result.
+TEST(CampaignCommand, SigintStopsCleanlyAndResumes) {
+  const std::string exe = GRIPSIM_EXE;
+  if (exe.empty()) GTEST_SKIP() << "gripsim executable not built";
+  const auto dir = tempPath("e2e_sigint");
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string yaml = (dir / "c.yaml").string(), db = (dir / "c.db").string(), ref = (dir / "ref.db").string();
+  std::ofstream(yaml) << "shapes: [disk, star]\nconfigurations: {top: 6}\nseed: 3\n"
+                         "conditions: {mu: [0.4, 0.7, 1.0], pos_error_mm: 1}\nphysics: {hold_s: 0.2}\n";
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    const int devnull = ::open("/dev/null", O_WRONLY);
+    dup2(devnull, STDERR_FILENO);
+    execl(exe.c_str(), exe.c_str(), "campaign", yaml.c_str(), "--jobs", "2", "--db", db.c_str(), nullptr);
+    _exit(127);
+  }
+  long seen = 0;
+  for (int i = 0; i < 3000 && seen < 4; ++i) {
+    usleep(10000);
+    try {
+      if (std::filesystem::exists(db)) seen = CampaignStore(db, readStoreMeta(db)).trialCount();
+    } catch (const InputError&) {  // schema not written yet
+    }
+  }
+  ASSERT_EQ(kill(child, SIGINT), 0);
+  int status = 0;
+  waitpid(child, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  const long kept = CampaignStore(db, readStoreMeta(db)).trialCount();
+  EXPECT_GE(kept, 4);
+  EXPECT_LT(kept, 36);
+  EXPECT_EQ(integrityCheck(db), "ok");
+  ASSERT_EQ(run(exe + " campaign " + yaml + " -q --jobs 2 --db " + db + " 2>/dev/null"), 0);
+  ASSERT_EQ(run(exe + " campaign " + yaml + " -q --jobs 2 --db " + ref + " 2>/dev/null"), 0);
+  std::ostringstream a, b;
+  exportCsv(db, a);
+  exportCsv(ref, b);
+  const std::string resumed = a.str(), uninterrupted = b.str();
+  EXPECT_EQ(std::count(resumed.begin(), resumed.end(), '\n'), 37);  // header + 2 shapes x 6 configs x 3 mu
+  EXPECT_EQ(resumed, uninterrupted);
 }

@@ -35,6 +35,16 @@ endif()
 target_sources(gripsim PRIVATE gripsim/cmd_campaign.cpp)
 target_link_libraries(gripsim PRIVATE gripsim_sim)
 target_compile_definitions(gripsim PRIVATE GRIPSIM_VERSION="${PROJECT_VERSION}")
+# `--mpi` (one shard per rank, rank 0 merges) only when OpenMPI is installed.
+find_package(MPI COMPONENTS CXX QUIET)
+if(MPI_CXX_FOUND)
+  target_compile_definitions(gripsim PRIVATE GRIPSIM_WITH_MPI)
+  target_link_libraries(gripsim PRIVATE MPI::MPI_CXX)
+endif()
+if(GRIPSIM_BUILD_BENCH)
+  add_executable(bench_campaign bench/bench_campaign.cpp)
+  target_link_libraries(bench_campaign PRIVATE gripsim_sim)
+endif()
 
 # gripsim simulate (issue 4): one physics trial; whole-trial throughput benchmark.
 target_sources(gripsim PRIVATE gripsim/cmd_simulate.cpp)

@@ -19,6 +19,7 @@ packages=(
   libopencv-core-dev
   libopencv-imgcodecs-dev
   libopencv-imgproc-dev
+  libopenmpi-dev
   libosmesa6-dev
   libqhull-dev
   libsqlite3-dev
@@ -26,6 +27,7 @@ packages=(
   libyaml-cpp-dev
   make
   nlohmann-json3-dev
+  openmpi-bin
   pkg-config
   python3
   python3-matplotlib

@@ -302,7 +302,8 @@ Campaign parseCampaign(const std::string& yaml_text, const std::string& file, co
                 if (k == "physics") {
                   auto& p = c.physics;
                   r.forEach(v, k, {"object_height_mm", "base_mass_kg", "time_step_s", "solver_iterations", "lift_mm",
-                                   "hold_s", "shake_accel_mps2", "hand_urdf"},
+                                   "hold_s", "shake_accel_mps2", "shake_frequency_hz", "finger_torque_nm",
+                                   "thumb_torque_nm", "close_velocity_radps", "hand_urdf"},
                             [&](const std::string& pk, const YAML::Node& kk, const YAML::Node& vv) {
                               if (pk == "hand_urdf") {
                                 c.hand_urdf_as_written = r.text(kk, pk, vv);
@@ -321,6 +322,10 @@ Campaign parseCampaign(const std::string& yaml_text, const std::string& file, co
                               if (pk == "lift_mm") p.lift_mm = x;
                               if (pk == "hold_s") p.hold_s = x;
                               if (pk == "shake_accel_mps2") p.shake_accel_mps2 = x;
+                              if (pk == "shake_frequency_hz") p.shake_frequency_hz = x;
+                              if (pk == "finger_torque_nm") p.finger_torque_nm = x;
+                              if (pk == "thumb_torque_nm") p.thumb_torque_nm = x;
+                              if (pk == "close_velocity_radps") p.close_velocity_radps = x;
                             });
                   const std::string problem = p.validate();
                   if (!problem.empty()) r.fail(key, k, problem);
@@ -445,7 +450,9 @@ std::string Campaign::canonical() const {
   o << "physics object_height_mm=" << n(physics.object_height_mm) << " base_mass_kg=" << n(physics.base_mass_kg)
     << " time_step_s=" << n(physics.time_step_s) << " solver_iterations=" << physics.solver_iterations
     << " lift_mm=" << n(physics.lift_mm) << " hold_s=" << n(physics.hold_s)
-    << " shake_accel_mps2=" << n(physics.shake_accel_mps2) << " hand_urdf=" << hand_urdf_as_written << "\n";
+    << " shake_accel_mps2=" << n(physics.shake_accel_mps2) << " shake_frequency_hz=" << n(physics.shake_frequency_hz)
+    << " finger_torque_nm=" << n(physics.finger_torque_nm) << " thumb_torque_nm=" << n(physics.thumb_torque_nm)
+    << " close_velocity_radps=" << n(physics.close_velocity_radps) << " hand_urdf=" << hand_urdf_as_written << "\n";
   o << "repeats " << repeats << "\n";
   for (std::size_t i = 0; i < conditions.size(); ++i) {
     const auto& cs = conditions[i];
