@@ -78,8 +78,8 @@ TEST(DrawCli, WritesOnePngPerGripAndTheSheets) {
   const fs::path d = scratch("draw");
   ASSERT_EQ(run("draw duck --top 3 --size-px 400 --out " + (d / "fig").string(), d / "out", d / "err"), 0)
       << slurp(d / "err");
-  for (const char* f : {"config_rank01.png", "config_rank02.png", "config_rank03.png", "contact_sheet.png",
-                        "region_space.png"}) {
+  for (const char* f : {"config_rank01.png", "config_rank02.png", "config_rank03.png", "grasp_rank01.png",
+                        "regions.png", "contact_sheet.png", "region_space.png"}) {
     const fs::path p = d / "fig" / f;
     ASSERT_TRUE(fs::is_regular_file(p)) << f;
     // PNG signature.

@@ -95,6 +95,27 @@ TEST(Draw, ContactSheetAndRegionSpaceSizes) {
   EXPECT_TRUE(red);
 }
 
+TEST(Draw, GraspAndRegionFigures) {
+  const Ranking& r = ranking();
+  io::DrawStyle style;
+  style.width_px = 480;
+  style.height_px = 400;
+  io::PixelMap map;
+  const RankedGrasp& best = r.grasps[r.grasp_order.front()];
+  const io::Image g = io::drawGrasp(r, best.grasp.id, style, &map);
+  ASSERT_EQ(g.width, 480);
+  ASSERT_EQ(g.height, 400);
+  // The contact points are drawn as black dots.
+  for (const Vec2& p : best.grasp.contacts_mm) {
+    const Vec2 q = map.toPixel(p);
+    EXPECT_LT(darkest(g, int(std::lround(q.x())), int(std::lround(q.y())), 1), 40) << p.transpose();
+  }
+  const io::Image regions = io::drawRegions(r, style);
+  EXPECT_EQ(regions.width, 480);
+  EXPECT_EQ(regions.height, 400);
+  EXPECT_NE(regions.bgr, g.bgr);
+}
+
 TEST(Draw, UnwritablePathIsAnInputError) {
   const io::Image im = io::drawConfiguration(ranking(), ranking().config_order.front());
   EXPECT_THROW(io::writePng(im, "/nonexistent-dir/x.png"), InputError);

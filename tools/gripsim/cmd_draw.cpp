@@ -1,5 +1,6 @@
-// `gripsim draw`: 2D figures of the top configurations (one PNG per grip, a contact sheet)
-// and the region-space plot of the clustering (thesis figures 4.1-4.3, 5.1, 5.7).
+// `gripsim draw`: 2D figures of the top configurations (one PNG per grip, a contact sheet),
+// of the top grasps, of the grasping regions, and the region-space plot of the clustering
+// (thesis figures 2.1(d), 4.1-4.3, 5.1, 5.7).
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -45,6 +46,17 @@ void run(const DrawOptions& o) {
     io::writePng(io::drawConfiguration(r, ids[i], style), path);
     std::cout << path << "\n";
   }
+  // The best grasps (figures 4.1, 4.2) and the regions alone (figure 2.1(d)).
+  for (int i = 0; i < std::min<int>(o.top, int(r.grasp_order.size())); ++i) {
+    char name[32];
+    std::snprintf(name, sizeof name, "grasp_rank%02d.png", i + 1);
+    const auto path = (dir / name).string();
+    io::writePng(io::drawGrasp(r, r.grasp_order[i], style), path);
+    std::cout << path << "\n";
+  }
+  const auto regions = (dir / "regions.png").string();
+  io::writePng(io::drawRegions(r, style), regions);
+  std::cout << regions << "\n";
   const auto sheet = (dir / "contact_sheet.png").string();
   io::writePng(io::drawContactSheet(r, ids, o.columns, o.size_px / 2 + 80), sheet);
   std::cout << sheet << "\n";

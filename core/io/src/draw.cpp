@@ -23,6 +23,7 @@ namespace {
 const cv::Scalar kWhite(255, 255, 255), kBlack(0, 0, 0), kContour(70, 70, 70);
 const cv::Scalar kRegion(200, 130, 30), kAxes(150, 150, 150), kPalm(140, 140, 140);
 const cv::Scalar kNormal(40, 150, 40), kForce(40, 40, 215), kForceFocus(200, 90, 0);
+const cv::Scalar kCone(150, 210, 150), kTriangle(20, 150, 210);
 const cv::Scalar kRealFocus(0, 0, 190), kColF1(0, 140, 255), kColF2(170, 60, 170), kColThumb(120, 110, 0);
 constexpr int kShift = 4;  // sub-pixel bits of every drawing call
 constexpr double kSub = 1 << kShift;
@@ -95,49 +96,67 @@ std::string fixed(double v, int decimals) {
   return s.str();
 }
 
-// The legend: one row of symbol + label pairs, wrapped to the band's width.
-void drawLegend(cv::Mat& img, const cv::Rect& band, double fs) {
-  struct Item {
-    int kind;  // 0 thick line, 1 arrow, 2 dot, 3 square, 4 cross
-    cv::Scalar colour;
-    std::string label;
-  };
-  const std::vector<Item> items{
-      {0, kRegion, "region"},       {1, kNormal, "normal N"},  {1, kForce, "finger force F"},
-      {2, kForceFocus, "focus C_G"}, {3, kRealFocus, "real focus C_C"}, {4, kBlack, "centroid, axes"},
-      {0, kColF1, "F1"},               {0, kColF2, "F2"},            {0, kColThumb, "thumb T"},
-      {0, kPalm, "palm"}};
+// Legend entries: a symbol and its label.
+struct LegendItem {
+  enum Kind { Line, Arrow, Dot, Square, Cross } kind;
+  cv::Scalar colour;
+  std::string label;
+};
+
+std::vector<LegendItem> configurationLegend() {
+  using K = LegendItem;
+  return {{K::Line, kRegion, "region"},          {K::Arrow, kNormal, "normal N"},
+          {K::Arrow, kForce, "finger force F"},  {K::Dot, kForceFocus, "focus C_G"},
+          {K::Square, kRealFocus, "real focus C_C"}, {K::Cross, kBlack, "centroid C, axes"},
+          {K::Line, kColF1, "F1"},               {K::Line, kColF2, "F2"},
+          {K::Line, kColThumb, "thumb T"},       {K::Line, kPalm, "palm"}};
+}
+
+std::vector<LegendItem> graspLegend(bool two_finger) {
+  using K = LegendItem;
+  return {{K::Line, kRegion, "region"},
+          {K::Arrow, kNormal, "ideal force N"},
+          {K::Line, kCone, "friction cone (criterion mu)"},
+          {K::Line, kTriangle, "grasping triangle"},
+          {K::Dot, kForceFocus, two_finger ? "triangle centre C_T" : "force focus C_G"},
+          {K::Cross, kBlack, "centroid C, axes"}};
+}
+
+// Draws the legend in rows wrapped to the band's width (or only measures it when draw is
+// false); returns the height it takes.
+int drawLegend(cv::Mat& img, const cv::Rect& band, double fs, const std::vector<LegendItem>& items,
+               bool draw = true) {
   const int row_h = int(std::ceil(22 * fs / 0.45));
   const int symbol_w = int(26 * fs / 0.45);
   int x = band.x + 6, y = band.y + row_h / 2 + 2;
+  auto sub = [](cv::Point2d p) { return cv::Point(int(p.x * kSub), int(p.y * kSub)); };
   for (const auto& it : items) {
     const int w = symbol_w + 6 + textSize(it.label, fs).width + 14;
     if (x + w > band.x + band.width && x > band.x + 6) {
       x = band.x + 6;
       y += row_h;
     }
-    const cv::Point2d a(x, y), b(x + symbol_w, y), m(x + symbol_w / 2.0, y);
-    auto sub = [](cv::Point2d p) { return cv::Point(int(p.x * kSub), int(p.y * kSub)); };
-    switch (it.kind) {
-      case 0: cv::line(img, sub(a), sub(b), it.colour, 3, cv::LINE_AA, kShift); break;
-      case 1: cv::arrowedLine(img, sub(a), sub(b), it.colour, 2, cv::LINE_AA, kShift, 0.35); break;
-      case 2: cv::circle(img, sub(m), int(5 * kSub), it.colour, -1, cv::LINE_AA, kShift); break;
-      case 3: square(img, m, 4.5, it.colour, -1); break;
-      default:
-        cv::line(img, sub(m - cv::Point2d(7, 0)), sub(m + cv::Point2d(7, 0)), it.colour, 1, cv::LINE_AA, kShift);
-        cv::line(img, sub(m - cv::Point2d(0, 7)), sub(m + cv::Point2d(0, 7)), it.colour, 1, cv::LINE_AA, kShift);
+    if (draw) {
+      const cv::Point2d a(x, y), b(x + symbol_w, y), m(x + symbol_w / 2.0, y);
+      switch (it.kind) {
+        case LegendItem::Line: cv::line(img, sub(a), sub(b), it.colour, 3, cv::LINE_AA, kShift); break;
+        case LegendItem::Arrow: cv::arrowedLine(img, sub(a), sub(b), it.colour, 2, cv::LINE_AA, kShift, 0.35); break;
+        case LegendItem::Dot: cv::circle(img, sub(m), int(5 * kSub), it.colour, -1, cv::LINE_AA, kShift); break;
+        case LegendItem::Square: square(img, m, 4.5, it.colour, -1); break;
+        case LegendItem::Cross:
+          cv::line(img, sub(m - cv::Point2d(7, 0)), sub(m + cv::Point2d(7, 0)), it.colour, 1, cv::LINE_AA, kShift);
+          cv::line(img, sub(m - cv::Point2d(0, 7)), sub(m + cv::Point2d(0, 7)), it.colour, 1, cv::LINE_AA, kShift);
+      }
+      text(img, it.label, {x + symbol_w + 6, y + textSize("F", fs).height / 2}, fs, kBlack);
     }
-    text(img, it.label, {x + symbol_w + 6, y + textSize("F", fs).height / 2}, fs, kBlack);
     x += w;
   }
+  return y + row_h / 2 + 4 - band.y;
 }
 
-int legendHeight(int width, double fs) {
-  // Rows needed for the items at this width: draw once off-screen would be exact; the
-  // estimate errs on the generous side.
-  const int row_h = int(std::ceil(22 * fs / 0.45));
-  const int rows = width >= 900 ? 1 : width >= 560 ? 2 : width >= 380 ? 3 : 4;
-  return rows * row_h + 6;
+int legendHeight(int width, double fs, const std::vector<LegendItem>& items) {
+  cv::Mat none;
+  return drawLegend(none, {0, 0, width, 0}, fs, items, false);
 }
 
 // A scale bar of a round length, its right end at `right`.
@@ -156,7 +175,6 @@ void scaleBar(cv::Mat& img, const View& v, cv::Point right, double max_px, doubl
   text(img, label, {int((a.x + b.x) / 2 - sz.width / 2.0), int(a.y - 9)}, fs, kBlack);
 }
 
-// The grip itself into `area`.
 // What a grip's figure must show: the contour, the palm centre and the three knuckles.
 std::vector<Vec2> gripExtent(const Ranking& r, const Configuration& cfg) {
   std::vector<Vec2> extent = r.contour.vertices;
@@ -172,9 +190,40 @@ std::vector<Vec2> gripExtent(const Ranking& r, const Configuration& cfg) {
   return extent;
 }
 
+// The object as in figure 2.1(d): contour, numbered regions, centroid C and inertia axes.
+void drawObject(cv::Mat& img, const View& v, const Ranking& r, double fs, int thin) {
+  const Contour& c = r.contour;
+  std::vector<cv::Point> poly;
+  for (const auto& p : c.vertices) poly.push_back(v.sub(p));
+  cv::fillPoly(img, std::vector<std::vector<cv::Point>>{poly}, cv::Scalar(242, 242, 242), cv::LINE_AA, kShift);
+  cv::polylines(img, std::vector<std::vector<cv::Point>>{poly}, true, kContour, thin, cv::LINE_AA, kShift);
+  for (const auto& reg : r.regions) {
+    line(img, v, reg.a_mm, reg.b_mm, kRegion, 4 * thin);
+    const Vec2 mid = 0.5 * (reg.a_mm + reg.b_mm) - (11 * thin / v.scale) * reg.inward_normal;
+    centredText(img, std::to_string(reg.index), v.px(mid), fs * 0.75, kRegion);
+  }
+  // Inertia axes: the equivalent ellipse's semi-axes through the centroid.
+  const Vec2 major = unitFromAngle(c.major_axis_rad), minor = perpLeft(major);
+  line(img, v, c.centroid_mm - c.semi_major_mm * major, c.centroid_mm + c.semi_major_mm * major, kAxes, thin);
+  line(img, v, c.centroid_mm - c.semi_minor_mm * minor, c.centroid_mm + c.semi_minor_mm * minor, kAxes, thin);
+  const double cross_mm = 7 / v.scale;
+  line(img, v, c.centroid_mm - cross_mm * Vec2(1, 0), c.centroid_mm + cross_mm * Vec2(1, 0), kBlack, thin);
+  line(img, v, c.centroid_mm - cross_mm * Vec2(0, 1), c.centroid_mm + cross_mm * Vec2(0, 1), kBlack, thin);
+  const cv::Point2d cp = v.px(c.centroid_mm);
+  text(img, "C", {int(cp.x + 5), int(cp.y - 5)}, fs * 0.9, kBlack);
+}
+
+double arrowLengthMm(const Contour& c, const View& v) {
+  return std::max(0.28 * 0.5 * (c.semi_major_mm + c.semi_minor_mm), 12 / v.scale);
+}
+
+void labelNear(cv::Mat& img, const cv::Point2d& p, const std::string& s, double fs, const cv::Scalar& c) {
+  centredText(img, s, {p.x + 14, p.y - 12}, fs * 0.85, c, 1, true);
+}
+
+// A configuration as in figures 4.3 and 5.1.
 void drawGrip(cv::Mat& img, const Ranking& r, const RankedConfiguration& rc, const cv::Rect& area,
               double fs, const std::vector<Vec2>& extent, View* view_out) {
-  const Contour& c = r.contour;
   const Configuration& cfg = rc.config;
   const Grasp& g = r.grasps[cfg.grasp_id].grasp;
   const BarrettGeometry& hand = r.params.configurations.hand;
@@ -188,24 +237,7 @@ void drawGrip(cv::Mat& img, const Ranking& r, const RankedConfiguration& rc, con
   const View v = fitView(extent, area);
   if (view_out) *view_out = v;
   const int thin = std::max(1, int(std::lround(fs / 0.45)));
-
-  // Object: contour, regions thicker and numbered.
-  std::vector<cv::Point> poly;
-  for (const auto& p : c.vertices) poly.push_back(v.sub(p));
-  cv::fillPoly(img, std::vector<std::vector<cv::Point>>{poly}, cv::Scalar(242, 242, 242), cv::LINE_AA, kShift);
-  cv::polylines(img, std::vector<std::vector<cv::Point>>{poly}, true, kContour, thin, cv::LINE_AA, kShift);
-  for (const auto& reg : r.regions) {
-    line(img, v, reg.a_mm, reg.b_mm, kRegion, 4 * thin);
-    const Vec2 mid = 0.5 * (reg.a_mm + reg.b_mm) - (11 * thin / v.scale) * reg.inward_normal;
-    centredText(img, std::to_string(reg.index), v.px(mid), fs * 0.75, kRegion);
-  }
-  // Centroid and inertia axes (the equivalent ellipse's semi-axes).
-  const Vec2 major = unitFromAngle(c.major_axis_rad), minor = perpLeft(major);
-  line(img, v, c.centroid_mm - c.semi_major_mm * major, c.centroid_mm + c.semi_major_mm * major, kAxes, thin);
-  line(img, v, c.centroid_mm - c.semi_minor_mm * minor, c.centroid_mm + c.semi_minor_mm * minor, kAxes, thin);
-  const double cross_mm = 7 / v.scale;
-  line(img, v, c.centroid_mm - cross_mm * Vec2(1, 0), c.centroid_mm + cross_mm * Vec2(1, 0), kBlack, thin);
-  line(img, v, c.centroid_mm - cross_mm * Vec2(0, 1), c.centroid_mm + cross_mm * Vec2(0, 1), kBlack, thin);
+  drawObject(img, v, r, fs, thin);
 
   // Hand: palm (spread axes, palm centre, thumb knuckle) and finger lines knuckle -> contact.
   line(img, v, base[kF1], base[kF2], kPalm, 2 * thin);
@@ -224,7 +256,7 @@ void drawGrip(cv::Mat& img, const Ranking& r, const RankedConfiguration& rc, con
   }
 
   // Forces: ideal normals N_i and real finger forces F_i from each contact, into the object.
-  const double arrow_mm = std::max(0.28 * 0.5 * (c.semi_major_mm + c.semi_minor_mm), 12 / v.scale);
+  const double arrow_mm = arrowLengthMm(r.contour, v);
   for (int f = 0; f < 3; ++f) {
     arrow(img, v, cfg.contacts_mm[f], cfg.contacts_mm[f] + arrow_mm * cfg.normals[f], kNormal, 2 * thin);
     arrow(img, v, cfg.contacts_mm[f], cfg.contacts_mm[f] + arrow_mm * cfg.forces[f], kForce, 2 * thin);
@@ -233,6 +265,28 @@ void drawGrip(cv::Mat& img, const Ranking& r, const RankedConfiguration& rc, con
   // Foci: the grasp's force focus C_G and the hand's real focus C_C.
   dot(img, v, g.focus_mm, 5.0 * thin, kForceFocus);
   square(img, v.px(cfg.real_focus_mm), 4.5 * thin, kRealFocus, -1);
+}
+
+// A grasp as in figures 4.1 and 4.2.
+void drawGraspFeatures(cv::Mat& img, const Ranking& r, const RankedGrasp& rg, const View& v, double fs) {
+  const Grasp& g = rg.grasp;
+  const int thin = std::max(1, int(std::lround(fs / 0.45)));
+  drawObject(img, v, r, fs, thin);
+  for (int i = 0; i < 3; ++i) line(img, v, g.contacts_mm[i], g.contacts_mm[(i + 1) % 3], kTriangle, thin);
+  const double arrow_mm = arrowLengthMm(r.contour, v);
+  const double half_cone = std::atan(r.params.criteria.mu);
+  for (int i = 0; i < 3; ++i) {
+    for (double side : {-1.0, 1.0})
+      line(img, v, g.contacts_mm[i], g.contacts_mm[i] + 1.6 * arrow_mm * rotate(g.normals[i], side * half_cone),
+           kCone, thin);
+    arrow(img, v, g.contacts_mm[i], g.contacts_mm[i] + arrow_mm * g.normals[i], kNormal, 2 * thin);
+    dot(img, v, g.contacts_mm[i], 4.0 * thin, kBlack);
+    // P_i outside the object, beyond the contact.
+    centredText(img, "P" + std::to_string(i + 1), v.px(g.contacts_mm[i] - (14 * thin / v.scale) * g.normals[i]),
+                fs, kBlack, 1, true);
+  }
+  dot(img, v, g.focus_mm, 5.0 * thin, kForceFocus);
+  labelNear(img, v.px(g.focus_mm), g.two_finger ? "C_T" : "C_G", fs, kForceFocus);
 }
 
 cv::Mat toMat(const Image& im) {
@@ -249,30 +303,45 @@ Image fromMat(const cv::Mat& m) {
   return im;
 }
 
+// The layout every single-grip figure shares: legend band, drawing area, caption band.
+struct Layout {
+  double fs;
+  int margin, caption_y, caption_h;
+  cv::Rect area;
+};
+Layout layout(cv::Mat& img, const std::vector<LegendItem>* legend) {
+  Layout l;
+  l.fs = 0.45 * std::clamp(img.cols / 640.0, 0.75, 2.5);
+  const int legend_h = legend ? legendHeight(img.cols, l.fs, *legend) : 0;
+  l.caption_h = int(46 * l.fs / 0.45);
+  l.margin = int(18 * l.fs / 0.45);
+  if (legend) drawLegend(img, {0, 0, img.cols, legend_h}, l.fs, *legend);
+  l.area = cv::Rect(l.margin, legend_h + l.margin, std::max(10, img.cols - 2 * l.margin),
+                    std::max(10, img.rows - legend_h - l.caption_h - 2 * l.margin));
+  l.caption_y = img.rows - l.caption_h;
+  return l;
+}
+
+// Caption under the grip (rank and overall quality, as under the thesis's figures), scale bar.
+void caption(cv::Mat& img, const Layout& l, const View& v, const std::string& title, const std::string& detail) {
+  text(img, title, {l.margin, l.caption_y + int(l.caption_h * 0.45)}, l.fs * 1.25, kBlack, 2);
+  text(img, detail, {l.margin, l.caption_y + int(l.caption_h * 0.85)}, l.fs * 0.85, kContour);
+  scaleBar(img, v, {img.cols - l.margin, l.caption_y + int(l.caption_h * 0.6)}, 0.3 * img.cols, l.fs);
+}
+
 void drawConfigurationInto(cv::Mat& img, const Ranking& r, int config_id, bool legend,
                            const std::vector<Vec2>& extent, PixelMap* map) {
   const RankedConfiguration& rc = r.configs.at(config_id);
-  const double fs = 0.45 * std::clamp(img.cols / 640.0, 0.75, 2.5);
-  const int legend_h = legend ? legendHeight(img.cols, fs) : 0;
-  const int caption_h = int(46 * fs / 0.45);
-  const int margin = int(18 * fs / 0.45);
-  if (legend) drawLegend(img, {0, 0, img.cols, legend_h}, fs);
-  const cv::Rect area(margin, legend_h + margin, std::max(10, img.cols - 2 * margin),
-                      std::max(10, img.rows - legend_h - caption_h - 2 * margin));
+  const auto items = configurationLegend();
+  const Layout l = layout(img, legend ? &items : nullptr);
   View v;
-  drawGrip(img, r, rc, area, fs, extent, &v);
+  drawGrip(img, r, rc, l.area, l.fs, extent, &v);
   if (map) *map = {v.scale, v.centre_mm, {v.centre_px.x, v.centre_px.y}};
-  // Caption under the grip: rank and overall quality, as under the thesis's figures.
   const Configuration& cfg = rc.config;
-  std::ostringstream cap;
-  cap << "#" << rc.rank << "  Q = " << fixed(rc.quality, 2);
   std::ostringstream sub;
   sub << "config " << cfg.id << ", grasp " << cfg.grasp_id << (cfg.two_finger ? ", two-finger" : "")
       << ", spread " << fixed(cfg.spread_rad * 180 / kPi, 0) << " deg";
-  const int cap_y = img.rows - caption_h;
-  text(img, cap.str(), {margin, cap_y + int(caption_h * 0.45)}, fs * 1.25, kBlack, 2);
-  text(img, sub.str(), {margin, cap_y + int(caption_h * 0.85)}, fs * 0.85, kContour);
-  scaleBar(img, v, {img.cols - margin, cap_y + int(caption_h * 0.6)}, 0.3 * img.cols, fs);
+  caption(img, l, v, "#" + std::to_string(rc.rank) + "  Q = " + fixed(rc.quality, 2), sub.str());
 }
 
 }  // namespace
@@ -284,19 +353,49 @@ Image drawConfiguration(const Ranking& r, int config_id, const DrawStyle& style,
   return fromMat(img);
 }
 
+Image drawGrasp(const Ranking& r, int grasp_id, const DrawStyle& style, PixelMap* map) {
+  cv::Mat img(std::max(64, style.height_px), std::max(64, style.width_px), CV_8UC3, kWhite);
+  const RankedGrasp& rg = r.grasps.at(grasp_id);
+  const auto items = graspLegend(rg.grasp.two_finger);
+  const Layout l = layout(img, style.legend ? &items : nullptr);
+  const View v = fitView(r.contour.vertices, l.area);
+  drawGraspFeatures(img, r, rg, v, l.fs);
+  if (map) *map = {v.scale, v.centre_mm, {v.centre_px.x, v.centre_px.y}};
+  std::ostringstream sub;
+  sub << "grasp " << rg.grasp.id << (rg.grasp.two_finger ? " (two-finger)" : "") << ", regions "
+      << rg.grasp.regions[0] << ", " << rg.grasp.regions[1] << ", " << rg.grasp.regions[2] << "; "
+      << rg.config_ids.size() << " configurations";
+  caption(img, l, v, "grasp #" + std::to_string(rg.rank) + "  Q = " + fixed(rg.quality, 2), sub.str());
+  return fromMat(img);
+}
+
+Image drawRegions(const Ranking& r, const DrawStyle& style) {
+  cv::Mat img(std::max(64, style.height_px), std::max(64, style.width_px), CV_8UC3, kWhite);
+  using K = LegendItem;
+  const std::vector<LegendItem> items{{K::Line, kRegion, "grasping region (index)"},
+                                      {K::Cross, kBlack, "centroid C, inertia axes"}};
+  const Layout l = layout(img, style.legend ? &items : nullptr);
+  const View v = fitView(r.contour.vertices, l.area);
+  drawObject(img, v, r, l.fs, std::max(1, int(std::lround(l.fs / 0.45))));
+  caption(img, l, v, r.contour.name + ": " + std::to_string(r.regions.size()) + " grasping regions",
+          fixed(r.contour.area_mm2, 0) + " mm2, " + std::to_string(r.contour.vertices.size()) + " vertices");
+  return fromMat(img);
+}
+
 Image drawContactSheet(const Ranking& r, const std::vector<int>& config_ids, int columns, int panel_px) {
   columns = std::max(1, std::min<int>(columns, std::max<std::size_t>(1, config_ids.size())));
   panel_px = std::max(96, panel_px);
   const int rows = std::max<int>(1, (int(config_ids.size()) + columns - 1) / columns);
   const int width = columns * panel_px;
   const double fs = 0.45 * std::clamp(panel_px / 640.0 * 1.6, 0.6, 2.0);
-  const int legend_h = legendHeight(width, fs);
+  const auto items = configurationLegend();
+  const int legend_h = legendHeight(width, fs, items);
   const int title_h = int(30 * fs / 0.45);
   cv::Mat img(title_h + legend_h + rows * panel_px, width, CV_8UC3, kWhite);
   text(img, r.contour.name + ": best " + std::to_string(config_ids.size()) + " of " +
                 std::to_string(r.configs.size()) + " configurations",
        {8, int(title_h * 0.75)}, fs * 1.2, kBlack, 2);
-  drawLegend(img, {0, title_h, width, legend_h}, fs);
+  drawLegend(img, {0, title_h, width, legend_h}, fs, items);
   // One scale for every panel, so that the grips compare at a glance.
   std::vector<Vec2> extent;
   for (int id : config_ids) {
@@ -324,7 +423,7 @@ Image drawRegionSpace(const Ranking& r, const ClusterResult& clusters, int panel
         << clusters.num_clusters << " chain clusters, " << clusters.num_minima << " local minima ("
         << fixed(clusters.minima_percent, 1) << "%, bold red)";
   text(img, title.str(), {8, int(title_h * 0.42)}, fs * 1.05, kBlack, 1);
-  text(img, "numbers: overall rank; cells tinted by chain cluster; regions wrap around", {8, int(title_h * 0.85)},
+  text(img, "number: best overall rank in the cell (+k: more behind it); tint: chain cluster; regions wrap around", {8, int(title_h * 0.85)},
        fs * 0.85, kContour);
 
   const int axes[3][2] = {{kF1, kF2}, {kF1, kThumb}, {kF2, kThumb}};
@@ -384,25 +483,31 @@ Image drawRegionSpace(const Ranking& r, const ClusterResult& clusters, int panel
         std::string s;
         bool bold;
       };
-      std::vector<Token> tokens;
-      for (std::size_t q = 0; q < list.size() && q < 3; ++q) {
-        if (q) tokens.push_back({",", false});
-        tokens.push_back({std::to_string(list[q] + 1), bool(clusters.local_minimum[list[q]])});
+      // The cell's best rank; "+k" for the k others behind it in the projection (red when
+      // one of them is a local minimum).
+      std::vector<Token> tokens{{std::to_string(list.front() + 1), bool(clusters.local_minimum[list.front()])}};
+      if (list.size() > 1) {
+        bool hidden_minimum = false;
+        for (std::size_t q = 1; q < list.size(); ++q) hidden_minimum |= clusters.local_minimum[list[q]];
+        tokens.push_back({"+" + std::to_string(list.size() - 1), hidden_minimum});
       }
-      if (list.size() > 3) tokens.push_back({"+", false});
       const cv::Rect2d rc = cellRect(ij.first, ij.second);
       double scale = fs * 0.9;
       auto width = [&](double sc) {
         double w = 0;
-        for (const auto& t : tokens) w += textSize(t.s, sc, t.bold ? 2 : 1).width;
+        for (std::size_t q = 0; q < tokens.size(); ++q)
+          w += textSize(tokens[q].s, q == 0 ? sc : sc * 0.7, tokens[q].bold && q == 0 ? 2 : 1).width + 1;
         return w;
       };
       if (width(scale) > rc.width * 0.92) scale = std::max(0.25, scale * rc.width * 0.92 / width(scale));
       double x = rc.x + (rc.width - width(scale)) / 2;
       const int y = int(rc.y + rc.height / 2 + textSize("0", scale).height / 2.0);
-      for (const auto& t : tokens) {
-        text(img, t.s, {int(x), y}, scale, t.bold ? kRealFocus : kContour, t.bold ? 2 : 1);
-        x += textSize(t.s, scale, t.bold ? 2 : 1).width;
+      for (std::size_t q = 0; q < tokens.size(); ++q) {
+        const Token& t = tokens[q];
+        const double sc = q == 0 ? scale : scale * 0.7;  // the "+k" smaller, as an index
+        text(img, t.s, {int(x), q == 0 ? y : y - int(textSize("0", scale).height * 0.35)}, sc,
+             t.bold ? kRealFocus : kContour, t.bold && q == 0 ? 2 : 1);
+        x += textSize(t.s, sc, t.bold && q == 0 ? 2 : 1).width + 1;
       }
     }
   }

@@ -42,6 +42,14 @@ struct DrawStyle {
 Image drawConfiguration(const Ranking& r, int config_id, const DrawStyle& style = {},
                         PixelMap* map = nullptr);
 
+// One grasp, as figures 4.1 and 4.2: regions, contacts P1-P3 and their triangle, ideal
+// forces N_i with the criterion's friction cones, the force focus C_G (two-finger: the
+// triangle centre C_T), centroid and axes; the grasp rank and quality as the caption.
+Image drawGrasp(const Ranking& r, int grasp_id, const DrawStyle& style = {}, PixelMap* map = nullptr);
+
+// The object alone with its numbered grasping regions, centroid and axes (figure 2.1(d)).
+Image drawRegions(const Ranking& r, const DrawStyle& style = {});
+
 // The given configurations (ids, in order) as a grid of panel_px square panels.
 Image drawContactSheet(const Ranking& r, const std::vector<int>& config_ids, int columns,
                        int panel_px);
