@@ -170,7 +170,14 @@ std::string parametersText(const ShapeAnalysis& a) {
     }
     s << "\n";
   }
-  return s.str();
+  // No trailing blanks: strip each line's padding.
+  std::string out, line;
+  std::istringstream in(s.str());
+  while (std::getline(in, line)) {
+    while (!line.empty() && line.back() == ' ') line.pop_back();
+    out += line + "\n";
+  }
+  return out;
 }
 
 std::string stabilityText(const ShapeAnalysis& a, int top) {
