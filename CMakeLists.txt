@@ -16,6 +16,22 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 add_compile_options(-Wall -Wextra -Wpedantic)
 
+# Hardening (issue 8). GRIPSIM_SANITIZE: everything under AddressSanitizer and
+# UndefinedBehaviorSanitizer (UB aborts, so a test sees it). GRIPSIM_FUZZ (clang only): the
+# libraries get libFuzzer's coverage hooks and tests/fuzz builds one harness per input reader.
+option(GRIPSIM_SANITIZE "Build everything with -fsanitize=address,undefined" OFF)
+option(GRIPSIM_FUZZ "Build the libFuzzer harnesses in tests/fuzz (clang only)" OFF)
+if(GRIPSIM_SANITIZE OR GRIPSIM_FUZZ)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(GRIPSIM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "GRIPSIM_FUZZ needs clang: CC=clang CXX=clang++ cmake ... -DGRIPSIM_FUZZ=ON")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(PkgConfig REQUIRED)
 

@@ -13,6 +13,7 @@ packages=(
   libbenchmark-dev
   libbullet-dev
   libbullet-extras-dev
+  libclang-rt-14-dev
   libcli11-dev
   libeigen3-dev
   libgtest-dev
