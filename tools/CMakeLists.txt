@@ -43,7 +43,7 @@ if(MPI_CXX_FOUND)
 endif()
 if(GRIPSIM_BUILD_BENCH)
   add_executable(bench_campaign bench/bench_campaign.cpp)
-  target_link_libraries(bench_campaign PRIVATE gripsim_sim)
+  target_link_libraries(bench_campaign PRIVATE gripsim_sim benchmark::benchmark)
 endif()
 
 # gripsim simulate (issue 4): one physics trial; whole-trial throughput benchmark.

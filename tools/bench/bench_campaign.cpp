@@ -1,17 +1,14 @@
-// Campaign throughput (issue 5): trials per second with 1 and 2 jobs on real physics trials,
-// the parallel speed-up, and the store's share of wall time; plus a store stress run with a
-// 2 ms fake trial, where the store would show first if it were the bottleneck.
-// Usage: bench_campaign [OUT.csv]   (results/bench/campaign.csv in the repository)
+// Campaign throughput (issue 5): trials per second with 1 and 2 jobs on real physics trials
+// (the parallel speed-up is the ratio of the two), the store's share of wall time, a store
+// stress run with a 2 ms busy fake trial, and the store's own cost per trial.
+// Run by tools/bench.sh (results/bench/bench_campaign.csv); one iteration is a whole campaign.
+#include <benchmark/benchmark.h>
 #include <sys/resource.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <iostream>
-#include <sstream>
-#include <thread>
 
 #include "gripsim/sim/campaign.hpp"
 #include "gripsim/sim/campaign_runner.hpp"
@@ -23,13 +20,36 @@ using namespace gripsim::sim;
 
 namespace {
 
-// 4 shapes x 4 configurations x 2 mu x 2 weights x 2 repeats = up to 128 real trials.
+// 4 shapes x 4 configurations x 2 mu x 2 weights = 64 real trials.
 const char* kCampaign = R"(name: bench
 seed: 7
 shapes: [disk, star, duck, nut]
 configurations: {top: 3, sample: 1}
-conditions: {mu: [0.4, 0.9], weight: [0.5, 1.5], pos_error_mm: 1, repeats: 2}
+conditions: {mu: [0.4, 0.9], weight: [0.5, 1.5], pos_error_mm: 1}
 )";
+
+const Campaign& benchCampaign() {
+  static const Campaign c = parseCampaign(kCampaign, "bench.yaml", ".");
+  return c;
+}
+const Plan& realPlan() {
+  static const Plan p = buildPlan(benchCampaign(), rankCampaignShapes(benchCampaign(), 2));
+  return p;
+}
+// The real plan repeated under distinct keys: 512 trials for the busy fake.
+const Plan& bigPlan() {
+  static const Plan p = [] {
+    Plan big = realPlan();
+    for (int rep = 1; rep < 8; ++rep)
+      for (const auto& t : realPlan().trials) {
+        PlannedTrial u = t;
+        u.key.repeat += 100 * rep;
+        big.trials.push_back(u);
+      }
+    return big;
+  }();
+  return p;
+}
 
 double cpuSeconds() {
   rusage u{};
@@ -38,86 +58,76 @@ double cpuSeconds() {
          1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 
-struct Row {
-  std::string trial;
-  int jobs;
-  RunSummary s;
-  double cpu_s;
-  double load_avg;  // 1-minute load average before the run: other work on the machine
-};
-
-double loadAverage() {
-  double l = -1;
-  if (std::FILE* f = std::fopen("/proc/loadavg", "r")) {
-    if (std::fscanf(f, "%lf", &l) != 1) l = -1;
-    std::fclose(f);
-  }
-  return l;
-}
-
-Row runOnce(const Campaign& c, const Plan& plan, const TrialFunction& fn, const std::string& label, int jobs) {
+std::string freshDb() {
   const auto db = std::filesystem::temp_directory_path() / ("bench_campaign_" + std::to_string(::getpid()) + ".db");
   for (const char* s : {"", "-wal", "-shm"}) std::filesystem::remove(db.string() + s);
-  CampaignStore store(db.string(), makeStoreMeta(c, "bench", 1, 1));
-  RunOptions o;
-  o.jobs = jobs;
-  const double load = loadAverage();
-  const double cpu0 = cpuSeconds();
-  Row r{label, jobs, runCampaign(c, plan, store, fn, o), 0, load};
-  r.cpu_s = cpuSeconds() - cpu0;
-  for (const char* s : {"", "-wal", "-shm"}) std::filesystem::remove(db.string() + s);
+  return db.string();
+}
+
+TrialResult realTrial(const Contour& k, const Configuration& cfg, const TrialConditions& t, const PhysicsSettings& p) {
+  return runTrial(k, cfg, t, p);
+}
+
+// Busy (not sleeping) 2 ms per trial: hundreds of trials per second reach the store.
+TrialResult busyTrial(const Contour&, const Configuration&, const TrialConditions& t, const PhysicsSettings&) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(2);
+  volatile double x = static_cast<double>(t.seed % 97);
+  while (std::chrono::steady_clock::now() < end) x = x * 1.0000001 + 1e-9;
+  TrialResult r;
+  r.status = TrialStatus::Success;
+  r.success = true;
   return r;
+}
+
+void runCampaignBench(benchmark::State& state, const Plan& plan, const TrialFunction& fn) {
+  const int jobs = static_cast<int>(state.range(0));
+  double trials = 0, wall = 0, store = 0, cpu = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    const std::string db = freshDb();
+    state.ResumeTiming();
+    CampaignStore s(db, makeStoreMeta(benchCampaign(), "bench", 1, 1));
+    RunOptions o;
+    o.jobs = jobs;
+    const double cpu0 = cpuSeconds();
+    const RunSummary r = runCampaign(benchCampaign(), plan, s, fn, o);
+    cpu += cpuSeconds() - cpu0;
+    trials += static_cast<double>(r.run);
+    wall += r.wall_s;
+    store += r.store_s;
+  }
+  state.counters["trials"] = trials / static_cast<double>(state.iterations());
+  state.counters["trials_per_s"] = trials / wall;
+  state.counters["store_share_pct"] = 100 * store / wall;
+  state.counters["cpu_per_wall"] = cpu / wall;  // about `jobs` when the machine is otherwise idle
+}
+
+void BM_CampaignPhysics(benchmark::State& state) { runCampaignBench(state, realPlan(), realTrial); }
+void BM_CampaignBusy2ms(benchmark::State& state) { runCampaignBench(state, bigPlan(), busyTrial); }
+
+// The store alone: batches of 256 finished trials, one transaction each.
+void BM_StoreInsert(benchmark::State& state) {
+  const std::string db = freshDb();
+  CampaignStore s(db, makeStoreMeta(benchCampaign(), "bench", 1, 1));
+  std::vector<TrialRecord> batch(256);
+  long next = 0;
+  double insert_s = 0;
+  for (auto _ : state) {
+    for (auto& r : batch) {
+      r.trial = realPlan().trials[0];
+      r.trial.key.repeat = static_cast<int>(next++);
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    s.insert(batch);
+    insert_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  state.counters["us_per_trial"] = 1e6 * insert_s / static_cast<double>(next);
 }
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  const std::string out_path = argc > 1 ? argv[1] : "";
-  const Campaign c = parseCampaign(kCampaign, "bench.yaml", ".");
-  const Plan plan = buildPlan(c, rankCampaignShapes(c, 2));
+BENCHMARK(BM_CampaignPhysics)->ArgName("jobs")->Arg(1)->Arg(2)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
+BENCHMARK(BM_CampaignBusy2ms)->ArgName("jobs")->Arg(1)->Arg(2)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
+BENCHMARK(BM_StoreInsert)->UseRealTime()->Unit(benchmark::kMillisecond);
 
-  const TrialFunction real = [](const Contour& k, const Configuration& cfg, const TrialConditions& t,
-                                const PhysicsSettings& p) { return runTrial(k, cfg, t, p); };
-  // Busy (not sleeping) 2 ms per trial: hundreds of trials per second reach the store.
-  const TrialFunction busy = [](const Contour&, const Configuration&, const TrialConditions& t,
-                                const PhysicsSettings&) {
-    const auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(2);
-    volatile double x = static_cast<double>(t.seed % 97);
-    while (std::chrono::steady_clock::now() < end) x = x * 1.0000001 + 1e-9;
-    TrialResult r;
-    r.status = TrialStatus::Success;
-    r.success = true;
-    return r;
-  };
-  Plan big = plan;  // the stress run: the plan repeated under distinct keys
-  for (int rep = 1; rep < 8; ++rep)
-    for (const auto& t : plan.trials) {
-      PlannedTrial u = t;
-      u.key.repeat += 100 * rep;
-      big.trials.push_back(u);
-    }
-
-  std::vector<Row> rows;
-  for (int jobs : {1, 2}) rows.push_back(runOnce(c, plan, real, "physics", jobs));
-  for (int jobs : {1, 2}) rows.push_back(runOnce(c, big, busy, "busy_2ms", jobs));
-
-  std::ostringstream csv;
-  csv << "trial,jobs,trials,wall_s,trials_per_s,speedup,cpu_s,store_s,store_share_pct,success,load_avg_before\n";
-  for (const auto& r : rows) {
-    const double rate = r.s.run / r.s.wall_s;
-    double base = rate;
-    for (const auto& q : rows)
-      if (q.trial == r.trial && q.jobs == 1) base = q.s.run / q.s.wall_s;
-    char line[256];
-    std::snprintf(line, sizeof line, "%s,%d,%ld,%.3f,%.2f,%.3f,%.3f,%.4f,%.3f,%ld,%.2f\n", r.trial.c_str(), r.jobs,
-                  r.s.run, r.s.wall_s, rate, rate / base, r.cpu_s, r.s.store_s, 100 * r.s.store_s / r.s.wall_s,
-                  r.s.success, r.load_avg);
-    csv << line;
-  }
-  std::cout << csv.str();
-  if (!out_path.empty()) {
-    std::filesystem::create_directories(std::filesystem::path(out_path).parent_path());
-    std::ofstream(out_path) << csv.str();
-  }
-  return 0;
-}
+BENCHMARK_MAIN();
