@@ -34,6 +34,7 @@ if(NOT GRIPSIM_CORE_ONLY)
   gripsim_test(test_hand_model gripsim_sim gripsim_hand_description)
   gripsim_test(test_renderer gripsim_render)
   gripsim_test(test_snapshot gripsim_sim)
+  add_dependencies(test_snapshot gripsim)
 endif()
 
 # Campaigns (issue 5): file, store and runner with a fake trial; one end-to-end run of gripsim.

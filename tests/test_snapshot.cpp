@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <limits>
+#include <sys/wait.h>
 
 namespace fs = std::filesystem;
 using namespace gripsim;
@@ -154,4 +155,33 @@ TEST(Snapshot, ContactSheetLaysOutCellsInAGrid) {
   // The first picture is copied (grey 200) into its cell.
   const std::size_t inside = (std::size_t(40 + 60) * sheet.width + 8 + 80) * 3;
   EXPECT_EQ(sheet.rgb[inside], 200);
+}
+
+// The command end to end: a real trial of a built-in shape, one PNG per asked moment, no
+// DISPLAY; bad input is one line and exit code 2.
+TEST(SnapshotCommand, WritesTheAskedMomentsAndRejectsBadInput) {
+  const std::string exe = GRIPSIM_EXE;
+  if (exe.empty()) GTEST_SKIP() << "gripsim is not built in this configuration";
+  const fs::path dir = fs::temp_directory_path() / ("gripsim_test_snapcmd_" + std::to_string(::getpid()));
+  const std::string run = "env -u DISPLAY " + exe + " snapshot square --config best --moments closed,end"
+                          " --size 160x120 --overlay-contacts --out " + dir.string() + " > " +
+                          (dir.string() + ".log") + " 2>&1";
+  ASSERT_EQ(std::system(run.c_str()), 0) << run;
+  int pngs = 0;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    ++pngs;
+    EXPECT_EQ(entry.path().extension(), ".png") << entry.path();
+    Image im;
+    std::string why;
+    ASSERT_TRUE(readPng(entry.path().string(), &im, &why)) << why;
+    EXPECT_EQ(im.width, 160);
+    EXPECT_EQ(im.height, 120);
+  }
+  EXPECT_EQ(pngs, 2);
+  const std::string bad = exe + " snapshot square --size 0x0 --out " + dir.string() + " 2> " + dir.string() + ".err";
+  const int rc = std::system(bad.c_str());
+  EXPECT_TRUE(WIFEXITED(rc) && WEXITSTATUS(rc) == 2);
+  fs::remove_all(dir);
+  fs::remove(dir.string() + ".log");
+  fs::remove(dir.string() + ".err");
 }

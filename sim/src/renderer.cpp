@@ -575,8 +575,10 @@ std::vector<std::uint8_t> encodePng(const Image& image) {
   cv::Mat rgb(image.height, image.width, CV_8UC3, const_cast<std::uint8_t*>(image.rgb.data()));
   cv::Mat bgr;
   cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
-  // Level 1: the rendered images are flat-coloured and compress well even at the fastest level.
-  cv::imencode(".png", bgr, bytes, {cv::IMWRITE_PNG_COMPRESSION, 1});
+  // Level 1 with run-length matching: rendered images are flat-coloured, so this is the
+  // fastest setting measured (results/bench) and still about 60 kB for 640x480.
+  cv::imencode(".png", bgr, bytes,
+               {cv::IMWRITE_PNG_COMPRESSION, 1, cv::IMWRITE_PNG_STRATEGY, cv::IMWRITE_PNG_STRATEGY_RLE});
   return bytes;
 }
 
