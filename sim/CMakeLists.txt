@@ -45,3 +45,10 @@ target_sources(gripsim_sim PRIVATE src/campaign_file.cpp src/campaign_plan.cpp s
   src/campaign_runner.cpp)
 target_link_libraries(gripsim_sim PRIVATE yaml-cpp SQLite::SQLite3 PUBLIC Threads::Threads)
 target_link_libraries(gripsim_sim PRIVATE gripsim_quality)  # Ferrari-Canny epsilon of each trial's grip
+
+# The criterion-versus-success report (issue 7): reads the store with SQLite directly; no
+# physics. Its plots come from tools/report_plots.py (matplotlib) run by the report.
+add_library(gripsim_report src/report.cpp src/report_stats.cpp src/report_write.cpp)
+target_include_directories(gripsim_report PUBLIC include)
+target_link_libraries(gripsim_report PUBLIC gripsim_core PRIVATE SQLite::SQLite3)
+target_compile_definitions(gripsim_report PRIVATE GRIPSIM_REPORT_PLOTS="${PROJECT_SOURCE_DIR}/tools/report_plots.py")

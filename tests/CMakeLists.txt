@@ -57,3 +57,11 @@ if(NOT GRIPSIM_CORE_ONLY)
   gripsim_test(test_trial gripsim_sim nlohmann_json::nlohmann_json)
   add_dependencies(test_trial gripsim)  # runs gripsim simulate
 endif()
+
+# The criterion-versus-success report (issue 7): statistics against independent references,
+# a synthetic campaign database written through the store, the command's errors.
+if(NOT GRIPSIM_CORE_ONLY)
+  gripsim_test(test_report_stats gripsim_report)
+  gripsim_test(test_report gripsim_report gripsim_sim SQLite::SQLite3)
+  add_dependencies(test_report gripsim)  # runs gripsim report
+endif()

@@ -61,3 +61,7 @@ if(GRIPSIM_BUILD_BENCH)
   add_executable(bench_render bench/bench_render.cpp)
   target_link_libraries(bench_render PRIVATE gripsim_sim gripsim_io benchmark::benchmark)
 endif()
+
+# gripsim report (issue 7): the criterion-versus-success report of a campaign database.
+target_sources(gripsim PRIVATE gripsim/cmd_report.cpp)
+target_link_libraries(gripsim PRIVATE gripsim_report)

@@ -15,5 +15,6 @@ void addCampaignCommand(CLI::App& app);  // also export and merge (cmd_campaign.
 void addExportCommand(CLI::App& app);
 void addMergeCommand(CLI::App& app);
 void addSnapshotCommand(CLI::App& app);
+void addReportCommand(CLI::App& app);
 
 }  // namespace gripsim::cli

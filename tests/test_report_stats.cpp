@@ -1,0 +1,201 @@
+// The report's statistics against independent references: brute-force pair counts, the
+// textbook Spearman formula, hand-computed values and a known logistic model.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "gripsim/sim/report_stats.hpp"
+
+using namespace gripsim::sim::stats;
+
+namespace {
+
+// O(n^2) Mann-Whitney count: pairs (positive, negative) ordered right, ties one half.
+double pairCountAuc(const std::vector<double>& s, const std::vector<int>& l) {
+  double wins = 0, pairs = 0;
+  for (std::size_t i = 0; i < s.size(); ++i)
+    for (std::size_t j = 0; j < s.size(); ++j)
+      if (l[i] == 1 && l[j] == 0) {
+        pairs += 1;
+        wins += s[i] > s[j] ? 1.0 : s[i] == s[j] ? 0.5 : 0.0;
+      }
+  return wins / pairs;
+}
+
+}  // namespace
+
+TEST(ReportStats, MidranksShareTiedRanks) {
+  const auto r = midranks({10, 20, 20, 5, 20});
+  EXPECT_DOUBLE_EQ(r[3], 1);
+  EXPECT_DOUBLE_EQ(r[0], 2);
+  EXPECT_DOUBLE_EQ(r[1], 4);
+  EXPECT_DOUBLE_EQ(r[2], 4);
+  EXPECT_DOUBLE_EQ(r[4], 4);
+}
+
+TEST(ReportStats, SpearmanMatchesTheTextbookFormulaWithoutTies) {
+  std::mt19937_64 gen(3);
+  std::normal_distribution<double> z;
+  std::vector<double> x, y;
+  for (int i = 0; i < 50; ++i) {
+    x.push_back(z(gen));
+    y.push_back(x.back() + z(gen));
+  }
+  const auto rx = midranks(x), ry = midranks(y);
+  double d2 = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) d2 += (rx[i] - ry[i]) * (rx[i] - ry[i]);
+  const double n = static_cast<double>(x.size());
+  EXPECT_NEAR(spearman(x, y), 1 - 6 * d2 / (n * (n * n - 1)), 1e-12);
+  EXPECT_DOUBLE_EQ(spearman({1, 2, 3}, {30, 20, 10}), -1);
+  EXPECT_TRUE(std::isnan(spearman({1, 2, 3}, {4, 4, 4})));
+  EXPECT_TRUE(std::isnan(spearman({1}, {2})));
+}
+
+TEST(ReportStats, AucEqualsAnIndependentPairCountWithTies) {
+  std::mt19937_64 gen(11);
+  std::uniform_int_distribution<int> value(0, 9);  // few values: many ties
+  std::bernoulli_distribution coin(0.4);
+  for (int rep = 0; rep < 5; ++rep) {
+    std::vector<double> s;
+    std::vector<int> l;
+    for (int i = 0; i < 150; ++i) {
+      l.push_back(coin(gen) ? 1 : 0);
+      s.push_back(value(gen) + (l.back() ? 2 * rep : 0));
+    }
+    EXPECT_NEAR(rocAuc(s, l), pairCountAuc(s, l), 1e-12);
+  }
+  EXPECT_DOUBLE_EQ(rocAuc({1, 2, 3, 4}, {0, 0, 1, 1}), 1.0);
+  EXPECT_DOUBLE_EQ(rocAuc({1, 2, 3, 4}, {1, 1, 0, 0}), 0.0);
+  EXPECT_DOUBLE_EQ(rocAuc({5, 5, 5, 5}, {1, 0, 1, 0}), 0.5);
+  EXPECT_TRUE(std::isnan(rocAuc({1, 2}, {1, 1})));
+}
+
+TEST(ReportStats, RocCurveAreaIsTheAuc) {
+  std::mt19937_64 gen(5);
+  std::uniform_int_distribution<int> value(0, 20);
+  std::bernoulli_distribution coin(0.5);
+  std::vector<double> s;
+  std::vector<int> l;
+  for (int i = 0; i < 300; ++i) {
+    l.push_back(coin(gen) ? 1 : 0);
+    s.push_back(value(gen) + 5 * l.back());
+  }
+  const auto pts = rocCurve(s, l);
+  ASSERT_GE(pts.size(), 2u);
+  EXPECT_DOUBLE_EQ(pts.front().fpr, 0);
+  EXPECT_DOUBLE_EQ(pts.back().fpr, 1);
+  EXPECT_DOUBLE_EQ(pts.back().tpr, 1);
+  double area = 0;  // trapezoids: tied scores give a diagonal step, i.e. half credit
+  for (std::size_t i = 1; i < pts.size(); ++i)
+    area += (pts[i].fpr - pts[i - 1].fpr) * 0.5 * (pts[i].tpr + pts[i - 1].tpr);
+  EXPECT_NEAR(area, rocAuc(s, l), 1e-12);
+}
+
+TEST(ReportStats, AveragePrecisionByHandAndWithoutTies) {
+  // Ranked 1 0 1 0: (1/1 + 2/3) / 2.
+  EXPECT_NEAR(averagePrecision({0.9, 0.8, 0.7, 0.6}, {1, 0, 1, 0}), (1.0 + 2.0 / 3.0) / 2, 1e-12);
+  // All tied: the precision is the base rate.
+  EXPECT_NEAR(averagePrecision({1, 1, 1, 1}, {1, 0, 0, 0}), 0.25, 1e-12);
+  // Without ties: the mean over positives of the precision at each positive's rank.
+  std::mt19937_64 gen(8);
+  std::uniform_real_distribution<double> u;
+  std::vector<double> s;
+  std::vector<int> l;
+  for (int i = 0; i < 100; ++i) {
+    s.push_back(u(gen));
+    l.push_back(u(gen) < s.back() ? 1 : 0);
+  }
+  double ap = 0;
+  int npos = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (!l[i]) continue;
+    ++npos;
+    int above = 0, pos_above = 0;
+    for (std::size_t j = 0; j < s.size(); ++j)
+      if (s[j] >= s[i]) {
+        ++above;
+        pos_above += l[j];
+      }
+    ap += static_cast<double>(pos_above) / above;
+  }
+  EXPECT_NEAR(averagePrecision(s, l), ap / npos, 1e-12);
+}
+
+TEST(ReportStats, LogisticRegressionRecoversAKnownModel) {
+  std::mt19937_64 gen(21);
+  std::normal_distribution<double> z;
+  std::uniform_real_distribution<double> u;
+  const int n = 20000;
+  Eigen::MatrixXd x(n, 3);
+  std::vector<int> y;
+  for (int i = 0; i < n; ++i) {
+    x(i, 0) = z(gen);
+    x(i, 1) = 3 + 2 * z(gen);
+    x(i, 2) = 7;  // constant: ignored, weight 0
+    const double eta = 0.5 + 1.5 * x(i, 0) - 0.75 * x(i, 1);
+    y.push_back(u(gen) < 1 / (1 + std::exp(-eta)) ? 1 : 0);
+  }
+  const auto m = fitLogistic(x, y, 1e-3);
+  EXPECT_TRUE(m.converged);
+  const auto b = m.rawCoefficients();
+  EXPECT_NEAR(b[0], 1.5, 0.1);
+  EXPECT_NEAR(b[1], -0.75, 0.06);
+  EXPECT_DOUBLE_EQ(b[2], 0.0);
+  EXPECT_NEAR(m.rawIntercept(), 0.5, 0.15);
+  Eigen::VectorXd x0(3);
+  x0 << 0, 0, 7;
+  EXPECT_NEAR(m.predict(x0), 1 / (1 + std::exp(-m.rawIntercept())), 1e-12);
+}
+
+TEST(ReportStats, LogisticRegressionStaysFiniteOnSeparableData) {
+  Eigen::MatrixXd x(6, 1);
+  x << 1, 2, 3, 4, 5, 6;
+  const auto m = fitLogistic(x, {0, 0, 0, 1, 1, 1}, 1.0);
+  EXPECT_TRUE(std::isfinite(m.rawCoefficients()[0]));
+  EXPECT_GT(m.rawCoefficients()[0], 0);
+  Eigen::VectorXd lo(1), hi(1);
+  lo << 1;
+  hi << 6;
+  EXPECT_LT(m.predict(lo), 0.5);
+  EXPECT_GT(m.predict(hi), 0.5);
+}
+
+TEST(ReportStats, BrierLogLossAndReliability) {
+  EXPECT_DOUBLE_EQ(brierScore({1, 0, 0.5}, {1, 0, 1}), 0.25 / 3);
+  EXPECT_NEAR(logLoss({0.5, 0.5}, {1, 0}), std::log(2.0), 1e-12);
+  const auto bins = reliability({0.05, 0.07, 0.95, 1.0}, {0, 1, 1, 1}, 10);
+  ASSERT_EQ(bins.size(), 10u);
+  EXPECT_EQ(bins[0].n, 2);
+  EXPECT_DOUBLE_EQ(bins[0].mean_predicted, 0.06);
+  EXPECT_DOUBLE_EQ(bins[0].observed_rate, 0.5);
+  EXPECT_EQ(bins[9].n, 2);  // p = 1 lands in the last bin
+  EXPECT_TRUE(std::isnan(bins[5].observed_rate));
+}
+
+TEST(ReportStats, PercentileIntervalInterpolatesAndSkipsNaN) {
+  std::vector<double> v;
+  for (int i = 1; i <= 101; ++i) v.push_back(i);
+  v.push_back(std::nan(""));
+  const auto ci = percentileInterval(v, 0.95);
+  EXPECT_NEAR(ci.lo, 3.5, 1e-12);
+  EXPECT_NEAR(ci.hi, 98.5, 1e-12);
+  EXPECT_TRUE(std::isnan(percentileInterval({}).lo));
+}
+
+TEST(ReportStats, BootstrapIsSeededAndDrawsGroupsInRange) {
+  auto stat = [](const std::vector<int>& g) {
+    double s = 0;
+    for (int i : g) {
+      EXPECT_GE(i, 0);
+      EXPECT_LT(i, 7);
+      s = s * 7 + i;
+    }
+    return s;
+  };
+  const auto a = bootstrapGroups(7, 50, 42, stat), b = bootstrapGroups(7, 50, 42, stat),
+             c = bootstrapGroups(7, 50, 43, stat);
+  EXPECT_EQ(a.size(), 50u);
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, c);
+}

@@ -1,0 +1,45 @@
+// gripsim report DB --out DIR (issue 7): the criterion-versus-success report of a campaign.
+#include <iostream>
+#include <memory>
+
+#include "commands.hpp"
+#include "gripsim/sim/report.hpp"
+
+namespace gripsim::cli {
+
+void addReportCommand(CLI::App& app) {
+  struct Opts {
+    std::string db, out;
+    sim::ReportOptions report;
+    bool no_plots = false;
+    bool quiet = false;
+  };
+  auto o = std::make_shared<Opts>();
+  auto* cmd = app.add_subcommand("report", "The criterion-versus-success report of a campaign database (issue 7)");
+  cmd->add_option("DB", o->db, "campaign database (from gripsim campaign)")->required();
+  cmd->add_option("--out", o->out, "output folder: index.html, summary.md, one CSV per table, PNG plots")->required();
+  cmd->add_option("--bootstrap", o->report.bootstrap, "bootstrap replicates over shapes")
+      ->check(CLI::Range(0, 100000))->capture_default_str();
+  cmd->add_option("--seed", o->report.seed, "seed of the bootstrap")->capture_default_str();
+  cmd->add_option("--top-k", o->report.top_k, "k of the top-k selection and precision at k")
+      ->check(CLI::Range(1, 1000))->capture_default_str();
+  cmd->add_option("--python", o->report.python, "Python with matplotlib (default $GRIPSIM_PYTHON or /usr/bin/python3)");
+  cmd->add_flag("--no-plots", o->no_plots, "write the tables and pages only");
+  cmd->add_flag("--quiet,-q", o->quiet, "print nothing on success");
+  cmd->callback([o] {
+    o->report.plots = !o->no_plots;
+    const sim::Report rep = sim::computeReport(sim::loadReportData(o->db), o->report);
+    const sim::PlotOutcome plots = sim::writeReport(rep, o->out, o->report);
+    if (!plots.ok && o->report.plots) std::cerr << "gripsim: warning: " << o->out << ": plots missing: " << plots.problem << "\n";
+    if (o->quiet) return;
+    const auto* q = rep.predictor("quality");
+    const auto* e = rep.predictor("epsilon");
+    std::printf("report of campaign '%s': %ld trials, %ld used (%ld successes), %ld unstable, %ld errors\n",
+                rep.campaign.c_str(), rep.trials, rep.used, rep.successes, rep.unstable, rep.errors);
+    std::printf("quality AUC %.3f [%.3f, %.3f], spearman %.3f; epsilon AUC %.3f\n", q->auc, q->auc_lo, q->auc_hi,
+                q->spearman, e->auc);
+    std::printf("written to %s/index.html%s\n", o->out.c_str(), plots.ok ? "" : " (without plots)");
+  });
+}
+
+}  // namespace gripsim::cli

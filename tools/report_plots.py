@@ -1,0 +1,179 @@
+#!/usr/bin/python3
+"""Plots of the criterion-versus-success report (issue 7), drawn with matplotlib.
+
+Usage: /usr/bin/python3 tools/report_plots.py DIR
+Reads the CSV tables `gripsim report` wrote into DIR and writes the PNG figures beside them.
+Exits non-zero (the report then says plots are missing) when a table or matplotlib is absent.
+"""
+import csv
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+DPI = 110
+METADATA = {"Software": None}  # no version stamp: the same tables give the same PNG bytes
+
+
+def read(dir_, name):
+    with open(os.path.join(dir_, name + ".csv"), newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def num(s):
+    return float(s) if s not in ("", None) else math.nan
+
+
+def save(fig, dir_, name):
+    fig.tight_layout()
+    fig.savefig(os.path.join(dir_, name), dpi=DPI, metadata=METADATA)
+    plt.close(fig)
+
+
+def plot_auc(d):
+    rows = read(d, "criteria")
+    names = [r["criterion"] for r in rows]
+    auc = [num(r["auc"]) for r in rows]
+    lo = [a - num(r["auc_lo"]) if not math.isnan(num(r["auc_lo"])) else 0 for a, r in zip(auc, rows)]
+    hi = [num(r["auc_hi"]) - a if not math.isnan(num(r["auc_hi"])) else 0 for a, r in zip(auc, rows)]
+    fig, ax = plt.subplots(figsize=(9, 4))
+    colors = ["C0" if n not in ("quality", "grasp_quality", "epsilon", "learned") else "C1" for n in names]
+    ax.bar(names, [0 if math.isnan(a) else a for a in auc], yerr=[lo, hi], color=colors, capsize=3)
+    ax.axhline(0.5, color="k", lw=1, ls="--", label="chance")
+    ax.set_ylim(0, 1)
+    ax.set_ylabel("ROC-AUC for success")
+    ax.set_title("Criteria against success (lower value = better; epsilon, learned: higher)")
+    ax.tick_params(axis="x", rotation=45)
+    ax.legend(loc="lower right")
+    save(fig, d, "auc.png")
+
+
+def plot_roc(d):
+    rows = read(d, "roc")
+    fig, ax = plt.subplots(figsize=(5, 5))
+    for name in dict.fromkeys(r["predictor"] for r in rows):
+        pts = [(num(r["fpr"]), num(r["tpr"])) for r in rows if r["predictor"] == name]
+        ax.plot([p[0] for p in pts], [p[1] for p in pts], label=name)
+    ax.plot([0, 1], [0, 1], "k--", lw=1)
+    ax.set_xlabel("false positive rate")
+    ax.set_ylabel("true positive rate")
+    ax.set_title("ROC curves")
+    ax.legend(loc="lower right", fontsize="small")
+    save(fig, d, "roc.png")
+
+
+def plot_spearman(d):
+    rows = read(d, "configurations")
+    fig, ax = plt.subplots(figsize=(6, 4))
+    ax.scatter([num(r["quality"]) for r in rows], [num(r["success_rate"]) for r in rows],
+               s=[6 + 2 * num(r["n_trials"]) for r in rows], alpha=0.5)
+    ax.set_xlabel("overall quality (sum of ten criteria; lower is better)")
+    ax.set_ylabel("success rate of the configuration")
+    ax.set_ylim(-0.05, 1.05)
+    ax.set_title("Configurations: quality against success")
+    save(fig, d, "spearman.png")
+
+
+def plot_selection(d):
+    rows = read(d, "selection_summary")
+    names = [r["predictor"] for r in rows]
+    x = range(len(names))
+    w = 0.27
+    k = rows[0]["k"] if rows else "k"
+    fig, ax = plt.subplots(figsize=(8, 4))
+    ax.bar([i - w for i in x], [num(r["random_rate"]) for r in rows], w, label="random grip")
+    ax.bar(list(x), [num(r["top1_rate"]) for r in rows], w, label="top-1")
+    ax.bar([i + w for i in x], [num(r["topk_rate"]) for r in rows], w, label=f"top-{k}")
+    ax.set_xticks(list(x))
+    ax.set_xticklabels(names)
+    ax.set_ylim(0, 1)
+    ax.set_ylabel("success rate (mean over shapes)")
+    ax.set_title("Selecting grips by each predictor")
+    ax.legend(fontsize="small")
+    save(fig, d, "selection.png")
+
+
+def plot_reliability(d):
+    rows = read(d, "reliability")
+    fig, ax = plt.subplots(figsize=(5, 5))
+    ax.plot([0, 1], [0, 1], "k--", lw=1, label="perfect calibration")
+    for name in dict.fromkeys(r["model"] for r in rows):
+        pts = [(num(r["mean_predicted"]), num(r["observed_rate"]), num(r["n_trials"]))
+               for r in rows if r["model"] == name and num(r["n_trials"]) > 0]
+        ax.plot([p[0] for p in pts], [p[1] for p in pts], "o-", label=name)
+    ax.set_xlim(0, 1)
+    ax.set_ylim(0, 1)
+    ax.set_xlabel("predicted success probability")
+    ax.set_ylabel("observed success rate")
+    ax.set_title("Reliability diagram")
+    ax.legend(fontsize="small")
+    save(fig, d, "reliability.png")
+
+
+def plot_conditions(d):
+    rows = read(d, "conditions")
+    conds = list(dict.fromkeys(r["condition"] for r in rows))
+    fig, axes = plt.subplots(1, max(1, len(conds)), figsize=(4 * max(1, len(conds)), 3.6), squeeze=False)
+    for ax, c in zip(axes[0], conds):
+        for q in sorted({int(r["quality_quartile"]) for r in rows if r["condition"] == c}):
+            pts = [r for r in rows if r["condition"] == c and int(r["quality_quartile"]) == q]
+            xs = [(num(r["value_lo"]) + num(r["value_hi"])) / 2 for r in pts]
+            ax.plot(xs, [num(r["success_rate"]) for r in pts], "o-", label=f"quality quartile {q}")
+        ax.set_xlabel(c)
+        ax.set_ylim(0, 1)
+        ax.set_ylabel("success rate")
+    axes[0][0].legend(fontsize="x-small", title="1 = best quality", title_fontsize="x-small")
+    fig.suptitle("Success under the conditions, per quality quartile")
+    save(fig, d, "conditions.png")
+
+
+def plot_weights(d):
+    rows = [r for r in read(d, "learned_weights") if r["criterion"] != "intercept"]
+    names = [r["criterion"] for r in rows]
+    fig, ax = plt.subplots(figsize=(7, 4))
+    ax.bar(names, [num(r["weight"]) for r in rows], label="learned")
+    ax.plot(names, [num(r["thesis_weight"]) for r in rows], "k_", ms=20, mew=2, label="thesis (equal, calibrated)")
+    ax.axhline(0, color="k", lw=0.5)
+    ax.set_ylabel("logistic weight per unit of criterion")
+    ax.set_title("Learned weights (negative: lower value, more success)")
+    ax.legend(fontsize="small")
+    save(fig, d, "learned_weights.png")
+
+
+def plot_measures(d):
+    rows = [r for r in read(d, "measures") if r["trials"] == "all"]
+    crit = list(dict.fromkeys(r["criterion"] for r in rows))
+    meas = list(dict.fromkeys(r["measure"] for r in rows))
+    grid = [[math.nan] * len(meas) for _ in crit]
+    for r in rows:
+        grid[crit.index(r["criterion"])][meas.index(r["measure"])] = num(r["spearman"])
+    fig, ax = plt.subplots(figsize=(7, 6))
+    im = ax.imshow(grid, cmap="RdBu_r", vmin=-1, vmax=1, aspect="auto")
+    ax.set_xticks(range(len(meas)))
+    ax.set_xticklabels(meas, rotation=30, ha="right", fontsize="small")
+    ax.set_yticks(range(len(crit)))
+    ax.set_yticklabels(crit)
+    for i in range(len(crit)):
+        for j in range(len(meas)):
+            if not math.isnan(grid[i][j]):
+                ax.text(j, i, f"{grid[i][j]:.2f}", ha="center", va="center", fontsize="x-small")
+    fig.colorbar(im, ax=ax, label="Spearman (all used trials)")
+    ax.set_title("Criteria against the measures of thesis 7.3.1")
+    save(fig, d, "measures.png")
+
+
+def main():
+    if len(sys.argv) != 2:
+        sys.exit("usage: report_plots.py DIR")
+    d = sys.argv[1]
+    for plot in (plot_auc, plot_roc, plot_spearman, plot_selection, plot_reliability, plot_conditions,
+                 plot_weights, plot_measures):
+        plot(d)
+
+
+if __name__ == "__main__":
+    main()
