@@ -578,7 +578,7 @@ TrialResult TrialRun::run() {
   r_.success = !gone && fingers_now >= 2 && rise_mm > 0.5 * physics_.lift_mm;
   r_.status = r_.success ? TrialStatus::Success : TrialStatus::Failure;
   if (!r_.success) {
-    if (fingers_on == 0) r_.failure_reason = "no finger touched the object";
+    if (fingers_on == 0) r_.failure_reason = "no finger on the object after closing";
     else if (gone) r_.failure_reason = "dropped during " + phase_name;
     else if (fingers_now < 2) r_.failure_reason = "fewer than two fingers on the object at the end";
     else r_.failure_reason = "object not lifted";
