@@ -1,0 +1,2 @@
+shapes: {builtin: all}
+configurations: all

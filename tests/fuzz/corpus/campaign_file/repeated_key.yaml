@@ -1,0 +1,2 @@
+shapes: [disk]
+shapes: [square]

@@ -1,0 +1,2 @@
+shapes: [disk]
+conditions: {mu: lots}
