@@ -198,6 +198,23 @@ TEST(Trial, BrickBestGripHoldsThroughLiftAndShake) {
   EXPECT_NEAR(z_lifted, PhysicsSettings{}.lift_mm, 10);
 }
 
+// Regressions of two closing bugs: a 60 deg tripod with the thumb at twice the fingers' torque
+// shoved the object towards F1/F2 and the disk off across the table before all fingers touched;
+// the balanced torques and paced closing give three equal forces and a still object.
+TEST(Trial, TripodClosesWithBalancedForces) {
+  for (const char* shape : {"triangle", "disk"}) {
+    SCOPED_TRACE(shape);
+    const Grip g = bestGrip(shape);
+    ASSERT_GT(g.config.spread_rad, 0.5);  // a three-finger grip
+    const TrialResult r = trial(g, 0.5, 1.0);
+    ASSERT_EQ(r.status, TrialStatus::Success) << r.failure_reason;
+    EXPECT_LT(r.com_displacement_grasp_mm, 5);
+    const double mean = (r.contact_force_n[0] + r.contact_force_n[1] + r.contact_force_n[2]) / 3;
+    for (int f = 0; f < 3; ++f) EXPECT_NEAR(r.contact_force_n[f], mean, 0.4 * mean) << "finger " << f;
+    for (int f = 0; f < 3; ++f) EXPECT_LT(r.contact_error_mm[f], 12) << "finger " << f;
+  }
+}
+
 // Success never drops as friction rises, for a fixed seed; with almost no friction nothing
 // holds, with plenty the best grip does.
 TEST(Trial, SuccessIsMonotoneInFriction) {
