@@ -107,6 +107,22 @@ TEST(CampaignStore, RefusesAnotherCampaignOrVersion) {
   EXPECT_NE(e2.find("was written by gripsim 1, not gripsim 2"), std::string::npos) << e2;
   // Another shard of the same campaign is the same definition: accepted.
   EXPECT_NO_THROW(CampaignStore(db, makeStoreMeta(c, "gripsim 1", 2, 3)));
+
+  // The same definition ranked differently by another build: refused.
+  const auto db2 = tempPath("refuse_plan.db").string();
+  Plan plan = fakePlan(c);
+  StoreMeta m = makeStoreMeta(c, "gripsim 1", 1, 1);
+  m.plan = planFingerprint(plan);
+  EXPECT_EQ(m.plan.rfind("240 trials ", 0), 0u) << m.plan;
+  { CampaignStore s(db2, m); }
+  EXPECT_NO_THROW(CampaignStore(db2, m));
+  plan.trials[17].criteria[3] += 1e-9;
+  StoreMeta moved = m;
+  moved.plan = planFingerprint(plan);
+  EXPECT_NE(moved.plan, m.plan);
+  const std::string e3 = errorOf([&] { CampaignStore s(db2, moved); });
+  EXPECT_NE(e3.find("whose ranking differs from the campaign being run"), std::string::npos) << e3;
+  EXPECT_EQ(readStoreMeta(db2).plan, m.plan);
 }
 
 TEST(CampaignStore, RefusesFilesThatAreNotCampaignDatabases) {

@@ -114,6 +114,23 @@ Plan buildPlan(const Campaign& c, std::vector<Ranking> rankings, bool with_epsil
   return plan;
 }
 
+std::string planFingerprint(const Plan& plan) {
+  std::uint64_t h = 0x6a09e667f3bcc908ULL;
+  for (const auto& t : plan.trials) {
+    std::string s = t.key.text() + " " + std::to_string(t.rank) + " " + std::to_string(t.grasp_id) + " " +
+                    (t.two_finger ? "2" : "3");
+    for (double v : t.criteria) s += " " + formatNumber(v);
+    s += " " + formatNumber(t.quality) + " " + formatNumber(t.grasp_quality) + " " +
+         (t.epsilon ? formatNumber(*t.epsilon) : "-") + " " + formatNumber(t.conditions.mu) + " " +
+         formatNumber(t.conditions.weight) + " " + formatNumber(t.conditions.pos_error_mm) + " " +
+         formatNumber(t.conditions.yaw_error_deg) + " " + std::to_string(t.conditions.seed);
+    h = splitmix64(h ^ fnv1a64(s));
+  }
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%zu trials %016llx", plan.trials.size(), static_cast<unsigned long long>(h));
+  return buf;
+}
+
 std::pair<int, int> parseShard(const std::string& text) {
   int k = 0, n = 0;
   char slash = 0, extra = 0;

@@ -187,6 +187,7 @@ StoreMeta readMeta(sqlite3* db, const std::string& path) {
       if (k == "selection") m.selection = v;
       if (k == "campaign") m.campaign = v;
       if (k == "shard") m.shard = v;
+      if (k == "plan") m.plan = v;
     }
     if (rc != SQLITE_DONE) throw InputError(path, sqlite3_errmsg(db));
   }
@@ -203,7 +204,8 @@ void createSchema(sqlite3* db, const std::string& path, const StoreMeta& m) {
   Stmt st(db, path, "INSERT INTO meta(key, value) VALUES(?, ?)");
   const std::pair<const char*, std::string> rows[] = {{"format", kFormat},         {"definition", m.definition},
                                                        {"version", m.version},     {"selection", m.selection},
-                                                       {"campaign", m.campaign},   {"shard", m.shard}};
+                                                       {"campaign", m.campaign},   {"shard", m.shard},
+                                                       {"plan", m.plan}};
   for (const auto& [k, v] : rows) {
     sqlite3_reset(st.s);
     bindText(st.s, 1, k);
@@ -224,6 +226,9 @@ void checkSameCampaign(const StoreMeta& have, const StoreMeta& want, const std::
   if (have.definition != want.definition)
     throw InputError(path, "holds campaign '" + have.campaign + "' with a different definition than " + other +
                                "; use another database or delete this one");
+  if (!have.plan.empty() && !want.plan.empty() && have.plan != want.plan)
+    throw InputError(path, "holds trials of campaign '" + have.campaign + "' whose ranking differs from " + other +
+                               " (another build's configurations or criteria); use another database or delete this one");
   if (have.version != want.version)
     throw InputError(path, "was written by " + have.version + ", not " + want.version + " (" + other +
                                "); results would not be comparable");

@@ -71,7 +71,9 @@ sim::TrialResult realTrial(const Contour& contour, const Configuration& config, 
 bool runShard(const sim::Campaign& c, const sim::Plan& plan, const std::string& db, int k, int n,
               const CampaignCliOptions& o, bool progress) {
   ensureParent(db);
-  sim::CampaignStore store(db, sim::makeStoreMeta(c, "gripsim " GRIPSIM_VERSION, k, n));
+  sim::StoreMeta meta = sim::makeStoreMeta(c, "gripsim " GRIPSIM_VERSION, k, n);
+  meta.plan = sim::planFingerprint(plan);  // refuses trials ranked by a different build
+  sim::CampaignStore store(db, meta);
   sim::RunOptions ro;
   ro.jobs = o.jobs;
   ro.shard_k = k;

@@ -108,6 +108,10 @@ std::vector<Ranking> rankCampaignShapes(const Campaign& c, int jobs);
 // configuration's Ferrari-Canny epsilon (L1, with the selection's mu) for the store.
 Plan buildPlan(const Campaign& c, std::vector<Ranking> rankings, bool with_epsilon = true);
 
+// A fingerprint of every trial's inputs (keys, ranks, criteria, conditions, seeds): two builds
+// whose rankings differ give different fingerprints, so a store refuses to mix their trials.
+std::string planFingerprint(const Plan& plan);
+
 // "K/N" with 1 <= K <= N; throws InputError("--shard", ...) otherwise.
 std::pair<int, int> parseShard(const std::string& text);
 // Shard K of N: every N-th trial of the plan's order, starting at K-1.

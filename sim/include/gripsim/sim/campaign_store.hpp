@@ -21,6 +21,7 @@ struct StoreMeta {
   std::string selection;   // the selection parameters, readable
   std::string campaign;    // the campaign's name
   std::string shard;       // "K/N", or "merged" (informative; not compared)
+  std::string plan;        // planFingerprint of the trial list; compared when both are set
 };
 StoreMeta makeStoreMeta(const Campaign& c, const std::string& version, int shard_k, int shard_n);
 
