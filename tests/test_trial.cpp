@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstring>
 #include <string>
+#include <thread>
 #include <memory>
 #include <vector>
 
@@ -268,6 +269,22 @@ TEST(Trial, SameSeedGivesBitIdenticalMeasures) {
   }
   // A different seed draws a different positioning error.
   EXPECT_NE(trial(g, 0.5, 1.0, 8, 3.0).applied_palm_offset_mm, a.applied_palm_offset_mm);
+}
+
+// DESIGN 2: the same seed gives the same measures whatever the thread count (each trial owns
+// its world; the shared hand model and friction rule are read-only).
+TEST(Trial, ConcurrentTrialsMatchASequentialOne) {
+  const Grip g = bestGrip("lshape");
+  const TrialResult alone = trial(g, 0.4, 1.0, 5, 2.0);
+  std::vector<TrialResult> results(2);
+  std::vector<std::thread> threads;
+  for (auto& r : results) threads.emplace_back([&g, &r] { r = trial(g, 0.4, 1.0, 5, 2.0); });
+  for (auto& t : threads) t.join();
+  for (const auto& r : results) {
+    EXPECT_EQ(r.steps, alone.steps);
+    EXPECT_EQ(std::memcmp(&r.com_displacement_transport_mm, &alone.com_displacement_transport_mm, sizeof(double)), 0);
+    EXPECT_EQ(std::memcmp(r.contact_force_n.data(), alone.contact_force_n.data(), sizeof(double) * 3), 0);
+  }
 }
 
 TEST(Trial, BadSettingsAreInputErrors) {
