@@ -1,5 +1,6 @@
 #include "gripsim/barrett.hpp"
 
+#include <algorithm>
 #include <cassert>
 #include <functional>
 
@@ -11,15 +12,24 @@ double BarrettGeometry::tipReach(double proximal_rad) const {
 }
 
 namespace {
-// The reach over the proximal range, sampled finely enough (0.1 deg) for a sub-0.1 mm extreme.
+// The extreme reach over the proximal range: a 1-degree scan, then golden section around the
+// best sample (the reach is smooth), so that it costs microseconds, not a fine scan.
 template <typename Better>
 double extremeReach(const BarrettGeometry& h, Better better) {
-  constexpr int kSamples = 1400;
-  double best = h.tipReach(0);
-  for (int i = 1; i <= kSamples; ++i) {
-    const double r = h.tipReach(h.proximal_max_rad * i / kSamples);
-    if (better(r, best)) best = r;
+  const int steps = std::max(1, static_cast<int>(std::ceil(h.proximal_max_rad / (kPi / 180))));
+  const double step = h.proximal_max_rad / steps;
+  int best_i = 0;
+  for (int i = 1; i <= steps; ++i)
+    if (better(h.tipReach(i * step), h.tipReach(best_i * step))) best_i = i;
+  double lo = std::max(0.0, (best_i - 1) * step), hi = std::min(h.proximal_max_rad, (best_i + 1) * step);
+  const double gr = 0.5 * (std::sqrt(5.0) - 1);
+  for (int it = 0; it < 40; ++it) {
+    const double a = hi - gr * (hi - lo), b = lo + gr * (hi - lo);
+    if (better(h.tipReach(a), h.tipReach(b))) hi = b; else lo = a;
   }
+  double best = h.tipReach(best_i * step);
+  for (double q : {lo, hi, 0.5 * (lo + hi)})
+    if (better(h.tipReach(q), best)) best = h.tipReach(q);
   return best;
 }
 }  // namespace

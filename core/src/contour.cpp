@@ -230,12 +230,14 @@ std::vector<ContourSample> sampleContour(const Contour& c, double spacing_mm,
     kernel[static_cast<size_t>(j)] = std::exp(-0.5 * j * j / (sigma * sigma));
     total += j == 0 ? kernel[0] : 2 * kernel[static_cast<size_t>(j)];
   }
-  std::vector<Vec2> smooth(n, Vec2::Zero());
+  // Padded copy, so that the kernel's wrap-around needs no modulo in the inner loop.
+  std::vector<Vec2> padded(n + 2 * static_cast<size_t>(reach));
+  for (size_t i = 0; i < padded.size(); ++i) padded[i] = s[wrap(static_cast<long>(i) - reach)].p_mm;
+  std::vector<Vec2> smooth(n);
   for (size_t k = 0; k < n; ++k) {
-    Vec2 acc = kernel[0] * s[k].p_mm;
-    for (long j = 1; j <= reach; ++j)
-      acc += kernel[static_cast<size_t>(j)] *
-             (s[wrap(static_cast<long>(k) + j)].p_mm + s[wrap(static_cast<long>(k) - j)].p_mm);
+    const Vec2* centre = &padded[k + static_cast<size_t>(reach)];
+    Vec2 acc = kernel[0] * centre[0];
+    for (long j = 1; j <= reach; ++j) acc += kernel[static_cast<size_t>(j)] * (centre[j] + centre[-j]);
     smooth[k] = acc / total;
   }
   for (size_t k = 0; k < n; ++k) {
