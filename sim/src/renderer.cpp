@@ -222,6 +222,13 @@ bool parseCameraPreset(const std::string& name, CameraPreset* out) {
 }
 
 Camera Camera::framing(CameraPreset preset, const Vec3d& min_mm, const Vec3d& max_mm, double aspect) {
+  std::vector<Vec3d> corners;
+  for (int i = 0; i < 8; ++i)
+    corners.push_back({i & 1 ? max_mm[0] : min_mm[0], i & 2 ? max_mm[1] : min_mm[1], i & 4 ? max_mm[2] : min_mm[2]});
+  return framing(preset, corners, aspect);
+}
+
+Camera Camera::framing(CameraPreset preset, const std::vector<Vec3d>& points_mm, double aspect) {
   Camera cam;
   Vec3d dir{0, 0, 1};  // from the target towards the eye
   switch (preset) {
@@ -229,21 +236,30 @@ Camera Camera::framing(CameraPreset preset, const Vec3d& min_mm, const Vec3d& ma
     case CameraPreset::Oblique: dir = normalized({0.55, -0.8, 0.75}); cam.up = {0, 0, 1}; break;
     case CameraPreset::Side: dir = normalized({0, -1, 0.2}); cam.up = {0, 0, 1}; break;
   }
-  cam.target_mm = scale(add(min_mm, max_mm), 0.5);
-  const Vec3d right = normalized(cross3(scale(dir, -1), cam.up));
-  const Vec3d up = cross3(right, scale(dir, -1));
-  const double ty = std::tan(cam.fov_y_deg * kPiD / 360.0);
+  const Vec3d fwd = scale(dir, -1);
+  const Vec3d right = normalized(cross3(fwd, cam.up));
+  const Vec3d up = cross3(right, fwd);
+  const double ty = std::tan(cam.fov_y_deg * kPiD / 360.0) / 1.06;  // 6 % margin
   const double tx = ty * (aspect > 0 ? aspect : 1.0);
-  // The smallest eye distance at which every corner of the box is inside the frustum.
-  double dist = 1.0;
-  for (int i = 0; i < 8; ++i) {
-    const Vec3d c = sub({i & 1 ? max_mm[0] : min_mm[0], i & 2 ? max_mm[1] : min_mm[1],
-                         i & 4 ? max_mm[2] : min_mm[2]}, cam.target_mm);
-    const double toward = dot(c, dir);
-    dist = std::max({dist, toward + std::abs(dot(c, right)) / tx, toward + std::abs(dot(c, up)) / ty});
+  // In camera axes (r, u, w = depth) a point is inside the frustum of an eye at (er, eu, ew)
+  // when |r - er| <= tx (w - ew) and |u - eu| <= ty (w - ew): linear in the eye, so the
+  // extreme points along the four side planes give the nearest eye that sees them all.
+  double A = -1e300, B = 1e300, C = -1e300, D = 1e300, wsum = 0;
+  int n = 0;
+  for (const auto& p : points_mm) {
+    if (!finite(p)) continue;
+    const double r = dot(p, right), u = dot(p, up), w = dot(p, fwd);
+    A = std::max(A, r - tx * w), B = std::min(B, r + tx * w);
+    C = std::max(C, u - ty * w), D = std::min(D, u + ty * w);
+    wsum += w, ++n;
   }
-  dist *= 1.05;
-  cam.eye_mm = add(cam.target_mm, scale(dir, dist));
+  if (n == 0) return framing(preset, Vec3d{-50, -50, 0}, Vec3d{50, 50, 50}, aspect);
+  const double er = 0.5 * (A + B), eu = 0.5 * (C + D);
+  const double wmean = wsum / n;
+  // A single point (or a degenerate set) still gets a sensible 10 mm wide view.
+  const double ew = std::min({0.5 * (B - A) / tx, 0.5 * (D - C) / ty, wmean - 10.0 / ty});
+  cam.eye_mm = add(add(scale(right, er), scale(up, eu)), scale(fwd, ew));
+  cam.target_mm = add(cam.eye_mm, scale(fwd, wmean - ew));
   return cam;
 }
 

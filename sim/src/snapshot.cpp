@@ -163,30 +163,31 @@ std::vector<Snapshot> TrialSnapshotter::render(const std::string& out_dir, const
   std::vector<RenderScene> scenes;
   for (const auto& m : moments_) scenes.push_back(sceneOfMoment(models_, m, planned, options_));
 
-  // One camera for every moment: frame the union of their bounds, kept within a metre of
+  // One camera for every moment, framing the vertices of all of them, kept within a metre of
   // the first object pose so that a body flung away by an unstable trial cannot shrink the view.
-  Vec3d lo{0, 0, 0}, hi{0, 0, 0};
-  bool any = false;
-  for (const auto& s : scenes) {
-    Vec3d a, b;
-    s.bounds(&a, &b);
-    for (int k = 0; k < 3; ++k) {
-      lo[k] = any ? std::min(lo[k], a[k]) : a[k];
-      hi[k] = any ? std::max(hi[k], b[k]) : b[k];
-    }
-    any = true;
-  }
   Vec3d centre{0, 0, 0};
   for (const auto& body : moments_.front().bodies)
     if (body.name == "object" && finitePose(body.world_from_body_mm))
       centre = {body.world_from_body_mm[12], body.world_from_body_mm[13], body.world_from_body_mm[14]};
-  for (int k = 0; k < 3; ++k) {
-    lo[k] = std::clamp(lo[k], centre[k] - 1000.0, centre[k] + 1000.0);
-    hi[k] = std::clamp(hi[k], centre[k] - 1000.0, centre[k] + 1000.0);
+  std::vector<Vec3d> points;
+  auto keep = [&](const Vec3d& p) {
+    if (std::abs(p[0] - centre[0]) < 1000 && std::abs(p[1] - centre[1]) < 1000 && std::abs(p[2] - centre[2]) < 1000)
+      points.push_back(p);
+  };
+  for (const auto& s : scenes) {
+    for (const auto& item : s.items) {
+      const auto& pos = item.mesh->positions_mm;
+      const std::size_t stride = std::max<std::size_t>(1, pos.size() / 4000);  // enough to frame
+      for (std::size_t i = 0; i < pos.size(); i += stride)
+        keep(apply(item.world_from_mesh, {pos[i][0], pos[i][1], pos[i][2]}));
+    }
+    for (const auto& mk : s.markers) {
+      keep(mk.from_mm);
+      if (mk.kind == Marker::Kind::Arrow) keep(mk.to_mm);
+    }
   }
-  lo[2] = std::min(lo[2], 0.0);  // the table top stays in view
   const Camera camera = options_.camera ? *options_.camera
-                                        : Camera::framing(options_.preset, lo, hi,
+                                        : Camera::framing(options_.preset, points,
                                                           double(options_.width) / std::max(options_.height, 1));
 
   Renderer renderer(options_.width, options_.height, options_.samples);

@@ -78,6 +78,8 @@ struct Camera {
   // (width / height), with a small margin.
   static Camera framing(CameraPreset preset, const Vec3d& min_mm, const Vec3d& max_mm,
                         double aspect);
+  // The same framing every point tightly (the nearest eye that sees them all, centred).
+  static Camera framing(CameraPreset preset, const std::vector<Vec3d>& points_mm, double aspect);
 };
 
 // An 8-bit RGB image, rows top to bottom.

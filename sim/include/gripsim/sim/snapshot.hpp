@@ -26,7 +26,7 @@ struct SnapshotOptions {
   std::optional<Camera> camera;           // overrides the preset when set
   bool overlay_contacts = false;          // measured contact points and force arrows
   bool overlay_planned = false;           // the configuration's planned contact points
-  double arrow_mm_per_n = 1.5;            // force arrow length per newton (clamped 8..60 mm)
+  double arrow_mm_per_n = 2.5;            // force arrow length per newton (clamped 8..60 mm)
   double hand_opacity = -1;               // < 0: 0.3 from the top (the palm hides the grip), else 1
   std::vector<std::string> moments;       // moments to keep; empty: all
 };
