@@ -115,6 +115,12 @@ TEST(CampaignFile, ErrorsNameFileLineAndKey) {
   EXPECT_EQ(errorOf("shapes: [disk]\nseed: -3\n"), "t.yaml:2: key 'seed': expected a non-negative integer");
   EXPECT_EQ(errorOf("shapes: [disk]\nconditions: {repeats: 0}\n"), "t.yaml:2: key 'repeats': must be at least 1");
   EXPECT_EQ(errorOf("shapes: [disk]\nconditions: {repeats: 1.5}\n"), "t.yaml:2: key 'repeats': expected an integer");
+  EXPECT_EQ(errorOf("shapes: [disk]\nconfigurations: {top: 1e12}\n"), "t.yaml:2: key 'top': must be at most 1000000");
+  EXPECT_EQ(errorOf("shapes: [disk]\nconditions:\n  mu: {uniform: [0.1, 1]}\n  samples: 1000\n"
+                    "  weight: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20]\n"
+                    "  pos_error_mm: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20]\n"
+                    "  yaw_error_deg: [0, 1, 2, 3]\n"),
+            "t.yaml:2: key 'conditions': more than a million condition sets");
   EXPECT_EQ(errorOf("shapes: [disk]\nconditions:\n  weight: [1, -1]\n"),
             "t.yaml:3: key 'weight': value -1, which is not > 0");
   EXPECT_EQ(errorOf("seed: 1\n"), "t.yaml: key 'shapes': missing (a list of built-in names, files or globs)");

@@ -79,10 +79,12 @@ public:
     *x = std::strtod(s.c_str(), &end);
     return end == s.c_str() + s.size() && std::isfinite(*x);
   }
-  long integer(const YAML::Node& key, const std::string& k, const YAML::Node& v, long lo) const {
+  long integer(const YAML::Node& key, const std::string& k, const YAML::Node& v, long lo,
+               long hi = 1000000) const {
     const double x = number(key, k, v, "expected an integer");
     if (x != std::floor(x) || std::abs(x) > 1e15) fail(key, k, "expected an integer");
     if (x < lo) fail(key, k, "must be at least " + std::to_string(lo));
+    if (x > hi) fail(key, k, "must be at most " + std::to_string(hi));
     return static_cast<long>(x);
   }
   std::uint64_t seed(const YAML::Node& key, const std::string& k, const YAML::Node& v) const {
@@ -389,6 +391,11 @@ Campaign parseCampaign(const std::string& yaml_text, const std::string& file, co
     if (!any_dist && samples > 0) r.fail(samples_key, "samples", "only meaningful when a condition is a distribution");
     if (samples == 0) samples = 1;
     auto grid = [](const Axis& a) { return a.kind == Axis::List ? a.values.size() : std::size_t{1}; };
+    // Refuse absurd sizes before expanding them (a million condition sets, ten million runs).
+    double sets = static_cast<double>(samples);
+    for (const auto& a : axes) sets *= static_cast<double>(grid(a));
+    if (sets > 1e6) r.fail(conditions_key, "conditions", "more than a million condition sets");
+    if (sets * c.repeats > 1e7) r.fail(conditions_key, "repeats", "more than ten million runs per configuration");
     std::uint64_t index = 0;
     for (std::size_t i0 = 0; i0 < grid(axes[0]); ++i0)
       for (std::size_t i1 = 0; i1 < grid(axes[1]); ++i1)
@@ -414,7 +421,6 @@ Campaign parseCampaign(const std::string& yaml_text, const std::string& file, co
         }
       }
     }
-    if (c.conditions.size() > 1000000) r.fail(conditions_key, "conditions", "more than a million condition sets");
   } catch (const YAML::Exception& e) {
     throw InputError(e.mark.is_null() ? file : file + ":" + std::to_string(e.mark.line + 1), e.msg);
   }
