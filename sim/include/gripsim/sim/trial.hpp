@@ -50,16 +50,17 @@ const char* statusName(TrialStatus s);  // "success", "failure", "unstable"
 // What one trial measured (thesis 7.3.1), units in the names.
 struct TrialResult {
   TrialStatus status = TrialStatus::Failure;
-  bool success = false;
+  bool success = false;                // at the end: two or more fingers on it, risen by over half the lift
   std::string failure_reason;          // empty on success ("dropped during lift", ...)
   double slip_time_s = -1;             // first time the object moved > 10 mm in the palm, or -1
   double drop_time_s = -1;             // time the object left the hand, or -1
   double com_displacement_grasp_mm = 0;     // object centre shift in the palm frame, closing -> lifted
   double com_displacement_transport_mm = 0; // ... lifted -> end of shake
   double rotation_out_of_plane_deg = 0;     // tilt of the object's vertical axis at the end
+  // Per finger [F1, F2, F3]. Slide and error are NaN for a finger not on the object after closing.
   std::array<double, 3> finger_slide_mm{};  // each contact's travel along the object's side
-  std::array<double, 3> contact_force_n{};  // mean normal force per finger while held
-  std::array<double, 3> contact_error_mm{}; // landed contact vs planned contact, in the plane
+  std::array<double, 3> contact_force_n{};  // mean normal force per finger while held (hold and shake; the lift if it fell then)
+  std::array<double, 3> contact_error_mm{}; // landed contact (after closing, contour frame) vs planned contact, in the plane
   double applied_palm_offset_mm = 0;        // the positioning error actually drawn
   double applied_yaw_offset_deg = 0;
   long steps = 0;                           // simulated steps
