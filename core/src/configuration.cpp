@@ -36,11 +36,13 @@ PalmAxes palmAxes(const Vec2& thumb_push) {
   return {Vec2(y.y(), -y.x()), y};
 }
 
-// The hand's reach range, computed once per batch (it scans the proximal range).
+// The hand's limits, computed once per batch: the reach range (a search over the proximal
+// range) and the cosine of the largest spread (so that the search needs no atan2 for it).
 struct Reach {
-  double knuckle_offset_mm, min_mm, max_mm;
-  explicit Reach(const BarrettGeometry& h)
-      : knuckle_offset_mm(h.knuckle_offset_mm), min_mm(h.minReach()), max_mm(h.maxReach()) {}
+  double knuckle_offset_mm, min_mm, max_mm, cos_max_spread;
+  explicit Reach(const ConfigurationParams& p)
+      : knuckle_offset_mm(p.hand.knuckle_offset_mm), min_mm(p.hand.minReach()),
+        max_mm(p.hand.maxReach()), cos_max_spread(std::cos(p.max_spread_rad)) {}
 };
 
 // Checks reach and pulling for a finger pushing along d from base point `base` (world).
@@ -111,8 +113,10 @@ Infeasible solveTwoFinger(const Grasp& g, const ConfigurationParams& params, con
   return Infeasible::None;
 }
 
+// With full = false only what the thumb-direction search needs is filled in (regions,
+// contacts, normals, forces, deviations); the pose, extensions and real focus are left out.
 Infeasible solve(const Grasp& g, int thumb, const Vec2& thumb_push, const ConfigurationParams& params,
-                 const Reach& reach, Configuration* out) {
+                 const Reach& reach, Configuration* out, bool full = true) {
   if (g.two_finger) return solveTwoFinger(g, params, reach, out);
   assert(thumb >= 0 && thumb < 3);
   const BarrettGeometry& hand = params.hand;
@@ -135,17 +139,16 @@ Infeasible solve(const Grasp& g, int thumb, const Vec2& thumb_push, const Config
   if (l.dot(axes.x) < 0) l = -l;  // F1 pushes towards the thumb line
   const double lx = l.dot(axes.x), ly = l.dot(axes.y);
   if (lx < 1e-12) return Infeasible::Parallel;
-  const double spread = std::atan2(lx, ly);
-  if (spread > params.max_spread_rad) return Infeasible::SpreadTooWide;
+  if (ly < reach.cos_max_spread) return Infeasible::SpreadTooWide;  // spread = atan2(lx, ly)
 
   // Everything below in world coordinates from the palm axes: sin(spread) = lx, cos = ly.
   const double s1 = (p1 - p3).dot(axes.x);
   const Vec2 spread_axis = p1 + ((-offset - s1) / lx) * l;
-  Configuration c;
+  Configuration& c = *out;
   c.grasp_id = g.id;
+  c.two_finger = false;
   c.thumb = thumb;
   c.palm.centre_mm = spread_axis + offset * axes.x;
-  c.spread_rad = spread;
   const std::array<int, 3> order = {i1, i2, thumb};
   for (int f = 0; f < 3; ++f) {
     c.regions[f] = g.regions[order[f]];
@@ -158,11 +161,15 @@ Infeasible solve(const Grasp& g, int thumb, const Vec2& thumb_push, const Config
     const Infeasible why = checkFinger(reach, bases[f], c.forces[f], c.contacts_mm[f], c.normals[f]);
     if (why != Infeasible::None) return why;
   }
+  if (!full) {
+    for (int f = 0; f < 3; ++f) c.deviation_rad[f] = angleBetween(c.forces[f], c.normals[f]);
+    return Infeasible::None;
+  }
+  c.spread_rad = std::atan2(lx, ly);
   c.palm.yaw_rad = std::atan2(axes.x.y(), axes.x.x());
   // The three force lines meet on the thumb line, offset cot(spread) beside the palm centre.
   c.real_focus_mm = c.palm.centre_mm + offset * (ly / lx) * axes.y;
   fillDerived(&c);
-  *out = c;
   return Infeasible::None;
 }
 
@@ -170,7 +177,10 @@ Infeasible solve(const Grasp& g, int thumb, const Vec2& thumb_push, const Config
 
 Infeasible solveConfiguration(const Grasp& g, int thumb, const Vec2& thumb_push,
                               const ConfigurationParams& params, Configuration* out) {
-  return solve(g, thumb, thumb_push, params, Reach(params.hand), out);
+  Configuration c;
+  const Infeasible why = solve(g, thumb, thumb_push, params, Reach(params), &c);
+  if (why == Infeasible::None) *out = c;
+  return why;
 }
 
 std::vector<Configuration> generateConfigurations(const std::vector<Grasp>& grasps,
@@ -191,7 +201,7 @@ std::vector<Configuration> generateConfigurations(const std::vector<Grasp>& gras
     }
   };
   constexpr double kInf = std::numeric_limits<double>::infinity();
-  const Reach reach(params.hand);
+  const Reach reach(params);
   std::vector<Configuration> out;
   for (const Grasp& g : grasps) {
     if (g.two_finger) {
@@ -208,7 +218,7 @@ std::vector<Configuration> generateConfigurations(const std::vector<Grasp>& gras
       const double base = std::atan2(g.normals[thumb].y(), g.normals[thumb].x());
       std::map<Infeasible, int> reasons;
       auto cost = [&](double phi, Configuration* c, bool count) {
-        const Infeasible why = solve(g, thumb, unitFromAngle(base + phi), params, reach, c);
+        const Infeasible why = solve(g, thumb, unitFromAngle(base + phi), params, reach, c, false);
         if (why != Infeasible::None) {
           if (count) ++reasons[why];
           return kInf;
@@ -246,7 +256,7 @@ std::vector<Configuration> generateConfigurations(const std::vector<Grasp>& gras
         }
       }
       if (std::min(fa, fb) < best) best_phi = fa < fb ? a : b;
-      cost(best_phi, &c, false);
+      solve(g, thumb, unitFromAngle(base + best_phi), params, reach, &c);
       out.push_back(c);
       ++k.produced;
     }
