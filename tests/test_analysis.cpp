@@ -207,8 +207,10 @@ TEST(Clustering, HandBuiltTripletsGiveKnownClustersAndMinima) {
 TEST(Clustering, ShapeClustersCoverEveryGrip) {
   const Ranking& r = shaziaRanking();
   const ClusterResult g = clusterGrasps(r), c = clusterConfigurations(r);
-  EXPECT_EQ(g.cluster.size(), r.grasps.size());
+  EXPECT_EQ(int(g.cluster.size()), graspConfigSummary(r).grasps);  // grasps with configurations
+  EXPECT_EQ(g.ids.size(), g.cluster.size());
   EXPECT_EQ(c.cluster.size(), r.configs.size());
+  EXPECT_EQ(c.ids, r.config_order);
   // The best grip is always a local minimum of its cluster.
   EXPECT_TRUE(c.local_minimum.front());
   EXPECT_TRUE(g.local_minimum.front());

@@ -72,11 +72,16 @@ ClusterResult clusterTriplets(const std::vector<std::array<int, 3>>& triplets,
 ClusterResult clusterGrasps(const Ranking& r) {
   std::vector<std::array<int, 3>> triplets;
   std::vector<double> quality;
+  std::vector<int> ids;
   for (int id : r.grasp_order) {
+    if (r.grasps[id].config_ids.empty()) continue;  // never executed, not ranked in the thesis
     triplets.push_back(r.grasps[id].grasp.regions);
     quality.push_back(r.grasps[id].quality);
+    ids.push_back(id);
   }
-  return clusterTriplets(triplets, quality, int(r.regions.size()), true);
+  ClusterResult c = clusterTriplets(triplets, quality, int(r.regions.size()), true);
+  c.ids = std::move(ids);
+  return c;
 }
 
 ClusterResult clusterConfigurations(const Ranking& r) {
@@ -86,7 +91,9 @@ ClusterResult clusterConfigurations(const Ranking& r) {
     triplets.push_back(r.configs[id].config.regions);
     quality.push_back(r.configs[id].quality);
   }
-  return clusterTriplets(triplets, quality, int(r.regions.size()), false);
+  ClusterResult c = clusterTriplets(triplets, quality, int(r.regions.size()), false);
+  c.ids = r.config_order;
+  return c;
 }
 
 }  // namespace gripsim

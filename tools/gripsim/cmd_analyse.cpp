@@ -237,7 +237,8 @@ std::string fullText(const ShapeAnalysis& a, const AnalyseOptions& o) {
 
 json clustersJson(const ClusterResult& c) {
   return {{"chain_clusters", c.num_clusters}, {"local_minima", c.num_minima},
-          {"minima_percent", c.minima_percent}, {"cluster", c.cluster}, {"local_minimum", c.local_minimum}};
+          {"minima_percent", c.minima_percent}, {"ids", c.ids},
+          {"cluster", c.cluster}, {"local_minimum", c.local_minimum}};
 }
 
 json summaryJson(const ShapeAnalysis& a) {
@@ -385,8 +386,8 @@ void writeCsvs(const std::filesystem::path& dir, const ShapeAnalysis& a) {
   {
     std::ostringstream f;
     f << "config_id,rank,f1_region,f2_region,thumb_region,quality,chain_cluster,local_minimum\n";
-    for (std::size_t i = 0; i < r.config_order.size(); ++i) {
-      const auto& c = r.configs[r.config_order[i]];
+    for (std::size_t i = 0; i < a.config_clusters.ids.size(); ++i) {
+      const auto& c = r.configs[a.config_clusters.ids[i]];
       f << c.config.id << "," << c.rank << "," << c.config.regions[0] << "," << c.config.regions[1] << ","
         << c.config.regions[2] << "," << csvNumber(c.quality) << "," << a.config_clusters.cluster[i] << ","
         << int(a.config_clusters.local_minimum[i]) << "\n";
@@ -396,8 +397,8 @@ void writeCsvs(const std::filesystem::path& dir, const ShapeAnalysis& a) {
   {
     std::ostringstream f;
     f << "grasp_id,rank,region_a,region_b,region_c,quality,chain_cluster,local_minimum\n";
-    for (std::size_t i = 0; i < r.grasp_order.size(); ++i) {
-      const auto& g = r.grasps[r.grasp_order[i]];
+    for (std::size_t i = 0; i < a.grasp_clusters.ids.size(); ++i) {
+      const auto& g = r.grasps[a.grasp_clusters.ids[i]];
       f << g.grasp.id << "," << g.rank << "," << g.grasp.regions[0] << "," << g.grasp.regions[1] << ","
         << g.grasp.regions[2] << "," << csvNumber(g.quality) << "," << a.grasp_clusters.cluster[i] << ","
         << int(a.grasp_clusters.local_minimum[i]) << "\n";

@@ -125,6 +125,7 @@ bool regionNeighbours(const std::array<int, 3>& a, const std::array<int, 3>& b, 
                       bool permute = false);
 
 struct ClusterResult {
+  std::vector<int> ids;             // grasp or configuration id of each item (clusterGrasps/-Configurations)
   std::vector<int> cluster;         // chain-cluster index of each item, 0-based
   int num_clusters = 0;             // connected components of the neighbour graph
   std::vector<bool> local_minimum;  // no neighbour has a better (quality, rank)
@@ -135,9 +136,10 @@ struct ClusterResult {
 ClusterResult clusterTriplets(const std::vector<std::array<int, 3>>& triplets,
                               const std::vector<double>& quality, int num_regions, bool permute);
 
-// Grasps: sorted region triplets, any order matches. Configurations: the by-finger triplet
-// (F1, F2, thumb), no permutation: the thumb's region is part of a configuration's place.
-// Items are in rank order (item i = rank i + 1).
+// Grasps: sorted region triplets, any order matches; only grasps with at least one
+// configuration take part (as in Table 5.1, whose percentages are of those grasps).
+// Configurations: the by-finger triplet (F1, F2, thumb), no permutation: the thumb's region
+// is part of a configuration's place. Items are in rank order.
 ClusterResult clusterGrasps(const Ranking& r);
 ClusterResult clusterConfigurations(const Ranking& r);
 
