@@ -162,9 +162,9 @@ TEST(Report, RecoversTheCriterionThatDecidesSuccess) {
   ASSERT_TRUE(w);
   for (const auto& row : w->rows) {
     if (row[0].text == "c3" || row[0].text == "intercept") continue;
-    EXPECT_LT(std::abs(row[1].number), std::abs(w->rows[C3][1].number) / 3) << row[0].text;
+    EXPECT_LT(std::abs(row[3].number), std::abs(w->rows[C3][3].number) / 3) << row[0].text;  // per sd
   }
-  EXPECT_LT(w->rows[C3][1].number, 0);  // lower c3, more success
+  EXPECT_LT(w->rows[C3][2].number, 0);  // lower c3, more success
   // Epsilon was stored for two thirds of the configurations only.
   EXPECT_EQ(rep.predictor("epsilon")->n_configs, 64);
 }

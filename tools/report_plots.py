@@ -126,7 +126,7 @@ def plot_conditions(d):
         ax.set_xlabel(c)
         ax.set_ylim(0, 1)
         ax.set_ylabel("success rate")
-    axes[0][0].legend(fontsize="x-small", title="1 = best quality", title_fontsize="x-small")
+    axes[0][0].legend(fontsize="x-small", title="1 = best quality", title_fontsize="x-small", loc="best")
     fig.suptitle("Success under the conditions, per quality quartile")
     save(fig, d, "conditions.png")
 
@@ -135,10 +135,12 @@ def plot_weights(d):
     rows = [r for r in read(d, "learned_weights") if r["criterion"] != "intercept"]
     names = [r["criterion"] for r in rows]
     fig, ax = plt.subplots(figsize=(7, 4))
-    ax.bar(names, [num(r["weight"]) for r in rows], label="learned")
-    ax.plot(names, [num(r["thesis_weight"]) for r in rows], "k_", ms=20, mew=2, label="thesis (equal, calibrated)")
+    # Per standard deviation: a rarely non-zero criterion gets a huge weight per unit.
+    ax.bar(names, [num(r["weight_per_sd"]) for r in rows], label="learned")
+    ax.plot(names, [num(r["thesis_weight_per_sd"]) for r in rows], "k_", ms=20, mew=2,
+            label="thesis (equal per unit, calibrated)")
     ax.axhline(0, color="k", lw=0.5)
-    ax.set_ylabel("logistic weight per unit of criterion")
+    ax.set_ylabel("logistic weight per sd of the criterion")
     ax.set_title("Learned weights (negative: lower value, more success)")
     ax.legend(fontsize="small")
     save(fig, d, "learned_weights.png")

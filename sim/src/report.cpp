@@ -526,15 +526,17 @@ Report computeReport(const ReportData& data, const ReportOptions& opt) {
   {
     ReportTable t{"learned_weights", "Learned weights",
                   "Logistic regression of success on the ten normalised criteria (all trials): weight per unit of "
-                  "each criterion and per standard deviation. The thesis's plain sum corresponds to ten equal "
-                  "weights; thesis_weight is the calibrated slope on the sum (negative: lower values, more "
-                  "success). Leave-one-shape-out performance is in the calibration table.",
-                  {"criterion", "weight", "weight_per_sd", "thesis_weight"},
+                  "each criterion and per standard deviation (sd) of it over the trials. The thesis's plain sum "
+                  "corresponds to ten equal weights per unit; thesis_weight is the calibrated slope on the sum "
+                  "(negative: lower values, more success), and per sd that slope times the criterion's sd. Leave-one-shape-out performance is in the calibration table.",
+                  {"criterion", "sd", "weight", "weight_per_sd", "thesis_weight", "thesis_weight_per_sd"},
                   {}};
     const auto raw = learned_full.rawCoefficients();
+    const double slope = calib.rawCoefficients()[0];
     for (int k = 0; k < kNumQualityCriteria; ++k)
-      t.rows.push_back({criterionName(k), raw[k], learned_full.coef_std[k], calib.rawCoefficients()[0]});
-    t.rows.push_back({"intercept", learned_full.rawIntercept(), learned_full.intercept_std, calib.rawIntercept()});
+      t.rows.push_back({criterionName(k), learned_full.scale[k], raw[k], learned_full.coef_std[k], slope,
+                        slope * learned_full.scale[k]});
+    t.rows.push_back({"intercept", kNaN, learned_full.rawIntercept(), learned_full.intercept_std, calib.rawIntercept(), kNaN});
     rep.tables.push_back(std::move(t));
   }
 

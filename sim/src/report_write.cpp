@@ -40,7 +40,7 @@ std::string csvNumber(const ReportCell& c) {
   if (!std::isfinite(c.number)) return "";
   char buf[64];
   if (c.integer) std::snprintf(buf, sizeof buf, "%lld", static_cast<long long>(c.number));
-  else std::snprintf(buf, sizeof buf, "%.6g", c.number);
+  else std::snprintf(buf, sizeof buf, "%.6g", c.number + 0.0);  // + 0.0: no "-0"
   return buf;
 }
 std::string pageText(const ReportCell& c) {
@@ -48,7 +48,7 @@ std::string pageText(const ReportCell& c) {
   if (!std::isfinite(c.number)) return "-";
   if (c.integer) return csvNumber(c);
   char buf[64];
-  std::snprintf(buf, sizeof buf, "%.3f", c.number);
+  std::snprintf(buf, sizeof buf, "%.3f", std::abs(c.number) < 5e-4 ? 0.0 : c.number);
   return buf;
 }
 std::string csvText(const std::string& t) {
