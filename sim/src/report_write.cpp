@@ -176,7 +176,8 @@ PlotOutcome writeReport(const Report& rep, const std::string& out_dir, const Rep
     plots.problem = "plots not requested (--no-plots)";
   } else {
     const char* env_python = std::getenv("GRIPSIM_PYTHON");
-    const std::string python = env_python && *env_python ? env_python : !opt.python.empty() ? opt.python : "/usr/bin/python3";
+    // Not `python3` from PATH: here that may be a pyenv without matplotlib (Debian's is in /usr/bin).
+    const std::string python = !opt.python.empty() ? opt.python : env_python && *env_python ? env_python : "/usr/bin/python3";
     const std::string script = opt.plot_script.empty() ? GRIPSIM_REPORT_PLOTS : opt.plot_script;
     plots.problem = runPlotScript(python, script, dir);
     plots.ok = plots.problem.empty();
