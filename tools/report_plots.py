@@ -93,7 +93,7 @@ def plot_selection(d):
     ax.set_ylim(0, 1)
     ax.set_ylabel("success rate (mean over shapes)")
     ax.set_title("Selecting grips by each predictor")
-    ax.legend(fontsize="small")
+    ax.legend(fontsize="small", loc="lower center", ncol=3, framealpha=0.9)
     save(fig, d, "selection.png")
 
 
