@@ -79,6 +79,17 @@ TrialResult busyTrial(const Contour&, const Configuration&, const TrialCondition
   return r;
 }
 
+// Every benchmark reports the same counters (the CSV reporter needs one set of columns).
+void setCounters(benchmark::State& state, double trials, double wall_s, double store_s, double cpu_s) {
+  state.counters["trials"] = trials;
+  state.counters["trials_per_s"] = trials / wall_s;
+  state.counters["store_share_pct"] = 100 * store_s / wall_s;
+  state.counters["store_us_per_trial"] = 1e6 * store_s / trials;
+  state.counters["cpu_per_wall"] = cpu_s / wall_s;  // about `jobs` when the machine is otherwise idle
+  // The same for 1 and 2 jobs when threads do not contend: the speed-up an idle machine gives.
+  state.counters["trials_per_cpu_s"] = trials / cpu_s;
+}
+
 void runCampaignBench(benchmark::State& state, const Plan& plan, const TrialFunction& fn) {
   const int jobs = static_cast<int>(state.range(0));
   double trials = 0, wall = 0, store = 0, cpu = 0;
@@ -96,10 +107,7 @@ void runCampaignBench(benchmark::State& state, const Plan& plan, const TrialFunc
     wall += r.wall_s;
     store += r.store_s;
   }
-  state.counters["trials"] = trials / static_cast<double>(state.iterations());
-  state.counters["trials_per_s"] = trials / wall;
-  state.counters["store_share_pct"] = 100 * store / wall;
-  state.counters["cpu_per_wall"] = cpu / wall;  // about `jobs` when the machine is otherwise idle
+  setCounters(state, trials / static_cast<double>(state.iterations()), wall, store, cpu);
 }
 
 void BM_CampaignPhysics(benchmark::State& state) { runCampaignBench(state, realPlan(), realTrial); }
@@ -112,6 +120,7 @@ void BM_StoreInsert(benchmark::State& state) {
   std::vector<TrialRecord> batch(256);
   long next = 0;
   double insert_s = 0;
+  const double cpu0 = cpuSeconds();
   for (auto _ : state) {
     for (auto& r : batch) {
       r.trial = realPlan().trials[0];
@@ -121,7 +130,7 @@ void BM_StoreInsert(benchmark::State& state) {
     s.insert(batch);
     insert_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
-  state.counters["us_per_trial"] = 1e6 * insert_s / static_cast<double>(next);
+  setCounters(state, static_cast<double>(next), insert_s, insert_s, cpuSeconds() - cpu0);
 }
 
 }  // namespace
