@@ -289,8 +289,10 @@ TEST(CampaignCommand, MpiTwoRanksGiveTheSingleProcessResult) {
   std::ofstream(yaml) << "shapes: [square, star]\nconfigurations: {top: 2}\nseed: 9\n"
                          "conditions: {mu: [0.5, 1.0]}\nphysics: {hold_s: 0.2}\n";
   ASSERT_EQ(run(exe + " campaign " + yaml + " -q --jobs 1 --db " + single + " 2>" + err), 0) << slurp(err);
-  const std::string mpirun = std::string(GRIPSIM_MPIEXEC) +
-                             " --allow-run-as-root --oversubscribe -np 2 --mca btl self,vader "
+  // OpenMPI's own allocations outlive MPI_Finalize: no leak report for them under ASan.
+  const std::string mpirun = "ASAN_OPTIONS=${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0 " +
+                             std::string(GRIPSIM_MPIEXEC) +
+                             " --allow-run-as-root --oversubscribe -np 2 -x ASAN_OPTIONS --mca btl self,vader "
                              "--mca btl_vader_single_copy_mechanism none ";
   ASSERT_EQ(run(mpirun + exe + " campaign " + yaml + " --mpi -q --jobs 1 --db " + mpi + " >" + err + " 2>&1"), 0)
       << slurp(err);
