@@ -340,6 +340,22 @@ TEST(SimulateCommand, JsonHasStatusSuccessAndEveryMeasure) {
   EXPECT_GT(j.at("applied_palm_offset_mm").get<double>(), 0);
 }
 
+TEST(SimulateCommand, TrialConditionsDoNotRenameTheConfigurations) {
+  // --mu and --weight are the trial's: the ranking keeps the thesis's selection parameters,
+  // so configuration 3 is the one `gripsim rank duck` lists as 3.
+  const CommandRun a = runGripsim("simulate duck --config 3 --mu 1.2 --weight 2 --json");
+  const CommandRun b = runGripsim("simulate duck --config 3 --mu 0.3 --json");
+  ASSERT_EQ(a.exit_code, 0) << a.out;
+  ASSERT_EQ(b.exit_code, 0) << b.out;
+  const auto ja = nlohmann::json::parse(a.out), jb = nlohmann::json::parse(b.out);
+  EXPECT_EQ(ja.at("rank"), jb.at("rank"));
+  EXPECT_DOUBLE_EQ(ja.at("quality").get<double>(), jb.at("quality").get<double>());
+  EXPECT_DOUBLE_EQ(ja.at("conditions").at("weight").get<double>(), 2.0);
+  // The selection parameters have their own options.
+  const CommandRun c = runGripsim("simulate duck --config 3 --select-mu 0.3 --json");
+  ASSERT_EQ(c.exit_code, 0) << c.out;
+}
+
 TEST(SimulateCommand, TablePrintsTheOutcome) {
   const CommandRun r = runGripsim("simulate square");
   ASSERT_EQ(r.exit_code, 0) << r.out;

@@ -18,6 +18,7 @@ namespace {
 
 struct SimulateOptions {
   ShapeOptions shape;
+  sim::TrialConditions conditions;  // --mu, --weight, --pos-error-mm (mu 0.5, weight 1, no error)
   std::string config = "best";
   double yaw_error_deg = 0;
   std::uint64_t seed = 1;
@@ -118,16 +119,12 @@ nlohmann::json toJson(const std::string& shape, const RankedConfiguration& rc, c
   return j;
 }
 
-void run(SimulateOptions& o, bool pos_error_given) {
-  // --pos-error-mm is both the criteria's lambda and the trial's error spread; lambda must be
-  // positive, so a trial without error keeps the criteria's default lambda.
-  sim::TrialConditions cond;
-  cond.pos_error_mm = pos_error_given ? o.shape.params.criteria.pos_error_mm : 0.0;
-  if (pos_error_given && cond.pos_error_mm == 0) o.shape.params.criteria.pos_error_mm = CriteriaParams{}.pos_error_mm;
-  if (pos_error_given && !(cond.pos_error_mm >= 0 && cond.pos_error_mm <= 100))
+void run(SimulateOptions& o) {
+  sim::TrialConditions cond = o.conditions;
+  if (!(cond.mu > 0 && cond.mu < 10)) throw InputError("--mu", "must be in (0, 10)");
+  if (!(cond.weight > 0 && cond.weight <= 100)) throw InputError("--weight", "must be in (0, 100]");
+  if (!(cond.pos_error_mm >= 0 && cond.pos_error_mm <= 100))
     throw InputError("--pos-error-mm", "must be in [0, 100] mm");
-  cond.mu = o.shape.params.criteria.mu;
-  cond.weight = o.shape.params.criteria.weight;
   cond.yaw_error_deg = o.yaw_error_deg;
   cond.seed = o.seed;
   if (!(o.yaw_error_deg >= 0 && o.yaw_error_deg <= 90)) throw InputError("--yaw-error-deg", "must be in [0, 90] deg");
@@ -147,12 +144,17 @@ void addSimulateCommand(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "simulate",
       "one physics trial of a ranked configuration: the Barrett hand closes on the extruded object, lifts, holds "
-      "and shakes it (--mu and --weight are the trial's friction and weight index and also the criteria's; "
-      "--pos-error-mm is the spread of the palm's positioning error, 0 by default, and also the criteria's lambda "
-      "when positive)");
+      "and shakes it (--mu, --weight and --pos-error-mm are the trial's; the ranking that names the "
+      "configurations uses --select-mu, --select-weight, --select-pos-error-mm, the thesis's 0.4, 1, 2 by "
+      "default, so ids match gripsim rank)");
   auto o = std::make_shared<SimulateOptions>();
-  o->shape.params.criteria.mu = 0.5;  // the trial's default friction (issue 4)
-  addShapeOptions(*cmd, o->shape);
+  addShapeOptions(*cmd, o->shape, "select-");
+  cmd->add_option("--mu", o->conditions.mu, "friction coefficient of the trial's finger contacts")
+      ->capture_default_str();
+  cmd->add_option("--weight", o->conditions.weight, "weight index of the object (mass = base mass x weight)")
+      ->capture_default_str();
+  cmd->add_option("--pos-error-mm", o->conditions.pos_error_mm,
+                  "spread (std dev) of the palm's xy positioning error, mm")->capture_default_str();
   cmd->add_option("--config", o->config, "configuration id (config_id of configurations.csv) or best")
       ->capture_default_str();
   cmd->add_option("--yaw-error-deg", o->yaw_error_deg, "spread (std dev) of the palm's yaw error, degrees")
@@ -169,7 +171,7 @@ void addSimulateCommand(CLI::App& app) {
   cmd->add_option("--time-step-s", p.time_step_s, "physics time step")->capture_default_str();
   cmd->add_option("--solver-iterations", p.solver_iterations, "constraint solver iterations")->capture_default_str();
   cmd->add_option("--hand", p.hand_urdf, "hand URDF (default models/barrett/barrett.urdf)");
-  cmd->callback([o, cmd] { run(*o, cmd->count("--pos-error-mm") > 0); });
+  cmd->callback([o] { run(*o); });
 }
 
 }  // namespace gripsim::cli

@@ -35,7 +35,7 @@ struct SnapshotCliOptions {
   int top = 0;                         // > 0: contact sheet of the top N configurations
   std::string sheet_moment = "lifted";
   std::uint64_t seed = 1;
-  double trial_mu = -1;                // < 0: the selection's --mu
+  sim::TrialConditions trial;          // --mu, --weight of the trial (as gripsim simulate)
   double object_height_mm = sim::PhysicsSettings{}.object_height_mm;
   std::string hand_urdf;
 };
@@ -109,7 +109,8 @@ void run(const SnapshotCliOptions& o) {
   }
   if (o.top < 0) throw InputError("--top", "must be positive");
   if (o.top > 0) checkMoment(o.sheet_moment, "--sheet-moment");
-  if (o.trial_mu != -1 && !(o.trial_mu > 0 && o.trial_mu < 10)) throw InputError("--trial-mu", "must be in (0, 10)");
+  if (!(o.trial.mu > 0 && o.trial.mu < 10)) throw InputError("--mu", "must be in (0, 10)");
+  if (!(o.trial.weight > 0 && o.trial.weight <= 100)) throw InputError("--weight", "must be in (0, 100]");
   if (!(o.fov_deg > 1 && o.fov_deg < 170)) throw InputError("--fov-deg", "must be between 1 and 170 degrees");
 
   sim::PhysicsSettings physics;
@@ -158,9 +159,7 @@ void run(const SnapshotCliOptions& o) {
 
   const sim::HandModel hand = sim::loadHandModel(physics.hand_urdf.empty() ? sim::defaultHandUrdf() : physics.hand_urdf);
   const sim::SnapshotModels models = sim::makeSnapshotModels(hand, ranking.contour, physics.object_height_mm);
-  sim::TrialConditions conditions;
-  conditions.mu = o.trial_mu >= 0 ? o.trial_mu : ranking.params.criteria.mu;  // default: what the selection assumed
-  conditions.weight = ranking.params.criteria.weight;
+  sim::TrialConditions conditions = o.trial;
   conditions.seed = o.seed;
 
   const std::string stem = shapeStem(o.shape.shape);
@@ -223,7 +222,10 @@ void run(const SnapshotCliOptions& o) {
 void addSnapshotCommand(CLI::App& app) {
   auto* cmd = app.add_subcommand("snapshot", "off-screen rendered PNGs of a physics trial's key moments");
   auto o = std::make_shared<SnapshotCliOptions>();
-  addShapeOptions(*cmd, o->shape);
+  // As in gripsim simulate: --mu and --weight are the trial's, the ranking's are --select-*.
+  addShapeOptions(*cmd, o->shape, "select-");
+  cmd->add_option("--mu", o->trial.mu, "friction coefficient of the trial's finger contacts")->capture_default_str();
+  cmd->add_option("--weight", o->trial.weight, "weight index of the object in the trial")->capture_default_str();
   cmd->add_option("--config", o->config, "configuration id (config_id of configurations.csv) or best")
       ->capture_default_str();
   cmd->add_option("--moments", o->moments, "comma-separated: before_closing,closed,lifted,end (default all)");
@@ -240,7 +242,6 @@ void addSnapshotCommand(CLI::App& app) {
   cmd->add_option("--top", o->top, "contact sheet of the N best configurations instead (DIR/<shape>_sheet.png)");
   cmd->add_option("--sheet-moment", o->sheet_moment, "moment shown in the contact sheet")->capture_default_str();
   cmd->add_option("--seed", o->seed, "trial seed")->capture_default_str();
-  cmd->add_option("--trial-mu", o->trial_mu, "friction coefficient of the trial (default: --mu)");
   cmd->add_option("--object-height-mm", o->object_height_mm, "extrusion height of the object")->capture_default_str();
   cmd->add_option("--hand", o->hand_urdf, "hand URDF (default models/barrett/barrett.urdf)");
   cmd->callback([o] { run(*o); });

@@ -6,22 +6,23 @@
 
 namespace gripsim::cli {
 
-void addShapeOptions(CLI::App& cmd, ShapeOptions& o) {
+void addShapeOptions(CLI::App& cmd, ShapeOptions& o, const std::string& prefix) {
+  const std::string pre = "--" + prefix;
   cmd.add_option("SHAPE", o.shape,
                  "built-in shape name (gripsim shapes), contour file, silhouette image or mesh")
       ->required();
   cmd.add_option("--mm-per-px", o.scale.mm_per_px, "image scale, mm per pixel");
   cmd.add_option("--size-mm", o.scale.size_mm, "image scale: the object's longest side, mm");
   auto& c = o.params.criteria;
-  cmd.add_option("--mu", c.mu, "friction coefficient threshold of the criteria")->capture_default_str();
-  cmd.add_option("--pos-error-mm", c.pos_error_mm, "positioning error threshold lambda, mm")
+  cmd.add_option(pre + "mu", c.mu, "friction coefficient threshold of the criteria")->capture_default_str();
+  cmd.add_option(pre + "pos-error-mm", c.pos_error_mm, "positioning error threshold lambda, mm")
       ->capture_default_str();
-  cmd.add_option("--weight", c.weight, "object weight index W (0.5 light, 1 medium, 2 heavy)")
+  cmd.add_option(pre + "weight", c.weight, "object weight index W (0.5 light, 1 medium, 2 heavy)")
       ->capture_default_str();
-  cmd.add_option("--eta-mm", c.eta_mm, "optimal maximum finger extension, mm")->capture_default_str();
-  cmd.add_option("--generation-mu", o.params.grasps.generation_mu,
+  cmd.add_option(pre + "eta-mm", c.eta_mm, "optimal maximum finger extension, mm")->capture_default_str();
+  cmd.add_option(pre + "generation-mu", o.params.grasps.generation_mu,
                  "friction of the grasp-generation cones")->capture_default_str();
-  cmd.add_option("--min-region-mm", o.params.regions.min_region_mm, "shortest grasping region, mm")
+  cmd.add_option(pre + "min-region-mm", o.params.regions.min_region_mm, "shortest grasping region, mm")
       ->capture_default_str();
 }
 

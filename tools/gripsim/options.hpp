@@ -17,9 +17,12 @@ struct ShapeOptions {
   SelectionParams params;         // thesis parameters and generation thresholds
 };
 
-// Adds SHAPE, --mm-per-px, --size-mm, --mu, --pos-error-mm, --weight, --eta-mm,
-// --generation-mu, --min-region-mm to a command.
-void addShapeOptions(CLI::App& cmd, ShapeOptions& opts);
+// Adds SHAPE, --mm-per-px, --size-mm and the selection parameters --mu, --pos-error-mm,
+// --weight, --eta-mm, --generation-mu, --min-region-mm to a command. Commands whose --mu,
+// --weight and --pos-error-mm are a physics trial's conditions (simulate, snapshot) pass
+// selection_prefix "select-": their ranking then uses --select-mu ... with the thesis's
+// defaults, so that configuration ids are the ones `gripsim rank` prints.
+void addShapeOptions(CLI::App& cmd, ShapeOptions& opts, const std::string& selection_prefix = "");
 
 // Loads the contour (printing the loader's notes on stderr) and validates the parameters;
 // throws InputError on either.
