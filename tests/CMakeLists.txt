@@ -58,6 +58,26 @@ if(NOT GRIPSIM_CORE_ONLY)
   add_dependencies(test_trial gripsim)  # runs gripsim simulate
 endif()
 
+# Hardening (issue 8): malformed inputs, the determinism golden hash, store faults (through
+# the real executable); libFuzzer harnesses in tests/fuzz (clang, -DGRIPSIM_FUZZ=ON).
+if(NOT GRIPSIM_CORE_ONLY)
+  # One process, not one per test: it prints the total count of inputs tried.
+  add_executable(test_malformed_inputs test_malformed_inputs.cpp)
+  target_link_libraries(test_malformed_inputs PRIVATE gripsim_sim gripsim_io opencv::imgcodecs opencv::imgproc
+    opencv::core GTest::gtest_main)
+  target_compile_definitions(test_malformed_inputs PRIVATE GRIPSIM_EXE="$<TARGET_FILE:gripsim>")
+  add_dependencies(test_malformed_inputs gripsim)
+  add_test(NAME test_malformed_inputs COMMAND test_malformed_inputs)
+  gripsim_test(test_determinism_golden gripsim_sim)
+  add_dependencies(test_determinism_golden gripsim)
+  gripsim_test(test_store_faults gripsim_sim)
+  add_dependencies(test_store_faults gripsim)
+  gripsim_test(test_trial_watchdog gripsim_sim)
+endif()
+if(GRIPSIM_FUZZ)
+  add_subdirectory(fuzz)
+endif()
+
 # The criterion-versus-success report (issue 7): statistics against independent references,
 # a synthetic campaign database written through the store, the command's errors.
 if(NOT GRIPSIM_CORE_ONLY)

@@ -1,0 +1,114 @@
+// Non-finite watchdog (issue 8; DESIGN 5): a NaN injected into a trial's state ends that trial
+// as `unstable` with the step it was caught at, never as a success, a failure or a crash, and
+// the campaign goes on with the other trials. trial.hpp has no mid-trial injection hook, so
+// the NaN enters through the configuration's palm pose and spread, which become the hand's
+// initial state; the rest of the campaign runs the real runTrial untouched.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <string>
+
+#include "campaign_fakes.hpp"
+#include "gripsim/sim/campaign.hpp"
+#include "gripsim/sim/campaign_runner.hpp"
+#include "gripsim/sim/campaign_store.hpp"
+#include "gripsim/sim/trial.hpp"
+
+using namespace gripsim;
+using namespace gripsim::sim;
+
+namespace {
+
+const double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// The CSV rows of an export, split into fields (no quoted commas in the columns read here).
+std::vector<std::vector<std::string>> rowsOf(const std::string& db) {
+  std::ostringstream out;
+  exportCsv(db, out);
+  std::istringstream in(out.str());
+  std::vector<std::vector<std::string>> rows;
+  std::string line;
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::string cell;
+    std::istringstream ls(line);
+    while (std::getline(ls, cell, ',')) f.push_back(cell);
+    rows.push_back(f);
+  }
+  return rows;
+}
+
+int column(const std::vector<std::string>& header, const std::string& name) {
+  for (size_t i = 0; i < header.size(); ++i)
+    if (header[i] == name) return static_cast<int>(i);
+  ADD_FAILURE() << "no column " << name;
+  return 0;
+}
+
+}  // namespace
+
+TEST(TrialWatchdog, NonFiniteStateEndsTheTrialAsUnstableWithItsStep) {
+  const Campaign c = parseCampaign("shapes: [disk]\nconfigurations: {top: 1}\nphysics: {hold_s: 0.1}\n", "w.yaml", ".");
+  const Plan plan = buildPlan(c, rankCampaignShapes(c, 1), false);
+  ASSERT_FALSE(plan.trials.empty());
+  const auto& rk = plan.rankings[0];
+  const Configuration good = rk.configs[static_cast<size_t>(plan.trials[0].key.config_id)].config;
+  for (int which = 0; which < 4; ++which) {
+    Configuration bad = good;
+    if (which == 0) bad.palm.centre_mm.x() = kNaN;
+    if (which == 1) bad.palm.yaw_rad = kNaN;
+    if (which == 2) bad.spread_rad = kNaN;
+    if (which == 3) bad.palm.centre_mm.y() = std::numeric_limits<double>::infinity();
+    const TrialResult r = runTrial(rk.contour, bad, plan.trials[0].conditions, c.physics);
+    EXPECT_EQ(r.status, TrialStatus::Unstable) << "injection " << which << ": " << statusName(r.status);
+    EXPECT_FALSE(r.success);
+    EXPECT_NE(r.unstable_reason.find("step"), std::string::npos) << "injection " << which << ": '" << r.unstable_reason
+                                                                  << "' does not say the step";
+  }
+}
+
+TEST(TrialWatchdog, TheCampaignGoesOnAfterAnUnstableTrial) {
+  const Campaign c =
+      parseCampaign("shapes: [disk, square]\nconfigurations: {top: 2}\nphysics: {hold_s: 0.1}\n", "w.yaml", ".");
+  const Plan plan = buildPlan(c, rankCampaignShapes(c, 1), false);
+  ASSERT_GE(plan.trials.size(), 4u);
+  const TrialKey poisoned = plan.trials[1].key;
+  const std::uint64_t poisoned_seed = plan.trials[1].conditions.seed;
+  // The real trial, with a NaN palm for one trial of the plan (recognised by its seed).
+  auto trial = [poisoned_seed](const Contour& contour, const Configuration& config, const TrialConditions& cond,
+                               const PhysicsSettings& physics) {
+    Configuration cfg = config;
+    if (cond.seed == poisoned_seed) cfg.palm.centre_mm.x() = kNaN;
+    return runTrial(contour, cfg, cond, physics);
+  };
+  const auto db = gripsim::sim::testing::tempPath("watchdog.db").string();
+  CampaignStore store(db, makeStoreMeta(c, "gripsim test", 1, 1));
+  RunOptions o;
+  o.jobs = 2;
+  const RunSummary s = runCampaign(c, plan, store, trial, o);
+  EXPECT_FALSE(s.interrupted);
+  EXPECT_EQ(s.run, static_cast<long>(plan.trials.size())) << "every trial ran, the poisoned one included";
+  EXPECT_EQ(s.unstable, 1);
+  EXPECT_EQ(s.errors, 0);
+  EXPECT_EQ(s.success + s.failure, static_cast<long>(plan.trials.size()) - 1);
+  const auto rows = rowsOf(db);
+  ASSERT_EQ(rows.size(), plan.trials.size() + 1);
+  const int shape = column(rows[0], "shape"), cfg = column(rows[0], "config_id"), status = column(rows[0], "status");
+  EXPECT_EQ(rows[0].back(), "unstable_reason");  // the last column: read from the end (quoted commas before it)
+  int unstable_rows = 0;
+  for (size_t i = 1; i < rows.size(); ++i) {
+    const bool is_poisoned = rows[i][static_cast<size_t>(shape)] == poisoned.shape &&
+                             rows[i][static_cast<size_t>(cfg)] == std::to_string(poisoned.config_id);
+    if (rows[i][static_cast<size_t>(status)] == "unstable") {
+      ++unstable_rows;
+      EXPECT_TRUE(is_poisoned);
+      EXPECT_NE(rows[i].back().find("step"), std::string::npos) << rows[i].back();
+    } else {
+      EXPECT_FALSE(is_poisoned);
+    }
+  }
+  EXPECT_EQ(unstable_rows, 1);
+  EXPECT_EQ(integrityCheck(db), "ok");
+}
