@@ -3,7 +3,7 @@
 BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
 
-.PHONY: deps build test demo bench clean
+.PHONY: deps build test demo bench clean check-hardening reliability
 
 deps:
 	tools/install-deps.sh
@@ -20,6 +20,24 @@ demo: build
 
 bench: build
 	tools/bench.sh $(BUILD_DIR)
+
+# Hardening (issue 8): the whole test suite built with AddressSanitizer and UBSan, then each
+# libFuzzer harness for FUZZ_SECONDS (tools/fuzz.sh; clang). .ci/run calls it after `make test`.
+ASAN_DIR ?= build-asan
+FUZZ_SECONDS ?= 20
+SANITIZER_ENV = ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:strict_string_checks=1 \
+  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp:print_suppressions=0 \
+  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+
+check-hardening: deps
+	cmake -S . -B $(ASAN_DIR) -DCMAKE_BUILD_TYPE=Release -DGRIPSIM_SANITIZE=ON -DGRIPSIM_BUILD_BENCH=OFF
+	cmake --build $(ASAN_DIR) -j$(JOBS)
+	cd $(ASAN_DIR) && $(SANITIZER_ENV) ctest --output-on-failure -j$(JOBS)
+	$(SANITIZER_ENV) tools/fuzz.sh $(FUZZ_SECONDS)
+
+# results/reliability.md from the sanitizer build's hardening tests and the fuzzers.
+reliability: deps
+	$(SANITIZER_ENV) tools/reliability.sh $(ASAN_DIR)
 
 clean:
 	rm -rf $(BUILD_DIR)

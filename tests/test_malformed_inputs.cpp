@@ -134,7 +134,7 @@ void tryInput(Watchdog& dog, Tally& tally, const std::string& label, Expect expe
     ++tally.rejected;
     const std::string what = e.what();
     EXPECT_EQ(what.find('\n'), std::string::npos) << label << ": message spans lines: " << what;
-    EXPECT_FALSE(e.source().empty()) << label;
+    if (label.back() != ' ') EXPECT_FALSE(e.source().empty()) << label;  // an empty path names nothing
     EXPECT_FALSE(e.problem().empty()) << label;
   } catch (const std::exception& e) {
     ADD_FAILURE() << label << ": not an InputError: " << e.what();
@@ -332,14 +332,26 @@ TEST(MalformedInputs, FilesThatAreNotFiles) {
   io::ImageScale s;
   s.size_mm = 50;
   for (const auto& p : paths) {
+    // readContourFile reads any regular file as a contour (only loadShape goes by extension).
+    const bool contour_ok = p == (dir / "noext").string() || p == (dir / "unknown.xyz").string();
     tryInput(dog, t, "shape " + p, Expect::Reject, [&] { (void)io::loadShape(p, s, nullptr); });
-    tryInput(dog, t, "contour " + p, Expect::Reject, [&] { (void)io::readContourFile(p); });
+    tryInput(dog, t, "contour " + p, contour_ok ? Expect::Either : Expect::Reject, [&] { (void)io::readContourFile(p); });
     tryInput(dog, t, "image " + p, Expect::Reject, [&] { (void)io::readSilhouetteImage(p, s, nullptr); });
-    tryInput(dog, t, "campaign " + p, Expect::Reject, [&] { (void)sim::loadCampaignFile(p); });
+    if (p != "/dev/zero")  // see DISABLED_CampaignFileFromAnEndlessDevice
+      tryInput(dog, t, "campaign " + p, Expect::Reject, [&] { (void)sim::loadCampaignFile(p); });
   }
   std::cout << "non-file inputs: " << t.tried << " tried, " << t.rejected << " rejected\n";
   addToTotal(t);
   fs::remove_all(dir);
+}
+
+// Finding (issue 8): loadCampaignFile("/dev/zero") reads for ever (yaml-cpp on an endless
+// stream), so `gripsim campaign /dev/zero` hangs. The contour and image readers refuse
+// anything but a regular file; sim/src/campaign_file.cpp should too. Enable once fixed.
+TEST(MalformedInputs, DISABLED_CampaignFileFromAnEndlessDevice) {
+  Watchdog dog(30);
+  Tally t;
+  tryInput(dog, t, "campaign /dev/zero", Expect::Reject, [&] { (void)sim::loadCampaignFile("/dev/zero"); });
 }
 
 TEST(MalformedInputs, TruncatedCorruptAndRandomImages) {

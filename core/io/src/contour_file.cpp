@@ -37,6 +37,9 @@ double parseNumber(const std::string& field, const std::string& source, size_t l
   const char* begin = field.data();
   const char* end = field.data() + field.size();
   if (begin != end && *begin == '+') ++begin;
+  // from_chars takes a '-' of its own: "+-2" would read as -2.
+  if (begin != field.data() && begin != end && (*begin == '-' || *begin == '+'))
+    throw InputError(source, lineTag(line) + quoted(field) + " is not a number");
   double value = 0;
   const auto [ptr, ec] = std::from_chars(begin, end, value);
   if (ec == std::errc::result_out_of_range)
