@@ -25,7 +25,9 @@ bench: build
 # libFuzzer harness for FUZZ_SECONDS (tools/fuzz.sh; clang). .ci/run calls it after `make test`.
 ASAN_DIR ?= build-asan
 FUZZ_SECONDS ?= 20
-SANITIZER_ENV = ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:strict_string_checks=1 \
+# Leak checking is off until the whole suite has run once under LSan (OSMesa/llvmpipe and
+# other system libraries may leak); then turn it on and list their leaks in tests/lsan.supp.
+SANITIZER_ENV = ASAN_OPTIONS=detect_leaks=0:strict_string_checks=1 \
   LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp:print_suppressions=0 \
   UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 

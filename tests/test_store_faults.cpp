@@ -126,9 +126,10 @@ TEST(StoreFaults, SigkillAtRandomPointsOfARealCampaignThenResume) {
 
 // One commit per trial and a kill at a random microsecond: many kills land inside SQLite's
 // commit. The fake trial keeps each run short, so there can be many.
-// Disabled (issue 8 finding, not yet understood): one run out of two threw "attempt to write a
-// readonly database (is it a gripsim campaign database?)" right after a kill, when the database
-// was opened again (campaign_store.cpp, WAL recovery of a killed writer?). Investigate, then enable.
+// Disabled (issue 8 finding): right after a kill, a read-only open (integrityCheck, export)
+// sometimes fails with "attempt to write a readonly database": a read-only connection cannot
+// recover the WAL a killed writer left (SQLITE_READONLY_RECOVERY). campaign_store.cpp's
+// readers should open read-write (or retry after a read-write open). Enable once fixed.
 TEST(StoreFaults, DISABLED_SigkillDuringCommitsThenResume) {
   using namespace gripsim::sim::testing;
   const auto ref = tempPath("commit_ref.db").string(), db = tempPath("commit_kill.db").string();

@@ -57,7 +57,7 @@ lost=$([ "${verdict[test_store_faults]%% *}" = passed ] && echo 0 || echo "? (te
   echo "| malformed inputs (tests/test_malformed_inputs.cpp) | $tried inputs tried ($rejected rejected with a one-line error, the rest accepted and ranked); $exe_tried of them through the gripsim executable | ${verdict[test_malformed_inputs]} |"
   echo "| crashes / hangs among them | $crashes crashes, $hangs hangs, $failures contract failures | |"
   echo "| SIGKILL of a real campaign at random points, resumed | $kills_real kills survived; $real_line | ${verdict[test_store_faults]} |"
-  echo "| SIGKILL during per-trial commits (fake trial), resumed | $kills_commit kills survived | |"
+  [ "$kills_commit" != "?" ] && echo "| SIGKILL during per-trial commits (fake trial), resumed | $kills_commit kills survived | |"
   echo "| trials lost or duplicated by kills | $lost | |"
   echo "| full disk (RLIMIT_FSIZE) and unwritable places | one-line error, database intact (integrity_check ok), resumed to the uninterrupted result | (in test_store_faults) |"
   echo "| determinism golden hash, --jobs 1 and 2 | $(orq "$golden_trials") trials, FNV-1a 64 \`$(orq "$golden")\` (committed: \`$(cat tests/data/golden/golden.fnv1a64 2>/dev/null)\`) | ${verdict[test_determinism_golden]} |"
@@ -65,6 +65,10 @@ lost=$([ "${verdict[test_store_faults]%% *}" = passed ] && echo 0 || echo "? (te
   while read -r name units; do
     echo "| fuzzer $name, ${FUZZ_SECONDS} s | $units executions | $fuzz_status |"
   done < <(grep -oE 'fuzz: [a-z_]+: stat::number_of_executed_units: [0-9]+' "$LOG/fuzz.txt" | awk '{print $2, $4}' | sed 's/://')
+  echo
+  echo "## Open findings (kept as DISABLED_ tests until fixed)"
+  echo
+  grep -h -oE 'TEST\([A-Za-z]+, DISABLED_[A-Za-z]+\)' tests/test_*.cpp | sed -E 's/TEST\(([A-Za-z]+), (DISABLED_[A-Za-z]+)\)/- `\1.\2`/'
   echo
   echo "## Test output"
   for t in "${tests[@]}"; do
