@@ -337,18 +337,16 @@ TEST(MalformedInputs, FilesThatAreNotFiles) {
     tryInput(dog, t, "shape " + p, Expect::Reject, [&] { (void)io::loadShape(p, s, nullptr); });
     tryInput(dog, t, "contour " + p, contour_ok ? Expect::Either : Expect::Reject, [&] { (void)io::readContourFile(p); });
     tryInput(dog, t, "image " + p, Expect::Reject, [&] { (void)io::readSilhouetteImage(p, s, nullptr); });
-    if (p != "/dev/zero")  // see DISABLED_CampaignFileFromAnEndlessDevice
-      tryInput(dog, t, "campaign " + p, Expect::Reject, [&] { (void)sim::loadCampaignFile(p); });
+    tryInput(dog, t, "campaign " + p, Expect::Reject, [&] { (void)sim::loadCampaignFile(p); });
   }
   std::cout << "non-file inputs: " << t.tried << " tried, " << t.rejected << " rejected\n";
   addToTotal(t);
   fs::remove_all(dir);
 }
 
-// Finding (issue 8): loadCampaignFile("/dev/zero") reads for ever (yaml-cpp on an endless
-// stream), so `gripsim campaign /dev/zero` hangs. The contour and image readers refuse
-// anything but a regular file; sim/src/campaign_file.cpp should too. Enable once fixed.
-TEST(MalformedInputs, DISABLED_CampaignFileFromAnEndlessDevice) {
+// Regression (issue 8): loadCampaignFile("/dev/zero") used to read for ever, so
+// `gripsim campaign /dev/zero` hung; campaign files must now be regular files.
+TEST(MalformedInputs, CampaignFileFromAnEndlessDevice) {
   Watchdog dog(30);
   Tally t;
   tryInput(dog, t, "campaign /dev/zero", Expect::Reject, [&] { (void)sim::loadCampaignFile("/dev/zero"); });

@@ -7,6 +7,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <map>
@@ -428,6 +429,15 @@ Campaign parseCampaign(const std::string& yaml_text, const std::string& file, co
 }
 
 Campaign loadCampaignFile(const std::string& path) {
+  // Only regular files of a sane size: a device such as /dev/zero would be read for ever.
+  constexpr std::uintmax_t kMaxBytes = 16u << 20;
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status)) throw InputError(path, "no such campaign file");
+  if (std::filesystem::is_directory(status)) throw InputError(path, "is a directory, not a campaign file");
+  if (!std::filesystem::is_regular_file(status)) throw InputError(path, "not a regular file");
+  if (std::filesystem::file_size(path, ec) > kMaxBytes || ec)
+    throw InputError(path, "campaign file larger than 16 MB");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, "cannot open the campaign file");
   std::ostringstream ss;
