@@ -6,23 +6,14 @@
 
 #include "gripsim/error.hpp"
 #include "gripsim/io/draw.hpp"
+#include "gripsim/io/shape_source.hpp"
 
 using namespace gripsim;
 
 namespace {
 
-Contour shazia() {
-  const std::vector<Vec2> v{{-48.650, -47.811}, {-3.650, -47.811}, {6.350, -31.811},
-                            {16.350, -47.811},  {51.350, -41.811}, {63.350, -7.811},
-                            {41.350, -1.811},   {43.350, 14.189},  {63.350, 18.189},
-                            {46.350, 52.189},   {16.350, 50.189},  {5.350, 29.189},
-                            {-6.650, 54.189},   {-44.650, 47.189}, {-38.650, 18.189},
-                            {-60.650, 8.189},   {-61.650, -22.811}};
-  return makeContour(v, "shazia");
-}
-
 const Ranking& ranking() {
-  static const Ranking r = rankContour(shazia());
+  static const Ranking r = rankContour(io::builtinShape("shazia"));
   return r;
 }
 
