@@ -5,7 +5,10 @@
 #include <sqlite3.h>
 
 #include <algorithm>
+#include <filesystem>
+#include <fstream>
 #include <sstream>
+#include <thread>
 
 #include "campaign_fakes.hpp"
 #include "gripsim/error.hpp"
@@ -139,6 +142,56 @@ TEST(CampaignStore, RefusesFilesThatAreNotCampaignDatabases) {
   sqlite3_exec(h, "CREATE TABLE meta(key, value)", nullptr, nullptr, nullptr);
   sqlite3_close(h);
   EXPECT_NE(errorOf([&] { exportText(foreign); }).find("not a gripsim campaign database"), std::string::npos);
+}
+
+// A database without tables (an empty file, or one a run left when the disk filled while
+// creating it) is started afresh; one with tables is not; a file that is not SQLite is refused.
+TEST(CampaignStore, StartsADatabaseWithoutTablesAfresh) {
+  const Campaign c = fakeCampaign();
+  const Plan plan = fakePlan(c);
+  EXPECT_TRUE(isFreshStore(tempPath("missing.db").string()));
+  const auto empty = tempPath("empty.db").string();
+  std::ofstream(empty).flush();
+  const auto wal_only = tempPath("wal_only.db").string();  // page 1 written, no schema
+  sqlite3* h = nullptr;
+  ASSERT_EQ(sqlite3_open(wal_only.c_str(), &h), SQLITE_OK);
+  sqlite3_exec(h, "PRAGMA journal_mode=WAL; CREATE TABLE t(x); DROP TABLE t;", nullptr, nullptr, nullptr);
+  sqlite3_close(h);
+  for (const auto& db : {empty, wal_only}) {
+    EXPECT_TRUE(isFreshStore(db)) << db;
+    {
+      CampaignStore s(db, makeStoreMeta(c, "v", 1, 1));
+      s.insert(records(plan, 0, 3));
+    }
+    EXPECT_FALSE(isFreshStore(db)) << db;
+    EXPECT_EQ(lines(exportText(db)).size(), 4u) << db;
+  }
+  const auto junk = tempPath("junk_fresh.db").string();
+  std::ofstream(junk) << "this is not sqlite, not at all; it is long enough to have a header........";
+  EXPECT_NE(errorOf([&] { isFreshStore(junk); }).find(junk + ": "), std::string::npos);
+}
+
+// Two runs that start on the same new database together: one creates it, the other waits
+// for that and then resumes it (never "table meta already exists").
+TEST(CampaignStore, TwoStoresCreatingOneDatabaseTogetherBothOpenIt) {
+  const Campaign c = fakeCampaign();
+  const auto db = tempPath("together.db").string();
+  for (int round = 0; round < 20; ++round) {
+    for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(db + suffix);
+    std::string errors[2];
+    auto open = [&](std::string& error) {
+      try {
+        CampaignStore s(db, makeStoreMeta(c, "v", 1, 1));
+      } catch (const std::exception& e) {
+        error = e.what();
+      }
+    };
+    std::thread a(open, std::ref(errors[0])), b(open, std::ref(errors[1]));
+    a.join();
+    b.join();
+    EXPECT_EQ(errors[0] + errors[1], "") << "round " << round;
+  }
+  EXPECT_EQ(readStoreMeta(db).campaign, c.name);
 }
 
 TEST(CampaignStore, ExportIsOrderedByKeyWithTheIssueColumns) {

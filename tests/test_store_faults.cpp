@@ -1,7 +1,7 @@
 // Campaign store faults (issue 8): SIGKILL at many random points of a real campaign (and,
 // with a fake trial and one commit per trial, at random points of the commits themselves),
-// resumed each time until done; a full disk (RLIMIT_FSIZE in the child) and an unwritable
-// place give a one-line error and leave the database intact and resumable.
+// resumed each time until done; a full disk (RLIMIT_FSIZE in the child, at many sizes) and an
+// unwritable place give a one-line error and leave the database intact and resumable.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -87,25 +87,24 @@ TEST(StoreFaults, SigkillAtRandomPointsOfARealCampaignThenResume) {
   long max_kept = 0;
   // Kill points spread over the whole uninterrupted duration (ranking, trials and commits);
   // a run that finishes closes a cycle (checked against the reference), the next starts anew.
-  while (kills < 12 && runs < 60) {
+  while (kills < 20 && runs < 80) {
     ++runs;
     ProcessOptions k = po;
     k.timeout_s = 0.05 + (splitmix(seed) % 1000) / 1000.0 * r0.wall_s;
     const auto r = runProcess(f.campaign(db), k);
-    if (r.timed_out) {
+    if (r.signal == SIGKILL) {
       ++kills;
-      EXPECT_EQ(r.signal, SIGKILL);
       if (fs::exists(db)) {
         EXPECT_EQ(sim::integrityCheck(db), "ok") << "after kill " << kills;
-        try {
+        if (!sim::isFreshStore(db)) {  // else killed before the schema was committed
           const long kept = lines(exportOf(db)) - 1;
           EXPECT_GE(kept, max_kept) << "a kill lost trials that were already stored";
           max_kept = std::max(max_kept, kept);
-        } catch (const InputError&) {  // killed while creating the schema: no meta yet
         }
       }
       continue;
     }
+    // Finished on its own (perhaps just as the deadline passed, before the kill).
     ASSERT_TRUE(r.exited && r.code == 0) << r.err;
     ++cycles;
     EXPECT_EQ(sim::integrityCheck(db), "ok");
@@ -113,7 +112,7 @@ TEST(StoreFaults, SigkillAtRandomPointsOfARealCampaignThenResume) {
     for (const char* s : {"", "-wal", "-shm"}) fs::remove(db + s);
     max_kept = 0;
   }
-  EXPECT_GE(kills, 12) << "too few kills landed before the runs finished";
+  EXPECT_GE(kills, 20) << "too few kills landed before the runs finished";
   // Finish the last cycle.
   const auto r = runProcess(f.campaign(db), po);
   ASSERT_TRUE(r.exited && r.code == 0) << r.err;
@@ -125,19 +124,19 @@ TEST(StoreFaults, SigkillAtRandomPointsOfARealCampaignThenResume) {
 }
 
 // One commit per trial and a kill at a random microsecond: many kills land inside SQLite's
-// commit. The fake trial keeps each run short, so there can be many.
-// Disabled (issue 8 finding): right after a kill, a read-only open (integrityCheck, export)
-// sometimes fails with "attempt to write a readonly database": a read-only connection cannot
-// recover the WAL a killed writer left (SQLITE_READONLY_RECOVERY). campaign_store.cpp's
-// readers should open read-write (or retry after a read-write open). Enable once fixed.
-TEST(StoreFaults, DISABLED_SigkillDuringCommitsThenResume) {
+// commit. The fake trial keeps each run short, so there can be many. Right after each kill
+// the database is checked and exported, as a user would (this found that a read-only
+// connection cannot recover the WAL a killed writer left: readers now open read-write).
+TEST(StoreFaults, SigkillDuringCommitsThenResume) {
   using namespace gripsim::sim::testing;
   const auto ref = tempPath("commit_ref.db").string(), db = tempPath("commit_kill.db").string();
   runFake(ref, 2);
   const std::string want = exportOf(ref);
   std::uint64_t seed = 77;
-  int kills = 0;
-  for (int round = 0; round < 30; ++round) {
+  int kills = 0, rounds = 0, cycles = 0;
+  long max_kept = 0;
+  while (kills < 20 && rounds < 80) {
+    ++rounds;
     const pid_t child = fork();
     ASSERT_GE(child, 0);
     if (child == 0) {
@@ -153,61 +152,70 @@ TEST(StoreFaults, DISABLED_SigkillDuringCommitsThenResume) {
       sim::runCampaign(c, plan, store, slow, o);
       _exit(0);
     }
-    usleep(static_cast<useconds_t>(20000 + splitmix(seed) % 120000));
+    usleep(static_cast<useconds_t>(5000 + splitmix(seed) % 115000));
     kill(child, SIGKILL);
     int status = 0;
     waitpid(child, &status, 0);
-    if (fs::exists(db)) ASSERT_EQ(sim::integrityCheck(db), "ok") << "round " << round;
     if (WIFSIGNALED(status)) {
       ++kills;
+      if (!fs::exists(db)) continue;
+      ASSERT_EQ(sim::integrityCheck(db), "ok") << "after kill " << kills;
+      if (sim::isFreshStore(db)) continue;  // killed before the schema was committed
+      const long kept = lines(exportOf(db)) - 1;
+      EXPECT_GE(kept, max_kept) << "kill " << kills << " lost trials that were already stored";
+      max_kept = std::max(max_kept, kept);
     } else {  // finished before the kill: check the cycle, start a new one
-      ASSERT_EQ(exportOf(db), want) << "round " << round;
+      ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "round " << rounds;
+      ++cycles;
+      ASSERT_EQ(sim::integrityCheck(db), "ok");
+      ASSERT_EQ(exportOf(db), want) << "round " << rounds << ": resumed, but not the uninterrupted result";
       for (const char* s : {"", "-wal", "-shm"}) fs::remove(db + s);
+      max_kept = 0;
     }
   }
   runFake(db, 2);  // finish
   EXPECT_EQ(exportOf(db), want);
-  EXPECT_GE(kills, 15);
-  std::cout << "store faults: " << kills << " SIGKILLs during per-trial commits survived, 0 trials lost\n";
+  EXPECT_GE(kills, 20);
+  std::cout << "store faults: " << kills << " SIGKILLs during per-trial commits survived over " << rounds
+            << " runs in " << cycles + 1 << " complete cycles of " << lines(want) - 1
+            << " trials, 0 lost, 0 duplicated\n";
 }
 
-// A full disk: the file-size limit stops the database growing part-way; the run ends with one
-// error line (never a crash), the database keeps what it had and a later run completes it.
-void fullDiskThenResume(const std::string& name, long limit) {
-  Fixture f(name);
+// A full disk: the file-size limit stops the database growing part-way, at sizes from
+// before the schema fits to well into the trials; each run ends with one error line that
+// names the database (never a crash), the database keeps what it had, and a later run
+// without the limit completes it to the uninterrupted result.
+TEST(StoreFaults, FullDiskAtAnySizeGivesOneLineAndAnIntactResumableDatabase) {
+  Fixture f("full");
   if (f.exe.empty()) GTEST_SKIP() << "gripsim executable not built";
   const std::string ref = (f.dir / "ref.db").string(), db = (f.dir / "full.db").string();
   ProcessOptions po;
   po.timeout_s = 600;
   ASSERT_EQ(runProcess(f.campaign(ref), po).code, 0);
   const std::string want = exportOf(ref);
-  ProcessOptions lim = po;
-  lim.file_size_limit_bytes = limit;
-  const auto r = runProcess(f.campaign(db), lim);
-  ASSERT_TRUE(r.exited) << "crashed (signal " << r.signal << ") with a " << limit << "-byte limit:\n" << r.err;
-  if (r.code != 0) {
-    EXPECT_TRUE(r.err.rfind("gripsim: ", 0) == 0 && lines(r.err) == 1) << "limit " << limit << ": " << r.err;
-    EXPECT_NE(r.err.find(db), std::string::npos) << "the error should name the database: " << r.err;
-    if (fs::exists(db)) EXPECT_EQ(sim::integrityCheck(db), "ok");
+  const long limits[] = {0, 4096, 8192, 12288, 20480, 40960, 65536};
+  int stopped = 0;
+  for (const long limit : limits) {
+    for (const char* s : {"", "-wal", "-shm"}) fs::remove(db + s);
+    ProcessOptions lim = po;
+    lim.file_size_limit_bytes = limit;
+    const auto r = runProcess(f.campaign(db), lim);
+    ASSERT_TRUE(r.exited) << "crashed (signal " << r.signal << ") with a " << limit << "-byte limit:\n" << r.err;
+    if (r.code != 0) {
+      ++stopped;
+      EXPECT_EQ(r.code, 2) << "limit " << limit;
+      EXPECT_TRUE(isOneLineError(r.err)) << "limit " << limit << ": " << r.err;
+      EXPECT_NE(r.err.find(db), std::string::npos) << "the error should name the database: " << r.err;
+      if (fs::exists(db)) EXPECT_EQ(sim::integrityCheck(db), "ok") << "limit " << limit;
+    }
+    const auto again = runProcess(f.campaign(db), po);
+    ASSERT_TRUE(again.exited && again.code == 0) << "resuming after a " << limit << "-byte limit: " << again.err;
+    EXPECT_EQ(sim::integrityCheck(db), "ok");
+    EXPECT_EQ(exportOf(db), want) << "limit " << limit;
   }
-  // Resume without the limit: complete and identical to the uninterrupted run.
-  const auto again = runProcess(f.campaign(db), po);
-  ASSERT_TRUE(again.exited && again.code == 0) << again.err;
-  EXPECT_EQ(sim::integrityCheck(db), "ok");
-  EXPECT_EQ(exportOf(db), want);
-}
-
-// The disk fills while trials are being stored (the schema and meta fitted).
-TEST(StoreFaults, FullDiskWhileStoringGivesOneLineAndAnIntactResumableDatabase) {
-  fullDiskThenResume("full", 40960);
-}
-
-// Finding (issue 8): when the disk is full while the database is being created (8 KB), the
-// file is left without its meta table and every later run refuses it ("no such table: meta
-// (is it a gripsim campaign database?)") instead of resuming. sim/src/campaign_store.cpp
-// should create schema and meta in one transaction, or remove a file it failed to set up.
-TEST(StoreFaults, DISABLED_FullDiskWhileCreatingLeavesAResumableDatabase) {
-  fullDiskThenResume("full_create", 8192);
+  EXPECT_GE(stopped, 5) << "most limits should stop the run";
+  std::cout << "store faults: full disk at " << std::size(limits) << " file-size limits (0 to 64 KB): " << stopped
+            << " runs stopped with a one-line error, every database intact and resumed to the uninterrupted result\n";
 }
 
 // Places a database cannot be written: a folder that is a file, and (when not root) a

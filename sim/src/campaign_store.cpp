@@ -1,5 +1,4 @@
 // The campaign store on SQLite's C API: schema, resume, batched inserts, CSV export, merge.
-#include <sqlite3.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -10,13 +9,12 @@
 #include <sstream>
 
 #include "campaign_util.hpp"
+#include "store_sqlite.hpp"
 #include "gripsim/error.hpp"
 #include "gripsim/sim/campaign_store.hpp"
 
 namespace gripsim::sim {
 namespace {
-
-constexpr const char* kFormat = "gripsim-campaign-db 1";
 
 const char* statusText(const TrialRecord& r) {
   if (!r.error.empty()) return "error";
@@ -118,60 +116,17 @@ bool fileExists(const std::string& p) {
   return ::stat(p.c_str(), &st) == 0;
 }
 
-// An open database with errors turned into InputError(path, ...).
-class Db {
-public:
-  Db(const std::string& path, int flags) : path_(path) {
-    if (sqlite3_open_v2(path.c_str(), &db_, flags, nullptr) != SQLITE_OK) {
-      const std::string msg = db_ ? sqlite3_errmsg(db_) : "out of memory";
-      sqlite3_close(db_);
-      db_ = nullptr;
-      throw InputError(path, "cannot open the database: " + msg);
-    }
-    sqlite3_busy_timeout(db_, 10000);
-  }
-  ~Db() {
-    if (db_) sqlite3_close(db_);
-  }
-  Db(const Db&) = delete;
-  Db& operator=(const Db&) = delete;
-  sqlite3* release() {
-    sqlite3* d = db_;
-    db_ = nullptr;
-    return d;
-  }
-  sqlite3* get() const { return db_; }
-  void exec(const std::string& sql) const { execOn(db_, path_, sql); }
-  static void execOn(sqlite3* db, const std::string& path, const std::string& sql) {
-    char* err = nullptr;
-    if (sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &err) != SQLITE_OK) {
-      const std::string msg = err ? err : sqlite3_errmsg(db);
-      sqlite3_free(err);
-      throw InputError(path, msg);
-    }
-  }
-
-private:
-  std::string path_;
-  sqlite3* db_ = nullptr;
-};
-
 // A prepared statement, finalised on scope exit.
 struct Stmt {
   Stmt(sqlite3* db, const std::string& path, const std::string& sql) {
     if (sqlite3_prepare_v2(db, sql.c_str(), -1, &s, nullptr) != SQLITE_OK)
-      throw InputError(path, std::string(sqlite3_errmsg(db)) + " (is it a gripsim campaign database?)");
+      throw InputError(path, errorText(db) + " (is it a gripsim campaign database?)");
   }
   ~Stmt() { sqlite3_finalize(s); }
   Stmt(const Stmt&) = delete;
   Stmt& operator=(const Stmt&) = delete;
   sqlite3_stmt* s = nullptr;
 };
-
-std::string columnText(sqlite3_stmt* s, int i) {
-  const unsigned char* t = sqlite3_column_text(s, i);
-  return t ? reinterpret_cast<const char*>(t) : "";
-}
 
 StoreMeta readMeta(sqlite3* db, const std::string& path) {
   StoreMeta m;
@@ -189,30 +144,29 @@ StoreMeta readMeta(sqlite3* db, const std::string& path) {
       if (k == "shard") m.shard = v;
       if (k == "plan") m.plan = v;
     }
-    if (rc != SQLITE_DONE) throw InputError(path, sqlite3_errmsg(db));
+    if (rc != SQLITE_DONE) throw InputError(path, errorText(db));
   }
-  if (format != kFormat) throw InputError(path, "not a gripsim campaign database (no '" + std::string(kFormat) + "' meta)");
+  if (format != kStoreFormat)
+    throw InputError(path, "not a gripsim campaign database (no '" + std::string(kStoreFormat) + "' meta)");
   return m;
 }
 
+// The tables and the meta rows; the caller holds the write transaction.
 void createSchema(sqlite3* db, const std::string& path, const StoreMeta& m) {
   std::string sql = "CREATE TABLE meta(key TEXT PRIMARY KEY, value TEXT NOT NULL);\nCREATE TABLE trials(";
   for (const auto& c : columns()) sql += c.name + " " + c.type + ", ";
   sql += "UNIQUE(shape, config_id, condition_index, repeat_index));";
-  Db::execOn(db, path, "BEGIN");
   Db::execOn(db, path, sql);
   Stmt st(db, path, "INSERT INTO meta(key, value) VALUES(?, ?)");
-  const std::pair<const char*, std::string> rows[] = {{"format", kFormat},         {"definition", m.definition},
-                                                       {"version", m.version},     {"selection", m.selection},
-                                                       {"campaign", m.campaign},   {"shard", m.shard},
-                                                       {"plan", m.plan}};
+  const std::pair<const char*, std::string> rows[] = {
+      {"format", kStoreFormat}, {"definition", m.definition}, {"version", m.version}, {"selection", m.selection},
+      {"campaign", m.campaign}, {"shard", m.shard},           {"plan", m.plan}};
   for (const auto& [k, v] : rows) {
     sqlite3_reset(st.s);
     bindText(st.s, 1, k);
     bindText(st.s, 2, v);
-    if (sqlite3_step(st.s) != SQLITE_DONE) throw InputError(path, sqlite3_errmsg(db));
+    if (sqlite3_step(st.s) != SQLITE_DONE) throw InputError(path, errorText(db));
   }
-  Db::execOn(db, path, "COMMIT");
 }
 
 bool hasTable(sqlite3* db, const std::string& path, const char* name) {
@@ -251,22 +205,24 @@ StoreMeta makeStoreMeta(const Campaign& c, const std::string& version, int shard
 }
 
 CampaignStore::CampaignStore(const std::string& path, const StoreMeta& meta) : path_(path) {
-  const bool existed = fileExists(path);
-  Db db(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
+  Db db(path, Db::Mode::Create);
   // WAL + synchronous=NORMAL: a committed batch survives the process being killed.
   db.exec("PRAGMA journal_mode=WAL; PRAGMA synchronous=NORMAL;");
-  if (!existed || !hasTable(db.get(), path, "meta")) {
-    if (existed && hasTable(db.get(), path, "trials"))
-      throw InputError(path, "not a gripsim campaign database (no meta table)");
+  // Schema and meta in one write transaction: a run that fails part-way (a full disk) leaves
+  // a database without tables, which the next run sets up; of two runs starting together,
+  // the second waits here and then resumes the first one's database.
+  db.exec("BEGIN IMMEDIATE");
+  if (!hasTable(db.get(), path, "meta")) {
+    if (hasTable(db.get(), path, "trials")) throw InputError(path, "not a gripsim campaign database (no meta table)");
     createSchema(db.get(), path, meta);
-  } else {
-    checkSameCampaign(readMeta(db.get(), path), meta, path, "the campaign being run");
   }
+  db.exec("COMMIT");
+  checkSameCampaign(readMeta(db.get(), path), meta, path, "the campaign being run");
   std::string sql = "INSERT INTO trials(" + columnList(false) + ") VALUES(";
   for (std::size_t i = 0; i < columns().size(); ++i) sql += i ? ", ?" : "?";
   sql += ")";
   if (sqlite3_prepare_v2(db.get(), sql.c_str(), -1, &insert_, nullptr) != SQLITE_OK)
-    throw InputError(path, std::string(sqlite3_errmsg(db.get())) + " (trials table of another layout?)");
+    throw InputError(path, errorText(db.get()) + " (trials table of another layout?)");
   db_ = db.release();
 }
 
@@ -298,9 +254,10 @@ void CampaignStore::insert(const std::vector<TrialRecord>& records) {
     sqlite3_clear_bindings(insert_);
     for (std::size_t i = 0; i < cols.size(); ++i) cols[i].bind(insert_, static_cast<int>(i + 1), r);
     if (sqlite3_step(insert_) != SQLITE_DONE) {
-      const std::string msg = sqlite3_errmsg(db_);
+      const std::string msg = errorText(db_);
       sqlite3_reset(insert_);
-      Db::execOn(db_, path_, "ROLLBACK");
+      // An I/O error may have rolled the transaction back already.
+      if (!sqlite3_get_autocommit(db_)) sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
       throw std::runtime_error(path_ + ": storing trial " + r.trial.key.text() + ": " + msg);
     }
   }
@@ -309,13 +266,21 @@ void CampaignStore::insert(const std::vector<TrialRecord>& records) {
 
 StoreMeta readStoreMeta(const std::string& path) {
   if (!fileExists(path)) throw InputError(path, "no such database");
-  Db db(path, SQLITE_OPEN_READONLY);
+  Db db(path, Db::Mode::Read);
   return readMeta(db.get(), path);
+}
+
+bool isFreshStore(const std::string& path) {
+  if (!fileExists(path)) return true;
+  Db db(path, Db::Mode::Read);
+  Stmt st(db.get(), path, "SELECT count(*) FROM sqlite_master");
+  if (sqlite3_step(st.s) != SQLITE_ROW) throw InputError(path, errorText(db.get()));
+  return sqlite3_column_int64(st.s, 0) == 0;
 }
 
 void exportCsv(const std::string& db_path, std::ostream& out) {
   if (!fileExists(db_path)) throw InputError(db_path, "no such database");
-  Db db(db_path, SQLITE_OPEN_READONLY);
+  Db db(db_path, Db::Mode::Read);
   readMeta(db.get(), db_path);
   Stmt st(db.get(), db_path,
           "SELECT " + columnList(true) + " FROM trials ORDER BY shape, config_id, condition_index, repeat_index");
@@ -344,7 +309,7 @@ void exportCsv(const std::string& db_path, std::ostream& out) {
     }
     out << "\n";
   }
-  if (rc != SQLITE_DONE) throw InputError(db_path, sqlite3_errmsg(db.get()));
+  if (rc != SQLITE_DONE) throw InputError(db_path, errorText(db.get()));
 }
 
 long mergeStores(const std::string& out_path, const std::vector<std::string>& shard_paths, bool overwrite) {
@@ -363,14 +328,16 @@ long mergeStores(const std::string& out_path, const std::vector<std::string>& sh
   m.shard = "merged from " + std::to_string(shard_paths.size()) + " shards";
   long total = 0;
   try {
-    Db db(out_path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
+    Db db(out_path, Db::Mode::Create);
     db.exec("PRAGMA journal_mode=WAL; PRAGMA synchronous=NORMAL;");
+    db.exec("BEGIN");
     createSchema(db.get(), out_path, m);
+    db.exec("COMMIT");
     const std::string cols = columnList(false);
     for (const auto& p : shard_paths) {
       Stmt attach(db.get(), out_path, "ATTACH DATABASE ? AS shard");
       bindText(attach.s, 1, p);
-      if (sqlite3_step(attach.s) != SQLITE_DONE) throw InputError(p, sqlite3_errmsg(db.get()));
+      if (sqlite3_step(attach.s) != SQLITE_DONE) throw InputError(p, errorText(db.get()));
       db.exec("BEGIN");
       {
         Stmt dup(db.get(), p,
@@ -396,9 +363,9 @@ long mergeStores(const std::string& out_path, const std::vector<std::string>& sh
 
 std::string integrityCheck(const std::string& db_path) {
   if (!fileExists(db_path)) throw InputError(db_path, "no such database");
-  Db db(db_path, SQLITE_OPEN_READONLY);
+  Db db(db_path, Db::Mode::Read);
   Stmt st(db.get(), db_path, "PRAGMA integrity_check");
-  return sqlite3_step(st.s) == SQLITE_ROW ? columnText(st.s, 0) : std::string(sqlite3_errmsg(db.get()));
+  return sqlite3_step(st.s) == SQLITE_ROW ? columnText(st.s, 0) : errorText(db.get());
 }
 
 }  // namespace gripsim::sim

@@ -2,8 +2,6 @@
 // question is the thesis's open one (section 7.2): do its criteria predict which grips hold?
 #include "gripsim/sim/report.hpp"
 
-#include <sqlite3.h>
-
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -14,22 +12,17 @@
 
 #include "gripsim/error.hpp"
 #include "gripsim/sim/report_stats.hpp"
+#include "store_sqlite.hpp"
 
 namespace gripsim::sim {
 namespace {
 
 namespace fs = std::filesystem;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-// The store's format tag (campaign_store.cpp writes it into the meta table).
-constexpr const char* kStoreFormat = "gripsim-campaign-db 1";
 constexpr int kNumQualityCriteria = 10;  // c1..c6, s1..s4: the terms of the overall quality
 
 // ---- Reading the store ----
 
-struct Sqlite {
-  sqlite3* db = nullptr;
-  ~Sqlite() { sqlite3_close(db); }
-};
 struct Statement {
   sqlite3_stmt* s = nullptr;
   ~Statement() { sqlite3_finalize(s); }
@@ -37,10 +30,6 @@ struct Statement {
 
 double columnReal(sqlite3_stmt* s, int i) {
   return sqlite3_column_type(s, i) == SQLITE_NULL ? kNaN : sqlite3_column_double(s, i);
-}
-std::string columnText(sqlite3_stmt* s, int i) {
-  const unsigned char* t = sqlite3_column_text(s, i);
-  return t ? reinterpret_cast<const char*>(t) : "";
 }
 
 std::string storeFormat(sqlite3* db) {
@@ -190,17 +179,14 @@ std::vector<std::pair<double, double>> conditionBins(std::vector<double> v) {
 ReportData loadReportData(const std::string& db_path) {
   std::error_code ec;
   if (!fs::is_regular_file(db_path, ec)) throw InputError(db_path, "no such database");
-  Sqlite db;
-  if (sqlite3_open_v2(db_path.c_str(), &db.db, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK)
-    throw InputError(db_path, "cannot open the database: " + std::string(db.db ? sqlite3_errmsg(db.db) : "no memory"));
-  sqlite3_busy_timeout(db.db, 10000);
-  if (storeFormat(db.db) != kStoreFormat) throw InputError(db_path, "not a gripsim campaign database");
+  const Db db(db_path, Db::Mode::Read);
+  if (storeFormat(db.get()) != kStoreFormat) throw InputError(db_path, "not a gripsim campaign database");
 
   ReportData data;
   data.db_path = db_path;
   {
     Statement st;
-    if (sqlite3_prepare_v2(db.db, "SELECT value FROM meta WHERE key = 'campaign'", -1, &st.s, nullptr) == SQLITE_OK &&
+    if (sqlite3_prepare_v2(db.get(), "SELECT value FROM meta WHERE key = 'campaign'", -1, &st.s, nullptr) == SQLITE_OK &&
         sqlite3_step(st.s) == SQLITE_ROW)
       data.campaign = columnText(st.s, 0);
   }
@@ -211,8 +197,8 @@ ReportData loadReportData(const std::string& db_path) {
          "finger_slide_f3_mm, contact_force_f1_n, contact_force_f2_n, contact_force_f3_n FROM trials "
          "ORDER BY shape, config_id, condition_index, repeat_index";
   Statement st;
-  if (sqlite3_prepare_v2(db.db, sql.c_str(), -1, &st.s, nullptr) != SQLITE_OK)
-    throw InputError(db_path, "not a gripsim campaign database (" + std::string(sqlite3_errmsg(db.db)) + ")");
+  if (sqlite3_prepare_v2(db.get(), sql.c_str(), -1, &st.s, nullptr) != SQLITE_OK)
+    throw InputError(db_path, "not a gripsim campaign database (" + std::string(sqlite3_errmsg(db.get())) + ")");
   int rc;
   while ((rc = sqlite3_step(st.s)) == SQLITE_ROW) {
     ReportTrial t;
@@ -240,7 +226,7 @@ ReportData loadReportData(const std::string& db_path) {
     data.trials.push_back(std::move(t));
   }
   if (rc != SQLITE_DONE)
-    throw InputError(db_path, "not a gripsim campaign database (" + std::string(sqlite3_errmsg(db.db)) + ")");
+    throw InputError(db_path, "not a gripsim campaign database (" + std::string(sqlite3_errmsg(db.get())) + ")");
   if (data.trials.empty()) throw InputError(db_path, "the campaign database holds no trials");
   return data;
 }

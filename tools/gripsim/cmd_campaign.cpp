@@ -163,7 +163,7 @@ void addCampaignCommand(CLI::App& app) {
     if (!o->shard.empty()) std::tie(k, n) = sim::parseShard(o->shard);
     const std::string db = o->db.empty() ? defaultDb(c, k, n) : o->db;
     // Refuse a database of another campaign before the (possibly long) ranking.
-    if (std::filesystem::exists(db)) {
+    if (!sim::isFreshStore(db)) {
       const sim::StoreMeta have = sim::readStoreMeta(db);
       if (have.definition != c.canonical())
         throw InputError(db, "holds campaign '" + have.campaign + "' with a different definition than " + o->file +

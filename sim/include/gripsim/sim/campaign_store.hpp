@@ -58,6 +58,11 @@ private:
 // The meta table of an existing database; throws InputError(path, ...) when it is not one.
 StoreMeta readStoreMeta(const std::string& path);
 
+// Whether a campaign starts `path` afresh: missing, or an SQLite database without any table
+// (left by a run that failed while creating it, a full disk say). Throws InputError(path, ...)
+// when it is not an SQLite database.
+bool isFreshStore(const std::string& path);
+
 // The trials as CSV, ordered by trial key (shape, config_id, condition_index, repeat_index),
 // every column but the wall time. Throws InputError(db_path, ...) on a bad database.
 void exportCsv(const std::string& db_path, std::ostream& out);
