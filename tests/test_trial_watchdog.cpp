@@ -1,12 +1,13 @@
 // Non-finite watchdog (issue 8; DESIGN 5): a NaN injected into a trial's state ends that trial
-// as `unstable` with the step it was caught at, never as a success, a failure or a crash, and
-// the campaign goes on with the other trials. trial.hpp has no mid-trial injection hook, so
-// the NaN enters through the configuration's palm pose and spread, which become the hand's
-// initial state; the rest of the campaign runs the real runTrial untouched.
+// as `unstable` with the phase and step it was caught at, never as a success, a failure or a
+// crash, and the campaign goes on with the other trials. The NaN enters mid-trial through
+// TrialFaults (the object's velocity after a chosen step, in every phase) and at the start
+// through the configuration's palm pose and spread, which become the hand's initial state.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
+#include <set>
 #include <sstream>
 #include <string>
 
@@ -49,7 +50,38 @@ int column(const std::vector<std::string>& header, const std::string& name) {
 
 }  // namespace
 
-TEST(TrialWatchdog, NonFiniteStateEndsTheTrialAsUnstableWithItsStep) {
+TEST(TrialWatchdog, NaNInjectedInAnyPhaseEndsTheTrialAsUnstableAtThatStep) {
+  const Campaign c = parseCampaign("shapes: [disk]\nconfigurations: {top: 1}\nphysics: {hold_s: 0.3}\n", "w.yaml", ".");
+  const Plan plan = buildPlan(c, rankCampaignShapes(c, 1), false);
+  ASSERT_FALSE(plan.trials.empty());
+  const auto& rk = plan.rankings[0];
+  const Configuration& config = rk.configs[static_cast<size_t>(plan.trials[0].key.config_id)].config;
+  const TrialResult clean = runTrial(rk.contour, config, plan.trials[0].conditions, c.physics);
+  ASSERT_NE(clean.status, TrialStatus::Unstable) << clean.unstable_reason;
+  ASSERT_GT(clean.steps, 100);
+  // Steps spread over the whole trial: the first, the last and one in every fourteenth of it.
+  std::vector<long> at = {1, clean.steps};
+  for (int k = 1; k < 14; ++k) at.push_back(clean.steps * k / 14);
+  std::set<std::string> phases;
+  for (const long step : at) {
+    TrialFaults faults;
+    faults.nan_object_velocity_at_step = step;
+    const TrialResult r = runTrial(rk.contour, config, plan.trials[0].conditions, c.physics, {}, faults);
+    EXPECT_EQ(r.status, TrialStatus::Unstable) << "NaN after step " << step << ": " << statusName(r.status);
+    EXPECT_FALSE(r.success);
+    EXPECT_EQ(r.steps, step) << "the trial should end at the step the NaN appeared";
+    const std::string tail = " at step " + std::to_string(step);
+    ASSERT_GE(r.unstable_reason.size(), tail.size());
+    EXPECT_EQ(r.unstable_reason.substr(r.unstable_reason.size() - tail.size()), tail) << r.unstable_reason;
+    const auto during = r.unstable_reason.find(" during ");
+    ASSERT_NE(during, std::string::npos) << r.unstable_reason;
+    phases.insert(r.unstable_reason.substr(during + 8, r.unstable_reason.size() - tail.size() - during - 8));
+  }
+  // The injections fell in every stepped phase of the protocol.
+  EXPECT_EQ(phases, (std::set<std::string>{"settle", "approach", "close", "lift", "hold", "shake"}));
+}
+
+TEST(TrialWatchdog, NonFiniteInitialStateEndsTheTrialAsUnstableWithItsStep) {
   const Campaign c = parseCampaign("shapes: [disk]\nconfigurations: {top: 1}\nphysics: {hold_s: 0.1}\n", "w.yaml", ".");
   const Plan plan = buildPlan(c, rankCampaignShapes(c, 1), false);
   ASSERT_FALSE(plan.trials.empty());
@@ -76,12 +108,12 @@ TEST(TrialWatchdog, TheCampaignGoesOnAfterAnUnstableTrial) {
   ASSERT_GE(plan.trials.size(), 4u);
   const TrialKey poisoned = plan.trials[1].key;
   const std::uint64_t poisoned_seed = plan.trials[1].conditions.seed;
-  // The real trial, with a NaN palm for one trial of the plan (recognised by its seed).
+  // The real trial, with a NaN velocity mid-trial for one trial of the plan (recognised by its seed).
   auto trial = [poisoned_seed](const Contour& contour, const Configuration& config, const TrialConditions& cond,
                                const PhysicsSettings& physics) {
-    Configuration cfg = config;
-    if (cond.seed == poisoned_seed) cfg.palm.centre_mm.x() = kNaN;
-    return runTrial(contour, cfg, cond, physics);
+    TrialFaults faults;
+    if (cond.seed == poisoned_seed) faults.nan_object_velocity_at_step = 300;
+    return runTrial(contour, config, cond, physics, {}, faults);
   };
   const auto db = gripsim::sim::testing::tempPath("watchdog.db").string();
   CampaignStore store(db, makeStoreMeta(c, "gripsim test", 1, 1));
@@ -104,7 +136,7 @@ TEST(TrialWatchdog, TheCampaignGoesOnAfterAnUnstableTrial) {
     if (rows[i][static_cast<size_t>(status)] == "unstable") {
       ++unstable_rows;
       EXPECT_TRUE(is_poisoned);
-      EXPECT_NE(rows[i].back().find("step"), std::string::npos) << rows[i].back();
+      EXPECT_NE(rows[i].back().find("at step 300"), std::string::npos) << rows[i].back();
     } else {
       EXPECT_FALSE(is_poisoned);
     }

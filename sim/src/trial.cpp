@@ -166,8 +166,8 @@ struct FingerContact {
 class TrialRun {
 public:
   TrialRun(const Contour& contour, const Configuration& config, const TrialConditions& cond,
-           const PhysicsSettings& physics, const MomentObserver& observer)
-      : contour_(contour), config_(config), cond_(cond), physics_(physics), observer_(observer) {}
+           const PhysicsSettings& physics, const MomentObserver& observer, const TrialFaults& faults)
+      : contour_(contour), config_(config), cond_(cond), physics_(physics), observer_(observer), faults_(faults) {}
   // Bodies leave the world before they, and then the world, are freed.
   ~TrialRun() {
     for (auto& r : guides_)
@@ -193,7 +193,9 @@ private:
   const TrialConditions& cond_;
   const PhysicsSettings& physics_;
   const MomentObserver& observer_;
+  const TrialFaults& faults_;
   TrialResult r_;
+  int phase_ = 1;  // index into trialPhaseNames() of the phase being stepped (set-up steps nothing)
 
   std::unique_ptr<Scene> scene_;
   std::unique_ptr<ObjectBody> object_;
@@ -330,7 +332,8 @@ bool TrialRun::unstable() {
   if (why.str().empty()) return false;
   r_.status = TrialStatus::Unstable;
   r_.success = false;
-  r_.unstable_reason = why.str() + " at step " + std::to_string(scene_->steps());
+  r_.unstable_reason = why.str() + " during " + trialPhaseNames()[static_cast<std::size_t>(phase_)] + " at step " +
+                       std::to_string(scene_->steps());
   return true;
 }
 
@@ -338,6 +341,8 @@ void TrialRun::step() {
   advanceGuides(scene_->timeS() + dt_ - close_start_s_);
   hand_->preStep(dt_);
   scene_->step();
+  if (scene_->steps() == faults_.nan_object_velocity_at_step)
+    object_->body()->setLinearVelocity(btVector3(btScalar(kNaN), 0, 0));
   last_contacts_ = contacts();
   // Each finger's contact: the force-weighted centre of its contact points, object frame.
   std::array<double, 3> force{};
@@ -427,6 +432,7 @@ TrialResult TrialRun::run() {
     const auto now = Clock::now();
     r_.phase_wall_s[index] = std::chrono::duration<double>(now - t_phase).count();
     t_phase = now;
+    phase_ = std::min(index + 1, 6);
   };
   auto steps = [&](double s) { return std::max(1L, std::lround(s / dt_)); };
   auto finish = [&]() {
@@ -590,8 +596,8 @@ TrialResult TrialRun::run() {
 }  // namespace
 
 TrialResult runTrial(const Contour& contour, const Configuration& config, const TrialConditions& conditions,
-                     const PhysicsSettings& physics, const MomentObserver& observer) {
-  TrialRun run(contour, config, conditions, physics, observer);
+                     const PhysicsSettings& physics, const MomentObserver& observer, const TrialFaults& faults) {
+  TrialRun run(contour, config, conditions, physics, observer, faults);
   return run.run();
 }
 

@@ -86,8 +86,14 @@ struct TrialMoment {
 };
 using MomentObserver = std::function<void(const TrialMoment&)>;
 
+// Faults a test can inject into a running trial, to check that the non-finite watchdog
+// catches them in every phase (tests/test_trial_watchdog.cpp). Campaigns never set them.
+struct TrialFaults {
+  long nan_object_velocity_at_step = -1;  // after this step, the object's velocity becomes NaN
+};
+
 TrialResult runTrial(const Contour& contour, const Configuration& config,
                      const TrialConditions& conditions, const PhysicsSettings& physics,
-                     const MomentObserver& observer = {});
+                     const MomentObserver& observer = {}, const TrialFaults& faults = {});
 
 }  // namespace gripsim::sim
