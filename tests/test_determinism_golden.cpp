@@ -1,6 +1,7 @@
 // Determinism golden hash (issue 8; style note 8): a fixed small campaign of real physics
-// trials, run with --jobs 1 and --jobs 2 by the gripsim executable; both exports must be
-// byte-identical and hash to the committed tests/data/golden/golden.fnv1a64.
+// trials, run with --jobs 1, 2, 3 and 5 (fewer and more threads than trials per shape, and
+// than cores) by the gripsim executable; every export must be byte-identical and hash to the
+// committed tests/data/golden/golden.fnv1a64.
 // After a deliberate change of the physics or the ranking:
 //   GRIPSIM_UPDATE_GOLDEN=1 <build>/tests/test_determinism_golden
 // rewrites the hash file (commit it, saying why).
@@ -56,7 +57,7 @@ std::string exportWithJobs(const std::string& exe, const fs::path& dir, int jobs
 
 }  // namespace
 
-TEST(DeterminismGolden, SameCsvHashForOneAndTwoJobsAndTheCommittedHash) {
+TEST(DeterminismGolden, SameCsvHashForEveryJobCountAndTheCommittedHash) {
   const std::string exe = GRIPSIM_EXE;
   if (exe.empty()) GTEST_SKIP() << "gripsim executable not built (core-only build)";
   // Only the campaign command's absence skips: everything else is a failure.
@@ -67,12 +68,13 @@ TEST(DeterminismGolden, SameCsvHashForOneAndTwoJobsAndTheCommittedHash) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   const std::string one = exportWithJobs(exe, dir, 1);
-  const std::string two = exportWithJobs(exe, dir, 2);
   ASSERT_FALSE(one.empty());
   EXPECT_GT(std::count(one.begin(), one.end(), '\n'), 10) << "the golden campaign should have a dozen trials or more";
-  EXPECT_EQ(one, two) << "--jobs 1 and --jobs 2 exports differ";
+  for (const int jobs : {2, 3, 5})
+    EXPECT_EQ(exportWithJobs(exe, dir, jobs), one) << "--jobs 1 and --jobs " << jobs << " exports differ";
   const std::string hash = fnv1a64(one);
-  std::cout << "golden campaign: " << std::count(one.begin(), one.end(), '\n') - 1 << " trials, CSV hash " << hash << "\n";
+  std::cout << "golden campaign: " << std::count(one.begin(), one.end(), '\n') - 1
+            << " trials, --jobs 1, 2, 3 and 5 identical, CSV hash " << hash << "\n";
 
   const fs::path hash_file = fs::path(kDir) / "golden.fnv1a64";
   if (std::getenv("GRIPSIM_UPDATE_GOLDEN")) {
