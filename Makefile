@@ -21,13 +21,14 @@ demo: build
 bench: build
 	tools/bench.sh $(BUILD_DIR)
 
-# Hardening (issue 8): the whole test suite built with AddressSanitizer and UBSan, then each
-# libFuzzer harness for FUZZ_SECONDS (tools/fuzz.sh; clang). .ci/run calls it after `make test`.
+# Hardening (issue 8): the whole test suite built with AddressSanitizer (leaks included) and
+# UBSan, then each libFuzzer harness for FUZZ_SECONDS (tools/fuzz.sh; clang). .ci/run calls it
+# after `make test`.
 ASAN_DIR ?= build-asan
 FUZZ_SECONDS ?= 20
-# Leak checking is off until the whole suite has run once under LSan (OSMesa/llvmpipe and
-# other system libraries may leak); then turn it on and list their leaks in tests/lsan.supp.
-SANITIZER_ENV = ASAN_OPTIONS=detect_leaks=0:strict_string_checks=1 \
+# LeakSanitizer is on: leaks inside system libraries we do not own are listed, with the
+# reason, in tests/lsan.supp (OSMesa's per-buffer state, measured).
+SANITIZER_ENV = ASAN_OPTIONS=detect_leaks=1:strict_string_checks=1 \
   LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp:print_suppressions=0 \
   UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 
