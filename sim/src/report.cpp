@@ -198,7 +198,7 @@ ReportData loadReportData(const std::string& db_path) {
          "ORDER BY shape, config_id, condition_index, repeat_index";
   Statement st;
   if (sqlite3_prepare_v2(db.get(), sql.c_str(), -1, &st.s, nullptr) != SQLITE_OK)
-    throw InputError(db_path, "not a gripsim campaign database (" + std::string(sqlite3_errmsg(db.get())) + ")");
+    throw InputError(db_path, "not a gripsim campaign database (" + errorText(db.get()) + ")");
   int rc;
   while ((rc = sqlite3_step(st.s)) == SQLITE_ROW) {
     ReportTrial t;
@@ -226,7 +226,7 @@ ReportData loadReportData(const std::string& db_path) {
     data.trials.push_back(std::move(t));
   }
   if (rc != SQLITE_DONE)
-    throw InputError(db_path, "not a gripsim campaign database (" + std::string(sqlite3_errmsg(db.get())) + ")");
+    throw InputError(db_path, "not a gripsim campaign database (" + errorText(db.get()) + ")");
   if (data.trials.empty()) throw InputError(db_path, "the campaign database holds no trials");
   return data;
 }
