@@ -2,12 +2,11 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <fstream>
 #include <string>
-#include <unistd.h>
 
 #include "gripsim/error.hpp"
 #include "gripsim/io/shape_source.hpp"
+#include "scratch_dir.hpp"
 
 namespace fs = std::filesystem;
 using gripsim::Contour;
@@ -17,22 +16,8 @@ using gripsim::io::readContourFile;
 
 namespace {
 
-class ContourFile : public ::testing::Test {
+class ContourFile : public gripsim::testing::ScratchDirTest {
 protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("gripsim_test_contour_file_" + std::to_string(getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string write(const std::string& name, const std::string& text) {
-    const std::string path = (dir_ / name).string();
-    std::ofstream(path, std::ios::binary) << text;
-    return path;
-  }
-
   // The full message of the InputError reading the file throws ("" when none is thrown).
   std::string errorOf(const std::string& text) {
     const std::string path = write("bad.txt", text);
@@ -44,8 +29,6 @@ protected:
     }
     return "";
   }
-
-  fs::path dir_;
 };
 
 const char* kSquare = "0 0\n100 0\n100 100\n0 100\n";

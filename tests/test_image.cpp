@@ -9,13 +9,13 @@
 #include <iterator>
 #include <random>
 #include <string>
-#include <unistd.h>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "gripsim/error.hpp"
 #include "gripsim/io/shape_source.hpp"
+#include "scratch_dir.hpp"
 
 namespace fs = std::filesystem;
 using gripsim::Contour;
@@ -54,25 +54,11 @@ bool anyNoteContains(const LoadNotes& notes, const std::string& s) {
                      [&](const std::string& l) { return l.find(s) != std::string::npos; });
 }
 
-class Image : public ::testing::Test {
+class Image : public gripsim::testing::ScratchDirTest {
 protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("gripsim_test_image_" + std::to_string(getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
   std::string save(const std::string& name, const cv::Mat& img) const {
     const std::string p = path(name);
     EXPECT_TRUE(cv::imwrite(p, img));
-    return p;
-  }
-  std::string writeBytes(const std::string& name, const std::string& bytes) const {
-    const std::string p = path(name);
-    std::ofstream(p, std::ios::binary) << bytes;
     return p;
   }
   // The problem part of the InputError loading path throws ("" when none).
@@ -85,8 +71,6 @@ protected:
     }
     return "";
   }
-
-  fs::path dir_;
 };
 
 const std::string kMpeg7 = std::string(GRIPSIM_TEST_DATA) + "/mpeg7";
@@ -245,7 +229,7 @@ TEST_F(Image, BrokenFilesAreErrors) {
   std::ifstream in(kMpeg7 + "/apple-1.png", std::ios::binary);
   const std::string png((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   ASSERT_GT(png.size(), 200u);
-  const std::string truncated = writeBytes("truncated.png", png.substr(0, 100));
+  const std::string truncated = write("truncated.png", png.substr(0, 100));
   ::testing::internal::CaptureStderr();
   EXPECT_EQ(problemOf(truncated, sizeMm(100)), "truncated PNG (no IEND chunk at the end)");
   EXPECT_EQ(::testing::internal::GetCapturedStderr(), "") << "the decoder must stay quiet";
@@ -254,7 +238,7 @@ TEST_F(Image, BrokenFilesAreErrors) {
   std::string damaged = png;
   for (size_t i = 40; i < 60; ++i) damaged[i] = static_cast<char>(damaged[i] ^ 0x5a);
   ::testing::internal::CaptureStderr();
-  EXPECT_EQ(problemOf(writeBytes("damaged.png", damaged), sizeMm(100)),
+  EXPECT_EQ(problemOf(write("damaged.png", damaged), sizeMm(100)),
             "cannot decode the image (truncated or corrupt)");
   EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
 
@@ -262,17 +246,17 @@ TEST_F(Image, BrokenFilesAreErrors) {
   cv::circle(img, {100, 100}, 50, cv::Scalar(255), cv::FILLED);
   std::vector<uchar> jpg;
   ASSERT_TRUE(cv::imencode(".jpg", img, jpg));
-  const std::string half = writeBytes("half.jpg", std::string(jpg.begin(), jpg.begin() + jpg.size() / 2));
+  const std::string half = write("half.jpg", std::string(jpg.begin(), jpg.begin() + jpg.size() / 2));
   EXPECT_EQ(problemOf(half, sizeMm(100)), "truncated JPEG (no end-of-image marker)");
-  const std::string whole = writeBytes("whole.jpg", std::string(jpg.begin(), jpg.end()));
+  const std::string whole = write("whole.jpg", std::string(jpg.begin(), jpg.end()));
   EXPECT_EQ(problemOf(whole, sizeMm(100)), "");
 
   std::mt19937 rng(7);
   std::string junk(4096, '\0');
   for (char& ch : junk) ch = static_cast<char>(rng() & 0xff);
-  EXPECT_EQ(problemOf(writeBytes("junk.png", junk), sizeMm(100)),
+  EXPECT_EQ(problemOf(write("junk.png", junk), sizeMm(100)),
             "not an image format OpenCV can read");
-  EXPECT_EQ(problemOf(writeBytes("empty.png", ""), sizeMm(100)),
+  EXPECT_EQ(problemOf(write("empty.png", ""), sizeMm(100)),
             "not an image format OpenCV can read");
   EXPECT_EQ(problemOf(path("missing.png"), sizeMm(100)), "no such file");
   EXPECT_EQ(problemOf(dir_.string(), sizeMm(100)), "is a directory, not a file");

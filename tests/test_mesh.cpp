@@ -5,14 +5,13 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 #include <string>
-#include <unistd.h>
 #include <vector>
 
 #include "gripsim/error.hpp"
 #include "gripsim/io/shape_source.hpp"
+#include "scratch_dir.hpp"
 
 namespace fs = std::filesystem;
 using gripsim::Contour;
@@ -73,21 +72,8 @@ double longestSide(const Contour& c) {
   return std::max(max_x - min_x, max_y - min_y);
 }
 
-class Mesh : public ::testing::Test {
+class Mesh : public gripsim::testing::ScratchDirTest {
 protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("gripsim_test_mesh_" + std::to_string(getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string write(const std::string& name, const std::string& text) const {
-    const std::string p = (dir_ / name).string();
-    std::ofstream(p, std::ios::binary) << text;
-    return p;
-  }
   static std::string problemOf(const std::string& path) {
     try {
       readMeshSilhouette(path, nullptr);
@@ -97,8 +83,6 @@ protected:
     }
     return "";
   }
-
-  fs::path dir_;
 };
 
 TEST_F(Mesh, BoxStlTopView) {

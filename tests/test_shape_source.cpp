@@ -7,10 +7,10 @@
 #include <fstream>
 #include <set>
 #include <string>
-#include <unistd.h>
 
 #include "gripsim/error.hpp"
 #include "gripsim/io/shape_source.hpp"
+#include "scratch_dir.hpp"
 
 namespace fs = std::filesystem;
 using gripsim::Contour;
@@ -41,22 +41,7 @@ std::string problemOf(const std::string& shape, const ImageScale& scale = {}) {
   return "";
 }
 
-class ShapeSource : public ::testing::Test {
-protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("gripsim_test_shape_source_" + std::to_string(getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string write(const std::string& name, const std::string& text) const {
-    const std::string p = (dir_ / name).string();
-    std::ofstream(p, std::ios::binary) << text;
-    return p;
-  }
-  fs::path dir_;
-};
+using ShapeSource = gripsim::testing::ScratchDirTest;
 
 TEST_F(ShapeSource, BuiltinNamesAreTheEmbeddedModelFiles) {
   const std::vector<std::string> names = builtinShapeNames();
