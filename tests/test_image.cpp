@@ -13,6 +13,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "contour_measures.hpp"
 #include "gripsim/error.hpp"
 #include "gripsim/io/shape_source.hpp"
 #include "scratch_dir.hpp"
@@ -25,19 +26,11 @@ using gripsim::io::ImageScale;
 using gripsim::io::LoadNotes;
 using gripsim::io::readSilhouetteImage;
 
+using gripsim::testing::longestSide;
 namespace {
 
 ImageScale sizeMm(double s) { return ImageScale{0, s}; }
 ImageScale mmPerPx(double s) { return ImageScale{s, 0}; }
-
-double longestSide(const Contour& c) {
-  double min_x = INFINITY, max_x = -INFINITY, min_y = INFINITY, max_y = -INFINITY;
-  for (const auto& p : c.vertices) {
-    min_x = std::min(min_x, p.x()), max_x = std::max(max_x, p.x());
-    min_y = std::min(min_y, p.y()), max_y = std::max(max_y, p.y());
-  }
-  return std::max(max_x - min_x, max_y - min_y);
-}
 
 double signedArea(const Contour& c) {
   double a = 0;

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "contour_measures.hpp"
 #include "gripsim/error.hpp"
 #include "gripsim/io/shape_source.hpp"
 #include "scratch_dir.hpp"
@@ -20,6 +21,7 @@ using gripsim::Vec2;
 using gripsim::io::LoadNotes;
 using gripsim::io::readMeshSilhouette;
 
+using gripsim::testing::longestSide;
 namespace {
 
 struct V3 {
@@ -61,15 +63,6 @@ std::string objExtrusion(const std::vector<Vec2>& poly, double height) {
     s << "f " << i + 1 << " " << j + 1 << " " << n + j + 1 << " " << n + i + 1 << "\n";
   }
   return s.str();
-}
-
-double longestSide(const Contour& c) {
-  double min_x = INFINITY, max_x = -INFINITY, min_y = INFINITY, max_y = -INFINITY;
-  for (const auto& p : c.vertices) {
-    min_x = std::min(min_x, p.x()), max_x = std::max(max_x, p.x());
-    min_y = std::min(min_y, p.y()), max_y = std::max(max_y, p.y());
-  }
-  return std::max(max_x - min_x, max_y - min_y);
 }
 
 class Mesh : public gripsim::testing::ScratchDirTest {

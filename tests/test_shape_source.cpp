@@ -8,6 +8,7 @@
 #include <set>
 #include <string>
 
+#include "contour_measures.hpp"
 #include "gripsim/error.hpp"
 #include "gripsim/io/shape_source.hpp"
 #include "scratch_dir.hpp"
@@ -17,19 +18,11 @@ using gripsim::Contour;
 using gripsim::InputError;
 using namespace gripsim::io;
 
+using gripsim::testing::longestSide;
 namespace {
 
 const fs::path kObjects = fs::path(GRIPSIM_TEST_DATA) / ".." / ".." / "models" / "objects";
 const std::string kApple = std::string(GRIPSIM_TEST_DATA) + "/mpeg7/apple-1.png";
-
-double longestSide(const Contour& c) {
-  double min_x = INFINITY, max_x = -INFINITY, min_y = INFINITY, max_y = -INFINITY;
-  for (const auto& p : c.vertices) {
-    min_x = std::min(min_x, p.x()), max_x = std::max(max_x, p.x());
-    min_y = std::min(min_y, p.y()), max_y = std::max(max_y, p.y());
-  }
-  return std::max(max_x - min_x, max_y - min_y);
-}
 
 std::string problemOf(const std::string& shape, const ImageScale& scale = {}) {
   try {
