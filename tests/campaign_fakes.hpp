@@ -3,7 +3,6 @@
 // tested without physics.
 #pragma once
 
-#include <unistd.h>
 
 #include <atomic>
 #include <chrono>
@@ -17,6 +16,7 @@
 #include "gripsim/sim/campaign.hpp"
 #include "gripsim/sim/campaign_runner.hpp"
 #include "gripsim/sim/campaign_store.hpp"
+#include "temp_dir.hpp"
 
 namespace gripsim::sim::testing {
 
@@ -96,7 +96,7 @@ struct FakeTrial {
 };
 
 inline std::filesystem::path tempPath(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("gripsim_campaign_" + std::to_string(::getpid()));
+  const auto dir = gripsim::testing::processTempDir() / "campaign";
   std::filesystem::create_directories(dir);
   const auto p = dir / name;
   for (const char* s : {"", "-wal", "-shm"}) std::filesystem::remove(p.string() + s);

@@ -9,6 +9,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "temp_dir.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -27,7 +29,7 @@ std::string slurp(const fs::path& p) {
 }
 
 fs::path scratch(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("gripsim_test_analysis_cli_" + name);
+  const fs::path d = gripsim::testing::processTempDir() / ("analysis_cli_" + name);
   fs::remove_all(d);
   fs::create_directories(d);
   return d;

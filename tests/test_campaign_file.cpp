@@ -7,10 +7,10 @@
 #include <fstream>
 #include <set>
 
-#include <unistd.h>
 
 #include "gripsim/error.hpp"
 #include "gripsim/sim/campaign.hpp"
+#include "temp_dir.hpp"
 
 using namespace gripsim;
 using namespace gripsim::sim;
@@ -33,7 +33,7 @@ std::string errorOf(const std::string& text, const std::string& dir = ".") {
 }
 
 fs::path tempDir(const std::string& name) {
-  fs::path d = fs::temp_directory_path() / ("gripsim_campaign_file_" + name + "_" + std::to_string(::getpid()));
+  fs::path d = gripsim::testing::processTempDir() / ("campaign_file_" + name);
   fs::remove_all(d);
   fs::create_directories(d);
   return d;

@@ -9,6 +9,7 @@
 #include <sys/wait.h>
 
 #include "gripsim/io/shape_source.hpp"
+#include "temp_dir.hpp"
 
 namespace fs = std::filesystem;
 
@@ -21,7 +22,7 @@ struct CliResult {
 
 // Runs build/gripsim with arguments (shell-quoted by the caller), capturing both streams.
 CliResult runGripsim(const std::string& args) {
-  const fs::path dir = fs::temp_directory_path() / ("gripsim_cli_" + std::to_string(::getpid()));
+  const fs::path dir = gripsim::testing::processTempDir() / "cli";
   fs::create_directories(dir);
   const std::string out = (dir / "out").string(), err = (dir / "err").string();
   const std::string cmd = std::string(GRIPSIM_EXE) + " " + args + " >" + out + " 2>" + err + " </dev/null";
@@ -41,7 +42,7 @@ CliResult runGripsim(const std::string& args) {
 
 
 fs::path tempDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("gripsim_cli_" + std::to_string(::getpid())) / name;
+  const fs::path d = gripsim::testing::processTempDir() / "cli" / name;
   fs::remove_all(d);
   fs::create_directories(d);
   return d;

@@ -18,6 +18,7 @@
 #include <string>
 
 #include "process_util.hpp"
+#include "temp_dir.hpp"
 
 namespace fs = std::filesystem;
 using gripsim::testing::runProcess;
@@ -64,7 +65,7 @@ TEST(DeterminismGolden, SameCsvHashForEveryJobCountAndTheCommittedHash) {
   const auto help = runProcess({exe, "campaign", "--help"});
   if (!(help.exited && help.code == 0)) GTEST_SKIP() << "this gripsim has no campaign command";
 
-  const fs::path dir = fs::temp_directory_path() / ("gripsim_golden_" + std::to_string(::getpid()));
+  const fs::path dir = gripsim::testing::processTempDir() / "golden";
   fs::remove_all(dir);
   fs::create_directories(dir);
   const std::string one = exportWithJobs(exe, dir, 1);

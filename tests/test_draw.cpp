@@ -7,6 +7,7 @@
 #include "gripsim/error.hpp"
 #include "gripsim/io/draw.hpp"
 #include "gripsim/io/shape_source.hpp"
+#include "temp_dir.hpp"
 
 using namespace gripsim;
 
@@ -18,7 +19,7 @@ const Ranking& ranking() {
 }
 
 std::string tempPath(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("gripsim_test_draw_" + name)).string();
+  return (gripsim::testing::processTempDir() / ("draw_" + name)).string();
 }
 
 int darkest(const io::Image& im, int x, int y, int radius) {

@@ -26,6 +26,7 @@
 #include "gripsim/ranking.hpp"
 #include "gripsim/sim/campaign.hpp"
 #include "process_util.hpp"
+#include "temp_dir.hpp"
 
 using namespace gripsim;
 namespace fs = std::filesystem;
@@ -148,7 +149,7 @@ void tryInput(Watchdog& dog, Tally& tally, const std::string& label, Expect expe
 void rankIt(const Contour& c) { (void)rankContour(c); }
 
 fs::path scratch(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("gripsim_malformed_" + name + "_" + std::to_string(::getpid()));
+  const fs::path d = gripsim::testing::processTempDir() / ("malformed_" + name);
   fs::remove_all(d);
   fs::create_directories(d);
   return d;

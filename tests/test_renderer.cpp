@@ -1,6 +1,7 @@
 // The OSMesa renderer: a fixed scene against a committed reference image, failures that are
 // reported rather than thrown, PNG output of the asked size, all with no DISPLAY set.
 #include "gripsim/sim/renderer.hpp"
+#include "temp_dir.hpp"
 
 #include <gtest/gtest.h>
 
@@ -20,7 +21,7 @@ class RendererTest : public ::testing::Test {
 protected:
   void SetUp() override {
     ::unsetenv("DISPLAY");  // the renderer must not need an X server
-    dir_ = fs::temp_directory_path() / ("gripsim_test_renderer_" + std::to_string(::getpid()));
+    dir_ = gripsim::testing::processTempDir() / "renderer";
     fs::create_directories(dir_);
   }
   void TearDown() override { fs::remove_all(dir_); }

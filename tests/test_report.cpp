@@ -5,7 +5,6 @@
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 #include <sys/wait.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -15,6 +14,7 @@
 #include "gripsim/error.hpp"
 #include "gripsim/sim/campaign_store.hpp"
 #include "gripsim/sim/report.hpp"
+#include "temp_dir.hpp"
 
 using namespace gripsim;
 using namespace gripsim::sim;
@@ -23,7 +23,7 @@ namespace fs = std::filesystem;
 namespace {
 
 fs::path tempDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("gripsim_test_report_" + std::to_string(::getpid())) / name;
+  const fs::path d = gripsim::testing::processTempDir() / "report" / name;
   fs::remove_all(d);
   fs::create_directories(d);
   return d;

@@ -1,6 +1,7 @@
 // Snapshots of trial moments: the object prism, scenes built from moments (poses, overlays,
 // exploded bodies), files per moment, failures marked per snapshot, contact sheets.
 #include "gripsim/sim/snapshot.hpp"
+#include "temp_dir.hpp"
 
 #include <gtest/gtest.h>
 
@@ -103,7 +104,7 @@ TEST(Snapshot, SceneOfAMomentPlacesBodiesAndOverlays) {
 
 TEST(Snapshot, WritesOnePngPerKeptMomentAndMarksFailures) {
   ::unsetenv("DISPLAY");
-  const fs::path dir = fs::temp_directory_path() / ("gripsim_test_snapshot_" + std::to_string(::getpid()));
+  const fs::path dir = gripsim::testing::processTempDir() / "snapshot";
   fs::create_directories(dir);
   const SnapshotModels models = makeSnapshotModels(boxHand(), lShape(), 50);
   SnapshotOptions opts;
@@ -162,7 +163,7 @@ TEST(Snapshot, ContactSheetLaysOutCellsInAGrid) {
 TEST(SnapshotCommand, WritesTheAskedMomentsAndRejectsBadInput) {
   const std::string exe = GRIPSIM_EXE;
   if (exe.empty()) GTEST_SKIP() << "gripsim is not built in this configuration";
-  const fs::path dir = fs::temp_directory_path() / ("gripsim_test_snapcmd_" + std::to_string(::getpid()));
+  const fs::path dir = gripsim::testing::processTempDir() / "snapcmd";
   const std::string run = "env -u DISPLAY " + exe + " snapshot square --config best --moments closed,end"
                           " --size 160x120 --overlay-contacts --out " + dir.string() + " > " +
                           (dir.string() + ".log") + " 2>&1";

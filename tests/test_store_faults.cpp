@@ -18,6 +18,7 @@
 #include "gripsim/error.hpp"
 #include "gripsim/sim/campaign_store.hpp"
 #include "process_util.hpp"
+#include "temp_dir.hpp"
 
 namespace fs = std::filesystem;
 using namespace gripsim;
@@ -28,7 +29,7 @@ using gripsim::testing::runProcess;
 namespace {
 
 fs::path scratch(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("gripsim_faults_" + name + "_" + std::to_string(::getpid()));
+  const fs::path d = gripsim::testing::processTempDir() / ("faults_" + name);
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
