@@ -172,7 +172,7 @@ TEST(CampaignStore, StartsADatabaseWithoutTablesAfresh) {
 }
 
 // Two runs that start on the same new database together: one creates it, the other waits
-// for that and then resumes it (never "table meta already exists").
+// for that and then resumes it (never "database is locked" or "table meta already exists").
 TEST(CampaignStore, TwoStoresCreatingOneDatabaseTogetherBothOpenIt) {
   const Campaign c = fakeCampaign();
   const auto db = tempPath("together.db").string();

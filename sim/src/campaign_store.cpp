@@ -206,8 +206,7 @@ StoreMeta makeStoreMeta(const Campaign& c, const std::string& version, int shard
 
 CampaignStore::CampaignStore(const std::string& path, const StoreMeta& meta) : path_(path) {
   Db db(path, Db::Mode::Create);
-  // WAL + synchronous=NORMAL: a committed batch survives the process being killed.
-  db.exec("PRAGMA journal_mode=WAL; PRAGMA synchronous=NORMAL;");
+  db.useWriteAheadLog();
   // Schema and meta in one write transaction: a run that fails part-way (a full disk) leaves
   // a database without tables, which the next run sets up; of two runs starting together,
   // the second waits here and then resumes the first one's database.
@@ -329,7 +328,7 @@ long mergeStores(const std::string& out_path, const std::vector<std::string>& sh
   long total = 0;
   try {
     Db db(out_path, Db::Mode::Create);
-    db.exec("PRAGMA journal_mode=WAL; PRAGMA synchronous=NORMAL;");
+    db.useWriteAheadLog();
     db.exec("BEGIN");
     createSchema(db.get(), out_path, m);
     db.exec("COMMIT");

@@ -4,8 +4,10 @@
 
 #include <sqlite3.h>
 
+#include <chrono>
 #include <cstring>
 #include <string>
+#include <thread>
 
 #include "gripsim/error.hpp"
 
@@ -13,6 +15,8 @@ namespace gripsim::sim {
 
 // Written into the meta table of every campaign database; readers check it.
 inline constexpr const char* kStoreFormat = "gripsim-campaign-db 1";
+// How long a connection waits for another one's lock before it reports "database is locked".
+inline constexpr int kBusyTimeoutMs = 10000;
 
 // SQLite's message, with the system's reason when a file operation failed ("disk I/O error"
 // alone does not tell a full disk from a missing folder).
@@ -44,7 +48,7 @@ public:
       db_ = nullptr;
       throw InputError(path, "cannot open the database: " + msg);
     }
-    sqlite3_busy_timeout(db_, 10000);
+    sqlite3_busy_timeout(db_, kBusyTimeoutMs);
   }
   ~Db() {
     if (db_) sqlite3_close(db_);
@@ -58,6 +62,19 @@ public:
   }
   sqlite3* get() const { return db_; }
   void exec(const std::string& sql) const { execOn(db_, path_, sql); }
+  // WAL + synchronous=NORMAL: a committed batch survives the process being killed. Switching
+  // to WAL fails at once with SQLITE_BUSY, without waiting, while another connection sets up
+  // the same new database (measured: two threads creating one store), so it is retried for
+  // as long as the busy timeout would wait.
+  void useWriteAheadLog() const {
+    for (int waited_ms = 0;; waited_ms += 5) {
+      const int rc = sqlite3_exec(db_, "PRAGMA journal_mode=WAL", nullptr, nullptr, nullptr);
+      if (rc == SQLITE_OK) break;
+      if (rc != SQLITE_BUSY || waited_ms >= kBusyTimeoutMs) throw InputError(path_, errorText(db_));
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    exec("PRAGMA synchronous=NORMAL");
+  }
   static void execOn(sqlite3* db, const std::string& path, const std::string& sql) {
     if (sqlite3_exec(db, sql.c_str(), nullptr, nullptr, nullptr) != SQLITE_OK) throw InputError(path, errorText(db));
   }
