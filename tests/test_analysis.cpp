@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 #include <set>
 
 #include "gripsim/analysis.hpp"
@@ -49,6 +50,33 @@ TEST(Correlation, FractionalRanksAverageTies) {
   const auto r = fractionalRanks({10, 20, 10, 30, 20});
   const std::vector<double> expected{1.5, 3.5, 1.5, 5, 3.5};
   EXPECT_EQ(r, expected);
+}
+
+TEST(Correlation, FractionalRanksOfTiesAreTheirMeanRank) {
+  const auto r = fractionalRanks({10, 20, 20, 5, 20});
+  EXPECT_DOUBLE_EQ(r[3], 1);
+  EXPECT_DOUBLE_EQ(r[0], 2);
+  EXPECT_DOUBLE_EQ(r[1], 4);
+  EXPECT_DOUBLE_EQ(r[2], 4);
+  EXPECT_DOUBLE_EQ(r[4], 4);
+}
+
+TEST(Correlation, SpearmanMatchesTheTextbookFormulaWithoutTies) {
+  std::mt19937_64 gen(3);
+  std::normal_distribution<double> z;
+  std::vector<double> x, y;
+  for (int i = 0; i < 50; ++i) {
+    x.push_back(z(gen));
+    y.push_back(x.back() + z(gen));
+  }
+  const auto rx = fractionalRanks(x), ry = fractionalRanks(y);
+  double d2 = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) d2 += (rx[i] - ry[i]) * (rx[i] - ry[i]);
+  const double n = static_cast<double>(x.size());
+  EXPECT_NEAR(spearmanCorrelation(x, y), 1 - 6 * d2 / (n * (n * n - 1)), 1e-12);
+  EXPECT_DOUBLE_EQ(spearmanCorrelation({1, 2, 3}, {30, 20, 10}), -1);
+  EXPECT_TRUE(std::isnan(spearmanCorrelation({1, 2, 3}, {4, 4, 4})));
+  EXPECT_TRUE(std::isnan(spearmanCorrelation({1}, {2})));
 }
 
 TEST(Correlation, CriteriaTableIsSymmetricWithUnitDiagonal) {

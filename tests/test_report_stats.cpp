@@ -25,33 +25,6 @@ double pairCountAuc(const std::vector<double>& s, const std::vector<int>& l) {
 
 }  // namespace
 
-TEST(ReportStats, MidranksShareTiedRanks) {
-  const auto r = midranks({10, 20, 20, 5, 20});
-  EXPECT_DOUBLE_EQ(r[3], 1);
-  EXPECT_DOUBLE_EQ(r[0], 2);
-  EXPECT_DOUBLE_EQ(r[1], 4);
-  EXPECT_DOUBLE_EQ(r[2], 4);
-  EXPECT_DOUBLE_EQ(r[4], 4);
-}
-
-TEST(ReportStats, SpearmanMatchesTheTextbookFormulaWithoutTies) {
-  std::mt19937_64 gen(3);
-  std::normal_distribution<double> z;
-  std::vector<double> x, y;
-  for (int i = 0; i < 50; ++i) {
-    x.push_back(z(gen));
-    y.push_back(x.back() + z(gen));
-  }
-  const auto rx = midranks(x), ry = midranks(y);
-  double d2 = 0;
-  for (std::size_t i = 0; i < x.size(); ++i) d2 += (rx[i] - ry[i]) * (rx[i] - ry[i]);
-  const double n = static_cast<double>(x.size());
-  EXPECT_NEAR(spearman(x, y), 1 - 6 * d2 / (n * (n * n - 1)), 1e-12);
-  EXPECT_DOUBLE_EQ(spearman({1, 2, 3}, {30, 20, 10}), -1);
-  EXPECT_TRUE(std::isnan(spearman({1, 2, 3}, {4, 4, 4})));
-  EXPECT_TRUE(std::isnan(spearman({1}, {2})));
-}
-
 TEST(ReportStats, AucEqualsAnIndependentPairCountWithTies) {
   std::mt19937_64 gen(11);
   std::uniform_int_distribution<int> value(0, 9);  // few values: many ties

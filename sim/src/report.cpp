@@ -10,6 +10,7 @@
 #include <numeric>
 #include <set>
 
+#include "gripsim/analysis.hpp"
 #include "gripsim/error.hpp"
 #include "gripsim/sim/report_stats.hpp"
 #include "store_sqlite.hpp"
@@ -142,7 +143,7 @@ Discrimination discriminate(const Predictor& p, const std::vector<double>& confi
   if (score.empty()) return d;
   d.auc = stats::rocAuc(score, label);
   d.ap = stats::averagePrecision(score, label);
-  d.spearman = stats::spearman(cscore, crate);
+  d.spearman = spearmanCorrelation(cscore, crate);
   return d;
 }
 
@@ -609,7 +610,7 @@ Report computeReport(const ReportData& data, const ReportOptions& opt) {
             }
           }
           t.rows.push_back({p.name, mname, held_only ? "held" : "all", static_cast<long>(a.size()),
-                            stats::spearman(a, b)});
+                            spearmanCorrelation(a, b)});
         }
     }
     rep.tables.push_back(std::move(t));

@@ -8,6 +8,8 @@
 #include <numeric>
 #include <random>
 
+#include "gripsim/analysis.hpp"
+
 namespace gripsim::sim::stats {
 namespace {
 
@@ -36,40 +38,9 @@ void forEachThreshold(const std::vector<double>& score, const std::vector<int>& 
 
 }  // namespace
 
-std::vector<double> midranks(const std::vector<double>& x) {
-  std::vector<std::size_t> idx(x.size());
-  std::iota(idx.begin(), idx.end(), std::size_t{0});
-  std::stable_sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) { return x[a] < x[b]; });
-  std::vector<double> r(x.size());
-  for (std::size_t i = 0; i < idx.size();) {
-    std::size_t j = i;
-    while (j < idx.size() && x[idx[j]] == x[idx[i]]) ++j;
-    const double mean_rank = 0.5 * static_cast<double>(i + 1 + j);  // ranks i+1 .. j
-    for (std::size_t k = i; k < j; ++k) r[idx[k]] = mean_rank;
-    i = j;
-  }
-  return r;
-}
-
-double spearman(const std::vector<double>& x, const std::vector<double>& y) {
-  assert(x.size() == y.size());
-  const std::size_t n = x.size();
-  if (n < 2) return kNaN;
-  const auto rx = midranks(x), ry = midranks(y);
-  const double m = 0.5 * static_cast<double>(n + 1);  // mean of the ranks either way
-  double sxy = 0, sxx = 0, syy = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    sxy += (rx[i] - m) * (ry[i] - m);
-    sxx += (rx[i] - m) * (rx[i] - m);
-    syy += (ry[i] - m) * (ry[i] - m);
-  }
-  if (sxx <= 0 || syy <= 0) return kNaN;
-  return sxy / std::sqrt(sxx * syy);
-}
-
 double rocAuc(const std::vector<double>& score, const std::vector<int>& label) {
   assert(score.size() == label.size());
-  const auto r = midranks(score);
+  const auto r = fractionalRanks(score);
   double rank_sum = 0;
   long n1 = 0;
   for (std::size_t i = 0; i < r.size(); ++i)

@@ -11,12 +11,8 @@
 
 namespace gripsim::sim::stats {
 
-// 1-based ranks; tied values share the mean of their ranks.
-std::vector<double> midranks(const std::vector<double>& x);
-
-// Spearman's rho: Pearson correlation of the midranks. NaN when fewer than two values or
-// either variable is constant.
-double spearman(const std::vector<double>& x, const std::vector<double>& y);
+// Ranks and Spearman's rho are the core's (gripsim/analysis.hpp: fractionalRanks,
+// spearmanCorrelation), shared with the thesis's analyses.
 
 // ROC-AUC of `score` for `label` (1 positive, 0 negative): the Mann-Whitney probability that
 // a positive scores higher than a negative, ties counting one half. NaN without both classes.
