@@ -31,18 +31,18 @@ if(NOT GRIPSIM_CORE_ONLY)
   gripsim_test(test_analysis_cli gripsim_core)
   add_dependencies(test_analysis_cli gripsim)
   add_dependencies(test_cli gripsim)
-  gripsim_test(test_hand_model gripsim_sim gripsim_hand_description)
+  gripsim_test(test_hand_model gripsim_physics gripsim_hand_description)
   gripsim_test(test_renderer gripsim_render)
-  gripsim_test(test_snapshot gripsim_sim)
+  gripsim_test(test_snapshot gripsim_render)
   add_dependencies(test_snapshot gripsim)
 endif()
 
 # Campaigns (issue 5): file, store and runner with a fake trial; one end-to-end run of gripsim.
 if(NOT GRIPSIM_CORE_ONLY)
   find_package(SQLite3 REQUIRED)
-  gripsim_test(test_campaign_file gripsim_sim)
-  gripsim_test(test_campaign_store gripsim_sim SQLite::SQLite3)
-  gripsim_test(test_campaign_runner gripsim_sim)
+  gripsim_test(test_campaign_file gripsim_campaign)
+  gripsim_test(test_campaign_store gripsim_campaign SQLite::SQLite3)
+  gripsim_test(test_campaign_runner gripsim_campaign)
   add_dependencies(test_campaign_runner gripsim)  # the end-to-end tests run the command
   find_package(MPI COMPONENTS CXX QUIET)
   if(MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE)  # gripsim has --mpi: test it with two local ranks
@@ -52,9 +52,9 @@ endif()
 
 # Physics trials (issue 4): the extruded object, the scene, the friction law, whole trials.
 if(NOT GRIPSIM_CORE_ONLY)
-  gripsim_test(test_object_body gripsim_sim)
+  gripsim_test(test_object_body gripsim_physics gripsim_io)
   find_package(nlohmann_json REQUIRED)
-  gripsim_test(test_trial gripsim_sim nlohmann_json::nlohmann_json)
+  gripsim_test(test_trial gripsim_physics gripsim_io nlohmann_json::nlohmann_json)
   add_dependencies(test_trial gripsim)  # runs gripsim simulate
 endif()
 
@@ -63,16 +63,16 @@ endif()
 if(NOT GRIPSIM_CORE_ONLY)
   # One process, not one per test: it prints the total count of inputs tried.
   add_executable(test_malformed_inputs test_malformed_inputs.cpp)
-  target_link_libraries(test_malformed_inputs PRIVATE gripsim_sim gripsim_io opencv::imgcodecs opencv::imgproc
+  target_link_libraries(test_malformed_inputs PRIVATE gripsim_campaign gripsim_render gripsim_io opencv::imgcodecs opencv::imgproc
     opencv::core GTest::gtest_main)
   target_compile_definitions(test_malformed_inputs PRIVATE GRIPSIM_EXE="$<TARGET_FILE:gripsim>")
   add_dependencies(test_malformed_inputs gripsim)
   add_test(NAME test_malformed_inputs COMMAND test_malformed_inputs)
-  gripsim_test(test_determinism_golden gripsim_sim)
+  gripsim_test(test_determinism_golden gripsim_campaign)
   add_dependencies(test_determinism_golden gripsim)
-  gripsim_test(test_store_faults gripsim_sim)
+  gripsim_test(test_store_faults gripsim_campaign)
   add_dependencies(test_store_faults gripsim)
-  gripsim_test(test_trial_watchdog gripsim_sim)
+  gripsim_test(test_trial_watchdog gripsim_campaign)
 endif()
 if(GRIPSIM_FUZZ)
   add_subdirectory(fuzz)
@@ -82,6 +82,6 @@ endif()
 # a synthetic campaign database written through the store, the command's errors.
 if(NOT GRIPSIM_CORE_ONLY)
   gripsim_test(test_report_stats gripsim_report)
-  gripsim_test(test_report gripsim_report gripsim_sim SQLite::SQLite3)
+  gripsim_test(test_report gripsim_report gripsim_campaign SQLite::SQLite3)
   add_dependencies(test_report gripsim)  # runs gripsim report
 endif()

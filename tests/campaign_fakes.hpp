@@ -1,5 +1,5 @@
 // Shared by the campaign tests: hand-made rankings (no selection pipeline needed) and a
-// cheap deterministic fake of runTrial, so that the store, scheduler, resume and shards are
+// cheap deterministic fake of physics::runTrial, so that the store, scheduler, resume and shards are
 // tested without physics.
 #pragma once
 
@@ -13,12 +13,12 @@
 #include <string>
 #include <thread>
 
-#include "gripsim/sim/campaign.hpp"
-#include "gripsim/sim/campaign_runner.hpp"
-#include "gripsim/sim/campaign_store.hpp"
+#include "gripsim/campaign/campaign.hpp"
+#include "gripsim/campaign/campaign_runner.hpp"
+#include "gripsim/campaign/campaign_store.hpp"
 #include "temp_dir.hpp"
 
-namespace gripsim::sim::testing {
+namespace gripsim::campaign::testing {
 
 inline std::uint64_t mix(std::uint64_t x) {
   x += 0x9e3779b97f4a7c15ULL;
@@ -61,14 +61,14 @@ inline Plan fakePlan(const Campaign& c) {
 }
 
 // Deterministic in its inputs; optionally slow, to leave time to interrupt a run.
-inline TrialResult fakeTrialResult(const Configuration& cfg, const TrialConditions& c) {
+inline physics::TrialResult fakeTrialResult(const Configuration& cfg, const physics::TrialConditions& c) {
   const std::uint64_t h = mix(c.seed ^ mix(static_cast<std::uint64_t>(cfg.id)));
-  TrialResult r;
+  physics::TrialResult r;
   const int k = static_cast<int>(h % 10);
-  r.status = k < 6 ? TrialStatus::Success : k < 9 ? TrialStatus::Failure : TrialStatus::Unstable;
-  r.success = r.status == TrialStatus::Success;
-  if (r.status == TrialStatus::Failure) r.failure_reason = "slipped, then \"dropped\" during lift";
-  if (r.status == TrialStatus::Unstable) r.unstable_reason = "non-finite state at step 17";
+  r.status = k < 6 ? physics::TrialStatus::Success : k < 9 ? physics::TrialStatus::Failure : physics::TrialStatus::Unstable;
+  r.success = r.status == physics::TrialStatus::Success;
+  if (r.status == physics::TrialStatus::Failure) r.failure_reason = "slipped, then \"dropped\" during lift";
+  if (r.status == physics::TrialStatus::Unstable) r.unstable_reason = "non-finite state at step 17";
   r.slip_time_s = r.success ? -1 : static_cast<double>(h >> 40) / (1 << 24);
   r.com_displacement_grasp_mm = c.mu * static_cast<double>((h >> 8) & 0xffff) / 1000.0;
   r.com_displacement_transport_mm = c.weight * static_cast<double>((h >> 24) & 0xffff) / 3000.0;
@@ -87,8 +87,8 @@ inline TrialResult fakeTrialResult(const Configuration& cfg, const TrialConditio
 struct FakeTrial {
   std::atomic<long>* calls = nullptr;
   int sleep_us = 0;
-  TrialResult operator()(const Contour&, const Configuration& cfg, const TrialConditions& c,
-                         const PhysicsSettings&) const {
+  physics::TrialResult operator()(const Contour&, const Configuration& cfg, const physics::TrialConditions& c,
+                         const physics::PhysicsSettings&) const {
     if (calls) ++*calls;
     if (sleep_us) std::this_thread::sleep_for(std::chrono::microseconds(sleep_us));
     return fakeTrialResult(cfg, c);
@@ -125,4 +125,4 @@ inline RunSummary runFake(const std::string& db, int jobs, int shard_k = 1, int 
   return runCampaign(c, plan, store, fake, o);
 }
 
-}  // namespace gripsim::sim::testing
+}  // namespace gripsim::campaign::testing

@@ -9,11 +9,11 @@
 
 
 #include "gripsim/error.hpp"
-#include "gripsim/sim/campaign.hpp"
+#include "gripsim/campaign/campaign.hpp"
 #include "temp_dir.hpp"
 
 using namespace gripsim;
-using namespace gripsim::sim;
+using namespace gripsim::campaign;
 namespace fs = std::filesystem;
 
 namespace {

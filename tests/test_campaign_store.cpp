@@ -14,8 +14,10 @@
 #include "gripsim/error.hpp"
 
 using namespace gripsim;
-using namespace gripsim::sim;
-using namespace gripsim::sim::testing;
+
+using namespace gripsim::physics;
+using namespace gripsim::campaign;
+using namespace gripsim::campaign::testing;
 
 namespace {
 

@@ -17,13 +17,13 @@
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 
 #include "gripsim/error.hpp"
-#include "gripsim/sim/hand_model.hpp"
+#include "gripsim/physics/hand_model.hpp"
 #include "hand_description.hpp"
 
 namespace fs = std::filesystem;
 using namespace gripsim;
-using gripsim::sim::HandInstance;
-using gripsim::sim::HandModel;
+using gripsim::physics::HandInstance;
+using gripsim::physics::HandModel;
 
 namespace {
 
@@ -52,7 +52,7 @@ struct World {
 };
 
 const HandModel& model() {
-  static const HandModel m = sim::loadHandModel(sim::defaultHandUrdf());
+  static const HandModel m = physics::loadHandModel(physics::defaultHandUrdf());
   return m;
 }
 
@@ -70,7 +70,7 @@ const char* const kFinger[3] = {"f1", "f2", "f3"};
 }  // namespace
 
 TEST(HandModel, CommittedFilesAreWhatTheGeneratorWrites) {
-  const fs::path committed = fs::path(sim::defaultHandUrdf()).parent_path();
+  const fs::path committed = fs::path(physics::defaultHandUrdf()).parent_path();
   const fs::path tmp = makeTempDir();
   const auto written = hand::writeBarrettHand(tmp.string(), BarrettGeometry{});
   ASSERT_EQ(written.size(), 6u);
@@ -282,13 +282,13 @@ TEST(HandModel, ClosesToTheLimitInAnEmptyWorld) {
 
 TEST(HandModel, BadDescriptionsAreInputErrors) {
   const fs::path tmp = makeTempDir();
-  EXPECT_THROW(sim::loadHandModel((tmp / "missing.urdf").string()), InputError);
+  EXPECT_THROW(physics::loadHandModel((tmp / "missing.urdf").string()), InputError);
   const std::string broken = (tmp / "broken.urdf").string();
   std::ofstream(broken) << "<robot name=\"x\"><link name=\"a\">";
-  EXPECT_THROW(sim::loadHandModel(broken), InputError);
+  EXPECT_THROW(physics::loadHandModel(broken), InputError);
   // The real description pointed at a mesh that is not there.
-  std::string urdf = readFile(sim::defaultHandUrdf());
-  const std::string dir = fs::path(sim::defaultHandUrdf()).parent_path().string() + "/";
+  std::string urdf = readFile(physics::defaultHandUrdf());
+  const std::string dir = fs::path(physics::defaultHandUrdf()).parent_path().string() + "/";
   for (std::size_t at = urdf.find("\"meshes/"); at != std::string::npos; at = urdf.find("\"meshes/", at + dir.size()))
     urdf.insert(at + 1, dir);
   const std::string from = "meshes/distal.obj";
@@ -296,7 +296,7 @@ TEST(HandModel, BadDescriptionsAreInputErrors) {
   const std::string moved = (tmp / "moved.urdf").string();
   std::ofstream(moved) << urdf;
   try {
-    sim::loadHandModel(moved);
+    physics::loadHandModel(moved);
     ADD_FAILURE() << "no error";
   } catch (const InputError& e) {
     EXPECT_EQ(e.source(), moved);

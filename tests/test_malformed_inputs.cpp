@@ -24,7 +24,7 @@
 #include "gripsim/error.hpp"
 #include "gripsim/io/shape_source.hpp"
 #include "gripsim/ranking.hpp"
-#include "gripsim/sim/campaign.hpp"
+#include "gripsim/campaign/campaign.hpp"
 #include "process_util.hpp"
 #include "temp_dir.hpp"
 
@@ -338,7 +338,7 @@ TEST(MalformedInputs, FilesThatAreNotFiles) {
     tryInput(dog, t, "shape " + p, Expect::Reject, [&] { (void)io::loadShape(p, s, nullptr); });
     tryInput(dog, t, "contour " + p, contour_ok ? Expect::Either : Expect::Reject, [&] { (void)io::readContourFile(p); });
     tryInput(dog, t, "image " + p, Expect::Reject, [&] { (void)io::readSilhouetteImage(p, s, nullptr); });
-    tryInput(dog, t, "campaign " + p, Expect::Reject, [&] { (void)sim::loadCampaignFile(p); });
+    tryInput(dog, t, "campaign " + p, Expect::Reject, [&] { (void)campaign::loadCampaignFile(p); });
   }
   std::cout << "non-file inputs: " << t.tried << " tried, " << t.rejected << " rejected\n";
   addToTotal(t);
@@ -350,7 +350,7 @@ TEST(MalformedInputs, FilesThatAreNotFiles) {
 TEST(MalformedInputs, CampaignFileFromAnEndlessDevice) {
   Watchdog dog(30);
   Tally t;
-  tryInput(dog, t, "campaign /dev/zero", Expect::Reject, [&] { (void)sim::loadCampaignFile("/dev/zero"); });
+  tryInput(dog, t, "campaign /dev/zero", Expect::Reject, [&] { (void)campaign::loadCampaignFile("/dev/zero"); });
 }
 
 TEST(MalformedInputs, TruncatedCorruptAndRandomImages) {
@@ -456,7 +456,7 @@ TEST(MalformedInputs, CampaignFilesWithWrongTypesAndBrokenYaml) {
   Rng rng(8003);
   Tally t;
   auto parse = [&](const std::string& label, const std::string& text, Expect e) {
-    tryInput(dog, t, label, e, [&] { (void)sim::parseCampaign(text, "bad.yaml", "."); });
+    tryInput(dog, t, label, e, [&] { (void)campaign::parseCampaign(text, "bad.yaml", "."); });
   };
   parse("the valid base", kCampaign, Expect::Either);
   EXPECT_EQ(t.accepted, 1) << "the base campaign must be valid for the mutations to mean anything";

@@ -12,12 +12,12 @@
 
 #include "gripsim/error.hpp"
 #include "gripsim/io/shape_source.hpp"
-#include "gripsim/sim/object_body.hpp"
+#include "gripsim/physics/object_body.hpp"
 
 using gripsim::Vec2;
-using gripsim::sim::convexPartition;
-using gripsim::sim::polygonArea;
-using gripsim::sim::prismMassProperties;
+using gripsim::physics::convexPartition;
+using gripsim::physics::polygonArea;
+using gripsim::physics::prismMassProperties;
 
 namespace {
 
@@ -157,7 +157,7 @@ TEST(ObjectBody, SimplifiedOutlineStaysWithinTolerance) {
   for (const auto& name : gripsim::io::builtinShapeNames()) {
     SCOPED_TRACE(name);
     const auto& v = gripsim::io::builtinShape(name).vertices;
-    const auto simple = gripsim::sim::simplifyOutline(v, tol);
+    const auto simple = gripsim::physics::simplifyOutline(v, tol);
     ASSERT_GE(simple.size(), 3u);
     ASSERT_LE(simple.size(), v.size());
     for (const auto& p : v) {
@@ -170,14 +170,14 @@ TEST(ObjectBody, SimplifiedOutlineStaysWithinTolerance) {
       EXPECT_LE(best, tol + 1e-9);
     }
     double sum = 0;
-    for (const auto& piece : gripsim::sim::collisionPieces(v, tol)) sum += polygonArea(piece);
+    for (const auto& piece : gripsim::physics::collisionPieces(v, tol)) sum += polygonArea(piece);
     EXPECT_NEAR(sum, polygonArea(v), tol * gripsim::io::builtinShape(name).perimeter_mm);
   }
   // A noisy circle loses most of its vertices.
   std::vector<Vec2> noisy;
   for (int i = 0; i < 720; ++i)
     noisy.push_back((50 + 0.05 * ((i * 7919) % 3 - 1)) * gripsim::unitFromAngle(2 * gripsim::kPi * i / 720));
-  EXPECT_LT(gripsim::sim::simplifyOutline(noisy, tol).size(), 120u);
+  EXPECT_LT(gripsim::physics::simplifyOutline(noisy, tol).size(), 120u);
 }
 
 TEST(ObjectBody, ConvexPolygonWithCollinearPointsIsOnePiece) {
@@ -198,8 +198,8 @@ TEST(ObjectBody, DegenerateOutlineIsAnInputError) {
 TEST(ObjectBody, BulletBodyCarriesTheExactMassProperties) {
   gripsim::Contour c;
   c.vertices = lShape();
-  const auto model = gripsim::sim::makeObjectModel(c, 30, 0.24);
-  gripsim::sim::ObjectBody obj(model, 0.5);
+  const auto model = gripsim::physics::makeObjectModel(c, 30, 0.24);
+  gripsim::physics::ObjectBody obj(model, 0.5);
   const btRigidBody& b = *obj.body();
   EXPECT_NEAR(1.0 / b.getInvMass(), 0.24, 1e-6);
   const btVector3 inv = b.getInvInertiaDiagLocal();

@@ -1,6 +1,6 @@
 // The OSMesa renderer: a fixed scene against a committed reference image, failures that are
 // reported rather than thrown, PNG output of the asked size, all with no DISPLAY set.
-#include "gripsim/sim/renderer.hpp"
+#include "gripsim/render/renderer.hpp"
 #include "temp_dir.hpp"
 
 #include <gtest/gtest.h>
@@ -11,7 +11,7 @@
 #include <string>
 
 namespace fs = std::filesystem;
-using namespace gripsim::sim;
+using namespace gripsim::render;
 
 namespace {
 

@@ -12,12 +12,14 @@
 #include <sstream>
 
 #include "gripsim/error.hpp"
-#include "gripsim/sim/campaign_store.hpp"
-#include "gripsim/sim/report.hpp"
+#include "gripsim/campaign/campaign_store.hpp"
+#include "gripsim/report/report.hpp"
 #include "temp_dir.hpp"
 
 using namespace gripsim;
-using namespace gripsim::sim;
+using namespace gripsim::physics;
+using namespace gripsim::campaign;
+using namespace gripsim::report;
 namespace fs = std::filesystem;
 
 namespace {

@@ -5,9 +5,9 @@
 #include <cmath>
 #include <random>
 
-#include "gripsim/sim/report_stats.hpp"
+#include "gripsim/report/report_stats.hpp"
 
-using namespace gripsim::sim::stats;
+using namespace gripsim::report::stats;
 
 namespace {
 

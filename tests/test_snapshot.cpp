@@ -1,6 +1,6 @@
 // Snapshots of trial moments: the object prism, scenes built from moments (poses, overlays,
 // exploded bodies), files per moment, failures marked per snapshot, contact sheets.
-#include "gripsim/sim/snapshot.hpp"
+#include "gripsim/render/snapshot.hpp"
 #include "temp_dir.hpp"
 
 #include <gtest/gtest.h>
@@ -13,7 +13,8 @@
 
 namespace fs = std::filesystem;
 using namespace gripsim;
-using namespace gripsim::sim;
+using namespace gripsim::physics;
+using namespace gripsim::render;
 
 namespace {
 

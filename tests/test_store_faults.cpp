@@ -16,7 +16,7 @@
 
 #include "campaign_fakes.hpp"
 #include "gripsim/error.hpp"
-#include "gripsim/sim/campaign_store.hpp"
+#include "gripsim/campaign/campaign_store.hpp"
 #include "process_util.hpp"
 #include "temp_dir.hpp"
 
@@ -37,7 +37,7 @@ fs::path scratch(const std::string& name) {
 
 std::string exportOf(const std::string& db) {
   std::ostringstream out;
-  sim::exportCsv(db, out);
+  campaign::exportCsv(db, out);
   return out.str();
 }
 
@@ -96,8 +96,8 @@ TEST(StoreFaults, SigkillAtRandomPointsOfARealCampaignThenResume) {
     if (r.signal == SIGKILL) {
       ++kills;
       if (fs::exists(db)) {
-        EXPECT_EQ(sim::integrityCheck(db), "ok") << "after kill " << kills;
-        if (!sim::isFreshStore(db)) {  // else killed before the schema was committed
+        EXPECT_EQ(campaign::integrityCheck(db), "ok") << "after kill " << kills;
+        if (!campaign::isFreshStore(db)) {  // else killed before the schema was committed
           const long kept = lines(exportOf(db)) - 1;
           EXPECT_GE(kept, max_kept) << "a kill lost trials that were already stored";
           max_kept = std::max(max_kept, kept);
@@ -108,7 +108,7 @@ TEST(StoreFaults, SigkillAtRandomPointsOfARealCampaignThenResume) {
     // Finished on its own (perhaps just as the deadline passed, before the kill).
     ASSERT_TRUE(r.exited && r.code == 0) << r.err;
     ++cycles;
-    EXPECT_EQ(sim::integrityCheck(db), "ok");
+    EXPECT_EQ(campaign::integrityCheck(db), "ok");
     ASSERT_EQ(exportOf(db), want) << "resumed after " << kills << " kills: not the uninterrupted result";
     for (const char* s : {"", "-wal", "-shm"}) fs::remove(db + s);
     max_kept = 0;
@@ -118,7 +118,7 @@ TEST(StoreFaults, SigkillAtRandomPointsOfARealCampaignThenResume) {
   const auto r = runProcess(f.campaign(db), po);
   ASSERT_TRUE(r.exited && r.code == 0) << r.err;
   ++cycles;
-  EXPECT_EQ(sim::integrityCheck(db), "ok");
+  EXPECT_EQ(campaign::integrityCheck(db), "ok");
   EXPECT_EQ(exportOf(db), want) << "resumed after kills: not the uninterrupted result";
   std::cout << "store faults: " << kills << " SIGKILLs of the real campaign survived over " << runs + 1
             << " runs in " << cycles << " complete cycles of " << trials << " trials, 0 lost, 0 duplicated\n";
@@ -129,7 +129,7 @@ TEST(StoreFaults, SigkillAtRandomPointsOfARealCampaignThenResume) {
 // the database is checked and exported, as a user would (this found that a read-only
 // connection cannot recover the WAL a killed writer left: readers now open read-write).
 TEST(StoreFaults, SigkillDuringCommitsThenResume) {
-  using namespace gripsim::sim::testing;
+  using namespace gripsim::campaign::testing;
   const auto ref = tempPath("commit_ref.db").string(), db = tempPath("commit_kill.db").string();
   runFake(ref, 2);
   const std::string want = exportOf(ref);
@@ -141,16 +141,16 @@ TEST(StoreFaults, SigkillDuringCommitsThenResume) {
     const pid_t child = fork();
     ASSERT_GE(child, 0);
     if (child == 0) {
-      const sim::Campaign c = fakeCampaign();
-      const sim::Plan plan = fakePlan(c);
-      sim::CampaignStore store(db, sim::makeStoreMeta(c, "gripsim test", 1, 1));
-      sim::RunOptions o;
+      const campaign::Campaign c = fakeCampaign();
+      const campaign::Plan plan = fakePlan(c);
+      campaign::CampaignStore store(db, campaign::makeStoreMeta(c, "gripsim test", 1, 1));
+      campaign::RunOptions o;
       o.jobs = 2;
       o.batch_trials = 1;  // a transaction per trial
       o.batch_interval_s = 0;
       FakeTrial slow;
       slow.sleep_us = 2000;
-      sim::runCampaign(c, plan, store, slow, o);
+      campaign::runCampaign(c, plan, store, slow, o);
       _exit(0);
     }
     usleep(static_cast<useconds_t>(5000 + splitmix(seed) % 115000));
@@ -160,15 +160,15 @@ TEST(StoreFaults, SigkillDuringCommitsThenResume) {
     if (WIFSIGNALED(status)) {
       ++kills;
       if (!fs::exists(db)) continue;
-      ASSERT_EQ(sim::integrityCheck(db), "ok") << "after kill " << kills;
-      if (sim::isFreshStore(db)) continue;  // killed before the schema was committed
+      ASSERT_EQ(campaign::integrityCheck(db), "ok") << "after kill " << kills;
+      if (campaign::isFreshStore(db)) continue;  // killed before the schema was committed
       const long kept = lines(exportOf(db)) - 1;
       EXPECT_GE(kept, max_kept) << "kill " << kills << " lost trials that were already stored";
       max_kept = std::max(max_kept, kept);
     } else {  // finished before the kill: check the cycle, start a new one
       ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "round " << rounds;
       ++cycles;
-      ASSERT_EQ(sim::integrityCheck(db), "ok");
+      ASSERT_EQ(campaign::integrityCheck(db), "ok");
       ASSERT_EQ(exportOf(db), want) << "round " << rounds << ": resumed, but not the uninterrupted result";
       for (const char* s : {"", "-wal", "-shm"}) fs::remove(db + s);
       max_kept = 0;
@@ -207,11 +207,11 @@ TEST(StoreFaults, FullDiskAtAnySizeGivesOneLineAndAnIntactResumableDatabase) {
       EXPECT_EQ(r.code, 2) << "limit " << limit;
       EXPECT_TRUE(isOneLineError(r.err)) << "limit " << limit << ": " << r.err;
       EXPECT_NE(r.err.find(db), std::string::npos) << "the error should name the database: " << r.err;
-      if (fs::exists(db)) EXPECT_EQ(sim::integrityCheck(db), "ok") << "limit " << limit;
+      if (fs::exists(db)) EXPECT_EQ(campaign::integrityCheck(db), "ok") << "limit " << limit;
     }
     const auto again = runProcess(f.campaign(db), po);
     ASSERT_TRUE(again.exited && again.code == 0) << "resuming after a " << limit << "-byte limit: " << again.err;
-    EXPECT_EQ(sim::integrityCheck(db), "ok");
+    EXPECT_EQ(campaign::integrityCheck(db), "ok");
     EXPECT_EQ(exportOf(db), want) << "limit " << limit;
   }
   EXPECT_GE(stopped, 5) << "most limits should stop the run";

@@ -23,12 +23,12 @@
 #include "gripsim/error.hpp"
 #include "gripsim/io/shape_source.hpp"
 #include "gripsim/ranking.hpp"
-#include "gripsim/sim/object_body.hpp"
-#include "gripsim/sim/scene.hpp"
-#include "gripsim/sim/trial.hpp"
+#include "gripsim/physics/object_body.hpp"
+#include "gripsim/physics/scene.hpp"
+#include "gripsim/physics/trial.hpp"
 
 using gripsim::Vec2;
-using namespace gripsim::sim;
+using namespace gripsim::physics;
 
 namespace {
 

@@ -12,13 +12,14 @@
 #include <string>
 
 #include "campaign_fakes.hpp"
-#include "gripsim/sim/campaign.hpp"
-#include "gripsim/sim/campaign_runner.hpp"
-#include "gripsim/sim/campaign_store.hpp"
-#include "gripsim/sim/trial.hpp"
+#include "gripsim/campaign/campaign.hpp"
+#include "gripsim/campaign/campaign_runner.hpp"
+#include "gripsim/campaign/campaign_store.hpp"
+#include "gripsim/physics/trial.hpp"
 
 using namespace gripsim;
-using namespace gripsim::sim;
+using namespace gripsim::physics;
+using namespace gripsim::campaign;
 
 namespace {
 
@@ -115,7 +116,7 @@ TEST(TrialWatchdog, TheCampaignGoesOnAfterAnUnstableTrial) {
     if (cond.seed == poisoned_seed) faults.nan_object_velocity_at_step = 300;
     return runTrial(contour, config, cond, physics, {}, faults);
   };
-  const auto db = gripsim::sim::testing::tempPath("watchdog.db").string();
+  const auto db = gripsim::campaign::testing::tempPath("watchdog.db").string();
   CampaignStore store(db, makeStoreMeta(c, "gripsim test", 1, 1));
   RunOptions o;
   o.jobs = 2;

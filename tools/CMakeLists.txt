@@ -33,7 +33,7 @@ endif()
 
 # gripsim campaign, export and merge (issue 5); the campaign throughput benchmark.
 target_sources(gripsim PRIVATE gripsim/cmd_campaign.cpp)
-target_link_libraries(gripsim PRIVATE gripsim_sim)
+target_link_libraries(gripsim PRIVATE gripsim_campaign)
 target_compile_definitions(gripsim PRIVATE GRIPSIM_VERSION="${PROJECT_VERSION}")
 # `--mpi` (one shard per rank, rank 0 merges) only when OpenMPI is installed.
 find_package(MPI COMPONENTS CXX QUIET)
@@ -43,23 +43,23 @@ if(MPI_CXX_FOUND)
 endif()
 if(GRIPSIM_BUILD_BENCH)
   add_executable(bench_campaign bench/bench_campaign.cpp)
-  target_link_libraries(bench_campaign PRIVATE gripsim_sim benchmark::benchmark)
+  target_link_libraries(bench_campaign PRIVATE gripsim_campaign benchmark::benchmark)
 endif()
 
 # gripsim simulate (issue 4): one physics trial; whole-trial throughput benchmark.
 target_sources(gripsim PRIVATE gripsim/cmd_simulate.cpp)
-target_link_libraries(gripsim PRIVATE gripsim_sim)
+target_link_libraries(gripsim PRIVATE gripsim_physics)
 if(GRIPSIM_BUILD_BENCH)
   add_executable(bench_trial bench/bench_trial.cpp)
-  target_link_libraries(bench_trial PRIVATE gripsim_sim gripsim_io benchmark::benchmark)
+  target_link_libraries(bench_trial PRIVATE gripsim_physics gripsim_io benchmark::benchmark)
 endif()
 
 # gripsim snapshot (issue 6): trials rendered off-screen; the renderer's frame-rate benchmark.
 target_sources(gripsim PRIVATE gripsim/cmd_snapshot.cpp)
-target_link_libraries(gripsim PRIVATE gripsim_sim)
+target_link_libraries(gripsim PRIVATE gripsim_render)
 if(GRIPSIM_BUILD_BENCH)
   add_executable(bench_render bench/bench_render.cpp)
-  target_link_libraries(bench_render PRIVATE gripsim_sim gripsim_io benchmark::benchmark)
+  target_link_libraries(bench_render PRIVATE gripsim_render gripsim_io benchmark::benchmark)
 endif()
 
 # gripsim report (issue 7): the criterion-versus-success report of a campaign database.

@@ -9,7 +9,7 @@
 #include <string>
 
 #include "gripsim/error.hpp"
-#include "gripsim/sim/campaign.hpp"
+#include "gripsim/campaign/campaign.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace gripsim;
@@ -19,7 +19,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     return d.string();
   }();
   try {
-    const sim::Campaign c = sim::parseCampaign(std::string(reinterpret_cast<const char*>(data), size), "fuzz.yaml", dir);
+    const campaign::Campaign c = campaign::parseCampaign(std::string(reinterpret_cast<const char*>(data), size), "fuzz.yaml", dir);
     if (c.shapes.empty() || c.conditions.empty() || c.repeats < 1) __builtin_trap();
     (void)c.canonical();
   } catch (const InputError&) {

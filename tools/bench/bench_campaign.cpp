@@ -10,13 +10,14 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "gripsim/sim/campaign.hpp"
-#include "gripsim/sim/campaign_runner.hpp"
-#include "gripsim/sim/campaign_store.hpp"
-#include "gripsim/sim/trial.hpp"
+#include "gripsim/campaign/campaign.hpp"
+#include "gripsim/campaign/campaign_runner.hpp"
+#include "gripsim/campaign/campaign_store.hpp"
+#include "gripsim/physics/trial.hpp"
 
 using namespace gripsim;
-using namespace gripsim::sim;
+using namespace gripsim::physics;
+using namespace gripsim::campaign;
 
 namespace {
 

@@ -8,10 +8,11 @@
 
 #include "gripsim/io/shape_source.hpp"
 #include "gripsim/ranking.hpp"
-#include "gripsim/sim/renderer.hpp"
-#include "gripsim/sim/snapshot.hpp"
+#include "gripsim/render/renderer.hpp"
+#include "gripsim/render/snapshot.hpp"
 
-using namespace gripsim::sim;
+using namespace gripsim::physics;
+using namespace gripsim::render;
 
 namespace {
 

@@ -11,7 +11,7 @@
 
 #include "gripsim/io/shape_source.hpp"
 #include "gripsim/ranking.hpp"
-#include "gripsim/sim/trial.hpp"
+#include "gripsim/physics/trial.hpp"
 
 namespace {
 
@@ -40,21 +40,21 @@ void report(benchmark::State& state, long trials, long steps, double simulated_s
   state.counters["simulated_s_per_trial"] = simulated_s / double(trials);
   state.counters["success_rate"] = double(successes) / double(trials);
   for (int i = 0; i < 7; ++i)
-    state.counters[std::string("ms_") + gripsim::sim::trialPhaseNames()[i]] = 1e3 * phase_s[i] / double(trials);
+    state.counters[std::string("ms_") + gripsim::physics::trialPhaseNames()[i]] = 1e3 * phase_s[i] / double(trials);
 }
 
 void runCases(benchmark::State& state, const std::vector<std::string>& shapes) {
-  const gripsim::sim::PhysicsSettings physics;
-  gripsim::sim::TrialConditions cond;
+  const gripsim::physics::PhysicsSettings physics;
+  gripsim::physics::TrialConditions cond;
   for (const auto& s : shapes) caseOf(s);
   // One untimed trial loads and caches the hand description.
-  gripsim::sim::runTrial(caseOf(shapes[0]).contour, caseOf(shapes[0]).config, cond, physics);
+  gripsim::physics::runTrial(caseOf(shapes[0]).contour, caseOf(shapes[0]).config, cond, physics);
   long trials = 0, steps = 0, successes = 0;
   double simulated_s = 0;
   std::array<double, 7> phase_s{};
   for (auto _ : state) {
     for (const auto& s : shapes) {
-      const auto r = gripsim::sim::runTrial(caseOf(s).contour, caseOf(s).config, cond, physics);
+      const auto r = gripsim::physics::runTrial(caseOf(s).contour, caseOf(s).config, cond, physics);
       ++trials;
       steps += r.steps;
       simulated_s += r.simulated_s;

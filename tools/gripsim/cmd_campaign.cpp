@@ -11,10 +11,10 @@
 
 #include "commands.hpp"
 #include "gripsim/error.hpp"
-#include "gripsim/sim/campaign.hpp"
-#include "gripsim/sim/campaign_runner.hpp"
-#include "gripsim/sim/campaign_store.hpp"
-#include "gripsim/sim/trial.hpp"
+#include "gripsim/campaign/campaign.hpp"
+#include "gripsim/campaign/campaign_runner.hpp"
+#include "gripsim/campaign/campaign_store.hpp"
+#include "gripsim/physics/trial.hpp"
 
 #ifdef GRIPSIM_WITH_MPI
 #include <mpi.h>
@@ -49,7 +49,7 @@ struct CampaignCliOptions {
   bool quiet = false;
 };
 
-std::string defaultDb(const sim::Campaign& c, int k, int n) {
+std::string defaultDb(const campaign::Campaign& c, int k, int n) {
   std::string stem = "results/campaigns/" + c.name;
   if (n > 1) stem += ".shard-" + std::to_string(k) + "-of-" + std::to_string(n);
   return stem + ".db";
@@ -62,33 +62,33 @@ void ensureParent(const std::string& path) {
   if (ec) throw InputError(path, "cannot create its folder: " + ec.message());
 }
 
-sim::TrialResult realTrial(const Contour& contour, const Configuration& config, const sim::TrialConditions& cond,
-                           const sim::PhysicsSettings& physics) {
-  return sim::runTrial(contour, config, cond, physics);
+physics::TrialResult realTrial(const Contour& contour, const Configuration& config, const physics::TrialConditions& cond,
+                           const physics::PhysicsSettings& physics) {
+  return physics::runTrial(contour, config, cond, physics);
 }
 
 // Runs shard k of n into db; returns true when the shard is complete.
-bool runShard(const sim::Campaign& c, const sim::Plan& plan, const std::string& db, int k, int n,
+bool runShard(const campaign::Campaign& c, const campaign::Plan& plan, const std::string& db, int k, int n,
               const CampaignCliOptions& o, bool progress) {
   ensureParent(db);
-  sim::StoreMeta meta = sim::makeStoreMeta(c, "gripsim " GRIPSIM_VERSION, k, n);
-  meta.plan = sim::planFingerprint(plan);  // refuses trials ranked by a different build
-  sim::CampaignStore store(db, meta);
-  sim::RunOptions ro;
+  campaign::StoreMeta meta = campaign::makeStoreMeta(c, "gripsim " GRIPSIM_VERSION, k, n);
+  meta.plan = campaign::planFingerprint(plan);  // refuses trials ranked by a different build
+  campaign::CampaignStore store(db, meta);
+  campaign::RunOptions ro;
   ro.jobs = o.jobs;
   ro.shard_k = k;
   ro.shard_n = n;
   ro.stop = &g_stop;
   ro.progress = progress ? &std::cerr : nullptr;
   ro.progress_in_place = progress && ::isatty(STDERR_FILENO);
-  const sim::RunSummary s = sim::runCampaign(c, plan, store, realTrial, ro);
-  if (!o.quiet) sim::printSummary(std::cerr, s, db);
+  const campaign::RunSummary s = campaign::runCampaign(c, plan, store, realTrial, ro);
+  if (!o.quiet) campaign::printSummary(std::cerr, s, db);
   return !s.interrupted;
 }
 
-sim::Plan planCampaign(const sim::Campaign& c, int jobs, bool verbose) {
+campaign::Plan planCampaign(const campaign::Campaign& c, int jobs, bool verbose) {
   if (verbose) std::cerr << "campaign: " << c.name << ": ranking " << c.shapes.size() << " shapes\n";
-  sim::Plan plan = sim::buildPlan(c, sim::rankCampaignShapes(c, jobs > 0 ? jobs : 0));
+  campaign::Plan plan = campaign::buildPlan(c, campaign::rankCampaignShapes(c, jobs > 0 ? jobs : 0));
   if (verbose)
     std::cerr << "campaign: " << plan.trials.size() << " trials (" << c.conditions.size() << " condition sets x "
               << c.repeats << " repeats per configuration)\n";
@@ -97,7 +97,7 @@ sim::Plan planCampaign(const sim::Campaign& c, int jobs, bool verbose) {
 
 #ifdef GRIPSIM_WITH_MPI
 // Every rank runs shard rank+1 of size into its own database; rank 0 merges them into db.
-int runMpi(const sim::Campaign& c, const CampaignCliOptions& o) {
+int runMpi(const campaign::Campaign& c, const CampaignCliOptions& o) {
   int provided = 0;
   MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
   int rank = 0, size = 1;
@@ -108,7 +108,7 @@ int runMpi(const sim::Campaign& c, const CampaignCliOptions& o) {
   int ok = 1;
   std::string error;
   try {
-    const sim::Plan plan = planCampaign(c, o.jobs, rank == 0 && !o.quiet);
+    const campaign::Plan plan = planCampaign(c, o.jobs, rank == 0 && !o.quiet);
     ok = runShard(c, plan, mine, rank + 1, size, o, rank == 0 && !o.quiet) ? 1 : 0;
   } catch (const std::exception& e) {
     ok = 0;
@@ -122,7 +122,7 @@ int runMpi(const sim::Campaign& c, const CampaignCliOptions& o) {
     std::vector<std::string> shards;
     for (int r = 1; r <= size; ++r) shards.push_back(db + ".rank-" + std::to_string(r) + "-of-" + std::to_string(size));
     try {
-      const long n = sim::mergeStores(db, shards, true);
+      const long n = campaign::mergeStores(db, shards, true);
       if (!o.quiet) std::cerr << "campaign: merged " << n << " trials from " << size << " ranks into " << db << "\n";
     } catch (const std::exception& e) {
       std::cerr << "gripsim: error: " << e.what() << "\n";
@@ -149,7 +149,7 @@ void addCampaignCommand(CLI::App& app) {
 #endif
   cmd->add_flag("--quiet,-q", o->quiet, "no progress or summary on stderr");
   cmd->callback([o] {
-    const sim::Campaign c = sim::loadCampaignFile(o->file);
+    const campaign::Campaign c = campaign::loadCampaignFile(o->file);
     installInterruptHandler();
 #ifdef GRIPSIM_WITH_MPI
     if (o->mpi) {
@@ -160,16 +160,16 @@ void addCampaignCommand(CLI::App& app) {
     }
 #endif
     int k = 1, n = 1;
-    if (!o->shard.empty()) std::tie(k, n) = sim::parseShard(o->shard);
+    if (!o->shard.empty()) std::tie(k, n) = campaign::parseShard(o->shard);
     const std::string db = o->db.empty() ? defaultDb(c, k, n) : o->db;
     // Refuse a database of another campaign before the (possibly long) ranking.
-    if (!sim::isFreshStore(db)) {
-      const sim::StoreMeta have = sim::readStoreMeta(db);
+    if (!campaign::isFreshStore(db)) {
+      const campaign::StoreMeta have = campaign::readStoreMeta(db);
       if (have.definition != c.canonical())
         throw InputError(db, "holds campaign '" + have.campaign + "' with a different definition than " + o->file +
                                  "; use another --db or delete it");
     }
-    const sim::Plan plan = planCampaign(c, o->jobs, !o->quiet);
+    const campaign::Plan plan = planCampaign(c, o->jobs, !o->quiet);
     const bool complete = runShard(c, plan, db, k, n, *o, !o->quiet);
     if (!complete) std::exit(130);  // interrupted: the shell's convention for SIGINT
   });
@@ -183,7 +183,7 @@ void addExportCommand(CLI::App& app) {
   cmd->add_option("--csv", *csv, "output CSV file ('-' for standard output)")->required();
   cmd->callback([db, csv] {
     if (*csv == "-") {
-      sim::exportCsv(*db, std::cout);
+      campaign::exportCsv(*db, std::cout);
       return;
     }
     ensureParent(*csv);
@@ -191,7 +191,7 @@ void addExportCommand(CLI::App& app) {
     {
       std::ofstream out(tmp, std::ios::binary);
       if (!out) throw InputError(*csv, "cannot write");
-      sim::exportCsv(*db, out);
+      campaign::exportCsv(*db, out);
       if (!out.flush()) throw InputError(*csv, "write failed");
     }
     std::filesystem::rename(tmp, *csv);
@@ -206,7 +206,7 @@ void addMergeCommand(CLI::App& app) {
   cmd->add_option("SHARD", *shards, "shard databases (from --shard K/N)")->required();
   cmd->callback([out, shards] {
     ensureParent(*out);
-    const long n = sim::mergeStores(*out, *shards);
+    const long n = campaign::mergeStores(*out, *shards);
     std::cerr << "merge: " << n << " trials from " << shards->size() << " databases into " << *out << "\n";
   });
 }

@@ -3,14 +3,14 @@
 #include <memory>
 
 #include "commands.hpp"
-#include "gripsim/sim/report.hpp"
+#include "gripsim/report/report.hpp"
 
 namespace gripsim::cli {
 
 void addReportCommand(CLI::App& app) {
   struct Opts {
     std::string db, out;
-    sim::ReportOptions report;
+    report::ReportOptions report;
     bool no_plots = false;
     bool quiet = false;
   };
@@ -28,8 +28,8 @@ void addReportCommand(CLI::App& app) {
   cmd->add_flag("--quiet,-q", o->quiet, "print nothing on success");
   cmd->callback([o] {
     o->report.plots = !o->no_plots;
-    const sim::Report rep = sim::computeReport(sim::loadReportData(o->db), o->report);
-    const sim::PlotOutcome plots = sim::writeReport(rep, o->out, o->report);
+    const report::Report rep = report::computeReport(report::loadReportData(o->db), o->report);
+    const report::PlotOutcome plots = report::writeReport(rep, o->out, o->report);
     if (!plots.ok && o->report.plots) std::cerr << "gripsim: warning: " << o->out << ": plots missing: " << plots.problem << "\n";
     if (o->quiet) return;
     const auto* q = rep.predictor("quality");

@@ -10,7 +10,7 @@
 
 #include "commands.hpp"
 #include "gripsim/error.hpp"
-#include "gripsim/sim/trial.hpp"
+#include "gripsim/physics/trial.hpp"
 #include "options.hpp"
 
 namespace gripsim::cli {
@@ -18,12 +18,12 @@ namespace {
 
 struct SimulateOptions {
   ShapeOptions shape;
-  sim::TrialConditions conditions;  // --mu, --weight, --pos-error-mm (mu 0.5, weight 1, no error)
+  physics::TrialConditions conditions;  // --mu, --weight, --pos-error-mm (mu 0.5, weight 1, no error)
   std::string config = "best";
   double yaw_error_deg = 0;
   std::uint64_t seed = 1;
   bool json = false;
-  sim::PhysicsSettings physics;
+  physics::PhysicsSettings physics;
 };
 
 int configId(const Ranking& ranking, const std::string& text) {
@@ -51,13 +51,13 @@ std::string num(double v, const char* fmt = "%.2f") {
   return buf;
 }
 
-void printTable(const std::string& shape, const RankedConfiguration& rc, const sim::TrialConditions& c,
-                const sim::TrialResult& r) {
+void printTable(const std::string& shape, const RankedConfiguration& rc, const physics::TrialConditions& c,
+                const physics::TrialResult& r) {
   std::printf("%s, configuration %d (rank %d, quality %.3f, %s, spread %.1f deg)\n", shape.c_str(), rc.config.id,
               rc.rank, rc.quality, rc.config.two_finger ? "two-finger" : "three-finger", rc.config.spread_rad * 180 / kPi);
   std::printf("conditions: mu %.3g, weight %.3g, palm error spread %.3g mm / %.3g deg, seed %llu\n", c.mu, c.weight,
               c.pos_error_mm, c.yaw_error_deg, static_cast<unsigned long long>(c.seed));
-  std::printf("\n%-34s %s\n", "outcome", sim::statusName(r.status));
+  std::printf("\n%-34s %s\n", "outcome", physics::statusName(r.status));
   if (!r.failure_reason.empty()) std::printf("%-34s %s\n", "failure", r.failure_reason.c_str());
   if (!r.unstable_reason.empty()) std::printf("%-34s %s\n", "unstable", r.unstable_reason.c_str());
   auto row = [](const char* name, const std::string& v) { std::printf("%-34s %s\n", name, v.c_str()); };
@@ -78,8 +78,8 @@ void printTable(const std::string& shape, const RankedConfiguration& rc, const s
   fingers("landed vs planned contact (mm)", r.contact_error_mm);
 }
 
-nlohmann::json toJson(const std::string& shape, const RankedConfiguration& rc, const sim::TrialConditions& c,
-                      const sim::PhysicsSettings& p, const sim::TrialResult& r) {
+nlohmann::json toJson(const std::string& shape, const RankedConfiguration& rc, const physics::TrialConditions& c,
+                      const physics::PhysicsSettings& p, const physics::TrialResult& r) {
   // NaN is not JSON: a finger that never touched gets null.
   auto arr = [](const std::array<double, 3>& v) {
     nlohmann::json a = nlohmann::json::array();
@@ -91,7 +91,7 @@ nlohmann::json toJson(const std::string& shape, const RankedConfiguration& rc, c
   j["config_id"] = rc.config.id;
   j["rank"] = rc.rank;
   j["quality"] = rc.quality;
-  j["status"] = sim::statusName(r.status);
+  j["status"] = physics::statusName(r.status);
   j["success"] = r.success;
   j["failure_reason"] = r.failure_reason;
   j["unstable_reason"] = r.unstable_reason;
@@ -120,7 +120,7 @@ nlohmann::json toJson(const std::string& shape, const RankedConfiguration& rc, c
 }
 
 void run(SimulateOptions& o) {
-  sim::TrialConditions cond = o.conditions;
+  physics::TrialConditions cond = o.conditions;
   if (!(cond.mu > 0 && cond.mu < 10)) throw InputError("--mu", "must be in (0, 10)");
   if (!(cond.weight > 0 && cond.weight <= 100)) throw InputError("--weight", "must be in (0, 100]");
   if (!(cond.pos_error_mm >= 0 && cond.pos_error_mm <= 100))
@@ -132,7 +132,7 @@ void run(SimulateOptions& o) {
 
   const Ranking ranking = loadAndRank(o.shape);
   const RankedConfiguration& rc = ranking.configs[configId(ranking, o.config)];
-  const sim::TrialResult r = sim::runTrial(ranking.contour, rc.config, cond, o.physics);
+  const physics::TrialResult r = physics::runTrial(ranking.contour, rc.config, cond, o.physics);
   const std::string name = ranking.contour.name.empty() ? o.shape.shape : ranking.contour.name;
   if (o.json) std::cout << toJson(name, rc, cond, o.physics, r).dump() << "\n";
   else printTable(name, rc, cond, r);

@@ -12,9 +12,9 @@
 
 #include "commands.hpp"
 #include "gripsim/error.hpp"
-#include "gripsim/sim/hand_model.hpp"
-#include "gripsim/sim/snapshot.hpp"
-#include "gripsim/sim/trial.hpp"
+#include "gripsim/physics/hand_model.hpp"
+#include "gripsim/render/snapshot.hpp"
+#include "gripsim/physics/trial.hpp"
 #include "options.hpp"
 
 namespace gripsim::cli {
@@ -29,14 +29,14 @@ struct SnapshotCliOptions {
   std::string eye, target;             // "x,y,z" mm: a camera of one's own
   double fov_deg = 35;
   std::string size = "640x480";
-  int samples = sim::SnapshotOptions{}.samples;
+  int samples = render::SnapshotOptions{}.samples;
   bool overlay_contacts = false, overlay_planned = false;
   std::string out = ".";
   int top = 0;                         // > 0: contact sheet of the top N configurations
   std::string sheet_moment = "lifted";
   std::uint64_t seed = 1;
-  sim::TrialConditions trial;          // --mu, --weight of the trial (as gripsim simulate)
-  double object_height_mm = sim::PhysicsSettings{}.object_height_mm;
+  physics::TrialConditions trial;          // --mu, --weight of the trial (as gripsim simulate)
+  double object_height_mm = physics::PhysicsSettings{}.object_height_mm;
   std::string hand_urdf;
 };
 
@@ -49,9 +49,9 @@ std::vector<std::string> splitList(const std::string& s) {
   return out;
 }
 
-sim::Vec3d parseVec3(const std::string& text, const std::string& option) {
+render::Vec3d parseVec3(const std::string& text, const std::string& option) {
   const auto parts = splitList(text);
-  sim::Vec3d v{};
+  render::Vec3d v{};
   if (parts.size() != 3) throw InputError(option, "expected x,y,z in mm, got '" + text + "'");
   for (int i = 0; i < 3; ++i) {
     try {
@@ -66,7 +66,7 @@ sim::Vec3d parseVec3(const std::string& text, const std::string& option) {
 }
 
 void checkMoment(const std::string& m, const std::string& option) {
-  const auto& names = sim::trialMomentNames();
+  const auto& names = render::trialMomentNames();
   if (std::find(names.begin(), names.end(), m) == names.end())
     throw InputError(option, "unknown moment '" + m + "' (before_closing, closed, lifted, end)");
 }
@@ -79,15 +79,15 @@ std::string shapeStem(const std::string& shape) {
   return stem.empty() ? "shape" : stem;
 }
 
-std::string outcome(const sim::TrialResult& r) {
-  std::string s = sim::statusName(r.status);
-  if (r.status == sim::TrialStatus::Failure && !r.failure_reason.empty()) s += ": " + r.failure_reason;
-  if (r.status == sim::TrialStatus::Unstable && !r.unstable_reason.empty()) s += ": " + r.unstable_reason;
+std::string outcome(const physics::TrialResult& r) {
+  std::string s = physics::statusName(r.status);
+  if (r.status == physics::TrialStatus::Failure && !r.failure_reason.empty()) s += ": " + r.failure_reason;
+  if (r.status == physics::TrialStatus::Unstable && !r.unstable_reason.empty()) s += ": " + r.unstable_reason;
   return s;
 }
 
 void run(const SnapshotCliOptions& o) {
-  sim::SnapshotOptions snap;
+  render::SnapshotOptions snap;
   {
     static const std::regex size_re(R"((\d{1,5})x(\d{1,5}))");
     std::smatch m;
@@ -99,7 +99,7 @@ void run(const SnapshotCliOptions& o) {
   }
   if (o.samples < 1 || o.samples > 16) throw InputError("--samples", "must be 1..16");
   snap.samples = o.samples;
-  if (!sim::parseCameraPreset(o.camera, &snap.preset))
+  if (!render::parseCameraPreset(o.camera, &snap.preset))
     throw InputError("--camera", "unknown camera '" + o.camera + "' (top, oblique, side)");
   snap.overlay_contacts = o.overlay_contacts;
   snap.overlay_planned = o.overlay_planned;
@@ -113,7 +113,7 @@ void run(const SnapshotCliOptions& o) {
   if (!(o.trial.weight > 0 && o.trial.weight <= 100)) throw InputError("--weight", "must be in (0, 100]");
   if (!(o.fov_deg > 1 && o.fov_deg < 170)) throw InputError("--fov-deg", "must be between 1 and 170 degrees");
 
-  sim::PhysicsSettings physics;
+  physics::PhysicsSettings physics;
   physics.object_height_mm = o.object_height_mm;
   physics.hand_urdf = o.hand_urdf;
   if (const std::string problem = physics.validate(); !problem.empty()) throw InputError("physics", problem);
@@ -122,10 +122,10 @@ void run(const SnapshotCliOptions& o) {
   if (ranking.config_order.empty()) throw InputError(o.shape.shape, "no feasible configuration to simulate");
 
   if (!o.eye.empty()) {
-    sim::Camera cam;
+    render::Camera cam;
     cam.eye_mm = parseVec3(o.eye, "--eye");
     const Vec2& c = ranking.contour.centroid_mm;
-    cam.target_mm = o.target.empty() ? sim::Vec3d{c.x(), c.y(), 0.5 * o.object_height_mm}
+    cam.target_mm = o.target.empty() ? render::Vec3d{c.x(), c.y(), 0.5 * o.object_height_mm}
                                      : parseVec3(o.target, "--target");
     cam.fov_y_deg = o.fov_deg;
     snap.camera = cam;
@@ -157,31 +157,31 @@ void run(const SnapshotCliOptions& o) {
   std::filesystem::create_directories(o.out, ec);
   if (!std::filesystem::is_directory(o.out)) throw InputError(o.out, "cannot create the output directory");
 
-  const sim::HandModel hand = sim::loadHandModel(physics.hand_urdf.empty() ? sim::defaultHandUrdf() : physics.hand_urdf);
-  const sim::SnapshotModels models = sim::makeSnapshotModels(hand, ranking.contour, physics.object_height_mm);
-  sim::TrialConditions conditions = o.trial;
+  const physics::HandModel hand = physics::loadHandModel(physics.hand_urdf.empty() ? physics::defaultHandUrdf() : physics.hand_urdf);
+  const render::SnapshotModels models = render::makeSnapshotModels(hand, ranking.contour, physics.object_height_mm);
+  physics::TrialConditions conditions = o.trial;
   conditions.seed = o.seed;
 
   const std::string stem = shapeStem(o.shape.shape);
-  std::vector<sim::SheetCell> cells;
+  std::vector<render::SheetCell> cells;
   int written = 0, failed = 0;
   for (const int id : ids) {
     const auto& rc = ranking.configs[id];
-    sim::TrialSnapshotter snapshotter(models, snap, rc.config);
-    const sim::TrialResult result = sim::runTrial(ranking.contour, rc.config, conditions, physics, snapshotter.observer());
+    render::TrialSnapshotter snapshotter(models, snap, rc.config);
+    const physics::TrialResult result = physics::runTrial(ranking.contour, rc.config, conditions, physics, snapshotter.observer());
     char title[128];
     std::snprintf(title, sizeof title, "rank %d  config %d  Q %.2f", rc.rank, id, rc.quality);
     std::cout << stem << " config " << id << " (rank " << rc.rank << "): " << outcome(result) << "\n";
     if (o.top > 0) {
       // The sheet moment, or the last one the trial reached when it ended early.
-      const std::vector<sim::Snapshot> shots = snapshotter.render();
-      const sim::Snapshot* shown = shots.empty() ? nullptr : &shots.back();
+      const std::vector<render::Snapshot> shots = snapshotter.render();
+      const render::Snapshot* shown = shots.empty() ? nullptr : &shots.back();
       for (const auto& s : shots)
         if (s.moment == o.sheet_moment) shown = &s;
-      sim::SheetCell cell;
+      render::SheetCell cell;
       cell.title = title;
       cell.caption = outcome(result);
-      cell.good = result.status == sim::TrialStatus::Success;
+      cell.good = result.status == physics::TrialStatus::Success;
       if (shown && shown->moment != o.sheet_moment) cell.caption += " (" + shown->moment + ")";
       if (shown && shown->ok) cell.image = shown->image;
       else std::cerr << "gripsim: warning: config " << id << " not rendered: "
@@ -206,7 +206,7 @@ void run(const SnapshotCliOptions& o) {
                   cells.size(), conditions.mu, conditions.weight, o.sheet_moment.c_str());
     const std::string path = o.out + "/" + stem + "_sheet.png";
     std::string why;
-    if (sim::writePngAtomic(path, sim::composeContactSheet(cells, heading), &why)) {
+    if (render::writePngAtomic(path, render::composeContactSheet(cells, heading), &why)) {
       std::printf("wrote %s\n", path.c_str());
       ++written;
     } else {

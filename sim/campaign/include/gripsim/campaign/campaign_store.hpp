@@ -1,0 +1,79 @@
+// The campaign store (issue 5): one SQLite database per campaign, WAL mode, with the
+// campaign's definition, the program version and the selection parameters in a meta table
+// and one row per trial (every input, every measure, the status) under a unique trial key.
+#pragma once
+
+#include <iosfwd>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "gripsim/campaign/campaign.hpp"
+
+struct sqlite3;
+struct sqlite3_stmt;
+
+namespace gripsim::campaign {
+
+struct StoreMeta {
+  std::string definition;  // Campaign::canonical()
+  std::string version;     // "gripsim 0.1.0"
+  std::string selection;   // the selection parameters, readable
+  std::string campaign;    // the campaign's name
+  std::string shard;       // "K/N", or "merged" (informative; not compared)
+  std::string plan;        // planFingerprint of the trial list; compared when both are set
+};
+StoreMeta makeStoreMeta(const Campaign& c, const std::string& version, int shard_k, int shard_n);
+
+// One finished trial: its inputs, what it measured, and its wall time (kept in the store for
+// benchmarks, never exported).
+struct TrialRecord {
+  PlannedTrial trial;
+  physics::TrialResult result;
+  std::string error;       // non-empty: the trial threw; status "error"
+  double wall_s = 0;
+};
+
+class CampaignStore {
+public:
+  // Creates the database with `meta`, or opens an existing one and checks that it holds the
+  // same campaign definition and program version; throws InputError(path, ...) otherwise.
+  CampaignStore(const std::string& path, const StoreMeta& meta);
+  ~CampaignStore();
+  CampaignStore(const CampaignStore&) = delete;
+  CampaignStore& operator=(const CampaignStore&) = delete;
+
+  std::set<TrialKey> finishedKeys() const;
+  long trialCount() const;
+  // Inserts the records in one transaction (a key already stored is an internal error).
+  void insert(const std::vector<TrialRecord>& records);
+  const std::string& path() const { return path_; }
+
+private:
+  std::string path_;
+  sqlite3* db_ = nullptr;
+  sqlite3_stmt* insert_ = nullptr;
+};
+
+// The meta table of an existing database; throws InputError(path, ...) when it is not one.
+StoreMeta readStoreMeta(const std::string& path);
+
+// Whether a campaign starts `path` afresh: missing, or an SQLite database without any table
+// (left by a run that failed while creating it, a full disk say). Throws InputError(path, ...)
+// when it is not an SQLite database.
+bool isFreshStore(const std::string& path);
+
+// The trials as CSV, ordered by trial key (shape, config_id, condition_index, repeat_index),
+// every column but the wall time. Throws InputError(db_path, ...) on a bad database.
+void exportCsv(const std::string& db_path, std::ostream& out);
+
+// Combines shard databases into a new one; refuses (InputError) shards of different
+// campaigns or program versions, a trial present in two shards, and an existing output
+// unless `overwrite`. Returns the number of trials merged.
+long mergeStores(const std::string& out_path, const std::vector<std::string>& shard_paths,
+                 bool overwrite = false);
+
+// "ok", or the first problem PRAGMA integrity_check reports.
+std::string integrityCheck(const std::string& db_path);
+
+}  // namespace gripsim::campaign

@@ -1,0 +1,481 @@
+// The campaign file (issue 5): YAML read with yaml-cpp, every problem reported as
+// "<file>:<line>: key '<key>': <problem>" through InputError.
+#include <glob.h>
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include <yaml-cpp/yaml.h>
+
+#include "campaign_util.hpp"
+#include "gripsim/error.hpp"
+#include "gripsim/campaign/campaign.hpp"
+
+namespace gripsim::campaign {
+namespace {
+
+bool fileExists(const std::string& p) {
+  struct stat st {};
+  return ::stat(p.c_str(), &st) == 0 && S_ISREG(st.st_mode);
+}
+
+std::string joinPath(const std::string& dir, const std::string& rel) {
+  if (rel.empty() || rel[0] == '/' || dir.empty() || dir == ".") return rel;
+  return dir + "/" + rel;
+}
+
+// A located reader over one YAML document.
+class Reader {
+public:
+  explicit Reader(std::string file) : file_(std::move(file)) {}
+
+  [[noreturn]] void fail(const YAML::Node& at, const std::string& key, const std::string& what) const {
+    throw InputError(where(at), key.empty() ? what : "key '" + key + "': " + what);
+  }
+  std::string where(const YAML::Node& at) const {
+    const YAML::Mark m = at.Mark();
+    return m.is_null() ? file_ : file_ + ":" + std::to_string(m.line + 1);
+  }
+
+  // Calls fn(key, key node, value node) for each entry of a map, refusing unknown and
+  // repeated keys.
+  void forEach(const YAML::Node& map, const std::string& section, const std::set<std::string>& allowed,
+               const std::function<void(const std::string&, const YAML::Node&, const YAML::Node&)>& fn) const {
+    if (!map.IsMap()) fail(map, section, "expected a mapping of keys");
+    std::set<std::string> seen;
+    for (auto it = map.begin(); it != map.end(); ++it) {
+      if (!it->first.IsScalar()) fail(it->first, section, "keys must be plain names");
+      const std::string k = it->first.Scalar();
+      if (!allowed.count(k)) {
+        std::string list;
+        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+        fail(it->first, k, "unknown key" + std::string(section.empty() ? "" : " in '" + section + "'") +
+                               " (allowed: " + list + ")");
+      }
+      if (!seen.insert(k).second) fail(it->first, k, "given twice");
+      fn(k, it->first, it->second);
+    }
+  }
+
+  double number(const YAML::Node& key, const std::string& k, const YAML::Node& v,
+                const char* expected = "expected a number") const {
+    double x = 0;
+    if (!scalarNumber(v, &x)) fail(key, k, expected);
+    return x;
+  }
+  static bool scalarNumber(const YAML::Node& v, double* x) {
+    if (!v.IsScalar() || v.Tag() == "!") return false;  // "!" marks a quoted string
+    const std::string& s = v.Scalar();
+    if (s.empty()) return false;
+    char* end = nullptr;
+    *x = std::strtod(s.c_str(), &end);
+    return end == s.c_str() + s.size() && std::isfinite(*x);
+  }
+  long integer(const YAML::Node& key, const std::string& k, const YAML::Node& v, long lo,
+               long hi = 1000000) const {
+    const double x = number(key, k, v, "expected an integer");
+    if (x != std::floor(x) || std::abs(x) > 1e15) fail(key, k, "expected an integer");
+    if (x < lo) fail(key, k, "must be at least " + std::to_string(lo));
+    if (x > hi) fail(key, k, "must be at most " + std::to_string(hi));
+    return static_cast<long>(x);
+  }
+  std::uint64_t seed(const YAML::Node& key, const std::string& k, const YAML::Node& v) const {
+    if (!v.IsScalar()) fail(key, k, "expected a non-negative integer");
+    const std::string& s = v.Scalar();
+    std::uint64_t x = 0;
+    auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), x);
+    if (ec != std::errc() || p != s.data() + s.size()) fail(key, k, "expected a non-negative integer");
+    return x;
+  }
+  std::string text(const YAML::Node& key, const std::string& k, const YAML::Node& v) const {
+    if (!v.IsScalar() || v.Scalar().empty()) fail(key, k, "expected a non-empty string");
+    return v.Scalar();
+  }
+  bool boolean(const YAML::Node& key, const std::string& k, const YAML::Node& v) const {
+    if (v.IsScalar()) {
+      const std::string& s = v.Scalar();
+      if (s == "true" || s == "yes") return true;
+      if (s == "false" || s == "no") return false;
+    }
+    fail(key, k, "expected true or false");
+  }
+
+private:
+  std::string file_;
+};
+
+// A condition axis: a number, a list of numbers, or a seeded distribution.
+struct Axis {
+  std::vector<double> values{};  // list (or the single number)
+  enum Kind { List, Uniform, Normal, Choice } kind = List;
+  double a = 0, b = 0;           // uniform bounds or normal mean and sd
+  double lo = -INFINITY, hi = INFINITY;  // clamp of normal draws
+  YAML::Node key;
+  std::string name;
+};
+
+Axis readAxis(const Reader& r, const std::string& k, const YAML::Node& key, const YAML::Node& v,
+              double default_value) {
+  Axis ax;
+  ax.key = key;
+  ax.name = k;
+  ax.values = {default_value};
+  const char* expected = "expected a number, a list of numbers or {uniform|normal|choice: [...]}";
+  double x = 0;
+  if (Reader::scalarNumber(v, &x)) {
+    ax.values = {x};
+  } else if (v.IsSequence()) {
+    ax.values.clear();
+    for (const auto& e : v) {
+      if (!Reader::scalarNumber(e, &x)) r.fail(key, k, "expected a number or a list of numbers");
+      ax.values.push_back(x);
+    }
+    if (ax.values.empty()) r.fail(key, k, "the list is empty");
+  } else if (v.IsMap()) {
+    bool have = false;
+    r.forEach(v, k, {"uniform", "normal", "choice", "min", "max"},
+              [&](const std::string& dk, const YAML::Node& dkey, const YAML::Node& dv) {
+                if (dk == "min" || dk == "max") {
+                  (dk == "min" ? ax.lo : ax.hi) = r.number(dkey, dk, dv);
+                  return;
+                }
+                if (have) r.fail(dkey, dk, "give one distribution per axis");
+                have = true;
+                std::vector<double> p;
+                bool bad = !dv.IsSequence();
+                if (dv.IsSequence())
+                  for (const auto& e : dv) {
+                    bad = bad || !Reader::scalarNumber(e, &x);
+                    p.push_back(x);
+                  }
+                if (dk == "choice") {
+                  if (p.empty() || bad) r.fail(dkey, dk, "expected a non-empty list of numbers");
+                  ax.kind = Axis::Choice;
+                  ax.values = p;
+                } else {
+                  if (p.size() != 2 || bad)
+                    r.fail(dkey, dk, dk == "uniform" ? "expected [low, high]" : "expected [mean, sd]");
+                  ax.kind = dk == "uniform" ? Axis::Uniform : Axis::Normal;
+                  ax.a = p[0];
+                  ax.b = p[1];
+                  if (dk == "uniform" && !(p[0] <= p[1])) r.fail(dkey, dk, "low must not exceed high");
+                  if (dk == "normal" && !(p[1] >= 0)) r.fail(dkey, dk, "the sd must not be negative");
+                }
+              });
+    if (!have) r.fail(key, k, "a distribution needs one of uniform, normal, choice");
+    if (ax.kind != Axis::Normal && (std::isfinite(ax.lo) || std::isfinite(ax.hi)))
+      r.fail(key, k, "min and max only clamp a normal distribution");
+  } else {
+    r.fail(key, k, expected);
+  }
+  return ax;
+}
+
+double draw(const Axis& ax, std::uint64_t seed, std::uint64_t condition, int axis_index) {
+  std::uint64_t s = splitmix64(seed ^ splitmix64(condition * 16 + static_cast<std::uint64_t>(axis_index) + 0x5eed));
+  auto u = [&s] { return (static_cast<double>(splitmix64(s++) >> 11) + 0.5) * 0x1.0p-53; };  // (0, 1)
+  switch (ax.kind) {
+    case Axis::Uniform: return ax.a + (ax.b - ax.a) * u();
+    case Axis::Choice: return ax.values[splitmix64(s) % ax.values.size()];
+    case Axis::Normal: {
+      const double u1 = u(), u2 = u();
+      const double z = std::sqrt(-2 * std::log(u1)) * std::cos(2 * kPi * u2);  // Box-Muller
+      return std::clamp(ax.a + ax.b * z, ax.lo, ax.hi);
+    }
+    case Axis::List: break;
+  }
+  return ax.values.front();
+}
+
+ConfigSelection readSelection(const Reader& r, const YAML::Node& key, const YAML::Node& v,
+                              ConfigSelection sel) {
+  if (v.IsScalar() && v.Scalar() == "all") {
+    sel.all = true;
+    return sel;
+  }
+  if (!v.IsMap()) r.fail(key, "configurations", "expected 'all' or {top: K, sample: S}");
+  r.forEach(v, "configurations", {"all", "top", "sample"},
+            [&](const std::string& k, const YAML::Node& kk, const YAML::Node& vv) {
+              if (k == "all") sel.all = r.boolean(kk, k, vv);
+              if (k == "top") sel.top = static_cast<int>(r.integer(kk, k, vv, 0));
+              if (k == "sample") sel.sample = static_cast<int>(r.integer(kk, k, vv, 0));
+            });
+  if (!sel.all && sel.top == 0 && sel.sample == 0) r.fail(key, "configurations", "selects no configuration");
+  return sel;
+}
+
+bool hasGlob(const std::string& s) { return s.find_first_of("*?[") != std::string::npos; }
+
+// Expands one shape entry (built-in name, file or glob) into campaign shapes.
+void addShapes(const Reader& r, const YAML::Node& at, const std::string& key, const std::string& spec,
+               bool builtin_only, const std::string& base_dir, const CampaignShape& proto,
+               std::vector<CampaignShape>* out) {
+  auto add = [&](const std::string& name, const std::string& source) {
+    CampaignShape s = proto;
+    s.name = name;
+    s.source = source;
+    for (const auto& o : *out)
+      if (o.name == name) r.fail(at, key, "shape '" + name + "' is listed twice");
+    out->push_back(s);
+  };
+  if (builtin_only || io::isBuiltinShape(spec)) {
+    if (spec == "all" && builtin_only) {
+      for (const auto& n : io::builtinShapeNames()) add(n, n);
+      return;
+    }
+    if (!io::isBuiltinShape(spec))
+      r.fail(at, key, "'" + spec + "' is not a built-in shape (gripsim shapes lists them)");
+    add(spec, spec);
+    return;
+  }
+  if (hasGlob(spec)) {
+    glob_t g{};
+    const std::string pattern = joinPath(base_dir, spec);
+    const int rc = ::glob(pattern.c_str(), GLOB_ERR, nullptr, &g);
+    std::vector<std::string> matches;
+    if (rc == 0)
+      for (size_t i = 0; i < g.gl_pathc; ++i) matches.emplace_back(g.gl_pathv[i]);
+    globfree(&g);
+    std::sort(matches.begin(), matches.end());
+    matches.erase(std::remove_if(matches.begin(), matches.end(), [](const std::string& m) { return !fileExists(m); }),
+                  matches.end());
+    if (matches.empty()) r.fail(at, key, "no file matches '" + spec + "'");
+    const std::string prefix = (spec[0] == '/' || base_dir.empty() || base_dir == ".") ? "" : base_dir + "/";
+    for (const auto& m : matches) add(m.substr(prefix.size()), m);
+    return;
+  }
+  const std::string path = joinPath(base_dir, spec);
+  if (!fileExists(path)) r.fail(at, key, "'" + spec + "' is neither a built-in shape nor a file (looked for " + path + ")");
+  add(spec, path);
+}
+
+}  // namespace
+
+Campaign parseCampaign(const std::string& yaml_text, const std::string& file, const std::string& base_dir) {
+  Reader r(file);
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    throw InputError(e.mark.is_null() ? file : file + ":" + std::to_string(e.mark.line + 1), e.msg);
+  }
+  if (!root.IsMap()) throw InputError(file, "a campaign file is a YAML mapping (name, seed, shapes, ...)");
+
+  Campaign c;
+  c.file = file;
+  {
+    std::string stem = file.substr(file.find_last_of('/') + 1);
+    c.name = stem.substr(0, stem.find_last_of('.'));
+  }
+  ConfigSelection default_sel;
+  YAML::Node shapes_key, shapes_val, conditions_key, conditions_val;
+  bool have_shapes = false, have_conditions = false;  // a default Node is a defined null
+  try {
+    r.forEach(root, "", {"name", "seed", "shapes", "configurations", "selection", "conditions", "physics"},
+              [&](const std::string& k, const YAML::Node& key, const YAML::Node& v) {
+                if (k == "name") c.name = r.text(key, k, v);
+                if (k == "seed") c.seed = r.seed(key, k, v);
+                if (k == "shapes") shapes_key = key, shapes_val = v, have_shapes = true;
+                if (k == "conditions") conditions_key = key, conditions_val = v, have_conditions = true;
+                if (k == "configurations") default_sel = readSelection(r, key, v, default_sel);
+                if (k == "selection") {
+                  auto& p = c.selection;
+                  r.forEach(v, k, {"mu", "pos_error_mm", "weight", "eta_mm", "generation_mu", "min_region_mm"},
+                            [&](const std::string& sk, const YAML::Node& kk, const YAML::Node& vv) {
+                              const double x = r.number(kk, sk, vv);
+                              if (sk == "mu") p.criteria.mu = x;
+                              if (sk == "pos_error_mm") p.criteria.pos_error_mm = x;
+                              if (sk == "weight") p.criteria.weight = x;
+                              if (sk == "eta_mm") p.criteria.eta_mm = x;
+                              if (sk == "generation_mu") p.grasps.generation_mu = x;
+                              if (sk == "min_region_mm") p.regions.min_region_mm = x;
+                            });
+                  const std::string problem = p.validate();
+                  if (!problem.empty()) r.fail(key, k, problem);
+                }
+                if (k == "physics") {
+                  auto& p = c.physics;
+                  r.forEach(v, k, {"object_height_mm", "base_mass_kg", "time_step_s", "solver_iterations", "lift_mm",
+                                   "hold_s", "shake_accel_mps2", "shake_frequency_hz", "finger_torque_nm",
+                                   "thumb_torque_nm", "close_velocity_radps", "hand_urdf"},
+                            [&](const std::string& pk, const YAML::Node& kk, const YAML::Node& vv) {
+                              if (pk == "hand_urdf") {
+                                c.hand_urdf_as_written = r.text(kk, pk, vv);
+                                p.hand_urdf = joinPath(base_dir, c.hand_urdf_as_written);
+                                if (!fileExists(p.hand_urdf)) r.fail(kk, pk, "file not found: " + p.hand_urdf);
+                                return;
+                              }
+                              if (pk == "solver_iterations") {
+                                p.solver_iterations = static_cast<int>(r.integer(kk, pk, vv, 1));
+                                return;
+                              }
+                              const double x = r.number(kk, pk, vv);
+                              if (pk == "object_height_mm") p.object_height_mm = x;
+                              if (pk == "base_mass_kg") p.base_mass_kg = x;
+                              if (pk == "time_step_s") p.time_step_s = x;
+                              if (pk == "lift_mm") p.lift_mm = x;
+                              if (pk == "hold_s") p.hold_s = x;
+                              if (pk == "shake_accel_mps2") p.shake_accel_mps2 = x;
+                              if (pk == "shake_frequency_hz") p.shake_frequency_hz = x;
+                              if (pk == "finger_torque_nm") p.finger_torque_nm = x;
+                              if (pk == "thumb_torque_nm") p.thumb_torque_nm = x;
+                              if (pk == "close_velocity_radps") p.close_velocity_radps = x;
+                            });
+                  const std::string problem = p.validate();
+                  if (!problem.empty()) r.fail(key, k, problem);
+                }
+              });
+
+    // Shapes after the default configuration selection, which they inherit.
+    if (!have_shapes) throw InputError(file, "key 'shapes': missing (a list of built-in names, files or globs)");
+    if (!shapes_val.IsSequence() || shapes_val.size() == 0)
+      r.fail(shapes_key, "shapes", "expected a non-empty list of built-in names, files or globs");
+    for (const auto& e : shapes_val) {
+      CampaignShape proto;
+      proto.configs = default_sel;
+      if (e.IsScalar()) {
+        addShapes(r, e, "shapes", e.Scalar(), false, base_dir, proto, &c.shapes);
+        continue;
+      }
+      std::string spec, spec_key;
+      YAML::Node spec_at;
+      r.forEach(e, "shapes", {"builtin", "file", "mm_per_px", "size_mm", "configurations"},
+                [&](const std::string& k, const YAML::Node& key, const YAML::Node& v) {
+                  if (k == "builtin" || k == "file") {
+                    if (!spec_key.empty()) r.fail(key, k, "give either 'builtin' or 'file', not both");
+                    spec = r.text(key, k, v), spec_key = k, spec_at = key;
+                  }
+                  if (k == "mm_per_px" || k == "size_mm") {
+                    const double x = r.number(key, k, v);
+                    if (!(x > 0)) r.fail(key, k, "must be positive");
+                    (k == "mm_per_px" ? proto.scale.mm_per_px : proto.scale.size_mm) = x;
+                  }
+                  if (k == "configurations") proto.configs = readSelection(r, key, v, default_sel);
+                });
+      if (spec_key.empty()) r.fail(e, "shapes", "an entry needs 'builtin' or 'file'");
+      if (proto.scale.mm_per_px > 0 && proto.scale.size_mm > 0)
+        r.fail(e, "size_mm", "give either mm_per_px or size_mm, not both");
+      addShapes(r, spec_at, spec_key, spec, spec_key == "builtin", base_dir, proto, &c.shapes);
+    }
+
+    // Conditions: the grid of the list axes, times `samples` draws of the distribution axes.
+    std::vector<Axis> axes = {{}, {}, {}, {}};
+    const char* names[4] = {"mu", "weight", "pos_error_mm", "yaw_error_deg"};
+    const ConditionSet defaults;
+    const double def[4] = {defaults.mu, defaults.weight, defaults.pos_error_mm, defaults.yaw_error_deg};
+    for (int i = 0; i < 4; ++i) axes[i].values = {def[i]}, axes[i].name = names[i];
+    long samples = 0;
+    YAML::Node samples_key;
+    if (have_conditions) {
+      r.forEach(conditions_val, "conditions",
+                {"mu", "weight", "pos_error_mm", "yaw_error_deg", "samples", "repeats"},
+                [&](const std::string& k, const YAML::Node& key, const YAML::Node& v) {
+                  if (k == "repeats") c.repeats = static_cast<int>(r.integer(key, k, v, 1));
+                  else if (k == "samples") samples = r.integer(key, k, v, 1), samples_key = key;
+                  else
+                    for (int i = 0; i < 4; ++i)
+                      if (k == names[i]) axes[i] = readAxis(r, k, key, v, def[i]);
+                });
+    }
+    const bool any_dist = std::any_of(axes.begin(), axes.end(), [](const Axis& a) { return a.kind != Axis::List; });
+    if (any_dist && samples == 0)
+      r.fail(conditions_key, "samples", "required when a condition is a distribution (draws per grid point)");
+    if (!any_dist && samples > 0) r.fail(samples_key, "samples", "only meaningful when a condition is a distribution");
+    if (samples == 0) samples = 1;
+    auto grid = [](const Axis& a) { return a.kind == Axis::List ? a.values.size() : std::size_t{1}; };
+    // Refuse absurd sizes before expanding them (a million condition sets, ten million runs).
+    double sets = static_cast<double>(samples);
+    for (const auto& a : axes) sets *= static_cast<double>(grid(a));
+    if (sets > 1e6) r.fail(conditions_key, "conditions", "more than a million condition sets");
+    if (sets * c.repeats > 1e7) r.fail(conditions_key, "repeats", "more than ten million runs per configuration");
+    std::uint64_t index = 0;
+    for (std::size_t i0 = 0; i0 < grid(axes[0]); ++i0)
+      for (std::size_t i1 = 0; i1 < grid(axes[1]); ++i1)
+        for (std::size_t i2 = 0; i2 < grid(axes[2]); ++i2)
+          for (std::size_t i3 = 0; i3 < grid(axes[3]); ++i3)
+            for (long s = 0; s < samples; ++s, ++index) {
+              const std::size_t at[4] = {i0, i1, i2, i3};
+              double v[4];
+              for (int a = 0; a < 4; ++a)
+                v[a] = axes[a].kind == Axis::List ? axes[a].values[at[a]] : draw(axes[a], c.seed, index, a);
+              c.conditions.push_back({v[0], v[1], v[2], v[3]});
+            }
+    // Ranges, checked on the values the trials will get (drawn ones included).
+    for (const auto& cs : c.conditions) {
+      const double v[4] = {cs.mu, cs.weight, cs.pos_error_mm, cs.yaw_error_deg};
+      for (int a = 0; a < 4; ++a) {
+        const bool ok = a < 2 ? v[a] > 0 : v[a] >= 0;
+        if (!ok) {
+          std::ostringstream m;
+          m << (axes[a].kind == Axis::List ? "value " : "drew ") << v[a] << ", which is not "
+            << (a < 2 ? "> 0" : ">= 0") << (axes[a].kind == Axis::Normal ? " (clamp with 'min')" : "");
+          r.fail(axes[a].key, names[a], m.str());
+        }
+      }
+    }
+  } catch (const YAML::Exception& e) {
+    throw InputError(e.mark.is_null() ? file : file + ":" + std::to_string(e.mark.line + 1), e.msg);
+  }
+  return c;
+}
+
+Campaign loadCampaignFile(const std::string& path) {
+  // Only regular files of a sane size: a device such as /dev/zero would be read for ever.
+  constexpr std::uintmax_t kMaxBytes = 16u << 20;
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status)) throw InputError(path, "no such campaign file");
+  if (std::filesystem::is_directory(status)) throw InputError(path, "is a directory, not a campaign file");
+  if (!std::filesystem::is_regular_file(status)) throw InputError(path, "not a regular file");
+  if (std::filesystem::file_size(path, ec) > kMaxBytes || ec)
+    throw InputError(path, "campaign file larger than 16 MB");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "cannot open the campaign file");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  const auto slash = path.find_last_of('/');
+  return parseCampaign(ss.str(), path, slash == std::string::npos ? "." : path.substr(0, slash));
+}
+
+std::string Campaign::canonical() const {
+  std::ostringstream o;
+  auto n = [](double x) { return formatNumber(x); };
+  o << "gripsim-campaign 1\n";
+  o << "name " << name << "\n";
+  o << "seed " << seed << "\n";
+  for (const auto& s : shapes) {
+    o << "shape " << s.name << " mm_per_px=" << n(s.scale.mm_per_px) << " size_mm=" << n(s.scale.size_mm)
+      << " configurations=";
+    if (s.configs.all) o << "all";
+    else o << "top:" << s.configs.top << ",sample:" << s.configs.sample;
+    o << "\n";
+  }
+  const auto& p = selection;
+  o << "selection mu=" << n(p.criteria.mu) << " pos_error_mm=" << n(p.criteria.pos_error_mm)
+    << " weight=" << n(p.criteria.weight) << " eta_mm=" << n(p.criteria.eta_mm)
+    << " generation_mu=" << n(p.grasps.generation_mu) << " min_region_mm=" << n(p.regions.min_region_mm) << "\n";
+  o << "physics object_height_mm=" << n(physics.object_height_mm) << " base_mass_kg=" << n(physics.base_mass_kg)
+    << " time_step_s=" << n(physics.time_step_s) << " solver_iterations=" << physics.solver_iterations
+    << " lift_mm=" << n(physics.lift_mm) << " hold_s=" << n(physics.hold_s)
+    << " shake_accel_mps2=" << n(physics.shake_accel_mps2) << " shake_frequency_hz=" << n(physics.shake_frequency_hz)
+    << " finger_torque_nm=" << n(physics.finger_torque_nm) << " thumb_torque_nm=" << n(physics.thumb_torque_nm)
+    << " close_velocity_radps=" << n(physics.close_velocity_radps) << " hand_urdf=" << hand_urdf_as_written << "\n";
+  o << "repeats " << repeats << "\n";
+  for (std::size_t i = 0; i < conditions.size(); ++i) {
+    const auto& cs = conditions[i];
+    o << "condition " << i << " mu=" << n(cs.mu) << " weight=" << n(cs.weight)
+      << " pos_error_mm=" << n(cs.pos_error_mm) << " yaw_error_deg=" << n(cs.yaw_error_deg) << "\n";
+  }
+  return o.str();
+}
+
+}  // namespace gripsim::campaign

@@ -1,0 +1,13 @@
+# One physics trial: the hand from its URDF, the extruded object, the Bullet scene, the
+# trial protocol and its measures.
+add_library(gripsim_physics
+  src/hand_model.cpp
+  src/object_body.cpp
+  src/scene.cpp
+  src/trial.cpp
+)
+target_include_directories(gripsim_physics PUBLIC include)
+target_link_libraries(gripsim_physics PUBLIC gripsim_core PkgConfig::BULLET
+  PRIVATE gripsim_io PkgConfig::URDFDOM PkgConfig::ASSIMP)
+# The hand description of this source tree (models/barrett), used when no URDF is given.
+target_compile_definitions(gripsim_physics PRIVATE GRIPSIM_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")

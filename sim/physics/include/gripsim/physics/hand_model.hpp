@@ -1,0 +1,106 @@
+// The Barrett hand as a Bullet multibody, built from models/barrett/barrett.urdf (parsed with
+// urdfdom; Debian's Bullet has no URDF importer) and its assimp-loaded link meshes.
+#pragma once
+
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <LinearMath/btTransform.h>
+
+#include "gripsim/barrett.hpp"
+
+class btMultiBody;
+class btMultiBodyDynamicsWorld;
+
+namespace gripsim::physics {
+
+// A triangle mesh in link coordinates, metres (converted from the mesh file's mm).
+struct TriangleMesh {
+  std::vector<std::array<float, 3>> vertices_m;
+  std::vector<std::array<unsigned, 3>> triangles;
+};
+
+// The parsed, immutable hand description (style note 3): shared by every trial.
+struct HandModel {
+  struct Link {
+    std::string name;
+    double mass_kg = 0;
+    std::array<double, 3> inertia_diag_kgm2{};  // principal moments about the link's centre of mass
+    btTransform inertial_origin = btTransform::getIdentity();  // centre-of-mass (principal axes) frame in the link frame
+    std::shared_ptr<const TriangleMesh> visual;    // for rendering
+    std::shared_ptr<const TriangleMesh> collision; // convex pieces' source (hull of it)
+    btTransform visual_origin = btTransform::getIdentity(), collision_origin = btTransform::getIdentity();
+  };
+  struct Joint {
+    enum class Type { Revolute, Continuous, Prismatic, Fixed };
+    Type type = Type::Revolute;
+    std::string name, parent, child;
+    btTransform origin = btTransform::getIdentity();  // child frame in the parent frame at q = 0
+    btVector3 axis;                      // in the child frame
+    double lower_rad = 0, upper_rad = 0, effort_nm = 0, velocity_radps = 0;  // m, N, m/s if prismatic
+    std::string mimic_of;                // URDF mimic: q = multiplier * q(mimic_of) + offset
+    double mimic_multiplier = 1, mimic_offset_rad = 0;
+  };
+  std::string urdf_path;
+  std::vector<Link> links;               // links[0] is the palm (the URDF root)
+  std::vector<Joint> joints;             // in tree order; joints[i] has child links[i + 1]
+  double totalMassKg() const;
+  int linkIndex(const std::string& name) const;   // index in links, or -1
+  int jointIndex(const std::string& name) const;  // index in joints, or -1
+};
+
+// Throws InputError(urdf_path, ...) on a missing or malformed description or mesh.
+HandModel loadHandModel(const std::string& urdf_path);
+// models/barrett/barrett.urdf of this source tree (GRIPSIM_MODELS_DIR overrides).
+std::string defaultHandUrdf();
+
+// One hand in one world, with the mount that moves the palm: world -> x, y, z prismatic ->
+// yaw revolute -> palm (palm facing down, -z). Per-trial mutable state; thrown away after.
+// Multibody links 0-2 are the mount carriages (no collider), link 3 the palm (model link 0),
+// link 3 + i model link i. The hand's joints are found by name: f1_spread, f2_spread,
+// f{1,2,3}_proximal, f{1,2,3}_distal (models/barrett/README.md).
+class HandInstance {
+public:
+  // Throws InputError(model.urdf_path, ...) when the model lacks those joints or its knuckles,
+  // link lengths or distal coupling disagree with `geometry` (the planner's hand).
+  HandInstance(btMultiBodyDynamicsWorld& world, const HandModel& model, const BarrettGeometry& geometry);
+  ~HandInstance();
+  HandInstance(const HandInstance&) = delete;
+  HandInstance& operator=(const HandInstance&) = delete;
+
+  // Palm centre position (m, world) and yaw (rad, world angle of the palm's +x axis), reached
+  // by the mount's position motors.
+  void setPalmTarget(const btVector3& centre_m, double yaw_rad);
+  // The same with a feed-forward velocity (m/s, world) for moving targets (lift, shake).
+  void setPalmTarget(const btVector3& centre_m, double yaw_rad, const btVector3& velocity_mps);
+  // Puts the palm, spread and open fingers there at once, at rest, and makes it the target:
+  // call before the first step (the instance starts with the palm centre at the world origin).
+  void placePalm(const btVector3& centre_m, double yaw_rad, double spread_rad);
+  void setSpreadTarget(double spread_rad);           // F1 and F2 together
+  // Torque-limited velocity motors on the three proximal joints (stall at contact); the distal
+  // joints follow their URDF mimic relation. torque_nm per finger: {F1, F2, F3}, each capped
+  // at the proximal joint's URDF effort.
+  void closeFingers(double velocity_radps, const std::array<double, 3>& torque_nm);
+  void openFingers();
+  // Call once before every simulation step (updates the mimic targets).
+  void preStep(double dt_s);
+
+  btMultiBody* body() const;
+  btVector3 palmCentre() const;                      // m, world
+  btTransform palmTransform() const;                 // palm link frame in the world
+  double proximalAngle(int finger) const;            // rad, finger 0 = F1, 1 = F2, 2 = F3
+  double distalAngle(int finger) const;              // rad, the distal joint's own angle
+  double spreadAngle() const;                        // rad, F1's spread joint
+  // World transform of every link (palm first), names as in the model, for renderers.
+  std::vector<std::pair<std::string, btTransform>> linkTransforms() const;
+  // Finger (0..2) that multibody link index belongs to, or -1 (palm, mount).
+  int fingerOfLink(int multibody_link) const;
+
+private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace gripsim::physics

@@ -1,0 +1,78 @@
+// The Bullet world of one trial (DESIGN 5): gravity, a table whose top is z = 0, the object
+// on it, SI units inside (millimetres are converted once, at this boundary).
+#pragma once
+
+#include <memory>
+
+#include "gripsim/physics/object_body.hpp"
+
+class btBroadphaseInterface;
+class btCollisionDispatcher;
+class btCollisionObject;
+class btCollisionShape;
+class btDefaultCollisionConfiguration;
+class btMultiBody;
+class btMultiBodyConstraintSolver;
+class btMultiBodyDynamicsWorld;
+class btRigidBody;
+
+namespace gripsim::physics {
+
+struct SceneSettings {
+  double time_step_s = 0.002;
+  int solver_iterations = 20;
+  double gravity_mps2 = 9.81;
+};
+
+// Friction law of every scene. Bullet multiplies the two bodies' coefficients by default;
+// gripsim installs a combine rule taking the smaller one instead, and gives the hand links
+// kHandFriction = 1, so a finger-object contact's coefficient is exactly the object's mu.
+// The table is tagged so that table contacts always use kTableFriction, whatever the mu.
+constexpr double kHandFriction = 1.0;
+constexpr double kTableFriction = 0.6;
+// Installs the combine rule (idempotent, thread-safe; every Scene calls it).
+void installFrictionRule();
+// The coefficient the installed rule gives a contact between a and b.
+double combinedFriction(const btCollisionObject& a, const btCollisionObject& b);
+// Marks a collision object as using its own friction against everything (the table).
+void setFixedFriction(btCollisionObject& o, double friction);
+
+class Scene {
+public:
+  explicit Scene(const SceneSettings& settings);
+  ~Scene();
+  Scene(const Scene&) = delete;
+  Scene& operator=(const Scene&) = delete;
+
+  btMultiBodyDynamicsWorld& world() { return *world_; }
+  const SceneSettings& settings() const { return settings_; }
+
+  // Puts the object's body into the world (the scene does not own it).
+  void addObject(ObjectBody& object);
+  void removeObject(ObjectBody& object);
+  void addRigidBody(btRigidBody& body);
+  void removeRigidBody(btRigidBody& body);
+  // Gives every collider of a multibody (a hand) kHandFriction.
+  static void setMultiBodyFriction(btMultiBody& mb, double friction);
+
+  // Solver effort where it matters: few iterations while nothing touches the hand.
+  void setSolverIterations(int iterations);
+  // One fixed time step.
+  void step();
+  long steps() const { return steps_; }
+  double timeS() const { return steps_ * settings_.time_step_s; }
+  const btRigidBody& table() const { return *table_; }
+
+private:
+  SceneSettings settings_;
+  std::unique_ptr<btDefaultCollisionConfiguration> config_;
+  std::unique_ptr<btCollisionDispatcher> dispatcher_;
+  std::unique_ptr<btBroadphaseInterface> broadphase_;
+  std::unique_ptr<btMultiBodyConstraintSolver> solver_;
+  std::unique_ptr<btMultiBodyDynamicsWorld> world_;
+  std::unique_ptr<btCollisionShape> table_shape_;
+  std::unique_ptr<btRigidBody> table_;
+  long steps_ = 0;
+};
+
+}  // namespace gripsim::physics

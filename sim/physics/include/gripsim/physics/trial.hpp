@@ -1,0 +1,99 @@
+// One physics trial of one configuration under one set of conditions (DESIGN 5): the
+// contour extruded to a prism on a table, the articulated Barrett hand brought down over
+// the configuration's palm pose, closed under torque control, lifted, held, shaken.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "gripsim/configuration.hpp"
+#include "gripsim/contour.hpp"
+
+namespace gripsim::physics {
+
+// Physics settings shared by every trial of a campaign.
+struct PhysicsSettings {
+  double object_height_mm = 50.0;      // extrusion height of the prism
+  double base_mass_kg = 0.3;           // object mass at weight index 1 (scaled by the index)
+  double time_step_s = 0.002;
+  int solver_iterations = 20;
+  double lift_mm = 100.0;
+  double hold_s = 0.5;
+  double shake_accel_mps2 = 5.0;       // peak acceleration of the shake after the hold
+  double shake_frequency_hz = 3.0;     // one cosine cycle along x, then one along y
+  // Proximal motor torques (capped by the URDF effort). F1/F2 get finger_torque_nm (the one
+  // with the longer lever exactly); the thumb gets thumb_torque_nm at spread 0, scaled by
+  // cos(spread) and the levers so that the planned pad forces balance (trial.cpp).
+  double finger_torque_nm = 1.0;
+  double thumb_torque_nm = 2.0;        // twice F1/F2 at spread 0 (toolchain.md)
+  double close_velocity_radps = 2.5;   // proximal closing speed before contact (BH8: about 1 s to close)
+  std::string hand_urdf;               // empty: models/barrett/barrett.urdf of this build
+  std::string validate() const;        // empty when valid
+};
+
+// The conditions of one trial; every random draw comes from `seed`.
+struct TrialConditions {
+  double mu = 0.5;                     // finger-object friction coefficient (exact, see scene)
+  double weight = 1.0;                 // weight index: mass = base_mass_kg * weight
+  double pos_error_mm = 0.0;           // spread (std dev) of the palm's xy positioning error
+  double yaw_error_deg = 0.0;          // spread (std dev) of the palm's yaw error
+  std::uint64_t seed = 1;
+};
+
+enum class TrialStatus { Success, Failure, Unstable };
+const char* statusName(TrialStatus s);  // "success", "failure", "unstable"
+
+// What one trial measured (thesis 7.3.1), units in the names.
+struct TrialResult {
+  TrialStatus status = TrialStatus::Failure;
+  bool success = false;                // at the end: two or more fingers on it, risen by over half the lift
+  std::string failure_reason;          // empty on success ("dropped during lift", ...)
+  double slip_time_s = -1;             // first time the object moved > 10 mm in the palm, or -1
+  double drop_time_s = -1;             // time the object left the hand, or -1
+  double com_displacement_grasp_mm = 0;     // object centre shift in the palm frame, closing -> lifted
+  double com_displacement_transport_mm = 0; // ... lifted -> end of shake
+  double rotation_out_of_plane_deg = 0;     // tilt of the object's vertical axis at the end
+  // Per finger [F1, F2, F3]. Slide and error are NaN for a finger not on the object after closing.
+  std::array<double, 3> finger_slide_mm{};  // each contact's travel along the object's side
+  std::array<double, 3> contact_force_n{};  // mean normal force per finger while held (hold and shake; the lift if it fell then)
+  std::array<double, 3> contact_error_mm{}; // landed contact (after closing, contour frame) vs planned contact, in the plane
+  double applied_palm_offset_mm = 0;        // the positioning error actually drawn
+  double applied_yaw_offset_deg = 0;
+  long steps = 0;                           // simulated steps
+  double simulated_s = 0;
+  std::string unstable_reason;              // non-finite state, energy blow-up ... with its step
+  // Wall time of each phase (s): set-up (world, hand, object), settle, approach, close, lift,
+  // hold, shake. Not part of the measures: it differs from run to run.
+  std::array<double, 7> phase_wall_s{};
+};
+// Names of the phases of TrialResult::phase_wall_s, in order.
+const std::array<const char*, 7>& trialPhaseNames();
+
+// A key moment of the trial, for renderers: every body's pose when it happened.
+struct BodyPose {
+  std::string name;                    // "table", "object", a hand link name
+  std::array<double, 16> world_from_body_mm;  // column-major 4x4, translation in mm
+};
+struct TrialMoment {
+  std::string name;                    // "before_closing", "closed", "lifted", "end"
+  double time_s = 0;
+  std::vector<BodyPose> bodies;
+  std::vector<std::array<double, 6>> contacts;  // world point (mm) and normal force vector (N)
+};
+using MomentObserver = std::function<void(const TrialMoment&)>;
+
+// Faults a test can inject into a running trial, to check that the non-finite watchdog
+// catches them in every phase (tests/test_trial_watchdog.cpp). Campaigns never set them.
+struct TrialFaults {
+  long nan_object_velocity_at_step = -1;  // after this step, the object's velocity becomes NaN
+};
+
+TrialResult runTrial(const Contour& contour, const Configuration& config,
+                     const TrialConditions& conditions, const PhysicsSettings& physics,
+                     const MomentObserver& observer = {}, const TrialFaults& faults = {});
+
+}  // namespace gripsim::physics

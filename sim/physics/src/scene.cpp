@@ -1,0 +1,97 @@
+// The Bullet world of a trial (issue 4 "Scene"): world, solver, table, friction law.
+#include "gripsim/physics/scene.hpp"
+
+#include <algorithm>
+#include <mutex>
+
+#include <BulletCollision/BroadphaseCollision/btDbvtBroadphase.h>
+#include <BulletCollision/CollisionDispatch/btCollisionDispatcher.h>
+#include <BulletCollision/CollisionDispatch/btDefaultCollisionConfiguration.h>
+#include <BulletCollision/CollisionDispatch/btManifoldResult.h>
+#include <BulletCollision/CollisionShapes/btBoxShape.h>
+#include <BulletDynamics/Dynamics/btRigidBody.h>
+#include <BulletDynamics/Featherstone/btMultiBody.h>
+#include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
+#include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
+#include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
+
+namespace gripsim::physics {
+namespace {
+
+// userIndex3 value of collision objects whose own friction applies to all their contacts.
+constexpr int kFixedFrictionTag = 0x7ab1e;
+
+btScalar frictionRule(const btCollisionObject* a, const btCollisionObject* b) {
+  return btScalar(combinedFriction(*a, *b));
+}
+
+}  // namespace
+
+double combinedFriction(const btCollisionObject& a, const btCollisionObject& b) {
+  if (a.getUserIndex3() == kFixedFrictionTag) return a.getFriction();
+  if (b.getUserIndex3() == kFixedFrictionTag) return b.getFriction();
+  return std::min(a.getFriction(), b.getFriction());
+}
+
+void installFrictionRule() {
+  static std::once_flag once;
+  std::call_once(once, [] { gCalculateCombinedFrictionCallback = &frictionRule; });
+}
+
+void setFixedFriction(btCollisionObject& o, double friction) {
+  o.setFriction(btScalar(friction));
+  o.setUserIndex3(kFixedFrictionTag);
+}
+
+Scene::Scene(const SceneSettings& settings) : settings_(settings) {
+  installFrictionRule();
+  config_ = std::make_unique<btDefaultCollisionConfiguration>();
+  dispatcher_ = std::make_unique<btCollisionDispatcher>(config_.get());
+  broadphase_ = std::make_unique<btDbvtBroadphase>();
+  solver_ = std::make_unique<btMultiBodyConstraintSolver>();
+  world_ = std::make_unique<btMultiBodyDynamicsWorld>(dispatcher_.get(), broadphase_.get(), solver_.get(),
+                                                      config_.get());
+  world_->setGravity(btVector3(0, 0, btScalar(-settings_.gravity_mps2)));
+  world_->getSolverInfo().m_numIterations = settings_.solver_iterations;
+
+  // Table: a static 2 m x 2 m slab whose top face is z = 0 (a box's margin is inside it).
+  table_shape_ = std::make_unique<btBoxShape>(btVector3(1, 1, 0.05f));
+  btTransform t = btTransform::getIdentity();
+  t.setOrigin(btVector3(0, 0, -0.05f));
+  btRigidBody::btRigidBodyConstructionInfo info(0, nullptr, table_shape_.get());
+  info.m_startWorldTransform = t;
+  table_ = std::make_unique<btRigidBody>(info);
+  setFixedFriction(*table_, kTableFriction);
+  world_->addRigidBody(table_.get());
+}
+
+Scene::~Scene() {
+  // Bodies the scene does not own must be gone before the world: remove whatever is left.
+  for (int i = world_->getNumMultibodies() - 1; i >= 0; --i) {
+    btMultiBody* mb = world_->getMultiBody(i);
+    world_->removeMultiBody(mb);
+  }
+  for (int i = world_->getNumCollisionObjects() - 1; i >= 0; --i)
+    world_->removeCollisionObject(world_->getCollisionObjectArray()[i]);
+}
+
+void Scene::addObject(ObjectBody& object) { world_->addRigidBody(object.body()); }
+void Scene::removeObject(ObjectBody& object) { world_->removeRigidBody(object.body()); }
+void Scene::addRigidBody(btRigidBody& body) { world_->addRigidBody(&body); }
+void Scene::removeRigidBody(btRigidBody& body) { world_->removeRigidBody(&body); }
+
+void Scene::setMultiBodyFriction(btMultiBody& mb, double friction) {
+  if (mb.getBaseCollider()) mb.getBaseCollider()->setFriction(btScalar(friction));
+  for (int i = 0; i < mb.getNumLinks(); ++i)
+    if (mb.getLinkCollider(i)) mb.getLinkCollider(i)->setFriction(btScalar(friction));
+}
+
+void Scene::setSolverIterations(int iterations) { world_->getSolverInfo().m_numIterations = iterations; }
+
+void Scene::step() {
+  // maxSubSteps = 0: exactly one step of time_step_s, no interpolation (deterministic).
+  world_->stepSimulation(btScalar(settings_.time_step_s), 0);
+  ++steps_;
+}
+
+}  // namespace gripsim::physics

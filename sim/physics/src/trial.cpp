@@ -1,0 +1,604 @@
+// One physics trial (DESIGN 5, issue 4 "Trial protocol"): settle, approach, close under
+// torque control, lift, hold, shake; every measure of thesis 7.3.1 recorded on the way.
+#include "gripsim/physics/trial.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <mutex>
+#include <random>
+#include <sstream>
+
+#include <BulletCollision/CollisionDispatch/btCollisionDispatcher.h>
+#include <BulletCollision/NarrowPhaseCollision/btPersistentManifold.h>
+#include <BulletDynamics/Dynamics/btRigidBody.h>
+#include <BulletDynamics/Featherstone/btMultiBody.h>
+#include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
+#include <BulletDynamics/Featherstone/btMultiBodyJointLimitConstraint.h>
+#include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
+
+#include "gripsim/error.hpp"
+#include "gripsim/physics/hand_model.hpp"
+#include "gripsim/physics/object_body.hpp"
+#include "gripsim/physics/scene.hpp"
+
+namespace gripsim::physics {
+
+const char* statusName(TrialStatus s) {
+  switch (s) {
+    case TrialStatus::Success: return "success";
+    case TrialStatus::Failure: return "failure";
+    case TrialStatus::Unstable: return "unstable";
+  }
+  return "unknown";
+}
+
+const std::array<const char*, 7>& trialPhaseNames() {
+  static const std::array<const char*, 7> names = {"setup", "settle", "approach", "close", "lift", "hold", "shake"};
+  return names;
+}
+
+std::string PhysicsSettings::validate() const {
+  auto positive = [](double v) { return std::isfinite(v) && v > 0; };
+  if (!positive(object_height_mm) || object_height_mm > 1000) return "object_height_mm must be in (0, 1000]";
+  if (!positive(base_mass_kg) || base_mass_kg > 50) return "base_mass_kg must be in (0, 50]";
+  if (!positive(time_step_s) || time_step_s > 0.01) return "time_step_s must be in (0, 0.01]";
+  if (solver_iterations < 1 || solver_iterations > 1000) return "solver_iterations must be in [1, 1000]";
+  if (!std::isfinite(lift_mm) || lift_mm < 0 || lift_mm > 500) return "lift_mm must be in [0, 500]";
+  if (!std::isfinite(hold_s) || hold_s < 0 || hold_s > 60) return "hold_s must be in [0, 60]";
+  if (!std::isfinite(shake_accel_mps2) || shake_accel_mps2 < 0 || shake_accel_mps2 > 100)
+    return "shake_accel_mps2 must be in [0, 100]";
+  if (!positive(shake_frequency_hz) || shake_frequency_hz > 50) return "shake_frequency_hz must be in (0, 50]";
+  if (!positive(finger_torque_nm) || !positive(thumb_torque_nm)) return "finger and thumb torques must be positive";
+  if (!positive(close_velocity_radps) || close_velocity_radps > 20) return "close_velocity_radps must be in (0, 20]";
+  return "";
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr double kMmToM = 1e-3;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// Protocol constants (s, mm, rad/s): short phases keep a trial near 2.5 simulated seconds.
+constexpr double kSettleS = 0.1;
+constexpr double kApproachHeightMm = 40;     // the open hand starts this far above the grasp height
+constexpr double kApproachS = 0.12;
+constexpr double kApproachRestS = 0.04;
+constexpr double kCloseMinS = 0.1, kCloseMaxS = 1.2;
+constexpr double kStallRad = 0.01, kStallS = 0.04;  // all proximal joints moved less than this, this long
+constexpr double kLiftS = 0.4;
+constexpr double kSlipMm = 10;               // TrialResult::slip_time_s
+constexpr double kDropMm = 40;               // object this far from its grasped pose in the palm: dropped
+constexpr double kLostContactS = 0.1;        // or no finger touching it this long: dropped
+constexpr double kMaxSpeedMps = 20, kMaxSpinRadps = 500;  // beyond: the state has exploded
+constexpr double kRatchetBacklashRad = 0.002;
+constexpr int kIdleSolverIterations = 5;
+constexpr double kMinLeverMm = 10;           // a pad almost level with its knuckle
+constexpr double kMinThumbShare = 0.25;      // the thumb closes even at a 90 deg spread
+constexpr double kGuideOvershootRad = 0.15;  // paced closing runs this far past the plan
+constexpr double kMinPadHeightMm = 15;      // the deepest pad's middle above the table
+constexpr double kTopClearanceMm = 8;        // knuckles stay this far above the object's top
+
+// The parsed hand is immutable and shared by every trial of the process.
+std::shared_ptr<const HandModel> cachedHand(const std::string& urdf) {
+  static std::mutex mutex;
+  static std::map<std::string, std::shared_ptr<const HandModel>> cache;
+  std::lock_guard<std::mutex> lock(mutex);
+  auto& slot = cache[urdf];
+  if (!slot) slot = std::make_shared<const HandModel>(loadHandModel(urdf));
+  return slot;
+}
+
+// The convex partition of the last contour this thread used (a campaign runs many trials of
+// one shape in a row; the partition of a 300-vertex outline costs milliseconds).
+const std::vector<std::vector<Vec2>>& cachedPartition(const Contour& c) {
+  thread_local std::vector<Vec2> key;
+  thread_local std::vector<std::vector<Vec2>> pieces;
+  if (key != c.vertices || pieces.empty()) {
+    pieces = collisionPieces(c.vertices, ObjectModel{}.outline_tolerance_mm);
+    key = c.vertices;
+  }
+  return pieces;
+}
+
+// Palm-frame z (mm) of each finger's proximal axis: the URDF joint chain from the palm at
+// q = 0 (spread joints turn about the palm normal and leave it unchanged).
+std::array<double, 3> knuckleHeightsMm(const HandModel& model) {
+  std::array<double, 3> out{};
+  const char* names[3] = {"f1_proximal", "f2_proximal", "f3_proximal"};
+  for (int f = 0; f < 3; ++f) {
+    int j = model.jointIndex(names[f]);
+    btTransform t = btTransform::getIdentity();
+    while (j >= 0) {
+      t = model.joints[j].origin * t;
+      const std::string& parent = model.joints[j].parent;
+      j = -1;
+      for (std::size_t k = 0; k < model.joints.size(); ++k)
+        if (model.joints[k].child == parent) j = static_cast<int>(k);
+    }
+    out[f] = t.getOrigin().z() / kMmToM;
+  }
+  return out;
+}
+
+// Proximal angle at which finger f's pad meets its planned contact, from the planar finger
+// kinematics (DESIGN 3); clamped to the joint range.
+double contactProximalAngle(const BarrettGeometry& g, const Configuration& cfg, int f) {
+  const FingerLine line = fingerLine(g, f, cfg.spread_rad);
+  const Vec2 c = cfg.palm.toPalm(cfg.contacts_mm[f]);
+  // The pad surface lies pad_thickness ahead of the link axis, along the push.
+  const double reach = g.pad_thickness_mm - (c - line.knuckle_mm).dot(line.push);
+  double lo = 0, hi = g.proximal_max_rad;  // tipReach falls as the finger closes
+  if (reach >= g.tipReach(lo)) return lo;
+  if (reach <= g.tipReach(hi)) return hi;
+  for (int i = 0; i < 50; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (g.tipReach(mid) > reach ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+// Depth of the pad's middle below the proximal axis (mm) at proximal angle q.
+double padDepthMm(const BarrettGeometry& g, double q) {
+  return g.proximal_mm * std::sin(q) + g.distal_mm * std::sin(q + g.distal_offset_rad + g.distal_coupling * q);
+}
+
+std::array<double, 16> columnMajorMm(const btTransform& t) {
+  std::array<double, 16> m{};
+  const btMatrix3x3& b = t.getBasis();
+  for (int c = 0; c < 3; ++c)
+    for (int r = 0; r < 3; ++r) m[c * 4 + r] = b[r][c];
+  for (int r = 0; r < 3; ++r) m[12 + r] = t.getOrigin()[r] / kMmToM;
+  m[15] = 1;
+  return m;
+}
+
+struct FingerContact {
+  int finger;
+  btVector3 point_world;   // on the object, m
+  btVector3 normal_force;  // on the object, N
+  double normal_n;
+};
+
+class TrialRun {
+public:
+  TrialRun(const Contour& contour, const Configuration& config, const TrialConditions& cond,
+           const PhysicsSettings& physics, const MomentObserver& observer, const TrialFaults& faults)
+      : contour_(contour), config_(config), cond_(cond), physics_(physics), observer_(observer), faults_(faults) {}
+  // Bodies leave the world before they, and then the world, are freed.
+  ~TrialRun() {
+    for (auto& r : guides_)
+      if (r) scene_->world().removeMultiBodyConstraint(r.get()), r.reset();
+    hand_.reset();
+    if (object_) scene_->removeObject(*object_);
+    object_.reset();
+    scene_.reset();
+  }
+
+  TrialResult run();
+
+private:
+  void step();
+  bool unstable();
+  std::vector<FingerContact> contacts() const;
+  btVector3 objectInPalm() const;
+  void moment(const std::string& name);
+  bool dropped(double since_s);
+
+  const Contour& contour_;
+  const Configuration& config_;
+  const TrialConditions& cond_;
+  const PhysicsSettings& physics_;
+  const MomentObserver& observer_;
+  const TrialFaults& faults_;
+  TrialResult r_;
+  int phase_ = 1;  // index into trialPhaseNames() of the phase being stepped (set-up steps nothing)
+
+  std::unique_ptr<Scene> scene_;
+  std::unique_ptr<ObjectBody> object_;
+  std::unique_ptr<HandInstance> hand_;
+  std::shared_ptr<const HandModel> model_;
+  BarrettGeometry geometry_;
+  double dt_ = 0;
+  std::vector<FingerContact> last_contacts_;
+  double last_touch_s_ = 0;
+  btVector3 grasped_in_palm_;           // object centre in the palm frame at "closed"
+  std::array<btVector3, 3> closed_contact_obj_{};  // per finger, object contour frame, m
+  std::array<btVector3, 3> last_contact_obj_{};
+  std::array<bool, 3> touched_at_close_{};
+  std::array<double, 3> force_sum_{};
+  long force_steps_ = 0;
+  bool accumulate_forces_ = false;
+  // One joint limit per proximal joint, driven by the trial. While closing, its upper bound
+  // paces the fingers so that all three reach their planned contact angles together (the
+  // real hand is commanded per finger; a finger arriving early would push a light object off
+  // the table before the others touch it). After the stall its lower bound follows the angle
+  // (a ratchet): the real hand's worm drives are not backdrivable, so a stalled finger can
+  // still close under its torque but not open; without it the thumb yields to F1 + F2 and
+  // the object is rolled out of the grasp.
+  std::array<std::unique_ptr<btMultiBodyJointLimitConstraint>, 3> guides_;
+  std::array<double, 3> guide_rate_radps_{}, joint_upper_rad_{};
+  bool ratchet_ = false;
+  double close_start_s_ = 0;
+  void startGuides(const std::array<double, 3>& planned_rad, double velocity_radps);
+  std::array<double, 3> closingTorques(const std::array<double, 3>& planned_rad) const;
+  void advanceGuides(double closing_s);
+};
+
+// Torques whose pad forces balance in the plan (thesis 2.3's force directions): F1 and F2 push
+// equally at the spread angle to the thumb line, so the thumb must push 2 cos(spread) times
+// as hard; each force is its torque over the pad's depth below the knuckle (the lever of a
+// horizontal push). At spread 0 this is thumb_torque = 2 finger_torque (toolchain.md);
+// unbalanced torques shove a light object across the table before the ratchets engage.
+std::array<double, 3> TrialRun::closingTorques(const std::array<double, 3>& planned_rad) const {
+  std::array<double, 3> lever_mm{};
+  for (int f = 0; f < 3; ++f) lever_mm[f] = std::max(kMinLeverMm, padDepthMm(geometry_, planned_rad[f]));
+  const double ref_mm = std::max(lever_mm[0], lever_mm[1]);
+  const double f1_f2_n = physics_.finger_torque_nm / (ref_mm * kMmToM);  // each of F1, F2
+  const double thumb_ratio = physics_.thumb_torque_nm / (2 * physics_.finger_torque_nm);
+  const double thumb_n = f1_f2_n * 2 * std::cos(config_.spread_rad) * thumb_ratio;
+  return {f1_f2_n * lever_mm[0] * kMmToM, f1_f2_n * lever_mm[1] * kMmToM,
+          std::max(kMinThumbShare * physics_.finger_torque_nm, thumb_n * lever_mm[2] * kMmToM)};
+}
+
+void TrialRun::startGuides(const std::array<double, 3>& planned_rad, double velocity_radps) {
+  const char* names[3] = {"f1_proximal", "f2_proximal", "f3_proximal"};
+  const double slowest = *std::max_element(planned_rad.begin(), planned_rad.end()) + kGuideOvershootRad;
+  for (int f = 0; f < 3; ++f) {
+    const int j = model_->jointIndex(names[f]);
+    joint_upper_rad_[f] = model_->joints[j].upper_rad;
+    guide_rate_radps_[f] = velocity_radps * (planned_rad[f] + kGuideOvershootRad) / slowest;
+    // hand_model.hpp: multibody link 3 + i is model link i, the child of joint i - 1.
+    guides_[f] = std::make_unique<btMultiBodyJointLimitConstraint>(
+        hand_->body(), 4 + j, btScalar(model_->joints[j].lower_rad), btScalar(hand_->proximalAngle(f)));
+    scene_->world().addMultiBodyConstraint(guides_[f].get());
+  }
+}
+
+void TrialRun::advanceGuides(double closing_s) {
+  for (int f = 0; f < 3; ++f) {
+    if (!guides_[f]) continue;
+    if (ratchet_) {
+      guides_[f]->setUpperBound(btScalar(joint_upper_rad_[f]));
+      guides_[f]->setLowerBound(std::max(guides_[f]->getLowerBound(),
+                                         btScalar(hand_->proximalAngle(f) - kRatchetBacklashRad)));
+    } else {
+      guides_[f]->setUpperBound(btScalar(std::min(joint_upper_rad_[f], guide_rate_radps_[f] * closing_s)));
+    }
+  }
+}
+
+std::vector<FingerContact> TrialRun::contacts() const {
+  std::vector<FingerContact> out;
+  btCollisionDispatcher* disp = static_cast<btCollisionDispatcher*>(scene_->world().getDispatcher());
+  const btCollisionObject* obj = object_->body();
+  for (int i = 0; i < disp->getNumManifolds(); ++i) {
+    const btPersistentManifold* m = disp->getManifoldByIndexInternal(i);
+    const bool obj_is_a = m->getBody0() == obj;
+    if (!obj_is_a && m->getBody1() != obj) continue;
+    const auto* col = btMultiBodyLinkCollider::upcast(obj_is_a ? m->getBody1() : m->getBody0());
+    if (!col || col->m_multiBody != hand_->body()) continue;
+    const int finger = hand_->fingerOfLink(col->m_link);
+    if (finger < 0) continue;
+    for (int k = 0; k < m->getNumContacts(); ++k) {
+      const btManifoldPoint& p = m->getContactPoint(k);
+      if (p.getDistance() > 0.002f || p.getAppliedImpulse() <= 0) continue;
+      // The normal points from B to A: the force on the object pushes it away from the finger.
+      const double n = p.getAppliedImpulse() / dt_;
+      const btVector3 dir = obj_is_a ? p.m_normalWorldOnB : -p.m_normalWorldOnB;
+      out.push_back({finger, obj_is_a ? p.getPositionWorldOnA() : p.getPositionWorldOnB(), dir * btScalar(n), n});
+    }
+  }
+  return out;
+}
+
+btVector3 TrialRun::objectInPalm() const {
+  return hand_->palmTransform().inverse() * object_->body()->getCenterOfMassPosition();
+}
+
+void TrialRun::moment(const std::string& name) {
+  if (!observer_) return;
+  TrialMoment m;
+  m.name = name;
+  m.time_s = scene_->timeS();
+  m.bodies.push_back({"table", columnMajorMm(scene_->table().getWorldTransform())});
+  m.bodies.push_back({"object", columnMajorMm(object_->contourFrame())});
+  for (const auto& [link, t] : hand_->linkTransforms()) m.bodies.push_back({link, columnMajorMm(t)});
+  for (const auto& c : last_contacts_)
+    m.contacts.push_back({c.point_world.x() / kMmToM, c.point_world.y() / kMmToM, c.point_world.z() / kMmToM,
+                          c.normal_force.x(), c.normal_force.y(), c.normal_force.z()});
+  observer_(m);
+}
+
+bool TrialRun::unstable() {
+  const btRigidBody& b = *object_->body();
+  const btVector3 p = b.getCenterOfMassPosition(), v = b.getLinearVelocity(), w = b.getAngularVelocity();
+  const btVector3 palm = hand_->palmCentre();
+  std::ostringstream why;
+  if (!std::isfinite(p.length2() + v.length2() + w.length2() + palm.length2()))
+    why << "non-finite object or palm state";
+  else if (v.length() > kMaxSpeedMps)
+    why << "object speed " << v.length() << " m/s";
+  else if (w.length() > kMaxSpinRadps)
+    why << "object spin " << w.length() << " rad/s";
+  else if (std::abs(p.x()) > 2 || std::abs(p.y()) > 2 || p.z() < -0.1 || p.z() > 2)
+    why << "object left the scene";
+  else
+    for (int f = 0; f < 3; ++f)
+      if (!std::isfinite(hand_->proximalAngle(f))) why << "non-finite finger angle";
+  if (why.str().empty()) return false;
+  r_.status = TrialStatus::Unstable;
+  r_.success = false;
+  r_.unstable_reason = why.str() + " during " + trialPhaseNames()[static_cast<std::size_t>(phase_)] + " at step " +
+                       std::to_string(scene_->steps());
+  return true;
+}
+
+void TrialRun::step() {
+  advanceGuides(scene_->timeS() + dt_ - close_start_s_);
+  hand_->preStep(dt_);
+  scene_->step();
+  if (scene_->steps() == faults_.nan_object_velocity_at_step)
+    object_->body()->setLinearVelocity(btVector3(btScalar(kNaN), 0, 0));
+  last_contacts_ = contacts();
+  // Each finger's contact: the force-weighted centre of its contact points, object frame.
+  std::array<double, 3> force{};
+  std::array<btVector3, 3> centre{btVector3(0, 0, 0), btVector3(0, 0, 0), btVector3(0, 0, 0)};
+  const btTransform contour_from_world = object_->contourFrame().inverse();
+  for (const auto& c : last_contacts_) {
+    force[c.finger] += c.normal_n;
+    centre[c.finger] += contour_from_world * c.point_world * btScalar(c.normal_n);
+  }
+  for (int f = 0; f < 3; ++f)
+    if (force[f] > 0) {
+      last_contact_obj_[f] = centre[f] / btScalar(force[f]);
+    }
+  if (!last_contacts_.empty()) last_touch_s_ = scene_->timeS();
+  if (accumulate_forces_) {
+    for (int f = 0; f < 3; ++f) force_sum_[f] += force[f];
+    ++force_steps_;
+  }
+}
+
+// After closing: the object has left the hand (too far from its grasped pose in the palm, or
+// untouched for a while). Also records the first slip.
+bool TrialRun::dropped(double since_s) {
+  const double shift_mm = (objectInPalm() - grasped_in_palm_).length() / kMmToM;
+  if (shift_mm > kSlipMm && r_.slip_time_s < 0) r_.slip_time_s = scene_->timeS();
+  const bool gone = shift_mm > kDropMm || scene_->timeS() - std::max(last_touch_s_, since_s) > kLostContactS;
+  if (gone && r_.drop_time_s < 0) r_.drop_time_s = scene_->timeS();
+  return gone;
+}
+
+TrialResult TrialRun::run() {
+  const auto t_setup = Clock::now();
+  if (const std::string p = physics_.validate(); !p.empty()) throw InputError("physics settings", p);
+  if (!(std::isfinite(cond_.mu) && cond_.mu >= 0 && cond_.mu <= 10)) throw InputError("trial", "mu must be in [0, 10]");
+  if (!(std::isfinite(cond_.weight) && cond_.weight > 0 && cond_.weight <= 100))
+    throw InputError("trial", "weight must be in (0, 100]");
+  if (!(std::isfinite(cond_.pos_error_mm) && cond_.pos_error_mm >= 0 && cond_.pos_error_mm <= 100))
+    throw InputError("trial", "pos_error_mm must be in [0, 100]");
+  if (!(std::isfinite(cond_.yaw_error_deg) && cond_.yaw_error_deg >= 0 && cond_.yaw_error_deg <= 90))
+    throw InputError("trial", "yaw_error_deg must be in [0, 90]");
+
+  model_ = cachedHand(physics_.hand_urdf.empty() ? defaultHandUrdf() : physics_.hand_urdf);
+  dt_ = physics_.time_step_s;
+  scene_ = std::make_unique<Scene>(SceneSettings{dt_, physics_.solver_iterations, 9.81});
+
+  ObjectModel om;
+  om.height_mm = physics_.object_height_mm;
+  om.mass = prismMassProperties(contour_.vertices, om.height_mm, physics_.base_mass_kg * cond_.weight);
+  om.pieces_mm = cachedPartition(contour_);
+  object_ = std::make_unique<ObjectBody>(om, cond_.mu);
+  scene_->addObject(*object_);
+
+  // Positioning error: every draw comes from the trial's seed, always in the same order.
+  std::mt19937_64 rng(cond_.seed);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  const double ex = normal(rng) * cond_.pos_error_mm, ey = normal(rng) * cond_.pos_error_mm;
+  const double eyaw = normal(rng) * cond_.yaw_error_deg * kPi / 180;
+  r_.applied_palm_offset_mm = std::hypot(ex, ey);
+  r_.applied_yaw_offset_deg = eyaw * 180 / kPi;
+
+  // Grasp height, from each finger's closing angle at its planned contact: the pads' middles
+  // centred on the prism's mid-height, but the deepest pad no lower than kMinPadHeightMm (the
+  // fingertip reaches beyond it) and the knuckles clear of the object's top.
+  const auto knuckle_z = knuckleHeightsMm(*model_);
+  std::array<double, 3> planned_rad{};
+  double lowest_mm = std::numeric_limits<double>::infinity(), highest_mm = -lowest_mm, z_min_mm = 0;
+  for (int f = 0; f < 3; ++f) {
+    planned_rad[f] = contactProximalAngle(geometry_, config_, f);
+    const double pad_below_palm_mm = padDepthMm(geometry_, planned_rad[f]) - knuckle_z[f];
+    lowest_mm = std::min(lowest_mm, -pad_below_palm_mm);
+    highest_mm = std::max(highest_mm, -pad_below_palm_mm);
+    z_min_mm = std::max({z_min_mm, om.height_mm + kTopClearanceMm - knuckle_z[f], kMinPadHeightMm + pad_below_palm_mm});
+  }
+  const double z_palm_mm = std::max(om.height_mm / 2 - (lowest_mm + highest_mm) / 2, z_min_mm);
+  const Vec2 centre_mm = config_.palm.centre_mm + Vec2(ex, ey);
+  const double yaw = config_.palm.yaw_rad + eyaw;
+  const btVector3 grasp_m(btScalar(centre_mm.x() * kMmToM), btScalar(centre_mm.y() * kMmToM),
+                          btScalar(z_palm_mm * kMmToM));
+  const btVector3 above_m = grasp_m + btVector3(0, 0, btScalar(kApproachHeightMm * kMmToM));
+
+  hand_ = std::make_unique<HandInstance>(scene_->world(), *model_, geometry_);
+  Scene::setMultiBodyFriction(*hand_->body(), kHandFriction);
+  hand_->placePalm(above_m, yaw, config_.spread_rad);
+  auto t_phase = Clock::now();
+  r_.phase_wall_s[0] = std::chrono::duration<double>(t_phase - t_setup).count();
+  auto endPhase = [&](int index) {
+    const auto now = Clock::now();
+    r_.phase_wall_s[index] = std::chrono::duration<double>(now - t_phase).count();
+    t_phase = now;
+    phase_ = std::min(index + 1, 6);
+  };
+  auto steps = [&](double s) { return std::max(1L, std::lround(s / dt_)); };
+  auto finish = [&]() {
+    r_.steps = scene_->steps();
+    r_.simulated_s = scene_->timeS();
+    return r_;
+  };
+
+  // Settle the object on the table, hand waiting above. Until the fingers close nothing
+  // touches the hand, and the object merely rests: a few solver iterations do.
+  scene_->setSolverIterations(std::min(kIdleSolverIterations, physics_.solver_iterations));
+  for (long i = 0; i < steps(kSettleS); ++i) {
+    step();
+    if (unstable()) return finish();
+  }
+  endPhase(1);
+
+  // Approach: straight down onto the grasp height, then let the mount come to rest.
+  {
+    const long n = steps(kApproachS);
+    const btVector3 v = (grasp_m - above_m) / btScalar(kApproachS);
+    for (long i = 1; i <= n; ++i) {
+      hand_->setPalmTarget(above_m + (grasp_m - above_m) * btScalar(double(i) / n), yaw, v);
+      step();
+      if (unstable()) return finish();
+    }
+    hand_->setPalmTarget(grasp_m, yaw);
+    for (long i = 0; i < steps(kApproachRestS); ++i) {
+      step();
+      if (unstable()) return finish();
+    }
+  }
+  endPhase(2);
+  moment("before_closing");
+
+  // Close under torque control until every finger has stalled.
+  scene_->setSolverIterations(physics_.solver_iterations);
+  close_start_s_ = scene_->timeS();
+  startGuides(planned_rad, physics_.close_velocity_radps);
+  hand_->closeFingers(physics_.close_velocity_radps, closingTorques(planned_rad));
+  {
+    // Stalled: every proximal angle has moved less than kStallRad over the last kStallS
+    // (joint velocities chatter at contact; the angles settle).
+    const long window = steps(kStallS);
+    std::vector<std::array<double, 3>> history;
+    for (long i = 0; i < steps(kCloseMaxS); ++i) {
+      step();
+      if (unstable()) return finish();
+      history.push_back({hand_->proximalAngle(0), hand_->proximalAngle(1), hand_->proximalAngle(2)});
+      if (i * dt_ < kCloseMinS || static_cast<long>(history.size()) <= window) continue;
+      const auto& then = history[history.size() - 1 - window];
+      bool still = true;
+      for (int f = 0; f < 3; ++f) still = still && std::abs(history.back()[f] - then[f]) < kStallRad;
+      if (still) break;
+    }
+  }
+  endPhase(3);
+  ratchet_ = true;
+  grasped_in_palm_ = objectInPalm();
+  // Where the contacts landed (contour frame), against the plan.
+  std::array<bool, 3> touching{};
+  for (const auto& c : last_contacts_) touching[c.finger] = true;
+  for (int f = 0; f < 3; ++f) {
+    touched_at_close_[f] = touching[f];
+    closed_contact_obj_[f] = last_contact_obj_[f];
+    const Vec2 landed(closed_contact_obj_[f].x() / kMmToM, closed_contact_obj_[f].y() / kMmToM);
+    r_.contact_error_mm[f] = touching[f] ? (landed - config_.contacts_mm[f]).norm() : kNaN;
+  }
+  moment("closed");
+  const int fingers_on = int(touched_at_close_[0]) + int(touched_at_close_[1]) + int(touched_at_close_[2]);
+
+  // Lift by lift_mm at a steady speed.
+  const double close_end_s = scene_->timeS();
+  last_touch_s_ = std::max(last_touch_s_, close_end_s);
+  accumulate_forces_ = true;
+  std::string phase_name = "lift";
+  bool gone = false;
+  {
+    // Half-cosine profile: no velocity step (a step jerks the object out of the grasp);
+    // peak acceleration lift * pi^2 / (2 T^2), 3.1 m/s^2 for 100 mm in 0.4 s.
+    const double lift_m = physics_.lift_mm * kMmToM, T = kLiftS;
+    const long n = physics_.lift_mm > 0 ? steps(T) : 0;
+    for (long i = 1; i <= n && !gone; ++i) {
+      const double t = i * dt_;
+      const double z = lift_m * (1 - std::cos(kPi * t / T)) / 2;
+      const double vz = lift_m * kPi / (2 * T) * std::sin(kPi * t / T);
+      hand_->setPalmTarget(grasp_m + btVector3(0, 0, btScalar(z)), yaw, btVector3(0, 0, btScalar(vz)));
+      step();
+      if (unstable()) return finish();
+      gone = dropped(close_end_s);
+    }
+  }
+  const btVector3 lifted_m = grasp_m + btVector3(0, 0, btScalar(physics_.lift_mm * kMmToM));
+  hand_->setPalmTarget(lifted_m, yaw);
+  endPhase(4);
+  const btVector3 lifted_in_palm = objectInPalm();
+  r_.com_displacement_grasp_mm = (lifted_in_palm - grasped_in_palm_).length() / kMmToM;
+  if (!gone) moment("lifted");
+
+  // Hold, then shake: one cosine cycle along x, then one along y (peak acceleration stated).
+  if (!gone) {
+    phase_name = "hold";
+    force_sum_ = {};
+    force_steps_ = 0;
+    for (long i = 0; i < steps(physics_.hold_s) && !gone; ++i) {
+      step();
+      if (unstable()) return finish();
+      gone = dropped(close_end_s);
+    }
+  }
+  endPhase(5);
+  if (!gone && physics_.shake_accel_mps2 > 0) {
+    phase_name = "shake";
+    const double w = 2 * kPi * physics_.shake_frequency_hz;
+    const double amp_m = physics_.shake_accel_mps2 / (w * w);
+    const long n = steps(1.0 / physics_.shake_frequency_hz);
+    for (int axis = 0; axis < 2 && !gone; ++axis)
+      for (long i = 1; i <= n && !gone; ++i) {
+        const double t = i * dt_;
+        btVector3 off(0, 0, 0), vel(0, 0, 0);
+        off[axis] = btScalar(amp_m * (1 - std::cos(w * t)));
+        vel[axis] = btScalar(amp_m * w * std::sin(w * t));
+        hand_->setPalmTarget(lifted_m + off, yaw, vel);
+        step();
+        if (unstable()) return finish();
+        gone = dropped(close_end_s);
+      }
+    hand_->setPalmTarget(lifted_m, yaw);
+  }
+  endPhase(6);
+
+  // Measures at the end (or at the drop).
+  r_.com_displacement_transport_mm = (objectInPalm() - lifted_in_palm).length() / kMmToM;
+  const btVector3 obj_up = object_->body()->getWorldTransform().getBasis().getColumn(2);
+  const btVector3 palm_up = hand_->palmTransform().getBasis().getColumn(2);
+  r_.rotation_out_of_plane_deg = std::acos(std::clamp<double>(obj_up.dot(palm_up), -1, 1)) * 180 / kPi;
+  for (int f = 0; f < 3; ++f) {
+    r_.finger_slide_mm[f] = touched_at_close_[f]
+        ? (last_contact_obj_[f] - closed_contact_obj_[f]).length() / kMmToM : kNaN;
+    r_.contact_force_n[f] = force_steps_ > 0 ? force_sum_[f] / force_steps_ : 0;
+  }
+  const double rise_mm = (object_->body()->getCenterOfMassPosition().z() / kMmToM) - om.mass.centre_mm.z();
+  int fingers_now = 0;
+  {
+    std::array<bool, 3> on{};
+    for (const auto& c : last_contacts_) on[c.finger] = true;
+    fingers_now = int(on[0]) + int(on[1]) + int(on[2]);
+  }
+  r_.success = !gone && fingers_now >= 2 && rise_mm > 0.5 * physics_.lift_mm;
+  r_.status = r_.success ? TrialStatus::Success : TrialStatus::Failure;
+  if (!r_.success) {
+    if (fingers_on == 0) r_.failure_reason = "no finger on the object after closing";
+    else if (gone) r_.failure_reason = "dropped during " + phase_name;
+    else if (fingers_now < 2) r_.failure_reason = "fewer than two fingers on the object at the end";
+    else r_.failure_reason = "object not lifted";
+  }
+  moment("end");
+  return finish();
+}
+
+}  // namespace
+
+TrialResult runTrial(const Contour& contour, const Configuration& config, const TrialConditions& conditions,
+                     const PhysicsSettings& physics, const MomentObserver& observer, const TrialFaults& faults) {
+  TrialRun run(contour, config, conditions, physics, observer, faults);
+  return run.run();
+}
+
+}  // namespace gripsim::physics

@@ -1,0 +1,112 @@
+// The criterion-versus-success report (issue 7): does the thesis's ranking predict which
+// grips really hold? Reads a campaign database, computes the tables (discrimination of every
+// criterion, baselines, selection, calibration, conditions, learned weights, measures),
+// writes them as CSV, a Markdown summary and an HTML page with matplotlib plots beside it.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "gripsim/criteria.hpp"
+
+namespace gripsim::report {
+
+// One trial row of the campaign store, the columns the report uses.
+struct ReportTrial {
+  std::string shape;
+  int config_id = 0, condition_index = 0, repeat_index = 0;
+  int rank = 0;                   // configuration rank, 1 = best
+  bool two_finger = false;
+  double quality = 0;             // sum of the ten configuration criteria (lower better)
+  double grasp_quality = 0;       // sum of the six grasp criteria (lower better)
+  CriteriaValues criteria{};      // c1 ... g2, normalised (lower better)
+  double epsilon = std::numeric_limits<double>::quiet_NaN();  // Ferrari-Canny (higher better); NaN if absent
+  double mu = 0, weight = 0, pos_error_mm = 0;
+  std::string status;             // "success", "failure", "unstable", "error"
+  bool success = false;
+  // Thesis 7.3.1 measures; NaN when the store has none.
+  double com_displacement_grasp_mm = 0, com_displacement_transport_mm = 0, rotation_out_of_plane_deg = 0;
+  std::array<double, 3> finger_slide_mm{}, contact_force_n{};
+};
+
+struct ReportData {
+  std::string db_path, campaign;
+  std::vector<ReportTrial> trials;  // every stored trial, in trial-key order
+};
+
+// Reads the trials of a gripsim campaign database. Throws InputError(db_path, ...) for a
+// missing file, a foreign or corrupt database ("not a gripsim campaign database") and a
+// database without trials.
+ReportData loadReportData(const std::string& db_path);
+
+struct ReportOptions {
+  int bootstrap = 1000;           // bootstrap replicates (resampling shapes)
+  std::uint64_t seed = 1;         // of the bootstrap's generator
+  int top_k = 3;                  // k of the selection table and of precision at k
+  double ridge = 1.0;             // logistic regression penalty on standardised weights
+  bool plots = true;              // run the plotting script
+  std::string python;             // interpreter of the plotting script (default /usr/bin/python3)
+  std::string plot_script;        // default: sim/report/report_plots.py of this source tree
+};
+
+// A cell of a report table: text, or a number (NaN: empty in CSV, "-" in the pages).
+struct ReportCell {
+  ReportCell(std::string t) : text(std::move(t)) {}
+  ReportCell(const char* t) : text(t) {}
+  ReportCell(double x) : number(x), numeric(true) {}
+  ReportCell(int x) : number(x), numeric(true), integer(true) {}
+  ReportCell(long x) : number(static_cast<double>(x)), numeric(true), integer(true) {}
+  std::string text;
+  double number = 0;
+  bool numeric = false, integer = false;
+};
+
+struct ReportTable {
+  std::string name;    // DIR/<name>.csv
+  std::string title;   // section heading
+  std::string note;    // one paragraph: what the rows are, the sign convention
+  std::vector<std::string> columns;
+  std::vector<std::vector<ReportCell>> rows;
+  int page_rows = 60;  // rows shown in the HTML page (all are in the CSV)
+};
+
+// Discrimination of one predictor of success.
+struct PredictorStats {
+  std::string name;          // "c1" ... "g2", "quality", "grasp_quality", "epsilon", "learned", "c1_c3"
+  bool higher_better = false;
+  long n_trials = 0, n_success = 0;
+  int n_configs = 0;
+  double auc = 0, auc_lo = 0, auc_hi = 0;
+  double average_precision = 0, ap_lo = 0, ap_hi = 0;
+  double spearman = 0, spearman_lo = 0, spearman_hi = 0;  // oriented: > 0 means predictive
+  std::vector<double> auc_replicates;                     // paired across predictors
+};
+
+struct Report {
+  std::string db_path, campaign;
+  long trials = 0, used = 0, unstable = 0, errors = 0, successes = 0;
+  int shapes = 0, configs = 0;
+  std::vector<PredictorStats> predictors;  // criteria.csv's rows, then c1_c3
+  std::vector<ReportTable> tables;         // in page order; criteria.csv first
+  const PredictorStats* predictor(const std::string& name) const;
+  const ReportTable* table(const std::string& name) const;
+};
+
+Report computeReport(const ReportData& data, const ReportOptions& opt);
+
+// What writeReport did about the plots.
+struct PlotOutcome {
+  bool ok = false;
+  std::vector<std::string> written;  // PNG file names in DIR
+  std::string problem;               // why plots are missing, when !ok
+};
+
+// Writes every table as DIR/<name>.csv, then the plots (DIR/*.png through the plotting
+// script; failure is reported, not fatal), then DIR/summary.md and DIR/index.html.
+// Throws InputError(out_dir, ...) when DIR cannot be written.
+PlotOutcome writeReport(const Report& report, const std::string& out_dir, const ReportOptions& opt);
+
+}  // namespace gripsim::report

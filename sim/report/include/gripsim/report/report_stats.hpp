@@ -1,0 +1,70 @@
+// Statistics of the criterion-versus-success report (issue 7): rank correlation, ROC-AUC,
+// average precision, logistic regression, calibration and a bootstrap over groups. Plain
+// functions on vectors; every random draw comes from the caller's seed.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include <Eigen/Dense>
+
+namespace gripsim::report::stats {
+
+// Ranks and Spearman's rho are the core's (gripsim/analysis.hpp: fractionalRanks,
+// spearmanCorrelation), shared with the thesis's analyses.
+
+// ROC-AUC of `score` for `label` (1 positive, 0 negative): the Mann-Whitney probability that
+// a positive scores higher than a negative, ties counting one half. NaN without both classes.
+double rocAuc(const std::vector<double>& score, const std::vector<int>& label);
+
+// Average precision: sum over distinct score thresholds (highest first) of the recall gained
+// times the precision there (tied scores enter together). NaN without positives.
+double averagePrecision(const std::vector<double>& score, const std::vector<int>& label);
+
+struct RocPoint {
+  double fpr = 0, tpr = 0;
+};
+// The ROC curve from (0,0) to (1,1), one point per distinct score threshold.
+std::vector<RocPoint> rocCurve(const std::vector<double>& score, const std::vector<int>& label);
+
+// Logistic regression P(y=1|x) = 1 / (1 + exp(-(b0 + b.x))) by iteratively reweighted least
+// squares on z-scored features, with a ridge penalty (ridge/2)|b|^2 on the standardised
+// coefficients (not the intercept) so that separable data still give finite weights.
+struct LogisticModel {
+  Eigen::VectorXd mean, scale;   // feature standardisation (scale 0: constant feature, ignored)
+  double intercept_std = 0;      // on the standardised features
+  Eigen::VectorXd coef_std;      // per standard deviation of each feature
+  bool converged = false;
+  int iterations = 0;
+  double predict(const Eigen::VectorXd& x) const;
+  Eigen::VectorXd rawCoefficients() const;  // per unit of each feature
+  double rawIntercept() const;
+};
+LogisticModel fitLogistic(const Eigen::MatrixXd& x, const std::vector<int>& y, double ridge = 1.0);
+
+// Mean squared difference between predicted probability and outcome.
+double brierScore(const std::vector<double>& p, const std::vector<int>& y);
+// Mean negative log-likelihood (probabilities clipped to [1e-12, 1 - 1e-12]).
+double logLoss(const std::vector<double>& p, const std::vector<int>& y);
+
+struct ReliabilityBin {
+  double p_lo = 0, p_hi = 0;      // the bin's range of predicted probability
+  int n = 0;
+  double mean_predicted = 0, observed_rate = 0;  // NaN when the bin is empty
+};
+// `bins` equal-width bins of predicted probability over [0, 1].
+std::vector<ReliabilityBin> reliability(const std::vector<double>& p, const std::vector<int>& y, int bins);
+
+struct Interval {
+  double lo = 0, hi = 0;  // NaN when no finite replicate
+};
+// The central `level` percentile interval of the finite values (linear interpolation).
+Interval percentileInterval(std::vector<double> values, double level = 0.95);
+
+// Bootstrap over groups: each of `replicates` draws `n_groups` group indices uniformly with
+// replacement (std::mt19937_64 seeded with `seed`) and records stat(drawn indices).
+std::vector<double> bootstrapGroups(int n_groups, int replicates, std::uint64_t seed,
+                                    const std::function<double(const std::vector<int>&)>& stat);
+
+}  // namespace gripsim::report::stats

@@ -1,0 +1,689 @@
+// The criterion-versus-success report (issue 7): tables from a campaign database. The
+// question is the thesis's open one (section 7.2): do its criteria predict which grips hold?
+#include "gripsim/report/report.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <numeric>
+#include <set>
+
+#include "gripsim/analysis.hpp"
+#include "gripsim/error.hpp"
+#include "gripsim/report/report_stats.hpp"
+#include "store_sqlite.hpp"
+
+namespace gripsim::report {
+namespace {
+
+using campaign::columnText;  // the store's SQLite helpers, until the report reads through its reader
+using campaign::Db;
+using campaign::errorText;
+using campaign::kStoreFormat;
+
+namespace fs = std::filesystem;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr int kNumQualityCriteria = 10;  // c1..c6, s1..s4: the terms of the overall quality
+
+// ---- Reading the store ----
+
+struct Statement {
+  sqlite3_stmt* s = nullptr;
+  ~Statement() { sqlite3_finalize(s); }
+};
+
+double columnReal(sqlite3_stmt* s, int i) {
+  return sqlite3_column_type(s, i) == SQLITE_NULL ? kNaN : sqlite3_column_double(s, i);
+}
+
+std::string storeFormat(sqlite3* db) {
+  Statement st;
+  if (sqlite3_prepare_v2(db, "SELECT value FROM meta WHERE key = 'format'", -1, &st.s, nullptr) != SQLITE_OK)
+    return "";
+  return sqlite3_step(st.s) == SQLITE_ROW ? columnText(st.s, 0) : "";
+}
+
+// ---- Small helpers ----
+
+double mean(const std::vector<double>& v) {
+  return v.empty() ? kNaN : std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
+}
+
+// A predictor of success: one value per used trial (NaN: not available for that trial).
+struct Predictor {
+  std::string name;
+  bool higher_better = false;
+  std::vector<double> value;
+  double score(std::size_t i) const { return higher_better ? value[i] : -value[i]; }
+};
+
+// The used trials (not unstable, not errors) grouped by shape and configuration.
+struct Grouping {
+  std::vector<std::string> shape_names;
+  std::vector<int> shape_of;                  // per used trial
+  std::vector<int> config_of;                 // per used trial
+  std::vector<std::vector<int>> shape_trials; // per shape: used-trial indices
+  std::vector<std::vector<int>> shape_configs;// per shape: config indices
+  std::vector<int> config_shape, config_id, config_rank;
+  std::vector<std::vector<int>> config_trials;
+  std::vector<double> config_rate;
+};
+
+Grouping groupTrials(const std::vector<const ReportTrial*>& used) {
+  Grouping g;
+  std::map<std::string, int> shape_index;
+  std::map<std::pair<int, int>, int> config_index;
+  for (const auto* t : used) shape_index.emplace(t->shape, 0);
+  for (auto& [name, idx] : shape_index) {
+    idx = static_cast<int>(g.shape_names.size());
+    g.shape_names.push_back(name);
+  }
+  g.shape_trials.resize(g.shape_names.size());
+  g.shape_configs.resize(g.shape_names.size());
+  for (std::size_t i = 0; i < used.size(); ++i) {
+    const int s = shape_index.at(used[i]->shape);
+    auto [it, added] = config_index.emplace(std::make_pair(s, used[i]->config_id), static_cast<int>(g.config_id.size()));
+    if (added) {
+      g.config_shape.push_back(s);
+      g.config_id.push_back(used[i]->config_id);
+      g.config_rank.push_back(used[i]->rank);
+      g.config_trials.emplace_back();
+      g.shape_configs[static_cast<std::size_t>(s)].push_back(it->second);
+    }
+    g.shape_of.push_back(s);
+    g.config_of.push_back(it->second);
+    g.shape_trials[static_cast<std::size_t>(s)].push_back(static_cast<int>(i));
+    g.config_trials[static_cast<std::size_t>(it->second)].push_back(static_cast<int>(i));
+  }
+  for (const auto& trials : g.config_trials) {
+    double s = 0;
+    for (int i : trials) s += used[static_cast<std::size_t>(i)]->success ? 1 : 0;
+    g.config_rate.push_back(s / static_cast<double>(trials.size()));
+  }
+  return g;
+}
+
+// A predictor's mean value per configuration (NaN when none of its trials has one).
+std::vector<double> configValues(const Predictor& p, const Grouping& g) {
+  std::vector<double> out;
+  for (const auto& trials : g.config_trials) {
+    std::vector<double> v;
+    for (int i : trials)
+      if (std::isfinite(p.value[static_cast<std::size_t>(i)])) v.push_back(p.value[static_cast<std::size_t>(i)]);
+    out.push_back(mean(v));
+  }
+  return out;
+}
+
+// AUC, AP and the per-configuration Spearman of a predictor on the trials of `shapes`
+// (a shape drawn twice counts twice).
+struct Discrimination {
+  double auc = kNaN, ap = kNaN, spearman = kNaN;
+  long n = 0, successes = 0;
+  int configs = 0;
+};
+Discrimination discriminate(const Predictor& p, const std::vector<double>& config_value, const Grouping& g,
+                            const std::vector<int>& y, const std::vector<int>& shapes) {
+  std::vector<double> score, cscore, crate;
+  std::vector<int> label;
+  for (int s : shapes) {
+    for (int i : g.shape_trials[static_cast<std::size_t>(s)])
+      if (std::isfinite(p.value[static_cast<std::size_t>(i)])) {
+        score.push_back(p.score(static_cast<std::size_t>(i)));
+        label.push_back(y[static_cast<std::size_t>(i)]);
+      }
+    for (int c : g.shape_configs[static_cast<std::size_t>(s)])
+      if (std::isfinite(config_value[static_cast<std::size_t>(c)])) {
+        const double v = config_value[static_cast<std::size_t>(c)];
+        cscore.push_back(p.higher_better ? v : -v);
+        crate.push_back(g.config_rate[static_cast<std::size_t>(c)]);
+      }
+  }
+  Discrimination d;
+  d.n = static_cast<long>(score.size());
+  d.successes = std::count(label.begin(), label.end(), 1);
+  d.configs = static_cast<int>(cscore.size());
+  if (score.empty()) return d;
+  d.auc = stats::rocAuc(score, label);
+  d.ap = stats::averagePrecision(score, label);
+  d.spearman = spearmanCorrelation(cscore, crate);
+  return d;
+}
+
+std::string fmt(double x, int digits = 3) {
+  if (!std::isfinite(x)) return "-";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, x);
+  return buf;
+}
+
+// Bins of a condition's values: one per distinct value when there are few, else quintiles.
+std::vector<std::pair<double, double>> conditionBins(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  std::vector<double> distinct = v;
+  distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
+  std::vector<std::pair<double, double>> bins;
+  if (distinct.size() <= 8) {
+    for (double d : distinct) bins.emplace_back(d, d);
+    return bins;
+  }
+  double lo = v.front();
+  for (int q = 1; q <= 5; ++q) {
+    const double hi = v[std::min(v.size() - 1, (v.size() * static_cast<std::size_t>(q)) / 5)];
+    if (q == 5 || hi > lo) bins.emplace_back(lo, q == 5 ? v.back() : hi);
+    if (hi > lo) lo = hi;
+  }
+  return bins;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------
+
+ReportData loadReportData(const std::string& db_path) {
+  std::error_code ec;
+  if (!fs::is_regular_file(db_path, ec)) throw InputError(db_path, "no such database");
+  const Db db(db_path, Db::Mode::Read);
+  if (storeFormat(db.get()) != kStoreFormat) throw InputError(db_path, "not a gripsim campaign database");
+
+  ReportData data;
+  data.db_path = db_path;
+  {
+    Statement st;
+    if (sqlite3_prepare_v2(db.get(), "SELECT value FROM meta WHERE key = 'campaign'", -1, &st.s, nullptr) == SQLITE_OK &&
+        sqlite3_step(st.s) == SQLITE_ROW)
+      data.campaign = columnText(st.s, 0);
+  }
+  std::string sql = "SELECT shape, config_id, condition_index, repeat_index, rank, two_finger, quality, grasp_quality";
+  for (int k = 0; k < kNumCriteria; ++k) sql += std::string(", ") + criterionName(k);
+  sql += ", epsilon, mu, weight, pos_error_mm, status, success, com_displacement_grasp_mm, "
+         "com_displacement_transport_mm, rotation_out_of_plane_deg, finger_slide_f1_mm, finger_slide_f2_mm, "
+         "finger_slide_f3_mm, contact_force_f1_n, contact_force_f2_n, contact_force_f3_n FROM trials "
+         "ORDER BY shape, config_id, condition_index, repeat_index";
+  Statement st;
+  if (sqlite3_prepare_v2(db.get(), sql.c_str(), -1, &st.s, nullptr) != SQLITE_OK)
+    throw InputError(db_path, "not a gripsim campaign database (" + errorText(db.get()) + ")");
+  int rc;
+  while ((rc = sqlite3_step(st.s)) == SQLITE_ROW) {
+    ReportTrial t;
+    int c = 0;
+    t.shape = columnText(st.s, c++);
+    t.config_id = sqlite3_column_int(st.s, c++);
+    t.condition_index = sqlite3_column_int(st.s, c++);
+    t.repeat_index = sqlite3_column_int(st.s, c++);
+    t.rank = sqlite3_column_int(st.s, c++);
+    t.two_finger = sqlite3_column_int(st.s, c++) != 0;
+    t.quality = columnReal(st.s, c++);
+    t.grasp_quality = columnReal(st.s, c++);
+    for (int k = 0; k < kNumCriteria; ++k) t.criteria[static_cast<std::size_t>(k)] = columnReal(st.s, c++);
+    t.epsilon = columnReal(st.s, c++);
+    t.mu = columnReal(st.s, c++);
+    t.weight = columnReal(st.s, c++);
+    t.pos_error_mm = columnReal(st.s, c++);
+    t.status = columnText(st.s, c++);
+    t.success = sqlite3_column_int(st.s, c++) != 0;
+    t.com_displacement_grasp_mm = columnReal(st.s, c++);
+    t.com_displacement_transport_mm = columnReal(st.s, c++);
+    t.rotation_out_of_plane_deg = columnReal(st.s, c++);
+    for (auto& x : t.finger_slide_mm) x = columnReal(st.s, c++);
+    for (auto& x : t.contact_force_n) x = columnReal(st.s, c++);
+    data.trials.push_back(std::move(t));
+  }
+  if (rc != SQLITE_DONE)
+    throw InputError(db_path, "not a gripsim campaign database (" + errorText(db.get()) + ")");
+  if (data.trials.empty()) throw InputError(db_path, "the campaign database holds no trials");
+  return data;
+}
+
+const PredictorStats* Report::predictor(const std::string& name) const {
+  for (const auto& p : predictors)
+    if (p.name == name) return &p;
+  return nullptr;
+}
+const ReportTable* Report::table(const std::string& name) const {
+  for (const auto& t : tables)
+    if (t.name == name) return &t;
+  return nullptr;
+}
+
+Report computeReport(const ReportData& data, const ReportOptions& opt) {
+  Report rep;
+  rep.db_path = data.db_path;
+  rep.campaign = data.campaign;
+  rep.trials = static_cast<long>(data.trials.size());
+
+  // Unstable trials (and trials that threw) are neither successes nor failures: left out.
+  std::vector<const ReportTrial*> used;
+  std::map<std::string, long> by_status;
+  for (const auto& t : data.trials) {
+    by_status[t.status] += 1;
+    if (t.status == "success" || t.status == "failure") used.push_back(&t);
+    else if (t.status == "unstable") ++rep.unstable;
+    else ++rep.errors;
+  }
+  rep.used = static_cast<long>(used.size());
+  if (used.empty())
+    throw InputError(data.db_path, "no trial succeeded or failed (" + std::to_string(rep.unstable) + " unstable, " +
+                                       std::to_string(rep.errors) + " errors): nothing to report");
+  const Grouping g = groupTrials(used);
+  rep.shapes = static_cast<int>(g.shape_names.size());
+  rep.configs = static_cast<int>(g.config_id.size());
+  const std::size_t n = used.size();
+  std::vector<int> y(n);
+  for (std::size_t i = 0; i < n; ++i) y[i] = used[i]->success ? 1 : 0;
+  rep.successes = std::accumulate(y.begin(), y.end(), 0L);
+
+  // ---- The learned weights (thesis 7.3.1): logistic regression on c1..c6, s1..s4 ----
+  Eigen::MatrixXd features(static_cast<Eigen::Index>(n), kNumQualityCriteria);
+  Eigen::MatrixXd quality_only(static_cast<Eigen::Index>(n), 1);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int k = 0; k < kNumQualityCriteria; ++k)
+      features(static_cast<Eigen::Index>(i), k) = used[i]->criteria[static_cast<std::size_t>(k)];
+    quality_only(static_cast<Eigen::Index>(i), 0) = used[i]->quality;
+  }
+  auto rowsOf = [](const Eigen::MatrixXd& m, const std::vector<int>& idx) {
+    Eigen::MatrixXd out(static_cast<Eigen::Index>(idx.size()), m.cols());
+    for (std::size_t r = 0; r < idx.size(); ++r) out.row(static_cast<Eigen::Index>(r)) = m.row(idx[r]);
+    return out;
+  };
+  // Leave-one-shape-out: each shape predicted by a model fitted on the others only.
+  std::vector<double> learned_cv(n, kNaN), quality_cv(n, kNaN);
+  if (rep.shapes >= 2) {
+    for (int s = 0; s < rep.shapes; ++s) {
+      std::vector<int> train;
+      std::vector<int> ytrain;
+      for (std::size_t i = 0; i < n; ++i)
+        if (g.shape_of[i] != s) {
+          train.push_back(static_cast<int>(i));
+          ytrain.push_back(y[i]);
+        }
+      const auto m_learned = stats::fitLogistic(rowsOf(features, train), ytrain, opt.ridge);
+      const auto m_quality = stats::fitLogistic(rowsOf(quality_only, train), ytrain, opt.ridge);
+      for (int i : g.shape_trials[static_cast<std::size_t>(s)]) {
+        learned_cv[static_cast<std::size_t>(i)] = m_learned.predict(features.row(i).transpose());
+        quality_cv[static_cast<std::size_t>(i)] = m_quality.predict(quality_only.row(i).transpose());
+      }
+    }
+  }
+  const auto learned_full = stats::fitLogistic(features, y, opt.ridge);
+  const auto calib = stats::fitLogistic(quality_only, y, opt.ridge);
+  std::vector<double> calib_p(n), learned_p(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    calib_p[i] = calib.predict(quality_only.row(static_cast<Eigen::Index>(i)).transpose());
+    learned_p[i] = learned_full.predict(features.row(static_cast<Eigen::Index>(i)).transpose());
+  }
+
+  // ---- Predictors ----
+  std::vector<Predictor> preds;
+  auto add = [&](std::string name, bool higher_better, auto value_of) {
+    Predictor p{std::move(name), higher_better, {}};
+    for (std::size_t i = 0; i < n; ++i) p.value.push_back(value_of(i));
+    preds.push_back(std::move(p));
+  };
+  for (int k = 0; k < kNumCriteria; ++k)
+    add(criterionName(k), false, [&, k](std::size_t i) { return used[i]->criteria[static_cast<std::size_t>(k)]; });
+  add("quality", false, [&](std::size_t i) { return used[i]->quality; });
+  add("grasp_quality", false, [&](std::size_t i) { return used[i]->grasp_quality; });
+  add("epsilon", true, [&](std::size_t i) { return used[i]->epsilon; });
+  add("learned", true, [&](std::size_t i) { return learned_cv[i]; });
+  // The system before the thesis ranked by C1 and C3 only.
+  add("c1_c3", false, [&](std::size_t i) { return used[i]->criteria[C1] + used[i]->criteria[C3]; });
+  const std::size_t n_criteria_rows = preds.size() - 1;  // criteria.csv stops before c1_c3
+
+  std::vector<int> all_shapes(static_cast<std::size_t>(rep.shapes));
+  std::iota(all_shapes.begin(), all_shapes.end(), 0);
+  for (const auto& p : preds) {
+    const auto cv = configValues(p, g);
+    const Discrimination d = discriminate(p, cv, g, y, all_shapes);
+    PredictorStats ps;
+    ps.name = p.name;
+    ps.higher_better = p.higher_better;
+    ps.n_trials = d.n;
+    ps.n_success = d.successes;
+    ps.n_configs = d.configs;
+    ps.auc = d.auc;
+    ps.average_precision = d.ap;
+    ps.spearman = d.spearman;
+    // The same seed for every predictor: the replicates draw the same shapes (paired).
+    std::vector<double> aps, rhos;
+    ps.auc_replicates = stats::bootstrapGroups(rep.shapes, opt.bootstrap, opt.seed, [&](const std::vector<int>& drawn) {
+      const Discrimination b = discriminate(p, cv, g, y, drawn);
+      aps.push_back(b.ap);
+      rhos.push_back(b.spearman);
+      return b.auc;
+    });
+    const auto ci_auc = stats::percentileInterval(ps.auc_replicates);
+    const auto ci_ap = stats::percentileInterval(aps);
+    const auto ci_rho = stats::percentileInterval(rhos);
+    ps.auc_lo = ci_auc.lo;
+    ps.auc_hi = ci_auc.hi;
+    ps.ap_lo = ci_ap.lo;
+    ps.ap_hi = ci_ap.hi;
+    ps.spearman_lo = ci_rho.lo;
+    ps.spearman_hi = ci_rho.hi;
+    rep.predictors.push_back(std::move(ps));
+  }
+
+  const std::string sign_note =
+      "Lower criterion values count as better (the thesis's convention), except epsilon and the learned "
+      "probability (higher is better): AUC > 0.5 and Spearman > 0 mean that better values go with success. "
+      "Spearman is over configurations (predictor against the configuration's success rate); AUC and average "
+      "precision over trials. Intervals: 95% percentile bootstrap over shapes (" +
+      std::to_string(opt.bootstrap) + " replicates, seed " + std::to_string(opt.seed) + ").";
+
+  // ---- criteria.csv and its detail ----
+  {
+    ReportTable t{"criteria", "Criteria against success", sign_note,
+                  {"criterion", "auc", "auc_lo", "auc_hi", "average_precision", "spearman"}, {}};
+    ReportTable d{"criteria_detail", "Criteria against success, with counts and every interval", sign_note,
+                  {"criterion", "better", "n_trials", "n_success", "n_configs", "auc", "auc_lo", "auc_hi",
+                   "average_precision", "ap_lo", "ap_hi", "spearman", "spearman_lo", "spearman_hi"},
+                  {}};
+    for (std::size_t k = 0; k < n_criteria_rows; ++k) {
+      const auto& p = rep.predictors[k];
+      t.rows.push_back({p.name, p.auc, p.auc_lo, p.auc_hi, p.average_precision, p.spearman});
+      d.rows.push_back({p.name, p.higher_better ? "higher" : "lower", p.n_trials, p.n_success, p.n_configs, p.auc,
+                        p.auc_lo, p.auc_hi, p.average_precision, p.ap_lo, p.ap_hi, p.spearman, p.spearman_lo,
+                        p.spearman_hi});
+    }
+    rep.tables.push_back(std::move(t));
+    rep.tables.push_back(std::move(d));
+  }
+
+  // ---- Selection: per shape, the top-1 and top-k grips of a predictor against a random one ----
+  const std::vector<std::string> baseline_names{"quality", "epsilon", "c1", "c1_c3", "grasp_quality", "learned"};
+  auto predictorByName = [&](const std::string& name) -> const Predictor& {
+    return *std::find_if(preds.begin(), preds.end(), [&](const Predictor& p) { return p.name == name; });
+  };
+  std::map<std::string, double> top1_overall;
+  ReportTable sel{"selection", "Selection per shape",
+                  "For each shape, its configurations ordered by the predictor (best first): the success rate of "
+                  "the best one (top1), the mean success rate of the best k (topk), the mean over all tried "
+                  "configurations (what a random pick of them gets), and precision at k (the share of the best k "
+                  "whose success rate is at least 0.5).",
+                  {"predictor", "shape", "n_configs", "k", "random_rate", "top1_rate", "topk_rate", "precision_at_k"},
+                  {}};
+  sel.page_rows = 0;
+  ReportTable sel_all{"selection_summary", "Selection, mean over shapes", sel.note,
+                      {"predictor", "n_shapes", "k", "random_rate", "top1_rate", "topk_rate", "precision_at_k"}, {}};
+  for (const auto& name : baseline_names) {
+    const Predictor& p = predictorByName(name);
+    const auto cv = configValues(p, g);
+    std::vector<double> r_rand, r_top1, r_topk, r_prec;
+    for (int s = 0; s < rep.shapes; ++s) {
+      std::vector<int> cs;
+      for (int c : g.shape_configs[static_cast<std::size_t>(s)])
+        if (std::isfinite(cv[static_cast<std::size_t>(c)])) cs.push_back(c);
+      if (cs.empty()) continue;
+      // Best first; ties broken by the campaign's rank, then the id (deterministic).
+      std::sort(cs.begin(), cs.end(), [&](int a, int b) {
+        const double sa = p.higher_better ? cv[static_cast<std::size_t>(a)] : -cv[static_cast<std::size_t>(a)];
+        const double sb = p.higher_better ? cv[static_cast<std::size_t>(b)] : -cv[static_cast<std::size_t>(b)];
+        if (sa != sb) return sa > sb;
+        if (g.config_rank[static_cast<std::size_t>(a)] != g.config_rank[static_cast<std::size_t>(b)])
+          return g.config_rank[static_cast<std::size_t>(a)] < g.config_rank[static_cast<std::size_t>(b)];
+        return g.config_id[static_cast<std::size_t>(a)] < g.config_id[static_cast<std::size_t>(b)];
+      });
+      const std::size_t k = std::min(cs.size(), static_cast<std::size_t>(std::max(1, opt.top_k)));
+      std::vector<double> rates;
+      for (int c : cs) rates.push_back(g.config_rate[static_cast<std::size_t>(c)]);
+      const double rnd = mean(rates);
+      const double top1 = rates[0];
+      const double topk = mean(std::vector<double>(rates.begin(), rates.begin() + static_cast<long>(k)));
+      const double prec =
+          static_cast<double>(std::count_if(rates.begin(), rates.begin() + static_cast<long>(k),
+                                            [](double r) { return r >= 0.5; })) / static_cast<double>(k);
+      sel.rows.push_back({name, g.shape_names[static_cast<std::size_t>(s)], static_cast<int>(cs.size()),
+                          static_cast<int>(k), rnd, top1, topk, prec});
+      r_rand.push_back(rnd);
+      r_top1.push_back(top1);
+      r_topk.push_back(topk);
+      r_prec.push_back(prec);
+    }
+    top1_overall[name] = mean(r_top1);
+    sel_all.rows.push_back({name, static_cast<int>(r_top1.size()), opt.top_k, mean(r_rand), mean(r_top1),
+                            mean(r_topk), mean(r_prec)});
+  }
+
+  // ---- Baselines: the merged quality against epsilon, C1 alone and C1 with C3 ----
+  {
+    const PredictorStats& q = *rep.predictor("quality");
+    ReportTable t{"baselines", "Baselines",
+                  "The thesis's merged ten-criteria quality against the Ferrari-Canny epsilon, C1 alone and C1 + C3 "
+                  "(the criteria of the system before the thesis). delta_auc = AUC(quality) - AUC(predictor), with a "
+                  "paired bootstrap interval over shapes; top1_rate from the selection summary.",
+                  {"predictor", "n_trials", "auc", "auc_lo", "auc_hi", "average_precision", "spearman", "top1_rate",
+                   "delta_auc", "delta_lo", "delta_hi"},
+                  {}};
+    for (const auto& name : baseline_names) {
+      const PredictorStats& p = *rep.predictor(name);
+      std::vector<double> diff;
+      for (std::size_t r = 0; r < p.auc_replicates.size() && r < q.auc_replicates.size(); ++r)
+        diff.push_back(q.auc_replicates[r] - p.auc_replicates[r]);
+      const auto ci = stats::percentileInterval(diff);
+      t.rows.push_back({name, p.n_trials, p.auc, p.auc_lo, p.auc_hi, p.average_precision, p.spearman,
+                        top1_overall[name], q.auc - p.auc, ci.lo, ci.hi});
+    }
+    rep.tables.push_back(std::move(t));
+  }
+  rep.tables.push_back(std::move(sel_all));
+  rep.tables.push_back(std::move(sel));
+
+  // ---- Calibration: a logistic map from overall quality to success probability ----
+  {
+    const double base = static_cast<double>(rep.successes) / static_cast<double>(n);
+    std::vector<double> base_p(n, base);
+    ReportTable t{"calibration", "Calibration",
+                  "P(success) = 1 / (1 + exp(-(intercept + slope * quality))), fitted by logistic regression (IRLS, "
+                  "ridge " + fmt(opt.ridge, 2) + " on the standardised slope). 'in-sample': fitted on every trial; "
+                  "'leave-one-shape-out': each shape predicted by a fit on the other shapes. Brier score: mean squared "
+                  "error of the probability (the base rate's is the reference).",
+                  {"model", "evaluation", "n_trials", "auc", "brier", "log_loss", "intercept", "slope"},
+                  {}};
+    t.rows.push_back({"base rate", "in-sample", static_cast<long>(n), kNaN, stats::brierScore(base_p, y),
+                      stats::logLoss(base_p, y), std::log(base / (1 - base)), 0.0});
+    t.rows.push_back({"quality (logistic)", "in-sample", static_cast<long>(n), stats::rocAuc(calib_p, y),
+                      stats::brierScore(calib_p, y), stats::logLoss(calib_p, y), calib.rawIntercept(),
+                      calib.rawCoefficients()[0]});
+    t.rows.push_back({"learned (10 criteria)", "in-sample", static_cast<long>(n), stats::rocAuc(learned_p, y),
+                      stats::brierScore(learned_p, y), stats::logLoss(learned_p, y), learned_full.rawIntercept(), kNaN});
+    if (rep.shapes >= 2) {
+      t.rows.push_back({"quality (logistic)", "leave-one-shape-out", static_cast<long>(n), stats::rocAuc(quality_cv, y),
+                        stats::brierScore(quality_cv, y), stats::logLoss(quality_cv, y), kNaN, kNaN});
+      t.rows.push_back({"learned (10 criteria)", "leave-one-shape-out", static_cast<long>(n),
+                        stats::rocAuc(learned_cv, y), stats::brierScore(learned_cv, y), stats::logLoss(learned_cv, y),
+                        kNaN, kNaN});
+    }
+    rep.tables.push_back(std::move(t));
+
+    ReportTable r{"reliability", "Reliability diagram",
+                  "Ten equal-width bins of predicted success probability: the mean prediction against the observed "
+                  "success rate (a calibrated model lies on the diagonal).",
+                  {"model", "bin", "p_lo", "p_hi", "n_trials", "mean_predicted", "observed_rate"},
+                  {}};
+    auto addBins = [&](const std::string& model, const std::vector<double>& p) {
+      const auto bins = stats::reliability(p, y, 10);
+      for (std::size_t b = 0; b < bins.size(); ++b)
+        r.rows.push_back({model, static_cast<int>(b + 1), bins[b].p_lo, bins[b].p_hi, bins[b].n,
+                          bins[b].mean_predicted, bins[b].observed_rate});
+    };
+    addBins("quality (logistic, in-sample)", calib_p);
+    if (rep.shapes >= 2) addBins("learned (leave-one-shape-out)", learned_cv);
+    rep.tables.push_back(std::move(r));
+  }
+
+  // ---- Learned weights against the thesis's plain sum ----
+  {
+    ReportTable t{"learned_weights", "Learned weights",
+                  "Logistic regression of success on the ten normalised criteria (all trials): weight per unit of "
+                  "each criterion and per standard deviation (sd) of it over the trials. The thesis's plain sum "
+                  "corresponds to ten equal weights per unit; thesis_weight is the calibrated slope on the sum "
+                  "(negative: lower values, more success), and per sd that slope times the criterion's sd. Leave-one-shape-out performance is in the calibration table.",
+                  {"criterion", "sd", "weight", "weight_per_sd", "thesis_weight", "thesis_weight_per_sd"},
+                  {}};
+    const auto raw = learned_full.rawCoefficients();
+    const double slope = calib.rawCoefficients()[0];
+    for (int k = 0; k < kNumQualityCriteria; ++k)
+      t.rows.push_back({criterionName(k), learned_full.scale[k], raw[k], learned_full.coef_std[k], slope,
+                        slope * learned_full.scale[k]});
+    t.rows.push_back({"intercept", kNaN, learned_full.rawIntercept(), learned_full.intercept_std, calib.rawIntercept(), kNaN});
+    rep.tables.push_back(std::move(t));
+  }
+
+  // ---- Conditions: success rate against friction, weight and positioning error, per quality quartile ----
+  {
+    std::vector<double> qs;
+    for (const auto* t : used) qs.push_back(t->quality);
+    std::vector<double> sorted = qs;
+    std::sort(sorted.begin(), sorted.end());
+    std::vector<double> cuts;
+    for (int q = 1; q < 4; ++q) cuts.push_back(sorted[(sorted.size() - 1) * static_cast<std::size_t>(q) / 4]);
+    std::vector<int> quartile(n);
+    std::vector<double> q_lo(4, kNaN), q_hi(4, kNaN);
+    for (std::size_t i = 0; i < n; ++i) {
+      int q = 0;
+      while (q < 3 && qs[i] > cuts[static_cast<std::size_t>(q)]) ++q;
+      quartile[i] = q;
+      auto& lo = q_lo[static_cast<std::size_t>(q)];
+      auto& hi = q_hi[static_cast<std::size_t>(q)];
+      lo = std::isnan(lo) ? qs[i] : std::min(lo, qs[i]);
+      hi = std::isnan(hi) ? qs[i] : std::max(hi, qs[i]);
+    }
+    ReportTable t{"conditions", "Conditions",
+                  "Success rate against friction coefficient, weight index and palm positioning error, per quartile "
+                  "of the overall quality over the trials (quartile 1 = best quality). The thesis (5.4) expects "
+                  "better quality to hold up under worse conditions.",
+                  {"condition", "value_lo", "value_hi", "quality_quartile", "quality_lo", "quality_hi", "n_trials",
+                   "n_success", "success_rate"},
+                  {}};
+    const std::pair<const char*, double ReportTrial::*> conds[] = {
+        {"mu", &ReportTrial::mu}, {"weight", &ReportTrial::weight}, {"pos_error_mm", &ReportTrial::pos_error_mm}};
+    for (const auto& [cname, member] : conds) {
+      std::vector<double> vals;
+      for (const auto* tr : used) vals.push_back(tr->*member);
+      const auto bins = conditionBins(vals);
+      for (std::size_t b = 0; b < bins.size(); ++b)
+        for (int q = 0; q < 4; ++q) {
+          long cnt = 0, ok = 0;
+          for (std::size_t i = 0; i < n; ++i) {
+            const double v = used[i]->*member;
+            const bool in = v >= bins[b].first && (v <= bins[b].second) &&
+                            (b == 0 || v > bins[b - 1].second);
+            if (in && quartile[i] == q) {
+              ++cnt;
+              ok += y[i];
+            }
+          }
+          if (cnt == 0) continue;
+          t.rows.push_back({cname, bins[b].first, bins[b].second, q + 1, q_lo[static_cast<std::size_t>(q)],
+                            q_hi[static_cast<std::size_t>(q)], cnt, ok,
+                            static_cast<double>(ok) / static_cast<double>(cnt)});
+        }
+    }
+    rep.tables.push_back(std::move(t));
+  }
+
+  // ---- The thesis's experimental measures (7.3.1) against each criterion ----
+  {
+    ReportTable t{"measures", "Measures against criteria",
+                  "Spearman correlation of each criterion's raw value (not oriented) with each measure of thesis "
+                  "7.3.1, over all used trials and over the trials that held; trials without the measure are left "
+                  "out. Slide and force: mean over the three fingers.",
+                  {"criterion", "measure", "trials", "n_trials", "spearman"},
+                  {}};
+    t.page_rows = 0;
+    auto mean3 = [](const std::array<double, 3>& a) { return (a[0] + a[1] + a[2]) / 3.0; };
+    const std::vector<std::pair<std::string, std::function<double(const ReportTrial&)>>> measures{
+        {"com_displacement_grasp_mm", [](const ReportTrial& t) { return t.com_displacement_grasp_mm; }},
+        {"com_displacement_transport_mm", [](const ReportTrial& t) { return t.com_displacement_transport_mm; }},
+        {"rotation_out_of_plane_deg", [](const ReportTrial& t) { return t.rotation_out_of_plane_deg; }},
+        {"finger_slide_mean_mm", [&](const ReportTrial& t) { return mean3(t.finger_slide_mm); }},
+        {"contact_force_mean_n", [&](const ReportTrial& t) { return mean3(t.contact_force_n); }}};
+    for (std::size_t k = 0; k + 1 < n_criteria_rows; ++k) {  // every criterion row but "learned"
+      const Predictor& p = preds[k];
+      for (const auto& [mname, measure] : measures)
+        for (const bool held_only : {false, true}) {
+          std::vector<double> a, b;
+          for (std::size_t i = 0; i < n; ++i) {
+            if (held_only && !y[i]) continue;
+            const double m = measure(*used[i]);
+            if (std::isfinite(m) && std::isfinite(p.value[i])) {
+              a.push_back(p.value[i]);
+              b.push_back(m);
+            }
+          }
+          t.rows.push_back({p.name, mname, held_only ? "held" : "all", static_cast<long>(a.size()),
+                            spearmanCorrelation(a, b)});
+        }
+    }
+    rep.tables.push_back(std::move(t));
+  }
+
+  // ---- ROC curves, per-configuration rates, shapes, statuses (for the plots and readers) ----
+  {
+    ReportTable t{"roc", "ROC curves", "One point per distinct threshold, best values first.",
+                  {"predictor", "fpr", "tpr"}, {}};
+    t.page_rows = 0;
+    for (const auto& name : baseline_names) {
+      const Predictor& p = predictorByName(name);
+      std::vector<double> s;
+      std::vector<int> l;
+      for (std::size_t i = 0; i < n; ++i)
+        if (std::isfinite(p.value[i])) {
+          s.push_back(p.score(i));
+          l.push_back(y[i]);
+        }
+      for (const auto& pt : stats::rocCurve(s, l)) t.rows.push_back({name, pt.fpr, pt.tpr});
+    }
+    rep.tables.push_back(std::move(t));
+  }
+  {
+    ReportTable t{"configurations", "Configurations",
+                  "Every tried configuration: its success rate over its used trials and its predictor values "
+                  "(learned: the leave-one-shape-out probability).",
+                  {"shape", "config_id", "rank", "two_finger", "n_trials", "n_success", "success_rate", "quality",
+                   "grasp_quality", "epsilon", "learned"},
+                  {}};
+    t.page_rows = 0;
+    const auto cq = configValues(predictorByName("quality"), g), cg = configValues(predictorByName("grasp_quality"), g),
+               ce = configValues(predictorByName("epsilon"), g), cl = configValues(predictorByName("learned"), g);
+    for (std::size_t c = 0; c < g.config_id.size(); ++c) {
+      const auto& trials = g.config_trials[c];
+      long ok = 0;
+      for (int i : trials) ok += y[static_cast<std::size_t>(i)];
+      t.rows.push_back({g.shape_names[static_cast<std::size_t>(g.config_shape[c])], g.config_id[c], g.config_rank[c],
+                        used[static_cast<std::size_t>(trials[0])]->two_finger ? 1 : 0,
+                        static_cast<long>(trials.size()), ok, g.config_rate[c], cq[c], cg[c], ce[c], cl[c]});
+    }
+    rep.tables.push_back(std::move(t));
+  }
+  {
+    ReportTable t{"shapes", "Shapes", "Trials per shape (unstable and failed-to-run trials counted apart).",
+                  {"shape", "n_configs", "n_trials", "n_success", "success_rate", "n_unstable", "n_error"},
+                  {}};
+    std::map<std::string, std::pair<long, long>> left_out;
+    for (const auto& tr : data.trials)
+      if (tr.status == "unstable") left_out[tr.shape].first += 1;
+      else if (tr.status != "success" && tr.status != "failure") left_out[tr.shape].second += 1;
+    for (int s = 0; s < rep.shapes; ++s) {
+      long ok = 0;
+      for (int i : g.shape_trials[static_cast<std::size_t>(s)]) ok += y[static_cast<std::size_t>(i)];
+      const long cnt = static_cast<long>(g.shape_trials[static_cast<std::size_t>(s)].size());
+      const auto& lo = left_out[g.shape_names[static_cast<std::size_t>(s)]];
+      t.rows.push_back({g.shape_names[static_cast<std::size_t>(s)],
+                        static_cast<int>(g.shape_configs[static_cast<std::size_t>(s)].size()), cnt, ok,
+                        static_cast<double>(ok) / static_cast<double>(cnt), lo.first, lo.second});
+    }
+    rep.tables.push_back(std::move(t));
+    ReportTable st{"status", "Trial status", "Every stored trial by status; only success and failure are used.",
+                   {"status", "n_trials", "used"}, {}};
+    for (const auto& [status, cnt] : by_status)
+      st.rows.push_back({status, cnt, status == "success" || status == "failure" ? "yes" : "no"});
+    rep.tables.push_back(std::move(st));
+  }
+  return rep;
+}
+
+}  // namespace gripsim::report

@@ -1,0 +1,242 @@
+// Writing the criterion-versus-success report (issue 7): CSV tables, the plots (matplotlib,
+// through sim/report/report_plots.py), summary.md and index.html.
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "gripsim/error.hpp"
+#include "gripsim/report/report.hpp"
+
+#ifndef GRIPSIM_REPORT_PLOTS
+#define GRIPSIM_REPORT_PLOTS "sim/report/report_plots.py"
+#endif
+
+namespace gripsim::report {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The figures report_plots.py draws, with their captions, in page order.
+const std::pair<const char*, const char*> kFigures[] = {
+    {"auc.png", "ROC-AUC of every predictor with its 95% bootstrap interval over shapes (0.5: chance)."},
+    {"roc.png", "ROC curves of the merged quality and the baselines."},
+    {"spearman.png", "Per-configuration success rate against the overall quality (lower is better)."},
+    {"selection.png", "Selection: mean over shapes of the top-1 and top-k success rate against a random grip."},
+    {"reliability.png", "Reliability diagram of the calibrated quality and of the learned weights."},
+    {"conditions.png", "Success rate against friction, weight and positioning error per quality quartile."},
+    {"learned_weights.png", "Learned logistic weights of the ten criteria against the thesis's equal weights."},
+    {"measures.png", "Spearman correlation of each criterion with the thesis's experimental measures."},
+};
+
+std::string csvNumber(const ReportCell& c) {
+  if (!std::isfinite(c.number)) return "";
+  char buf[64];
+  if (c.integer) std::snprintf(buf, sizeof buf, "%lld", static_cast<long long>(c.number));
+  else std::snprintf(buf, sizeof buf, "%.6g", c.number + 0.0);  // + 0.0: no "-0"
+  return buf;
+}
+std::string pageText(const ReportCell& c) {
+  if (!c.numeric) return c.text;
+  if (!std::isfinite(c.number)) return "-";
+  if (c.integer) return csvNumber(c);
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.3f", std::abs(c.number) < 5e-4 ? 0.0 : c.number);
+  return buf;
+}
+std::string csvText(const std::string& t) {
+  if (t.find_first_of(",\"\n\r") == std::string::npos) return t;
+  std::string q = "\"";
+  for (char ch : t) q += ch == '"' ? std::string("\"\"") : std::string(1, ch);
+  return q + "\"";
+}
+std::string html(const std::string& t) {
+  std::string o;
+  for (char ch : t) {
+    switch (ch) {
+      case '<': o += "&lt;"; break;
+      case '>': o += "&gt;"; break;
+      case '&': o += "&amp;"; break;
+      case '"': o += "&quot;"; break;
+      default: o += ch;
+    }
+  }
+  return o;
+}
+
+void writeFile(const fs::path& p, const std::string& text) {
+  std::ofstream f(p, std::ios::binary);
+  f << text;
+  f.close();
+  if (!f) throw InputError(p.string(), "cannot write the file");
+}
+
+std::string toCsv(const ReportTable& t) {
+  std::ostringstream o;
+  for (std::size_t i = 0; i < t.columns.size(); ++i) o << (i ? "," : "") << t.columns[i];
+  o << "\n";
+  for (const auto& row : t.rows) {
+    for (std::size_t i = 0; i < row.size(); ++i) o << (i ? "," : "") << (row[i].numeric ? csvNumber(row[i]) : csvText(row[i].text));
+    o << "\n";
+  }
+  return o.str();
+}
+
+std::string toMarkdown(const ReportTable& t) {
+  std::ostringstream o;
+  o << "|";
+  for (const auto& c : t.columns) o << " " << c << " |";
+  o << "\n|";
+  for (std::size_t i = 0; i < t.columns.size(); ++i) o << " --- |";
+  o << "\n";
+  for (const auto& row : t.rows) {
+    o << "|";
+    for (const auto& c : row) o << " " << pageText(c) << " |";
+    o << "\n";
+  }
+  return o.str();
+}
+
+std::string toHtml(const ReportTable& t) {
+  std::ostringstream o;
+  o << "<h2 id=\"" << t.name << "\">" << html(t.title) << "</h2>\n<p>" << html(t.note) << " <a href=\"" << t.name
+    << ".csv\">" << t.name << ".csv</a> (" << t.rows.size() << " rows)</p>\n";
+  if (t.page_rows <= 0) return o.str();
+  o << "<table>\n<tr>";
+  for (const auto& c : t.columns) o << "<th>" << html(c) << "</th>";
+  o << "</tr>\n";
+  for (std::size_t r = 0; r < t.rows.size() && r < static_cast<std::size_t>(t.page_rows); ++r) {
+    o << "<tr>";
+    for (const auto& c : t.rows[r]) o << (c.numeric ? "<td class=\"n\">" : "<td>") << html(pageText(c)) << "</td>";
+    o << "</tr>\n";
+  }
+  o << "</table>\n";
+  if (t.rows.size() > static_cast<std::size_t>(t.page_rows))
+    o << "<p>(first " << t.page_rows << " rows; all in the CSV)</p>\n";
+  return o.str();
+}
+
+// Runs `python script out_dir` with stdout and stderr in out_dir/plots.log; "" on success.
+std::string runPlotScript(const std::string& python, const std::string& script, const fs::path& out_dir) {
+  std::error_code ec;
+  if (!fs::is_regular_file(script, ec)) return "the plotting script " + script + " is missing";
+  if (::access(python.c_str(), X_OK) != 0) return "the Python interpreter " + python + " is missing";
+  const std::string log = (out_dir / "plots.log").string();
+  const pid_t pid = ::fork();
+  if (pid < 0) return "cannot start " + python;
+  if (pid == 0) {
+    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd >= 0) {
+      ::dup2(fd, 1);
+      ::dup2(fd, 2);
+      ::close(fd);
+    }
+    ::setenv("MPLBACKEND", "Agg", 1);
+    const std::string dir = out_dir.string();
+    char* argv[] = {const_cast<char*>(python.c_str()), const_cast<char*>(script.c_str()), const_cast<char*>(dir.c_str()),
+                    nullptr};
+    ::execv(python.c_str(), argv);
+    ::_exit(127);
+  }
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 0) {
+    fs::remove(log, ec);
+    return "";
+  }
+  // The log's last line usually names the problem (an ImportError, ...).
+  std::ifstream in(log);
+  std::string line, last;
+  while (std::getline(in, line))
+    if (!line.empty()) last = line;
+  return python + " " + script + " failed" + (last.empty() ? "" : ": " + last) + " (see plots.log)";
+}
+
+}  // namespace
+
+PlotOutcome writeReport(const Report& rep, const std::string& out_dir, const ReportOptions& opt) {
+  const fs::path dir(out_dir);
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (!fs::is_directory(dir, ec)) throw InputError(out_dir, "cannot create the output folder");
+  for (const auto& t : rep.tables) writeFile(dir / (t.name + ".csv"), toCsv(t));
+
+  // Plots: stale ones first removed, so that a failed run cannot show old figures.
+  PlotOutcome plots;
+  for (const auto& [file, caption] : kFigures) fs::remove(dir / file, ec);
+  if (!opt.plots) {
+    plots.problem = "plots not requested (--no-plots)";
+  } else {
+    const char* env_python = std::getenv("GRIPSIM_PYTHON");
+    // Not `python3` from PATH: here that may be a pyenv without matplotlib (Debian's is in /usr/bin).
+    const std::string python = !opt.python.empty() ? opt.python : env_python && *env_python ? env_python : "/usr/bin/python3";
+    const std::string script = opt.plot_script.empty() ? GRIPSIM_REPORT_PLOTS : opt.plot_script;
+    plots.problem = runPlotScript(python, script, dir);
+    plots.ok = plots.problem.empty();
+  }
+  for (const auto& [file, caption] : kFigures)
+    if (fs::is_regular_file(dir / file, ec)) plots.written.push_back(file);
+  if (plots.ok && plots.written.size() != std::size(kFigures)) {
+    plots.ok = false;
+    plots.problem = "the plotting script wrote " + std::to_string(plots.written.size()) + " of " +
+                    std::to_string(std::size(kFigures)) + " figures";
+  }
+
+  // ---- summary.md ----
+  const PredictorStats* q = rep.predictor("quality");
+  const PredictorStats* eps = rep.predictor("epsilon");
+  std::ostringstream md;
+  md << "# Criterion-versus-success report: campaign '" << rep.campaign << "'\n\n"
+     << "Database `" << fs::path(rep.db_path).filename().string() << "`: " << rep.trials << " trials over "
+     << rep.shapes << " shapes and " << rep.configs << " configurations; " << rep.used << " used ("
+     << rep.successes << " successes, " << pageText(static_cast<double>(rep.successes) / static_cast<double>(rep.used))
+     << "), " << rep.unstable << " unstable and " << rep.errors << " failed to run, left out.\n\n";
+  auto ci = [](double v, double lo, double hi) { return pageText(v) + " [" + pageText(lo) + ", " + pageText(hi) + "]"; };
+  md << "Headline: the thesis's merged quality has ROC-AUC " << ci(q->auc, q->auc_lo, q->auc_hi)
+     << " for success and Spearman " << ci(q->spearman, q->spearman_lo, q->spearman_hi)
+     << " with the per-configuration success rate; the Ferrari-Canny epsilon has AUC "
+     << ci(eps->auc, eps->auc_lo, eps->auc_hi) << ".\n\n"
+     << "Sign convention: " << rep.tables.front().note << "\n\n";
+  for (const char* name : {"criteria", "baselines", "selection_summary", "calibration", "learned_weights"}) {
+    const ReportTable* t = rep.table(name);
+    md << "## " << t->title << "\n\n" << toMarkdown(*t) << "\n";
+  }
+  md << "Every table is in a CSV file beside this summary";
+  if (plots.ok) md << "; the plots are PNG files beside it and in index.html.\n";
+  else md << ". Plots are missing: " << plots.problem << ".\n";
+  writeFile(dir / "summary.md", md.str());
+
+  // ---- index.html ----
+  std::ostringstream h;
+  h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>gripsim report: "
+    << html(rep.campaign) << "</title>\n<style>body{font-family:sans-serif;max-width:70em;margin:auto;padding:1em}"
+    << "table{border-collapse:collapse;margin:0.5em 0}td,th{border:1px solid #bbb;padding:2px 6px}"
+    << "td.n{text-align:right;font-variant-numeric:tabular-nums}figure{display:inline-block;margin:0.5em;"
+    << "max-width:45%}figure img{max-width:100%}.warn{color:#a00}</style></head><body>\n"
+    << "<h1>Do the thesis's criteria predict which grips hold?</h1>\n<p>Campaign <b>" << html(rep.campaign)
+    << "</b> (" << html(fs::path(rep.db_path).filename().string()) << "): " << rep.trials << " trials, " << rep.shapes
+    << " shapes, " << rep.configs << " configurations; " << rep.used << " used (" << rep.successes
+    << " successes), " << rep.unstable << " unstable and " << rep.errors << " failed to run, left out.</p>\n<p>"
+    << html("Merged quality: AUC " + ci(q->auc, q->auc_lo, q->auc_hi) + ", Spearman " +
+            ci(q->spearman, q->spearman_lo, q->spearman_hi) + "; epsilon: AUC " + ci(eps->auc, eps->auc_lo, eps->auc_hi) + ".")
+    << "</p>\n<p>" << html(rep.tables.front().note) << "</p>\n<h2>Figures</h2>\n";
+  if (!plots.ok) h << "<p class=\"warn\">Plots are missing: " << html(plots.problem) << ".</p>\n";
+  for (const auto& [file, caption] : kFigures)
+    if (std::find(plots.written.begin(), plots.written.end(), file) != plots.written.end())
+      h << "<figure><img src=\"" << file << "\" alt=\"" << html(caption) << "\"><figcaption>" << html(caption)
+        << "</figcaption></figure>\n";
+  for (const auto& t : rep.tables) h << toHtml(t);
+  h << "<p>Written by <code>gripsim report</code>; summary in <a href=\"summary.md\">summary.md</a>.</p>\n</body></html>\n";
+  writeFile(dir / "index.html", h.str());
+  return plots;
+}
+
+}  // namespace gripsim::report
