@@ -5,6 +5,7 @@
 #include <sqlite3.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -234,6 +235,72 @@ TEST(CampaignStore, ExportIsOrderedByKeyWithTheIssueColumns) {
   const std::string all = exportText(db);
   EXPECT_NE(all.find(",failure,0,\"slipped, then \"\"dropped\"\" during lift\","), std::string::npos);
   EXPECT_NE(all.find(",success,1,,"), std::string::npos);
+}
+
+// The reader gives back every record as it was written, through the same columns: NaN
+// measures, a trial that threw, a seed above 2^63, the wall time.
+TEST(CampaignStore, ReadTrialsGivesBackWhatWasStored) {
+  const auto db = tempPath("read_back.db").string();
+  const Campaign c = fakeCampaign();
+  const Plan plan = fakePlan(c);
+  std::vector<TrialRecord> written = records(plan, 0, 40);
+  written[3].result.contact_force_n[1] = NAN;
+  written[3].result.finger_slide_mm[2] = INFINITY;  // stored as NULL, read as NaN
+  written[5].result = TrialResult{};
+  written[5].error = "the hand's URDF vanished";
+  written[7].trial.conditions.seed = 0xfedcba9876543210ULL;
+  written[8].trial.epsilon = 0.125;
+  {
+    CampaignStore store(db, makeStoreMeta(c, "v", 1, 1));
+    // Inserted out of key order: the reader returns trial-key order.
+    std::vector<TrialRecord> shuffled(written.rbegin(), written.rend());
+    store.insert(shuffled);
+  }
+  const StoredTrials back = readTrials(db);
+  EXPECT_EQ(back.meta.campaign, c.name);
+  ASSERT_EQ(back.trials.size(), written.size());
+  std::vector<TrialRecord> expected = written;
+  std::sort(expected.begin(), expected.end(),
+            [](const TrialRecord& a, const TrialRecord& b) { return a.trial.key < b.trial.key; });
+  auto same = [](double a, double b) { return (std::isnan(a) && std::isnan(b)) || a == b; };
+  for (std::size_t i = 0; i < expected.size(); ++i) {
+    const TrialRecord &e = expected[i], &r = back.trials[i];
+    SCOPED_TRACE(e.trial.key.text());
+    EXPECT_EQ(r.trial.key, e.trial.key);
+    EXPECT_EQ(r.trial.rank, e.trial.rank);
+    EXPECT_EQ(r.trial.grasp_id, e.trial.grasp_id);
+    EXPECT_EQ(r.trial.two_finger, e.trial.two_finger);
+    EXPECT_EQ(r.trial.quality, e.trial.quality);
+    EXPECT_EQ(r.trial.grasp_quality, e.trial.grasp_quality);
+    for (std::size_t k = 0; k < e.trial.criteria.size(); ++k) EXPECT_TRUE(same(r.trial.criteria[k], e.trial.criteria[k]));
+    EXPECT_EQ(r.trial.epsilon, e.trial.epsilon);
+    EXPECT_EQ(r.trial.conditions.mu, e.trial.conditions.mu);
+    EXPECT_EQ(r.trial.conditions.weight, e.trial.conditions.weight);
+    EXPECT_EQ(r.trial.conditions.pos_error_mm, e.trial.conditions.pos_error_mm);
+    EXPECT_EQ(r.trial.conditions.yaw_error_deg, e.trial.conditions.yaw_error_deg);
+    EXPECT_EQ(r.trial.conditions.seed, e.trial.conditions.seed);
+    EXPECT_EQ(r.error, e.error);
+    EXPECT_EQ(storedStatus(r), storedStatus(e));
+    if (!e.error.empty()) continue;
+    EXPECT_EQ(r.result.status, e.result.status);
+    EXPECT_EQ(r.result.success, e.result.success);
+    EXPECT_EQ(r.result.failure_reason, e.result.failure_reason);
+    EXPECT_EQ(r.result.unstable_reason, e.result.unstable_reason);
+    EXPECT_EQ(r.result.slip_time_s, e.result.slip_time_s);
+    EXPECT_EQ(r.result.com_displacement_grasp_mm, e.result.com_displacement_grasp_mm);
+    EXPECT_EQ(r.result.com_displacement_transport_mm, e.result.com_displacement_transport_mm);
+    EXPECT_EQ(r.result.rotation_out_of_plane_deg, e.result.rotation_out_of_plane_deg);
+    for (std::size_t f = 0; f < 3; ++f) {
+      EXPECT_TRUE(same(r.result.finger_slide_mm[f], std::isfinite(e.result.finger_slide_mm[f]) ? e.result.finger_slide_mm[f] : NAN));
+      EXPECT_TRUE(same(r.result.contact_force_n[f], e.result.contact_force_n[f]));
+      EXPECT_TRUE(same(r.result.contact_error_mm[f], e.result.contact_error_mm[f]));
+    }
+    EXPECT_EQ(r.result.applied_palm_offset_mm, e.result.applied_palm_offset_mm);
+    EXPECT_EQ(r.result.steps, e.result.steps);
+    EXPECT_EQ(r.result.simulated_s, e.result.simulated_s);
+    EXPECT_EQ(r.wall_s, e.wall_s);
+  }
+  EXPECT_EQ(errorOf([&] { readTrials("/nonexistent/x.db"); }), "/nonexistent/x.db: no such database");
 }
 
 TEST(CampaignStore, MergesShardsAndRefusesDuplicatesAndStrangers) {

@@ -179,12 +179,13 @@ TEST(Report, AucAgreesWithAnIndependentPairCount) {
     std::vector<double> score;
     std::vector<int> label;
     for (const auto& t : data.trials) {
-      if (t.status == "unstable") continue;
-      const double v = name == "quality" ? t.quality : name == "epsilon" ? t.epsilon
-                       : name == "c3"    ? t.criteria[C3] : t.criteria[C5];
+      if (t.result.status == TrialStatus::Unstable) continue;
+      const double v = name == "quality"   ? t.trial.quality
+                       : name == "epsilon" ? t.trial.epsilon.value_or(NAN)
+                       : name == "c3"      ? t.trial.criteria[C3] : t.trial.criteria[C5];
       if (std::isnan(v)) continue;
       score.push_back(name == "epsilon" ? v : -v);  // lower is better, epsilon higher
-      label.push_back(t.success ? 1 : 0);
+      label.push_back(t.result.success ? 1 : 0);
     }
     EXPECT_NEAR(rep.predictor(name)->auc, pairCountAuc(score, label), 1e-12) << name;
     EXPECT_EQ(rep.predictor(name)->n_trials, static_cast<long>(score.size())) << name;

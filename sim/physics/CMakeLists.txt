@@ -5,6 +5,7 @@ add_library(gripsim_physics
   src/object_body.cpp
   src/scene.cpp
   src/trial.cpp
+  src/trial_fields.cpp
 )
 target_include_directories(gripsim_physics PUBLIC include)
 target_link_libraries(gripsim_physics PUBLIC gripsim_core PkgConfig::BULLET

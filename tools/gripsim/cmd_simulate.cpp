@@ -1,16 +1,20 @@
 // gripsim simulate: one physics trial of one ranked configuration (DESIGN 6, issue 4), printed
 // as a table or, with --json, as one JSON object with units in the key names.
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
 #include "gripsim/error.hpp"
 #include "gripsim/physics/trial.hpp"
+#include "gripsim/physics/trial_fields.hpp"
 #include "options.hpp"
 
 namespace gripsim::cli {
@@ -43,75 +47,90 @@ int configId(const Ranking& ranking, const std::string& text) {
   return id;
 }
 
-// NaN (a finger that never touched) prints as "-".
-std::string num(double v, const char* fmt = "%.2f") {
-  if (!std::isfinite(v)) return "-";
+using physics::FieldType;
+using physics::FieldValue;
+
+// A field's printed text: NaN (a finger that never touched) as "-", a negative time as the
+// field's word for never ("none").
+template <class Field>
+std::string printed(const Field& f, const FieldValue& v) {
+  if (const auto* s = std::get_if<std::string>(&v)) return *s;
+  if (const auto* n = std::get_if<long long>(&v)) return std::to_string(*n);
+  const double x = std::get<double>(v);
+  if (!std::isfinite(x)) return "-";
+  if (x < 0 && f.negative) return f.negative;
   char buf[32];
-  std::snprintf(buf, sizeof buf, fmt, v);
+  std::snprintf(buf, sizeof buf, "%.*f", f.decimals, x);
   return buf;
 }
 
+template <class Field>
+std::string rowName(const Field& f) {
+  return f.unit.empty() ? f.label : f.label + " (" + f.unit + ")";
+}
+
+// The measures as rows (physics::resultFields): scalars first, empty texts left out, then one
+// row per finger group.
 void printTable(const std::string& shape, const RankedConfiguration& rc, const physics::TrialConditions& c,
                 const physics::TrialResult& r) {
   std::printf("%s, configuration %d (rank %d, quality %.3f, %s, spread %.1f deg)\n", shape.c_str(), rc.config.id,
               rc.rank, rc.quality, rc.config.two_finger ? "two-finger" : "three-finger", rc.config.spread_rad * 180 / kPi);
-  std::printf("conditions: mu %.3g, weight %.3g, palm error spread %.3g mm / %.3g deg, seed %llu\n", c.mu, c.weight,
+  std::printf("conditions: mu %.3g, weight %.3g, palm error spread %.3g mm / %.3g deg, seed %llu\n\n", c.mu, c.weight,
               c.pos_error_mm, c.yaw_error_deg, static_cast<unsigned long long>(c.seed));
-  std::printf("\n%-34s %s\n", "outcome", physics::statusName(r.status));
-  if (!r.failure_reason.empty()) std::printf("%-34s %s\n", "failure", r.failure_reason.c_str());
-  if (!r.unstable_reason.empty()) std::printf("%-34s %s\n", "unstable", r.unstable_reason.c_str());
-  auto row = [](const char* name, const std::string& v) { std::printf("%-34s %s\n", name, v.c_str()); };
-  row("slip time (s)", r.slip_time_s < 0 ? "none" : num(r.slip_time_s, "%.3f"));
-  row("drop time (s)", r.drop_time_s < 0 ? "none" : num(r.drop_time_s, "%.3f"));
-  row("centre shift, closing-lifted (mm)", num(r.com_displacement_grasp_mm));
-  row("centre shift, lifted-end (mm)", num(r.com_displacement_transport_mm));
-  row("rotation out of plane (deg)", num(r.rotation_out_of_plane_deg));
-  row("applied palm offset (mm)", num(r.applied_palm_offset_mm));
-  row("applied yaw offset (deg)", num(r.applied_yaw_offset_deg));
-  row("simulated (s) / steps", num(r.simulated_s, "%.3f") + " / " + std::to_string(r.steps));
+  std::vector<std::string> groups;
+  std::map<std::string, std::array<std::string, 3>> finger_cells;
+  std::map<std::string, std::string> group_rows;
+  for (const auto& f : physics::resultFields()) {
+    if (f.label.empty()) continue;
+    const std::string text = printed(f, f.get(r));
+    if (f.group.empty()) {
+      if (!(f.type == FieldType::Text && text.empty())) std::printf("%-34s %s\n", rowName(f).c_str(), text.c_str());
+      continue;
+    }
+    if (!group_rows.count(f.group)) groups.push_back(f.group);
+    group_rows[f.group] = rowName(f);
+    finger_cells[f.group][static_cast<std::size_t>(f.finger)] = text;
+  }
   std::printf("\n%-34s %8s %8s %8s\n", "per finger", "F1", "F2", "F3");
-  auto fingers = [](const char* name, const std::array<double, 3>& v) {
-    std::printf("%-34s %8s %8s %8s\n", name, num(v[0]).c_str(), num(v[1]).c_str(), num(v[2]).c_str());
-  };
-  fingers("mean normal force held (N)", r.contact_force_n);
-  fingers("slide along the side (mm)", r.finger_slide_mm);
-  fingers("landed vs planned contact (mm)", r.contact_error_mm);
+  for (const auto& g : groups) {
+    const auto& v = finger_cells[g];
+    std::printf("%-34s %8s %8s %8s\n", group_rows[g].c_str(), v[0].c_str(), v[1].c_str(), v[2].c_str());
+  }
+}
+
+// NaN is not JSON: a measure that does not exist (a finger that never touched) is null.
+template <class Field>
+nlohmann::json toJsonValue(const Field& f, const FieldValue& v) {
+  switch (f.type) {
+    case FieldType::Integer: return std::get<long long>(v);
+    case FieldType::Unsigned: return static_cast<std::uint64_t>(std::get<long long>(v));
+    case FieldType::Boolean: return std::get<long long>(v) != 0;
+    case FieldType::Text: return std::get<std::string>(v);
+    case FieldType::Real: break;
+  }
+  const double x = std::get<double>(v);
+  return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json();
+}
+
+// Every field of a record as JSON members of `j`; a finger group as one array of three.
+template <class Fields, class Record>
+void addFields(nlohmann::json& j, const Fields& fields, const Record& record) {
+  for (const auto& f : fields) {
+    nlohmann::json v = toJsonValue(f, f.get(record));
+    if (f.group.empty()) j[f.name] = std::move(v);
+    else j[f.group][static_cast<std::size_t>(f.finger)] = std::move(v);
+  }
 }
 
 nlohmann::json toJson(const std::string& shape, const RankedConfiguration& rc, const physics::TrialConditions& c,
                       const physics::PhysicsSettings& p, const physics::TrialResult& r) {
-  // NaN is not JSON: a finger that never touched gets null.
-  auto arr = [](const std::array<double, 3>& v) {
-    nlohmann::json a = nlohmann::json::array();
-    for (double x : v) a.push_back(std::isfinite(x) ? nlohmann::json(x) : nlohmann::json());
-    return a;
-  };
   nlohmann::json j;
   j["shape"] = shape;
   j["config_id"] = rc.config.id;
   j["rank"] = rc.rank;
   j["quality"] = rc.quality;
-  j["status"] = physics::statusName(r.status);
-  j["success"] = r.success;
-  j["failure_reason"] = r.failure_reason;
-  j["unstable_reason"] = r.unstable_reason;
-  j["slip_time_s"] = r.slip_time_s;
-  j["drop_time_s"] = r.drop_time_s;
-  j["com_displacement_grasp_mm"] = r.com_displacement_grasp_mm;
-  j["com_displacement_transport_mm"] = r.com_displacement_transport_mm;
-  j["rotation_out_of_plane_deg"] = r.rotation_out_of_plane_deg;
-  j["finger_slide_mm"] = arr(r.finger_slide_mm);
-  j["contact_force_n"] = arr(r.contact_force_n);
-  j["contact_error_mm"] = arr(r.contact_error_mm);
-  j["applied_palm_offset_mm"] = r.applied_palm_offset_mm;
-  j["applied_yaw_offset_deg"] = r.applied_yaw_offset_deg;
-  j["steps"] = r.steps;
-  j["simulated_s"] = r.simulated_s;
-  j["conditions"] = {{"mu", c.mu},
-                     {"weight", c.weight},
-                     {"pos_error_mm", c.pos_error_mm},
-                     {"yaw_error_deg", c.yaw_error_deg},
-                     {"seed", c.seed}};
+  addFields(j, physics::resultFields(), r);
+  addFields(j["conditions"], physics::conditionFields(), c);
   j["physics"] = {{"object_height_mm", p.object_height_mm}, {"base_mass_kg", p.base_mass_kg},
                   {"time_step_s", p.time_step_s},           {"solver_iterations", p.solver_iterations},
                   {"lift_mm", p.lift_mm},                   {"hold_s", p.hold_s},

@@ -12,102 +12,181 @@
 #include "store_sqlite.hpp"
 #include "gripsim/error.hpp"
 #include "gripsim/campaign/campaign_store.hpp"
+#include "gripsim/physics/trial_fields.hpp"
 
 namespace gripsim::campaign {
 namespace {
 
-const char* statusText(const TrialRecord& r) {
-  if (!r.error.empty()) return "error";
-  switch (r.result.status) {
-    case physics::TrialStatus::Success: return "success";
-    case physics::TrialStatus::Failure: return "failure";
-    case physics::TrialStatus::Unstable: return "unstable";
-  }
-  return "failure";
+using physics::Field;
+using physics::FieldType;
+using physics::FieldValue;
+
+constexpr const char* kErrorStatus = "error";
+constexpr const char* kNotACampaignDb = "not a gripsim campaign database";
+
+// A field of a part of the record (its conditions, its result ...) as a field of the record.
+template <class Part, class Access>
+Field<TrialRecord> partField(const Field<Part>& f, Access part) {
+  Field<TrialRecord> g;
+  g.name = f.name;
+  g.unit = f.unit;
+  g.type = f.type;
+  g.label = f.label;
+  g.decimals = f.decimals;
+  g.negative = f.negative;
+  g.group = f.group;
+  g.finger = f.finger;
+  g.get = [get = f.get, part](const TrialRecord& r) { return get(part(r)); };
+  g.set = [set = f.set, part](TrialRecord& r, const FieldValue& v) { set(part(r), v); };
+  return g;
 }
 
-// One column of the trials table: its name, SQL type and how a record fills it.
+Field<TrialRecord> recordField(std::string name, FieldType type, std::function<FieldValue(const TrialRecord&)> get,
+                               std::function<void(TrialRecord&, const FieldValue&)> set) {
+  Field<TrialRecord> f;
+  f.name = std::move(name);
+  f.type = type;
+  f.get = std::move(get);
+  f.set = std::move(set);
+  return f;
+}
+
+Field<TrialRecord> integer(std::string name, int PlannedTrial::*m) {
+  return recordField(
+      std::move(name), FieldType::Integer, [m](const TrialRecord& r) { return FieldValue(static_cast<long long>(r.trial.*m)); },
+      [m](TrialRecord& r, const FieldValue& v) { r.trial.*m = static_cast<int>(std::get<long long>(v)); });
+}
+Field<TrialRecord> keyInteger(std::string name, int TrialKey::*m) {
+  return recordField(
+      std::move(name), FieldType::Integer, [m](const TrialRecord& r) { return FieldValue(static_cast<long long>(r.trial.key.*m)); },
+      [m](TrialRecord& r, const FieldValue& v) { r.trial.key.*m = static_cast<int>(std::get<long long>(v)); });
+}
+Field<TrialRecord> real(std::string name, double PlannedTrial::*m) {
+  return recordField(
+      std::move(name), FieldType::Real, [m](const TrialRecord& r) { return FieldValue(r.trial.*m); },
+      [m](TrialRecord& r, const FieldValue& v) { r.trial.*m = std::get<double>(v); });
+}
+
+// One column of the trials table: a field of the record, and whether the export shows it.
 struct Column {
-  std::string name;
-  const char* type;
-  std::function<void(sqlite3_stmt*, int, const TrialRecord&)> bind;
+  Field<TrialRecord> field;
   bool exported = true;
 };
 
-void bindReal(sqlite3_stmt* s, int i, double x) {
-  if (std::isfinite(x)) sqlite3_bind_double(s, i, x);
-  else sqlite3_bind_null(s, i);
-}
-void bindText(sqlite3_stmt* s, int i, const std::string& t) {
-  sqlite3_bind_text(s, i, t.c_str(), static_cast<int>(t.size()), SQLITE_TRANSIENT);
+// The planned trial's columns: the key, then the configuration and its criteria.
+void addPlannedTrialColumns(std::vector<Column>& c) {
+  c.push_back({recordField(
+      "shape", FieldType::Text, [](const TrialRecord& r) { return FieldValue(r.trial.key.shape); },
+      [](TrialRecord& r, const FieldValue& v) { r.trial.key.shape = std::get<std::string>(v); })});
+  c.push_back({keyInteger("config_id", &TrialKey::config_id)});
+  c.push_back({keyInteger("condition_index", &TrialKey::condition)});
+  c.push_back({keyInteger("repeat_index", &TrialKey::repeat)});
+  c.push_back({integer("rank", &PlannedTrial::rank)});
+  c.push_back({integer("grasp_id", &PlannedTrial::grasp_id)});
+  c.push_back({recordField(
+      "two_finger", FieldType::Boolean, [](const TrialRecord& r) { return FieldValue(r.trial.two_finger ? 1LL : 0LL); },
+      [](TrialRecord& r, const FieldValue& v) { r.trial.two_finger = std::get<long long>(v) != 0; })});
+  c.push_back({real("quality", &PlannedTrial::quality)});
+  c.push_back({real("grasp_quality", &PlannedTrial::grasp_quality)});
+  for (int k = 0; k < kNumCriteria; ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    c.push_back({recordField(
+        criterionName(k), FieldType::Real, [i](const TrialRecord& r) { return FieldValue(r.trial.criteria[i]); },
+        [i](TrialRecord& r, const FieldValue& v) { r.trial.criteria[i] = std::get<double>(v); })});
+  }
+  c.push_back({recordField(
+      "epsilon", FieldType::Real, [](const TrialRecord& r) { return FieldValue(r.trial.epsilon.value_or(NAN)); },
+      [](TrialRecord& r, const FieldValue& v) {
+        const double e = std::get<double>(v);
+        r.trial.epsilon = std::isnan(e) ? std::nullopt : std::optional<double>(e);
+      })});
 }
 
+// The outcome and measures. A trial that threw has none: it is stored with status "error",
+// success 0 and its message as the failure reason, and read back the same way (status is
+// read before failure_reason).
+void addResultColumns(std::vector<Column>& c) {
+  for (const auto& f : physics::resultFields()) {
+    Field<TrialRecord> g = partField(f, [](auto& r) -> auto& { return r.result; });
+    if (f.name == "status") {
+      g.get = [get = g.get](const TrialRecord& r) { return r.error.empty() ? get(r) : FieldValue(std::string(kErrorStatus)); };
+      g.set = [set = g.set](TrialRecord& r, const FieldValue& v) {
+        if (std::get<std::string>(v) == kErrorStatus) r.error = kErrorStatus;
+        else set(r, v);
+      };
+    } else if (f.name == "success") {
+      g.get = [get = g.get](const TrialRecord& r) { return r.error.empty() ? get(r) : FieldValue(0LL); };
+    } else if (f.name == "failure_reason") {
+      g.get = [get = g.get](const TrialRecord& r) { return r.error.empty() ? get(r) : FieldValue(r.error); };
+      g.set = [set = g.set](TrialRecord& r, const FieldValue& v) {
+        if (r.error.empty()) set(r, v);
+        else r.error = std::get<std::string>(v);
+      };
+    }
+    c.push_back({std::move(g)});
+  }
+}
+
+// Every column of the trials table, in table order.
 const std::vector<Column>& columns() {
   static const std::vector<Column> cols = [] {
     std::vector<Column> c;
-    auto integer = [&c](std::string n, std::function<long long(const TrialRecord&)> f) {
-      c.push_back({std::move(n), "INTEGER NOT NULL",
-                   [f](sqlite3_stmt* s, int i, const TrialRecord& r) { sqlite3_bind_int64(s, i, f(r)); }});
-    };
-    auto real = [&c](std::string n, std::function<double(const TrialRecord&)> f) {
-      c.push_back({std::move(n), "REAL", [f](sqlite3_stmt* s, int i, const TrialRecord& r) { bindReal(s, i, f(r)); }});
-    };
-    auto text = [&c](std::string n, std::function<std::string(const TrialRecord&)> f) {
-      c.push_back({std::move(n), "TEXT NOT NULL",
-                   [f](sqlite3_stmt* s, int i, const TrialRecord& r) { bindText(s, i, f(r)); }});
-    };
-    // The trial key.
-    text("shape", [](const TrialRecord& r) { return r.trial.key.shape; });
-    integer("config_id", [](const TrialRecord& r) { return r.trial.key.config_id; });
-    integer("condition_index", [](const TrialRecord& r) { return r.trial.key.condition; });
-    integer("repeat_index", [](const TrialRecord& r) { return r.trial.key.repeat; });
-    // Inputs: the configuration and its criteria.
-    integer("rank", [](const TrialRecord& r) { return r.trial.rank; });
-    integer("grasp_id", [](const TrialRecord& r) { return r.trial.grasp_id; });
-    integer("two_finger", [](const TrialRecord& r) { return r.trial.two_finger ? 1 : 0; });
-    real("quality", [](const TrialRecord& r) { return r.trial.quality; });
-    real("grasp_quality", [](const TrialRecord& r) { return r.trial.grasp_quality; });
-    for (int k = 0; k < kNumCriteria; ++k)
-      real(criterionName(k), [k](const TrialRecord& r) { return r.trial.criteria[static_cast<std::size_t>(k)]; });
-    real("epsilon", [](const TrialRecord& r) { return r.trial.epsilon ? *r.trial.epsilon : NAN; });
-    // Inputs: the conditions.
-    real("mu", [](const TrialRecord& r) { return r.trial.conditions.mu; });
-    real("weight", [](const TrialRecord& r) { return r.trial.conditions.weight; });
-    real("pos_error_mm", [](const TrialRecord& r) { return r.trial.conditions.pos_error_mm; });
-    real("yaw_error_deg", [](const TrialRecord& r) { return r.trial.conditions.yaw_error_deg; });
-    integer("seed", [](const TrialRecord& r) { return static_cast<long long>(r.trial.conditions.seed); });
-    // Outcome and measures (thesis 7.3.1).
-    text("status", [](const TrialRecord& r) { return std::string(statusText(r)); });
-    integer("success", [](const TrialRecord& r) { return r.error.empty() && r.result.success ? 1 : 0; });
-    text("failure_reason", [](const TrialRecord& r) { return r.error.empty() ? r.result.failure_reason : r.error; });
-    real("slip_time_s", [](const TrialRecord& r) { return r.result.slip_time_s; });
-    real("drop_time_s", [](const TrialRecord& r) { return r.result.drop_time_s; });
-    real("com_displacement_grasp_mm", [](const TrialRecord& r) { return r.result.com_displacement_grasp_mm; });
-    real("com_displacement_transport_mm", [](const TrialRecord& r) { return r.result.com_displacement_transport_mm; });
-    real("rotation_out_of_plane_deg", [](const TrialRecord& r) { return r.result.rotation_out_of_plane_deg; });
-    for (std::size_t f = 0; f < 3; ++f) {
-      const std::string fn = "f" + std::to_string(f + 1);
-      real("finger_slide_" + fn + "_mm", [f](const TrialRecord& r) { return r.result.finger_slide_mm[f]; });
-      real("contact_force_" + fn + "_n", [f](const TrialRecord& r) { return r.result.contact_force_n[f]; });
-      real("contact_error_" + fn + "_mm", [f](const TrialRecord& r) { return r.result.contact_error_mm[f]; });
-    }
-    real("applied_palm_offset_mm", [](const TrialRecord& r) { return r.result.applied_palm_offset_mm; });
-    real("applied_yaw_offset_deg", [](const TrialRecord& r) { return r.result.applied_yaw_offset_deg; });
-    integer("steps", [](const TrialRecord& r) { return r.result.steps; });
-    real("simulated_s", [](const TrialRecord& r) { return r.result.simulated_s; });
-    text("unstable_reason", [](const TrialRecord& r) { return r.result.unstable_reason; });
+    addPlannedTrialColumns(c);
+    for (const auto& f : physics::conditionFields())
+      c.push_back({partField(f, [](auto& r) -> auto& { return r.trial.conditions; })});
+    addResultColumns(c);
     // Wall-clock time: for benchmarks only, never exported (exports must be reproducible).
-    real("wall_s", [](const TrialRecord& r) { return r.wall_s; });
-    c.back().exported = false;
+    c.push_back({recordField(
+                     "wall_s", FieldType::Real, [](const TrialRecord& r) { return FieldValue(r.wall_s); },
+                     [](TrialRecord& r, const FieldValue& v) { r.wall_s = std::get<double>(v); }),
+                 false});
     return c;
   }();
   return cols;
 }
 
+const char* sqlType(FieldType t) {
+  switch (t) {
+    case FieldType::Real: return "REAL";
+    case FieldType::Text: return "TEXT NOT NULL";
+    case FieldType::Integer:
+    case FieldType::Unsigned:
+    case FieldType::Boolean: return "INTEGER NOT NULL";
+  }
+  return "REAL";
+}
+
+void bindValue(sqlite3_stmt* s, int i, const FieldValue& v) {
+  if (const auto* n = std::get_if<long long>(&v)) {
+    sqlite3_bind_int64(s, i, *n);
+  } else if (const auto* x = std::get_if<double>(&v)) {
+    if (std::isfinite(*x)) sqlite3_bind_double(s, i, *x);
+    else sqlite3_bind_null(s, i);
+  } else {
+    const auto& t = std::get<std::string>(v);
+    sqlite3_bind_text(s, i, t.c_str(), static_cast<int>(t.size()), SQLITE_TRANSIENT);
+  }
+}
+
+// Column i of the current row as the field's value (NULL reals read as NaN).
+FieldValue columnValue(sqlite3_stmt* s, int i, FieldType type) {
+  switch (type) {
+    case FieldType::Real:
+      return sqlite3_column_type(s, i) == SQLITE_NULL ? FieldValue(NAN) : FieldValue(sqlite3_column_double(s, i));
+    case FieldType::Text: return columnText(s, i);
+    case FieldType::Integer:
+    case FieldType::Unsigned:
+    case FieldType::Boolean: return static_cast<long long>(sqlite3_column_int64(s, i));
+  }
+  return NAN;
+}
+
+void bindText(sqlite3_stmt* s, int i, const std::string& t) { bindValue(s, i, t); }
+
 std::string columnList(bool exported_only) {
   std::string s;
   for (const auto& c : columns())
-    if (c.exported || !exported_only) s += (s.empty() ? "" : ", ") + c.name;
+    if (c.exported || !exported_only) s += (s.empty() ? "" : ", ") + c.field.name;
   return s;
 }
 
@@ -132,6 +211,11 @@ StoreMeta readMeta(sqlite3* db, const std::string& path) {
   StoreMeta m;
   std::string format;
   {
+    // Not SQLite, or SQLite without a meta table: one message for every foreign file.
+    sqlite3_stmt* probe = nullptr;
+    const int prc = sqlite3_prepare_v2(db, "SELECT key, value FROM meta", -1, &probe, nullptr);
+    sqlite3_finalize(probe);
+    if (prc == SQLITE_NOTADB || prc == SQLITE_ERROR) throw InputError(path, kNotACampaignDb);
     Stmt st(db, path, "SELECT key, value FROM meta");
     int rc;
     while ((rc = sqlite3_step(st.s)) == SQLITE_ROW) {
@@ -147,14 +231,14 @@ StoreMeta readMeta(sqlite3* db, const std::string& path) {
     if (rc != SQLITE_DONE) throw InputError(path, errorText(db));
   }
   if (format != kStoreFormat)
-    throw InputError(path, "not a gripsim campaign database (no '" + std::string(kStoreFormat) + "' meta)");
+    throw InputError(path, kNotACampaignDb);
   return m;
 }
 
 // The tables and the meta rows; the caller holds the write transaction.
 void createSchema(sqlite3* db, const std::string& path, const StoreMeta& m) {
   std::string sql = "CREATE TABLE meta(key TEXT PRIMARY KEY, value TEXT NOT NULL);\nCREATE TABLE trials(";
-  for (const auto& c : columns()) sql += c.name + " " + c.type + ", ";
+  for (const auto& c : columns()) sql += c.field.name + " " + sqlType(c.field.type) + ", ";
   sql += "UNIQUE(shape, config_id, condition_index, repeat_index));";
   Db::execOn(db, path, sql);
   Stmt st(db, path, "INSERT INTO meta(key, value) VALUES(?, ?)");
@@ -251,7 +335,7 @@ void CampaignStore::insert(const std::vector<TrialRecord>& records) {
   for (const auto& r : records) {
     sqlite3_reset(insert_);
     sqlite3_clear_bindings(insert_);
-    for (std::size_t i = 0; i < cols.size(); ++i) cols[i].bind(insert_, static_cast<int>(i + 1), r);
+    for (std::size_t i = 0; i < cols.size(); ++i) bindValue(insert_, static_cast<int>(i + 1), cols[i].field.get(r));
     if (sqlite3_step(insert_) != SQLITE_DONE) {
       const std::string msg = errorText(db_);
       sqlite3_reset(insert_);
@@ -358,6 +442,29 @@ long mergeStores(const std::string& out_path, const std::vector<std::string>& sh
     throw;
   }
   return total;
+}
+
+StoredTrials readTrials(const std::string& db_path) {
+  if (!fileExists(db_path)) throw InputError(db_path, "no such database");
+  Db db(db_path, Db::Mode::Read);
+  StoredTrials out;
+  out.meta = readMeta(db.get(), db_path);
+  Stmt st(db.get(), db_path,
+          "SELECT " + columnList(false) + " FROM trials ORDER BY shape, config_id, condition_index, repeat_index");
+  const auto& cols = columns();
+  int rc;
+  while ((rc = sqlite3_step(st.s)) == SQLITE_ROW) {
+    TrialRecord r;
+    for (std::size_t i = 0; i < cols.size(); ++i)
+      cols[i].field.set(r, columnValue(st.s, static_cast<int>(i), cols[i].field.type));
+    out.trials.push_back(std::move(r));
+  }
+  if (rc != SQLITE_DONE) throw InputError(db_path, errorText(db.get()));
+  return out;
+}
+
+std::string storedStatus(const TrialRecord& r) {
+  return r.error.empty() ? physics::statusName(r.result.status) : kErrorStatus;
 }
 
 std::string integrityCheck(const std::string& db_path) {

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
 #include <functional>
 #include <map>
 #include <numeric>
@@ -13,37 +12,13 @@
 #include "gripsim/analysis.hpp"
 #include "gripsim/error.hpp"
 #include "gripsim/report/report_stats.hpp"
-#include "store_sqlite.hpp"
 
 namespace gripsim::report {
 namespace {
 
-using campaign::columnText;  // the store's SQLite helpers, until the report reads through its reader
-using campaign::Db;
-using campaign::errorText;
-using campaign::kStoreFormat;
-
-namespace fs = std::filesystem;
+using campaign::TrialRecord;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr int kNumQualityCriteria = 10;  // c1..c6, s1..s4: the terms of the overall quality
-
-// ---- Reading the store ----
-
-struct Statement {
-  sqlite3_stmt* s = nullptr;
-  ~Statement() { sqlite3_finalize(s); }
-};
-
-double columnReal(sqlite3_stmt* s, int i) {
-  return sqlite3_column_type(s, i) == SQLITE_NULL ? kNaN : sqlite3_column_double(s, i);
-}
-
-std::string storeFormat(sqlite3* db) {
-  Statement st;
-  if (sqlite3_prepare_v2(db, "SELECT value FROM meta WHERE key = 'format'", -1, &st.s, nullptr) != SQLITE_OK)
-    return "";
-  return sqlite3_step(st.s) == SQLITE_ROW ? columnText(st.s, 0) : "";
-}
 
 // ---- Small helpers ----
 
@@ -71,11 +46,11 @@ struct Grouping {
   std::vector<double> config_rate;
 };
 
-Grouping groupTrials(const std::vector<const ReportTrial*>& used) {
+Grouping groupTrials(const std::vector<const TrialRecord*>& used) {
   Grouping g;
   std::map<std::string, int> shape_index;
   std::map<std::pair<int, int>, int> config_index;
-  for (const auto* t : used) shape_index.emplace(t->shape, 0);
+  for (const auto* t : used) shape_index.emplace(t->trial.key.shape, 0);
   for (auto& [name, idx] : shape_index) {
     idx = static_cast<int>(g.shape_names.size());
     g.shape_names.push_back(name);
@@ -83,12 +58,12 @@ Grouping groupTrials(const std::vector<const ReportTrial*>& used) {
   g.shape_trials.resize(g.shape_names.size());
   g.shape_configs.resize(g.shape_names.size());
   for (std::size_t i = 0; i < used.size(); ++i) {
-    const int s = shape_index.at(used[i]->shape);
-    auto [it, added] = config_index.emplace(std::make_pair(s, used[i]->config_id), static_cast<int>(g.config_id.size()));
+    const int s = shape_index.at(used[i]->trial.key.shape);
+    auto [it, added] = config_index.emplace(std::make_pair(s, used[i]->trial.key.config_id), static_cast<int>(g.config_id.size()));
     if (added) {
       g.config_shape.push_back(s);
-      g.config_id.push_back(used[i]->config_id);
-      g.config_rank.push_back(used[i]->rank);
+      g.config_id.push_back(used[i]->trial.key.config_id);
+      g.config_rank.push_back(used[i]->trial.rank);
       g.config_trials.emplace_back();
       g.shape_configs[static_cast<std::size_t>(s)].push_back(it->second);
     }
@@ -99,7 +74,7 @@ Grouping groupTrials(const std::vector<const ReportTrial*>& used) {
   }
   for (const auto& trials : g.config_trials) {
     double s = 0;
-    for (int i : trials) s += used[static_cast<std::size_t>(i)]->success ? 1 : 0;
+    for (int i : trials) s += used[static_cast<std::size_t>(i)]->result.success ? 1 : 0;
     g.config_rate.push_back(s / static_cast<double>(trials.size()));
   }
   return g;
@@ -183,58 +158,9 @@ std::vector<std::pair<double, double>> conditionBins(std::vector<double> v) {
 // ---------------------------------------------------------------------------------------
 
 ReportData loadReportData(const std::string& db_path) {
-  std::error_code ec;
-  if (!fs::is_regular_file(db_path, ec)) throw InputError(db_path, "no such database");
-  const Db db(db_path, Db::Mode::Read);
-  if (storeFormat(db.get()) != kStoreFormat) throw InputError(db_path, "not a gripsim campaign database");
-
-  ReportData data;
-  data.db_path = db_path;
-  {
-    Statement st;
-    if (sqlite3_prepare_v2(db.get(), "SELECT value FROM meta WHERE key = 'campaign'", -1, &st.s, nullptr) == SQLITE_OK &&
-        sqlite3_step(st.s) == SQLITE_ROW)
-      data.campaign = columnText(st.s, 0);
-  }
-  std::string sql = "SELECT shape, config_id, condition_index, repeat_index, rank, two_finger, quality, grasp_quality";
-  for (int k = 0; k < kNumCriteria; ++k) sql += std::string(", ") + criterionName(k);
-  sql += ", epsilon, mu, weight, pos_error_mm, status, success, com_displacement_grasp_mm, "
-         "com_displacement_transport_mm, rotation_out_of_plane_deg, finger_slide_f1_mm, finger_slide_f2_mm, "
-         "finger_slide_f3_mm, contact_force_f1_n, contact_force_f2_n, contact_force_f3_n FROM trials "
-         "ORDER BY shape, config_id, condition_index, repeat_index";
-  Statement st;
-  if (sqlite3_prepare_v2(db.get(), sql.c_str(), -1, &st.s, nullptr) != SQLITE_OK)
-    throw InputError(db_path, "not a gripsim campaign database (" + errorText(db.get()) + ")");
-  int rc;
-  while ((rc = sqlite3_step(st.s)) == SQLITE_ROW) {
-    ReportTrial t;
-    int c = 0;
-    t.shape = columnText(st.s, c++);
-    t.config_id = sqlite3_column_int(st.s, c++);
-    t.condition_index = sqlite3_column_int(st.s, c++);
-    t.repeat_index = sqlite3_column_int(st.s, c++);
-    t.rank = sqlite3_column_int(st.s, c++);
-    t.two_finger = sqlite3_column_int(st.s, c++) != 0;
-    t.quality = columnReal(st.s, c++);
-    t.grasp_quality = columnReal(st.s, c++);
-    for (int k = 0; k < kNumCriteria; ++k) t.criteria[static_cast<std::size_t>(k)] = columnReal(st.s, c++);
-    t.epsilon = columnReal(st.s, c++);
-    t.mu = columnReal(st.s, c++);
-    t.weight = columnReal(st.s, c++);
-    t.pos_error_mm = columnReal(st.s, c++);
-    t.status = columnText(st.s, c++);
-    t.success = sqlite3_column_int(st.s, c++) != 0;
-    t.com_displacement_grasp_mm = columnReal(st.s, c++);
-    t.com_displacement_transport_mm = columnReal(st.s, c++);
-    t.rotation_out_of_plane_deg = columnReal(st.s, c++);
-    for (auto& x : t.finger_slide_mm) x = columnReal(st.s, c++);
-    for (auto& x : t.contact_force_n) x = columnReal(st.s, c++);
-    data.trials.push_back(std::move(t));
-  }
-  if (rc != SQLITE_DONE)
-    throw InputError(db_path, "not a gripsim campaign database (" + errorText(db.get()) + ")");
-  if (data.trials.empty()) throw InputError(db_path, "the campaign database holds no trials");
-  return data;
+  campaign::StoredTrials stored = campaign::readTrials(db_path);
+  if (stored.trials.empty()) throw InputError(db_path, "the campaign database holds no trials");
+  return {db_path, stored.meta.campaign, std::move(stored.trials)};
 }
 
 const PredictorStats* Report::predictor(const std::string& name) const {
@@ -255,12 +181,13 @@ Report computeReport(const ReportData& data, const ReportOptions& opt) {
   rep.trials = static_cast<long>(data.trials.size());
 
   // Unstable trials (and trials that threw) are neither successes nor failures: left out.
-  std::vector<const ReportTrial*> used;
+  std::vector<const TrialRecord*> used;
   std::map<std::string, long> by_status;
   for (const auto& t : data.trials) {
-    by_status[t.status] += 1;
-    if (t.status == "success" || t.status == "failure") used.push_back(&t);
-    else if (t.status == "unstable") ++rep.unstable;
+    const std::string status = campaign::storedStatus(t);
+    by_status[status] += 1;
+    if (status == "success" || status == "failure") used.push_back(&t);
+    else if (status == "unstable") ++rep.unstable;
     else ++rep.errors;
   }
   rep.used = static_cast<long>(used.size());
@@ -272,7 +199,7 @@ Report computeReport(const ReportData& data, const ReportOptions& opt) {
   rep.configs = static_cast<int>(g.config_id.size());
   const std::size_t n = used.size();
   std::vector<int> y(n);
-  for (std::size_t i = 0; i < n; ++i) y[i] = used[i]->success ? 1 : 0;
+  for (std::size_t i = 0; i < n; ++i) y[i] = used[i]->result.success ? 1 : 0;
   rep.successes = std::accumulate(y.begin(), y.end(), 0L);
 
   // ---- The learned weights (thesis 7.3.1): logistic regression on c1..c6, s1..s4 ----
@@ -280,8 +207,8 @@ Report computeReport(const ReportData& data, const ReportOptions& opt) {
   Eigen::MatrixXd quality_only(static_cast<Eigen::Index>(n), 1);
   for (std::size_t i = 0; i < n; ++i) {
     for (int k = 0; k < kNumQualityCriteria; ++k)
-      features(static_cast<Eigen::Index>(i), k) = used[i]->criteria[static_cast<std::size_t>(k)];
-    quality_only(static_cast<Eigen::Index>(i), 0) = used[i]->quality;
+      features(static_cast<Eigen::Index>(i), k) = used[i]->trial.criteria[static_cast<std::size_t>(k)];
+    quality_only(static_cast<Eigen::Index>(i), 0) = used[i]->trial.quality;
   }
   auto rowsOf = [](const Eigen::MatrixXd& m, const std::vector<int>& idx) {
     Eigen::MatrixXd out(static_cast<Eigen::Index>(idx.size()), m.cols());
@@ -323,13 +250,13 @@ Report computeReport(const ReportData& data, const ReportOptions& opt) {
     preds.push_back(std::move(p));
   };
   for (int k = 0; k < kNumCriteria; ++k)
-    add(criterionName(k), false, [&, k](std::size_t i) { return used[i]->criteria[static_cast<std::size_t>(k)]; });
-  add("quality", false, [&](std::size_t i) { return used[i]->quality; });
-  add("grasp_quality", false, [&](std::size_t i) { return used[i]->grasp_quality; });
-  add("epsilon", true, [&](std::size_t i) { return used[i]->epsilon; });
+    add(criterionName(k), false, [&, k](std::size_t i) { return used[i]->trial.criteria[static_cast<std::size_t>(k)]; });
+  add("quality", false, [&](std::size_t i) { return used[i]->trial.quality; });
+  add("grasp_quality", false, [&](std::size_t i) { return used[i]->trial.grasp_quality; });
+  add("epsilon", true, [&](std::size_t i) { return used[i]->trial.epsilon.value_or(kNaN); });
   add("learned", true, [&](std::size_t i) { return learned_cv[i]; });
   // The system before the thesis ranked by C1 and C3 only.
-  add("c1_c3", false, [&](std::size_t i) { return used[i]->criteria[C1] + used[i]->criteria[C3]; });
+  add("c1_c3", false, [&](std::size_t i) { return used[i]->trial.criteria[C1] + used[i]->trial.criteria[C3]; });
   const std::size_t n_criteria_rows = preds.size() - 1;  // criteria.csv stops before c1_c3
 
   std::vector<int> all_shapes(static_cast<std::size_t>(rep.shapes));
@@ -535,7 +462,7 @@ Report computeReport(const ReportData& data, const ReportOptions& opt) {
   // ---- Conditions: success rate against friction, weight and positioning error, per quality quartile ----
   {
     std::vector<double> qs;
-    for (const auto* t : used) qs.push_back(t->quality);
+    for (const auto* t : used) qs.push_back(t->trial.quality);
     std::vector<double> sorted = qs;
     std::sort(sorted.begin(), sorted.end());
     std::vector<double> cuts;
@@ -558,17 +485,18 @@ Report computeReport(const ReportData& data, const ReportOptions& opt) {
                   {"condition", "value_lo", "value_hi", "quality_quartile", "quality_lo", "quality_hi", "n_trials",
                    "n_success", "success_rate"},
                   {}};
-    const std::pair<const char*, double ReportTrial::*> conds[] = {
-        {"mu", &ReportTrial::mu}, {"weight", &ReportTrial::weight}, {"pos_error_mm", &ReportTrial::pos_error_mm}};
+    using Conditions = physics::TrialConditions;
+    const std::pair<const char*, double Conditions::*> conds[] = {
+        {"mu", &Conditions::mu}, {"weight", &Conditions::weight}, {"pos_error_mm", &Conditions::pos_error_mm}};
     for (const auto& [cname, member] : conds) {
       std::vector<double> vals;
-      for (const auto* tr : used) vals.push_back(tr->*member);
+      for (const auto* tr : used) vals.push_back(tr->trial.conditions.*member);
       const auto bins = conditionBins(vals);
       for (std::size_t b = 0; b < bins.size(); ++b)
         for (int q = 0; q < 4; ++q) {
           long cnt = 0, ok = 0;
           for (std::size_t i = 0; i < n; ++i) {
-            const double v = used[i]->*member;
+            const double v = used[i]->trial.conditions.*member;
             const bool in = v >= bins[b].first && (v <= bins[b].second) &&
                             (b == 0 || v > bins[b - 1].second);
             if (in && quartile[i] == q) {
@@ -595,12 +523,12 @@ Report computeReport(const ReportData& data, const ReportOptions& opt) {
                   {}};
     t.page_rows = 0;
     auto mean3 = [](const std::array<double, 3>& a) { return (a[0] + a[1] + a[2]) / 3.0; };
-    const std::vector<std::pair<std::string, std::function<double(const ReportTrial&)>>> measures{
-        {"com_displacement_grasp_mm", [](const ReportTrial& t) { return t.com_displacement_grasp_mm; }},
-        {"com_displacement_transport_mm", [](const ReportTrial& t) { return t.com_displacement_transport_mm; }},
-        {"rotation_out_of_plane_deg", [](const ReportTrial& t) { return t.rotation_out_of_plane_deg; }},
-        {"finger_slide_mean_mm", [&](const ReportTrial& t) { return mean3(t.finger_slide_mm); }},
-        {"contact_force_mean_n", [&](const ReportTrial& t) { return mean3(t.contact_force_n); }}};
+    const std::vector<std::pair<std::string, std::function<double(const TrialRecord&)>>> measures{
+        {"com_displacement_grasp_mm", [](const TrialRecord& t) { return t.result.com_displacement_grasp_mm; }},
+        {"com_displacement_transport_mm", [](const TrialRecord& t) { return t.result.com_displacement_transport_mm; }},
+        {"rotation_out_of_plane_deg", [](const TrialRecord& t) { return t.result.rotation_out_of_plane_deg; }},
+        {"finger_slide_mean_mm", [&](const TrialRecord& t) { return mean3(t.result.finger_slide_mm); }},
+        {"contact_force_mean_n", [&](const TrialRecord& t) { return mean3(t.result.contact_force_n); }}};
     for (std::size_t k = 0; k + 1 < n_criteria_rows; ++k) {  // every criterion row but "learned"
       const Predictor& p = preds[k];
       for (const auto& [mname, measure] : measures)
@@ -654,7 +582,7 @@ Report computeReport(const ReportData& data, const ReportOptions& opt) {
       long ok = 0;
       for (int i : trials) ok += y[static_cast<std::size_t>(i)];
       t.rows.push_back({g.shape_names[static_cast<std::size_t>(g.config_shape[c])], g.config_id[c], g.config_rank[c],
-                        used[static_cast<std::size_t>(trials[0])]->two_finger ? 1 : 0,
+                        used[static_cast<std::size_t>(trials[0])]->trial.two_finger ? 1 : 0,
                         static_cast<long>(trials.size()), ok, g.config_rate[c], cq[c], cg[c], ce[c], cl[c]});
     }
     rep.tables.push_back(std::move(t));
@@ -664,9 +592,11 @@ Report computeReport(const ReportData& data, const ReportOptions& opt) {
                   {"shape", "n_configs", "n_trials", "n_success", "success_rate", "n_unstable", "n_error"},
                   {}};
     std::map<std::string, std::pair<long, long>> left_out;
-    for (const auto& tr : data.trials)
-      if (tr.status == "unstable") left_out[tr.shape].first += 1;
-      else if (tr.status != "success" && tr.status != "failure") left_out[tr.shape].second += 1;
+    for (const auto& tr : data.trials) {
+      const std::string status = campaign::storedStatus(tr);
+      if (status == "unstable") left_out[tr.trial.key.shape].first += 1;
+      else if (status != "success" && status != "failure") left_out[tr.trial.key.shape].second += 1;
+    }
     for (int s = 0; s < rep.shapes; ++s) {
       long ok = 0;
       for (int i : g.shape_trials[static_cast<std::size_t>(s)]) ok += y[static_cast<std::size_t>(i)];

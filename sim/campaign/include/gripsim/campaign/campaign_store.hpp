@@ -73,6 +73,19 @@ void exportCsv(const std::string& db_path, std::ostream& out);
 long mergeStores(const std::string& out_path, const std::vector<std::string>& shard_paths,
                  bool overwrite = false);
 
+// Every trial of a campaign database in trial-key order, read back through the columns it
+// was written with (PlannedTrial::shape_index is not stored and reads as 0). Throws
+// InputError(db_path, ...) for a missing file or one that is not a gripsim campaign database.
+struct StoredTrials {
+  StoreMeta meta;
+  std::vector<TrialRecord> trials;
+};
+StoredTrials readTrials(const std::string& db_path);
+
+// The status a record is stored with: "success", "failure", "unstable", or "error" when the
+// trial threw.
+std::string storedStatus(const TrialRecord& r);
+
 // "ok", or the first problem PRAGMA integrity_check reports.
 std::string integrityCheck(const std::string& db_path);
 

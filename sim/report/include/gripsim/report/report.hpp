@@ -10,31 +10,14 @@
 #include <string>
 #include <vector>
 
+#include "gripsim/campaign/campaign_store.hpp"
 #include "gripsim/criteria.hpp"
 
 namespace gripsim::report {
 
-// One trial row of the campaign store, the columns the report uses.
-struct ReportTrial {
-  std::string shape;
-  int config_id = 0, condition_index = 0, repeat_index = 0;
-  int rank = 0;                   // configuration rank, 1 = best
-  bool two_finger = false;
-  double quality = 0;             // sum of the ten configuration criteria (lower better)
-  double grasp_quality = 0;       // sum of the six grasp criteria (lower better)
-  CriteriaValues criteria{};      // c1 ... g2, normalised (lower better)
-  double epsilon = std::numeric_limits<double>::quiet_NaN();  // Ferrari-Canny (higher better); NaN if absent
-  double mu = 0, weight = 0, pos_error_mm = 0;
-  std::string status;             // "success", "failure", "unstable", "error"
-  bool success = false;
-  // Thesis 7.3.1 measures; NaN when the store has none.
-  double com_displacement_grasp_mm = 0, com_displacement_transport_mm = 0, rotation_out_of_plane_deg = 0;
-  std::array<double, 3> finger_slide_mm{}, contact_force_n{};
-};
-
 struct ReportData {
   std::string db_path, campaign;
-  std::vector<ReportTrial> trials;  // every stored trial, in trial-key order
+  std::vector<campaign::TrialRecord> trials;  // every stored trial, in trial-key order
 };
 
 // Reads the trials of a gripsim campaign database. Throws InputError(db_path, ...) for a

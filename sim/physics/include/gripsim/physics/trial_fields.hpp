@@ -1,0 +1,52 @@
+// A trial's conditions and measures, each described once (issue 12): its name (unit in the
+// name), unit, type, the printed table's label, and how to read and write it. The campaign
+// store's columns, the export, `simulate --json`, simulate's printed table and the store's
+// reader are all generated from these tables: a new measure is added here and nowhere else.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "gripsim/physics/trial.hpp"
+
+namespace gripsim::physics {
+
+enum class FieldType {
+  Integer,   // stored as SQLite INTEGER
+  Unsigned,  // a 64-bit unsigned number (a seed), stored as INTEGER with the same bits
+  Boolean,   // INTEGER 0/1; true/false in JSON
+  Real,      // REAL; NaN and infinities are stored as NULL, null in JSON
+  Text,      // TEXT
+};
+// A field's value: Integer, Unsigned (its bits) and Boolean as long long, Real as double.
+using FieldValue = std::variant<long long, double, std::string>;
+
+// One field of a record type (TrialConditions, TrialResult, or a campaign's records).
+template <class Record>
+struct Field {
+  std::string name;          // store column and JSON key, unit last: "finger_slide_f1_mm"
+  std::string unit;          // "mm", "s", "N", ""; the printed table's "(unit)"
+  FieldType type = FieldType::Real;
+  std::function<FieldValue(const Record&)> get;
+  std::function<void(Record&, const FieldValue&)> set;
+  std::string label;         // printed table row ("" not printed), without the unit
+  int decimals = 2;          // printed table digits after the point
+  const char* negative = nullptr;  // printed instead of a negative value ("none": never happened)
+  // Per-finger fields (F1, F2, F3) share a group: one JSON array and one printed row.
+  std::string group;         // "finger_slide_mm", "" for a scalar
+  int finger = -1;           // 0, 1, 2 in a group
+};
+
+// mu, weight, pos_error_mm, yaw_error_deg, seed.
+const std::vector<Field<TrialConditions>>& conditionFields();
+// Every measure of TrialResult, in the store's column order: status, success, failure_reason,
+// slip_time_s ... unstable_reason. Wall times per phase are not measures and not listed.
+const std::vector<Field<TrialResult>>& resultFields();
+
+// TrialStatus from statusName's text; false for any other text.
+bool parseStatus(const std::string& text, TrialStatus* status);
+
+}  // namespace gripsim::physics

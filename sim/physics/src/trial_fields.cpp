@@ -1,0 +1,127 @@
+// The field tables of a trial's conditions and measures (trial_fields.hpp).
+#include "gripsim/physics/trial_fields.hpp"
+
+#include <array>
+
+namespace gripsim::physics {
+namespace {
+
+template <class R>
+Field<R> real(std::string name, std::string unit, double R::*m, std::string label = "", int decimals = 2) {
+  Field<R> f;
+  f.name = std::move(name);
+  f.unit = std::move(unit);
+  f.type = FieldType::Real;
+  f.get = [m](const R& r) { return FieldValue(r.*m); };
+  f.set = [m](R& r, const FieldValue& v) { r.*m = std::get<double>(v); };
+  f.label = std::move(label);
+  f.decimals = decimals;
+  return f;
+}
+
+template <class R>
+Field<R> text(std::string name, std::string R::*m, std::string label) {
+  Field<R> f;
+  f.name = std::move(name);
+  f.type = FieldType::Text;
+  f.get = [m](const R& r) { return FieldValue(r.*m); };
+  f.set = [m](R& r, const FieldValue& v) { r.*m = std::get<std::string>(v); };
+  f.label = std::move(label);
+  return f;
+}
+
+// The three fields of one finger array, for finger `k`: "<stem>_f<k+1>_<suffix>".
+Field<TrialResult> fingerField(const std::string& stem, const std::string& suffix, std::string unit,
+                               std::array<double, 3> TrialResult::*m, std::string label, int k) {
+  Field<TrialResult> f;
+  f.name = stem + "_f" + std::to_string(k + 1) + "_" + suffix;
+  f.unit = std::move(unit);
+  f.type = FieldType::Real;
+  const auto i = static_cast<std::size_t>(k);
+  f.get = [m, i](const TrialResult& r) { return FieldValue((r.*m)[i]); };
+  f.set = [m, i](TrialResult& r, const FieldValue& v) { (r.*m)[i] = std::get<double>(v); };
+  f.label = std::move(label);
+  f.group = stem + "_" + suffix;
+  f.finger = k;
+  return f;
+}
+
+}  // namespace
+
+bool parseStatus(const std::string& text, TrialStatus* status) {
+  for (TrialStatus s : {TrialStatus::Success, TrialStatus::Failure, TrialStatus::Unstable})
+    if (text == statusName(s)) {
+      *status = s;
+      return true;
+    }
+  return false;
+}
+
+const std::vector<Field<TrialConditions>>& conditionFields() {
+  using C = TrialConditions;
+  static const std::vector<Field<C>> fields = [] {
+    std::vector<Field<C>> f;
+    f.push_back(real("mu", "", &C::mu));
+    f.push_back(real("weight", "", &C::weight));
+    f.push_back(real("pos_error_mm", "mm", &C::pos_error_mm));
+    f.push_back(real("yaw_error_deg", "deg", &C::yaw_error_deg));
+    Field<C> seed;
+    seed.name = "seed";
+    seed.type = FieldType::Unsigned;
+    seed.get = [](const C& c) { return FieldValue(static_cast<long long>(c.seed)); };
+    seed.set = [](C& c, const FieldValue& v) { c.seed = static_cast<std::uint64_t>(std::get<long long>(v)); };
+    f.push_back(std::move(seed));
+    return f;
+  }();
+  return fields;
+}
+
+const std::vector<Field<TrialResult>>& resultFields() {
+  using R = TrialResult;
+  static const std::vector<Field<R>> fields = [] {
+    std::vector<Field<R>> f;
+    Field<R> status;
+    status.name = "status";
+    status.type = FieldType::Text;
+    status.get = [](const R& r) { return FieldValue(std::string(statusName(r.status))); };
+    status.set = [](R& r, const FieldValue& v) { parseStatus(std::get<std::string>(v), &r.status); };
+    status.label = "outcome";
+    f.push_back(std::move(status));
+    Field<R> success;
+    success.name = "success";
+    success.type = FieldType::Boolean;
+    success.get = [](const R& r) { return FieldValue(r.success ? 1LL : 0LL); };
+    success.set = [](R& r, const FieldValue& v) { r.success = std::get<long long>(v) != 0; };
+    f.push_back(std::move(success));
+    f.push_back(text("failure_reason", &R::failure_reason, "failure"));
+    f.push_back(real("slip_time_s", "s", &R::slip_time_s, "slip time", 3));
+    f.back().negative = "none";
+    f.push_back(real("drop_time_s", "s", &R::drop_time_s, "drop time", 3));
+    f.back().negative = "none";
+    f.push_back(real("com_displacement_grasp_mm", "mm", &R::com_displacement_grasp_mm, "centre shift, closing-lifted"));
+    f.push_back(real("com_displacement_transport_mm", "mm", &R::com_displacement_transport_mm,
+                     "centre shift, lifted-end"));
+    f.push_back(real("rotation_out_of_plane_deg", "deg", &R::rotation_out_of_plane_deg, "rotation out of plane"));
+    // Finger by finger (the store's column order), each a row of the printed table.
+    for (int k = 0; k < 3; ++k) {
+      f.push_back(fingerField("finger_slide", "mm", "mm", &R::finger_slide_mm, "slide along the side", k));
+      f.push_back(fingerField("contact_force", "n", "N", &R::contact_force_n, "mean normal force held", k));
+      f.push_back(fingerField("contact_error", "mm", "mm", &R::contact_error_mm, "landed vs planned contact", k));
+    }
+    f.push_back(real("applied_palm_offset_mm", "mm", &R::applied_palm_offset_mm, "applied palm offset"));
+    f.push_back(real("applied_yaw_offset_deg", "deg", &R::applied_yaw_offset_deg, "applied yaw offset"));
+    Field<R> steps;
+    steps.name = "steps";
+    steps.type = FieldType::Integer;
+    steps.get = [](const R& r) { return FieldValue(static_cast<long long>(r.steps)); };
+    steps.set = [](R& r, const FieldValue& v) { r.steps = static_cast<long>(std::get<long long>(v)); };
+    steps.label = "steps";
+    f.push_back(std::move(steps));
+    f.push_back(real("simulated_s", "s", &R::simulated_s, "simulated", 3));
+    f.push_back(text("unstable_reason", &R::unstable_reason, "unstable"));
+    return f;
+  }();
+  return fields;
+}
+
+}  // namespace gripsim::physics
