@@ -150,4 +150,6 @@ TEST(Cli, HelpAndVersionExitZero) {
     EXPECT_EQ(r.code, 0) << a;
     EXPECT_FALSE(r.out.empty()) << a;
   }
+  // The version is CMake's project(VERSION), not a literal of its own.
+  EXPECT_EQ(runGripsim("--version").out, "gripsim " GRIPSIM_PROJECT_VERSION "\n");
 }

@@ -12,6 +12,8 @@ add_executable(gripsim
   gripsim/output.cpp
 )
 target_include_directories(gripsim PRIVATE gripsim)
+# The one version: --version and the campaign store's meta both print project(VERSION).
+target_compile_definitions(gripsim PRIVATE GRIPSIM_VERSION="${PROJECT_VERSION}")
 target_link_libraries(gripsim PRIVATE gripsim_io gripsim_core CLI11::CLI11 nlohmann_json::nlohmann_json)
 # build/gripsim, as DESIGN 6 promises.
 set_target_properties(gripsim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
@@ -34,7 +36,6 @@ endif()
 # gripsim campaign, export and merge (issue 5); the campaign throughput benchmark.
 target_sources(gripsim PRIVATE gripsim/cmd_campaign.cpp)
 target_link_libraries(gripsim PRIVATE gripsim_campaign)
-target_compile_definitions(gripsim PRIVATE GRIPSIM_VERSION="${PROJECT_VERSION}")
 # `--mpi` (one shard per rank, rank 0 merges) only when OpenMPI is installed.
 find_package(MPI COMPONENTS CXX QUIET)
 if(MPI_CXX_FOUND)

@@ -12,7 +12,6 @@ packages=(
   libassimp-dev
   libbenchmark-dev
   libbullet-dev
-  libbullet-extras-dev
   libclang-rt-14-dev
   libcli11-dev
   libeigen3-dev

@@ -1,10 +1,10 @@
 // Grip clustering in region space (thesis 5.6, Table 5.1 bottom, figure 5.7).
 #include <algorithm>
-#include <cassert>
 #include <cstdlib>
 #include <numeric>
 
 #include "gripsim/analysis.hpp"
+#include "gripsim/error.hpp"
 
 namespace gripsim {
 
@@ -42,7 +42,7 @@ bool regionNeighbours(const std::array<int, 3>& a, const std::array<int, 3>& b, 
 
 ClusterResult clusterTriplets(const std::vector<std::array<int, 3>>& triplets,
                               const std::vector<double>& quality, int num_regions, bool permute) {
-  assert(triplets.size() == quality.size());
+  GRIPSIM_DEMAND(triplets.size() == quality.size());
   const int n = int(triplets.size());
   ClusterResult out;
   out.local_minimum.assign(n, true);

@@ -1,7 +1,7 @@
 #include "gripsim/barrett.hpp"
+#include "gripsim/error.hpp"
 
 #include <algorithm>
-#include <cassert>
 #include <functional>
 
 namespace gripsim {
@@ -38,7 +38,7 @@ double BarrettGeometry::minReach() const { return extremeReach(*this, std::less<
 double BarrettGeometry::maxReach() const { return extremeReach(*this, std::greater<double>()); }
 
 FingerLine fingerLine(const BarrettGeometry& hand, int finger, double spread_rad) {
-  assert(finger >= 0 && finger <= 2);
+  GRIPSIM_DEMAND(finger >= 0 && finger <= 2);
   FingerLine f;
   if (finger == kThumb) {
     f.base_mm = {0, 0};

@@ -5,12 +5,12 @@
 #include "gripsim/configuration.hpp"
 
 #include <algorithm>
-#include <cassert>
 #include <limits>
 #include <map>
 #include <sstream>
 
 #include "gripsim/criteria.hpp"
+#include "gripsim/error.hpp"
 
 namespace gripsim {
 
@@ -118,7 +118,7 @@ Infeasible solveTwoFinger(const Grasp& g, const ConfigurationParams& params, con
 Infeasible solve(const Grasp& g, int thumb, const Vec2& thumb_push, const ConfigurationParams& params,
                  const Reach& reach, Configuration* out, bool full = true) {
   if (g.two_finger) return solveTwoFinger(g, params, reach, out);
-  assert(thumb >= 0 && thumb < 3);
+  GRIPSIM_DEMAND(thumb >= 0 && thumb < 3);
   const BarrettGeometry& hand = params.hand;
   const double offset = hand.spread_axis_offset_mm;
   const Vec2 p3 = g.contacts_mm[thumb];
@@ -186,7 +186,7 @@ Infeasible solveConfiguration(const Grasp& g, int thumb, const Vec2& thumb_push,
 std::vector<Configuration> generateConfigurations(const std::vector<Grasp>& grasps,
                                                   const ConfigurationParams& params, double mu,
                                                   ConfigurationCounts* counts) {
-  assert(params.validate().empty());
+  GRIPSIM_DEMAND(params.validate().empty());
   ConfigurationCounts local;
   ConfigurationCounts& k = counts ? *counts : local;
   k = ConfigurationCounts{};

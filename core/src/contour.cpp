@@ -3,7 +3,6 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
-#include <cassert>
 #include <numeric>
 #include <sstream>
 
@@ -187,7 +186,7 @@ std::vector<ContourSample> sampleContour(const Contour& c, double spacing_mm,
                                          double curvature_window_mm) {
   const auto& v = c.vertices;
   const size_t nv = v.size();
-  assert(nv >= 3 && spacing_mm > 0);
+  GRIPSIM_DEMAND(nv >= 3 && spacing_mm > 0);
   // Canonical start: the vertex farthest from the centroid, so that rigid motions and mirror
   // images sample the same points (equal spacing makes the set direction-independent).
   size_t start = 0;

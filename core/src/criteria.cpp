@@ -1,8 +1,8 @@
 // The twelve criteria (thesis 4.2, table 4.2; contradictions resolved as in DESIGN 4).
 #include "gripsim/criteria.hpp"
+#include "gripsim/error.hpp"
 
 #include <algorithm>
-#include <cassert>
 #include <limits>
 #include <numeric>
 #include <sstream>
@@ -22,7 +22,7 @@ std::string CriteriaParams::validate() const {
 const char* criterionName(int c) {
   static const char* names[kNumCriteria] = {"c1", "c2", "c3", "c4", "c5", "c6",
                                             "s1", "s2", "s3", "s4", "g1", "g2"};
-  assert(c >= 0 && c < kNumCriteria);
+  GRIPSIM_DEMAND(c >= 0 && c < kNumCriteria);
   return names[c];
 }
 

@@ -1,8 +1,8 @@
 // Grasp generation (thesis 2.2 and 2.4; DESIGN 3).
 #include "gripsim/grasp.hpp"
+#include "gripsim/error.hpp"
 
 #include <algorithm>
-#include <cassert>
 #include <sstream>
 
 namespace gripsim {
@@ -176,7 +176,7 @@ std::optional<Grasp> displaceGrasp(const Grasp& g, const std::vector<Region>& re
 
 std::vector<Grasp> generateGrasps(const Contour& contour, const std::vector<Region>& regions,
                                   const GraspParams& params, GraspCounts* counts) {
-  assert(params.validate().empty());
+  GRIPSIM_DEMAND(params.validate().empty());
   GraspCounts local;
   GraspCounts& k = counts ? *counts : local;
   k = GraspCounts{};

@@ -2,10 +2,10 @@
 // slowly, split where their accumulated turning would exceed the bound, fitted by a straight
 // segment (total least squares).
 #include "gripsim/regions.hpp"
+#include "gripsim/error.hpp"
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
-#include <cassert>
 #include <sstream>
 
 namespace gripsim {
@@ -76,7 +76,7 @@ void extendOverBreaks(Region& r, const std::vector<ContourSample>& s, const std:
 }  // namespace
 
 std::vector<Region> extractRegions(const Contour& c, const RegionParams& p) {
-  assert(p.validate().empty());
+  GRIPSIM_DEMAND(p.validate().empty());
   const std::vector<ContourSample> s = sampleContour(c, p.sample_spacing_mm, p.curvature_window_mm);
   const size_t n = s.size();
   const double step = c.perimeter_mm / static_cast<double>(n);

@@ -20,10 +20,6 @@
 #include <mpi.h>
 #endif
 
-#ifndef GRIPSIM_VERSION
-#define GRIPSIM_VERSION "0.0.0"
-#endif
-
 namespace gripsim::cli {
 namespace {
 

@@ -10,7 +10,7 @@
 int main(int argc, char** argv) {
   CLI::App app{"gripsim: planar Barrett-hand grips ranked by the thesis's criteria and checked in physics"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "gripsim 0.1.0");
+  app.set_version_flag("--version", "gripsim " GRIPSIM_VERSION);  // CMake's project(VERSION)
   gripsim::cli::addShapesCommand(app);
   gripsim::cli::addRankCommand(app);
   gripsim::cli::addSimulateCommand(app);

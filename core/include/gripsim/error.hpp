@@ -1,5 +1,6 @@
 // Two error channels (style note 6): InputError for bad user input, reported as
-// "gripsim: error: <file>: <problem>" with exit code 2; assert() for our own invariants.
+// "gripsim: error: <file>: <problem>" with exit code 2; GRIPSIM_DEMAND for our own invariants,
+// always armed (never compiled out by NDEBUG, unlike assert), reported as an internal error.
 #pragma once
 
 #include <stdexcept>
@@ -21,4 +22,19 @@ private:
   std::string problem_;
 };
 
+// A broken invariant: the program's mistake, not the user's ("gripsim: internal error: ...",
+// exit code 1; a campaign records it as the trial's error).
+class InternalError : public std::logic_error {
+public:
+  using std::logic_error::logic_error;
+};
+
+[[noreturn]] inline void failedDemand(const char* condition, const char* file, int line) {
+  throw InternalError(std::string(file) + ":" + std::to_string(line) + ": check failed: " + condition);
+}
+
 }  // namespace gripsim
+
+// Checks one of our own invariants in every build type, like Drake's DRAKE_DEMAND.
+#define GRIPSIM_DEMAND(condition) \
+  ((condition) ? static_cast<void>(0) : ::gripsim::failedDemand(#condition, __FILE__, __LINE__))

@@ -2,13 +2,13 @@
 #include "gripsim/report/report_stats.hpp"
 
 #include <algorithm>
-#include <cassert>
 #include <cmath>
 #include <limits>
 #include <numeric>
 #include <random>
 
 #include "gripsim/analysis.hpp"
+#include "gripsim/error.hpp"
 
 namespace gripsim::report::stats {
 namespace {
@@ -39,7 +39,7 @@ void forEachThreshold(const std::vector<double>& score, const std::vector<int>& 
 }  // namespace
 
 double rocAuc(const std::vector<double>& score, const std::vector<int>& label) {
-  assert(score.size() == label.size());
+  GRIPSIM_DEMAND(score.size() == label.size());
   const auto r = fractionalRanks(score);
   double rank_sum = 0;
   long n1 = 0;
@@ -55,7 +55,7 @@ double rocAuc(const std::vector<double>& score, const std::vector<int>& label) {
 }
 
 double averagePrecision(const std::vector<double>& score, const std::vector<int>& label) {
-  assert(score.size() == label.size());
+  GRIPSIM_DEMAND(score.size() == label.size());
   const long npos = std::count_if(label.begin(), label.end(), [](int l) { return l != 0; });
   if (npos == 0) return kNaN;
   double ap = 0;
@@ -101,7 +101,7 @@ double LogisticModel::rawIntercept() const { return intercept_std - rawCoefficie
 
 LogisticModel fitLogistic(const Eigen::MatrixXd& x, const std::vector<int>& y, double ridge) {
   const Eigen::Index n = x.rows(), d = x.cols();
-  assert(static_cast<std::size_t>(n) == y.size() && n > 0);
+  GRIPSIM_DEMAND(static_cast<std::size_t>(n) == y.size() && n > 0);
   LogisticModel m;
   m.mean = x.colwise().mean().transpose();
   m.scale.resize(d);
