@@ -153,6 +153,164 @@ std::vector<std::pair<double, double>> conditionBins(std::vector<double> v) {
   return bins;
 }
 
+// The logistic models: the learned weights (thesis 7.3.1) on c1..c6, s1..s4 and the
+// calibration on the overall quality, with their in-sample and leave-one-shape-out predictions.
+struct Models {
+  stats::LogisticModel learned, calibration;    // fitted on every used trial
+  std::vector<double> learned_p, calibration_p;  // in-sample, per used trial
+  std::vector<double> learned_cv, quality_cv;    // leave-one-shape-out (NaN with one shape)
+};
+
+Eigen::MatrixXd rowsOf(const Eigen::MatrixXd& m, const std::vector<int>& idx) {
+  Eigen::MatrixXd out(static_cast<Eigen::Index>(idx.size()), m.cols());
+  for (std::size_t r = 0; r < idx.size(); ++r) out.row(static_cast<Eigen::Index>(r)) = m.row(idx[r]);
+  return out;
+}
+
+// Leave-one-shape-out: each shape predicted by a model fitted on the others only.
+void leaveOneShapeOut(const Eigen::MatrixXd& features, const Eigen::MatrixXd& quality_only, const Grouping& g,
+                      const std::vector<int>& y, double ridge, Models& m) {
+  const std::size_t n = y.size();
+  m.learned_cv.assign(n, kNaN);
+  m.quality_cv.assign(n, kNaN);
+  if (g.shape_names.size() < 2) return;
+  for (int s = 0; s < static_cast<int>(g.shape_names.size()); ++s) {
+    std::vector<int> train;
+    std::vector<int> ytrain;
+    for (std::size_t i = 0; i < n; ++i)
+      if (g.shape_of[i] != s) {
+        train.push_back(static_cast<int>(i));
+        ytrain.push_back(y[i]);
+      }
+    const auto m_learned = stats::fitLogistic(rowsOf(features, train), ytrain, ridge);
+    const auto m_quality = stats::fitLogistic(rowsOf(quality_only, train), ytrain, ridge);
+    for (int i : g.shape_trials[static_cast<std::size_t>(s)]) {
+      m.learned_cv[static_cast<std::size_t>(i)] = m_learned.predict(features.row(i).transpose());
+      m.quality_cv[static_cast<std::size_t>(i)] = m_quality.predict(quality_only.row(i).transpose());
+    }
+  }
+}
+
+Models fitModels(const std::vector<const TrialRecord*>& used, const Grouping& g, const std::vector<int>& y,
+                 double ridge) {
+  const std::size_t n = used.size();
+  Eigen::MatrixXd features(static_cast<Eigen::Index>(n), kNumQualityCriteria);
+  Eigen::MatrixXd quality_only(static_cast<Eigen::Index>(n), 1);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int k = 0; k < kNumQualityCriteria; ++k)
+      features(static_cast<Eigen::Index>(i), k) = used[i]->trial.criteria[static_cast<std::size_t>(k)];
+    quality_only(static_cast<Eigen::Index>(i), 0) = used[i]->trial.quality;
+  }
+  Models m;
+  leaveOneShapeOut(features, quality_only, g, y, ridge, m);
+  m.learned = stats::fitLogistic(features, y, ridge);
+  m.calibration = stats::fitLogistic(quality_only, y, ridge);
+  m.calibration_p.resize(n);
+  m.learned_p.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    m.calibration_p[i] = m.calibration.predict(quality_only.row(static_cast<Eigen::Index>(i)).transpose());
+    m.learned_p[i] = m.learned.predict(features.row(static_cast<Eigen::Index>(i)).transpose());
+  }
+  return m;
+}
+
+// Every predictor of the report, in criteria.csv's order, then c1_c3.
+std::vector<Predictor> makePredictors(const std::vector<const TrialRecord*>& used,
+                                      const std::vector<double>& learned_cv) {
+  std::vector<Predictor> preds;
+  auto add = [&](std::string name, bool higher_better, auto value_of) {
+    Predictor p{std::move(name), higher_better, {}};
+    for (std::size_t i = 0; i < used.size(); ++i) p.value.push_back(value_of(i));
+    preds.push_back(std::move(p));
+  };
+  for (int k = 0; k < kNumCriteria; ++k)
+    add(criterionName(k), false, [&, k](std::size_t i) { return used[i]->trial.criteria[static_cast<std::size_t>(k)]; });
+  add("quality", false, [&](std::size_t i) { return used[i]->trial.quality; });
+  add("grasp_quality", false, [&](std::size_t i) { return used[i]->trial.grasp_quality; });
+  add("epsilon", true, [&](std::size_t i) { return used[i]->trial.epsilon.value_or(kNaN); });
+  add("learned", true, [&](std::size_t i) { return learned_cv[i]; });
+  // The system before the thesis ranked by C1 and C3 only.
+  add("c1_c3", false, [&](std::size_t i) { return used[i]->trial.criteria[C1] + used[i]->trial.criteria[C3]; });
+  return preds;
+}
+
+// What every table reads, computed once: the used trials, their grouping by shape and
+// configuration, their outcomes, the fitted models and the predictors.
+struct Prepared {
+  std::vector<const TrialRecord*> used;  // the trials that succeeded or failed
+  std::map<std::string, long> by_status;  // every stored trial
+  long unstable = 0, errors = 0, successes = 0;
+  Grouping g;
+  std::vector<int> y;  // per used trial: 1 success, 0 failure
+  Models models;
+  std::vector<Predictor> preds;
+  std::size_t criteria_rows = 0;  // criteria.csv stops before c1_c3
+  std::size_t n() const { return used.size(); }
+  int shapes() const { return static_cast<int>(g.shape_names.size()); }
+  const Predictor& predictor(const std::string& name) const {
+    return *std::find_if(preds.begin(), preds.end(), [&](const Predictor& p) { return p.name == name; });
+  }
+};
+
+Prepared prepare(const ReportData& data, const ReportOptions& opt) {
+  Prepared p;
+  // Unstable trials (and trials that threw) are neither successes nor failures: left out.
+  for (const auto& t : data.trials) {
+    const std::string status = campaign::storedStatus(t);
+    p.by_status[status] += 1;
+    if (status == "success" || status == "failure") p.used.push_back(&t);
+    else if (status == "unstable") ++p.unstable;
+    else ++p.errors;
+  }
+  if (p.used.empty())
+    throw InputError(data.db_path, "no trial succeeded or failed (" + std::to_string(p.unstable) + " unstable, " +
+                                       std::to_string(p.errors) + " errors): nothing to report");
+  p.g = groupTrials(p.used);
+  p.y.resize(p.n());
+  for (std::size_t i = 0; i < p.n(); ++i) p.y[i] = p.used[i]->result.success ? 1 : 0;
+  p.successes = std::accumulate(p.y.begin(), p.y.end(), 0L);
+  p.models = fitModels(p.used, p.g, p.y, opt.ridge);
+  p.preds = makePredictors(p.used, p.models.learned_cv);
+  p.criteria_rows = p.preds.size() - 1;
+  return p;
+}
+
+// Discrimination of one predictor over every shape, with 95% bootstrap intervals over shapes.
+PredictorStats predictorStats(const Predictor& p, const Prepared& prep, const ReportOptions& opt) {
+  const Grouping& g = prep.g;
+  std::vector<int> all_shapes(static_cast<std::size_t>(prep.shapes()));
+  std::iota(all_shapes.begin(), all_shapes.end(), 0);
+  const auto cv = configValues(p, g);
+  const Discrimination d = discriminate(p, cv, g, prep.y, all_shapes);
+  PredictorStats ps;
+  ps.name = p.name;
+  ps.higher_better = p.higher_better;
+  ps.n_trials = d.n;
+  ps.n_success = d.successes;
+  ps.n_configs = d.configs;
+  ps.auc = d.auc;
+  ps.average_precision = d.ap;
+  ps.spearman = d.spearman;
+  // The same seed for every predictor: the replicates draw the same shapes (paired).
+  std::vector<double> aps, rhos;
+  ps.auc_replicates = stats::bootstrapGroups(prep.shapes(), opt.bootstrap, opt.seed, [&](const std::vector<int>& drawn) {
+    const Discrimination b = discriminate(p, cv, g, prep.y, drawn);
+    aps.push_back(b.ap);
+    rhos.push_back(b.spearman);
+    return b.auc;
+  });
+  const auto ci_auc = stats::percentileInterval(ps.auc_replicates);
+  const auto ci_ap = stats::percentileInterval(aps);
+  const auto ci_rho = stats::percentileInterval(rhos);
+  ps.auc_lo = ci_auc.lo;
+  ps.auc_hi = ci_auc.hi;
+  ps.ap_lo = ci_ap.lo;
+  ps.ap_hi = ci_ap.hi;
+  ps.spearman_lo = ci_rho.lo;
+  ps.spearman_hi = ci_rho.hi;
+  return ps;
+}
+
 }  // namespace
 
 // ---------------------------------------------------------------------------------------
@@ -179,119 +337,27 @@ Report computeReport(const ReportData& data, const ReportOptions& opt) {
   rep.db_path = data.db_path;
   rep.campaign = data.campaign;
   rep.trials = static_cast<long>(data.trials.size());
-
-  // Unstable trials (and trials that threw) are neither successes nor failures: left out.
-  std::vector<const TrialRecord*> used;
-  std::map<std::string, long> by_status;
-  for (const auto& t : data.trials) {
-    const std::string status = campaign::storedStatus(t);
-    by_status[status] += 1;
-    if (status == "success" || status == "failure") used.push_back(&t);
-    else if (status == "unstable") ++rep.unstable;
-    else ++rep.errors;
-  }
-  rep.used = static_cast<long>(used.size());
-  if (used.empty())
-    throw InputError(data.db_path, "no trial succeeded or failed (" + std::to_string(rep.unstable) + " unstable, " +
-                                       std::to_string(rep.errors) + " errors): nothing to report");
-  const Grouping g = groupTrials(used);
-  rep.shapes = static_cast<int>(g.shape_names.size());
-  rep.configs = static_cast<int>(g.config_id.size());
-  const std::size_t n = used.size();
-  std::vector<int> y(n);
-  for (std::size_t i = 0; i < n; ++i) y[i] = used[i]->result.success ? 1 : 0;
-  rep.successes = std::accumulate(y.begin(), y.end(), 0L);
-
-  // ---- The learned weights (thesis 7.3.1): logistic regression on c1..c6, s1..s4 ----
-  Eigen::MatrixXd features(static_cast<Eigen::Index>(n), kNumQualityCriteria);
-  Eigen::MatrixXd quality_only(static_cast<Eigen::Index>(n), 1);
-  for (std::size_t i = 0; i < n; ++i) {
-    for (int k = 0; k < kNumQualityCriteria; ++k)
-      features(static_cast<Eigen::Index>(i), k) = used[i]->trial.criteria[static_cast<std::size_t>(k)];
-    quality_only(static_cast<Eigen::Index>(i), 0) = used[i]->trial.quality;
-  }
-  auto rowsOf = [](const Eigen::MatrixXd& m, const std::vector<int>& idx) {
-    Eigen::MatrixXd out(static_cast<Eigen::Index>(idx.size()), m.cols());
-    for (std::size_t r = 0; r < idx.size(); ++r) out.row(static_cast<Eigen::Index>(r)) = m.row(idx[r]);
-    return out;
-  };
-  // Leave-one-shape-out: each shape predicted by a model fitted on the others only.
-  std::vector<double> learned_cv(n, kNaN), quality_cv(n, kNaN);
-  if (rep.shapes >= 2) {
-    for (int s = 0; s < rep.shapes; ++s) {
-      std::vector<int> train;
-      std::vector<int> ytrain;
-      for (std::size_t i = 0; i < n; ++i)
-        if (g.shape_of[i] != s) {
-          train.push_back(static_cast<int>(i));
-          ytrain.push_back(y[i]);
-        }
-      const auto m_learned = stats::fitLogistic(rowsOf(features, train), ytrain, opt.ridge);
-      const auto m_quality = stats::fitLogistic(rowsOf(quality_only, train), ytrain, opt.ridge);
-      for (int i : g.shape_trials[static_cast<std::size_t>(s)]) {
-        learned_cv[static_cast<std::size_t>(i)] = m_learned.predict(features.row(i).transpose());
-        quality_cv[static_cast<std::size_t>(i)] = m_quality.predict(quality_only.row(i).transpose());
-      }
-    }
-  }
-  const auto learned_full = stats::fitLogistic(features, y, opt.ridge);
-  const auto calib = stats::fitLogistic(quality_only, y, opt.ridge);
-  std::vector<double> calib_p(n), learned_p(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    calib_p[i] = calib.predict(quality_only.row(static_cast<Eigen::Index>(i)).transpose());
-    learned_p[i] = learned_full.predict(features.row(static_cast<Eigen::Index>(i)).transpose());
-  }
-
-  // ---- Predictors ----
-  std::vector<Predictor> preds;
-  auto add = [&](std::string name, bool higher_better, auto value_of) {
-    Predictor p{std::move(name), higher_better, {}};
-    for (std::size_t i = 0; i < n; ++i) p.value.push_back(value_of(i));
-    preds.push_back(std::move(p));
-  };
-  for (int k = 0; k < kNumCriteria; ++k)
-    add(criterionName(k), false, [&, k](std::size_t i) { return used[i]->trial.criteria[static_cast<std::size_t>(k)]; });
-  add("quality", false, [&](std::size_t i) { return used[i]->trial.quality; });
-  add("grasp_quality", false, [&](std::size_t i) { return used[i]->trial.grasp_quality; });
-  add("epsilon", true, [&](std::size_t i) { return used[i]->trial.epsilon.value_or(kNaN); });
-  add("learned", true, [&](std::size_t i) { return learned_cv[i]; });
-  // The system before the thesis ranked by C1 and C3 only.
-  add("c1_c3", false, [&](std::size_t i) { return used[i]->trial.criteria[C1] + used[i]->trial.criteria[C3]; });
-  const std::size_t n_criteria_rows = preds.size() - 1;  // criteria.csv stops before c1_c3
-
-  std::vector<int> all_shapes(static_cast<std::size_t>(rep.shapes));
-  std::iota(all_shapes.begin(), all_shapes.end(), 0);
-  for (const auto& p : preds) {
-    const auto cv = configValues(p, g);
-    const Discrimination d = discriminate(p, cv, g, y, all_shapes);
-    PredictorStats ps;
-    ps.name = p.name;
-    ps.higher_better = p.higher_better;
-    ps.n_trials = d.n;
-    ps.n_success = d.successes;
-    ps.n_configs = d.configs;
-    ps.auc = d.auc;
-    ps.average_precision = d.ap;
-    ps.spearman = d.spearman;
-    // The same seed for every predictor: the replicates draw the same shapes (paired).
-    std::vector<double> aps, rhos;
-    ps.auc_replicates = stats::bootstrapGroups(rep.shapes, opt.bootstrap, opt.seed, [&](const std::vector<int>& drawn) {
-      const Discrimination b = discriminate(p, cv, g, y, drawn);
-      aps.push_back(b.ap);
-      rhos.push_back(b.spearman);
-      return b.auc;
-    });
-    const auto ci_auc = stats::percentileInterval(ps.auc_replicates);
-    const auto ci_ap = stats::percentileInterval(aps);
-    const auto ci_rho = stats::percentileInterval(rhos);
-    ps.auc_lo = ci_auc.lo;
-    ps.auc_hi = ci_auc.hi;
-    ps.ap_lo = ci_ap.lo;
-    ps.ap_hi = ci_ap.hi;
-    ps.spearman_lo = ci_rho.lo;
-    ps.spearman_hi = ci_rho.hi;
-    rep.predictors.push_back(std::move(ps));
-  }
+  const Prepared prep = prepare(data, opt);
+  rep.used = static_cast<long>(prep.n());
+  rep.unstable = prep.unstable;
+  rep.errors = prep.errors;
+  rep.successes = prep.successes;
+  rep.shapes = prep.shapes();
+  rep.configs = static_cast<int>(prep.g.config_id.size());
+  for (const auto& p : prep.preds) rep.predictors.push_back(predictorStats(p, prep, opt));
+  const auto& used = prep.used;
+  const auto& by_status = prep.by_status;
+  const Grouping& g = prep.g;
+  const auto& y = prep.y;
+  const std::size_t n = prep.n();
+  const auto& preds = prep.preds;
+  const std::size_t n_criteria_rows = prep.criteria_rows;
+  const auto& learned_full = prep.models.learned;
+  const auto& calib = prep.models.calibration;
+  const auto& calib_p = prep.models.calibration_p;
+  const auto& learned_p = prep.models.learned_p;
+  const auto& learned_cv = prep.models.learned_cv;
+  const auto& quality_cv = prep.models.quality_cv;
 
   const std::string sign_note =
       "Lower criterion values count as better (the thesis's convention), except epsilon and the learned "
