@@ -3,11 +3,12 @@
 #include "gripsim/report/report.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 #include <map>
 #include <numeric>
-#include <set>
+#include <optional>
 
 #include "gripsim/analysis.hpp"
 #include "gripsim/error.hpp"
@@ -293,12 +294,13 @@ PredictorStats predictorStats(const Predictor& p, const Prepared& prep, const Re
   ps.spearman = d.spearman;
   // The same seed for every predictor: the replicates draw the same shapes (paired).
   std::vector<double> aps, rhos;
-  ps.auc_replicates = stats::bootstrapGroups(prep.shapes(), opt.bootstrap, opt.seed, [&](const std::vector<int>& drawn) {
+  const auto replicate = [&](const std::vector<int>& drawn) {
     const Discrimination b = discriminate(p, cv, g, prep.y, drawn);
     aps.push_back(b.ap);
     rhos.push_back(b.spearman);
     return b.auc;
-  });
+  };
+  ps.auc_replicates = stats::bootstrapGroups(prep.shapes(), opt.bootstrap, opt.seed, replicate);
   const auto ci_auc = stats::percentileInterval(ps.auc_replicates);
   const auto ci_ap = stats::percentileInterval(aps);
   const auto ci_rho = stats::percentileInterval(rhos);
@@ -309,6 +311,395 @@ PredictorStats predictorStats(const Predictor& p, const Prepared& prep, const Re
   ps.spearman_lo = ci_rho.lo;
   ps.spearman_hi = ci_rho.hi;
   return ps;
+}
+
+// ---- The tables, in the report's order ----
+
+std::string signNote(const ReportOptions& opt) {
+  return "Lower criterion values count as better (the thesis's convention), except epsilon and the learned "
+         "probability (higher is better): AUC > 0.5 and Spearman > 0 mean that better values go with success. "
+         "Spearman is over configurations (predictor against the configuration's success rate); AUC and average "
+         "precision over trials. Intervals: 95% percentile bootstrap over shapes (" +
+         std::to_string(opt.bootstrap) + " replicates, seed " + std::to_string(opt.seed) + ").";
+}
+
+// criteria.csv: the headline discrimination of every criterion row (not c1_c3).
+ReportTable criteriaTable(const Prepared& prep, const Report& rep, const ReportOptions& opt) {
+  ReportTable t{"criteria", "Criteria against success", signNote(opt),
+                {"criterion", "auc", "auc_lo", "auc_hi", "average_precision", "spearman"}, {}};
+  for (std::size_t k = 0; k < prep.criteria_rows; ++k) {
+    const auto& p = rep.predictors[k];
+    t.rows.push_back({p.name, p.auc, p.auc_lo, p.auc_hi, p.average_precision, p.spearman});
+  }
+  return t;
+}
+
+ReportTable criteriaDetailTable(const Prepared& prep, const Report& rep, const ReportOptions& opt) {
+  ReportTable t{"criteria_detail", "Criteria against success, with counts and every interval", signNote(opt),
+                {"criterion", "better", "n_trials", "n_success", "n_configs", "auc", "auc_lo", "auc_hi",
+                 "average_precision", "ap_lo", "ap_hi", "spearman", "spearman_lo", "spearman_hi"},
+                {}};
+  for (std::size_t k = 0; k < prep.criteria_rows; ++k) {
+    const auto& p = rep.predictors[k];
+    t.rows.push_back({p.name, p.higher_better ? "higher" : "lower", p.n_trials, p.n_success, p.n_configs, p.auc,
+                      p.auc_lo, p.auc_hi, p.average_precision, p.ap_lo, p.ap_hi, p.spearman, p.spearman_lo,
+                      p.spearman_hi});
+  }
+  return t;
+}
+
+// The predictors of the baselines, selection and ROC tables, in their rows' order.
+constexpr std::array<const char*, 6> kBaselines{"quality", "epsilon", "c1", "c1_c3", "grasp_quality", "learned"};
+
+// Selection on one shape: its configurations ordered by a predictor, best first.
+struct ShapeSelection {
+  int shape = 0, n_configs = 0, k = 0;
+  double random_rate = 0, top1_rate = 0, topk_rate = 0, precision_at_k = 0;
+};
+struct Selection {
+  std::string predictor;
+  std::vector<ShapeSelection> shapes;  // the shapes on which the predictor has a value
+  double meanOverShapes(double ShapeSelection::*rate) const {
+    std::vector<double> v;
+    for (const auto& s : shapes) v.push_back(s.*rate);
+    return mean(v);
+  }
+};
+
+std::optional<ShapeSelection> selectOnShape(const Predictor& p, const std::vector<double>& cv, const Grouping& g,
+                                            int s, int top_k) {
+  std::vector<int> cs;
+  for (int c : g.shape_configs[static_cast<std::size_t>(s)])
+    if (std::isfinite(cv[static_cast<std::size_t>(c)])) cs.push_back(c);
+  if (cs.empty()) return std::nullopt;
+  // Best first; ties broken by the campaign's rank, then the id (deterministic).
+  std::sort(cs.begin(), cs.end(), [&](int a, int b) {
+    const double sa = p.higher_better ? cv[static_cast<std::size_t>(a)] : -cv[static_cast<std::size_t>(a)];
+    const double sb = p.higher_better ? cv[static_cast<std::size_t>(b)] : -cv[static_cast<std::size_t>(b)];
+    if (sa != sb) return sa > sb;
+    if (g.config_rank[static_cast<std::size_t>(a)] != g.config_rank[static_cast<std::size_t>(b)])
+      return g.config_rank[static_cast<std::size_t>(a)] < g.config_rank[static_cast<std::size_t>(b)];
+    return g.config_id[static_cast<std::size_t>(a)] < g.config_id[static_cast<std::size_t>(b)];
+  });
+  const std::size_t k = std::min(cs.size(), static_cast<std::size_t>(std::max(1, top_k)));
+  std::vector<double> rates;
+  for (int c : cs) rates.push_back(g.config_rate[static_cast<std::size_t>(c)]);
+  ShapeSelection sel;
+  sel.shape = s;
+  sel.n_configs = static_cast<int>(cs.size());
+  sel.k = static_cast<int>(k);
+  sel.random_rate = mean(rates);
+  sel.top1_rate = rates[0];
+  sel.topk_rate = mean(std::vector<double>(rates.begin(), rates.begin() + static_cast<long>(k)));
+  sel.precision_at_k = static_cast<double>(std::count_if(rates.begin(), rates.begin() + static_cast<long>(k),
+                                                         [](double r) { return r >= 0.5; })) /
+                       static_cast<double>(k);
+  return sel;
+}
+
+// Per shape, the top-1 and top-k grips of each baseline predictor against a random one.
+std::vector<Selection> selectPerShape(const Prepared& prep, const ReportOptions& opt) {
+  std::vector<Selection> out;
+  for (const char* name : kBaselines) {
+    const Predictor& p = prep.predictor(name);
+    const auto cv = configValues(p, prep.g);
+    Selection sel{name, {}};
+    for (int s = 0; s < prep.shapes(); ++s)
+      if (const auto picked = selectOnShape(p, cv, prep.g, s, opt.top_k)) sel.shapes.push_back(*picked);
+    out.push_back(std::move(sel));
+  }
+  return out;
+}
+
+constexpr const char* kSelectionNote =
+    "For each shape, its configurations ordered by the predictor (best first): the success rate of "
+    "the best one (top1), the mean success rate of the best k (topk), the mean over all tried "
+    "configurations (what a random pick of them gets), and precision at k (the share of the best k "
+    "whose success rate is at least 0.5).";
+
+ReportTable selectionTable(const Prepared& prep, const std::vector<Selection>& selections) {
+  ReportTable t{"selection", "Selection per shape", kSelectionNote,
+                {"predictor", "shape", "n_configs", "k", "random_rate", "top1_rate", "topk_rate", "precision_at_k"},
+                {}};
+  t.page_rows = 0;
+  for (const auto& sel : selections)
+    for (const auto& s : sel.shapes)
+      t.rows.push_back({sel.predictor, prep.g.shape_names[static_cast<std::size_t>(s.shape)], s.n_configs, s.k,
+                        s.random_rate, s.top1_rate, s.topk_rate, s.precision_at_k});
+  return t;
+}
+
+ReportTable selectionSummaryTable(const std::vector<Selection>& selections, const ReportOptions& opt) {
+  ReportTable t{"selection_summary", "Selection, mean over shapes", kSelectionNote,
+                {"predictor", "n_shapes", "k", "random_rate", "top1_rate", "topk_rate", "precision_at_k"}, {}};
+  for (const auto& sel : selections)
+    t.rows.push_back({sel.predictor, static_cast<int>(sel.shapes.size()), opt.top_k,
+                      sel.meanOverShapes(&ShapeSelection::random_rate),
+                      sel.meanOverShapes(&ShapeSelection::top1_rate),
+                      sel.meanOverShapes(&ShapeSelection::topk_rate),
+                      sel.meanOverShapes(&ShapeSelection::precision_at_k)});
+  return t;
+}
+
+// The merged quality against epsilon, C1 alone and C1 with C3, with a paired bootstrap difference.
+ReportTable baselinesTable(const Report& rep, const std::vector<Selection>& selections) {
+  const PredictorStats& q = *rep.predictor("quality");
+  ReportTable t{"baselines", "Baselines",
+                "The thesis's merged ten-criteria quality against the Ferrari-Canny epsilon, C1 alone and C1 + C3 "
+                "(the criteria of the system before the thesis). delta_auc = AUC(quality) - AUC(predictor), with a "
+                "paired bootstrap interval over shapes; top1_rate from the selection summary.",
+                {"predictor", "n_trials", "auc", "auc_lo", "auc_hi", "average_precision", "spearman", "top1_rate",
+                 "delta_auc", "delta_lo", "delta_hi"},
+                {}};
+  for (const auto& sel : selections) {
+    const PredictorStats& p = *rep.predictor(sel.predictor);
+    std::vector<double> diff;
+    for (std::size_t r = 0; r < p.auc_replicates.size() && r < q.auc_replicates.size(); ++r)
+      diff.push_back(q.auc_replicates[r] - p.auc_replicates[r]);
+    const auto ci = stats::percentileInterval(diff);
+    t.rows.push_back({sel.predictor, p.n_trials, p.auc, p.auc_lo, p.auc_hi, p.average_precision, p.spearman,
+                      sel.meanOverShapes(&ShapeSelection::top1_rate), q.auc - p.auc, ci.lo, ci.hi});
+  }
+  return t;
+}
+
+// A logistic map from overall quality to success probability, against the base rate.
+ReportTable calibrationTable(const Prepared& prep, const ReportOptions& opt) {
+  const Models& m = prep.models;
+  const std::vector<int>& y = prep.y;
+  const long n = static_cast<long>(prep.n());
+  const double base = static_cast<double>(prep.successes) / static_cast<double>(prep.n());
+  std::vector<double> base_p(prep.n(), base);
+  ReportTable t{"calibration", "Calibration",
+                "P(success) = 1 / (1 + exp(-(intercept + slope * quality))), fitted by logistic regression (IRLS, "
+                "ridge " + fmt(opt.ridge, 2) + " on the standardised slope). 'in-sample': fitted on every trial; "
+                "'leave-one-shape-out': each shape predicted by a fit on the other shapes. Brier score: mean squared "
+                "error of the probability (the base rate's is the reference).",
+                {"model", "evaluation", "n_trials", "auc", "brier", "log_loss", "intercept", "slope"},
+                {}};
+  t.rows.push_back({"base rate", "in-sample", n, kNaN, stats::brierScore(base_p, y), stats::logLoss(base_p, y),
+                    std::log(base / (1 - base)), 0.0});
+  t.rows.push_back({"quality (logistic)", "in-sample", n, stats::rocAuc(m.calibration_p, y),
+                    stats::brierScore(m.calibration_p, y), stats::logLoss(m.calibration_p, y),
+                    m.calibration.rawIntercept(), m.calibration.rawCoefficients()[0]});
+  t.rows.push_back({"learned (10 criteria)", "in-sample", n, stats::rocAuc(m.learned_p, y),
+                    stats::brierScore(m.learned_p, y), stats::logLoss(m.learned_p, y), m.learned.rawIntercept(),
+                    kNaN});
+  if (prep.shapes() >= 2) {
+    t.rows.push_back({"quality (logistic)", "leave-one-shape-out", n, stats::rocAuc(m.quality_cv, y),
+                      stats::brierScore(m.quality_cv, y), stats::logLoss(m.quality_cv, y), kNaN, kNaN});
+    t.rows.push_back({"learned (10 criteria)", "leave-one-shape-out", n, stats::rocAuc(m.learned_cv, y),
+                      stats::brierScore(m.learned_cv, y), stats::logLoss(m.learned_cv, y), kNaN, kNaN});
+  }
+  return t;
+}
+
+ReportTable reliabilityTable(const Prepared& prep) {
+  ReportTable t{"reliability", "Reliability diagram",
+                "Ten equal-width bins of predicted success probability: the mean prediction against the observed "
+                "success rate (a calibrated model lies on the diagonal).",
+                {"model", "bin", "p_lo", "p_hi", "n_trials", "mean_predicted", "observed_rate"},
+                {}};
+  auto addBins = [&](const std::string& model, const std::vector<double>& p) {
+    const auto bins = stats::reliability(p, prep.y, 10);
+    for (std::size_t b = 0; b < bins.size(); ++b)
+      t.rows.push_back({model, static_cast<int>(b + 1), bins[b].p_lo, bins[b].p_hi, bins[b].n,
+                        bins[b].mean_predicted, bins[b].observed_rate});
+  };
+  addBins("quality (logistic, in-sample)", prep.models.calibration_p);
+  if (prep.shapes() >= 2) addBins("learned (leave-one-shape-out)", prep.models.learned_cv);
+  return t;
+}
+
+// The learned weights (thesis 7.3.1) against the thesis's plain sum.
+ReportTable learnedWeightsTable(const Prepared& prep) {
+  const stats::LogisticModel& learned = prep.models.learned;
+  ReportTable t{"learned_weights", "Learned weights",
+                "Logistic regression of success on the ten normalised criteria (all trials): weight per unit of "
+                "each criterion and per standard deviation (sd) of it over the trials. The thesis's plain sum "
+                "corresponds to ten equal weights per unit; thesis_weight is the calibrated slope on the sum "
+                "(negative: lower values, more success), and per sd that slope times the criterion's sd. Leave-one-shape-out performance is in the calibration table.",
+                {"criterion", "sd", "weight", "weight_per_sd", "thesis_weight", "thesis_weight_per_sd"},
+                {}};
+  const auto raw = learned.rawCoefficients();
+  const double slope = prep.models.calibration.rawCoefficients()[0];
+  for (int k = 0; k < kNumQualityCriteria; ++k)
+    t.rows.push_back({criterionName(k), learned.scale[k], raw[k], learned.coef_std[k], slope,
+                      slope * learned.scale[k]});
+  t.rows.push_back({"intercept", kNaN, learned.rawIntercept(), learned.intercept_std,
+                    prep.models.calibration.rawIntercept(), kNaN});
+  return t;
+}
+
+// Quartiles of the overall quality over the used trials (quartile 0: the best, lowest values).
+struct QualityQuartiles {
+  std::vector<int> of;         // per used trial
+  std::vector<double> lo, hi;  // per quartile: its range of quality
+};
+
+QualityQuartiles qualityQuartiles(const Prepared& prep) {
+  std::vector<double> qs;
+  for (const auto* t : prep.used) qs.push_back(t->trial.quality);
+  std::vector<double> sorted = qs;
+  std::sort(sorted.begin(), sorted.end());
+  std::vector<double> cuts;
+  for (int q = 1; q < 4; ++q) cuts.push_back(sorted[(sorted.size() - 1) * static_cast<std::size_t>(q) / 4]);
+  QualityQuartiles out{std::vector<int>(prep.n()), std::vector<double>(4, kNaN), std::vector<double>(4, kNaN)};
+  for (std::size_t i = 0; i < prep.n(); ++i) {
+    int q = 0;
+    while (q < 3 && qs[i] > cuts[static_cast<std::size_t>(q)]) ++q;
+    out.of[i] = q;
+    auto& lo = out.lo[static_cast<std::size_t>(q)];
+    auto& hi = out.hi[static_cast<std::size_t>(q)];
+    lo = std::isnan(lo) ? qs[i] : std::min(lo, qs[i]);
+    hi = std::isnan(hi) ? qs[i] : std::max(hi, qs[i]);
+  }
+  return out;
+}
+
+// Success rate against friction, weight and positioning error, per quality quartile (thesis 5.4).
+ReportTable conditionsTable(const Prepared& prep) {
+  const QualityQuartiles quartile = qualityQuartiles(prep);
+  ReportTable t{"conditions", "Conditions",
+                "Success rate against friction coefficient, weight index and palm positioning error, per quartile "
+                "of the overall quality over the trials (quartile 1 = best quality). The thesis (5.4) expects "
+                "better quality to hold up under worse conditions.",
+                {"condition", "value_lo", "value_hi", "quality_quartile", "quality_lo", "quality_hi", "n_trials",
+                 "n_success", "success_rate"},
+                {}};
+  using Conditions = physics::TrialConditions;
+  const std::pair<const char*, double Conditions::*> conds[] = {
+      {"mu", &Conditions::mu}, {"weight", &Conditions::weight}, {"pos_error_mm", &Conditions::pos_error_mm}};
+  for (const auto& [cname, member] : conds) {
+    std::vector<double> vals;
+    for (const auto* tr : prep.used) vals.push_back(tr->trial.conditions.*member);
+    const auto bins = conditionBins(vals);
+    for (std::size_t b = 0; b < bins.size(); ++b)
+      for (int q = 0; q < 4; ++q) {
+        long cnt = 0, ok = 0;
+        for (std::size_t i = 0; i < prep.n(); ++i) {
+          const double v = prep.used[i]->trial.conditions.*member;
+          const bool in = v >= bins[b].first && (v <= bins[b].second) && (b == 0 || v > bins[b - 1].second);
+          if (in && quartile.of[i] == q) {
+            ++cnt;
+            ok += prep.y[i];
+          }
+        }
+        if (cnt == 0) continue;
+        t.rows.push_back({cname, bins[b].first, bins[b].second, q + 1, quartile.lo[static_cast<std::size_t>(q)],
+                          quartile.hi[static_cast<std::size_t>(q)], cnt, ok,
+                          static_cast<double>(ok) / static_cast<double>(cnt)});
+      }
+  }
+  return t;
+}
+
+// The thesis's experimental measures (7.3.1) against each criterion.
+ReportTable measuresTable(const Prepared& prep) {
+  ReportTable t{"measures", "Measures against criteria",
+                "Spearman correlation of each criterion's raw value (not oriented) with each measure of thesis "
+                "7.3.1, over all used trials and over the trials that held; trials without the measure are left "
+                "out. Slide and force: mean over the three fingers.",
+                {"criterion", "measure", "trials", "n_trials", "spearman"},
+                {}};
+  t.page_rows = 0;
+  auto mean3 = [](const std::array<double, 3>& a) { return (a[0] + a[1] + a[2]) / 3.0; };
+  const std::vector<std::pair<std::string, std::function<double(const TrialRecord&)>>> measures{
+      {"com_displacement_grasp_mm", [](const TrialRecord& t) { return t.result.com_displacement_grasp_mm; }},
+      {"com_displacement_transport_mm", [](const TrialRecord& t) { return t.result.com_displacement_transport_mm; }},
+      {"rotation_out_of_plane_deg", [](const TrialRecord& t) { return t.result.rotation_out_of_plane_deg; }},
+      {"finger_slide_mean_mm", [&](const TrialRecord& t) { return mean3(t.result.finger_slide_mm); }},
+      {"contact_force_mean_n", [&](const TrialRecord& t) { return mean3(t.result.contact_force_n); }}};
+  for (std::size_t k = 0; k + 1 < prep.criteria_rows; ++k) {  // every criterion row but "learned"
+    const Predictor& p = prep.preds[k];
+    for (const auto& [mname, measure] : measures)
+      for (const bool held_only : {false, true}) {
+        std::vector<double> a, b;
+        for (std::size_t i = 0; i < prep.n(); ++i) {
+          if (held_only && !prep.y[i]) continue;
+          const double m = measure(*prep.used[i]);
+          if (std::isfinite(m) && std::isfinite(p.value[i])) {
+            a.push_back(p.value[i]);
+            b.push_back(m);
+          }
+        }
+        t.rows.push_back({p.name, mname, held_only ? "held" : "all", static_cast<long>(a.size()),
+                          spearmanCorrelation(a, b)});
+      }
+  }
+  return t;
+}
+
+// ROC curves, per-configuration rates, shapes and statuses: for the plots and readers.
+ReportTable rocTable(const Prepared& prep) {
+  ReportTable t{"roc", "ROC curves", "One point per distinct threshold, best values first.",
+                {"predictor", "fpr", "tpr"}, {}};
+  t.page_rows = 0;
+  for (const char* name : kBaselines) {
+    const Predictor& p = prep.predictor(name);
+    std::vector<double> s;
+    std::vector<int> l;
+    for (std::size_t i = 0; i < prep.n(); ++i)
+      if (std::isfinite(p.value[i])) {
+        s.push_back(p.score(i));
+        l.push_back(prep.y[i]);
+      }
+    for (const auto& pt : stats::rocCurve(s, l)) t.rows.push_back({name, pt.fpr, pt.tpr});
+  }
+  return t;
+}
+
+ReportTable configurationsTable(const Prepared& prep) {
+  const Grouping& g = prep.g;
+  ReportTable t{"configurations", "Configurations",
+                "Every tried configuration: its success rate over its used trials and its predictor values "
+                "(learned: the leave-one-shape-out probability).",
+                {"shape", "config_id", "rank", "two_finger", "n_trials", "n_success", "success_rate", "quality",
+                 "grasp_quality", "epsilon", "learned"},
+                {}};
+  t.page_rows = 0;
+  const auto cq = configValues(prep.predictor("quality"), g), cg = configValues(prep.predictor("grasp_quality"), g),
+             ce = configValues(prep.predictor("epsilon"), g), cl = configValues(prep.predictor("learned"), g);
+  for (std::size_t c = 0; c < g.config_id.size(); ++c) {
+    const auto& trials = g.config_trials[c];
+    long ok = 0;
+    for (int i : trials) ok += prep.y[static_cast<std::size_t>(i)];
+    t.rows.push_back({g.shape_names[static_cast<std::size_t>(g.config_shape[c])], g.config_id[c], g.config_rank[c],
+                      prep.used[static_cast<std::size_t>(trials[0])]->trial.two_finger ? 1 : 0,
+                      static_cast<long>(trials.size()), ok, g.config_rate[c], cq[c], cg[c], ce[c], cl[c]});
+  }
+  return t;
+}
+
+ReportTable shapesTable(const Prepared& prep, const ReportData& data) {
+  const Grouping& g = prep.g;
+  ReportTable t{"shapes", "Shapes", "Trials per shape (unstable and failed-to-run trials counted apart).",
+                {"shape", "n_configs", "n_trials", "n_success", "success_rate", "n_unstable", "n_error"},
+                {}};
+  std::map<std::string, std::pair<long, long>> left_out;
+  for (const auto& tr : data.trials) {
+    const std::string status = campaign::storedStatus(tr);
+    if (status == "unstable") left_out[tr.trial.key.shape].first += 1;
+    else if (status != "success" && status != "failure") left_out[tr.trial.key.shape].second += 1;
+  }
+  for (int s = 0; s < prep.shapes(); ++s) {
+    long ok = 0;
+    for (int i : g.shape_trials[static_cast<std::size_t>(s)]) ok += prep.y[static_cast<std::size_t>(i)];
+    const long cnt = static_cast<long>(g.shape_trials[static_cast<std::size_t>(s)].size());
+    const auto& lo = left_out[g.shape_names[static_cast<std::size_t>(s)]];
+    t.rows.push_back({g.shape_names[static_cast<std::size_t>(s)],
+                      static_cast<int>(g.shape_configs[static_cast<std::size_t>(s)].size()), cnt, ok,
+                      static_cast<double>(ok) / static_cast<double>(cnt), lo.first, lo.second});
+  }
+  return t;
+}
+
+ReportTable statusTable(const Prepared& prep) {
+  ReportTable t{"status", "Trial status", "Every stored trial by status; only success and failure are used.",
+                {"status", "n_trials", "used"}, {}};
+  for (const auto& [status, cnt] : prep.by_status)
+    t.rows.push_back({status, cnt, status == "success" || status == "failure" ? "yes" : "no"});
+  return t;
 }
 
 }  // namespace
@@ -344,341 +735,25 @@ Report computeReport(const ReportData& data, const ReportOptions& opt) {
   rep.successes = prep.successes;
   rep.shapes = prep.shapes();
   rep.configs = static_cast<int>(prep.g.config_id.size());
+  // Before the tables: the criteria and baselines tables read these, replicates included.
   for (const auto& p : prep.preds) rep.predictors.push_back(predictorStats(p, prep, opt));
-  const auto& used = prep.used;
-  const auto& by_status = prep.by_status;
-  const Grouping& g = prep.g;
-  const auto& y = prep.y;
-  const std::size_t n = prep.n();
-  const auto& preds = prep.preds;
-  const std::size_t n_criteria_rows = prep.criteria_rows;
-  const auto& learned_full = prep.models.learned;
-  const auto& calib = prep.models.calibration;
-  const auto& calib_p = prep.models.calibration_p;
-  const auto& learned_p = prep.models.learned_p;
-  const auto& learned_cv = prep.models.learned_cv;
-  const auto& quality_cv = prep.models.quality_cv;
 
-  const std::string sign_note =
-      "Lower criterion values count as better (the thesis's convention), except epsilon and the learned "
-      "probability (higher is better): AUC > 0.5 and Spearman > 0 mean that better values go with success. "
-      "Spearman is over configurations (predictor against the configuration's success rate); AUC and average "
-      "precision over trials. Intervals: 95% percentile bootstrap over shapes (" +
-      std::to_string(opt.bootstrap) + " replicates, seed " + std::to_string(opt.seed) + ").";
-
-  // ---- criteria.csv and its detail ----
-  {
-    ReportTable t{"criteria", "Criteria against success", sign_note,
-                  {"criterion", "auc", "auc_lo", "auc_hi", "average_precision", "spearman"}, {}};
-    ReportTable d{"criteria_detail", "Criteria against success, with counts and every interval", sign_note,
-                  {"criterion", "better", "n_trials", "n_success", "n_configs", "auc", "auc_lo", "auc_hi",
-                   "average_precision", "ap_lo", "ap_hi", "spearman", "spearman_lo", "spearman_hi"},
-                  {}};
-    for (std::size_t k = 0; k < n_criteria_rows; ++k) {
-      const auto& p = rep.predictors[k];
-      t.rows.push_back({p.name, p.auc, p.auc_lo, p.auc_hi, p.average_precision, p.spearman});
-      d.rows.push_back({p.name, p.higher_better ? "higher" : "lower", p.n_trials, p.n_success, p.n_configs, p.auc,
-                        p.auc_lo, p.auc_hi, p.average_precision, p.ap_lo, p.ap_hi, p.spearman, p.spearman_lo,
-                        p.spearman_hi});
-    }
-    rep.tables.push_back(std::move(t));
-    rep.tables.push_back(std::move(d));
-  }
-
-  // ---- Selection: per shape, the top-1 and top-k grips of a predictor against a random one ----
-  const std::vector<std::string> baseline_names{"quality", "epsilon", "c1", "c1_c3", "grasp_quality", "learned"};
-  auto predictorByName = [&](const std::string& name) -> const Predictor& {
-    return *std::find_if(preds.begin(), preds.end(), [&](const Predictor& p) { return p.name == name; });
-  };
-  std::map<std::string, double> top1_overall;
-  ReportTable sel{"selection", "Selection per shape",
-                  "For each shape, its configurations ordered by the predictor (best first): the success rate of "
-                  "the best one (top1), the mean success rate of the best k (topk), the mean over all tried "
-                  "configurations (what a random pick of them gets), and precision at k (the share of the best k "
-                  "whose success rate is at least 0.5).",
-                  {"predictor", "shape", "n_configs", "k", "random_rate", "top1_rate", "topk_rate", "precision_at_k"},
-                  {}};
-  sel.page_rows = 0;
-  ReportTable sel_all{"selection_summary", "Selection, mean over shapes", sel.note,
-                      {"predictor", "n_shapes", "k", "random_rate", "top1_rate", "topk_rate", "precision_at_k"}, {}};
-  for (const auto& name : baseline_names) {
-    const Predictor& p = predictorByName(name);
-    const auto cv = configValues(p, g);
-    std::vector<double> r_rand, r_top1, r_topk, r_prec;
-    for (int s = 0; s < rep.shapes; ++s) {
-      std::vector<int> cs;
-      for (int c : g.shape_configs[static_cast<std::size_t>(s)])
-        if (std::isfinite(cv[static_cast<std::size_t>(c)])) cs.push_back(c);
-      if (cs.empty()) continue;
-      // Best first; ties broken by the campaign's rank, then the id (deterministic).
-      std::sort(cs.begin(), cs.end(), [&](int a, int b) {
-        const double sa = p.higher_better ? cv[static_cast<std::size_t>(a)] : -cv[static_cast<std::size_t>(a)];
-        const double sb = p.higher_better ? cv[static_cast<std::size_t>(b)] : -cv[static_cast<std::size_t>(b)];
-        if (sa != sb) return sa > sb;
-        if (g.config_rank[static_cast<std::size_t>(a)] != g.config_rank[static_cast<std::size_t>(b)])
-          return g.config_rank[static_cast<std::size_t>(a)] < g.config_rank[static_cast<std::size_t>(b)];
-        return g.config_id[static_cast<std::size_t>(a)] < g.config_id[static_cast<std::size_t>(b)];
-      });
-      const std::size_t k = std::min(cs.size(), static_cast<std::size_t>(std::max(1, opt.top_k)));
-      std::vector<double> rates;
-      for (int c : cs) rates.push_back(g.config_rate[static_cast<std::size_t>(c)]);
-      const double rnd = mean(rates);
-      const double top1 = rates[0];
-      const double topk = mean(std::vector<double>(rates.begin(), rates.begin() + static_cast<long>(k)));
-      const double prec =
-          static_cast<double>(std::count_if(rates.begin(), rates.begin() + static_cast<long>(k),
-                                            [](double r) { return r >= 0.5; })) / static_cast<double>(k);
-      sel.rows.push_back({name, g.shape_names[static_cast<std::size_t>(s)], static_cast<int>(cs.size()),
-                          static_cast<int>(k), rnd, top1, topk, prec});
-      r_rand.push_back(rnd);
-      r_top1.push_back(top1);
-      r_topk.push_back(topk);
-      r_prec.push_back(prec);
-    }
-    top1_overall[name] = mean(r_top1);
-    sel_all.rows.push_back({name, static_cast<int>(r_top1.size()), opt.top_k, mean(r_rand), mean(r_top1),
-                            mean(r_topk), mean(r_prec)});
-  }
-
-  // ---- Baselines: the merged quality against epsilon, C1 alone and C1 with C3 ----
-  {
-    const PredictorStats& q = *rep.predictor("quality");
-    ReportTable t{"baselines", "Baselines",
-                  "The thesis's merged ten-criteria quality against the Ferrari-Canny epsilon, C1 alone and C1 + C3 "
-                  "(the criteria of the system before the thesis). delta_auc = AUC(quality) - AUC(predictor), with a "
-                  "paired bootstrap interval over shapes; top1_rate from the selection summary.",
-                  {"predictor", "n_trials", "auc", "auc_lo", "auc_hi", "average_precision", "spearman", "top1_rate",
-                   "delta_auc", "delta_lo", "delta_hi"},
-                  {}};
-    for (const auto& name : baseline_names) {
-      const PredictorStats& p = *rep.predictor(name);
-      std::vector<double> diff;
-      for (std::size_t r = 0; r < p.auc_replicates.size() && r < q.auc_replicates.size(); ++r)
-        diff.push_back(q.auc_replicates[r] - p.auc_replicates[r]);
-      const auto ci = stats::percentileInterval(diff);
-      t.rows.push_back({name, p.n_trials, p.auc, p.auc_lo, p.auc_hi, p.average_precision, p.spearman,
-                        top1_overall[name], q.auc - p.auc, ci.lo, ci.hi});
-    }
-    rep.tables.push_back(std::move(t));
-  }
-  rep.tables.push_back(std::move(sel_all));
-  rep.tables.push_back(std::move(sel));
-
-  // ---- Calibration: a logistic map from overall quality to success probability ----
-  {
-    const double base = static_cast<double>(rep.successes) / static_cast<double>(n);
-    std::vector<double> base_p(n, base);
-    ReportTable t{"calibration", "Calibration",
-                  "P(success) = 1 / (1 + exp(-(intercept + slope * quality))), fitted by logistic regression (IRLS, "
-                  "ridge " + fmt(opt.ridge, 2) + " on the standardised slope). 'in-sample': fitted on every trial; "
-                  "'leave-one-shape-out': each shape predicted by a fit on the other shapes. Brier score: mean squared "
-                  "error of the probability (the base rate's is the reference).",
-                  {"model", "evaluation", "n_trials", "auc", "brier", "log_loss", "intercept", "slope"},
-                  {}};
-    t.rows.push_back({"base rate", "in-sample", static_cast<long>(n), kNaN, stats::brierScore(base_p, y),
-                      stats::logLoss(base_p, y), std::log(base / (1 - base)), 0.0});
-    t.rows.push_back({"quality (logistic)", "in-sample", static_cast<long>(n), stats::rocAuc(calib_p, y),
-                      stats::brierScore(calib_p, y), stats::logLoss(calib_p, y), calib.rawIntercept(),
-                      calib.rawCoefficients()[0]});
-    t.rows.push_back({"learned (10 criteria)", "in-sample", static_cast<long>(n), stats::rocAuc(learned_p, y),
-                      stats::brierScore(learned_p, y), stats::logLoss(learned_p, y), learned_full.rawIntercept(), kNaN});
-    if (rep.shapes >= 2) {
-      t.rows.push_back({"quality (logistic)", "leave-one-shape-out", static_cast<long>(n), stats::rocAuc(quality_cv, y),
-                        stats::brierScore(quality_cv, y), stats::logLoss(quality_cv, y), kNaN, kNaN});
-      t.rows.push_back({"learned (10 criteria)", "leave-one-shape-out", static_cast<long>(n),
-                        stats::rocAuc(learned_cv, y), stats::brierScore(learned_cv, y), stats::logLoss(learned_cv, y),
-                        kNaN, kNaN});
-    }
-    rep.tables.push_back(std::move(t));
-
-    ReportTable r{"reliability", "Reliability diagram",
-                  "Ten equal-width bins of predicted success probability: the mean prediction against the observed "
-                  "success rate (a calibrated model lies on the diagonal).",
-                  {"model", "bin", "p_lo", "p_hi", "n_trials", "mean_predicted", "observed_rate"},
-                  {}};
-    auto addBins = [&](const std::string& model, const std::vector<double>& p) {
-      const auto bins = stats::reliability(p, y, 10);
-      for (std::size_t b = 0; b < bins.size(); ++b)
-        r.rows.push_back({model, static_cast<int>(b + 1), bins[b].p_lo, bins[b].p_hi, bins[b].n,
-                          bins[b].mean_predicted, bins[b].observed_rate});
-    };
-    addBins("quality (logistic, in-sample)", calib_p);
-    if (rep.shapes >= 2) addBins("learned (leave-one-shape-out)", learned_cv);
-    rep.tables.push_back(std::move(r));
-  }
-
-  // ---- Learned weights against the thesis's plain sum ----
-  {
-    ReportTable t{"learned_weights", "Learned weights",
-                  "Logistic regression of success on the ten normalised criteria (all trials): weight per unit of "
-                  "each criterion and per standard deviation (sd) of it over the trials. The thesis's plain sum "
-                  "corresponds to ten equal weights per unit; thesis_weight is the calibrated slope on the sum "
-                  "(negative: lower values, more success), and per sd that slope times the criterion's sd. Leave-one-shape-out performance is in the calibration table.",
-                  {"criterion", "sd", "weight", "weight_per_sd", "thesis_weight", "thesis_weight_per_sd"},
-                  {}};
-    const auto raw = learned_full.rawCoefficients();
-    const double slope = calib.rawCoefficients()[0];
-    for (int k = 0; k < kNumQualityCriteria; ++k)
-      t.rows.push_back({criterionName(k), learned_full.scale[k], raw[k], learned_full.coef_std[k], slope,
-                        slope * learned_full.scale[k]});
-    t.rows.push_back({"intercept", kNaN, learned_full.rawIntercept(), learned_full.intercept_std, calib.rawIntercept(), kNaN});
-    rep.tables.push_back(std::move(t));
-  }
-
-  // ---- Conditions: success rate against friction, weight and positioning error, per quality quartile ----
-  {
-    std::vector<double> qs;
-    for (const auto* t : used) qs.push_back(t->trial.quality);
-    std::vector<double> sorted = qs;
-    std::sort(sorted.begin(), sorted.end());
-    std::vector<double> cuts;
-    for (int q = 1; q < 4; ++q) cuts.push_back(sorted[(sorted.size() - 1) * static_cast<std::size_t>(q) / 4]);
-    std::vector<int> quartile(n);
-    std::vector<double> q_lo(4, kNaN), q_hi(4, kNaN);
-    for (std::size_t i = 0; i < n; ++i) {
-      int q = 0;
-      while (q < 3 && qs[i] > cuts[static_cast<std::size_t>(q)]) ++q;
-      quartile[i] = q;
-      auto& lo = q_lo[static_cast<std::size_t>(q)];
-      auto& hi = q_hi[static_cast<std::size_t>(q)];
-      lo = std::isnan(lo) ? qs[i] : std::min(lo, qs[i]);
-      hi = std::isnan(hi) ? qs[i] : std::max(hi, qs[i]);
-    }
-    ReportTable t{"conditions", "Conditions",
-                  "Success rate against friction coefficient, weight index and palm positioning error, per quartile "
-                  "of the overall quality over the trials (quartile 1 = best quality). The thesis (5.4) expects "
-                  "better quality to hold up under worse conditions.",
-                  {"condition", "value_lo", "value_hi", "quality_quartile", "quality_lo", "quality_hi", "n_trials",
-                   "n_success", "success_rate"},
-                  {}};
-    using Conditions = physics::TrialConditions;
-    const std::pair<const char*, double Conditions::*> conds[] = {
-        {"mu", &Conditions::mu}, {"weight", &Conditions::weight}, {"pos_error_mm", &Conditions::pos_error_mm}};
-    for (const auto& [cname, member] : conds) {
-      std::vector<double> vals;
-      for (const auto* tr : used) vals.push_back(tr->trial.conditions.*member);
-      const auto bins = conditionBins(vals);
-      for (std::size_t b = 0; b < bins.size(); ++b)
-        for (int q = 0; q < 4; ++q) {
-          long cnt = 0, ok = 0;
-          for (std::size_t i = 0; i < n; ++i) {
-            const double v = used[i]->trial.conditions.*member;
-            const bool in = v >= bins[b].first && (v <= bins[b].second) &&
-                            (b == 0 || v > bins[b - 1].second);
-            if (in && quartile[i] == q) {
-              ++cnt;
-              ok += y[i];
-            }
-          }
-          if (cnt == 0) continue;
-          t.rows.push_back({cname, bins[b].first, bins[b].second, q + 1, q_lo[static_cast<std::size_t>(q)],
-                            q_hi[static_cast<std::size_t>(q)], cnt, ok,
-                            static_cast<double>(ok) / static_cast<double>(cnt)});
-        }
-    }
-    rep.tables.push_back(std::move(t));
-  }
-
-  // ---- The thesis's experimental measures (7.3.1) against each criterion ----
-  {
-    ReportTable t{"measures", "Measures against criteria",
-                  "Spearman correlation of each criterion's raw value (not oriented) with each measure of thesis "
-                  "7.3.1, over all used trials and over the trials that held; trials without the measure are left "
-                  "out. Slide and force: mean over the three fingers.",
-                  {"criterion", "measure", "trials", "n_trials", "spearman"},
-                  {}};
-    t.page_rows = 0;
-    auto mean3 = [](const std::array<double, 3>& a) { return (a[0] + a[1] + a[2]) / 3.0; };
-    const std::vector<std::pair<std::string, std::function<double(const TrialRecord&)>>> measures{
-        {"com_displacement_grasp_mm", [](const TrialRecord& t) { return t.result.com_displacement_grasp_mm; }},
-        {"com_displacement_transport_mm", [](const TrialRecord& t) { return t.result.com_displacement_transport_mm; }},
-        {"rotation_out_of_plane_deg", [](const TrialRecord& t) { return t.result.rotation_out_of_plane_deg; }},
-        {"finger_slide_mean_mm", [&](const TrialRecord& t) { return mean3(t.result.finger_slide_mm); }},
-        {"contact_force_mean_n", [&](const TrialRecord& t) { return mean3(t.result.contact_force_n); }}};
-    for (std::size_t k = 0; k + 1 < n_criteria_rows; ++k) {  // every criterion row but "learned"
-      const Predictor& p = preds[k];
-      for (const auto& [mname, measure] : measures)
-        for (const bool held_only : {false, true}) {
-          std::vector<double> a, b;
-          for (std::size_t i = 0; i < n; ++i) {
-            if (held_only && !y[i]) continue;
-            const double m = measure(*used[i]);
-            if (std::isfinite(m) && std::isfinite(p.value[i])) {
-              a.push_back(p.value[i]);
-              b.push_back(m);
-            }
-          }
-          t.rows.push_back({p.name, mname, held_only ? "held" : "all", static_cast<long>(a.size()),
-                            spearmanCorrelation(a, b)});
-        }
-    }
-    rep.tables.push_back(std::move(t));
-  }
-
-  // ---- ROC curves, per-configuration rates, shapes, statuses (for the plots and readers) ----
-  {
-    ReportTable t{"roc", "ROC curves", "One point per distinct threshold, best values first.",
-                  {"predictor", "fpr", "tpr"}, {}};
-    t.page_rows = 0;
-    for (const auto& name : baseline_names) {
-      const Predictor& p = predictorByName(name);
-      std::vector<double> s;
-      std::vector<int> l;
-      for (std::size_t i = 0; i < n; ++i)
-        if (std::isfinite(p.value[i])) {
-          s.push_back(p.score(i));
-          l.push_back(y[i]);
-        }
-      for (const auto& pt : stats::rocCurve(s, l)) t.rows.push_back({name, pt.fpr, pt.tpr});
-    }
-    rep.tables.push_back(std::move(t));
-  }
-  {
-    ReportTable t{"configurations", "Configurations",
-                  "Every tried configuration: its success rate over its used trials and its predictor values "
-                  "(learned: the leave-one-shape-out probability).",
-                  {"shape", "config_id", "rank", "two_finger", "n_trials", "n_success", "success_rate", "quality",
-                   "grasp_quality", "epsilon", "learned"},
-                  {}};
-    t.page_rows = 0;
-    const auto cq = configValues(predictorByName("quality"), g), cg = configValues(predictorByName("grasp_quality"), g),
-               ce = configValues(predictorByName("epsilon"), g), cl = configValues(predictorByName("learned"), g);
-    for (std::size_t c = 0; c < g.config_id.size(); ++c) {
-      const auto& trials = g.config_trials[c];
-      long ok = 0;
-      for (int i : trials) ok += y[static_cast<std::size_t>(i)];
-      t.rows.push_back({g.shape_names[static_cast<std::size_t>(g.config_shape[c])], g.config_id[c], g.config_rank[c],
-                        used[static_cast<std::size_t>(trials[0])]->trial.two_finger ? 1 : 0,
-                        static_cast<long>(trials.size()), ok, g.config_rate[c], cq[c], cg[c], ce[c], cl[c]});
-    }
-    rep.tables.push_back(std::move(t));
-  }
-  {
-    ReportTable t{"shapes", "Shapes", "Trials per shape (unstable and failed-to-run trials counted apart).",
-                  {"shape", "n_configs", "n_trials", "n_success", "success_rate", "n_unstable", "n_error"},
-                  {}};
-    std::map<std::string, std::pair<long, long>> left_out;
-    for (const auto& tr : data.trials) {
-      const std::string status = campaign::storedStatus(tr);
-      if (status == "unstable") left_out[tr.trial.key.shape].first += 1;
-      else if (status != "success" && status != "failure") left_out[tr.trial.key.shape].second += 1;
-    }
-    for (int s = 0; s < rep.shapes; ++s) {
-      long ok = 0;
-      for (int i : g.shape_trials[static_cast<std::size_t>(s)]) ok += y[static_cast<std::size_t>(i)];
-      const long cnt = static_cast<long>(g.shape_trials[static_cast<std::size_t>(s)].size());
-      const auto& lo = left_out[g.shape_names[static_cast<std::size_t>(s)]];
-      t.rows.push_back({g.shape_names[static_cast<std::size_t>(s)],
-                        static_cast<int>(g.shape_configs[static_cast<std::size_t>(s)].size()), cnt, ok,
-                        static_cast<double>(ok) / static_cast<double>(cnt), lo.first, lo.second});
-    }
-    rep.tables.push_back(std::move(t));
-    ReportTable st{"status", "Trial status", "Every stored trial by status; only success and failure are used.",
-                   {"status", "n_trials", "used"}, {}};
-    for (const auto& [status, cnt] : by_status)
-      st.rows.push_back({status, cnt, status == "success" || status == "failure" ? "yes" : "no"});
-    rep.tables.push_back(std::move(st));
-  }
+  // The tables in page order; the selection feeds the baselines and both selection tables.
+  const std::vector<Selection> selections = selectPerShape(prep, opt);
+  rep.tables.push_back(criteriaTable(prep, rep, opt));
+  rep.tables.push_back(criteriaDetailTable(prep, rep, opt));
+  rep.tables.push_back(baselinesTable(rep, selections));
+  rep.tables.push_back(selectionSummaryTable(selections, opt));
+  rep.tables.push_back(selectionTable(prep, selections));
+  rep.tables.push_back(calibrationTable(prep, opt));
+  rep.tables.push_back(reliabilityTable(prep));
+  rep.tables.push_back(learnedWeightsTable(prep));
+  rep.tables.push_back(conditionsTable(prep));
+  rep.tables.push_back(measuresTable(prep));
+  rep.tables.push_back(rocTable(prep));
+  rep.tables.push_back(configurationsTable(prep));
+  rep.tables.push_back(shapesTable(prep, data));
+  rep.tables.push_back(statusTable(prep));
   return rep;
 }
 
