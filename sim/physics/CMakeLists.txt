@@ -3,6 +3,7 @@
 add_library(gripsim_physics
   src/hand_model.cpp
   src/object_body.cpp
+  src/physics_settings.cpp
   src/scene.cpp
   src/trial.cpp
 )

@@ -40,22 +40,6 @@ const std::array<const char*, 7>& trialPhaseNames() {
   return names;
 }
 
-std::string PhysicsSettings::validate() const {
-  auto positive = [](double v) { return std::isfinite(v) && v > 0; };
-  if (!positive(object_height_mm) || object_height_mm > 1000) return "object_height_mm must be in (0, 1000]";
-  if (!positive(base_mass_kg) || base_mass_kg > 50) return "base_mass_kg must be in (0, 50]";
-  if (!positive(time_step_s) || time_step_s > 0.01) return "time_step_s must be in (0, 0.01]";
-  if (solver_iterations < 1 || solver_iterations > 1000) return "solver_iterations must be in [1, 1000]";
-  if (!std::isfinite(lift_mm) || lift_mm < 0 || lift_mm > 500) return "lift_mm must be in [0, 500]";
-  if (!std::isfinite(hold_s) || hold_s < 0 || hold_s > 60) return "hold_s must be in [0, 60]";
-  if (!std::isfinite(shake_accel_mps2) || shake_accel_mps2 < 0 || shake_accel_mps2 > 100)
-    return "shake_accel_mps2 must be in [0, 100]";
-  if (!positive(shake_frequency_hz) || shake_frequency_hz > 50) return "shake_frequency_hz must be in (0, 50]";
-  if (!positive(finger_torque_nm) || !positive(thumb_torque_nm)) return "finger and thumb torques must be positive";
-  if (!positive(close_velocity_radps) || close_velocity_radps > 20) return "close_velocity_radps must be in (0, 20]";
-  return "";
-}
-
 namespace {
 
 using Clock = std::chrono::steady_clock;

@@ -12,28 +12,9 @@
 
 #include "gripsim/configuration.hpp"
 #include "gripsim/contour.hpp"
+#include "gripsim/physics/physics_settings.hpp"
 
 namespace gripsim::physics {
-
-// Physics settings shared by every trial of a campaign.
-struct PhysicsSettings {
-  double object_height_mm = 50.0;      // extrusion height of the prism
-  double base_mass_kg = 0.3;           // object mass at weight index 1 (scaled by the index)
-  double time_step_s = 0.002;
-  int solver_iterations = 20;
-  double lift_mm = 100.0;
-  double hold_s = 0.5;
-  double shake_accel_mps2 = 5.0;       // peak acceleration of the shake after the hold
-  double shake_frequency_hz = 3.0;     // one cosine cycle along x, then one along y
-  // Proximal motor torques (capped by the URDF effort). F1/F2 get finger_torque_nm (the one
-  // with the longer lever exactly); the thumb gets thumb_torque_nm at spread 0, scaled by
-  // cos(spread) and the levers so that the planned pad forces balance (trial.cpp).
-  double finger_torque_nm = 1.0;
-  double thumb_torque_nm = 2.0;        // twice F1/F2 at spread 0 (toolchain.md)
-  double close_velocity_radps = 2.5;   // proximal closing speed before contact (BH8: about 1 s to close)
-  std::string hand_urdf;               // empty: models/barrett/barrett.urdf of this build
-  std::string validate() const;        // empty when valid
-};
 
 // The conditions of one trial; every random draw comes from `seed`.
 struct TrialConditions {

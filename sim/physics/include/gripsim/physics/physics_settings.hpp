@@ -1,0 +1,91 @@
+// The physics settings shared by every trial of a campaign, and their one table of keys
+// (physicsFields): the campaign file's `physics:` keys, Campaign::canonical() and validate()
+// are all generated from it, so a new setting is a member here plus one row of the table.
+#pragma once
+
+#include <limits>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <variant>
+#include <vector>
+
+namespace gripsim::physics {
+
+// Each member's meaning, unit and valid range: its row in physicsFields() below.
+struct PhysicsSettings {
+  double object_height_mm = 50.0;
+  double base_mass_kg = 0.3;
+  double time_step_s = 0.002;
+  int solver_iterations = 20;
+  double lift_mm = 100.0;
+  double hold_s = 0.5;
+  double shake_accel_mps2 = 5.0;
+  double shake_frequency_hz = 3.0;
+  double finger_torque_nm = 1.0;
+  double thumb_torque_nm = 2.0;
+  double close_velocity_radps = 2.5;
+  std::string hand_urdf;
+  std::string validate() const;  // empty when valid; else the first field out of its range
+};
+
+// A valid range of a number: lo to hi, each end open or closed.
+struct ValueRange {
+  double lo = 0, hi = 0;
+  bool lo_open = false, hi_open = false;
+
+  static constexpr ValueRange closed(double lo, double hi) { return {lo, hi, false, false}; }
+  static constexpr ValueRange leftOpen(double lo, double hi) { return {lo, hi, true, false}; }  // (lo, hi]
+  static constexpr ValueRange positive() { return {0, std::numeric_limits<double>::infinity(), true, true}; }
+  bool contains(double v) const;  // never for NaN or an infinity
+  std::string text() const;       // "(0, 1000]"
+};
+
+// One key of PhysicsSettings.
+struct PhysicsField {
+  using Member = std::variant<double PhysicsSettings::*, int PhysicsSettings::*, std::string PhysicsSettings::*>;
+  const char* name;                 // the campaign file's key, unit in the name
+  const char* description;          // one line, with the unit
+  Member member;                    // the value; a std::string member is a file path
+  std::optional<ValueRange> range;  // for numbers; an integer below its lo is refused where it is written
+  const char* problem = nullptr;    // validate()'s message out of range; nullptr: "<name> must be in <range>"
+};
+
+// Every key, in the order of the canonical text and of validate()'s checks.
+inline const std::vector<PhysicsField>& physicsFields() {
+  using P = PhysicsSettings;
+  using R = ValueRange;
+  // The two torques share their message (kept from before the table).
+  static const char* const kTorques = "finger and thumb torques must be positive";
+  static const std::vector<PhysicsField> fields = {
+      {"object_height_mm", "extrusion height of the object prism (mm)", &P::object_height_mm, R::leftOpen(0, 1000)},
+      {"base_mass_kg", "object mass at weight index 1, scaled by the trial's weight index (kg)", &P::base_mass_kg,
+       R::leftOpen(0, 50)},
+      {"time_step_s", "simulation time step (s)", &P::time_step_s, R::leftOpen(0, 0.01)},
+      {"solver_iterations", "constraint solver iterations per step (count)", &P::solver_iterations,
+       R::closed(1, 1000)},
+      {"lift_mm", "height the hand lifts the object after closing (mm)", &P::lift_mm, R::closed(0, 500)},
+      {"hold_s", "time the lifted object is held still (s)", &P::hold_s, R::closed(0, 60)},
+      {"shake_accel_mps2", "peak acceleration of the shake after the hold, 0: none (m/s^2)", &P::shake_accel_mps2,
+       R::closed(0, 100)},
+      {"shake_frequency_hz", "shake frequency: one cosine cycle along x, then one along y (Hz)",
+       &P::shake_frequency_hz, R::leftOpen(0, 50)},
+      // F1/F2 get finger_torque_nm (the one with the longer lever exactly); the thumb gets
+      // thumb_torque_nm at spread 0, scaled by cos(spread) and the levers so that the planned
+      // pad forces balance (trial.cpp); both capped by the URDF effort.
+      {"finger_torque_nm", "proximal motor torque of fingers F1 and F2 (N m)", &P::finger_torque_nm, R::positive(),
+       kTorques},
+      {"thumb_torque_nm", "proximal motor torque of the thumb F3 at spread 0, twice F1/F2 by default (N m)",
+       &P::thumb_torque_nm, R::positive(), kTorques},
+      {"close_velocity_radps", "proximal closing speed before contact, BH8: about 1 s to close (rad/s)",
+       &P::close_velocity_radps, R::leftOpen(0, 20)},
+      {"hand_urdf", "hand URDF file (path); empty: models/barrett/barrett.urdf of this build", &P::hand_urdf,
+       std::nullopt},
+  };
+  return fields;
+}
+
+// The field of that key, or nullptr.
+const PhysicsField* findPhysicsField(std::string_view name);
+
+}  // namespace gripsim::physics
