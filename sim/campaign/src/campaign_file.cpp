@@ -10,15 +10,18 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <map>
 #include <set>
 #include <sstream>
+#include <variant>
 
 #include <yaml-cpp/yaml.h>
 
 #include "campaign_util.hpp"
 #include "gripsim/error.hpp"
 #include "gripsim/campaign/campaign.hpp"
+#include "gripsim/physics/physics_settings.hpp"
 
 namespace gripsim::campaign {
 namespace {
@@ -258,6 +261,41 @@ void addShapes(const Reader& r, const YAML::Node& at, const std::string& key, co
   add(spec, path);
 }
 
+// The physics keys: every row of the settings table (physics_settings.hpp).
+std::set<std::string> physicsKeys() {
+  std::set<std::string> keys;
+  for (const auto& f : physics::physicsFields()) keys.insert(f.name);
+  return keys;
+}
+
+// An integer key refuses a value below its range where it is written; validate() the rest.
+long lowestInteger(const physics::PhysicsField& f) {
+  if (!f.range || !std::isfinite(f.range->lo)) return std::numeric_limits<long>::min();
+  return static_cast<long>(f.range->lo_open ? std::floor(f.range->lo) + 1 : std::ceil(f.range->lo));
+}
+
+void readPhysics(const Reader& r, const YAML::Node& key, const YAML::Node& v, const std::string& base_dir,
+                 Campaign* c) {
+  using physics::PhysicsSettings;
+  PhysicsSettings& p = c->physics;
+  r.forEach(v, "physics", physicsKeys(), [&](const std::string& k, const YAML::Node& kk, const YAML::Node& vv) {
+    const physics::PhysicsField& f = *physics::findPhysicsField(k);
+    if (const auto* path = std::get_if<std::string PhysicsSettings::*>(&f.member)) {
+      // The one path key, hand_urdf: resolved here, kept as written for the canonical text.
+      c->hand_urdf_as_written = r.text(kk, k, vv);
+      std::string& resolved = p.*(*path);
+      resolved = joinPath(base_dir, c->hand_urdf_as_written);
+      if (!fileExists(resolved)) r.fail(kk, k, "file not found: " + resolved);
+    } else if (const auto* integer = std::get_if<int PhysicsSettings::*>(&f.member)) {
+      p.*(*integer) = static_cast<int>(r.integer(kk, k, vv, lowestInteger(f)));
+    } else {
+      p.*std::get<double PhysicsSettings::*>(f.member) = r.number(kk, k, vv);
+    }
+  });
+  const std::string problem = p.validate();
+  if (!problem.empty()) r.fail(key, "physics", problem);
+}
+
 }  // namespace
 
 Campaign parseCampaign(const std::string& yaml_text, const std::string& file, const std::string& base_dir) {
@@ -302,37 +340,7 @@ Campaign parseCampaign(const std::string& yaml_text, const std::string& file, co
                   const std::string problem = p.validate();
                   if (!problem.empty()) r.fail(key, k, problem);
                 }
-                if (k == "physics") {
-                  auto& p = c.physics;
-                  r.forEach(v, k, {"object_height_mm", "base_mass_kg", "time_step_s", "solver_iterations", "lift_mm",
-                                   "hold_s", "shake_accel_mps2", "shake_frequency_hz", "finger_torque_nm",
-                                   "thumb_torque_nm", "close_velocity_radps", "hand_urdf"},
-                            [&](const std::string& pk, const YAML::Node& kk, const YAML::Node& vv) {
-                              if (pk == "hand_urdf") {
-                                c.hand_urdf_as_written = r.text(kk, pk, vv);
-                                p.hand_urdf = joinPath(base_dir, c.hand_urdf_as_written);
-                                if (!fileExists(p.hand_urdf)) r.fail(kk, pk, "file not found: " + p.hand_urdf);
-                                return;
-                              }
-                              if (pk == "solver_iterations") {
-                                p.solver_iterations = static_cast<int>(r.integer(kk, pk, vv, 1));
-                                return;
-                              }
-                              const double x = r.number(kk, pk, vv);
-                              if (pk == "object_height_mm") p.object_height_mm = x;
-                              if (pk == "base_mass_kg") p.base_mass_kg = x;
-                              if (pk == "time_step_s") p.time_step_s = x;
-                              if (pk == "lift_mm") p.lift_mm = x;
-                              if (pk == "hold_s") p.hold_s = x;
-                              if (pk == "shake_accel_mps2") p.shake_accel_mps2 = x;
-                              if (pk == "shake_frequency_hz") p.shake_frequency_hz = x;
-                              if (pk == "finger_torque_nm") p.finger_torque_nm = x;
-                              if (pk == "thumb_torque_nm") p.thumb_torque_nm = x;
-                              if (pk == "close_velocity_radps") p.close_velocity_radps = x;
-                            });
-                  const std::string problem = p.validate();
-                  if (!problem.empty()) r.fail(key, k, problem);
-                }
+                if (k == "physics") readPhysics(r, key, v, base_dir, &c);
               });
 
     // Shapes after the default configuration selection, which they inherit.
@@ -463,12 +471,14 @@ std::string Campaign::canonical() const {
   o << "selection mu=" << n(p.criteria.mu) << " pos_error_mm=" << n(p.criteria.pos_error_mm)
     << " weight=" << n(p.criteria.weight) << " eta_mm=" << n(p.criteria.eta_mm)
     << " generation_mu=" << n(p.grasps.generation_mu) << " min_region_mm=" << n(p.regions.min_region_mm) << "\n";
-  o << "physics object_height_mm=" << n(physics.object_height_mm) << " base_mass_kg=" << n(physics.base_mass_kg)
-    << " time_step_s=" << n(physics.time_step_s) << " solver_iterations=" << physics.solver_iterations
-    << " lift_mm=" << n(physics.lift_mm) << " hold_s=" << n(physics.hold_s)
-    << " shake_accel_mps2=" << n(physics.shake_accel_mps2) << " shake_frequency_hz=" << n(physics.shake_frequency_hz)
-    << " finger_torque_nm=" << n(physics.finger_torque_nm) << " thumb_torque_nm=" << n(physics.thumb_torque_nm)
-    << " close_velocity_radps=" << n(physics.close_velocity_radps) << " hand_urdf=" << hand_urdf_as_written << "\n";
+  o << "physics";
+  for (const auto& f : physics::physicsFields()) {
+    o << " " << f.name << "=";
+    if (const auto* d = std::get_if<double physics::PhysicsSettings::*>(&f.member)) o << n(physics.*(*d));
+    else if (const auto* i = std::get_if<int physics::PhysicsSettings::*>(&f.member)) o << physics.*(*i);
+    else o << hand_urdf_as_written;  // as written: the resolved path depends on where it was loaded from
+  }
+  o << "\n";
   o << "repeats " << repeats << "\n";
   for (std::size_t i = 0; i < conditions.size(); ++i) {
     const auto& cs = conditions[i];
