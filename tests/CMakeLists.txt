@@ -50,8 +50,10 @@ if(NOT GRIPSIM_CORE_ONLY)
   endif()
 endif()
 
-# Physics trials (issue 4): the extruded object, the scene, the friction law, whole trials.
+# Physics trials (issue 4): the settings' table of keys, the extruded object, the scene, the
+# friction law, whole trials.
 if(NOT GRIPSIM_CORE_ONLY)
+  gripsim_test(test_physics_settings gripsim_physics)
   gripsim_test(test_object_body gripsim_physics gripsim_io)
   find_package(nlohmann_json REQUIRED)
   gripsim_test(test_trial gripsim_physics gripsim_io nlohmann_json::nlohmann_json)

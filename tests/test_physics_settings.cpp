@@ -1,0 +1,164 @@
+// The physics settings' table of keys: it lists every key a campaign file's `physics:`
+// section accepts, each key reaches its own member, and validate() checks each range with
+// the messages it always gave.
+#include "gripsim/physics/physics_settings.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
+using namespace gripsim::physics;
+
+namespace {
+
+// The `physics:` keys of the campaign file format (scenes/campaigns/README.md), in the order
+// of the canonical text.
+const std::vector<std::string> kCampaignKeys = {
+    "object_height_mm", "base_mass_kg", "time_step_s", "solver_iterations", "lift_mm", "hold_s",
+    "shake_accel_mps2", "shake_frequency_hz", "finger_torque_nm", "thumb_torque_nm", "close_velocity_radps",
+    "hand_urdf"};
+
+// Each key's member, read directly (not through the table).
+const std::map<std::string, std::function<std::string(const PhysicsSettings&)>> kDirect = {
+    {"object_height_mm", [](const PhysicsSettings& p) { return std::to_string(p.object_height_mm); }},
+    {"base_mass_kg", [](const PhysicsSettings& p) { return std::to_string(p.base_mass_kg); }},
+    {"time_step_s", [](const PhysicsSettings& p) { return std::to_string(p.time_step_s); }},
+    {"solver_iterations", [](const PhysicsSettings& p) { return std::to_string(p.solver_iterations); }},
+    {"lift_mm", [](const PhysicsSettings& p) { return std::to_string(p.lift_mm); }},
+    {"hold_s", [](const PhysicsSettings& p) { return std::to_string(p.hold_s); }},
+    {"shake_accel_mps2", [](const PhysicsSettings& p) { return std::to_string(p.shake_accel_mps2); }},
+    {"shake_frequency_hz", [](const PhysicsSettings& p) { return std::to_string(p.shake_frequency_hz); }},
+    {"finger_torque_nm", [](const PhysicsSettings& p) { return std::to_string(p.finger_torque_nm); }},
+    {"thumb_torque_nm", [](const PhysicsSettings& p) { return std::to_string(p.thumb_torque_nm); }},
+    {"close_velocity_radps", [](const PhysicsSettings& p) { return std::to_string(p.close_velocity_radps); }},
+    {"hand_urdf", [](const PhysicsSettings& p) { return p.hand_urdf; }},
+};
+
+// validate()'s message for each ranged key, as it was before the table.
+const std::map<std::string, std::string> kProblems = {
+    {"object_height_mm", "object_height_mm must be in (0, 1000]"},
+    {"base_mass_kg", "base_mass_kg must be in (0, 50]"},
+    {"time_step_s", "time_step_s must be in (0, 0.01]"},
+    {"solver_iterations", "solver_iterations must be in [1, 1000]"},
+    {"lift_mm", "lift_mm must be in [0, 500]"},
+    {"hold_s", "hold_s must be in [0, 60]"},
+    {"shake_accel_mps2", "shake_accel_mps2 must be in [0, 100]"},
+    {"shake_frequency_hz", "shake_frequency_hz must be in (0, 50]"},
+    {"finger_torque_nm", "finger and thumb torques must be positive"},
+    {"thumb_torque_nm", "finger and thumb torques must be positive"},
+    {"close_velocity_radps", "close_velocity_radps must be in (0, 20]"},
+};
+
+// The value of a field through the table, as text.
+std::string throughTable(const PhysicsSettings& p, const PhysicsField& f) {
+  if (const auto* d = std::get_if<double PhysicsSettings::*>(&f.member)) return std::to_string(p.*(*d));
+  if (const auto* i = std::get_if<int PhysicsSettings::*>(&f.member)) return std::to_string(p.*(*i));
+  return p.*std::get<std::string PhysicsSettings::*>(f.member);
+}
+
+// Sets a numeric field through the table (integer fields get v rounded down).
+void setNumber(PhysicsSettings* p, const PhysicsField& f, double v) {
+  if (const auto* d = std::get_if<double PhysicsSettings::*>(&f.member)) (*p).*(*d) = v;
+  else (*p).*std::get<int PhysicsSettings::*>(f.member) = static_cast<int>(std::floor(v));
+}
+
+bool isInteger(const PhysicsField& f) { return std::holds_alternative<int PhysicsSettings::*>(f.member); }
+
+}  // namespace
+
+TEST(PhysicsSettings, TableListsEveryCampaignKeyOnceInOrder) {
+  std::vector<std::string> names;
+  for (const auto& f : physicsFields()) {
+    names.push_back(f.name);
+    EXPECT_GT(std::string(f.description).size(), 10u) << f.name;
+    EXPECT_EQ(findPhysicsField(f.name), &f) << f.name;
+  }
+  EXPECT_EQ(names, kCampaignKeys);
+  EXPECT_EQ(std::set<std::string>(names.begin(), names.end()).size(), names.size());
+  EXPECT_EQ(findPhysicsField("hold"), nullptr);
+  EXPECT_EQ(findPhysicsField(""), nullptr);
+}
+
+TEST(PhysicsSettings, EachKeyRoundTripsThroughItsOwnMember) {
+  const PhysicsSettings defaults;
+  int n = 0;
+  for (const auto& f : physicsFields()) {
+    ASSERT_TRUE(kDirect.count(f.name)) << f.name;
+    EXPECT_EQ(throughTable(defaults, f), kDirect.at(f.name)(defaults)) << f.name;
+    PhysicsSettings p;
+    std::string written;
+    if (const auto* s = std::get_if<std::string PhysicsSettings::*>(&f.member)) {
+      written = "hand_" + std::to_string(++n) + ".urdf";
+      p.*(*s) = written;
+    } else {
+      setNumber(&p, f, 7 + ++n);
+      written = isInteger(f) ? std::to_string(7 + n) : std::to_string(7.0 + n);
+    }
+    // The value lands in the member of that name, reads back through the table, and no
+    // other member moves.
+    EXPECT_EQ(kDirect.at(f.name)(p), written) << f.name;
+    EXPECT_EQ(throughTable(p, f), written) << f.name;
+    for (const auto& other : physicsFields()) {
+      if (&other == &f) continue;
+      EXPECT_EQ(throughTable(p, other), throughTable(defaults, other)) << f.name << " moved " << other.name;
+    }
+  }
+}
+
+TEST(PhysicsSettings, DefaultsAreValid) { EXPECT_EQ(PhysicsSettings{}.validate(), ""); }
+
+TEST(PhysicsSettings, ValidateChecksEveryRangeWithItsMessage) {
+  for (const auto& f : physicsFields()) {
+    if (!f.range) {
+      EXPECT_FALSE(kProblems.count(f.name)) << f.name << " lost its range";
+      continue;
+    }
+    ASSERT_TRUE(kProblems.count(f.name)) << f.name;
+    const std::string problem = kProblems.at(f.name);
+    const ValueRange& r = *f.range;
+    auto check = [&](double v, bool valid) {
+      PhysicsSettings p;
+      setNumber(&p, f, v);
+      EXPECT_EQ(p.validate(), valid ? "" : problem) << f.name << " = " << v;
+    };
+    check(r.lo, !r.lo_open);
+    check(r.lo - 1, false);
+    if (std::isfinite(r.hi)) {
+      check(r.hi, !r.hi_open);
+      check(r.hi + 1, false);
+      check(0.5 * (r.lo + r.hi), true);
+    } else {
+      check(r.lo + 1e6, true);
+    }
+    if (!isInteger(f)) {
+      check(std::numeric_limits<double>::quiet_NaN(), false);
+      check(std::numeric_limits<double>::infinity(), false);
+    }
+  }
+}
+
+TEST(PhysicsSettings, FirstFieldOutOfRangeIsReported) {
+  PhysicsSettings p;
+  p.lift_mm = -1;
+  p.time_step_s = 1;
+  EXPECT_EQ(p.validate(), "time_step_s must be in (0, 0.01]");
+}
+
+TEST(ValueRange, ContainsAndText) {
+  EXPECT_EQ(ValueRange::leftOpen(0, 0.01).text(), "(0, 0.01]");
+  EXPECT_EQ(ValueRange::closed(1, 1000).text(), "[1, 1000]");
+  EXPECT_EQ(ValueRange::positive().text(), "(0, inf)");
+  EXPECT_FALSE(ValueRange::leftOpen(0, 1).contains(0));
+  EXPECT_TRUE(ValueRange::leftOpen(0, 1).contains(1));
+  EXPECT_TRUE(ValueRange::closed(0, 1).contains(0));
+  EXPECT_FALSE(ValueRange::closed(0, 1).contains(1.0000001));
+  EXPECT_TRUE(ValueRange::positive().contains(1e300));
+  EXPECT_FALSE(ValueRange::positive().contains(std::numeric_limits<double>::infinity()));
+  EXPECT_FALSE(ValueRange::closed(0, 1).contains(std::numeric_limits<double>::quiet_NaN()));
+}
