@@ -296,6 +296,168 @@ void readPhysics(const Reader& r, const YAML::Node& key, const YAML::Node& v, co
   if (!problem.empty()) r.fail(key, "physics", problem);
 }
 
+// A top-level section kept for later: shapes inherit the default configurations, whatever
+// the order of the file.
+struct Section {
+  YAML::Node key, value;
+  bool given = false;  // a default Node is a defined null
+};
+
+InputError yamlError(const YAML::Exception& e, const std::string& file) {
+  return InputError(e.mark.is_null() ? file : file + ":" + std::to_string(e.mark.line + 1), e.msg);
+}
+
+// The campaign's default name: the file's stem.
+std::string fileStem(const std::string& file) {
+  const std::string base = file.substr(file.find_last_of('/') + 1);
+  return base.substr(0, base.find_last_of('.'));
+}
+
+void readSelectionParams(const Reader& r, const YAML::Node& key, const YAML::Node& v, SelectionParams* p) {
+  r.forEach(v, "selection", {"mu", "pos_error_mm", "weight", "eta_mm", "generation_mu", "min_region_mm"},
+            [&](const std::string& k, const YAML::Node& kk, const YAML::Node& vv) {
+              const double x = r.number(kk, k, vv);
+              if (k == "mu") p->criteria.mu = x;
+              if (k == "pos_error_mm") p->criteria.pos_error_mm = x;
+              if (k == "weight") p->criteria.weight = x;
+              if (k == "eta_mm") p->criteria.eta_mm = x;
+              if (k == "generation_mu") p->grasps.generation_mu = x;
+              if (k == "min_region_mm") p->regions.min_region_mm = x;
+            });
+  const std::string problem = p->validate();
+  if (!problem.empty()) r.fail(key, "selection", problem);
+}
+
+// A mapping entry of 'shapes': {builtin|file: ..., mm_per_px|size_mm: ..., configurations: ...}.
+void readShapeEntry(const Reader& r, const YAML::Node& e, const ConfigSelection& default_sel,
+                    const std::string& base_dir, std::vector<CampaignShape>* out) {
+  CampaignShape proto;
+  proto.configs = default_sel;
+  std::string spec, spec_key;
+  YAML::Node spec_at;
+  r.forEach(e, "shapes", {"builtin", "file", "mm_per_px", "size_mm", "configurations"},
+            [&](const std::string& k, const YAML::Node& key, const YAML::Node& v) {
+              if (k == "builtin" || k == "file") {
+                if (!spec_key.empty()) r.fail(key, k, "give either 'builtin' or 'file', not both");
+                spec = r.text(key, k, v), spec_key = k, spec_at = key;
+              }
+              if (k == "mm_per_px" || k == "size_mm") {
+                const double x = r.number(key, k, v);
+                if (!(x > 0)) r.fail(key, k, "must be positive");
+                (k == "mm_per_px" ? proto.scale.mm_per_px : proto.scale.size_mm) = x;
+              }
+              if (k == "configurations") proto.configs = readSelection(r, key, v, default_sel);
+            });
+  if (spec_key.empty()) r.fail(e, "shapes", "an entry needs 'builtin' or 'file'");
+  if (proto.scale.mm_per_px > 0 && proto.scale.size_mm > 0)
+    r.fail(e, "size_mm", "give either mm_per_px or size_mm, not both");
+  addShapes(r, spec_at, spec_key, spec, spec_key == "builtin", base_dir, proto, out);
+}
+
+void readShapes(const Reader& r, const Section& s, const ConfigSelection& default_sel, const std::string& base_dir,
+                std::vector<CampaignShape>* out) {
+  if (!s.value.IsSequence() || s.value.size() == 0)
+    r.fail(s.key, "shapes", "expected a non-empty list of built-in names, files or globs");
+  for (const auto& e : s.value) {
+    if (e.IsScalar()) {
+      CampaignShape proto;
+      proto.configs = default_sel;
+      addShapes(r, e, "shapes", e.Scalar(), false, base_dir, proto, out);
+    } else {
+      readShapeEntry(r, e, default_sel, base_dir, out);
+    }
+  }
+}
+
+// The condition axes, in grid order (mu outermost).
+constexpr int kAxes = 4;
+const char* const kAxisNames[kAxes] = {"mu", "weight", "pos_error_mm", "yaw_error_deg"};
+
+// The conditions section as written.
+struct ConditionSpec {
+  std::vector<Axis> axes;
+  long samples = 0;       // draws per grid point; 0: not given
+  YAML::Node samples_key;
+};
+
+ConditionSpec readConditionSpec(const Reader& r, const Section& s, int* repeats) {
+  ConditionSpec spec;
+  const ConditionSet defaults;
+  const double def[kAxes] = {defaults.mu, defaults.weight, defaults.pos_error_mm, defaults.yaw_error_deg};
+  spec.axes.resize(kAxes);
+  for (int i = 0; i < kAxes; ++i) spec.axes[i].values = {def[i]}, spec.axes[i].name = kAxisNames[i];
+  if (!s.given) return spec;
+  r.forEach(s.value, "conditions", {"mu", "weight", "pos_error_mm", "yaw_error_deg", "samples", "repeats"},
+            [&](const std::string& k, const YAML::Node& key, const YAML::Node& v) {
+              if (k == "repeats") *repeats = static_cast<int>(r.integer(key, k, v, 1));
+              else if (k == "samples") spec.samples = r.integer(key, k, v, 1), spec.samples_key = key;
+              else
+                for (int i = 0; i < kAxes; ++i)
+                  if (k == kAxisNames[i]) spec.axes[i] = readAxis(r, k, key, v, def[i]);
+            });
+  return spec;
+}
+
+std::size_t gridSize(const Axis& a) { return a.kind == Axis::List ? a.values.size() : std::size_t{1}; }
+
+// Draws per grid point, checked against the distributions; refuses absurd sizes before
+// expanding them (a million condition sets, ten million runs).
+long checkedSamples(const Reader& r, const Section& s, const ConditionSpec& spec, int repeats) {
+  const bool any_dist =
+      std::any_of(spec.axes.begin(), spec.axes.end(), [](const Axis& a) { return a.kind != Axis::List; });
+  if (any_dist && spec.samples == 0)
+    r.fail(s.key, "samples", "required when a condition is a distribution (draws per grid point)");
+  if (!any_dist && spec.samples > 0)
+    r.fail(spec.samples_key, "samples", "only meaningful when a condition is a distribution");
+  const long samples = spec.samples == 0 ? 1 : spec.samples;
+  double sets = static_cast<double>(samples);
+  for (const auto& a : spec.axes) sets *= static_cast<double>(gridSize(a));
+  if (sets > 1e6) r.fail(s.key, "conditions", "more than a million condition sets");
+  if (sets * repeats > 1e7) r.fail(s.key, "repeats", "more than ten million runs per configuration");
+  return samples;
+}
+
+// Every combination of the list axes, `samples` draws of the distribution axes each.
+std::vector<ConditionSet> expandConditions(const std::vector<Axis>& axes, long samples, std::uint64_t seed) {
+  std::vector<ConditionSet> out;
+  std::uint64_t index = 0;
+  for (std::size_t i0 = 0; i0 < gridSize(axes[0]); ++i0)
+    for (std::size_t i1 = 0; i1 < gridSize(axes[1]); ++i1)
+      for (std::size_t i2 = 0; i2 < gridSize(axes[2]); ++i2)
+        for (std::size_t i3 = 0; i3 < gridSize(axes[3]); ++i3)
+          for (long s = 0; s < samples; ++s, ++index) {
+            const std::size_t at[kAxes] = {i0, i1, i2, i3};
+            double v[kAxes];
+            for (int a = 0; a < kAxes; ++a)
+              v[a] = axes[a].kind == Axis::List ? axes[a].values[at[a]] : draw(axes[a], seed, index, a);
+            out.push_back({v[0], v[1], v[2], v[3]});
+          }
+  return out;
+}
+
+// Ranges, checked on the values the trials will get (drawn ones included).
+void checkConditionValues(const Reader& r, const std::vector<Axis>& axes, const std::vector<ConditionSet>& sets) {
+  for (const auto& cs : sets) {
+    const double v[kAxes] = {cs.mu, cs.weight, cs.pos_error_mm, cs.yaw_error_deg};
+    for (int a = 0; a < kAxes; ++a) {
+      const bool ok = a < 2 ? v[a] > 0 : v[a] >= 0;
+      if (ok) continue;
+      std::ostringstream m;
+      m << (axes[a].kind == Axis::List ? "value " : "drew ") << v[a] << ", which is not "
+        << (a < 2 ? "> 0" : ">= 0") << (axes[a].kind == Axis::Normal ? " (clamp with 'min')" : "");
+      r.fail(axes[a].key, kAxisNames[a], m.str());
+    }
+  }
+}
+
+// Conditions: the grid of the list axes, times `samples` draws of the distribution axes.
+void readConditions(const Reader& r, const Section& s, Campaign* c) {
+  const ConditionSpec spec = readConditionSpec(r, s, &c->repeats);
+  const long samples = checkedSamples(r, s, spec, c->repeats);
+  c->conditions = expandConditions(spec.axes, samples, c->seed);
+  checkConditionValues(r, spec.axes, c->conditions);
+}
+
 }  // namespace
 
 Campaign parseCampaign(const std::string& yaml_text, const std::string& file, const std::string& base_dir) {
@@ -304,134 +466,31 @@ Campaign parseCampaign(const std::string& yaml_text, const std::string& file, co
   try {
     root = YAML::Load(yaml_text);
   } catch (const YAML::Exception& e) {
-    throw InputError(e.mark.is_null() ? file : file + ":" + std::to_string(e.mark.line + 1), e.msg);
+    throw yamlError(e, file);
   }
   if (!root.IsMap()) throw InputError(file, "a campaign file is a YAML mapping (name, seed, shapes, ...)");
 
   Campaign c;
   c.file = file;
-  {
-    std::string stem = file.substr(file.find_last_of('/') + 1);
-    c.name = stem.substr(0, stem.find_last_of('.'));
-  }
-  ConfigSelection default_sel;
-  YAML::Node shapes_key, shapes_val, conditions_key, conditions_val;
-  bool have_shapes = false, have_conditions = false;  // a default Node is a defined null
+  c.name = fileStem(file);
   try {
+    ConfigSelection default_sel;
+    Section shapes, conditions;
     r.forEach(root, "", {"name", "seed", "shapes", "configurations", "selection", "conditions", "physics"},
               [&](const std::string& k, const YAML::Node& key, const YAML::Node& v) {
                 if (k == "name") c.name = r.text(key, k, v);
                 if (k == "seed") c.seed = r.seed(key, k, v);
-                if (k == "shapes") shapes_key = key, shapes_val = v, have_shapes = true;
-                if (k == "conditions") conditions_key = key, conditions_val = v, have_conditions = true;
+                if (k == "shapes") shapes = {key, v, true};
+                if (k == "conditions") conditions = {key, v, true};
                 if (k == "configurations") default_sel = readSelection(r, key, v, default_sel);
-                if (k == "selection") {
-                  auto& p = c.selection;
-                  r.forEach(v, k, {"mu", "pos_error_mm", "weight", "eta_mm", "generation_mu", "min_region_mm"},
-                            [&](const std::string& sk, const YAML::Node& kk, const YAML::Node& vv) {
-                              const double x = r.number(kk, sk, vv);
-                              if (sk == "mu") p.criteria.mu = x;
-                              if (sk == "pos_error_mm") p.criteria.pos_error_mm = x;
-                              if (sk == "weight") p.criteria.weight = x;
-                              if (sk == "eta_mm") p.criteria.eta_mm = x;
-                              if (sk == "generation_mu") p.grasps.generation_mu = x;
-                              if (sk == "min_region_mm") p.regions.min_region_mm = x;
-                            });
-                  const std::string problem = p.validate();
-                  if (!problem.empty()) r.fail(key, k, problem);
-                }
+                if (k == "selection") readSelectionParams(r, key, v, &c.selection);
                 if (k == "physics") readPhysics(r, key, v, base_dir, &c);
               });
-
-    // Shapes after the default configuration selection, which they inherit.
-    if (!have_shapes) throw InputError(file, "key 'shapes': missing (a list of built-in names, files or globs)");
-    if (!shapes_val.IsSequence() || shapes_val.size() == 0)
-      r.fail(shapes_key, "shapes", "expected a non-empty list of built-in names, files or globs");
-    for (const auto& e : shapes_val) {
-      CampaignShape proto;
-      proto.configs = default_sel;
-      if (e.IsScalar()) {
-        addShapes(r, e, "shapes", e.Scalar(), false, base_dir, proto, &c.shapes);
-        continue;
-      }
-      std::string spec, spec_key;
-      YAML::Node spec_at;
-      r.forEach(e, "shapes", {"builtin", "file", "mm_per_px", "size_mm", "configurations"},
-                [&](const std::string& k, const YAML::Node& key, const YAML::Node& v) {
-                  if (k == "builtin" || k == "file") {
-                    if (!spec_key.empty()) r.fail(key, k, "give either 'builtin' or 'file', not both");
-                    spec = r.text(key, k, v), spec_key = k, spec_at = key;
-                  }
-                  if (k == "mm_per_px" || k == "size_mm") {
-                    const double x = r.number(key, k, v);
-                    if (!(x > 0)) r.fail(key, k, "must be positive");
-                    (k == "mm_per_px" ? proto.scale.mm_per_px : proto.scale.size_mm) = x;
-                  }
-                  if (k == "configurations") proto.configs = readSelection(r, key, v, default_sel);
-                });
-      if (spec_key.empty()) r.fail(e, "shapes", "an entry needs 'builtin' or 'file'");
-      if (proto.scale.mm_per_px > 0 && proto.scale.size_mm > 0)
-        r.fail(e, "size_mm", "give either mm_per_px or size_mm, not both");
-      addShapes(r, spec_at, spec_key, spec, spec_key == "builtin", base_dir, proto, &c.shapes);
-    }
-
-    // Conditions: the grid of the list axes, times `samples` draws of the distribution axes.
-    std::vector<Axis> axes = {{}, {}, {}, {}};
-    const char* names[4] = {"mu", "weight", "pos_error_mm", "yaw_error_deg"};
-    const ConditionSet defaults;
-    const double def[4] = {defaults.mu, defaults.weight, defaults.pos_error_mm, defaults.yaw_error_deg};
-    for (int i = 0; i < 4; ++i) axes[i].values = {def[i]}, axes[i].name = names[i];
-    long samples = 0;
-    YAML::Node samples_key;
-    if (have_conditions) {
-      r.forEach(conditions_val, "conditions",
-                {"mu", "weight", "pos_error_mm", "yaw_error_deg", "samples", "repeats"},
-                [&](const std::string& k, const YAML::Node& key, const YAML::Node& v) {
-                  if (k == "repeats") c.repeats = static_cast<int>(r.integer(key, k, v, 1));
-                  else if (k == "samples") samples = r.integer(key, k, v, 1), samples_key = key;
-                  else
-                    for (int i = 0; i < 4; ++i)
-                      if (k == names[i]) axes[i] = readAxis(r, k, key, v, def[i]);
-                });
-    }
-    const bool any_dist = std::any_of(axes.begin(), axes.end(), [](const Axis& a) { return a.kind != Axis::List; });
-    if (any_dist && samples == 0)
-      r.fail(conditions_key, "samples", "required when a condition is a distribution (draws per grid point)");
-    if (!any_dist && samples > 0) r.fail(samples_key, "samples", "only meaningful when a condition is a distribution");
-    if (samples == 0) samples = 1;
-    auto grid = [](const Axis& a) { return a.kind == Axis::List ? a.values.size() : std::size_t{1}; };
-    // Refuse absurd sizes before expanding them (a million condition sets, ten million runs).
-    double sets = static_cast<double>(samples);
-    for (const auto& a : axes) sets *= static_cast<double>(grid(a));
-    if (sets > 1e6) r.fail(conditions_key, "conditions", "more than a million condition sets");
-    if (sets * c.repeats > 1e7) r.fail(conditions_key, "repeats", "more than ten million runs per configuration");
-    std::uint64_t index = 0;
-    for (std::size_t i0 = 0; i0 < grid(axes[0]); ++i0)
-      for (std::size_t i1 = 0; i1 < grid(axes[1]); ++i1)
-        for (std::size_t i2 = 0; i2 < grid(axes[2]); ++i2)
-          for (std::size_t i3 = 0; i3 < grid(axes[3]); ++i3)
-            for (long s = 0; s < samples; ++s, ++index) {
-              const std::size_t at[4] = {i0, i1, i2, i3};
-              double v[4];
-              for (int a = 0; a < 4; ++a)
-                v[a] = axes[a].kind == Axis::List ? axes[a].values[at[a]] : draw(axes[a], c.seed, index, a);
-              c.conditions.push_back({v[0], v[1], v[2], v[3]});
-            }
-    // Ranges, checked on the values the trials will get (drawn ones included).
-    for (const auto& cs : c.conditions) {
-      const double v[4] = {cs.mu, cs.weight, cs.pos_error_mm, cs.yaw_error_deg};
-      for (int a = 0; a < 4; ++a) {
-        const bool ok = a < 2 ? v[a] > 0 : v[a] >= 0;
-        if (!ok) {
-          std::ostringstream m;
-          m << (axes[a].kind == Axis::List ? "value " : "drew ") << v[a] << ", which is not "
-            << (a < 2 ? "> 0" : ">= 0") << (axes[a].kind == Axis::Normal ? " (clamp with 'min')" : "");
-          r.fail(axes[a].key, names[a], m.str());
-        }
-      }
-    }
+    if (!shapes.given) throw InputError(file, "key 'shapes': missing (a list of built-in names, files or globs)");
+    readShapes(r, shapes, default_sel, base_dir, &c.shapes);
+    readConditions(r, conditions, &c);
   } catch (const YAML::Exception& e) {
-    throw InputError(e.mark.is_null() ? file : file + ":" + std::to_string(e.mark.line + 1), e.msg);
+    throw yamlError(e, file);
   }
   return c;
 }
