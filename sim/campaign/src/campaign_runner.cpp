@@ -7,7 +7,9 @@
 #include <exception>
 #include <mutex>
 #include <ostream>
+#include <set>
 #include <thread>
+#include <vector>
 
 #include "gripsim/error.hpp"
 #include "gripsim/campaign/campaign_runner.hpp"
@@ -27,132 +29,141 @@ std::string clockText(double s) {
   return buf;
 }
 
-}  // namespace
-
-RunSummary runCampaign(const Campaign& campaign, const Plan& plan, CampaignStore& store, const TrialFunction& trial,
-                       const RunOptions& opt) {
-  const auto t0 = Clock::now();
-  RunSummary sum;
-  sum.planned = static_cast<long>(plan.trials.size());
-
-  // What is left of this shard: resume skips every trial already stored.
-  const std::set<TrialKey> done = store.finishedKeys();
+// What is left of this shard: resume skips every trial already stored.
+std::vector<const PlannedTrial*> pendingTrials(const Plan& plan, const std::set<TrialKey>& done, const RunOptions& opt,
+                                               RunSummary* sum) {
   std::vector<const PlannedTrial*> todo;
   for (std::size_t i = 0; i < plan.trials.size(); ++i) {
     if (!inShard(i, opt.shard_k, opt.shard_n)) continue;
-    ++sum.in_shard;
-    if (done.count(plan.trials[i].key)) ++sum.already_done;
+    ++sum->in_shard;
+    if (done.count(plan.trials[i].key)) ++sum->already_done;
     else todo.push_back(&plan.trials[i]);
   }
-  int jobs = opt.jobs > 0 ? opt.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  jobs = std::max(1, std::min<int>(jobs, static_cast<int>(todo.size())));
-  sum.jobs = jobs;
+  return todo;
+}
 
-  std::atomic<std::size_t> next{0};
-  std::atomic<bool> abort{false};
-  std::atomic<long> finished{0}, n_success{0}, n_failure{0}, n_unstable{0}, n_error{0};
-  std::atomic<int> workers_left{jobs};
-  std::mutex m;                   // guards queue, fatal, workers_done
-  std::condition_variable cv;     // writer: work queued or workers done; main: progress tick
-  std::vector<TrialRecord> queue;
-  std::exception_ptr fatal;
-  bool workers_done = false;
-  auto stopRequested = [&] { return abort.load() || (opt.stop && opt.stop->load()); };
+int workerCount(const RunOptions& opt, std::size_t todo) {
+  const int jobs = opt.jobs > 0 ? opt.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  return std::max(1, std::min<int>(jobs, static_cast<int>(todo)));
+}
 
-  auto worker = [&] {
+// One run's shared state: worker threads take trials, the writer thread stores them, the
+// calling thread prints progress.
+class Run {
+public:
+  Run(const Campaign& campaign, const Plan& plan, CampaignStore& store, const TrialFunction& trial,
+      const RunOptions& opt, const RunSummary& setup, std::vector<const PlannedTrial*> todo, Clock::time_point t0)
+      : campaign_(campaign), plan_(plan), store_(store), trial_(trial), opt_(opt), setup_(setup),
+        todo_(std::move(todo)), t0_(t0) {}
+
+  // Runs every pending trial on `jobs` workers; returns when all are stored (or it stopped).
+  void execute(int jobs) {
+    workers_left_ = jobs;
+    std::thread writer_thread([this] { writer(); });
+    std::vector<std::thread> pool;
+    for (int j = 0; j < jobs; ++j) pool.emplace_back([this] { worker(); });
+    watchProgress();
+    for (auto& t : pool) t.join();
+    {
+      std::lock_guard<std::mutex> lock(m_);
+      workers_done_ = true;
+    }
+    cv_.notify_all();
+    writer_thread.join();
+    if (opt_.progress && (opt_.progress_in_place || !todo_.empty())) progressLine(true);
+  }
+
+  void summarise(RunSummary* sum) const {
+    sum->run = stored_;
+    sum->success = n_success_;
+    sum->failure = n_failure_;
+    sum->unstable = n_unstable_;
+    sum->errors = n_error_;
+    sum->interrupted = sum->already_done + stored_ < sum->in_shard;
+    sum->store_s = store_s_;
+  }
+  const std::exception_ptr& fatal() const { return fatal_; }
+
+private:
+  bool stopRequested() const { return abort_.load() || (opt_.stop && opt_.stop->load()); }
+
+  void worker() {
     while (!stopRequested()) {
-      const std::size_t i = next++;
-      if (i >= todo.size()) break;
-      const PlannedTrial& t = *todo[i];
-      const Ranking& r = plan.rankings[static_cast<std::size_t>(t.shape_index)];
+      const std::size_t i = next_++;
+      if (i >= todo_.size()) break;
+      const PlannedTrial& t = *todo_[i];
+      const Ranking& r = plan_.rankings[static_cast<std::size_t>(t.shape_index)];
       TrialRecord rec;
       rec.trial = t;
       const auto start = Clock::now();
       try {
-        rec.result = trial(r.contour, r.configs.at(static_cast<std::size_t>(t.key.config_id)).config, t.conditions,
-                           campaign.physics);
+        rec.result = trial_(r.contour, r.configs.at(static_cast<std::size_t>(t.key.config_id)).config, t.conditions,
+                            campaign_.physics);
       } catch (const InputError&) {
-        std::lock_guard<std::mutex> lock(m);
-        if (!fatal) fatal = std::current_exception();
-        abort = true;
+        std::lock_guard<std::mutex> lock(m_);
+        if (!fatal_) fatal_ = std::current_exception();
+        abort_ = true;
         break;
       } catch (const std::exception& e) {
         rec.error = e.what()[0] ? e.what() : "exception";
       }
       rec.wall_s = secondsSince(start);
-      if (!rec.error.empty()) ++n_error;
-      else if (rec.result.status == physics::TrialStatus::Success) ++n_success;
-      else if (rec.result.status == physics::TrialStatus::Unstable) ++n_unstable;
-      else ++n_failure;
+      if (!rec.error.empty()) ++n_error_;
+      else if (rec.result.status == physics::TrialStatus::Success) ++n_success_;
+      else if (rec.result.status == physics::TrialStatus::Unstable) ++n_unstable_;
+      else ++n_failure_;
       {
-        std::lock_guard<std::mutex> lock(m);
-        queue.push_back(std::move(rec));
+        std::lock_guard<std::mutex> lock(m_);
+        queue_.push_back(std::move(rec));
       }
-      ++finished;
-      cv.notify_all();
+      ++finished_;
+      cv_.notify_all();
     }
-    if (--workers_left == 0) cv.notify_all();
-  };
+    if (--workers_left_ == 0) cv_.notify_all();
+  }
 
   // The single writer: batches of finished trials, one transaction each.
-  long stored = 0;
-  double store_s = 0;
-  auto writer = [&] {
+  void writer() {
     std::vector<TrialRecord> batch;
     for (;;) {
       bool last = false;
       {
-        std::unique_lock<std::mutex> lock(m);
-        cv.wait_for(lock, std::chrono::duration<double>(opt.batch_interval_s), [&] {
-          return static_cast<int>(queue.size()) >= opt.batch_trials || workers_done;
+        std::unique_lock<std::mutex> lock(m_);
+        cv_.wait_for(lock, std::chrono::duration<double>(opt_.batch_interval_s), [&] {
+          return static_cast<int>(queue_.size()) >= opt_.batch_trials || workers_done_;
         });
-        last = workers_done;
-        batch.swap(queue);
+        last = workers_done_;
+        batch.swap(queue_);
       }
       if (!batch.empty()) {
         const auto start = Clock::now();
         try {
-          store.insert(batch);
+          store_.insert(batch);
         } catch (...) {
-          std::lock_guard<std::mutex> lock(m);
-          if (!fatal) fatal = std::current_exception();
-          abort = true;
+          std::lock_guard<std::mutex> lock(m_);
+          if (!fatal_) fatal_ = std::current_exception();
+          abort_ = true;
           return;
         }
-        store_s += secondsSince(start);
-        stored += static_cast<long>(batch.size());
+        store_s_ += secondsSince(start);
+        stored_ += static_cast<long>(batch.size());
         batch.clear();
       }
       if (last) {
-        std::lock_guard<std::mutex> lock(m);
-        if (queue.empty()) return;
+        std::lock_guard<std::mutex> lock(m_);
+        if (queue_.empty()) return;
       }
     }
-  };
+  }
 
-  auto progressLine = [&](bool final_line) {
-    const long f = finished.load();
-    const double el = secondsSince(t0);
-    const double rate = el > 0 ? f / el : 0;
-    const long left = static_cast<long>(todo.size()) - f;
-    char buf[256];
-    std::snprintf(buf, sizeof buf, "campaign: %ld/%ld trials  %.1f/s  success %.0f%%  ETA %s",
-                  sum.already_done + f, sum.in_shard, rate, f ? 100.0 * n_success.load() / f : 0.0,
-                  final_line ? "0:00" : (rate > 0 ? clockText(left / rate) : std::string("--:--")).c_str());
-    if (opt.progress_in_place) *opt.progress << '\r' << buf << "\033[K" << (final_line ? "\n" : "") << std::flush;
-    else *opt.progress << buf << "\n" << std::flush;
-  };
-
-  std::thread writer_thread(writer);
-  std::vector<std::thread> pool;
-  for (int j = 0; j < jobs; ++j) pool.emplace_back(worker);
-  {
-    const double tick = opt.progress_in_place ? 0.2 : opt.progress_interval_s;
+  // On the calling thread until the last worker ends: a progress line every tick.
+  void watchProgress() {
+    const double tick = opt_.progress_in_place ? 0.2 : opt_.progress_interval_s;
     auto last_print = Clock::now();
-    std::unique_lock<std::mutex> lock(m);
-    while (workers_left.load() > 0) {
-      cv.wait_for(lock, std::chrono::milliseconds(100));
-      if (opt.progress && secondsSince(last_print) >= tick) {
+    std::unique_lock<std::mutex> lock(m_);
+    while (workers_left_.load() > 0) {
+      cv_.wait_for(lock, std::chrono::milliseconds(100));
+      if (opt_.progress && secondsSince(last_print) >= tick) {
         lock.unlock();
         progressLine(false);
         last_print = Clock::now();
@@ -160,24 +171,56 @@ RunSummary runCampaign(const Campaign& campaign, const Plan& plan, CampaignStore
       }
     }
   }
-  for (auto& t : pool) t.join();
-  {
-    std::lock_guard<std::mutex> lock(m);
-    workers_done = true;
-  }
-  cv.notify_all();
-  writer_thread.join();
-  if (opt.progress && (opt.progress_in_place || !todo.empty())) progressLine(true);
 
-  sum.run = stored;
-  sum.success = n_success;
-  sum.failure = n_failure;
-  sum.unstable = n_unstable;
-  sum.errors = n_error;
-  sum.interrupted = sum.already_done + stored < sum.in_shard;
+  void progressLine(bool final_line) const {
+    const long f = finished_.load();
+    const double el = secondsSince(t0_);
+    const double rate = el > 0 ? f / el : 0;
+    const long left = static_cast<long>(todo_.size()) - f;
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "campaign: %ld/%ld trials  %.1f/s  success %.0f%%  ETA %s",
+                  setup_.already_done + f, setup_.in_shard, rate, f ? 100.0 * n_success_.load() / f : 0.0,
+                  final_line ? "0:00" : (rate > 0 ? clockText(left / rate) : std::string("--:--")).c_str());
+    if (opt_.progress_in_place) *opt_.progress << '\r' << buf << "\033[K" << (final_line ? "\n" : "") << std::flush;
+    else *opt_.progress << buf << "\n" << std::flush;
+  }
+
+  const Campaign& campaign_;
+  const Plan& plan_;
+  CampaignStore& store_;
+  const TrialFunction& trial_;
+  const RunOptions& opt_;
+  const RunSummary& setup_;  // planned, in_shard, already_done
+  const std::vector<const PlannedTrial*> todo_;
+  const Clock::time_point t0_;
+
+  std::atomic<std::size_t> next_{0};
+  std::atomic<bool> abort_{false};
+  std::atomic<long> finished_{0}, n_success_{0}, n_failure_{0}, n_unstable_{0}, n_error_{0};
+  std::atomic<int> workers_left_{0};
+  std::mutex m_;                  // guards queue_, fatal_, workers_done_
+  std::condition_variable cv_;    // writer: work queued or workers done; main: progress tick
+  std::vector<TrialRecord> queue_;
+  std::exception_ptr fatal_;
+  bool workers_done_ = false;
+  long stored_ = 0;               // the writer's
+  double store_s_ = 0;
+};
+
+}  // namespace
+
+RunSummary runCampaign(const Campaign& campaign, const Plan& plan, CampaignStore& store, const TrialFunction& trial,
+                       const RunOptions& opt) {
+  const auto t0 = Clock::now();
+  RunSummary sum;
+  sum.planned = static_cast<long>(plan.trials.size());
+  std::vector<const PlannedTrial*> todo = pendingTrials(plan, store.finishedKeys(), opt, &sum);
+  sum.jobs = workerCount(opt, todo.size());
+  Run run(campaign, plan, store, trial, opt, sum, std::move(todo), t0);
+  run.execute(sum.jobs);
+  run.summarise(&sum);
   sum.wall_s = secondsSince(t0);
-  sum.store_s = store_s;
-  if (fatal) std::rethrow_exception(fatal);
+  if (run.fatal()) std::rethrow_exception(run.fatal());
   return sum;
 }
 
