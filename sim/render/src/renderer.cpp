@@ -263,14 +263,258 @@ Camera Camera::framing(CameraPreset preset, const std::vector<Vec3d>& points_mm,
   return cam;
 }
 
+// --- Drawing steps of Renderer::render ----------------------------------------------------
+
+namespace {
+
+// The key light, fixed in the world high above front-left; it also casts the table shadows.
+const Vec3d kKeyLightDir = normalized({-0.35, -0.45, 1.0});
+const GLfloat kMaterialSpecular[] = {0.4f, 0.4f, 0.4f, 1.f};
+const GLfloat kNoSpecular[] = {0, 0, 0, 1};
+
+// The meshes markers are drawn with, scaled and placed per marker.
+struct MarkerMeshes {
+  std::shared_ptr<const RenderMesh> cylinder = unitCylinder(false), cone = unitCylinder(true),
+                                    sphere = makeSphereMesh(1.0, 16);
+};
+
+bool usableCamera(const Camera& camera) {
+  return finite(camera.eye_mm) && finite(camera.target_mm) && finite(camera.up) &&
+         !(norm(sub(camera.eye_mm, camera.target_mm)) < 1e-6) && camera.fov_y_deg > 1 && camera.fov_y_deg < 170;
+}
+
+// The scene's extent and the checkered table around it, for the table and the clipping planes.
+struct Extent {
+  Vec3d lo, hi;                      // the scene's bounds
+  double cell, tx0, tx1, ty0, ty1;   // table squares and the table's sides
+  double tz;                         // the table's height
+};
+
+Extent sceneExtent(const RenderScene& scene) {
+  Extent e;
+  scene.bounds(&e.lo, &e.hi);
+  const Vec3d &lo = e.lo, &hi = e.hi;
+  const double span = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2], 10.0});
+  const double margin = 0.5 * span + 60.0;
+  e.cell = scene.checker_mm > 0 ? scene.checker_mm : 20.0;
+  e.tx0 = std::floor((lo[0] - margin) / e.cell) * e.cell, e.tx1 = std::ceil((hi[0] + margin) / e.cell) * e.cell;
+  e.ty0 = std::floor((lo[1] - margin) / e.cell) * e.cell, e.ty1 = std::ceil((hi[1] + margin) / e.cell) * e.cell;
+  e.tz = scene.table_z_mm;
+  return e;
+}
+
+// Loads the projection (near and far planes from the distance to the scene, table included)
+// and the view; returns the view matrix.
+Mat4d loadCamera(const Camera& camera, const Extent& e, double aspect) {
+  const Vec3d fwd = normalized(sub(camera.target_mm, camera.eye_mm));
+  double dmin = 1e30, dmax = 0;
+  for (int i = 0; i < 8; ++i) {
+    const Vec3d c{i & 1 ? std::max(e.hi[0], e.tx1) : std::min(e.lo[0], e.tx0),
+                  i & 2 ? std::max(e.hi[1], e.ty1) : std::min(e.lo[1], e.ty0),
+                  i & 4 ? e.hi[2] : std::min(e.lo[2], e.tz)};
+    const double d = dot(sub(c, camera.eye_mm), fwd);
+    dmin = std::min(dmin, d);
+    dmax = std::max(dmax, d);
+  }
+  const double zfar = std::max(dmax * 1.05, 10.0);
+  const double znear = std::max(dmin * 0.9, zfar / 2000.0);
+  const double fy = std::tan(camera.fov_y_deg * kPiD / 360.0) * znear, fx = fy * aspect;
+  glMatrixMode(GL_PROJECTION);
+  glLoadIdentity();
+  glFrustum(-fx, fx, -fy, fy, znear, zfar);
+
+  // A look-at, written out since GLU would pull in libGL.
+  const Vec3d s = normalized(cross3(fwd, camera.up));
+  const Vec3d u = cross3(s, fwd);
+  const Mat4d view = {s[0], u[0], -fwd[0], 0, s[1], u[1], -fwd[1], 0, s[2], u[2], -fwd[2], 0,
+                      -dot(s, camera.eye_mm), -dot(u, camera.eye_mm), dot(fwd, camera.eye_mm), 1};
+  glMatrixMode(GL_MODELVIEW);
+  glLoadMatrixd(view.data());
+  return view;
+}
+
+// Two directional lights: the key light, and a fill light riding with the camera from its
+// upper right, so that faces turned to the viewer are never black. Then the material and
+// the depth test.
+void setLightsAndMaterial(const Mat4d& view) {
+  const GLfloat key_pos[] = {float(kKeyLightDir[0]), float(kKeyLightDir[1]), float(kKeyLightDir[2]), 0.f};
+  const GLfloat fill_pos[] = {0.35f, 0.45f, 1.0f, 0.f};  // eye coordinates
+  const GLfloat key_diffuse[] = {0.62f, 0.62f, 0.60f, 1.f}, fill_diffuse[] = {0.42f, 0.43f, 0.46f, 1.f};
+  const GLfloat key_spec[] = {0.35f, 0.35f, 0.35f, 1.f}, fill_spec[] = {0.1f, 0.1f, 0.1f, 1.f};
+  const GLfloat ambient[] = {0.2f, 0.2f, 0.22f, 1.f};
+  glEnable(GL_LIGHTING);
+  glLightModelfv(GL_LIGHT_MODEL_AMBIENT, ambient);
+  glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_TRUE);  // meshes of either winding shade correctly
+  glEnable(GL_LIGHT1);
+  glLoadIdentity();  // the fill light's position is given in eye coordinates
+  glLightfv(GL_LIGHT1, GL_POSITION, fill_pos);
+  glLightfv(GL_LIGHT1, GL_DIFFUSE, fill_diffuse);
+  glLightfv(GL_LIGHT1, GL_SPECULAR, fill_spec);
+  glLoadMatrixd(view.data());
+  glEnable(GL_LIGHT0);
+  glLightfv(GL_LIGHT0, GL_POSITION, key_pos);
+  glLightfv(GL_LIGHT0, GL_DIFFUSE, key_diffuse);
+  glLightfv(GL_LIGHT0, GL_SPECULAR, key_spec);
+  glEnable(GL_COLOR_MATERIAL);
+  glColorMaterial(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE);
+  glMaterialfv(GL_FRONT_AND_BACK, GL_SPECULAR, kMaterialSpecular);
+  glMaterialf(GL_FRONT_AND_BACK, GL_SHININESS, 32.f);
+  glShadeModel(GL_SMOOTH);
+  glEnable(GL_NORMALIZE);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LEQUAL);
+  glDisable(GL_CULL_FACE);
+  glEnableClientState(GL_VERTEX_ARRAY);
+  glEnableClientState(GL_NORMAL_ARRAY);
+}
+
+// The table's checker squares; stencil 1 marks where shadows may fall.
+void drawTable(const Extent& e) {
+  glEnable(GL_STENCIL_TEST);
+  glStencilFunc(GL_ALWAYS, 1, 0xff);
+  glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
+  glMaterialfv(GL_FRONT_AND_BACK, GL_SPECULAR, kNoSpecular);
+  glNormal3f(0, 0, 1);
+  glDisableClientState(GL_NORMAL_ARRAY);
+  glBegin(GL_QUADS);
+  for (double x = e.tx0; x < e.tx1 - 1e-9; x += e.cell)
+    for (double y = e.ty0; y < e.ty1 - 1e-9; y += e.cell) {
+      const bool dark = (long(std::floor(x / e.cell + 0.5)) + long(std::floor(y / e.cell + 0.5))) & 1;
+      if (dark) glColor3f(0.70f, 0.69f, 0.66f);
+      else glColor3f(0.79f, 0.78f, 0.75f);
+      glVertex3d(x, y, e.tz);
+      glVertex3d(x + e.cell, y, e.tz);
+      glVertex3d(x + e.cell, y + e.cell, e.tz);
+      glVertex3d(x, y + e.cell, e.tz);
+    }
+  glEnd();
+  glEnableClientState(GL_NORMAL_ARRAY);
+  glMaterialfv(GL_FRONT_AND_BACK, GL_SPECULAR, kMaterialSpecular);
+}
+
+// Planar shadows: every item flattened onto the table along the key light, darkening each
+// table pixel at most once (stencil reset to 0 where drawn). Ends the stencil test.
+void drawShadows(const RenderScene& scene, double tz) {
+  const double lx = kKeyLightDir[0] / kKeyLightDir[2], ly = kKeyLightDir[1] / kKeyLightDir[2];
+  const Mat4d flatten = {1, 0, 0, 0, 0, 1, 0, 0, -lx, -ly, 0, 0, lx * tz, ly * tz, tz + 0.05, 1};
+  glStencilFunc(GL_EQUAL, 1, 0xff);
+  glStencilOp(GL_KEEP, GL_KEEP, GL_ZERO);
+  glDisable(GL_LIGHTING);
+  glEnable(GL_BLEND);
+  glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+  glDepthMask(GL_FALSE);
+  glColor4f(0.1f, 0.1f, 0.12f, 0.35f);
+  glPushMatrix();
+  glMultMatrixd(flatten.data());
+  for (const auto& item : scene.items)
+    if (item.mesh && item.casts_shadow) drawItem(*item.mesh, item.world_from_mesh);
+  glPopMatrix();
+  glDepthMask(GL_TRUE);
+  glDisable(GL_BLEND);
+  glEnable(GL_LIGHTING);
+  glDisable(GL_STENCIL_TEST);
+}
+
+// Opaque items, then see-through ones far to near without depth writes.
+void drawItems(const RenderScene& scene, const Camera& camera) {
+  const Vec3d fwd = normalized(sub(camera.target_mm, camera.eye_mm));
+  std::vector<std::pair<double, const SceneItem*>> translucent;
+  for (const auto& item : scene.items) {
+    if (!item.mesh) continue;
+    if (item.opacity < 1.0f) {
+      const auto& m = *item.mesh;
+      const Vec3d mid = transformPoint(item.world_from_mesh, {0.5 * (m.min_mm[0] + m.max_mm[0]),
+                                                              0.5 * (m.min_mm[1] + m.max_mm[1]),
+                                                              0.5 * (m.min_mm[2] + m.max_mm[2])});
+      translucent.push_back({dot(sub(mid, camera.eye_mm), fwd), &item});
+      continue;
+    }
+    glColor3f(item.colour[0], item.colour[1], item.colour[2]);
+    drawItem(*item.mesh, item.world_from_mesh);
+  }
+  if (translucent.empty()) return;
+  std::sort(translucent.begin(), translucent.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  // Each see-through item blends only its nearest surface: a depth-only pass first.
+  glEnable(GL_BLEND);
+  glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+  for (const auto& [depth, item] : translucent) {
+    glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+    drawItem(*item->mesh, item->world_from_mesh);
+    glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    glDepthFunc(GL_EQUAL);
+    glColor4f(item->colour[0], item->colour[1], item->colour[2], std::max(item->opacity, 0.0f));
+    drawItem(*item->mesh, item->world_from_mesh);
+    glDepthFunc(GL_LEQUAL);
+  }
+  glDisable(GL_BLEND);
+}
+
+// Every drawable marker once, at the given opacity: points as spheres, arrows as a shaft and a cone.
+void drawMarkerPass(const std::vector<Marker>& markers, const MarkerMeshes& meshes, float alpha) {
+  for (const auto& mk : markers) {
+    if (!finite(mk.from_mm) || !(mk.size_mm > 0)) continue;
+    glColor4f(mk.colour[0], mk.colour[1], mk.colour[2], alpha);
+    if (mk.kind == Marker::Kind::Point) {
+      Mat4d m = identityMat4();
+      m[0] = m[5] = m[10] = mk.size_mm;
+      m[12] = mk.from_mm[0], m[13] = mk.from_mm[1], m[14] = mk.from_mm[2];
+      drawItem(*meshes.sphere, m);
+      continue;
+    }
+    if (!finite(mk.to_mm)) continue;
+    const Vec3d d = sub(mk.to_mm, mk.from_mm);
+    const double len = norm(d);
+    if (len < 1e-6) continue;
+    const Vec3d dir = scale(d, 1.0 / len);
+    const double r = 0.5 * mk.size_mm, head = std::min(len * 0.45, 4.0 * r);
+    drawItem(*meshes.cylinder, alongAxis(mk.from_mm, dir, r, len - head));
+    drawItem(*meshes.cone, alongAxis(add(mk.from_mm, scale(dir, len - head)), dir, 2.2 * r, head));
+  }
+}
+
+// Markers: a faint pass where they are hidden (x-ray), then the normal depth-tested pass.
+void drawMarkers(const std::vector<Marker>& markers, const MarkerMeshes& meshes) {
+  const GLfloat glow[] = {0.25f, 0.25f, 0.25f, 1.f}, no_glow[] = {0, 0, 0, 1};
+  glMaterialfv(GL_FRONT_AND_BACK, GL_EMISSION, glow);
+  glEnable(GL_BLEND);
+  glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+  glDepthMask(GL_FALSE);
+  glDepthFunc(GL_GREATER);
+  drawMarkerPass(markers, meshes, 0.45f);
+  glDepthMask(GL_TRUE);
+  glDepthFunc(GL_LEQUAL);
+  glDisable(GL_BLEND);
+  drawMarkerPass(markers, meshes, 1.f);
+  glMaterialfv(GL_FRONT_AND_BACK, GL_EMISSION, no_glow);
+}
+
+// OSMesa's buffer is RGBA with the first row at the bottom: flip and drop alpha.
+Image rgbFromOsmesaBuffer(const std::vector<unsigned char>& buffer, int width, int height) {
+  Image image;
+  image.width = width;
+  image.height = height;
+  image.rgb.resize(std::size_t(width) * height * 3);
+  for (int y = 0; y < height; ++y) {
+    const unsigned char* src = buffer.data() + std::size_t(height - 1 - y) * width * 4;
+    std::uint8_t* dst = image.rgb.data() + std::size_t(y) * width * 3;
+    for (int x = 0; x < width; ++x) {
+      dst[3 * x] = src[4 * x];
+      dst[3 * x + 1] = src[4 * x + 1];
+      dst[3 * x + 2] = src[4 * x + 2];
+    }
+  }
+  return image;
+}
+
+}  // namespace
+
 // --- Renderer ---------------------------------------------------------------------------
 
 struct Renderer::Impl {
   OSMesaContext ctx = nullptr;
   std::vector<unsigned char> buffer;  // RGBA, bottom-up, what OSMesa renders into
   GLuint fbo = 0, colour_rb = 0, depth_rb = 0;
-  std::shared_ptr<const RenderMesh> cylinder = unitCylinder(false), cone = unitCylinder(true),
-                                    sphere = makeSphereMesh(1.0, 16);
+  MarkerMeshes marker_meshes;
   ~Impl() {
     if (ctx) {
       if (fbo) {
@@ -349,8 +593,7 @@ RenderResult Renderer::render(const RenderScene& scene, const Camera& camera) {
     res.failure = failure_;
     return res;
   }
-  if (!finite(camera.eye_mm) || !finite(camera.target_mm) || !finite(camera.up) ||
-      norm(sub(camera.eye_mm, camera.target_mm)) < 1e-6 || !(camera.fov_y_deg > 1 && camera.fov_y_deg < 170)) {
+  if (!usableCamera(camera)) {
     res.failure = "bad camera (eye equals target, non-finite values or fov outside 1..170 deg)";
     return res;
   }
@@ -364,197 +607,18 @@ RenderResult Renderer::render(const RenderScene& scene, const Camera& camera) {
   glClearStencil(0);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
 
-  // Scene extent, for the table and the clipping planes.
-  Vec3d lo, hi;
-  scene.bounds(&lo, &hi);
-  const double span = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2], 10.0});
-  const double margin = 0.5 * span + 60.0;
-  const double cell = scene.checker_mm > 0 ? scene.checker_mm : 20.0;
-  const double tx0 = std::floor((lo[0] - margin) / cell) * cell, tx1 = std::ceil((hi[0] + margin) / cell) * cell;
-  const double ty0 = std::floor((lo[1] - margin) / cell) * cell, ty1 = std::ceil((hi[1] + margin) / cell) * cell;
-  const double tz = scene.table_z_mm;
-
-  // Projection: near and far planes from the distance to the scene (table included).
-  const Vec3d fwd = normalized(sub(camera.target_mm, camera.eye_mm));
-  double dmin = 1e30, dmax = 0;
-  for (int i = 0; i < 8; ++i) {
-    const Vec3d c{i & 1 ? std::max(hi[0], tx1) : std::min(lo[0], tx0),
-                  i & 2 ? std::max(hi[1], ty1) : std::min(lo[1], ty0),
-                  i & 4 ? hi[2] : std::min(lo[2], tz)};
-    const double d = dot(sub(c, camera.eye_mm), fwd);
-    dmin = std::min(dmin, d);
-    dmax = std::max(dmax, d);
-  }
-  const double zfar = std::max(dmax * 1.05, 10.0);
-  const double znear = std::max(dmin * 0.9, zfar / 2000.0);
-  const double aspect = double(width_) / height_;
-  const double fy = std::tan(camera.fov_y_deg * kPiD / 360.0) * znear, fx = fy * aspect;
-  glMatrixMode(GL_PROJECTION);
-  glLoadIdentity();
-  glFrustum(-fx, fx, -fy, fy, znear, zfar);
-
-  // View matrix (a look-at, written out since GLU would pull in libGL).
-  const Vec3d s = normalized(cross3(fwd, camera.up));
-  const Vec3d u = cross3(s, fwd);
-  const Mat4d view = {s[0], u[0], -fwd[0], 0, s[1], u[1], -fwd[1], 0, s[2], u[2], -fwd[2], 0,
-                      -dot(s, camera.eye_mm), -dot(u, camera.eye_mm), dot(fwd, camera.eye_mm), 1};
-  glMatrixMode(GL_MODELVIEW);
-  glLoadMatrixd(view.data());
-
-  // Two directional lights: a key light fixed in the world, high above front-left (it also
-  // casts the table shadows), and a fill light riding with the camera from its upper right,
-  // so that faces turned to the viewer are never black.
-  const Vec3d key_dir = normalized({-0.35, -0.45, 1.0});
-  const GLfloat key_pos[] = {float(key_dir[0]), float(key_dir[1]), float(key_dir[2]), 0.f};
-  const GLfloat fill_pos[] = {0.35f, 0.45f, 1.0f, 0.f};  // eye coordinates
-  const GLfloat key_diffuse[] = {0.62f, 0.62f, 0.60f, 1.f}, fill_diffuse[] = {0.42f, 0.43f, 0.46f, 1.f};
-  const GLfloat key_spec[] = {0.35f, 0.35f, 0.35f, 1.f}, fill_spec[] = {0.1f, 0.1f, 0.1f, 1.f},
-                no_spec[] = {0, 0, 0, 1};
-  const GLfloat ambient[] = {0.2f, 0.2f, 0.22f, 1.f};
-  glEnable(GL_LIGHTING);
-  glLightModelfv(GL_LIGHT_MODEL_AMBIENT, ambient);
-  glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_TRUE);  // meshes of either winding shade correctly
-  glEnable(GL_LIGHT1);
-  glLoadIdentity();  // the fill light's position is given in eye coordinates
-  glLightfv(GL_LIGHT1, GL_POSITION, fill_pos);
-  glLightfv(GL_LIGHT1, GL_DIFFUSE, fill_diffuse);
-  glLightfv(GL_LIGHT1, GL_SPECULAR, fill_spec);
-  glLoadMatrixd(view.data());
-  glEnable(GL_LIGHT0);
-  glLightfv(GL_LIGHT0, GL_POSITION, key_pos);
-  glLightfv(GL_LIGHT0, GL_DIFFUSE, key_diffuse);
-  glLightfv(GL_LIGHT0, GL_SPECULAR, key_spec);
-  glEnable(GL_COLOR_MATERIAL);
-  glColorMaterial(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE);
-  const GLfloat mat_spec[] = {0.4f, 0.4f, 0.4f, 1.f};
-  glMaterialfv(GL_FRONT_AND_BACK, GL_SPECULAR, mat_spec);
-  glMaterialf(GL_FRONT_AND_BACK, GL_SHININESS, 32.f);
-  glShadeModel(GL_SMOOTH);
-  glEnable(GL_NORMALIZE);
-  glEnable(GL_DEPTH_TEST);
-  glDepthFunc(GL_LEQUAL);
-  glDisable(GL_CULL_FACE);
-  glEnableClientState(GL_VERTEX_ARRAY);
-  glEnableClientState(GL_NORMAL_ARRAY);
-
+  const Extent extent = sceneExtent(scene);
+  setLightsAndMaterial(loadCamera(camera, extent, double(width_) / height_));
   if (scene.table) {
-    // The table: checker squares (stencil 1 marks where shadows may fall).
-    glEnable(GL_STENCIL_TEST);
-    glStencilFunc(GL_ALWAYS, 1, 0xff);
-    glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
-    glMaterialfv(GL_FRONT_AND_BACK, GL_SPECULAR, no_spec);
-    glNormal3f(0, 0, 1);
-    glDisableClientState(GL_NORMAL_ARRAY);
-    glBegin(GL_QUADS);
-    for (double x = tx0; x < tx1 - 1e-9; x += cell)
-      for (double y = ty0; y < ty1 - 1e-9; y += cell) {
-        const bool dark = (long(std::floor(x / cell + 0.5)) + long(std::floor(y / cell + 0.5))) & 1;
-        if (dark) glColor3f(0.70f, 0.69f, 0.66f);
-        else glColor3f(0.79f, 0.78f, 0.75f);
-        glVertex3d(x, y, tz);
-        glVertex3d(x + cell, y, tz);
-        glVertex3d(x + cell, y + cell, tz);
-        glVertex3d(x, y + cell, tz);
-      }
-    glEnd();
-    glEnableClientState(GL_NORMAL_ARRAY);
-    glMaterialfv(GL_FRONT_AND_BACK, GL_SPECULAR, mat_spec);
-
-    // Planar shadows: every item flattened onto the table along the key light, darkening
-    // each table pixel at most once (stencil reset to 0 where drawn).
-    const double lx = key_dir[0] / key_dir[2], ly = key_dir[1] / key_dir[2];
-    const Mat4d flatten = {1, 0, 0, 0, 0, 1, 0, 0, -lx, -ly, 0, 0, lx * tz, ly * tz, tz + 0.05, 1};
-    glStencilFunc(GL_EQUAL, 1, 0xff);
-    glStencilOp(GL_KEEP, GL_KEEP, GL_ZERO);
-    glDisable(GL_LIGHTING);
-    glEnable(GL_BLEND);
-    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
-    glDepthMask(GL_FALSE);
-    glColor4f(0.1f, 0.1f, 0.12f, 0.35f);
-    glPushMatrix();
-    glMultMatrixd(flatten.data());
-    for (const auto& item : scene.items)
-      if (item.mesh && item.casts_shadow) drawItem(*item.mesh, item.world_from_mesh);
-    glPopMatrix();
-    glDepthMask(GL_TRUE);
-    glDisable(GL_BLEND);
-    glEnable(GL_LIGHTING);
-    glDisable(GL_STENCIL_TEST);
+    drawTable(extent);
+    drawShadows(scene, extent.tz);
   }
-
-  // Opaque items, then see-through ones far to near without depth writes.
-  std::vector<std::pair<double, const SceneItem*>> translucent;
-  for (const auto& item : scene.items) {
-    if (!item.mesh) continue;
-    if (item.opacity < 1.0f) {
-      const auto& m = *item.mesh;
-      const Vec3d mid = transformPoint(item.world_from_mesh, {0.5 * (m.min_mm[0] + m.max_mm[0]),
-                                                              0.5 * (m.min_mm[1] + m.max_mm[1]),
-                                                              0.5 * (m.min_mm[2] + m.max_mm[2])});
-      translucent.push_back({dot(sub(mid, camera.eye_mm), fwd), &item});
-      continue;
-    }
-    glColor3f(item.colour[0], item.colour[1], item.colour[2]);
-    drawItem(*item.mesh, item.world_from_mesh);
-  }
-  if (!translucent.empty()) {
-    std::sort(translucent.begin(), translucent.end(),
-              [](const auto& a, const auto& b) { return a.first > b.first; });
-    // Each see-through item blends only its nearest surface: a depth-only pass first.
-    glEnable(GL_BLEND);
-    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
-    for (const auto& [depth, item] : translucent) {
-      glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
-      drawItem(*item->mesh, item->world_from_mesh);
-      glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-      glDepthFunc(GL_EQUAL);
-      glColor4f(item->colour[0], item->colour[1], item->colour[2], std::max(item->opacity, 0.0f));
-      drawItem(*item->mesh, item->world_from_mesh);
-      glDepthFunc(GL_LEQUAL);
-    }
-    glDisable(GL_BLEND);
-  }
-
-  // Markers: a faint pass where they are hidden (x-ray), then the normal depth-tested pass.
-  if (!scene.markers.empty()) {
-    auto drawMarkers = [&](float alpha) {
-      for (const auto& mk : scene.markers) {
-        if (!finite(mk.from_mm) || !(mk.size_mm > 0)) continue;
-        glColor4f(mk.colour[0], mk.colour[1], mk.colour[2], alpha);
-        if (mk.kind == Marker::Kind::Point) {
-          Mat4d m = identityMat4();
-          m[0] = m[5] = m[10] = mk.size_mm;
-          m[12] = mk.from_mm[0], m[13] = mk.from_mm[1], m[14] = mk.from_mm[2];
-          drawItem(*impl_->sphere, m);
-          continue;
-        }
-        if (!finite(mk.to_mm)) continue;
-        const Vec3d d = sub(mk.to_mm, mk.from_mm);
-        const double len = norm(d);
-        if (len < 1e-6) continue;
-        const Vec3d dir = scale(d, 1.0 / len);
-        const double r = 0.5 * mk.size_mm, head = std::min(len * 0.45, 4.0 * r);
-        drawItem(*impl_->cylinder, alongAxis(mk.from_mm, dir, r, len - head));
-        drawItem(*impl_->cone, alongAxis(add(mk.from_mm, scale(dir, len - head)), dir, 2.2 * r, head));
-      }
-    };
-    const GLfloat glow[] = {0.25f, 0.25f, 0.25f, 1.f}, no_glow[] = {0, 0, 0, 1};
-    glMaterialfv(GL_FRONT_AND_BACK, GL_EMISSION, glow);
-    glEnable(GL_BLEND);
-    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
-    glDepthMask(GL_FALSE);
-    glDepthFunc(GL_GREATER);
-    drawMarkers(0.45f);
-    glDepthMask(GL_TRUE);
-    glDepthFunc(GL_LEQUAL);
-    glDisable(GL_BLEND);
-    drawMarkers(1.f);
-    glMaterialfv(GL_FRONT_AND_BACK, GL_EMISSION, no_glow);
-  }
+  drawItems(scene, camera);
+  if (!scene.markers.empty()) drawMarkers(scene.markers, impl_->marker_meshes);
   glDisableClientState(GL_VERTEX_ARRAY);
   glDisableClientState(GL_NORMAL_ARRAY);
 
-  if (impl_->fbo) {
+  if (impl_->fbo) {  // resolve the multisampled frame into the OSMesa buffer
     glBindFramebuffer(GL_READ_FRAMEBUFFER, impl_->fbo);
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
     glBlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT, GL_NEAREST);
@@ -565,20 +629,7 @@ RenderResult Renderer::render(const RenderScene& scene, const Camera& camera) {
     res.failure = "OpenGL error " + std::to_string(err) + " while rendering";
     return res;
   }
-
-  // OSMesa's buffer is RGBA with the first row at the bottom: flip and drop alpha.
-  res.image.width = width_;
-  res.image.height = height_;
-  res.image.rgb.resize(std::size_t(width_) * height_ * 3);
-  for (int y = 0; y < height_; ++y) {
-    const unsigned char* src = impl_->buffer.data() + std::size_t(height_ - 1 - y) * width_ * 4;
-    std::uint8_t* dst = res.image.rgb.data() + std::size_t(y) * width_ * 3;
-    for (int x = 0; x < width_; ++x) {
-      dst[3 * x] = src[4 * x];
-      dst[3 * x + 1] = src[4 * x + 1];
-      dst[3 * x + 2] = src[4 * x + 2];
-    }
-  }
+  res.image = rgbFromOsmesaBuffer(impl_->buffer, width_, height_);
   res.ok = true;
   return res;
 }
