@@ -10,15 +10,18 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <map>
 #include <set>
 #include <sstream>
+#include <variant>
 
 #include <yaml-cpp/yaml.h>
 
 #include "campaign_util.hpp"
 #include "gripsim/error.hpp"
 #include "gripsim/campaign/campaign.hpp"
+#include "gripsim/physics/physics_settings.hpp"
 
 namespace gripsim::campaign {
 namespace {
@@ -258,6 +261,203 @@ void addShapes(const Reader& r, const YAML::Node& at, const std::string& key, co
   add(spec, path);
 }
 
+// The physics keys: every row of the settings table (physics_settings.hpp).
+std::set<std::string> physicsKeys() {
+  std::set<std::string> keys;
+  for (const auto& f : physics::physicsFields()) keys.insert(f.name);
+  return keys;
+}
+
+// An integer key refuses a value below its range where it is written; validate() the rest.
+long lowestInteger(const physics::PhysicsField& f) {
+  if (!f.range || !std::isfinite(f.range->lo)) return std::numeric_limits<long>::min();
+  return static_cast<long>(f.range->lo_open ? std::floor(f.range->lo) + 1 : std::ceil(f.range->lo));
+}
+
+void readPhysics(const Reader& r, const YAML::Node& key, const YAML::Node& v, const std::string& base_dir,
+                 Campaign* c) {
+  using physics::PhysicsSettings;
+  PhysicsSettings& p = c->physics;
+  r.forEach(v, "physics", physicsKeys(), [&](const std::string& k, const YAML::Node& kk, const YAML::Node& vv) {
+    const physics::PhysicsField& f = *physics::findPhysicsField(k);
+    if (const auto* path = std::get_if<std::string PhysicsSettings::*>(&f.member)) {
+      // The one path key, hand_urdf: resolved here, kept as written for the canonical text.
+      c->hand_urdf_as_written = r.text(kk, k, vv);
+      std::string& resolved = p.*(*path);
+      resolved = joinPath(base_dir, c->hand_urdf_as_written);
+      if (!fileExists(resolved)) r.fail(kk, k, "file not found: " + resolved);
+    } else if (const auto* integer = std::get_if<int PhysicsSettings::*>(&f.member)) {
+      p.*(*integer) = static_cast<int>(r.integer(kk, k, vv, lowestInteger(f)));
+    } else {
+      p.*std::get<double PhysicsSettings::*>(f.member) = r.number(kk, k, vv);
+    }
+  });
+  const std::string problem = p.validate();
+  if (!problem.empty()) r.fail(key, "physics", problem);
+}
+
+// A top-level section kept for later: shapes inherit the default configurations, whatever
+// the order of the file.
+struct Section {
+  YAML::Node key, value;
+  bool given = false;  // a default Node is a defined null
+};
+
+InputError yamlError(const YAML::Exception& e, const std::string& file) {
+  return InputError(e.mark.is_null() ? file : file + ":" + std::to_string(e.mark.line + 1), e.msg);
+}
+
+// The campaign's default name: the file's stem.
+std::string fileStem(const std::string& file) {
+  const std::string base = file.substr(file.find_last_of('/') + 1);
+  return base.substr(0, base.find_last_of('.'));
+}
+
+void readSelectionParams(const Reader& r, const YAML::Node& key, const YAML::Node& v, SelectionParams* p) {
+  r.forEach(v, "selection", {"mu", "pos_error_mm", "weight", "eta_mm", "generation_mu", "min_region_mm"},
+            [&](const std::string& k, const YAML::Node& kk, const YAML::Node& vv) {
+              const double x = r.number(kk, k, vv);
+              if (k == "mu") p->criteria.mu = x;
+              if (k == "pos_error_mm") p->criteria.pos_error_mm = x;
+              if (k == "weight") p->criteria.weight = x;
+              if (k == "eta_mm") p->criteria.eta_mm = x;
+              if (k == "generation_mu") p->grasps.generation_mu = x;
+              if (k == "min_region_mm") p->regions.min_region_mm = x;
+            });
+  const std::string problem = p->validate();
+  if (!problem.empty()) r.fail(key, "selection", problem);
+}
+
+// A mapping entry of 'shapes': {builtin|file: ..., mm_per_px|size_mm: ..., configurations: ...}.
+void readShapeEntry(const Reader& r, const YAML::Node& e, const ConfigSelection& default_sel,
+                    const std::string& base_dir, std::vector<CampaignShape>* out) {
+  CampaignShape proto;
+  proto.configs = default_sel;
+  std::string spec, spec_key;
+  YAML::Node spec_at;
+  r.forEach(e, "shapes", {"builtin", "file", "mm_per_px", "size_mm", "configurations"},
+            [&](const std::string& k, const YAML::Node& key, const YAML::Node& v) {
+              if (k == "builtin" || k == "file") {
+                if (!spec_key.empty()) r.fail(key, k, "give either 'builtin' or 'file', not both");
+                spec = r.text(key, k, v), spec_key = k, spec_at = key;
+              }
+              if (k == "mm_per_px" || k == "size_mm") {
+                const double x = r.number(key, k, v);
+                if (!(x > 0)) r.fail(key, k, "must be positive");
+                (k == "mm_per_px" ? proto.scale.mm_per_px : proto.scale.size_mm) = x;
+              }
+              if (k == "configurations") proto.configs = readSelection(r, key, v, default_sel);
+            });
+  if (spec_key.empty()) r.fail(e, "shapes", "an entry needs 'builtin' or 'file'");
+  if (proto.scale.mm_per_px > 0 && proto.scale.size_mm > 0)
+    r.fail(e, "size_mm", "give either mm_per_px or size_mm, not both");
+  addShapes(r, spec_at, spec_key, spec, spec_key == "builtin", base_dir, proto, out);
+}
+
+void readShapes(const Reader& r, const Section& s, const ConfigSelection& default_sel, const std::string& base_dir,
+                std::vector<CampaignShape>* out) {
+  if (!s.value.IsSequence() || s.value.size() == 0)
+    r.fail(s.key, "shapes", "expected a non-empty list of built-in names, files or globs");
+  for (const auto& e : s.value) {
+    if (e.IsScalar()) {
+      CampaignShape proto;
+      proto.configs = default_sel;
+      addShapes(r, e, "shapes", e.Scalar(), false, base_dir, proto, out);
+    } else {
+      readShapeEntry(r, e, default_sel, base_dir, out);
+    }
+  }
+}
+
+// The condition axes, in grid order (mu outermost).
+constexpr int kAxes = 4;
+const char* const kAxisNames[kAxes] = {"mu", "weight", "pos_error_mm", "yaw_error_deg"};
+
+// The conditions section as written.
+struct ConditionSpec {
+  std::vector<Axis> axes;
+  long samples = 0;       // draws per grid point; 0: not given
+  YAML::Node samples_key;
+};
+
+ConditionSpec readConditionSpec(const Reader& r, const Section& s, int* repeats) {
+  ConditionSpec spec;
+  const ConditionSet defaults;
+  const double def[kAxes] = {defaults.mu, defaults.weight, defaults.pos_error_mm, defaults.yaw_error_deg};
+  spec.axes.resize(kAxes);
+  for (int i = 0; i < kAxes; ++i) spec.axes[i].values = {def[i]}, spec.axes[i].name = kAxisNames[i];
+  if (!s.given) return spec;
+  r.forEach(s.value, "conditions", {"mu", "weight", "pos_error_mm", "yaw_error_deg", "samples", "repeats"},
+            [&](const std::string& k, const YAML::Node& key, const YAML::Node& v) {
+              if (k == "repeats") *repeats = static_cast<int>(r.integer(key, k, v, 1));
+              else if (k == "samples") spec.samples = r.integer(key, k, v, 1), spec.samples_key = key;
+              else
+                for (int i = 0; i < kAxes; ++i)
+                  if (k == kAxisNames[i]) spec.axes[i] = readAxis(r, k, key, v, def[i]);
+            });
+  return spec;
+}
+
+std::size_t gridSize(const Axis& a) { return a.kind == Axis::List ? a.values.size() : std::size_t{1}; }
+
+// Draws per grid point, checked against the distributions; refuses absurd sizes before
+// expanding them (a million condition sets, ten million runs).
+long checkedSamples(const Reader& r, const Section& s, const ConditionSpec& spec, int repeats) {
+  const bool any_dist =
+      std::any_of(spec.axes.begin(), spec.axes.end(), [](const Axis& a) { return a.kind != Axis::List; });
+  if (any_dist && spec.samples == 0)
+    r.fail(s.key, "samples", "required when a condition is a distribution (draws per grid point)");
+  if (!any_dist && spec.samples > 0)
+    r.fail(spec.samples_key, "samples", "only meaningful when a condition is a distribution");
+  const long samples = spec.samples == 0 ? 1 : spec.samples;
+  double sets = static_cast<double>(samples);
+  for (const auto& a : spec.axes) sets *= static_cast<double>(gridSize(a));
+  if (sets > 1e6) r.fail(s.key, "conditions", "more than a million condition sets");
+  if (sets * repeats > 1e7) r.fail(s.key, "repeats", "more than ten million runs per configuration");
+  return samples;
+}
+
+// Every combination of the list axes, `samples` draws of the distribution axes each.
+std::vector<ConditionSet> expandConditions(const std::vector<Axis>& axes, long samples, std::uint64_t seed) {
+  std::vector<ConditionSet> out;
+  std::uint64_t index = 0;
+  for (std::size_t i0 = 0; i0 < gridSize(axes[0]); ++i0)
+    for (std::size_t i1 = 0; i1 < gridSize(axes[1]); ++i1)
+      for (std::size_t i2 = 0; i2 < gridSize(axes[2]); ++i2)
+        for (std::size_t i3 = 0; i3 < gridSize(axes[3]); ++i3)
+          for (long s = 0; s < samples; ++s, ++index) {
+            const std::size_t at[kAxes] = {i0, i1, i2, i3};
+            double v[kAxes];
+            for (int a = 0; a < kAxes; ++a)
+              v[a] = axes[a].kind == Axis::List ? axes[a].values[at[a]] : draw(axes[a], seed, index, a);
+            out.push_back({v[0], v[1], v[2], v[3]});
+          }
+  return out;
+}
+
+// Ranges, checked on the values the trials will get (drawn ones included).
+void checkConditionValues(const Reader& r, const std::vector<Axis>& axes, const std::vector<ConditionSet>& sets) {
+  for (const auto& cs : sets) {
+    const double v[kAxes] = {cs.mu, cs.weight, cs.pos_error_mm, cs.yaw_error_deg};
+    for (int a = 0; a < kAxes; ++a) {
+      const bool ok = a < 2 ? v[a] > 0 : v[a] >= 0;
+      if (ok) continue;
+      std::ostringstream m;
+      m << (axes[a].kind == Axis::List ? "value " : "drew ") << v[a] << ", which is not "
+        << (a < 2 ? "> 0" : ">= 0") << (axes[a].kind == Axis::Normal ? " (clamp with 'min')" : "");
+      r.fail(axes[a].key, kAxisNames[a], m.str());
+    }
+  }
+}
+
+// Conditions: the grid of the list axes, times `samples` draws of the distribution axes.
+void readConditions(const Reader& r, const Section& s, Campaign* c) {
+  const ConditionSpec spec = readConditionSpec(r, s, &c->repeats);
+  const long samples = checkedSamples(r, s, spec, c->repeats);
+  c->conditions = expandConditions(spec.axes, samples, c->seed);
+  checkConditionValues(r, spec.axes, c->conditions);
+}
+
 }  // namespace
 
 Campaign parseCampaign(const std::string& yaml_text, const std::string& file, const std::string& base_dir) {
@@ -266,164 +466,31 @@ Campaign parseCampaign(const std::string& yaml_text, const std::string& file, co
   try {
     root = YAML::Load(yaml_text);
   } catch (const YAML::Exception& e) {
-    throw InputError(e.mark.is_null() ? file : file + ":" + std::to_string(e.mark.line + 1), e.msg);
+    throw yamlError(e, file);
   }
   if (!root.IsMap()) throw InputError(file, "a campaign file is a YAML mapping (name, seed, shapes, ...)");
 
   Campaign c;
   c.file = file;
-  {
-    std::string stem = file.substr(file.find_last_of('/') + 1);
-    c.name = stem.substr(0, stem.find_last_of('.'));
-  }
-  ConfigSelection default_sel;
-  YAML::Node shapes_key, shapes_val, conditions_key, conditions_val;
-  bool have_shapes = false, have_conditions = false;  // a default Node is a defined null
+  c.name = fileStem(file);
   try {
+    ConfigSelection default_sel;
+    Section shapes, conditions;
     r.forEach(root, "", {"name", "seed", "shapes", "configurations", "selection", "conditions", "physics"},
               [&](const std::string& k, const YAML::Node& key, const YAML::Node& v) {
                 if (k == "name") c.name = r.text(key, k, v);
                 if (k == "seed") c.seed = r.seed(key, k, v);
-                if (k == "shapes") shapes_key = key, shapes_val = v, have_shapes = true;
-                if (k == "conditions") conditions_key = key, conditions_val = v, have_conditions = true;
+                if (k == "shapes") shapes = {key, v, true};
+                if (k == "conditions") conditions = {key, v, true};
                 if (k == "configurations") default_sel = readSelection(r, key, v, default_sel);
-                if (k == "selection") {
-                  auto& p = c.selection;
-                  r.forEach(v, k, {"mu", "pos_error_mm", "weight", "eta_mm", "generation_mu", "min_region_mm"},
-                            [&](const std::string& sk, const YAML::Node& kk, const YAML::Node& vv) {
-                              const double x = r.number(kk, sk, vv);
-                              if (sk == "mu") p.criteria.mu = x;
-                              if (sk == "pos_error_mm") p.criteria.pos_error_mm = x;
-                              if (sk == "weight") p.criteria.weight = x;
-                              if (sk == "eta_mm") p.criteria.eta_mm = x;
-                              if (sk == "generation_mu") p.grasps.generation_mu = x;
-                              if (sk == "min_region_mm") p.regions.min_region_mm = x;
-                            });
-                  const std::string problem = p.validate();
-                  if (!problem.empty()) r.fail(key, k, problem);
-                }
-                if (k == "physics") {
-                  auto& p = c.physics;
-                  r.forEach(v, k, {"object_height_mm", "base_mass_kg", "time_step_s", "solver_iterations", "lift_mm",
-                                   "hold_s", "shake_accel_mps2", "shake_frequency_hz", "finger_torque_nm",
-                                   "thumb_torque_nm", "close_velocity_radps", "hand_urdf"},
-                            [&](const std::string& pk, const YAML::Node& kk, const YAML::Node& vv) {
-                              if (pk == "hand_urdf") {
-                                c.hand_urdf_as_written = r.text(kk, pk, vv);
-                                p.hand_urdf = joinPath(base_dir, c.hand_urdf_as_written);
-                                if (!fileExists(p.hand_urdf)) r.fail(kk, pk, "file not found: " + p.hand_urdf);
-                                return;
-                              }
-                              if (pk == "solver_iterations") {
-                                p.solver_iterations = static_cast<int>(r.integer(kk, pk, vv, 1));
-                                return;
-                              }
-                              const double x = r.number(kk, pk, vv);
-                              if (pk == "object_height_mm") p.object_height_mm = x;
-                              if (pk == "base_mass_kg") p.base_mass_kg = x;
-                              if (pk == "time_step_s") p.time_step_s = x;
-                              if (pk == "lift_mm") p.lift_mm = x;
-                              if (pk == "hold_s") p.hold_s = x;
-                              if (pk == "shake_accel_mps2") p.shake_accel_mps2 = x;
-                              if (pk == "shake_frequency_hz") p.shake_frequency_hz = x;
-                              if (pk == "finger_torque_nm") p.finger_torque_nm = x;
-                              if (pk == "thumb_torque_nm") p.thumb_torque_nm = x;
-                              if (pk == "close_velocity_radps") p.close_velocity_radps = x;
-                            });
-                  const std::string problem = p.validate();
-                  if (!problem.empty()) r.fail(key, k, problem);
-                }
+                if (k == "selection") readSelectionParams(r, key, v, &c.selection);
+                if (k == "physics") readPhysics(r, key, v, base_dir, &c);
               });
-
-    // Shapes after the default configuration selection, which they inherit.
-    if (!have_shapes) throw InputError(file, "key 'shapes': missing (a list of built-in names, files or globs)");
-    if (!shapes_val.IsSequence() || shapes_val.size() == 0)
-      r.fail(shapes_key, "shapes", "expected a non-empty list of built-in names, files or globs");
-    for (const auto& e : shapes_val) {
-      CampaignShape proto;
-      proto.configs = default_sel;
-      if (e.IsScalar()) {
-        addShapes(r, e, "shapes", e.Scalar(), false, base_dir, proto, &c.shapes);
-        continue;
-      }
-      std::string spec, spec_key;
-      YAML::Node spec_at;
-      r.forEach(e, "shapes", {"builtin", "file", "mm_per_px", "size_mm", "configurations"},
-                [&](const std::string& k, const YAML::Node& key, const YAML::Node& v) {
-                  if (k == "builtin" || k == "file") {
-                    if (!spec_key.empty()) r.fail(key, k, "give either 'builtin' or 'file', not both");
-                    spec = r.text(key, k, v), spec_key = k, spec_at = key;
-                  }
-                  if (k == "mm_per_px" || k == "size_mm") {
-                    const double x = r.number(key, k, v);
-                    if (!(x > 0)) r.fail(key, k, "must be positive");
-                    (k == "mm_per_px" ? proto.scale.mm_per_px : proto.scale.size_mm) = x;
-                  }
-                  if (k == "configurations") proto.configs = readSelection(r, key, v, default_sel);
-                });
-      if (spec_key.empty()) r.fail(e, "shapes", "an entry needs 'builtin' or 'file'");
-      if (proto.scale.mm_per_px > 0 && proto.scale.size_mm > 0)
-        r.fail(e, "size_mm", "give either mm_per_px or size_mm, not both");
-      addShapes(r, spec_at, spec_key, spec, spec_key == "builtin", base_dir, proto, &c.shapes);
-    }
-
-    // Conditions: the grid of the list axes, times `samples` draws of the distribution axes.
-    std::vector<Axis> axes = {{}, {}, {}, {}};
-    const char* names[4] = {"mu", "weight", "pos_error_mm", "yaw_error_deg"};
-    const ConditionSet defaults;
-    const double def[4] = {defaults.mu, defaults.weight, defaults.pos_error_mm, defaults.yaw_error_deg};
-    for (int i = 0; i < 4; ++i) axes[i].values = {def[i]}, axes[i].name = names[i];
-    long samples = 0;
-    YAML::Node samples_key;
-    if (have_conditions) {
-      r.forEach(conditions_val, "conditions",
-                {"mu", "weight", "pos_error_mm", "yaw_error_deg", "samples", "repeats"},
-                [&](const std::string& k, const YAML::Node& key, const YAML::Node& v) {
-                  if (k == "repeats") c.repeats = static_cast<int>(r.integer(key, k, v, 1));
-                  else if (k == "samples") samples = r.integer(key, k, v, 1), samples_key = key;
-                  else
-                    for (int i = 0; i < 4; ++i)
-                      if (k == names[i]) axes[i] = readAxis(r, k, key, v, def[i]);
-                });
-    }
-    const bool any_dist = std::any_of(axes.begin(), axes.end(), [](const Axis& a) { return a.kind != Axis::List; });
-    if (any_dist && samples == 0)
-      r.fail(conditions_key, "samples", "required when a condition is a distribution (draws per grid point)");
-    if (!any_dist && samples > 0) r.fail(samples_key, "samples", "only meaningful when a condition is a distribution");
-    if (samples == 0) samples = 1;
-    auto grid = [](const Axis& a) { return a.kind == Axis::List ? a.values.size() : std::size_t{1}; };
-    // Refuse absurd sizes before expanding them (a million condition sets, ten million runs).
-    double sets = static_cast<double>(samples);
-    for (const auto& a : axes) sets *= static_cast<double>(grid(a));
-    if (sets > 1e6) r.fail(conditions_key, "conditions", "more than a million condition sets");
-    if (sets * c.repeats > 1e7) r.fail(conditions_key, "repeats", "more than ten million runs per configuration");
-    std::uint64_t index = 0;
-    for (std::size_t i0 = 0; i0 < grid(axes[0]); ++i0)
-      for (std::size_t i1 = 0; i1 < grid(axes[1]); ++i1)
-        for (std::size_t i2 = 0; i2 < grid(axes[2]); ++i2)
-          for (std::size_t i3 = 0; i3 < grid(axes[3]); ++i3)
-            for (long s = 0; s < samples; ++s, ++index) {
-              const std::size_t at[4] = {i0, i1, i2, i3};
-              double v[4];
-              for (int a = 0; a < 4; ++a)
-                v[a] = axes[a].kind == Axis::List ? axes[a].values[at[a]] : draw(axes[a], c.seed, index, a);
-              c.conditions.push_back({v[0], v[1], v[2], v[3]});
-            }
-    // Ranges, checked on the values the trials will get (drawn ones included).
-    for (const auto& cs : c.conditions) {
-      const double v[4] = {cs.mu, cs.weight, cs.pos_error_mm, cs.yaw_error_deg};
-      for (int a = 0; a < 4; ++a) {
-        const bool ok = a < 2 ? v[a] > 0 : v[a] >= 0;
-        if (!ok) {
-          std::ostringstream m;
-          m << (axes[a].kind == Axis::List ? "value " : "drew ") << v[a] << ", which is not "
-            << (a < 2 ? "> 0" : ">= 0") << (axes[a].kind == Axis::Normal ? " (clamp with 'min')" : "");
-          r.fail(axes[a].key, names[a], m.str());
-        }
-      }
-    }
+    if (!shapes.given) throw InputError(file, "key 'shapes': missing (a list of built-in names, files or globs)");
+    readShapes(r, shapes, default_sel, base_dir, &c.shapes);
+    readConditions(r, conditions, &c);
   } catch (const YAML::Exception& e) {
-    throw InputError(e.mark.is_null() ? file : file + ":" + std::to_string(e.mark.line + 1), e.msg);
+    throw yamlError(e, file);
   }
   return c;
 }
@@ -463,12 +530,14 @@ std::string Campaign::canonical() const {
   o << "selection mu=" << n(p.criteria.mu) << " pos_error_mm=" << n(p.criteria.pos_error_mm)
     << " weight=" << n(p.criteria.weight) << " eta_mm=" << n(p.criteria.eta_mm)
     << " generation_mu=" << n(p.grasps.generation_mu) << " min_region_mm=" << n(p.regions.min_region_mm) << "\n";
-  o << "physics object_height_mm=" << n(physics.object_height_mm) << " base_mass_kg=" << n(physics.base_mass_kg)
-    << " time_step_s=" << n(physics.time_step_s) << " solver_iterations=" << physics.solver_iterations
-    << " lift_mm=" << n(physics.lift_mm) << " hold_s=" << n(physics.hold_s)
-    << " shake_accel_mps2=" << n(physics.shake_accel_mps2) << " shake_frequency_hz=" << n(physics.shake_frequency_hz)
-    << " finger_torque_nm=" << n(physics.finger_torque_nm) << " thumb_torque_nm=" << n(physics.thumb_torque_nm)
-    << " close_velocity_radps=" << n(physics.close_velocity_radps) << " hand_urdf=" << hand_urdf_as_written << "\n";
+  o << "physics";
+  for (const auto& f : physics::physicsFields()) {
+    o << " " << f.name << "=";
+    if (const auto* d = std::get_if<double physics::PhysicsSettings::*>(&f.member)) o << n(physics.*(*d));
+    else if (const auto* i = std::get_if<int physics::PhysicsSettings::*>(&f.member)) o << physics.*(*i);
+    else o << hand_urdf_as_written;  // as written: the resolved path depends on where it was loaded from
+  }
+  o << "\n";
   o << "repeats " << repeats << "\n";
   for (std::size_t i = 0; i < conditions.size(); ++i) {
     const auto& cs = conditions[i];
