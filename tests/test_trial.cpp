@@ -22,6 +22,7 @@
 
 #include "gripsim/error.hpp"
 #include "gripsim/io/shape_source.hpp"
+#include "gripsim/physics/trial_fields.hpp"
 #include "gripsim/ranking.hpp"
 #include "gripsim/physics/object_body.hpp"
 #include "gripsim/physics/scene.hpp"
@@ -338,6 +339,10 @@ TEST(SimulateCommand, JsonHasStatusSuccessAndEveryMeasure) {
   EXPECT_DOUBLE_EQ(j.at("conditions").at("mu").get<double>(), 0.6);
   EXPECT_DOUBLE_EQ(j.at("conditions").at("pos_error_mm").get<double>(), 1.0);
   EXPECT_GT(j.at("applied_palm_offset_mm").get<double>(), 0);
+  // Every measure of the field table, and every physics setting under its campaign key.
+  for (const auto& f : resultFields()) EXPECT_TRUE(j.contains(f.group.empty() ? f.name : f.group)) << f.name;
+  for (const auto& f : physicsFields()) EXPECT_TRUE(j.at("physics").contains(f.name)) << f.name;
+  EXPECT_EQ(j.at("physics").at("solver_iterations"), PhysicsSettings{}.solver_iterations);
 }
 
 TEST(SimulateCommand, TrialConditionsDoNotRenameTheConfigurations) {

@@ -131,10 +131,10 @@ nlohmann::json toJson(const std::string& shape, const RankedConfiguration& rc, c
   j["quality"] = rc.quality;
   addFields(j, physics::resultFields(), r);
   addFields(j["conditions"], physics::conditionFields(), c);
-  j["physics"] = {{"object_height_mm", p.object_height_mm}, {"base_mass_kg", p.base_mass_kg},
-                  {"time_step_s", p.time_step_s},           {"solver_iterations", p.solver_iterations},
-                  {"lift_mm", p.lift_mm},                   {"hold_s", p.hold_s},
-                  {"shake_accel_mps2", p.shake_accel_mps2}};
+  // Every physics setting, as the campaign file's `physics:` keys name them.
+  nlohmann::json& settings = j["physics"];
+  for (const auto& f : physics::physicsFields())
+    std::visit([&](auto member) { settings[f.name] = p.*member; }, f.member);
   return j;
 }
 
