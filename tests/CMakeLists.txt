@@ -12,6 +12,7 @@ endfunction()
 
 # core: Eigen only
 gripsim_test(test_contour gripsim_core)
+gripsim_test(test_polygon gripsim_core)
 gripsim_test(test_regions gripsim_core)
 gripsim_test(test_grasp gripsim_core)
 gripsim_test(test_barrett gripsim_core)

@@ -23,6 +23,7 @@
 #include "gripsim/physics/hand_model.hpp"
 #include "gripsim/physics/object_body.hpp"
 #include "gripsim/physics/scene.hpp"
+#include "gripsim/polygon.hpp"
 
 namespace gripsim::physics {
 

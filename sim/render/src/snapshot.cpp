@@ -8,7 +8,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "gripsim/physics/object_body.hpp"
+#include "gripsim/polygon.hpp"
 
 namespace gripsim::render {
 
@@ -76,7 +76,7 @@ std::shared_ptr<const RenderMesh> makePrismMesh(const Contour& contour, double h
     t.push_back({i, n + j, n + i});
   }
   // Caps: the convex pieces of the physics body, each a fan (counter-clockwise from above).
-  for (const auto& piece : physics::convexPartition(poly)) {
+  for (const auto& piece : convexPartition(poly)) {
     const unsigned base = unsigned(v.size());
     for (const auto& p : piece) v.push_back({float(p.x()), float(p.y()), float(height_mm)});
     for (const auto& p : piece) v.push_back({float(p.x()), float(p.y()), 0.f});
