@@ -16,6 +16,7 @@
 #include "contour_measures.hpp"
 #include "gripsim/error.hpp"
 #include "gripsim/io/shape_source.hpp"
+#include "gripsim/polygon.hpp"
 #include "scratch_dir.hpp"
 
 namespace fs = std::filesystem;
@@ -31,16 +32,6 @@ namespace {
 
 ImageScale sizeMm(double s) { return ImageScale{0, s}; }
 ImageScale mmPerPx(double s) { return ImageScale{s, 0}; }
-
-double signedArea(const Contour& c) {
-  double a = 0;
-  for (size_t i = 0, n = c.vertices.size(); i < n; ++i) {
-    const auto& p = c.vertices[i];
-    const auto& q = c.vertices[(i + 1) % n];
-    a += p.x() * q.y() - p.y() * q.x();
-  }
-  return a / 2;
-}
 
 bool anyNoteContains(const LoadNotes& notes, const std::string& s) {
   return std::any_of(notes.lines.begin(), notes.lines.end(),
@@ -78,7 +69,7 @@ TEST_F(Image, EveryMpeg7SilhouetteLoadsAt150mm) {
     const Contour c = readSilhouetteImage(p, sizeMm(150), &notes);
     EXPECT_NEAR(longestSide(c), 150, 1.5) << p;
     EXPECT_GT(c.area_mm2, 0) << p;
-    EXPECT_GT(signedArea(c), 0) << p << " is not counter-clockwise";
+    EXPECT_GT(gripsim::polygonArea(c.vertices), 0) << p << " is not counter-clockwise";
     EXPECT_GE(c.vertices.size(), 4u) << p;
     EXPECT_LT(c.vertices.size(), 3000u) << p << ": collinear runs were not dropped";
   }

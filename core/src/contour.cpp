@@ -8,18 +8,13 @@
 #include <sstream>
 
 #include "gripsim/error.hpp"
+#include "gripsim/polygon.hpp"
 
 namespace gripsim {
 namespace {
 
 // Coordinates beyond a kilometre are never an object a hand grasps: a unit or parse error.
 constexpr double kMaxCoordinateMm = 1e6;
-
-double signedArea(const std::vector<Vec2>& v) {
-  double a = 0;
-  for (size_t i = 0, n = v.size(); i < n; ++i) a += cross(v[i], v[(i + 1) % n]);
-  return 0.5 * a;
-}
 
 // Proper or touching intersection of segments ab and cd.
 bool segmentsIntersect(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
@@ -84,7 +79,7 @@ std::string fmt(const Vec2& p) {
 void computeFeatures(Contour& c) {
   const auto& v = c.vertices;
   const size_t n = v.size();
-  c.area_mm2 = signedArea(v);
+  c.area_mm2 = polygonArea(v);
   Vec2 acc{0, 0};
   c.perimeter_mm = 0;
   for (size_t i = 0; i < n; ++i) {
@@ -143,7 +138,7 @@ Contour makeContour(std::vector<Vec2> vertices, const std::string& source) {
     min_y = std::min(min_y, p.y()), max_y = std::max(max_y, p.y());
   }
   const double extent = std::max(max_x - min_x, max_y - min_y);
-  const double area = signedArea(v);
+  const double area = polygonArea(v);
   const double tiny_area = 1e-9 * extent * extent;
   // All on one line: say so before the self-intersection the folded edges also are.
   size_t far = 0;

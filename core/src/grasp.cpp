@@ -5,6 +5,8 @@
 #include <cassert>
 #include <sstream>
 
+#include "gripsim/polygon.hpp"
+
 namespace gripsim {
 
 std::string GraspParams::validate() const {
@@ -39,12 +41,6 @@ Polygon clip(const Polygon& poly, const HalfPlane& h) {
     if ((dp >= 0) != (dq >= 0)) out.push_back(p + (dp / (dp - dq)) * (q - p));
   }
   return out;
-}
-
-double polygonArea(const Polygon& p) {
-  double a = 0;
-  for (size_t i = 0, n = p.size(); i < n; ++i) a += cross(p[i], p[(i + 1) % n]);
-  return 0.5 * a;
 }
 
 Vec2 polygonCentroid(const Polygon& p) {
