@@ -157,6 +157,8 @@ std::array<double, 16> columnMajorMm(const btTransform& t) {
   return m;
 }
 
+int fingerCount(const std::array<bool, 3>& on) { return int(on[0]) + int(on[1]) + int(on[2]); }
+
 struct FingerContact {
   int finger;
   btVector3 point_world;   // on the object, m
@@ -182,12 +184,29 @@ public:
   TrialResult run();
 
 private:
+  // The protocol, phase by phase; a phase returns false when the trial stopped in it (unstable).
+  void checkInputs() const;
+  void setUp();
+  double graspHeightMm(double object_height_mm);
+  bool settle();
+  bool approach();
+  bool close();
+  bool lift();
+  bool hold();
+  bool shake();
+  void measure();
+
+  bool stepOrStop();
   void step();
   bool unstable();
+  bool dropped(double since_s);
   std::vector<FingerContact> contacts() const;
+  std::array<bool, 3> fingersTouching() const;
   btVector3 objectInPalm() const;
   void moment(const std::string& name);
-  bool dropped(double since_s);
+  long steps(double s) const;
+  void endPhase(int index);
+  TrialResult finish();
 
   const Contour& contour_;
   const Configuration& config_;
@@ -197,6 +216,7 @@ private:
   const TrialFaults& faults_;
   TrialResult r_;
   int phase_ = 1;  // index into trialPhaseNames() of the phase being stepped (set-up steps nothing)
+  Clock::time_point t_phase_;  // start of the phase being stepped
 
   std::unique_ptr<Scene> scene_;
   std::unique_ptr<ObjectBody> object_;
@@ -204,6 +224,9 @@ private:
   std::shared_ptr<const HandModel> model_;
   BarrettGeometry geometry_;
   double dt_ = 0;
+  std::array<double, 3> planned_rad_{};     // proximal angle of each finger at its planned contact
+  double yaw_ = 0;                          // palm yaw, drawn error included
+  btVector3 above_m_, grasp_m_, lifted_m_;  // palm targets: approach start, grasp, lifted
   std::vector<FingerContact> last_contacts_;
   double last_touch_s_ = 0;
   btVector3 grasped_in_palm_;           // object centre in the palm frame at "closed"
@@ -212,7 +235,11 @@ private:
   std::array<bool, 3> touched_at_close_{};
   std::array<double, 3> force_sum_{};
   long force_steps_ = 0;
-  bool accumulate_forces_ = false;
+  bool held_ = false;          // from the lift on: contact forces are averaged, drops watched
+  bool gone_ = false;          // the object has left the hand
+  int drop_phase_ = 0;         // index into trialPhaseNames() of the phase it left in
+  double close_end_s_ = 0;     // the fingers stalled: the lift starts
+  btVector3 lifted_in_palm_;   // object centre in the palm frame at "lifted"
   // One joint limit per proximal joint, driven by the trial. While closing, its upper bound
   // paces the fingers so that all three reach their planned contact angles together (the
   // real hand is commanded per finger; a finger arriving early would push a light object off
@@ -358,7 +385,7 @@ void TrialRun::step() {
       last_contact_obj_[f] = centre[f] / btScalar(force[f]);
     }
   if (!last_contacts_.empty()) last_touch_s_ = scene_->timeS();
-  if (accumulate_forces_) {
+  if (held_) {
     for (int f = 0; f < 3; ++f) force_sum_[f] += force[f];
     ++force_steps_;
   }
@@ -370,12 +397,54 @@ bool TrialRun::dropped(double since_s) {
   const double shift_mm = (objectInPalm() - grasped_in_palm_).length() / kMmToM;
   if (shift_mm > kSlipMm && r_.slip_time_s < 0) r_.slip_time_s = scene_->timeS();
   const bool gone = shift_mm > kDropMm || scene_->timeS() - std::max(last_touch_s_, since_s) > kLostContactS;
-  if (gone && r_.drop_time_s < 0) r_.drop_time_s = scene_->timeS();
+  if (gone && r_.drop_time_s < 0) {
+    r_.drop_time_s = scene_->timeS();
+    drop_phase_ = phase_;
+  }
   return gone;
+}
+
+// The one place the world is stepped: one step, then the watchdog; true when the trial stops
+// there (unstable). Once the object is held it also watches for the drop that ends the phases.
+bool TrialRun::stepOrStop() {
+  step();
+  if (unstable()) return true;
+  if (held_) gone_ = dropped(close_end_s_);
+  return false;
+}
+
+long TrialRun::steps(double s) const { return std::max(1L, std::lround(s / dt_)); }
+
+void TrialRun::endPhase(int index) {
+  const auto now = Clock::now();
+  r_.phase_wall_s[index] = std::chrono::duration<double>(now - t_phase_).count();
+  t_phase_ = now;
+  phase_ = std::min(index + 1, 6);
+}
+
+TrialResult TrialRun::finish() {
+  r_.steps = scene_->steps();
+  r_.simulated_s = scene_->timeS();
+  return r_;
+}
+
+std::array<bool, 3> TrialRun::fingersTouching() const {
+  std::array<bool, 3> on{};
+  for (const auto& c : last_contacts_) on[c.finger] = true;
+  return on;
 }
 
 TrialResult TrialRun::run() {
   const auto t_setup = Clock::now();
+  checkInputs();
+  setUp();
+  t_phase_ = Clock::now();
+  r_.phase_wall_s[0] = std::chrono::duration<double>(t_phase_ - t_setup).count();
+  if (settle() && approach() && close() && lift() && hold() && shake()) measure();
+  return finish();
+}
+
+void TrialRun::checkInputs() const {
   if (const std::string p = physics_.validate(); !p.empty()) throw InputError("physics settings", p);
   if (!(std::isfinite(cond_.mu) && cond_.mu >= 0 && cond_.mu <= 10)) throw InputError("trial", "mu must be in [0, 10]");
   if (!(std::isfinite(cond_.weight) && cond_.weight > 0 && cond_.weight <= 100))
@@ -384,7 +453,11 @@ TrialResult TrialRun::run() {
     throw InputError("trial", "pos_error_mm must be in [0, 100]");
   if (!(std::isfinite(cond_.yaw_error_deg) && cond_.yaw_error_deg >= 0 && cond_.yaw_error_deg <= 90))
     throw InputError("trial", "yaw_error_deg must be in [0, 90]");
+}
 
+// The world, the object on the table, the drawn positioning error, and the open hand above
+// the grasp pose.
+void TrialRun::setUp() {
   model_ = cachedHand(physics_.hand_urdf.empty() ? defaultHandUrdf() : physics_.hand_urdf);
   dt_ = physics_.time_step_s;
   scene_ = std::make_unique<Scene>(SceneSettings{dt_, physics_.solver_iterations, 9.81});
@@ -404,169 +477,154 @@ TrialResult TrialRun::run() {
   r_.applied_palm_offset_mm = std::hypot(ex, ey);
   r_.applied_yaw_offset_deg = eyaw * 180 / kPi;
 
-  // Grasp height, from each finger's closing angle at its planned contact: the pads' middles
-  // centred on the prism's mid-height, but the deepest pad no lower than kMinPadHeightMm (the
-  // fingertip reaches beyond it) and the knuckles clear of the object's top.
-  const auto knuckle_z = knuckleHeightsMm(*model_);
-  std::array<double, 3> planned_rad{};
-  double lowest_mm = std::numeric_limits<double>::infinity(), highest_mm = -lowest_mm, z_min_mm = 0;
-  for (int f = 0; f < 3; ++f) {
-    planned_rad[f] = contactProximalAngle(geometry_, config_, f);
-    const double pad_below_palm_mm = padDepthMm(geometry_, planned_rad[f]) - knuckle_z[f];
-    lowest_mm = std::min(lowest_mm, -pad_below_palm_mm);
-    highest_mm = std::max(highest_mm, -pad_below_palm_mm);
-    z_min_mm = std::max({z_min_mm, om.height_mm + kTopClearanceMm - knuckle_z[f], kMinPadHeightMm + pad_below_palm_mm});
-  }
-  const double z_palm_mm = std::max(om.height_mm / 2 - (lowest_mm + highest_mm) / 2, z_min_mm);
+  const double z_palm_mm = graspHeightMm(om.height_mm);
   const Vec2 centre_mm = config_.palm.centre_mm + Vec2(ex, ey);
-  const double yaw = config_.palm.yaw_rad + eyaw;
-  const btVector3 grasp_m(btScalar(centre_mm.x() * kMmToM), btScalar(centre_mm.y() * kMmToM),
-                          btScalar(z_palm_mm * kMmToM));
-  const btVector3 above_m = grasp_m + btVector3(0, 0, btScalar(kApproachHeightMm * kMmToM));
+  yaw_ = config_.palm.yaw_rad + eyaw;
+  grasp_m_ = btVector3(btScalar(centre_mm.x() * kMmToM), btScalar(centre_mm.y() * kMmToM),
+                       btScalar(z_palm_mm * kMmToM));
+  above_m_ = grasp_m_ + btVector3(0, 0, btScalar(kApproachHeightMm * kMmToM));
 
   hand_ = std::make_unique<HandInstance>(scene_->world(), *model_, geometry_);
   Scene::setMultiBodyFriction(*hand_->body(), kHandFriction);
-  hand_->placePalm(above_m, yaw, config_.spread_rad);
-  auto t_phase = Clock::now();
-  r_.phase_wall_s[0] = std::chrono::duration<double>(t_phase - t_setup).count();
-  auto endPhase = [&](int index) {
-    const auto now = Clock::now();
-    r_.phase_wall_s[index] = std::chrono::duration<double>(now - t_phase).count();
-    t_phase = now;
-    phase_ = std::min(index + 1, 6);
-  };
-  auto steps = [&](double s) { return std::max(1L, std::lround(s / dt_)); };
-  auto finish = [&]() {
-    r_.steps = scene_->steps();
-    r_.simulated_s = scene_->timeS();
-    return r_;
-  };
+  hand_->placePalm(above_m_, yaw_, config_.spread_rad);
+}
 
-  // Settle the object on the table, hand waiting above. Until the fingers close nothing
-  // touches the hand, and the object merely rests: a few solver iterations do.
+// Grasp height, from each finger's closing angle at its planned contact (planned_rad_): the
+// pads' middles centred on the prism's mid-height, but the deepest pad no lower than
+// kMinPadHeightMm (the fingertip reaches beyond it) and the knuckles clear of the object's top.
+double TrialRun::graspHeightMm(double object_height_mm) {
+  const auto knuckle_z = knuckleHeightsMm(*model_);
+  double lowest_mm = std::numeric_limits<double>::infinity(), highest_mm = -lowest_mm, z_min_mm = 0;
+  for (int f = 0; f < 3; ++f) {
+    planned_rad_[f] = contactProximalAngle(geometry_, config_, f);
+    const double pad_below_palm_mm = padDepthMm(geometry_, planned_rad_[f]) - knuckle_z[f];
+    lowest_mm = std::min(lowest_mm, -pad_below_palm_mm);
+    highest_mm = std::max(highest_mm, -pad_below_palm_mm);
+    z_min_mm = std::max({z_min_mm, object_height_mm + kTopClearanceMm - knuckle_z[f],
+                         kMinPadHeightMm + pad_below_palm_mm});
+  }
+  return std::max(object_height_mm / 2 - (lowest_mm + highest_mm) / 2, z_min_mm);
+}
+
+// Settle the object on the table, hand waiting above. Until the fingers close nothing
+// touches the hand, and the object merely rests: a few solver iterations do.
+bool TrialRun::settle() {
   scene_->setSolverIterations(std::min(kIdleSolverIterations, physics_.solver_iterations));
-  for (long i = 0; i < steps(kSettleS); ++i) {
-    step();
-    if (unstable()) return finish();
-  }
+  for (long i = 0; i < steps(kSettleS); ++i)
+    if (stepOrStop()) return false;
   endPhase(1);
+  return true;
+}
 
-  // Approach: straight down onto the grasp height, then let the mount come to rest.
-  {
-    const long n = steps(kApproachS);
-    const btVector3 v = (grasp_m - above_m) / btScalar(kApproachS);
-    for (long i = 1; i <= n; ++i) {
-      hand_->setPalmTarget(above_m + (grasp_m - above_m) * btScalar(double(i) / n), yaw, v);
-      step();
-      if (unstable()) return finish();
-    }
-    hand_->setPalmTarget(grasp_m, yaw);
-    for (long i = 0; i < steps(kApproachRestS); ++i) {
-      step();
-      if (unstable()) return finish();
-    }
+// Straight down onto the grasp height, then let the mount come to rest.
+bool TrialRun::approach() {
+  const long n = steps(kApproachS);
+  const btVector3 v = (grasp_m_ - above_m_) / btScalar(kApproachS);
+  for (long i = 1; i <= n; ++i) {
+    hand_->setPalmTarget(above_m_ + (grasp_m_ - above_m_) * btScalar(double(i) / n), yaw_, v);
+    if (stepOrStop()) return false;
   }
+  hand_->setPalmTarget(grasp_m_, yaw_);
+  for (long i = 0; i < steps(kApproachRestS); ++i)
+    if (stepOrStop()) return false;
   endPhase(2);
   moment("before_closing");
+  return true;
+}
 
-  // Close under torque control until every finger has stalled.
+// Close under torque control until every finger has stalled, then record where the contacts
+// landed (contour frame) against the plan.
+bool TrialRun::close() {
   scene_->setSolverIterations(physics_.solver_iterations);
   close_start_s_ = scene_->timeS();
-  startGuides(planned_rad, physics_.close_velocity_radps);
-  hand_->closeFingers(physics_.close_velocity_radps, closingTorques(planned_rad));
-  {
-    // Stalled: every proximal angle has moved less than kStallRad over the last kStallS
-    // (joint velocities chatter at contact; the angles settle).
-    const long window = steps(kStallS);
-    std::vector<std::array<double, 3>> history;
-    for (long i = 0; i < steps(kCloseMaxS); ++i) {
-      step();
-      if (unstable()) return finish();
-      history.push_back({hand_->proximalAngle(0), hand_->proximalAngle(1), hand_->proximalAngle(2)});
-      if (i * dt_ < kCloseMinS || static_cast<long>(history.size()) <= window) continue;
-      const auto& then = history[history.size() - 1 - window];
-      bool still = true;
-      for (int f = 0; f < 3; ++f) still = still && std::abs(history.back()[f] - then[f]) < kStallRad;
-      if (still) break;
-    }
+  startGuides(planned_rad_, physics_.close_velocity_radps);
+  hand_->closeFingers(physics_.close_velocity_radps, closingTorques(planned_rad_));
+  // Stalled: every proximal angle has moved less than kStallRad over the last kStallS
+  // (joint velocities chatter at contact; the angles settle).
+  const long window = steps(kStallS);
+  std::vector<std::array<double, 3>> history;
+  for (long i = 0; i < steps(kCloseMaxS); ++i) {
+    if (stepOrStop()) return false;
+    history.push_back({hand_->proximalAngle(0), hand_->proximalAngle(1), hand_->proximalAngle(2)});
+    if (i * dt_ < kCloseMinS || static_cast<long>(history.size()) <= window) continue;
+    const auto& then = history[history.size() - 1 - window];
+    bool still = true;
+    for (int f = 0; f < 3; ++f) still = still && std::abs(history.back()[f] - then[f]) < kStallRad;
+    if (still) break;
   }
   endPhase(3);
   ratchet_ = true;
   grasped_in_palm_ = objectInPalm();
-  // Where the contacts landed (contour frame), against the plan.
-  std::array<bool, 3> touching{};
-  for (const auto& c : last_contacts_) touching[c.finger] = true;
+  touched_at_close_ = fingersTouching();
   for (int f = 0; f < 3; ++f) {
-    touched_at_close_[f] = touching[f];
     closed_contact_obj_[f] = last_contact_obj_[f];
     const Vec2 landed(closed_contact_obj_[f].x() / kMmToM, closed_contact_obj_[f].y() / kMmToM);
-    r_.contact_error_mm[f] = touching[f] ? (landed - config_.contacts_mm[f]).norm() : kNaN;
+    r_.contact_error_mm[f] = touched_at_close_[f] ? (landed - config_.contacts_mm[f]).norm() : kNaN;
   }
   moment("closed");
-  const int fingers_on = int(touched_at_close_[0]) + int(touched_at_close_[1]) + int(touched_at_close_[2]);
+  return true;
+}
 
-  // Lift by lift_mm at a steady speed.
-  const double close_end_s = scene_->timeS();
-  last_touch_s_ = std::max(last_touch_s_, close_end_s);
-  accumulate_forces_ = true;
-  std::string phase_name = "lift";
-  bool gone = false;
-  {
-    // Half-cosine profile: no velocity step (a step jerks the object out of the grasp);
-    // peak acceleration lift * pi^2 / (2 T^2), 3.1 m/s^2 for 100 mm in 0.4 s.
-    const double lift_m = physics_.lift_mm * kMmToM, T = kLiftS;
-    const long n = physics_.lift_mm > 0 ? steps(T) : 0;
-    for (long i = 1; i <= n && !gone; ++i) {
-      const double t = i * dt_;
-      const double z = lift_m * (1 - std::cos(kPi * t / T)) / 2;
-      const double vz = lift_m * kPi / (2 * T) * std::sin(kPi * t / T);
-      hand_->setPalmTarget(grasp_m + btVector3(0, 0, btScalar(z)), yaw, btVector3(0, 0, btScalar(vz)));
-      step();
-      if (unstable()) return finish();
-      gone = dropped(close_end_s);
-    }
+// Lift by lift_mm at a steady speed. Half-cosine profile: no velocity step (a step jerks the
+// object out of the grasp); peak acceleration lift * pi^2 / (2 T^2), 3.1 m/s^2 for 100 mm in 0.4 s.
+bool TrialRun::lift() {
+  close_end_s_ = scene_->timeS();
+  last_touch_s_ = std::max(last_touch_s_, close_end_s_);
+  held_ = true;
+  const double lift_m = physics_.lift_mm * kMmToM, T = kLiftS;
+  const long n = physics_.lift_mm > 0 ? steps(T) : 0;
+  for (long i = 1; i <= n && !gone_; ++i) {
+    const double t = i * dt_;
+    const double z = lift_m * (1 - std::cos(kPi * t / T)) / 2;
+    const double vz = lift_m * kPi / (2 * T) * std::sin(kPi * t / T);
+    hand_->setPalmTarget(grasp_m_ + btVector3(0, 0, btScalar(z)), yaw_, btVector3(0, 0, btScalar(vz)));
+    if (stepOrStop()) return false;
   }
-  const btVector3 lifted_m = grasp_m + btVector3(0, 0, btScalar(physics_.lift_mm * kMmToM));
-  hand_->setPalmTarget(lifted_m, yaw);
+  lifted_m_ = grasp_m_ + btVector3(0, 0, btScalar(physics_.lift_mm * kMmToM));
+  hand_->setPalmTarget(lifted_m_, yaw_);
   endPhase(4);
-  const btVector3 lifted_in_palm = objectInPalm();
-  r_.com_displacement_grasp_mm = (lifted_in_palm - grasped_in_palm_).length() / kMmToM;
-  if (!gone) moment("lifted");
+  lifted_in_palm_ = objectInPalm();
+  r_.com_displacement_grasp_mm = (lifted_in_palm_ - grasped_in_palm_).length() / kMmToM;
+  if (!gone_) moment("lifted");
+  return true;
+}
 
-  // Hold, then shake: one cosine cycle along x, then one along y (peak acceleration stated).
-  if (!gone) {
-    phase_name = "hold";
+// Hold still; the mean contact forces are those of the hold and the shake.
+bool TrialRun::hold() {
+  if (!gone_) {
     force_sum_ = {};
     force_steps_ = 0;
-    for (long i = 0; i < steps(physics_.hold_s) && !gone; ++i) {
-      step();
-      if (unstable()) return finish();
-      gone = dropped(close_end_s);
-    }
+    for (long i = 0; i < steps(physics_.hold_s) && !gone_; ++i)
+      if (stepOrStop()) return false;
   }
   endPhase(5);
-  if (!gone && physics_.shake_accel_mps2 > 0) {
-    phase_name = "shake";
+  return true;
+}
+
+// Shake: one cosine cycle along x, then one along y (peak acceleration stated).
+bool TrialRun::shake() {
+  if (!gone_ && physics_.shake_accel_mps2 > 0) {
     const double w = 2 * kPi * physics_.shake_frequency_hz;
     const double amp_m = physics_.shake_accel_mps2 / (w * w);
     const long n = steps(1.0 / physics_.shake_frequency_hz);
-    for (int axis = 0; axis < 2 && !gone; ++axis)
-      for (long i = 1; i <= n && !gone; ++i) {
+    for (int axis = 0; axis < 2 && !gone_; ++axis)
+      for (long i = 1; i <= n && !gone_; ++i) {
         const double t = i * dt_;
         btVector3 off(0, 0, 0), vel(0, 0, 0);
         off[axis] = btScalar(amp_m * (1 - std::cos(w * t)));
         vel[axis] = btScalar(amp_m * w * std::sin(w * t));
-        hand_->setPalmTarget(lifted_m + off, yaw, vel);
-        step();
-        if (unstable()) return finish();
-        gone = dropped(close_end_s);
+        hand_->setPalmTarget(lifted_m_ + off, yaw_, vel);
+        if (stepOrStop()) return false;
       }
-    hand_->setPalmTarget(lifted_m, yaw);
+    hand_->setPalmTarget(lifted_m_, yaw_);
   }
   endPhase(6);
+  return true;
+}
 
-  // Measures at the end (or at the drop).
-  r_.com_displacement_transport_mm = (objectInPalm() - lifted_in_palm).length() / kMmToM;
+// Measures at the end (or at the drop), and the verdict of thesis 7.3.1.
+void TrialRun::measure() {
+  r_.com_displacement_transport_mm = (objectInPalm() - lifted_in_palm_).length() / kMmToM;
   const btVector3 obj_up = object_->body()->getWorldTransform().getBasis().getColumn(2);
   const btVector3 palm_up = hand_->palmTransform().getBasis().getColumn(2);
   r_.rotation_out_of_plane_deg = std::acos(std::clamp<double>(obj_up.dot(palm_up), -1, 1)) * 180 / kPi;
@@ -575,23 +633,18 @@ TrialResult TrialRun::run() {
         ? (last_contact_obj_[f] - closed_contact_obj_[f]).length() / kMmToM : kNaN;
     r_.contact_force_n[f] = force_steps_ > 0 ? force_sum_[f] / force_steps_ : 0;
   }
-  const double rise_mm = (object_->body()->getCenterOfMassPosition().z() / kMmToM) - om.mass.centre_mm.z();
-  int fingers_now = 0;
-  {
-    std::array<bool, 3> on{};
-    for (const auto& c : last_contacts_) on[c.finger] = true;
-    fingers_now = int(on[0]) + int(on[1]) + int(on[2]);
-  }
-  r_.success = !gone && fingers_now >= 2 && rise_mm > 0.5 * physics_.lift_mm;
+  const double rise_mm =
+      (object_->body()->getCenterOfMassPosition().z() / kMmToM) - object_->model().mass.centre_mm.z();
+  const int fingers_now = fingerCount(fingersTouching());
+  r_.success = !gone_ && fingers_now >= 2 && rise_mm > 0.5 * physics_.lift_mm;
   r_.status = r_.success ? TrialStatus::Success : TrialStatus::Failure;
   if (!r_.success) {
-    if (fingers_on == 0) r_.failure_reason = "no finger on the object after closing";
-    else if (gone) r_.failure_reason = "dropped during " + phase_name;
+    if (fingerCount(touched_at_close_) == 0) r_.failure_reason = "no finger on the object after closing";
+    else if (gone_) r_.failure_reason = std::string("dropped during ") + trialPhaseNames()[std::size_t(drop_phase_)];
     else if (fingers_now < 2) r_.failure_reason = "fewer than two fingers on the object at the end";
     else r_.failure_reason = "object not lifted";
   }
   moment("end");
-  return finish();
 }
 
 }  // namespace
