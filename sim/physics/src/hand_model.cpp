@@ -325,6 +325,12 @@ struct HandInstance::Impl {
   std::array<double, 3> close_torque{};
 
   Impl(btMultiBodyDynamicsWorld& w, const HandModel& m) : world(w), model(m) {}
+  // Building the instance, in this order.
+  void findJoints(const BarrettGeometry& geometry);
+  void buildBody();
+  void addLinkColliders();
+  void addCarriageColliders();
+  void addMotorsAndLimits();
   static int mbLinkOfModelLink(int i) { return kMountLinks + i; }
   static int mbLinkOfJoint(int j) { return kMountLinks + j + 1; }
   const HandModel::Joint& joint(int j) const { return model.joints[j]; }
@@ -356,9 +362,8 @@ struct HandInstance::Impl {
   }
 };
 
-HandInstance::HandInstance(btMultiBodyDynamicsWorld& world, const HandModel& model, const BarrettGeometry& geometry)
-    : impl_(std::make_unique<Impl>(world, model)) {
-  Impl& d = *impl_;
+// The hand's joints by name, checked against the planner's hand (DESIGN 3).
+void HandInstance::Impl::findJoints(const BarrettGeometry& geometry) {
   auto need = [&](const char* name) {
     const int j = model.jointIndex(name);
     if (j < 0) throw InputError(model.urdf_path, std::string("the hand has no joint ") + name);
@@ -366,22 +371,25 @@ HandInstance::HandInstance(btMultiBodyDynamicsWorld& world, const HandModel& mod
       throw InputError(model.urdf_path, std::string("joint ") + name + " must be revolute");
     return j;
   };
-  for (int f = 0; f < 2; ++f) d.spread_joint[f] = need(kSpreadNames[f]);
+  for (int f = 0; f < 2; ++f) spread_joint[f] = need(kSpreadNames[f]);
   for (int f = 0; f < 3; ++f) {
-    d.proximal_joint[f] = need(kProximalNames[f]);
-    d.distal_joint[f] = need(kDistalNames[f]);
+    proximal_joint[f] = need(kProximalNames[f]);
+    distal_joint[f] = need(kDistalNames[f]);
   }
   for (int f = 0; f < 3; ++f)
-    if (model.joints[d.distal_joint[f]].mimic_of != kProximalNames[f])
+    if (model.joints[distal_joint[f]].mimic_of != kProximalNames[f])
       throw InputError(model.urdf_path, std::string("joint ") + kDistalNames[f] + " must mimic " + kProximalNames[f]);
-  if (model.joints[d.spread_joint[1]].mimic_of != kSpreadNames[0])
+  if (model.joints[spread_joint[1]].mimic_of != kSpreadNames[0])
     throw InputError(model.urdf_path, "joint f2_spread must mimic f1_spread");
   if (const std::string why = disagreement(model, geometry); !why.empty())
     throw InputError(model.urdf_path, "disagrees with gripsim::BarrettGeometry: " + why);
+}
 
+// The mount's x, y, z carriages, then the palm on the yaw joint, then the URDF tree, in the world.
+void HandInstance::Impl::buildBody() {
   const int n_links = kMountLinks + static_cast<int>(model.links.size());
-  d.body = std::make_unique<btMultiBody>(n_links, 0.0, btVector3(0, 0, 0), true, false);
-  btMultiBody& mb = *d.body;
+  body = std::make_unique<btMultiBody>(n_links, 0.0, btVector3(0, 0, 0), true, false);
+  btMultiBody& mb = *body;
   const btVector3 carriage_inertia(kCarriageInertia, kCarriageInertia, kCarriageInertia);
   const btVector3 zero(0, 0, 0);
   const btQuaternion identity = btQuaternion::getIdentity();
@@ -412,7 +420,7 @@ HandInstance::HandInstance(btMultiBodyDynamicsWorld& world, const HandModel& mod
     const btVector3 parent_com_to_pivot = Ip.inverse() * jt.origin.getOrigin();
     const btVector3 pivot_to_com = Ic.getBasis().transpose() * Ic.getOrigin();
     const btVector3 axis = Ic.getBasis().transpose() * jt.axis;
-    const int i = Impl::mbLinkOfModelLink(child), p = Impl::mbLinkOfModelLink(parent);
+    const int i = mbLinkOfModelLink(child), p = mbLinkOfModelLink(parent);
     const double m = model.links[child].mass_kg;
     switch (jt.type) {
       case HandModel::Joint::Type::Revolute:
@@ -431,16 +439,18 @@ HandInstance::HandInstance(btMultiBodyDynamicsWorld& world, const HandModel& mod
   mb.setBaseWorldTransform(btTransform::getIdentity());
   mb.setHasSelfCollision(false);  // fingers never touch the palm or each other in a planar grip
   world.addMultiBody(&mb);
+}
 
-  // Fingers: which finger each multibody link belongs to (name prefix f1_, f2_, f3_).
-  d.link_finger.assign(n_links, -1);
+// One convex hull per link, its vertices moved into the link's centre-of-mass frame, and which
+// finger each multibody link belongs to (name prefix f1_, f2_, f3_) for the trial's contacts.
+void HandInstance::Impl::addLinkColliders() {
+  btMultiBody& mb = *body;
+  link_finger.assign(mb.getNumLinks(), -1);
   for (std::size_t i = 1; i < model.links.size(); ++i) {
     const std::string& name = model.links[i].name;
     if (name.size() > 3 && name[0] == 'f' && name[2] == '_' && name[1] >= '1' && name[1] <= '3')
-      d.link_finger[Impl::mbLinkOfModelLink(static_cast<int>(i))] = name[1] - '1';
+      link_finger[mbLinkOfModelLink(static_cast<int>(i))] = name[1] - '1';
   }
-
-  // One convex hull per link, its vertices moved into the link's centre-of-mass frame.
   for (std::size_t i = 0; i < model.links.size(); ++i) {
     const HandModel::Link& link = model.links[i];
     if (!link.collision) continue;
@@ -450,7 +460,7 @@ HandInstance::HandInstance(btMultiBodyDynamicsWorld& world, const HandModel& mod
       shape->addPoint(com_from_mesh * btVector3(v[0], v[1], v[2]), false);
     shape->setMargin(kColliderMargin_m);
     shape->recalcLocalAabb();  // after setMargin (toolchain.md inertia trap)
-    const int mb_link = Impl::mbLinkOfModelLink(static_cast<int>(i));
+    const int mb_link = mbLinkOfModelLink(static_cast<int>(i));
     auto col = std::make_unique<btMultiBodyLinkCollider>(&mb, mb_link);
     col->setCollisionShape(shape.get());
     col->setFriction(1.0);  // the scene's combine rule makes the object's friction the contact's
@@ -458,42 +468,56 @@ HandInstance::HandInstance(btMultiBodyDynamicsWorld& world, const HandModel& mod
     col->setActivationState(DISABLE_DEACTIVATION);
     world.addCollisionObject(col.get(), btBroadphaseProxy::DefaultFilter, btBroadphaseProxy::AllFilter);
     mb.getLink(mb_link).m_collider = col.get();
-    d.shapes.push_back(std::move(shape));
-    d.colliders.push_back(std::move(col));
+    shapes.push_back(std::move(shape));
+    colliders.push_back(std::move(col));
   }
+}
 
-  // The carriages get colliders that touch nothing (filter group and mask 0): Bullet solves a
-  // multibody constraint only inside the simulation island of its link's collider, and drops
-  // the motors of a link that has none.
-  {
-    auto dot = std::make_unique<btSphereShape>(kColliderMargin_m);
-    for (int k = 0; k < kMountLinks; ++k) {
-      auto col = std::make_unique<btMultiBodyLinkCollider>(&mb, k);
-      col->setCollisionShape(dot.get());
-      col->setCollisionFlags(col->getCollisionFlags() | btCollisionObject::CF_NO_CONTACT_RESPONSE);
-      col->setActivationState(DISABLE_DEACTIVATION);
-      world.addCollisionObject(col.get(), 0, 0);
-      mb.getLink(k).m_collider = col.get();
-      d.colliders.push_back(std::move(col));
-    }
-    d.shapes.push_back(std::move(dot));
+// The carriages get colliders that touch nothing (filter group and mask 0): Bullet solves a
+// multibody constraint only inside the simulation island of its link's collider, and drops
+// the motors of a link that has none.
+void HandInstance::Impl::addCarriageColliders() {
+  btMultiBody& mb = *body;
+  auto dot = std::make_unique<btSphereShape>(kColliderMargin_m);
+  for (int k = 0; k < kMountLinks; ++k) {
+    auto col = std::make_unique<btMultiBodyLinkCollider>(&mb, k);
+    col->setCollisionShape(dot.get());
+    col->setCollisionFlags(col->getCollisionFlags() | btCollisionObject::CF_NO_CONTACT_RESPONSE);
+    col->setActivationState(DISABLE_DEACTIVATION);
+    world.addCollisionObject(col.get(), 0, 0);
+    mb.getLink(k).m_collider = col.get();
+    colliders.push_back(std::move(col));
   }
+  shapes.push_back(std::move(dot));
+}
 
-  // Motors: mount position servos, spread and distal position servos, proximal velocity motors.
-  for (int k = 0; k < 4; ++k) d.mount[k] = d.addMotor(k);
-  for (int f = 0; f < 2; ++f) d.spread_motor[f] = d.addMotor(Impl::mbLinkOfJoint(d.spread_joint[f]));
+// Mount position servos, spread and distal position servos, proximal velocity motors, and the
+// URDF joint limits.
+void HandInstance::Impl::addMotorsAndLimits() {
+  for (int k = 0; k < 4; ++k) mount[k] = addMotor(k);
+  for (int f = 0; f < 2; ++f) spread_motor[f] = addMotor(mbLinkOfJoint(spread_joint[f]));
   for (int f = 0; f < 3; ++f) {
-    d.proximal_motor[f] = d.addMotor(Impl::mbLinkOfJoint(d.proximal_joint[f]));
-    d.distal_motor[f] = d.addMotor(Impl::mbLinkOfJoint(d.distal_joint[f]));
+    proximal_motor[f] = addMotor(mbLinkOfJoint(proximal_joint[f]));
+    distal_motor[f] = addMotor(mbLinkOfJoint(distal_joint[f]));
   }
   for (std::size_t j = 0; j < model.joints.size(); ++j) {
     const auto& jt = model.joints[j];
     if (jt.type != HandModel::Joint::Type::Revolute && jt.type != HandModel::Joint::Type::Prismatic) continue;
-    auto limit = std::make_unique<btMultiBodyJointLimitConstraint>(&mb, Impl::mbLinkOfJoint(static_cast<int>(j)),
+    auto limit = std::make_unique<btMultiBodyJointLimitConstraint>(body.get(), mbLinkOfJoint(static_cast<int>(j)),
                                                                    jt.lower_rad, jt.upper_rad);
     world.addMultiBodyConstraint(limit.get());
-    d.constraints.push_back(std::move(limit));
+    constraints.push_back(std::move(limit));
   }
+}
+
+HandInstance::HandInstance(btMultiBodyDynamicsWorld& world, const HandModel& model, const BarrettGeometry& geometry)
+    : impl_(std::make_unique<Impl>(world, model)) {
+  Impl& d = *impl_;
+  d.findJoints(geometry);
+  d.buildBody();
+  d.addLinkColliders();
+  d.addCarriageColliders();
+  d.addMotorsAndLimits();
   placePalm(btVector3(0, 0, 0), 0.0, 0.0);
 }
 
