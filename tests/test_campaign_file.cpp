@@ -140,8 +140,10 @@ TEST(CampaignFile, ErrorsNameFileLineAndKey) {
 }
 
 TEST(CampaignFile, InvalidParametersAreLocated) {
-  const std::string sel = errorOf("shapes: [disk]\nselection:\n  mu: -1\n");
-  EXPECT_EQ(sel.rfind("t.yaml:2: key 'selection': ", 0), 0u) << sel;
+  // A selection value out of range is named by its own key and line.
+  EXPECT_EQ(errorOf("shapes: [disk]\nselection:\n  mu: -1\n"), "t.yaml:3: key 'mu': must be in (0, 5], got -1");
+  EXPECT_EQ(errorOf("shapes: [disk]\nselection: {weight: 1, min_region_mm: 0}\n"),
+            "t.yaml:2: key 'min_region_mm': must be a positive number, got 0");
   const std::string phys = errorOf("shapes: [disk]\nphysics:\n  time_step_s: 0\n");
   EXPECT_EQ(phys.rfind("t.yaml:2: key 'physics': ", 0), 0u) << phys;
 }

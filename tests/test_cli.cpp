@@ -132,14 +132,18 @@ TEST(Cli, BadInputIsOneLineAndExitCodeTwo) {
   expectBadInput("rank " + write("nan.txt", "0 0\n10 nan\n10 10\n"), (dir / "nan.txt").string());
   expectBadInput("rank " + dir.string(), dir.string());
   expectBadInput("rank " + write("junk.png", "not a png at all"), (dir / "junk.png").string());
-  expectBadInput("rank duck --mu -1", "parameters");
-  expectBadInput("rank duck --weight 0", "parameters");
+  expectBadInput("rank duck --mu -1", "--mu: must be in (0, 5], got -1");
+  expectBadInput("rank duck --weight 0", "--weight: must be in (0, 100], got 0");
   expectBadInput("rank", "command line");
   expectBadInput("rank duck --no-such-option", "command line");
   expectBadInput("frobnicate", "command line");
   // An image needs a scale.
   const std::string png = (fs::path(GRIPSIM_TEST_DATA) / "mpeg7" / "apple-1.png").string();
   expectBadInput("rank " + png, png);
+  // A selection parameter out of range is named by the flag it came from.
+  expectBadInput("rank duck --mu 7", "--mu: must be in (0, 5], got 7");
+  expectBadInput("rank duck --min-region-mm 0", "--min-region-mm: must be a positive number");
+  expectBadInput("simulate duck --select-mu 7", "--select-mu: must be in (0, 5], got 7");
   // An unwritable output directory is named.
   expectBadInput("rank duck --out /proc/gripsim_nope", "/proc/gripsim_nope");
 }

@@ -80,7 +80,8 @@ TEST(Regions, InvariantUnderRigidMotionAndMirror) {
 
 TEST(Regions, ParamsValidation) {
   RegionParams p;
-  EXPECT_EQ(p.validate(), "");
+  EXPECT_TRUE(p.validate().empty());
   p.min_region_mm = -1;
-  EXPECT_NE(p.validate().find("min-region"), std::string::npos);
+  EXPECT_EQ(p.validate().field, "min_region_mm");
+  EXPECT_EQ(p.validate().text(), "min_region_mm must be a positive number, got -1");
 }

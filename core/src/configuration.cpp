@@ -14,15 +14,21 @@
 
 namespace gripsim {
 
-std::string ConfigurationParams::validate() const {
+ParamProblem ConfigurationParams::validate() const {
   std::ostringstream e;
-  if (!(max_spread_rad > 0) || max_spread_rad > hand.spread_max_rad)
-    e << "maximum spread must be in (0, " << hand.spread_max_rad << "] rad";
-  else if (search_samples < 3 || search_samples > 100000)
-    e << "search samples must be in [3, 100000], got " << search_samples;
-  else if (search_refinements < 0 || search_refinements > 200)
-    e << "search refinements must be in [0, 200], got " << search_refinements;
-  return e.str();
+  if (!(max_spread_rad > 0) || max_spread_rad > hand.spread_max_rad) {
+    e << "must be in (0, " << hand.spread_max_rad << "] rad, got " << max_spread_rad;
+    return {"max_spread_rad", e.str()};
+  }
+  if (search_samples < 3 || search_samples > 100000) {
+    e << "must be in [3, 100000], got " << search_samples;
+    return {"search_samples", e.str()};
+  }
+  if (search_refinements < 0 || search_refinements > 200) {
+    e << "must be in [0, 200], got " << search_refinements;
+    return {"search_refinements", e.str()};
+  }
+  return {};
 }
 
 namespace {

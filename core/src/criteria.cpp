@@ -9,14 +9,17 @@
 
 namespace gripsim {
 
-std::string CriteriaParams::validate() const {
-  std::ostringstream e;
-  if (!(mu > 0) || !(mu <= 5)) e << "--mu must be in (0, 5], got " << mu;
-  else if (!(pos_error_mm > 0) || !(pos_error_mm <= 100))
-    e << "--pos-error-mm must be in (0, 100] mm, got " << pos_error_mm;
-  else if (!(weight > 0) || !(weight <= 100)) e << "--weight must be in (0, 100], got " << weight;
-  else if (!(eta_mm > 0) || !(eta_mm <= 1000)) e << "--eta-mm must be in (0, 1000] mm, got " << eta_mm;
-  return e.str();
+ParamProblem CriteriaParams::validate() const {
+  auto outside = [](const char* field, const char* range, double v) {
+    std::ostringstream e;
+    e << "must be in " << range << ", got " << v;
+    return ParamProblem{field, e.str()};
+  };
+  if (!(mu > 0) || !(mu <= 5)) return outside("mu", "(0, 5]", mu);
+  if (!(pos_error_mm > 0) || !(pos_error_mm <= 100)) return outside("pos_error_mm", "(0, 100] mm", pos_error_mm);
+  if (!(weight > 0) || !(weight <= 100)) return outside("weight", "(0, 100]", weight);
+  if (!(eta_mm > 0) || !(eta_mm <= 1000)) return outside("eta_mm", "(0, 1000] mm", eta_mm);
+  return {};
 }
 
 const char* criterionName(int c) {

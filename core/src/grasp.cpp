@@ -9,13 +9,17 @@
 
 namespace gripsim {
 
-std::string GraspParams::validate() const {
+ParamProblem GraspParams::validate() const {
   std::ostringstream e;
-  if (!(generation_mu > 0) || !(generation_mu < 10))
-    e << "--generation-mu must be in (0, 10), got " << generation_mu;
-  else if (!(finger_gap_mm > 0) || !std::isfinite(finger_gap_mm))
-    e << "finger gap must be a positive number of mm, got " << finger_gap_mm;
-  return e.str();
+  if (!(generation_mu > 0) || !(generation_mu < 10)) {
+    e << "must be in (0, 10), got " << generation_mu;
+    return {"generation_mu", e.str()};
+  }
+  if (!(finger_gap_mm > 0) || !std::isfinite(finger_gap_mm)) {
+    e << "must be a positive number of mm, got " << finger_gap_mm;
+    return {"finger_gap_mm", e.str()};
+  }
+  return {};
 }
 
 namespace {

@@ -8,9 +8,8 @@
 
 namespace gripsim {
 
-std::string SelectionParams::validate() const {
-  for (const std::string& e : {criteria.validate(), grasps.validate(), regions.validate(),
-                               configurations.validate()})
+ParamProblem SelectionParams::validate() const {
+  for (const ParamProblem& e : {criteria.validate(), grasps.validate(), regions.validate(), configurations.validate()})
     if (!e.empty()) return e;
   return {};
 }
@@ -30,8 +29,7 @@ std::vector<int> orderBy(size_t n, Key key) {
 
 Ranking rankGrasps(const Contour& contour, const std::vector<Region>& regions,
                    std::vector<Grasp> grasps, const SelectionParams& params) {
-  const std::string problem = params.validate();
-  if (!problem.empty()) throw InputError("parameters", problem);
+  if (const ParamProblem p = params.validate(); !p.empty()) throw InputError("parameters", p.text());
   Ranking r;
   r.contour = contour;
   r.params = params;
@@ -72,8 +70,7 @@ Ranking rankGrasps(const Contour& contour, const std::vector<Region>& regions,
 }
 
 Ranking rankContour(const Contour& contour, const SelectionParams& params) {
-  const std::string problem = params.validate();
-  if (!problem.empty()) throw InputError("parameters", problem);
+  if (const ParamProblem p = params.validate(); !p.empty()) throw InputError("parameters", p.text());
   std::vector<Region> regions = extractRegions(contour, params.regions);
   GraspCounts counts;
   std::vector<Grasp> grasps = generateGrasps(contour, regions, params.grasps, &counts);

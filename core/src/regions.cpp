@@ -10,21 +10,21 @@
 
 namespace gripsim {
 
-std::string RegionParams::validate() const {
-  std::ostringstream e;
-  auto positive = [&](double v, const char* name) {
-    if (!(v > 0) || !std::isfinite(v)) e << name << " must be a positive number, got " << v;
-  };
-  positive(sample_spacing_mm, "sample spacing (mm)");
-  if (e.str().empty()) positive(curvature_window_mm, "curvature window (mm)");
-  if (e.str().empty()) positive(max_curvature_rate, "maximum curvature rate");
-  if (e.str().empty()) positive(max_turning_rad, "maximum region turning (rad)");
-  if (e.str().empty()) positive(max_abs_curvature, "maximum region curvature");
-  if (e.str().empty()) positive(min_region_mm, "--min-region-mm");
-  if (e.str().empty()) positive(fit_tolerance_mm, "region fit tolerance (mm)");
-  if (e.str().empty() && curvature_window_mm < 2 * sample_spacing_mm)
-    e << "the curvature window must span at least two samples";
-  return e.str();
+ParamProblem RegionParams::validate() const {
+  const std::pair<const char*, double> positive[] = {
+      {"sample_spacing_mm", sample_spacing_mm}, {"curvature_window_mm", curvature_window_mm},
+      {"max_curvature_rate", max_curvature_rate}, {"max_turning_rad", max_turning_rad},
+      {"max_abs_curvature", max_abs_curvature}, {"min_region_mm", min_region_mm},
+      {"fit_tolerance_mm", fit_tolerance_mm}};
+  for (const auto& [field, v] : positive)
+    if (!(v > 0) || !std::isfinite(v)) {
+      std::ostringstream e;
+      e << "must be a positive number, got " << v;
+      return {field, e.str()};
+    }
+  if (curvature_window_mm < 2 * sample_spacing_mm)
+    return {"curvature_window_mm", "must span at least two samples (twice sample_spacing_mm)"};
+  return {};
 }
 
 namespace {

@@ -1,5 +1,6 @@
 #include "options.hpp"
 
+#include <algorithm>
 #include <iostream>
 
 #include "gripsim/error.hpp"
@@ -7,6 +8,7 @@
 namespace gripsim::cli {
 
 void addShapeOptions(CLI::App& cmd, ShapeOptions& o, const std::string& prefix) {
+  o.flag_prefix = prefix;
   const std::string pre = "--" + prefix;
   cmd.add_option("SHAPE", o.shape,
                  "built-in shape name (gripsim shapes), contour file, silhouette image or mesh")
@@ -34,8 +36,16 @@ Contour loadShapeContour(const ShapeOptions& o) {
 }
 
 Ranking loadAndRank(const ShapeOptions& o) {
-  const std::string problem = o.params.validate();
-  if (!problem.empty()) throw InputError("parameters", problem);
+  // A value out of range is named by the flag it came from; the rest have no flag.
+  if (const ParamProblem p = o.params.validate(); !p.empty()) {
+    for (const char* field : {"mu", "pos_error_mm", "weight", "eta_mm", "generation_mu", "min_region_mm"})
+      if (p.field == field) {
+        std::string flag = "--" + o.flag_prefix + field;
+        std::replace(flag.begin() + 2, flag.end(), '_', '-');
+        throw InputError(flag, p.problem);
+      }
+    throw InputError("parameters", p.text());
+  }
   return rankContour(loadShapeContour(o), o.params);
 }
 

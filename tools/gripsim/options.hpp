@@ -15,6 +15,7 @@ struct ShapeOptions {
   std::string shape;              // built-in name or file
   io::ImageScale scale;           // for images
   SelectionParams params;         // thesis parameters and generation thresholds
+  std::string flag_prefix;        // of the selection flags: "" (--mu) or "select-" (--select-mu)
 };
 
 // Adds SHAPE, --mm-per-px, --size-mm and the selection parameters --mu, --pos-error-mm,

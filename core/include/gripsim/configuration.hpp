@@ -8,6 +8,7 @@
 
 #include "gripsim/barrett.hpp"
 #include "gripsim/grasp.hpp"
+#include "gripsim/error.hpp"
 
 namespace gripsim {
 
@@ -17,8 +18,8 @@ struct ConfigurationParams {
   int search_samples = 37;           // coarse samples of the thumb direction over +-90 deg
   int search_refinements = 16;       // golden-section steps around the best coarse sample
   double coincide_mm = 1e-3;         // contact and mirrored contact closer than this coincide
-  // Returns an empty string when valid, else a readable description of the first problem.
-  std::string validate() const;
+  // The first parameter out of its range; empty() when all are valid.
+  ParamProblem validate() const;
 };
 
 struct Configuration {

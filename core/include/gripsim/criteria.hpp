@@ -9,6 +9,7 @@
 #include "gripsim/contour.hpp"
 #include "gripsim/grasp.hpp"
 #include "gripsim/regions.hpp"
+#include "gripsim/error.hpp"
 
 namespace gripsim {
 
@@ -18,8 +19,8 @@ struct CriteriaParams {
   double weight = 1.0;             // object weight index W (light 0.5, medium 1, heavy 2)
   double eta_mm = 101.5;           // optimal maximum finger extension, mm
   bool s1_text_two_finger = false; // S1'' as the thesis text writes it instead of table 4.2
-  // Returns an empty string when valid, else a readable description of the first problem.
-  std::string validate() const;
+  // The first parameter out of its range; empty() when all are valid.
+  ParamProblem validate() const;
 };
 
 // Index of each criterion in a CriteriaValues array, in the order of every table and CSV.

@@ -22,6 +22,15 @@ private:
   std::string problem_;
 };
 
+// A parameter out of its range, named as its struct names it ("mu", "min_region_mm"): the
+// caller says where the value came from ("--select-mu", "file.yaml:4: key 'mu'").
+struct ParamProblem {
+  std::string field;    // empty: no problem
+  std::string problem;  // "must be in (0, 5], got 7"
+  bool empty() const { return field.empty(); }
+  std::string text() const { return field + " " + problem; }  // "mu must be in (0, 5], got 7"
+};
+
 // A broken invariant: the program's mistake, not the user's ("gripsim: internal error: ...",
 // exit code 1; a campaign records it as the trial's error).
 class InternalError : public std::logic_error {

@@ -9,14 +9,15 @@
 
 #include "gripsim/contour.hpp"
 #include "gripsim/regions.hpp"
+#include "gripsim/error.hpp"
 
 namespace gripsim {
 
 struct GraspParams {
   double generation_mu = 0.2;        // friction of the generation cones (DESIGN 3), not the criterion's
   double finger_gap_mm = 50.0;       // F1-F2 distance side by side (two spread axes 2 x 25 mm)
-  // Returns an empty string when valid, else a readable description of the first problem.
-  std::string validate() const;
+  // The first parameter out of its range; empty() when all are valid.
+  ParamProblem validate() const;
 };
 
 struct Grasp {

@@ -18,8 +18,8 @@ struct SelectionParams {
   GraspParams grasps;
   ConfigurationParams configurations;
   CriteriaParams criteria;
-  // Returns an empty string when valid, else a readable description of the first problem.
-  std::string validate() const;
+  // The first parameter out of its range; empty() when all are valid.
+  ParamProblem validate() const;
 };
 
 struct RankedGrasp {

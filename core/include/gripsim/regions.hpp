@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "gripsim/contour.hpp"
+#include "gripsim/error.hpp"
 
 namespace gripsim {
 
@@ -17,8 +18,8 @@ struct RegionParams {
   double max_abs_curvature = 0.6;      // rad per window: sharper points never join a region
   double min_region_mm = 6.0;          // shortest usable region (finger contact zone)
   double fit_tolerance_mm = 0.3;       // a run's segment extends over neighbouring samples this close to it
-  // Returns an empty string when valid, else a readable description of the first problem.
-  std::string validate() const;
+  // The first parameter out of its range; empty() when all are valid.
+  ParamProblem validate() const;
 };
 
 struct Region {

@@ -324,8 +324,11 @@ void readSelectionParams(const Reader& r, const YAML::Node& key, const YAML::Nod
               if (k == "generation_mu") p->grasps.generation_mu = x;
               if (k == "min_region_mm") p->regions.min_region_mm = x;
             });
-  const std::string problem = p->validate();
-  if (!problem.empty()) r.fail(key, "selection", problem);
+  // Out of range: the message points at the key's own line.
+  if (const ParamProblem problem = p->validate(); !problem.empty()) {
+    const YAML::Node at = v[problem.field];
+    r.fail(at ? at : key, at ? problem.field : "selection", at ? problem.problem : problem.text());
+  }
 }
 
 // A mapping entry of 'shapes': {builtin|file: ..., mm_per_px|size_mm: ..., configurations: ...}.
