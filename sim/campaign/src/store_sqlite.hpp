@@ -1,5 +1,5 @@
-// Private to sim/src: the SQLite side shared by the campaign store and the report, which
-// read the same databases: the format tag, and connections whose errors are located.
+// Private to the campaign store: the format tag, and SQLite connections whose errors are
+// located. Other rooms read trials through campaign::readTrials, never through SQLite.
 #pragma once
 
 #include <sqlite3.h>
