@@ -28,14 +28,7 @@ constexpr const char* kNotACampaignDb = "not a gripsim campaign database";
 template <class Part, class Access>
 Field<TrialRecord> partField(const Field<Part>& f, Access part) {
   Field<TrialRecord> g;
-  g.name = f.name;
-  g.unit = f.unit;
-  g.type = f.type;
-  g.label = f.label;
-  g.decimals = f.decimals;
-  g.negative = f.negative;
-  g.group = f.group;
-  g.finger = f.finger;
+  static_cast<physics::FieldInfo&>(g) = f;
   g.get = [get = f.get, part](const TrialRecord& r) { return get(part(r)); };
   g.set = [set = f.set, part](TrialRecord& r, const FieldValue& v) { set(part(r), v); };
   return g;

@@ -24,20 +24,24 @@ enum class FieldType {
 // A field's value: Integer, Unsigned (its bits) and Boolean as long long, Real as double.
 using FieldValue = std::variant<long long, double, std::string>;
 
-// One field of a record type (TrialConditions, TrialResult, or a campaign's records).
-template <class Record>
-struct Field {
+// What a field is, whatever record holds it.
+struct FieldInfo {
   std::string name;          // store column and JSON key, unit last: "finger_slide_f1_mm"
   std::string unit;          // "mm", "s", "N", ""; the printed table's "(unit)"
   FieldType type = FieldType::Real;
-  std::function<FieldValue(const Record&)> get;
-  std::function<void(Record&, const FieldValue&)> set;
   std::string label;         // printed table row ("" not printed), without the unit
   int decimals = 2;          // printed table digits after the point
   const char* negative = nullptr;  // printed instead of a negative value ("none": never happened)
   // Per-finger fields (F1, F2, F3) share a group: one JSON array and one printed row.
   std::string group;         // "finger_slide_mm", "" for a scalar
   int finger = -1;           // 0, 1, 2 in a group
+};
+
+// One field of a record type (TrialConditions, TrialResult, or a campaign's records).
+template <class Record>
+struct Field : FieldInfo {
+  std::function<FieldValue(const Record&)> get;
+  std::function<void(Record&, const FieldValue&)> set;
 };
 
 // mu, weight, pos_error_mm, yaw_error_deg, seed.
