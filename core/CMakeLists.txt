@@ -1,6 +1,7 @@
 # The selection core: Eigen only, no file formats, no physics, no graphics.
 add_library(gripsim_core
   src/contour.cpp
+  src/format.cpp
   src/regions.cpp
   src/grasp.cpp
   src/barrett.cpp

@@ -12,6 +12,7 @@ endfunction()
 
 # core: Eigen only
 gripsim_test(test_error gripsim_core)
+gripsim_test(test_format gripsim_core)
 gripsim_test(test_contour gripsim_core)
 gripsim_test(test_regions gripsim_core)
 gripsim_test(test_grasp gripsim_core)

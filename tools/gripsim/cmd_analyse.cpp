@@ -6,7 +6,6 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
-#include <iomanip>
 #include <iostream>
 #include <sstream>
 
@@ -16,6 +15,7 @@
 #include "gripsim/analysis.hpp"
 #include "gripsim/epsilon.hpp"
 #include "gripsim/error.hpp"
+#include "gripsim/format.hpp"
 #include "options.hpp"
 
 namespace gripsim::cli {
@@ -74,18 +74,11 @@ ShapeAnalysis analyse(Ranking ranking, const AnalyseOptions& o, bool full) {
 
 // ---- formatting -------------------------------------------------------------------------
 
-std::string fixed(double v, int decimals) {
-  if (std::isnan(v)) return "-";
-  std::ostringstream s;
-  s << std::fixed << std::setprecision(decimals) << v;
-  return s.str();
-}
-std::string csvNumber(double v) {
-  if (!std::isfinite(v)) return "";
-  std::ostringstream s;
-  s << std::setprecision(10) << v;
-  return s.str();
-}
+// Tables: fixed decimals, "-" where undefined. CSV: ten significant digits, empty where undefined.
+std::string fixed(double v, int decimals) { return std::isnan(v) ? "-" : formatFixed(v, decimals); }
+std::string csvNumber(double v) { return std::isfinite(v) ? formatSignificant(v, 10) : ""; }
+// The parameters in the text: six significant digits.
+std::string param(double v) { return formatSignificant(v, 6); }
 json jsonNumber(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
 // A plain aligned table: first column left-aligned, the others right-aligned.
@@ -213,8 +206,8 @@ std::string fullText(const ShapeAnalysis& a, const AnalyseOptions& o) {
   s << "Shape " << r.contour.name << ": " << r.contour.vertices.size() << " vertices, area "
     << fixed(r.contour.area_mm2, 0) << " mm2; " << r.regions.size() << " regions, " << r.grasps.size()
     << " grasps, " << r.configs.size() << " configurations\n";
-  s << "Parameters: mu = " << r.params.criteria.mu << ", pos. err. = " << r.params.criteria.pos_error_mm
-    << " mm, object weight = " << r.params.criteria.weight << "\n\n";
+  s << "Parameters: mu = " << param(r.params.criteria.mu) << ", pos. err. = " << param(r.params.criteria.pos_error_mm)
+    << " mm, object weight = " << param(r.params.criteria.weight) << "\n\n";
   s << "Correlation of the criteria and the overall configuration quality Cf (thesis 4.4.1)\n"
     << "Pearson on values (" << a.correlation.samples << " configurations; - = constant criterion):\n"
     << lowerTriangle(a.correlation, a.correlation.pearson) << "\nSpearman on ranks:\n"
@@ -229,7 +222,7 @@ std::string fullText(const ShapeAnalysis& a, const AnalyseOptions& o) {
     << stabilityText(a, o.top) << "configurations that disappeared in some trial: " << st.disappeared
     << "; new configurations that appeared: " << st.appeared << "\n\n";
   s << "Ferrari-Canny epsilon (wrench space fx, fy, torque / " << fixed(characteristicLengthMm(r.contour), 1)
-    << " mm; mu = " << r.params.criteria.mu << ")\n"
+    << " mm; mu = " << param(r.params.criteria.mu) << ")\n"
     << epsilonText(a, o.top) << "Spearman correlation of configuration quality and epsilon L1: "
     << fixed(a.quality_vs_epsilon, 2) << " (negative: the criteria agree with epsilon)\n";
   return s.str();

@@ -13,6 +13,7 @@
 
 #include "commands.hpp"
 #include "gripsim/error.hpp"
+#include "gripsim/format.hpp"
 #include "gripsim/physics/trial.hpp"
 #include "gripsim/physics/trial_fields.hpp"
 #include "options.hpp"
@@ -59,9 +60,7 @@ std::string printed(const Field& f, const FieldValue& v) {
   const double x = std::get<double>(v);
   if (!std::isfinite(x)) return "-";
   if (x < 0 && f.negative) return f.negative;
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.*f", f.decimals, x);
-  return buf;
+  return formatFixed(x, f.decimals);
 }
 
 template <class Field>

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "gripsim/error.hpp"
+#include "gripsim/format.hpp"
 
 namespace gripsim::cli {
 namespace {
@@ -15,13 +16,7 @@ namespace {
 constexpr double kDeg = 180.0 / kPi;
 
 // Fixed six decimals: enough for mm and criteria, stable across runs; NaN stays empty.
-std::string num(double v) {
-  if (std::isnan(v)) return "";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6f", v);
-  return buf;
-}
+std::string num(double v) { return std::isnan(v) ? std::string() : formatFixed(v, 6); }
 
 const char* kFingers[3] = {"f1", "f2", "thumb"};
 

@@ -6,11 +6,12 @@
 #include <Eigen/Geometry>  // cross()
 #include <array>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+
+#include "gripsim/format.hpp"
 
 namespace gripsim::hand {
 namespace {
@@ -19,12 +20,7 @@ constexpr double kMmToM = 1e-3;
 
 // Ten significant digits (the files are the source, so they need not round-trip); no "-0",
 // round-off below 1e-15 shown as 0.
-std::string num(double v) {
-  if (std::abs(v) < 1e-15) v = 0;
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.10g", v);
-  return buf;
-}
+std::string num(double v) { return formatSignificant(std::abs(v) < 1e-15 ? 0.0 : v, 10); }
 
 // A convex solid lofted along its link's x axis through rectangular sections.
 struct Section {

@@ -119,11 +119,11 @@ std::string planFingerprint(const Plan& plan) {
   for (const auto& t : plan.trials) {
     std::string s = t.key.text() + " " + std::to_string(t.rank) + " " + std::to_string(t.grasp_id) + " " +
                     (t.two_finger ? "2" : "3");
-    for (double v : t.criteria) s += " " + formatNumber(v);
-    s += " " + formatNumber(t.quality) + " " + formatNumber(t.grasp_quality) + " " +
-         (t.epsilon ? formatNumber(*t.epsilon) : "-") + " " + formatNumber(t.conditions.mu) + " " +
-         formatNumber(t.conditions.weight) + " " + formatNumber(t.conditions.pos_error_mm) + " " +
-         formatNumber(t.conditions.yaw_error_deg) + " " + std::to_string(t.conditions.seed);
+    for (double v : t.criteria) s += " " + formatShortest(v);
+    s += " " + formatShortest(t.quality) + " " + formatShortest(t.grasp_quality) + " " +
+         (t.epsilon ? formatShortest(*t.epsilon) : "-") + " " + formatShortest(t.conditions.mu) + " " +
+         formatShortest(t.conditions.weight) + " " + formatShortest(t.conditions.pos_error_mm) + " " +
+         formatShortest(t.conditions.yaw_error_deg) + " " + std::to_string(t.conditions.seed);
     h = splitmix64(h ^ fnv1a64(s));
   }
   char buf[64];

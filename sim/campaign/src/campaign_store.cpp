@@ -279,10 +279,10 @@ StoreMeta makeStoreMeta(const Campaign& c, const std::string& version, int shard
   m.definition = c.canonical();
   m.version = version;
   const auto& p = c.selection;
-  m.selection = "mu=" + formatNumber(p.criteria.mu) + " pos_error_mm=" + formatNumber(p.criteria.pos_error_mm) +
-                " weight=" + formatNumber(p.criteria.weight) + " eta_mm=" + formatNumber(p.criteria.eta_mm) +
-                " generation_mu=" + formatNumber(p.grasps.generation_mu) +
-                " min_region_mm=" + formatNumber(p.regions.min_region_mm);
+  m.selection = "mu=" + formatShortest(p.criteria.mu) + " pos_error_mm=" + formatShortest(p.criteria.pos_error_mm) +
+                " weight=" + formatShortest(p.criteria.weight) + " eta_mm=" + formatShortest(p.criteria.eta_mm) +
+                " generation_mu=" + formatShortest(p.grasps.generation_mu) +
+                " min_region_mm=" + formatShortest(p.regions.min_region_mm);
   m.campaign = c.name;
   m.shard = std::to_string(shard_k) + "/" + std::to_string(shard_n);
   return m;
@@ -377,7 +377,7 @@ void exportCsv(const std::string& db_path, std::ostream& out) {
       switch (sqlite3_column_type(st.s, i)) {
         case SQLITE_NULL: break;
         case SQLITE_INTEGER: out << sqlite3_column_int64(st.s, i); break;
-        case SQLITE_FLOAT: out << formatNumber(sqlite3_column_double(st.s, i)); break;
+        case SQLITE_FLOAT: out << formatShortest(sqlite3_column_double(st.s, i)); break;
         default: {
           const std::string t = columnText(st.s, i);
           if (t.find_first_of(",\"\n\r") == std::string::npos) {

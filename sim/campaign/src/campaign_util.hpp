@@ -1,11 +1,10 @@
-// Private helpers of the campaign sources: hashing, seeding and the one number format used
-// in stored definitions and exported CSV.
+// Private helpers of the campaign sources: hashing and seeding.
 #pragma once
 
-#include <charconv>
-#include <cmath>
 #include <cstdint>
 #include <string>
+
+#include "gripsim/format.hpp"
 
 namespace gripsim::campaign {
 
@@ -23,13 +22,7 @@ inline std::uint64_t fnv1a64(const std::string& s) {
   return h;
 }
 
-// Shortest text that reads back to the same double; "nan"/"inf" spelled out.
-inline std::string formatNumber(double x) {
-  if (std::isnan(x)) return "nan";
-  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
-  char buf[64];
-  auto r = std::to_chars(buf, buf + sizeof buf, x);
-  return std::string(buf, r.ptr);
-}
+// campaign_file.cpp's name for formatShortest, until its canonical text says formatShortest.
+inline std::string formatNumber(double x) { return formatShortest(x); }
 
 }  // namespace gripsim::campaign

@@ -12,6 +12,7 @@
 
 #include "gripsim/analysis.hpp"
 #include "gripsim/error.hpp"
+#include "gripsim/format.hpp"
 #include "gripsim/report/report_stats.hpp"
 
 namespace gripsim::report {
@@ -128,12 +129,7 @@ Discrimination discriminate(const Predictor& p, const std::vector<double>& confi
   return d;
 }
 
-std::string fmt(double x, int digits = 3) {
-  if (!std::isfinite(x)) return "-";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", digits, x);
-  return buf;
-}
+std::string fmt(double x, int digits = 3) { return std::isfinite(x) ? formatFixed(x, digits) : "-"; }
 
 // Bins of a condition's values: one per distinct value when there are few, else quintiles.
 std::vector<std::pair<double, double>> conditionBins(std::vector<double> v) {

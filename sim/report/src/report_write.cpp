@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "gripsim/error.hpp"
+#include "gripsim/format.hpp"
 #include "gripsim/report/report.hpp"
 
 #ifndef GRIPSIM_REPORT_PLOTS
@@ -36,20 +37,17 @@ const std::pair<const char*, const char*> kFigures[] = {
     {"measures.png", "Spearman correlation of each criterion with the thesis's experimental measures."},
 };
 
+// CSV: six significant digits, empty where undefined. Pages: three decimals, "-" where undefined.
 std::string csvNumber(const ReportCell& c) {
   if (!std::isfinite(c.number)) return "";
-  char buf[64];
-  if (c.integer) std::snprintf(buf, sizeof buf, "%lld", static_cast<long long>(c.number));
-  else std::snprintf(buf, sizeof buf, "%.6g", c.number + 0.0);  // + 0.0: no "-0"
-  return buf;
+  if (c.integer) return std::to_string(static_cast<long long>(c.number));
+  return formatSignificant(c.number + 0.0, 6);  // + 0.0: no "-0"
 }
 std::string pageText(const ReportCell& c) {
   if (!c.numeric) return c.text;
   if (!std::isfinite(c.number)) return "-";
   if (c.integer) return csvNumber(c);
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.3f", std::abs(c.number) < 5e-4 ? 0.0 : c.number);
-  return buf;
+  return formatFixed(std::abs(c.number) < 5e-4 ? 0.0 : c.number, 3);  // no "-0.000"
 }
 std::string csvText(const std::string& t) {
   if (t.find_first_of(",\"\n\r") == std::string::npos) return t;
