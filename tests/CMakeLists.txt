@@ -25,6 +25,7 @@ gripsim_test(test_epsilon gripsim_quality)
 
 if(NOT GRIPSIM_CORE_ONLY)
   gripsim_test(test_contour_file gripsim_io)
+  gripsim_test(test_files gripsim_io)
   gripsim_test(test_image gripsim_io opencv::imgcodecs opencv::imgproc opencv::core)
   gripsim_test(test_mesh gripsim_io)
   gripsim_test(test_shape_source gripsim_io)

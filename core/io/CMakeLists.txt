@@ -25,6 +25,7 @@ add_custom_command(OUTPUT ${BUILTIN_CPP}
 
 add_library(gripsim_io
   src/contour_file.cpp
+  src/files.cpp
   src/image.cpp
   src/mesh.cpp
   src/shape_source.cpp

@@ -5,7 +5,6 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <sstream>
 
@@ -16,6 +15,7 @@
 #include "gripsim/epsilon.hpp"
 #include "gripsim/error.hpp"
 #include "gripsim/format.hpp"
+#include "gripsim/io/files.hpp"
 #include "options.hpp"
 
 namespace gripsim::cli {
@@ -318,11 +318,7 @@ std::filesystem::path makeOutDir(const std::string& dir) {
   return dir;
 }
 
-void writeFile(const std::filesystem::path& path, const std::string& text) {
-  std::ofstream f(path);
-  f << text;
-  if (!f) throw InputError(path.string(), "cannot write the file");
-}
+void writeFile(const std::filesystem::path& path, const std::string& text) { io::writeFileAtomic(path.string(), text); }
 
 std::string correlationCsv(const CorrelationTable& t, const Eigen::MatrixXd& m) {
   std::ostringstream s;

@@ -5,7 +5,6 @@
 
 #include <atomic>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <memory>
 
@@ -14,6 +13,7 @@
 #include "gripsim/campaign/campaign.hpp"
 #include "gripsim/campaign/campaign_runner.hpp"
 #include "gripsim/campaign/campaign_store.hpp"
+#include "gripsim/io/files.hpp"
 #include "gripsim/physics/trial.hpp"
 
 #ifdef GRIPSIM_WITH_MPI
@@ -182,15 +182,7 @@ void addExportCommand(CLI::App& app) {
       campaign::exportCsv(*db, std::cout);
       return;
     }
-    ensureParent(*csv);
-    const std::string tmp = *csv + ".part";
-    {
-      std::ofstream out(tmp, std::ios::binary);
-      if (!out) throw InputError(*csv, "cannot write");
-      campaign::exportCsv(*db, out);
-      if (!out.flush()) throw InputError(*csv, "write failed");
-    }
-    std::filesystem::rename(tmp, *csv);
+    io::writeFileAtomic(*csv, [&](std::ostream& out) { campaign::exportCsv(*db, out); });
   });
 }
 

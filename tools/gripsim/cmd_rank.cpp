@@ -2,6 +2,7 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "gripsim/io/files.hpp"
 #include "options.hpp"
 #include "output.hpp"
 
@@ -25,9 +26,9 @@ void addRankCommand(CLI::App& app) {
   cmd->callback([args] {
     const Ranking r = loadAndRank(args->shape);
     if (!args->out_dir.empty()) {
-      writeFileAtomic(args->out_dir + "/configurations.csv", configurationsCsv(r));
-      writeFileAtomic(args->out_dir + "/grasps.csv", graspsCsv(r));
-      writeFileAtomic(args->out_dir + "/summary.json", summaryJson(r));
+      io::writeFileAtomic(args->out_dir + "/configurations.csv", configurationsCsv(r));
+      io::writeFileAtomic(args->out_dir + "/grasps.csv", graspsCsv(r));
+      io::writeFileAtomic(args->out_dir + "/summary.json", summaryJson(r));
     }
     printRankTables(std::cout, r, args->top, args->table);
   });

@@ -2,12 +2,9 @@
 
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "gripsim/error.hpp"
 #include "gripsim/format.hpp"
 
 namespace gripsim::cli {
@@ -21,30 +18,6 @@ std::string num(double v) { return std::isnan(v) ? std::string() : formatFixed(v
 const char* kFingers[3] = {"f1", "f2", "thumb"};
 
 }  // namespace
-
-void writeFileAtomic(const std::string& path, const std::string& content) {
-  namespace fs = std::filesystem;
-  const fs::path target(path);
-  std::error_code ec;
-  if (target.has_parent_path()) fs::create_directories(target.parent_path(), ec);
-  if (ec) throw InputError(target.parent_path().string(), "cannot create the directory: " + ec.message());
-  const fs::path tmp = target.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(path, "cannot write the file");
-    out << content;
-    out.flush();
-    if (!out) {
-      fs::remove(tmp, ec);
-      throw InputError(path, "writing failed (disk full?)");
-    }
-  }
-  fs::rename(tmp, target, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw InputError(path, "cannot replace the file: " + ec.message());
-  }
-}
 
 std::string configurationsCsv(const Ranking& r) {
   std::ostringstream o;

@@ -9,10 +9,6 @@
 
 namespace gripsim::cli {
 
-// Writes `content` to `path` through a temporary file and a rename, so that a killed run never
-// leaves a truncated file. Throws InputError(path, ...) when the file cannot be written.
-void writeFileAtomic(const std::string& path, const std::string& content);
-
 std::string configurationsCsv(const Ranking& r);
 std::string graspsCsv(const Ranking& r);
 std::string summaryJson(const Ranking& r);

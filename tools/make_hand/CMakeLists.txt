@@ -2,7 +2,7 @@
 # library too, so that test_hand_model can check the committed files against it.
 add_library(gripsim_hand_description STATIC hand_description.cpp)
 target_include_directories(gripsim_hand_description PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(gripsim_hand_description PUBLIC gripsim_core)
+target_link_libraries(gripsim_hand_description PUBLIC gripsim_core PRIVATE gripsim_io)
 
 find_package(CLI11 REQUIRED)
 add_executable(make_hand main.cpp)

@@ -7,11 +7,10 @@
 #include <array>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
-#include <stdexcept>
 
 #include "gripsim/format.hpp"
+#include "gripsim/io/files.hpp"
 
 namespace gripsim::hand {
 namespace {
@@ -243,14 +242,9 @@ std::vector<std::string> writeBarrettHand(const std::string& dir, const BarrettG
   namespace fs = std::filesystem;
   std::vector<std::string> written;
   for (const GeneratedFile& f : describeBarrettHand(geometry, body)) {
-    const fs::path path = fs::path(dir) / f.relative_path;
-    std::error_code ec;
-    fs::create_directories(path.parent_path(), ec);
-    std::ofstream out(path, std::ios::binary);
-    out << f.contents;
-    out.close();
-    if (!out) throw std::runtime_error(path.string() + ": cannot write");
-    written.push_back(path.string());
+    const std::string path = (fs::path(dir) / f.relative_path).string();
+    io::writeFileAtomic(path, f.contents);
+    written.push_back(path);
   }
   return written;
 }

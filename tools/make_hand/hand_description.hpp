@@ -38,8 +38,8 @@ struct GeneratedFile {
 // Every file of models/barrett except its README, byte for byte.
 std::vector<GeneratedFile> describeBarrettHand(const BarrettGeometry& geometry,
                                                const HandBodyParameters& body = {});
-// Writes them under dir (creating dir/meshes); returns the paths written. Throws
-// std::runtime_error when a file cannot be written.
+// Writes them under dir (creating dir/meshes), each atomically; returns the paths written.
+// Throws InputError when a file cannot be written.
 std::vector<std::string> writeBarrettHand(const std::string& dir, const BarrettGeometry& geometry,
                                           const HandBodyParameters& body = {});
 

@@ -14,6 +14,7 @@
 
 #include "gripsim/error.hpp"
 #include "gripsim/format.hpp"
+#include "gripsim/io/files.hpp"
 #include "gripsim/report/report.hpp"
 
 #ifndef GRIPSIM_REPORT_PLOTS
@@ -69,12 +70,7 @@ std::string html(const std::string& t) {
   return o;
 }
 
-void writeFile(const fs::path& p, const std::string& text) {
-  std::ofstream f(p, std::ios::binary);
-  f << text;
-  f.close();
-  if (!f) throw InputError(p.string(), "cannot write the file");
-}
+void writeFile(const fs::path& p, const std::string& text) { io::writeFileAtomic(p.string(), text); }
 
 std::string toCsv(const ReportTable& t) {
   std::ostringstream o;
