@@ -320,91 +320,86 @@ std::filesystem::path makeOutDir(const std::string& dir) {
 
 void writeFile(const std::filesystem::path& path, const std::string& text) { io::writeFileAtomic(path.string(), text); }
 
-std::string correlationCsv(const CorrelationTable& t, const Eigen::MatrixXd& m) {
+using Rows = std::vector<std::vector<std::string>>;
+
+// A CSV file of a header and rows of formatted cells.
+void writeCsv(const std::filesystem::path& path, const std::vector<std::string>& header, const Rows& rows) {
   std::ostringstream s;
-  s << "criterion";
-  for (const auto& n : t.names) s << "," << n;
-  s << "\n";
+  io::writeCsvRow(s, header);
+  for (const auto& row : rows) io::writeCsvRow(s, row);
+  writeFile(path, s.str());
+}
+
+std::string str(long v) { return std::to_string(v); }
+
+void writeCorrelationCsv(const std::filesystem::path& path, const CorrelationTable& t, const Eigen::MatrixXd& m) {
+  std::vector<std::string> header{"criterion"};
+  header.insert(header.end(), t.names.begin(), t.names.end());
+  Rows rows;
   for (int i = 0; i < m.rows(); ++i) {
-    s << t.names[i];
-    for (int j = 0; j < m.cols(); ++j) s << "," << csvNumber(m(i, j));
-    s << "\n";
+    std::vector<std::string> row{t.names[i]};
+    for (int j = 0; j < m.cols(); ++j) row.push_back(csvNumber(m(i, j)));
+    rows.push_back(row);
   }
-  return s.str();
+  writeCsv(path, header, rows);
 }
 
 void writeCsvs(const std::filesystem::path& dir, const ShapeAnalysis& a) {
   const Ranking& r = a.ranking;
-  writeFile(dir / "correlation_pearson.csv", correlationCsv(a.correlation, a.correlation.pearson));
-  writeFile(dir / "correlation_spearman.csv", correlationCsv(a.correlation, a.correlation.spearman));
-  {
-    const auto& s = a.summary;
-    std::ostringstream f;
-    f << "shape,grasps,grasps_without_configs,configs,configs_per_grasp,rank_vs_best_config,"
-         "rank_vs_average_config,rank_vs_config_count,grasp_chain_clusters,grasp_minima,"
-         "grasp_minima_percent,config_chain_clusters,config_minima,config_minima_percent\n"
-      << r.contour.name << "," << s.grasps << "," << s.grasps_without_configs << "," << s.configs << ","
-      << csvNumber(s.configs_per_grasp) << "," << csvNumber(s.rank_vs_best_config) << ","
-      << csvNumber(s.rank_vs_average_config) << "," << csvNumber(s.rank_vs_config_count) << ","
-      << a.grasp_clusters.num_clusters << "," << a.grasp_clusters.num_minima << ","
-      << csvNumber(a.grasp_clusters.minima_percent) << "," << a.config_clusters.num_clusters << ","
-      << a.config_clusters.num_minima << "," << csvNumber(a.config_clusters.minima_percent) << "\n";
-    writeFile(dir / "summary.csv", f.str());
+  writeCorrelationCsv(dir / "correlation_pearson.csv", a.correlation, a.correlation.pearson);
+  writeCorrelationCsv(dir / "correlation_spearman.csv", a.correlation, a.correlation.spearman);
+  const auto& s = a.summary;
+  writeCsv(dir / "summary.csv",
+           {"shape", "grasps", "grasps_without_configs", "configs", "configs_per_grasp", "rank_vs_best_config",
+            "rank_vs_average_config", "rank_vs_config_count", "grasp_chain_clusters", "grasp_minima",
+            "grasp_minima_percent", "config_chain_clusters", "config_minima", "config_minima_percent"},
+           {{r.contour.name, str(s.grasps), str(s.grasps_without_configs), str(s.configs),
+             csvNumber(s.configs_per_grasp), csvNumber(s.rank_vs_best_config), csvNumber(s.rank_vs_average_config),
+             csvNumber(s.rank_vs_config_count), str(a.grasp_clusters.num_clusters), str(a.grasp_clusters.num_minima),
+             csvNumber(a.grasp_clusters.minima_percent), str(a.config_clusters.num_clusters),
+             str(a.config_clusters.num_minima), csvNumber(a.config_clusters.minima_percent)}});
+  Rows rows;
+  const auto& t = a.parameters;
+  for (std::size_t v = 0; v < t.labels.size(); ++v)
+    for (std::size_t i = 0; i < t.config_ids.size(); ++i)
+      rows.push_back({t.labels[v], str(t.config_ids[i]), str(long(i + 1)), str(t.rank[v][i]), csvNumber(t.quality[v][i])});
+  writeCsv(dir / "parameters.csv", {"variant", "config_id", "original_rank", "rank", "quality"}, rows);
+  rows.clear();
+  for (const auto& w : a.stability.rows)
+    rows.push_back({str(w.config_id), str(w.original_rank), csvNumber(w.original_quality), str(w.average_rank),
+                    csvNumber(w.average_quality), csvNumber(w.worst_change), csvNumber(w.worst_percent_change),
+                    str(w.worst_rank), csvNumber(w.average_abs_percent_change), str(w.trials_present)});
+  writeCsv(dir / "stability.csv",
+           {"config_id", "original_rank", "original_quality", "average_rank", "average_quality", "worst_change",
+            "worst_percent_change", "worst_rank", "average_abs_percent_change", "trials_present"},
+           rows);
+  rows.clear();
+  for (std::size_t i = 0; i < a.config_clusters.ids.size(); ++i) {
+    const auto& c = r.configs[a.config_clusters.ids[i]];
+    rows.push_back({str(c.config.id), str(c.rank), str(c.config.regions[0]), str(c.config.regions[1]),
+                    str(c.config.regions[2]), csvNumber(c.quality), str(a.config_clusters.cluster[i]),
+                    str(a.config_clusters.local_minimum[i])});
   }
-  {
-    std::ostringstream f;
-    f << "variant,config_id,original_rank,rank,quality\n";
-    const auto& t = a.parameters;
-    for (std::size_t v = 0; v < t.labels.size(); ++v)
-      for (std::size_t i = 0; i < t.config_ids.size(); ++i)
-        f << t.labels[v] << "," << t.config_ids[i] << "," << i + 1 << "," << t.rank[v][i] << ","
-          << csvNumber(t.quality[v][i]) << "\n";
-    writeFile(dir / "parameters.csv", f.str());
+  writeCsv(dir / "clusters_configurations.csv",
+           {"config_id", "rank", "f1_region", "f2_region", "thumb_region", "quality", "chain_cluster", "local_minimum"},
+           rows);
+  rows.clear();
+  for (std::size_t i = 0; i < a.grasp_clusters.ids.size(); ++i) {
+    const auto& g = r.grasps[a.grasp_clusters.ids[i]];
+    rows.push_back({str(g.grasp.id), str(g.rank), str(g.grasp.regions[0]), str(g.grasp.regions[1]),
+                    str(g.grasp.regions[2]), csvNumber(g.quality), str(a.grasp_clusters.cluster[i]),
+                    str(a.grasp_clusters.local_minimum[i])});
   }
-  {
-    std::ostringstream f;
-    f << "config_id,original_rank,original_quality,average_rank,average_quality,worst_change,"
-         "worst_percent_change,worst_rank,average_abs_percent_change,trials_present\n";
-    for (const auto& w : a.stability.rows)
-      f << w.config_id << "," << w.original_rank << "," << csvNumber(w.original_quality) << ","
-        << w.average_rank << "," << csvNumber(w.average_quality) << "," << csvNumber(w.worst_change) << ","
-        << csvNumber(w.worst_percent_change) << "," << w.worst_rank << ","
-        << csvNumber(w.average_abs_percent_change) << "," << w.trials_present << "\n";
-    writeFile(dir / "stability.csv", f.str());
-  }
-  {
-    std::ostringstream f;
-    f << "config_id,rank,f1_region,f2_region,thumb_region,quality,chain_cluster,local_minimum\n";
-    for (std::size_t i = 0; i < a.config_clusters.ids.size(); ++i) {
-      const auto& c = r.configs[a.config_clusters.ids[i]];
-      f << c.config.id << "," << c.rank << "," << c.config.regions[0] << "," << c.config.regions[1] << ","
-        << c.config.regions[2] << "," << csvNumber(c.quality) << "," << a.config_clusters.cluster[i] << ","
-        << int(a.config_clusters.local_minimum[i]) << "\n";
-    }
-    writeFile(dir / "clusters_configurations.csv", f.str());
-  }
-  {
-    std::ostringstream f;
-    f << "grasp_id,rank,region_a,region_b,region_c,quality,chain_cluster,local_minimum\n";
-    for (std::size_t i = 0; i < a.grasp_clusters.ids.size(); ++i) {
-      const auto& g = r.grasps[a.grasp_clusters.ids[i]];
-      f << g.grasp.id << "," << g.rank << "," << g.grasp.regions[0] << "," << g.grasp.regions[1] << ","
-        << g.grasp.regions[2] << "," << csvNumber(g.quality) << "," << a.grasp_clusters.cluster[i] << ","
-        << int(a.grasp_clusters.local_minimum[i]) << "\n";
-    }
-    writeFile(dir / "clusters_grasps.csv", f.str());
-  }
-  {
-    std::ostringstream f;
-    f << "kind,id,rank,quality,epsilon_l1,epsilon_linf\n";
-    for (int id : r.config_order)
-      f << "configuration," << id << "," << r.configs[id].rank << "," << csvNumber(r.configs[id].quality) << ","
-        << csvNumber(a.config_epsilon[id].l1) << "," << csvNumber(a.config_epsilon[id].linf) << "\n";
-    for (int id : r.grasp_order)
-      f << "grasp," << id << "," << r.grasps[id].rank << "," << csvNumber(r.grasps[id].quality) << ","
-        << csvNumber(a.grasp_epsilon[id].l1) << "," << csvNumber(a.grasp_epsilon[id].linf) << "\n";
-    writeFile(dir / "epsilon.csv", f.str());
-  }
+  writeCsv(dir / "clusters_grasps.csv",
+           {"grasp_id", "rank", "region_a", "region_b", "region_c", "quality", "chain_cluster", "local_minimum"}, rows);
+  rows.clear();
+  for (int id : r.config_order)
+    rows.push_back({"configuration", str(id), str(r.configs[id].rank), csvNumber(r.configs[id].quality),
+                    csvNumber(a.config_epsilon[id].l1), csvNumber(a.config_epsilon[id].linf)});
+  for (int id : r.grasp_order)
+    rows.push_back({"grasp", str(id), str(r.grasps[id].rank), csvNumber(r.grasps[id].quality),
+                    csvNumber(a.grasp_epsilon[id].l1), csvNumber(a.grasp_epsilon[id].linf)});
+  writeCsv(dir / "epsilon.csv", {"kind", "id", "rank", "quality", "epsilon_l1", "epsilon_linf"}, rows);
 }
 
 // ---- Table 5.1 over the built-in shapes ---------------------------------------------------
@@ -443,27 +438,27 @@ void runAllBuiltin(const AnalyseOptions& o) {
   for (const auto& n : names) header.push_back(n);
   header.push_back("average");
   rows.push_back(header);
-  std::ostringstream csv;
-  csv << "measure";
-  for (const auto& n : names) csv << "," << n;
-  csv << ",average\n";
+  std::vector<std::string> csv_header{"measure"};
+  csv_header.insert(csv_header.end(), names.begin(), names.end());
+  csv_header.push_back("average");
+  Rows csv;
   json j = json::object();
   for (std::size_t k = 0; k < names.size(); ++k) j[names[k]] = summaryJson(all[k]);
   for (const auto& m : measures) {
-    std::vector<std::string> row{m.label};
-    csv << m.csv;
+    std::vector<std::string> row{m.label}, csv_row{m.csv};
     double sum = 0;
     int defined = 0;
     for (const auto& a : all) {
       const double v = m.get(a);
       row.push_back(fixed(v, m.decimals));
-      csv << "," << csvNumber(v);
+      csv_row.push_back(csvNumber(v));
       if (std::isfinite(v)) sum += v, ++defined;
     }
     const double average = defined > 0 ? sum / defined : std::nan("");
     row.push_back(fixed(average, m.decimals));
-    csv << "," << csvNumber(average) << "\n";
+    csv_row.push_back(csvNumber(average));
     rows.push_back(row);
+    csv.push_back(csv_row);
   }
   const std::string text = "Summary of results for " + std::to_string(names.size()) +
                            " built-in shapes (thesis Table 5.1; clusters = local minima)\n" +
@@ -473,7 +468,7 @@ void runAllBuiltin(const AnalyseOptions& o) {
   if (!o.out_dir.empty()) {
     const auto dir = makeOutDir(o.out_dir);
     writeFile(dir / "table_5_1.txt", text);
-    writeFile(dir / "table_5_1.csv", csv.str());
+    writeCsv(dir / "table_5_1.csv", csv_header, csv);
     writeFile(dir / "table_5_1.json", j.dump(2) + "\n");
   }
 }

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "gripsim/format.hpp"
+#include "gripsim/io/files.hpp"
 
 namespace gripsim::cli {
 namespace {
@@ -15,58 +16,70 @@ constexpr double kDeg = 180.0 / kPi;
 // Fixed six decimals: enough for mm and criteria, stable across runs; NaN stays empty.
 std::string num(double v) { return std::isnan(v) ? std::string() : formatFixed(v, 6); }
 
-const char* kFingers[3] = {"f1", "f2", "thumb"};
+const std::string kFingers[3] = {"f1", "f2", "thumb"};
 
 }  // namespace
 
 std::string configurationsCsv(const Ranking& r) {
   std::ostringstream o;
-  o << "config_id,rank,grasp_id,two_finger,thumb,quality";
-  for (int c = 0; c < kNumCriteria; ++c) o << "," << criterionName(c);
-  o << ",grasp_rank,grasp_quality";
-  for (const char* f : kFingers) o << ",region_" << f;
-  for (const char* f : kFingers) o << ",contact_" << f << "_x_mm,contact_" << f << "_y_mm";
-  for (const char* f : kFingers) o << ",force_" << f << "_deg";
-  for (const char* f : kFingers) o << ",deviation_" << f << "_deg";
-  for (const char* f : kFingers) o << ",extension_" << f << "_mm";
-  o << ",spread_deg,palm_x_mm,palm_y_mm,palm_yaw_deg,focus_x_mm,focus_y_mm,real_focus_x_mm,real_focus_y_mm\n";
+  std::vector<std::string> header{"config_id", "rank", "grasp_id", "two_finger", "thumb", "quality"};
+  for (int c = 0; c < kNumCriteria; ++c) header.push_back(criterionName(c));
+  header.insert(header.end(), {"grasp_rank", "grasp_quality"});
+  for (const auto& f : kFingers) header.push_back("region_" + f);
+  for (const auto& f : kFingers) header.insert(header.end(), {"contact_" + f + "_x_mm", "contact_" + f + "_y_mm"});
+  for (const auto& f : kFingers) header.push_back("force_" + f + "_deg");
+  for (const auto& f : kFingers) header.push_back("deviation_" + f + "_deg");
+  for (const auto& f : kFingers) header.push_back("extension_" + f + "_mm");
+  header.insert(header.end(), {"spread_deg", "palm_x_mm", "palm_y_mm", "palm_yaw_deg", "focus_x_mm", "focus_y_mm",
+                               "real_focus_x_mm", "real_focus_y_mm"});
+  io::writeCsvRow(o, header);
   for (int id : r.config_order) {
     const RankedConfiguration& rc = r.configs[id];
     const Configuration& c = rc.config;
     const RankedGrasp& g = r.grasps[c.grasp_id];
-    o << c.id << "," << rc.rank << "," << c.grasp_id << "," << (c.two_finger ? 1 : 0) << "," << c.thumb
-      << "," << num(rc.quality);
-    for (double v : rc.criteria) o << "," << num(v);
-    o << "," << g.rank << "," << num(g.quality);
-    for (int f = 0; f < 3; ++f) o << "," << c.regions[f];
-    for (int f = 0; f < 3; ++f) o << "," << num(c.contacts_mm[f].x()) << "," << num(c.contacts_mm[f].y());
-    for (int f = 0; f < 3; ++f) o << "," << num(std::atan2(c.forces[f].y(), c.forces[f].x()) * kDeg);
-    for (int f = 0; f < 3; ++f) o << "," << num(c.deviation_rad[f] * kDeg);
-    for (int f = 0; f < 3; ++f) o << "," << num(c.extension_mm[f]);
-    o << "," << num(c.spread_rad * kDeg) << "," << num(c.palm.centre_mm.x()) << "," << num(c.palm.centre_mm.y())
-      << "," << num(c.palm.yaw_rad * kDeg) << "," << num(g.grasp.focus_mm.x()) << ","
-      << num(g.grasp.focus_mm.y()) << "," << num(c.real_focus_mm.x()) << "," << num(c.real_focus_mm.y()) << "\n";
+    std::vector<std::string> row{std::to_string(c.id), std::to_string(rc.rank), std::to_string(c.grasp_id),
+                                 c.two_finger ? "1" : "0", std::to_string(c.thumb), num(rc.quality)};
+    for (double v : rc.criteria) row.push_back(num(v));
+    row.insert(row.end(), {std::to_string(g.rank), num(g.quality)});
+    for (int k = 0; k < 3; ++k) row.push_back(std::to_string(c.regions[k]));
+    for (int k = 0; k < 3; ++k) row.insert(row.end(), {num(c.contacts_mm[k].x()), num(c.contacts_mm[k].y())});
+    for (int k = 0; k < 3; ++k) row.push_back(num(std::atan2(c.forces[k].y(), c.forces[k].x()) * kDeg));
+    for (int k = 0; k < 3; ++k) row.push_back(num(c.deviation_rad[k] * kDeg));
+    for (int k = 0; k < 3; ++k) row.push_back(num(c.extension_mm[k]));
+    row.insert(row.end(), {num(c.spread_rad * kDeg), num(c.palm.centre_mm.x()), num(c.palm.centre_mm.y()),
+                           num(c.palm.yaw_rad * kDeg), num(g.grasp.focus_mm.x()), num(g.grasp.focus_mm.y()),
+                           num(c.real_focus_mm.x()), num(c.real_focus_mm.y())});
+    io::writeCsvRow(o, row);
   }
   return o.str();
 }
 
 std::string graspsCsv(const Ranking& r) {
   std::ostringstream o;
-  o << "grasp_id,rank,two_finger,quality,s1,s2,s3,s4,g1,g2,region_1,region_2,region_3";
-  for (int i = 1; i <= 3; ++i) o << ",contact_" << i << "_x_mm,contact_" << i << "_y_mm";
-  o << ",focus_x_mm,focus_y_mm,config_ids,config_ranks\n";
+  std::vector<std::string> header{"grasp_id", "rank", "two_finger", "quality", "s1", "s2", "s3", "s4", "g1", "g2",
+                                  "region_1", "region_2", "region_3"};
+  for (int i = 1; i <= 3; ++i) {
+    const std::string n = std::to_string(i);
+    header.insert(header.end(), {"contact_" + n + "_x_mm", "contact_" + n + "_y_mm"});
+  }
+  header.insert(header.end(), {"focus_x_mm", "focus_y_mm", "config_ids", "config_ranks"});
+  io::writeCsvRow(o, header);
   for (int id : r.grasp_order) {
     const RankedGrasp& g = r.grasps[id];
-    o << g.grasp.id << "," << g.rank << "," << (g.grasp.two_finger ? 1 : 0) << "," << num(g.quality);
-    for (int c : {S1, S2, S3, S4, G1, G2}) o << "," << num(g.criteria[c]);
-    for (int i = 0; i < 3; ++i) o << "," << g.grasp.regions[i];
-    for (int i = 0; i < 3; ++i) o << "," << num(g.grasp.contacts_mm[i].x()) << "," << num(g.grasp.contacts_mm[i].y());
-    o << "," << num(g.grasp.focus_mm.x()) << "," << num(g.grasp.focus_mm.y()) << ",";
+    std::vector<std::string> row{std::to_string(g.grasp.id), std::to_string(g.rank), g.grasp.two_finger ? "1" : "0",
+                                 num(g.quality)};
+    for (int c : {S1, S2, S3, S4, G1, G2}) row.push_back(num(g.criteria[c]));
+    for (int i = 0; i < 3; ++i) row.push_back(std::to_string(g.grasp.regions[i]));
+    for (int i = 0; i < 3; ++i) row.insert(row.end(), {num(g.grasp.contacts_mm[i].x()), num(g.grasp.contacts_mm[i].y())});
+    row.insert(row.end(), {num(g.grasp.focus_mm.x()), num(g.grasp.focus_mm.y())});
     // Lists inside one field, space-separated, best configuration first.
-    for (size_t k = 0; k < g.config_ids.size(); ++k) o << (k ? " " : "") << g.config_ids[k];
-    o << ",";
-    for (size_t k = 0; k < g.config_ids.size(); ++k) o << (k ? " " : "") << r.configs[g.config_ids[k]].rank;
-    o << "\n";
+    std::string ids, ranks;
+    for (size_t k = 0; k < g.config_ids.size(); ++k) {
+      ids += (k ? " " : "") + std::to_string(g.config_ids[k]);
+      ranks += (k ? " " : "") + std::to_string(r.configs[g.config_ids[k]].rank);
+    }
+    row.insert(row.end(), {ids, ranks});
+    io::writeCsvRow(o, row);
   }
   return o.str();
 }

@@ -11,6 +11,7 @@
 #include "campaign_util.hpp"
 #include "store_sqlite.hpp"
 #include "gripsim/error.hpp"
+#include "gripsim/io/files.hpp"
 #include "gripsim/campaign/campaign_store.hpp"
 #include "gripsim/physics/trial_fields.hpp"
 
@@ -368,29 +369,21 @@ void exportCsv(const std::string& db_path, std::ostream& out) {
   Stmt st(db.get(), db_path,
           "SELECT " + columnList(true) + " FROM trials ORDER BY shape, config_id, condition_index, repeat_index");
   const int n = sqlite3_column_count(st.s);
-  for (int i = 0; i < n; ++i) out << (i ? "," : "") << sqlite3_column_name(st.s, i);
-  out << "\n";
+  std::vector<std::string> cells(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) cells[static_cast<std::size_t>(i)] = sqlite3_column_name(st.s, i);
+  io::writeCsvRow(out, cells);
   int rc;
   while ((rc = sqlite3_step(st.s)) == SQLITE_ROW) {
     for (int i = 0; i < n; ++i) {
-      if (i) out << ',';
+      std::string& cell = cells[static_cast<std::size_t>(i)];
       switch (sqlite3_column_type(st.s, i)) {
-        case SQLITE_NULL: break;
-        case SQLITE_INTEGER: out << sqlite3_column_int64(st.s, i); break;
-        case SQLITE_FLOAT: out << formatShortest(sqlite3_column_double(st.s, i)); break;
-        default: {
-          const std::string t = columnText(st.s, i);
-          if (t.find_first_of(",\"\n\r") == std::string::npos) {
-            out << t;
-          } else {  // RFC 4180 quoting
-            out << '"';
-            for (char ch : t) out << (ch == '"' ? "\"\"" : std::string(1, ch));
-            out << '"';
-          }
-        }
+        case SQLITE_NULL: cell.clear(); break;
+        case SQLITE_INTEGER: cell = std::to_string(sqlite3_column_int64(st.s, i)); break;
+        case SQLITE_FLOAT: cell = formatShortest(sqlite3_column_double(st.s, i)); break;
+        default: cell = columnText(st.s, i);
       }
     }
-    out << "\n";
+    io::writeCsvRow(out, cells);
   }
   if (rc != SQLITE_DONE) throw InputError(db_path, errorText(db.get()));
 }

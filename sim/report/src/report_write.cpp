@@ -50,12 +50,6 @@ std::string pageText(const ReportCell& c) {
   if (c.integer) return csvNumber(c);
   return formatFixed(std::abs(c.number) < 5e-4 ? 0.0 : c.number, 3);  // no "-0.000"
 }
-std::string csvText(const std::string& t) {
-  if (t.find_first_of(",\"\n\r") == std::string::npos) return t;
-  std::string q = "\"";
-  for (char ch : t) q += ch == '"' ? std::string("\"\"") : std::string(1, ch);
-  return q + "\"";
-}
 std::string html(const std::string& t) {
   std::string o;
   for (char ch : t) {
@@ -74,11 +68,12 @@ void writeFile(const fs::path& p, const std::string& text) { io::writeFileAtomic
 
 std::string toCsv(const ReportTable& t) {
   std::ostringstream o;
-  for (std::size_t i = 0; i < t.columns.size(); ++i) o << (i ? "," : "") << t.columns[i];
-  o << "\n";
+  io::writeCsvRow(o, t.columns);
+  std::vector<std::string> cells;
   for (const auto& row : t.rows) {
-    for (std::size_t i = 0; i < row.size(); ++i) o << (i ? "," : "") << (row[i].numeric ? csvNumber(row[i]) : csvText(row[i].text));
-    o << "\n";
+    cells.clear();
+    for (const auto& c : row) cells.push_back(c.numeric ? csvNumber(c) : c.text);
+    io::writeCsvRow(o, cells);
   }
   return o.str();
 }
