@@ -28,7 +28,7 @@ int darkest(const io::Image& im, int x, int y, int radius) {
     for (int dx = -radius; dx <= radius; ++dx) {
       const int xx = x + dx, yy = y + dy;
       if (xx < 0 || yy < 0 || xx >= im.width || yy >= im.height) continue;
-      const std::uint8_t* p = &im.bgr[3 * (std::size_t(yy) * im.width + xx)];
+      const std::uint8_t* p = &im.rgb[3 * (std::size_t(yy) * im.width + xx)];
       best = std::min<int>(best, std::min({p[0], p[1], p[2]}));
     }
   return best;
@@ -52,7 +52,7 @@ TEST(Draw, ConfigurationFigureHasTheAskedSizeAndInkOnTheContour) {
   std::remove(path.c_str());
   ASSERT_EQ(back.width, 520);
   ASSERT_EQ(back.height, 460);
-  EXPECT_EQ(back.bgr, im.bgr);  // PNG is lossless
+  EXPECT_EQ(back.rgb, im.rgb);  // PNG is lossless
 
   // Every contour vertex and edge midpoint lands on drawn (dark) pixels.
   const auto& v = r.contour.vertices;
@@ -82,8 +82,8 @@ TEST(Draw, ContactSheetAndRegionSpaceSizes) {
   EXPECT_GT(space.height, 300);
   // Red ink for the local minima (bold red rank numbers).
   bool red = false;
-  for (std::size_t i = 0; i + 2 < space.bgr.size(); i += 3)
-    red |= space.bgr[i + 2] > 150 && space.bgr[i] < 60 && space.bgr[i + 1] < 60;
+  for (std::size_t i = 0; i + 2 < space.rgb.size(); i += 3)
+    red |= space.rgb[i] > 150 && space.rgb[i + 1] < 60 && space.rgb[i + 2] < 60;
   EXPECT_TRUE(red);
 }
 
@@ -105,11 +105,11 @@ TEST(Draw, GraspAndRegionFigures) {
   const io::Image regions = io::drawRegions(r, style);
   EXPECT_EQ(regions.width, 480);
   EXPECT_EQ(regions.height, 400);
-  EXPECT_NE(regions.bgr, g.bgr);
+  EXPECT_NE(regions.rgb, g.rgb);
 }
 
 TEST(Draw, UnwritablePathIsAnInputError) {
   const io::Image im = io::drawConfiguration(ranking(), ranking().config_order.front());
-  EXPECT_THROW(io::writePng(im, "/nonexistent-dir/x.png"), InputError);
+  EXPECT_THROW(io::writePng(im, "/proc/gripsim_nonexistent/x.png"), InputError);  // even for root
   EXPECT_THROW(io::readImage("/nonexistent-dir/x.png"), InputError);
 }

@@ -12,6 +12,7 @@
 
 namespace fs = std::filesystem;
 using namespace gripsim::render;
+using gripsim::io::Image;
 
 namespace {
 
@@ -80,9 +81,7 @@ TEST_F(RendererTest, FixedSceneMatchesCommittedReference) {
     std::string why;
     ASSERT_TRUE(writePngAtomic(kReference, r.image, &why)) << why;
   }
-  Image ref;
-  std::string why;
-  ASSERT_TRUE(readPng(kReference, &ref, &why)) << why;
+  const Image ref = gripsim::io::readImage(kReference);
   ASSERT_EQ(ref.width, 320);
   ASSERT_EQ(ref.height, 240);
   EXPECT_LE(differingFraction(r.image, ref, 16), 0.03);
@@ -170,8 +169,7 @@ TEST_F(RendererTest, PngIsWrittenAtomicallyAndDecodesAtTheAskedSize) {
   const std::string path = (dir_ / "box.png").string();
   std::string why;
   ASSERT_TRUE(writePngAtomic(path, r.image, &why)) << why;
-  Image back;
-  ASSERT_TRUE(readPng(path, &back, &why)) << why;
+  const Image back = gripsim::io::readImage(path);
   EXPECT_EQ(back.width, 200);
   EXPECT_EQ(back.height, 150);
   EXPECT_EQ(back.rgb, r.image.rgb);  // PNG is lossless
@@ -183,11 +181,11 @@ TEST_F(RendererTest, PngIsWrittenAtomicallyAndDecodesAtTheAskedSize) {
   }
   EXPECT_EQ(files, 1);
 
-  // An unwritable destination is reported, not thrown.
-  EXPECT_FALSE(writePngAtomic((dir_ / "missing" / "x.png").string(), r.image, &why));
-  EXPECT_NE(why.find("missing"), std::string::npos) << why;
+  // An unwritable destination is reported, not thrown (a folder under /proc: even for root).
+  EXPECT_FALSE(writePngAtomic("/proc/gripsim_missing/x.png", r.image, &why));
+  EXPECT_NE(why.find("gripsim_missing"), std::string::npos) << why;
   EXPECT_FALSE(writePngAtomic(path, Image{}, &why));
-  EXPECT_FALSE(readPng((dir_ / "none.png").string(), &back, &why));
+  EXPECT_NE(why.find("no image to write"), std::string::npos) << why;
 }
 
 TEST(RenderMesh, NormalsAreSharpOnABoxAndSmoothOnASphere) {

@@ -15,6 +15,7 @@ namespace fs = std::filesystem;
 using namespace gripsim;
 using namespace gripsim::physics;
 using namespace gripsim::render;
+using gripsim::io::Image;
 
 namespace {
 
@@ -120,9 +121,7 @@ TEST(Snapshot, WritesOnePngPerKeptMomentAndMarksFailures) {
   ASSERT_EQ(shots.size(), 2u);
   for (const auto& s : shots) {
     EXPECT_TRUE(s.ok) << s.failure;
-    Image back;
-    std::string why;
-    ASSERT_TRUE(readPng(s.path, &back, &why)) << why;
+    const Image back = io::readImage(s.path);
     EXPECT_EQ(back.width, 160);
     EXPECT_EQ(back.height, 120);
   }
@@ -173,9 +172,7 @@ TEST(SnapshotCommand, WritesTheAskedMomentsAndRejectsBadInput) {
   for (const auto& entry : fs::directory_iterator(dir)) {
     ++pngs;
     EXPECT_EQ(entry.path().extension(), ".png") << entry.path();
-    Image im;
-    std::string why;
-    ASSERT_TRUE(readPng(entry.path().string(), &im, &why)) << why;
+    const Image im = io::readImage(entry.path().string());
     EXPECT_EQ(im.width, 160);
     EXPECT_EQ(im.height, 120);
   }

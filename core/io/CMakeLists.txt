@@ -28,6 +28,7 @@ add_library(gripsim_io
   src/files.cpp
   src/image.cpp
   src/mesh.cpp
+  src/raster.cpp
   src/shape_source.cpp
   ${BUILTIN_CPP}
 )

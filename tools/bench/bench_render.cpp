@@ -6,6 +6,7 @@
 
 #include <cmath>
 
+#include "gripsim/io/raster.hpp"
 #include "gripsim/io/shape_source.hpp"
 #include "gripsim/ranking.hpp"
 #include "gripsim/render/renderer.hpp"
@@ -93,7 +94,7 @@ void BM_RenderAndPng(benchmark::State& state) {
   double bytes = 0;
   for (auto _ : state) {
     RenderResult res = r.render(s, cam);
-    const auto png = encodePng(res.image);
+    const auto png = gripsim::io::encodePng(res.image, gripsim::io::PngCompression::FastRle);
     bytes = double(png.size());
     benchmark::DoNotOptimize(png.data());
   }
@@ -105,7 +106,7 @@ void BM_PngOnly(benchmark::State& state) {
   Renderer r(int(state.range(0)), int(state.range(1)));
   const RenderScene s = typicalScene();
   const RenderResult res = r.render(s, cameraFor(s, CameraPreset::Oblique, r.width(), r.height()));
-  for (auto _ : state) benchmark::DoNotOptimize(encodePng(res.image).data());
+  for (auto _ : state) benchmark::DoNotOptimize(gripsim::io::encodePng(res.image, gripsim::io::PngCompression::FastRle).data());
 }
 
 // The real thing: the duck's best grip at the "closed" moment of its trial, with the URDF
@@ -124,7 +125,7 @@ void BM_DuckSnapshot(benchmark::State& state) {
   const Camera cam = cameraFor(scene, CameraPreset::Oblique, 640, 480);
   for (auto _ : state) {
     RenderResult res = r.render(scene, cam);
-    benchmark::DoNotOptimize(encodePng(res.image).data());
+    benchmark::DoNotOptimize(gripsim::io::encodePng(res.image, gripsim::io::PngCompression::FastRle).data());
   }
   state.counters["triangles"] = double(triangles(scene));
   state.counters["fps"] = benchmark::Counter(double(state.iterations()), benchmark::Counter::kIsRate);

@@ -4,16 +4,14 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
-#include <filesystem>
 #include <map>
 #include <sstream>
 
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "gripsim/error.hpp"
+#include "gripsim/format.hpp"
+#include "opencv_image.hpp"
 
 namespace gripsim::io {
 
@@ -86,14 +84,6 @@ void centredText(cv::Mat& img, const std::string& s, cv::Point2d centre, double 
   // A white halo keeps labels readable where they cross lines.
   if (halo) text(img, s, at, scale, kWhite, thickness + 3);
   text(img, s, at, scale, c, thickness);
-}
-
-std::string fixed(double v, int decimals) {
-  std::ostringstream s;
-  s.setf(std::ios::fixed);
-  s.precision(decimals);
-  s << v;
-  return s.str();
 }
 
 // Legend entries: a symbol and its label.
@@ -170,7 +160,7 @@ void scaleBar(cv::Mat& img, const View& v, cv::Point right, double max_px, doubl
   cv::line(img, sub(a), sub(b), kBlack, 2, cv::LINE_AA, kShift);
   for (const auto& e : {a, b})
     cv::line(img, sub(e - cv::Point2d(0, 5)), sub(e + cv::Point2d(0, 5)), kBlack, 2, cv::LINE_AA, kShift);
-  const std::string label = fixed(length_mm, 0) + " mm";
+  const std::string label = formatFixed(length_mm, 0) + " mm";
   const cv::Size sz = textSize(label, fs);
   text(img, label, {int((a.x + b.x) / 2 - sz.width / 2.0), int(a.y - 9)}, fs, kBlack);
 }
@@ -289,19 +279,6 @@ void drawGraspFeatures(cv::Mat& img, const Ranking& r, const RankedGrasp& rg, co
   labelNear(img, v.px(g.focus_mm), g.two_finger ? "C_T" : "C_G", fs, kForceFocus);
 }
 
-cv::Mat toMat(const Image& im) {
-  cv::Mat m(im.height, im.width, CV_8UC3);
-  std::memcpy(m.data, im.bgr.data(), im.bgr.size());
-  return m;
-}
-Image fromMat(const cv::Mat& m) {
-  Image im;
-  im.width = m.cols;
-  im.height = m.rows;
-  const cv::Mat c = m.isContinuous() ? m : m.clone();
-  im.bgr.assign(c.data, c.data + c.total() * c.elemSize());
-  return im;
-}
 
 // The layout every single-grip figure shares: legend band, drawing area, caption band.
 struct Layout {
@@ -340,8 +317,8 @@ void drawConfigurationInto(cv::Mat& img, const Ranking& r, int config_id, bool l
   const Configuration& cfg = rc.config;
   std::ostringstream sub;
   sub << "config " << cfg.id << ", grasp " << cfg.grasp_id << (cfg.two_finger ? ", two-finger" : "")
-      << ", spread " << fixed(cfg.spread_rad * 180 / kPi, 0) << " deg";
-  caption(img, l, v, "#" + std::to_string(rc.rank) + "  Q = " + fixed(rc.quality, 2), sub.str());
+      << ", spread " << formatFixed(cfg.spread_rad * 180 / kPi, 0) << " deg";
+  caption(img, l, v, "#" + std::to_string(rc.rank) + "  Q = " + formatFixed(rc.quality, 2), sub.str());
 }
 
 }  // namespace
@@ -350,7 +327,7 @@ Image drawConfiguration(const Ranking& r, int config_id, const DrawStyle& style,
   cv::Mat img(std::max(64, style.height_px), std::max(64, style.width_px), CV_8UC3, kWhite);
   drawConfigurationInto(img, r, config_id, style.legend, gripExtent(r, r.configs.at(config_id).config),
                         map);
-  return fromMat(img);
+  return imageOfBgrMat(img);
 }
 
 Image drawGrasp(const Ranking& r, int grasp_id, const DrawStyle& style, PixelMap* map) {
@@ -365,8 +342,8 @@ Image drawGrasp(const Ranking& r, int grasp_id, const DrawStyle& style, PixelMap
   sub << "grasp " << rg.grasp.id << (rg.grasp.two_finger ? " (two-finger)" : "") << ", regions "
       << rg.grasp.regions[0] << ", " << rg.grasp.regions[1] << ", " << rg.grasp.regions[2] << "; "
       << rg.config_ids.size() << " configurations";
-  caption(img, l, v, "grasp #" + std::to_string(rg.rank) + "  Q = " + fixed(rg.quality, 2), sub.str());
-  return fromMat(img);
+  caption(img, l, v, "grasp #" + std::to_string(rg.rank) + "  Q = " + formatFixed(rg.quality, 2), sub.str());
+  return imageOfBgrMat(img);
 }
 
 Image drawRegions(const Ranking& r, const DrawStyle& style) {
@@ -378,8 +355,8 @@ Image drawRegions(const Ranking& r, const DrawStyle& style) {
   const View v = fitView(r.contour.vertices, l.area);
   drawObject(img, v, r, l.fs, std::max(1, int(std::lround(l.fs / 0.45))));
   caption(img, l, v, r.contour.name + ": " + std::to_string(r.regions.size()) + " grasping regions",
-          fixed(r.contour.area_mm2, 0) + " mm2, " + std::to_string(r.contour.vertices.size()) + " vertices");
-  return fromMat(img);
+          formatFixed(r.contour.area_mm2, 0) + " mm2, " + std::to_string(r.contour.vertices.size()) + " vertices");
+  return imageOfBgrMat(img);
 }
 
 Image drawContactSheet(const Ranking& r, const std::vector<int>& config_ids, int columns, int panel_px) {
@@ -409,7 +386,7 @@ Image drawContactSheet(const Ranking& r, const std::vector<int>& config_ids, int
     drawConfigurationInto(panel, r, config_ids[i], false, extent, nullptr);
     cv::rectangle(img, cell, cv::Scalar(210, 210, 210), 1);
   }
-  return fromMat(img);
+  return imageOfBgrMat(img);
 }
 
 Image drawRegionSpace(const Ranking& r, const ClusterResult& clusters, int panel_px) {
@@ -421,7 +398,7 @@ Image drawRegionSpace(const Ranking& r, const ClusterResult& clusters, int panel
   std::ostringstream title;
   title << r.contour.name << ": region space of " << r.configs.size() << " configurations, "
         << clusters.num_clusters << " chain clusters, " << clusters.num_minima << " local minima ("
-        << fixed(clusters.minima_percent, 1) << "%, bold red)";
+        << formatFixed(clusters.minima_percent, 1) << "%, bold red)";
   text(img, title.str(), {8, int(title_h * 0.42)}, fs * 1.05, kBlack, 1);
   text(img, "number: best overall rank in the cell (+k: more behind it); tint: chain cluster; regions wrap around", {8, int(title_h * 0.85)},
        fs * 0.85, kContour);
@@ -511,31 +488,7 @@ Image drawRegionSpace(const Ranking& r, const ClusterResult& clusters, int panel
       }
     }
   }
-  return fromMat(img);
-}
-
-void writePng(const Image& image, const std::string& path) {
-  if (image.width <= 0 || image.height <= 0 || image.bgr.size() != std::size_t(image.width) * image.height * 3)
-    throw InputError(path, "empty image");
-  bool ok = false;
-  try {
-    ok = cv::imwrite(path, toMat(image));
-  } catch (const cv::Exception&) {
-    ok = false;
-  }
-  if (!ok) throw InputError(path, "cannot write the PNG file");
-}
-
-Image readImage(const std::string& path) {
-  cv::Mat m;
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path, "no such image file");
-  try {
-    m = cv::imread(path, cv::IMREAD_COLOR);
-  } catch (const cv::Exception&) {
-  }
-  if (m.empty()) throw InputError(path, "cannot read the image");
-  return fromMat(m);
+  return imageOfBgrMat(img);
 }
 
 }  // namespace gripsim::io

@@ -9,16 +9,10 @@
 #include <GL/gl.h>
 #include <GL/glext.h>
 
-#include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
-
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstring>
-#include <filesystem>
-#include <unistd.h>
+
+#include "gripsim/error.hpp"
 
 namespace gripsim::render {
 
@@ -489,8 +483,8 @@ void drawMarkers(const std::vector<Marker>& markers, const MarkerMeshes& meshes)
 }
 
 // OSMesa's buffer is RGBA with the first row at the bottom: flip and drop alpha.
-Image rgbFromOsmesaBuffer(const std::vector<unsigned char>& buffer, int width, int height) {
-  Image image;
+io::Image rgbFromOsmesaBuffer(const std::vector<unsigned char>& buffer, int width, int height) {
+  io::Image image;
   image.width = width;
   image.height = height;
   image.rgb.resize(std::size_t(width) * height * 3);
@@ -636,70 +630,14 @@ RenderResult Renderer::render(const RenderScene& scene, const Camera& camera) {
 
 // --- PNG ---------------------------------------------------------------------------------
 
-std::vector<std::uint8_t> encodePng(const Image& image) {
-  std::vector<std::uint8_t> bytes;
-  if (image.empty()) return bytes;
-  cv::Mat rgb(image.height, image.width, CV_8UC3, const_cast<std::uint8_t*>(image.rgb.data()));
-  cv::Mat bgr;
-  cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
-  // Level 1 with run-length matching: rendered images are flat-coloured, so this is the
-  // fastest setting measured (results/bench) and still about 60 kB for 640x480.
-  cv::imencode(".png", bgr, bytes,
-               {cv::IMWRITE_PNG_COMPRESSION, 1, cv::IMWRITE_PNG_STRATEGY, cv::IMWRITE_PNG_STRATEGY_RLE});
-  return bytes;
-}
-
-bool writePngAtomic(const std::string& path, const Image& image, std::string* reason) {
-  auto fail = [&](const std::string& why) {
-    if (reason) *reason = why;
-    return false;
-  };
-  if (image.empty() || image.rgb.size() != std::size_t(image.width) * image.height * 3)
-    return fail("no image to write");
-  std::vector<std::uint8_t> bytes;
+bool writePngAtomic(const std::string& path, const io::Image& image, std::string* reason) {
   try {
-    bytes = encodePng(image);
-  } catch (const cv::Exception& e) {
-    return fail(std::string("PNG encoding failed: ") + e.what());
-  }
-  if (bytes.empty()) return fail("PNG encoding failed");
-  const std::string tmp = path + "." + std::to_string(::getpid()) + ".tmp";
-  FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) return fail(std::string("cannot create ") + tmp + ": " + std::strerror(errno));
-  const bool written = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size() &&
-                       std::fflush(f) == 0 && ::fsync(fileno(f)) == 0;
-  const int saved = errno;
-  std::fclose(f);
-  if (!written || std::rename(tmp.c_str(), path.c_str()) != 0) {
-    const int e = written ? errno : saved;
-    std::remove(tmp.c_str());
-    return fail("cannot write " + path + ": " + std::strerror(e));
-  }
-  return true;
-}
-
-bool readPng(const std::string& path, Image* out, std::string* reason) {
-  cv::Mat bgr;
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) {  // checked first: imread would log a warning
-    if (reason) *reason = "no image file " + path;
+    io::writePng(image, path, io::PngCompression::FastRle);
+    return true;
+  } catch (const InputError& e) {
+    if (reason) *reason = e.what();
     return false;
   }
-  try {
-    bgr = cv::imread(path, cv::IMREAD_COLOR);
-  } catch (const cv::Exception&) {
-    bgr.release();
-  }
-  if (bgr.empty() || bgr.type() != CV_8UC3) {
-    if (reason) *reason = "cannot decode " + path + " as an image";
-    return false;
-  }
-  cv::Mat rgb;
-  cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
-  out->width = rgb.cols;
-  out->height = rgb.rows;
-  out->rgb.assign(rgb.data, rgb.data + std::size_t(rgb.cols) * rgb.rows * 3);
-  return true;
 }
 
 }  // namespace gripsim::render

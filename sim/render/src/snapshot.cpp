@@ -216,8 +216,8 @@ std::vector<Snapshot> TrialSnapshotter::render(const std::string& out_dir, const
   return out;
 }
 
-Image composeContactSheet(const std::vector<SheetCell>& cells, const std::string& heading, int columns,
-                          int cell_width) {
+io::Image composeContactSheet(const std::vector<SheetCell>& cells, const std::string& heading, int columns,
+                              int cell_width) {
   columns = std::max(1, std::min(columns, int(std::max<std::size_t>(cells.size(), 1))));
   cell_width = std::clamp(cell_width, 64, 2048);
   // Cells keep the aspect of the first picture (4:3 when none rendered).
@@ -253,7 +253,7 @@ Image composeContactSheet(const std::vector<SheetCell>& cells, const std::string
     const cv::Scalar tone = c.good ? cv::Scalar(20, 130, 40) : cv::Scalar(190, 30, 30);
     cv::putText(sheet, c.caption, {x + 2, y + pic_h + 38}, font, 0.5, tone, 1, cv::LINE_AA);
   }
-  Image out;
+  io::Image out;
   out.width = W;
   out.height = H;
   out.rgb.assign(sheet.data, sheet.data + std::size_t(W) * H * 3);

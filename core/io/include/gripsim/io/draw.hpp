@@ -1,22 +1,15 @@
 // 2D figures of grips in the style of the thesis's figures 2.1(d), 4.1-4.3 and 5.1, and the
 // region-space plot of its clustering (figure 5.7). Drawn with OpenCV, anti-aliased; OpenCV
-// stays inside draw.cpp, callers see a plain 8-bit image.
+// stays inside core/io, callers see an Image (raster.hpp; writePng writes it).
 #pragma once
 
-#include <cstdint>
-#include <string>
 #include <vector>
 
 #include "gripsim/analysis.hpp"
+#include "gripsim/io/raster.hpp"
 #include "gripsim/ranking.hpp"
 
 namespace gripsim::io {
-
-// 8-bit colour image, rows top to bottom, 3 bytes per pixel in B, G, R order.
-struct Image {
-  int width = 0, height = 0;
-  std::vector<std::uint8_t> bgr;
-};
 
 // Where the world (mm, y up) lands in a figure (px, y down): for tests and overlays.
 struct PixelMap {
@@ -58,9 +51,5 @@ Image drawContactSheet(const Ranking& r, const std::vector<int>& config_ids, int
 // configuration's rank in its cell, local minima in bold red, cells tinted by chain cluster.
 // clusters must come from clusterConfigurations(r).
 Image drawRegionSpace(const Ranking& r, const ClusterResult& clusters, int panel_px);
-
-// PNG files; InputError naming the file when it cannot be written or read.
-void writePng(const Image& image, const std::string& path);
-Image readImage(const std::string& path);
 
 }  // namespace gripsim::io

@@ -4,10 +4,11 @@
 #pragma once
 
 #include <array>
-#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
+
+#include "gripsim/io/raster.hpp"
 
 namespace gripsim::render {
 
@@ -82,17 +83,10 @@ struct Camera {
   static Camera framing(CameraPreset preset, const std::vector<Vec3d>& points_mm, double aspect);
 };
 
-// An 8-bit RGB image, rows top to bottom.
-struct Image {
-  int width = 0, height = 0;
-  std::vector<std::uint8_t> rgb;  // width * height * 3
-  bool empty() const { return rgb.empty(); }
-};
-
 struct RenderResult {
   bool ok = false;
   std::string failure;            // why it failed, when !ok
-  Image image;
+  io::Image image;
 };
 
 // One OSMesa context with its buffer. A failure (no context, a bad size) is reported in the
@@ -121,12 +115,8 @@ private:
   std::string failure_;
 };
 
-// Writes a PNG atomically: to a temporary file in the same directory, then renamed over the
-// destination, so a killed run never leaves a truncated PNG. Returns false and sets *reason.
-bool writePngAtomic(const std::string& path, const Image& image, std::string* reason);
-// PNG bytes of an image (for benchmarks and tests).
-std::vector<std::uint8_t> encodePng(const Image& image);
-// Reads a PNG (or any image OpenCV decodes) as RGB; false with *reason when it cannot.
-bool readPng(const std::string& path, Image* out, std::string* reason);
+// io::writePng with the renders' fast compression, reporting instead of throwing (a snapshot
+// that cannot be written is marked, the program goes on): false with *reason.
+bool writePngAtomic(const std::string& path, const io::Image& image, std::string* reason);
 
 }  // namespace gripsim::render

@@ -57,7 +57,7 @@ struct Snapshot {
   bool ok = false;
   std::string failure;                    // why it could not be rendered or written
   std::string path;                       // the PNG written, when a directory was given
-  Image image;
+  io::Image image;
 };
 
 // Collects a trial's moments (pass observer() to runTrial), then renders them all with one
@@ -81,13 +81,13 @@ private:
 
 // One cell of a contact sheet: a picture (or a failure) with two caption lines.
 struct SheetCell {
-  Image image;                            // empty when the snapshot failed
+  io::Image image;                        // empty when the snapshot failed
   std::string title;                      // e.g. "rank 1  config 7  Q 3.23"
   std::string caption;                    // e.g. "success" or "failure: dropped during lift"
   bool good = true;                       // colours the caption (green / red)
 };
 // Cells in a grid (columns wide), each scaled to cell_width, under a heading line.
-Image composeContactSheet(const std::vector<SheetCell>& cells, const std::string& heading,
-                          int columns = 3, int cell_width = 320);
+io::Image composeContactSheet(const std::vector<SheetCell>& cells, const std::string& heading,
+                              int columns = 3, int cell_width = 320);
 
 }  // namespace gripsim::render
