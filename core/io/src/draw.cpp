@@ -279,7 +279,6 @@ void drawGraspFeatures(cv::Mat& img, const Ranking& r, const RankedGrasp& rg, co
   labelNear(img, v.px(g.focus_mm), g.two_finger ? "C_T" : "C_G", fs, kForceFocus);
 }
 
-
 // The layout every single-grip figure shares: legend band, drawing area, caption band.
 struct Layout {
   double fs;

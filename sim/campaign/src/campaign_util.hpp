@@ -22,7 +22,7 @@ inline std::uint64_t fnv1a64(const std::string& s) {
   return h;
 }
 
-// campaign_file.cpp's name for formatShortest, until its canonical text says formatShortest.
+// The old name, still used by campaign_file.cpp (not edited here); the rest calls formatShortest.
 inline std::string formatNumber(double x) { return formatShortest(x); }
 
 }  // namespace gripsim::campaign
