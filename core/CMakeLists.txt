@@ -2,6 +2,7 @@
 add_library(gripsim_core
   src/contour.cpp
   src/polygon.cpp
+  src/format.cpp
   src/regions.cpp
   src/grasp.cpp
   src/barrett.cpp

@@ -25,8 +25,10 @@ add_custom_command(OUTPUT ${BUILTIN_CPP}
 
 add_library(gripsim_io
   src/contour_file.cpp
+  src/files.cpp
   src/image.cpp
   src/mesh.cpp
+  src/raster.cpp
   src/shape_source.cpp
   ${BUILTIN_CPP}
 )

@@ -6,11 +6,11 @@
 #include <Eigen/Geometry>  // cross()
 #include <array>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
-#include <stdexcept>
+
+#include "gripsim/format.hpp"
+#include "gripsim/io/files.hpp"
 
 namespace gripsim::hand {
 namespace {
@@ -19,12 +19,7 @@ constexpr double kMmToM = 1e-3;
 
 // Ten significant digits (the files are the source, so they need not round-trip); no "-0",
 // round-off below 1e-15 shown as 0.
-std::string num(double v) {
-  if (std::abs(v) < 1e-15) v = 0;
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.10g", v);
-  return buf;
-}
+std::string num(double v) { return formatSignificant(std::abs(v) < 1e-15 ? 0.0 : v, 10); }
 
 // A convex solid lofted along its link's x axis through rectangular sections.
 struct Section {
@@ -247,14 +242,9 @@ std::vector<std::string> writeBarrettHand(const std::string& dir, const BarrettG
   namespace fs = std::filesystem;
   std::vector<std::string> written;
   for (const GeneratedFile& f : describeBarrettHand(geometry, body)) {
-    const fs::path path = fs::path(dir) / f.relative_path;
-    std::error_code ec;
-    fs::create_directories(path.parent_path(), ec);
-    std::ofstream out(path, std::ios::binary);
-    out << f.contents;
-    out.close();
-    if (!out) throw std::runtime_error(path.string() + ": cannot write");
-    written.push_back(path.string());
+    const std::string path = (fs::path(dir) / f.relative_path).string();
+    io::writeFileAtomic(path, f.contents);
+    written.push_back(path);
   }
   return written;
 }

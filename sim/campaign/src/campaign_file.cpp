@@ -20,6 +20,7 @@
 
 #include "campaign_util.hpp"
 #include "gripsim/error.hpp"
+#include "gripsim/format.hpp"
 #include "gripsim/campaign/campaign.hpp"
 #include "gripsim/physics/physics_settings.hpp"
 
@@ -518,7 +519,7 @@ Campaign loadCampaignFile(const std::string& path) {
 
 std::string Campaign::canonical() const {
   std::ostringstream o;
-  auto n = [](double x) { return formatNumber(x); };
+  auto n = [](double x) { return formatShortest(x); };
   o << "gripsim-campaign 1\n";
   o << "name " << name << "\n";
   o << "seed " << seed << "\n";

@@ -11,6 +11,8 @@
 #include "campaign_util.hpp"
 #include "store_sqlite.hpp"
 #include "gripsim/error.hpp"
+#include "gripsim/format.hpp"
+#include "gripsim/io/files.hpp"
 #include "gripsim/campaign/campaign_store.hpp"
 #include "gripsim/physics/trial_fields.hpp"
 
@@ -272,10 +274,10 @@ StoreMeta makeStoreMeta(const Campaign& c, const std::string& version, int shard
   m.definition = c.canonical();
   m.version = version;
   const auto& p = c.selection;
-  m.selection = "mu=" + formatNumber(p.criteria.mu) + " pos_error_mm=" + formatNumber(p.criteria.pos_error_mm) +
-                " weight=" + formatNumber(p.criteria.weight) + " eta_mm=" + formatNumber(p.criteria.eta_mm) +
-                " generation_mu=" + formatNumber(p.grasps.generation_mu) +
-                " min_region_mm=" + formatNumber(p.regions.min_region_mm);
+  m.selection = "mu=" + formatShortest(p.criteria.mu) + " pos_error_mm=" + formatShortest(p.criteria.pos_error_mm) +
+                " weight=" + formatShortest(p.criteria.weight) + " eta_mm=" + formatShortest(p.criteria.eta_mm) +
+                " generation_mu=" + formatShortest(p.grasps.generation_mu) +
+                " min_region_mm=" + formatShortest(p.regions.min_region_mm);
   m.campaign = c.name;
   m.shard = std::to_string(shard_k) + "/" + std::to_string(shard_n);
   return m;
@@ -361,29 +363,21 @@ void exportCsv(const std::string& db_path, std::ostream& out) {
   Stmt st(db.get(), db_path,
           "SELECT " + columnList(true) + " FROM trials ORDER BY shape, config_id, condition_index, repeat_index");
   const int n = sqlite3_column_count(st.s);
-  for (int i = 0; i < n; ++i) out << (i ? "," : "") << sqlite3_column_name(st.s, i);
-  out << "\n";
+  std::vector<std::string> cells(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) cells[static_cast<std::size_t>(i)] = sqlite3_column_name(st.s, i);
+  io::writeCsvRow(out, cells);
   int rc;
   while ((rc = sqlite3_step(st.s)) == SQLITE_ROW) {
     for (int i = 0; i < n; ++i) {
-      if (i) out << ',';
+      std::string& cell = cells[static_cast<std::size_t>(i)];
       switch (sqlite3_column_type(st.s, i)) {
-        case SQLITE_NULL: break;
-        case SQLITE_INTEGER: out << sqlite3_column_int64(st.s, i); break;
-        case SQLITE_FLOAT: out << formatNumber(sqlite3_column_double(st.s, i)); break;
-        default: {
-          const std::string t = columnText(st.s, i);
-          if (t.find_first_of(",\"\n\r") == std::string::npos) {
-            out << t;
-          } else {  // RFC 4180 quoting
-            out << '"';
-            for (char ch : t) out << (ch == '"' ? "\"\"" : std::string(1, ch));
-            out << '"';
-          }
-        }
+        case SQLITE_NULL: cell.clear(); break;
+        case SQLITE_INTEGER: cell = std::to_string(sqlite3_column_int64(st.s, i)); break;
+        case SQLITE_FLOAT: cell = formatShortest(sqlite3_column_double(st.s, i)); break;
+        default: cell = columnText(st.s, i);
       }
     }
-    out << "\n";
+    io::writeCsvRow(out, cells);
   }
   if (rc != SQLITE_DONE) throw InputError(db_path, errorText(db.get()));
 }

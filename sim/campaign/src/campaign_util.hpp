@@ -1,9 +1,6 @@
-// Private helpers of the campaign sources: hashing, seeding and the one number format used
-// in stored definitions and exported CSV.
+// Private helpers of the campaign sources: hashing and seeding.
 #pragma once
 
-#include <charconv>
-#include <cmath>
 #include <cstdint>
 #include <string>
 
@@ -21,15 +18,6 @@ inline std::uint64_t fnv1a64(const std::string& s) {
   std::uint64_t h = 0xcbf29ce484222325ULL;
   for (unsigned char ch : s) h = (h ^ ch) * 0x100000001b3ULL;
   return h;
-}
-
-// Shortest text that reads back to the same double; "nan"/"inf" spelled out.
-inline std::string formatNumber(double x) {
-  if (std::isnan(x)) return "nan";
-  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
-  char buf[64];
-  auto r = std::to_chars(buf, buf + sizeof buf, x);
-  return std::string(buf, r.ptr);
 }
 
 }  // namespace gripsim::campaign

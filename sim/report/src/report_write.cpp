@@ -13,6 +13,8 @@
 #include <sstream>
 
 #include "gripsim/error.hpp"
+#include "gripsim/format.hpp"
+#include "gripsim/io/files.hpp"
 #include "gripsim/report/report.hpp"
 
 #ifndef GRIPSIM_REPORT_PLOTS
@@ -36,26 +38,17 @@ const std::pair<const char*, const char*> kFigures[] = {
     {"measures.png", "Spearman correlation of each criterion with the thesis's experimental measures."},
 };
 
+// CSV: six significant digits, empty where undefined. Pages: three decimals, "-" where undefined.
 std::string csvNumber(const ReportCell& c) {
   if (!std::isfinite(c.number)) return "";
-  char buf[64];
-  if (c.integer) std::snprintf(buf, sizeof buf, "%lld", static_cast<long long>(c.number));
-  else std::snprintf(buf, sizeof buf, "%.6g", c.number + 0.0);  // + 0.0: no "-0"
-  return buf;
+  if (c.integer) return std::to_string(static_cast<long long>(c.number));
+  return formatSignificant(c.number + 0.0, 6);  // + 0.0: no "-0"
 }
 std::string pageText(const ReportCell& c) {
   if (!c.numeric) return c.text;
   if (!std::isfinite(c.number)) return "-";
   if (c.integer) return csvNumber(c);
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.3f", std::abs(c.number) < 5e-4 ? 0.0 : c.number);
-  return buf;
-}
-std::string csvText(const std::string& t) {
-  if (t.find_first_of(",\"\n\r") == std::string::npos) return t;
-  std::string q = "\"";
-  for (char ch : t) q += ch == '"' ? std::string("\"\"") : std::string(1, ch);
-  return q + "\"";
+  return formatFixed(std::abs(c.number) < 5e-4 ? 0.0 : c.number, 3);  // no "-0.000"
 }
 std::string html(const std::string& t) {
   std::string o;
@@ -71,20 +64,16 @@ std::string html(const std::string& t) {
   return o;
 }
 
-void writeFile(const fs::path& p, const std::string& text) {
-  std::ofstream f(p, std::ios::binary);
-  f << text;
-  f.close();
-  if (!f) throw InputError(p.string(), "cannot write the file");
-}
+void writeFile(const fs::path& p, const std::string& text) { io::writeFileAtomic(p.string(), text); }
 
 std::string toCsv(const ReportTable& t) {
   std::ostringstream o;
-  for (std::size_t i = 0; i < t.columns.size(); ++i) o << (i ? "," : "") << t.columns[i];
-  o << "\n";
+  io::writeCsvRow(o, t.columns);
+  std::vector<std::string> cells;
   for (const auto& row : t.rows) {
-    for (std::size_t i = 0; i < row.size(); ++i) o << (i ? "," : "") << (row[i].numeric ? csvNumber(row[i]) : csvText(row[i].text));
-    o << "\n";
+    cells.clear();
+    for (const auto& c : row) cells.push_back(c.numeric ? csvNumber(c) : c.text);
+    io::writeCsvRow(o, cells);
   }
   return o.str();
 }
