@@ -28,6 +28,7 @@ if(NOT GRIPSIM_CORE_ONLY)
   gripsim_test(test_image gripsim_io opencv::imgcodecs opencv::imgproc opencv::core)
   gripsim_test(test_mesh gripsim_io)
   gripsim_test(test_shape_source gripsim_io)
+  gripsim_test(test_pose_invariance gripsim_io)  # issue 15: rigid motions and mirror images
   gripsim_test(test_cli gripsim_io)
   gripsim_test(test_draw gripsim_io)
   gripsim_test(test_analysis_cli gripsim_core)

@@ -125,7 +125,9 @@ TEST(ParameterChanges, OriginalColumnReproducesTheRanking) {
   EXPECT_EQ(rows, std::min(10, int(r.configs.size())));
   for (int i = 0; i < rows; ++i) {
     EXPECT_EQ(t.rank[0][i], i + 1);
-    EXPECT_DOUBLE_EQ(t.quality[0][i], r.configs[r.config_order[i]].quality);
+    // The original ranking runs in the canonical frame, the re-ranking on its mapped-back
+    // grasps in the input frame (issue 15): equal up to rounding.
+    EXPECT_NEAR(t.quality[0][i], r.configs[r.config_order[i]].quality, 1e-12 * t.quality[0][i]);
     for (std::size_t v = 1; v < t.rank.size(); ++v) {
       EXPECT_GE(t.rank[v][i], 0);
       EXPECT_LE(t.rank[v][i], int(r.configs.size()) * 2);
@@ -150,9 +152,10 @@ TEST(Stability, ZeroDisplacementReproducesTheOriginalRanks) {
     EXPECT_EQ(row.trials_present, 3);
     EXPECT_EQ(row.average_rank, row.original_rank);
     EXPECT_EQ(row.worst_rank, row.original_rank);
-    EXPECT_DOUBLE_EQ(row.average_quality, row.original_quality);
-    EXPECT_DOUBLE_EQ(row.worst_change, 0.0);
-    EXPECT_DOUBLE_EQ(row.average_abs_percent_change, 0.0);
+    // Equal up to rounding: the original ranking runs in the canonical frame (issue 15).
+    EXPECT_NEAR(row.average_quality, row.original_quality, 1e-12 * row.original_quality);
+    EXPECT_NEAR(row.worst_change, 0.0, 1e-12 * row.original_quality);
+    EXPECT_NEAR(row.average_abs_percent_change, 0.0, 1e-10);
   }
 }
 

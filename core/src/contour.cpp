@@ -3,6 +3,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <complex>
 #include <numeric>
 #include <sstream>
 
@@ -177,6 +178,103 @@ Contour transformContour(const Contour& c, double angle_rad, const Vec2& transla
   return out;
 }
 
+namespace {
+
+// Moments are compared at kRelativeTolerance of area x radius^n: below it, an exact symmetry.
+constexpr int kMaxMomentOrder = 16;
+
+using Complex = std::complex<double>;
+
+// c_0 ... c_N about the centroid, lengths in units of the largest radius: the integral of z^n
+// over each triangle (0, a, b) of the fan is cross(a, b) h_n(a, b) / ((n + 1)(n + 2)), with
+// h_n(a, b) = sum of a^j b^(n-j) = b^n + a h_(n-1).
+std::vector<Complex> areaMoments(const std::vector<Vec2>& v, const Vec2& origin, double radius) {
+  std::vector<Complex> m(kMaxMomentOrder + 1, 0.0);
+  for (size_t i = 0, n = v.size(); i < n; ++i) {
+    const Vec2 p = (v[i] - origin) / radius, q = (v[(i + 1) % n] - origin) / radius;
+    const Complex a(p.x(), p.y()), b(q.x(), q.y());
+    const double k = cross(p, q);
+    Complex h = 1.0, bn = 1.0;
+    for (int order = 0; order <= kMaxMomentOrder; ++order) {
+      if (order > 0) bn *= b, h = bn + a * h;
+      m[order] += k * h / static_cast<double>((order + 1) * (order + 2));
+    }
+  }
+  return m;
+}
+
+// Lexicographic "a before b" on numbers equal within tol.
+bool lexGreater(const std::vector<double>& a, const std::vector<double>& b, double tol) {
+  for (size_t i = 0; i < a.size(); ++i)
+    if (std::abs(a[i] - b[i]) > tol) return a[i] > b[i];
+  return false;
+}
+
+}  // namespace
+
+CanonicalFrame canonicalFrame(const Contour& c) {
+  CanonicalFrame f;
+  f.origin_mm = c.centroid_mm;
+  double radius = 0;
+  for (const Vec2& p : c.vertices) radius = std::max(radius, (p - c.centroid_mm).norm());
+  const std::vector<Complex> m = areaMoments(c.vertices, c.centroid_mm, radius);
+  const double tol = kRelativeTolerance * std::abs(m[0]);
+  int order = 0;
+  for (int n = 2; n <= kMaxMomentOrder && order == 0; ++n)
+    if (std::abs(m[n]) > tol) order = n;
+  if (order == 0) {
+    // Farthest vertex on +x, ties to the first: every choice is a symmetry of such an outline.
+    Vec2 far = c.vertices[0] - c.centroid_mm;
+    for (const Vec2& p : c.vertices)
+      if ((p - c.centroid_mm).squaredNorm() > far.squaredNorm() * (1 + kRelativeTolerance)) far = p - c.centroid_mm;
+    f.angle_rad = -std::atan2(far.y(), far.x());
+    return f;
+  }
+  std::vector<double> best_key;
+  for (bool mirror : {false, true})
+    for (int j = 0; j < order; ++j) {
+      // Mirroring (y -> -y) conjugates every moment; rotating by phi multiplies c_n by e^(i n phi).
+      auto moment = [&](int n) { return mirror ? std::conj(m[n]) : m[n]; };
+      const double phi = (2 * kPi * j - std::arg(moment(order))) / order;
+      std::vector<double> key;
+      for (int n = 2; n <= kMaxMomentOrder; ++n) {
+        const Complex v = moment(n) * std::polar(1.0, n * phi);
+        key.push_back(v.real());
+        key.push_back(v.imag());
+      }
+      if (best_key.empty() || lexGreater(key, best_key, tol)) {
+        best_key = key;
+        f.angle_rad = phi;
+        f.mirror = mirror;
+      }
+    }
+  return f;
+}
+
+Contour canonicalContour(const Contour& c, const CanonicalFrame& frame) {
+  std::vector<Vec2> v;
+  v.reserve(c.vertices.size());
+  for (const Vec2& p : c.vertices) v.push_back(frame.toCanonical(p));
+  if (frame.mirror) std::reverse(v.begin(), v.end());  // a reflection turns the outline clockwise
+  double radius2 = 0;
+  for (const Vec2& q : v) radius2 = std::max(radius2, q.squaredNorm());
+  const double tol = kRelativeTolerance * std::sqrt(radius2);
+  size_t start = 0;
+  for (size_t i = 0; i < v.size(); ++i) {
+    if (v[i].squaredNorm() < radius2 * (1 - kRelativeTolerance)) continue;
+    const Vec2 &q = v[i], &s = v[start];
+    if (v[start].squaredNorm() < radius2 * (1 - kRelativeTolerance) || q.x() > s.x() + tol ||
+        (std::abs(q.x() - s.x()) <= tol && q.y() > s.y() + tol))
+      start = i;
+  }
+  std::rotate(v.begin(), v.begin() + static_cast<long>(start), v.end());
+  Contour out;
+  out.name = c.name;
+  out.vertices = std::move(v);
+  computeFeatures(out);
+  return out;
+}
+
 std::vector<ContourSample> sampleContour(const Contour& c, double spacing_mm,
                                          double curvature_window_mm) {
   const auto& v = c.vertices;
@@ -188,9 +286,9 @@ std::vector<ContourSample> sampleContour(const Contour& c, double spacing_mm,
   double best = -1;
   for (size_t i = 0; i < nv; ++i) {
     const double d = (v[i] - c.centroid_mm).squaredNorm();
-    if (d > best * (1 + 1e-12)) best = d, start = i;
+    if (d > best * (1 + kRelativeTolerance)) best = d, start = i;
   }
-  const size_t n = std::max<size_t>(8, static_cast<size_t>(std::lround(c.perimeter_mm / spacing_mm)));
+  const size_t n = std::max<size_t>(8, static_cast<size_t>(roundCount(c.perimeter_mm / spacing_mm)));
   const double step = c.perimeter_mm / static_cast<double>(n);
 
   std::vector<ContourSample> s(n);
@@ -214,8 +312,8 @@ std::vector<ContourSample> sampleContour(const Contour& c, double spacing_mm,
   // quarter window (pixel staircases and vision noise are below that scale); curvature as the
   // signed turning between the tangents half a window before and after. Positions stay raw.
   const auto wrap = [n](long i) { return static_cast<size_t>(((i % static_cast<long>(n)) + static_cast<long>(n)) % static_cast<long>(n)); };
-  const long t = std::max(1L, std::lround(curvature_window_mm / 4.0 / step));
-  const long m = std::max(1L, std::lround(curvature_window_mm / 2.0 / step));
+  const long t = std::max(1L, roundCount(curvature_window_mm / 4.0 / step));
+  const long m = std::max(1L, roundCount(curvature_window_mm / 2.0 / step));
   const double sigma = curvature_window_mm / 4.0 / step;  // in samples
   const long reach = std::min(static_cast<long>(n / 2), static_cast<long>(std::ceil(3 * sigma)));
   std::vector<double> kernel(static_cast<size_t>(reach) + 1);

@@ -74,19 +74,20 @@ std::array<HalfPlane, 2> normalStrip(const Region& r) {
 
 // Strictly positive spanning of the plane by three unit vectors: the origin is inside their
 // triangle. The margin keeps exactly opposed normals (parallel sides) out whatever the rounding
-// of a rotated outline.
+// of a rotated outline (or of its coordinates written to six digits).
 bool positivelySpan(const Vec2& a, const Vec2& b, const Vec2& c) {
-  constexpr double kMargin = 1e-9;
+  constexpr double kMargin = kRelativeTolerance;
   const double x = cross(a, b), y = cross(b, c), z = cross(c, a);
   return (x > kMargin && y > kMargin && z > kMargin) || (x < -kMargin && y < -kMargin && z < -kMargin);
 }
 
+// Exact ties (a region exactly as long as the finger gap, a contact exactly on a region's end)
+// are decided within kRelativeTolerance of the lengths compared, the same way in every pose.
 bool footOnSegment(const Region& r, const Vec2& focus, Vec2* foot) {
   const Vec2 d = r.b_mm - r.a_mm;
   const double len2 = d.squaredNorm();
   const double t = (focus - r.a_mm).dot(d) / len2;
-  constexpr double kTolerance = 1e-9;
-  if (t < -kTolerance || t > 1 + kTolerance) return false;
+  if (t < -kRelativeTolerance || t > 1 + kRelativeTolerance) return false;
   *foot = r.a_mm + std::clamp(t, 0.0, 1.0) * d;
   return true;
 }
@@ -96,8 +97,8 @@ bool crossAt(const Region& r, const Vec2& v, double s, Vec2* p) {
   const double va = r.a_mm.dot(v), vb = r.b_mm.dot(v);
   if (std::abs(vb - va) < 1e-12) return false;
   const double t = (s - va) / (vb - va);
-  if (t < 0 || t > 1) return false;
-  *p = r.a_mm + t * (r.b_mm - r.a_mm);
+  if (t < -kRelativeTolerance || t > 1 + kRelativeTolerance) return false;
+  *p = r.a_mm + std::clamp(t, 0.0, 1.0) * (r.b_mm - r.a_mm);
   return true;
 }
 
@@ -140,7 +141,7 @@ std::optional<Grasp> twoFingerGrasp(const std::vector<Region>& regions, int i, i
                              std::min(rj.a_mm.dot(v), rj.b_mm.dot(v)));
   const double hi = std::min(std::max(ri.a_mm.dot(v), ri.b_mm.dot(v)) - half_gap,
                              std::max(rj.a_mm.dot(v), rj.b_mm.dot(v)));
-  if (!(lo <= hi)) return std::nullopt;
+  if (!(lo <= hi + kRelativeTolerance * p.finger_gap_mm)) return std::nullopt;
   return twoFingerAt(regions, i, j, 0.5 * (lo + hi), p);
 }
 

@@ -31,6 +31,35 @@ Contour makeContour(std::vector<Vec2> vertices, const std::string& source);
 Contour transformContour(const Contour& c, double angle_rad, const Vec2& translation_mm,
                          bool mirror = false);
 
+// The outline's own frame (issue 15): origin at the area centroid, orientation and handedness
+// fixed by the complex area moments c_n = integral of z^n dA (z about the centroid), so that
+// any rotation, translation or mirror image of an outline has the same canonical outline up to
+// rounding. toCanonical(p) = R(angle) M (p - origin), M flipping y when mirror.
+struct CanonicalFrame {
+  Vec2 origin_mm{0, 0};
+  double angle_rad = 0;
+  bool mirror = false;
+  Vec2 dirToCanonical(const Vec2& d) const { return rotate(mirror ? Vec2(d.x(), -d.y()) : d, angle_rad); }
+  Vec2 dirFromCanonical(const Vec2& d) const {
+    const Vec2 r = rotate(d, -angle_rad);
+    return mirror ? Vec2(r.x(), -r.y()) : r;
+  }
+  Vec2 toCanonical(const Vec2& p) const { return dirToCanonical(p - origin_mm); }
+  Vec2 fromCanonical(const Vec2& q) const { return origin_mm + dirFromCanonical(q); }
+};
+
+// The lowest order n >= 2 whose moment is above rounding (relative to the area times the
+// largest radius to the n) makes c_n real and positive; the n rotations and two handednesses
+// this leaves are told apart by the other moments up to order 16, compared lexicographically
+// at the same relative precision; exact ties are symmetries of the outline, any of them will
+// do. Outlines without such a moment (a regular polygon of over 16 sides) put their farthest
+// vertex on +x.
+CanonicalFrame canonicalFrame(const Contour& c);
+
+// The outline in its canonical frame, counter-clockwise, starting at its farthest vertex from
+// the centroid (ties by larger x, then larger y).
+Contour canonicalContour(const Contour& c, const CanonicalFrame& frame);
+
 // A point sampled uniformly along the contour, with its local curvature.
 struct ContourSample {
   Vec2 p_mm;

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 
 namespace gripsim {
@@ -9,6 +10,17 @@ namespace gripsim {
 using Vec2 = Eigen::Vector2d;
 
 constexpr double kPi = 3.14159265358979323846;
+
+// Lengths, counts and moments equal within this fraction are ties, decided the same way in
+// every pose: above the rounding of a moved outline and of coordinates written to six digits.
+constexpr double kRelativeTolerance = 1e-6;
+
+// Nearest integer, halves (within the tolerance) rounded down: a length that is an exact
+// multiple of half a step (a 300.5 mm perimeter in 1 mm samples, a 2.5-sample window) gives
+// the same count whatever the rounding of the pose it was measured in.
+inline long roundCount(double x) {
+  return static_cast<long>(std::ceil(x - 0.5 - kRelativeTolerance * std::max(1.0, std::abs(x))));
+}
 
 // z-component of the 3D cross product: > 0 when b is counter-clockwise from a.
 inline double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
