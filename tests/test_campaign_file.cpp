@@ -2,6 +2,7 @@
 // keys, seeds, configuration selection and shards.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -174,6 +175,41 @@ TEST(CampaignFile, ImageScaleNeedsOneOfTwo) {
             "t.yaml:2: key 'mm_per_px': must be positive");
   const Campaign c = parse("shapes:\n  - {file: x.png, size_mm: 120}\n", d.string());
   EXPECT_DOUBLE_EQ(c.shapes[0].scale.size_mm, 120);
+  fs::remove_all(d);
+}
+
+TEST(CampaignFile, MeshUnitAndUpAxis) {
+  const fs::path d = tempDir("mesh");
+  // The same prism in mm (Z-up) and in metres (Y-up: (x, y, z) written as (x, z, -y)).
+  const std::vector<std::array<double, 2>> poly = {{0, 0}, {90, 0}, {110, 40}, {60, 70}, {40, 45}, {10, 60}};
+  std::ofstream mm(d / "mm.obj"), m(d / "m.obj");
+  for (double z : {0.0, 20.0})
+    for (const auto& p : poly) {
+      mm << "v " << p[0] << " " << p[1] << " " << z << "\n";
+      m << "v " << p[0] / 1000 << " " << z / 1000 << " " << -p[1] / 1000 << "\n";
+    }
+  for (std::ofstream* f : {&mm, &m}) {
+    *f << "f 6 5 4 3 2 1\nf 7 8 9 10 11 12\n";
+    for (int i = 0; i < 6; ++i) *f << "f " << i + 1 << " " << (i + 1) % 6 + 1 << " " << (i + 1) % 6 + 7 << " " << i + 7 << "\n";
+    f->close();
+  }
+  const Campaign c = parse("shapes:\n  - {file: mm.obj}\n  - {file: m.obj, mesh_unit: m, up: y}\n", d.string());
+  ASSERT_EQ(c.shapes.size(), 2u);
+  EXPECT_EQ(c.shapes[1].mesh.mm_per_unit, 1000);
+  EXPECT_EQ(c.shapes[1].mesh.up, 'y');
+  EXPECT_EQ(c.shapes[0].mesh.mm_per_unit, 0) << "mm when not given";
+  EXPECT_NE(c.canonical().find("m.obj mm_per_px=0 size_mm=0 mm_per_mesh_unit=1000 up=y configurations="),
+            std::string::npos);
+  EXPECT_NE(c.canonical().find("mm.obj mm_per_px=0 size_mm=0 configurations="), std::string::npos)
+      << "the defaults keep older campaigns' identity";
+  const std::vector<Ranking> r = rankCampaignShapes(c, 1);
+  ASSERT_EQ(r[0].configs.size(), r[1].configs.size());
+  for (size_t k = 0; k < r[0].config_order.size(); ++k)
+    EXPECT_NEAR(r[1].configs[r[1].config_order[k]].quality, r[0].configs[r[0].config_order[k]].quality,
+                1e-6 * r[0].configs[r[0].config_order[k]].quality);
+  EXPECT_EQ(errorOf("shapes:\n  - {file: m.obj, mesh_unit: ft}\n", d.string()),
+            "t.yaml:2: key 'mesh_unit': expected mm, cm, m or in");
+  EXPECT_EQ(errorOf("shapes:\n  - {file: m.obj, up: w}\n", d.string()), "t.yaml:2: key 'up': expected x, y or z");
   fs::remove_all(d);
 }
 

@@ -148,6 +148,37 @@ TEST(Cli, BadInputIsOneLineAndExitCodeTwo) {
   expectBadInput("rank duck --out /proc/gripsim_nope", "/proc/gripsim_nope");
 }
 
+TEST(Cli, MeshInMetresYUpRanksLikeTheMillimetreMesh) {
+  const fs::path dir = tempDir("mesh");
+  // A prism in mm (Z-up) and the same in metres written Y-up ((x, y, z) as (x, z, -y)).
+  const std::array<std::array<double, 2>, 6> poly = {{{0, 0}, {90, 0}, {110, 40}, {60, 70}, {40, 45}, {10, 60}}};
+  std::ofstream mm(dir / "mm.obj"), m(dir / "m.obj");
+  for (double z : {0.0, 20.0})
+    for (const auto& p : poly) {
+      mm << "v " << p[0] << " " << p[1] << " " << z << "\n";
+      m << "v " << p[0] / 1000 << " " << z / 1000 << " " << -p[1] / 1000 << "\n";
+    }
+  for (std::ofstream* f : {&mm, &m}) {
+    *f << "f 6 5 4 3 2 1\nf 7 8 9 10 11 12\n";
+    for (int i = 0; i < 6; ++i) *f << "f " << i + 1 << " " << (i + 1) % 6 + 1 << " " << (i + 1) % 6 + 7 << " " << i + 7 << "\n";
+    f->close();
+  }
+  const std::string mm_path = (dir / "mm.obj").string(), m_path = (dir / "m.obj").string();
+  const CliResult a = runGripsim("rank " + mm_path + " --top 5 --table 0");
+  const CliResult b = runGripsim("rank " + m_path + " --mesh-unit m --up y --top 5 --table 0");
+  ASSERT_EQ(a.code, 0) << a.err;
+  ASSERT_EQ(b.code, 0) << b.err;
+  auto body = [](const std::string& out) { return out.substr(out.find('\n')); };  // past the name
+  EXPECT_EQ(body(a.out), body(b.out));
+  const CliResult bad = runGripsim("rank " + m_path + " --up y");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_EQ(bad.err, "gripsim: error: " + m_path +
+                         ": the object would be 0.11 mm across: absurd scale (expected 1 to 5000 mm); "
+                         "pass --mesh-unit m\n");
+  expectBadInput("rank " + m_path + " --mesh-unit ft", "command line");
+  expectBadInput("rank " + m_path + " --mesh-unit mm --up y", m_path);
+}
+
 TEST(Cli, HelpAndVersionExitZero) {
   for (const char* a : {"--help", "rank --help", "shapes --help", "--version"}) {
     const CliResult r = runGripsim(a);

@@ -12,6 +12,7 @@
 #include "contour_measures.hpp"
 #include "gripsim/error.hpp"
 #include "gripsim/io/shape_source.hpp"
+#include "gripsim/ranking.hpp"
 #include "scratch_dir.hpp"
 
 namespace fs = std::filesystem;
@@ -19,6 +20,7 @@ using gripsim::Contour;
 using gripsim::InputError;
 using gripsim::Vec2;
 using gripsim::io::LoadNotes;
+using gripsim::io::MeshUnits;
 using gripsim::io::readMeshSilhouette;
 
 using gripsim::testing::longestSide;
@@ -65,11 +67,30 @@ std::string objExtrusion(const std::vector<Vec2>& poly, double height) {
   return s.str();
 }
 
+// The OBJ with every vertex scaled by s; y_up also turns (x, y, z) into (x, z, -y): the same
+// object written Y-up (its top view looks down y).
+std::string rewritten(const std::string& obj, double s, bool y_up) {
+  std::istringstream in(obj);
+  std::ostringstream out;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("v ", 0) == 0) {
+      std::istringstream v(line.substr(2));
+      double x, y, z;
+      v >> x >> y >> z;
+      out << "v " << s * x << " " << s * (y_up ? z : y) << " " << s * (y_up ? -y : z) << "\n";
+    } else {
+      out << line << "\n";
+    }
+  }
+  return out.str();
+}
+
 class Mesh : public gripsim::testing::ScratchDirTest {
 protected:
-  static std::string problemOf(const std::string& path) {
+  static std::string problemOf(const std::string& path, const MeshUnits& units = {}) {
     try {
-      readMeshSilhouette(path, nullptr);
+      readMeshSilhouette(path, units, nullptr);
     } catch (const InputError& e) {
       EXPECT_EQ(e.source(), path);
       return e.problem();
@@ -144,9 +165,51 @@ TEST_F(Mesh, BadMeshes) {
   // A wall standing on the x axis: seen from above it is a line.
   EXPECT_EQ(problemOf(write("wall.obj", "v 0 0 0\nv 50 0 0\nv 50 0 30\nv 0 0 30\nf 1 2 3 4\n")),
             "the mesh is degenerate: it covers no area seen from above (zero xy extent)");
-  // A box in metres, read as mm, is 0.1 mm across.
-  EXPECT_NE(problemOf(write("metres.stl", stlBox({0, 0, 0}, {0.1, 0.05, 0.03}, "m"))).find("absurd scale"),
-            std::string::npos);
+  // A box in metres, read as mm, is 0.1 mm across: the error says which unit it likely is.
+  const std::string metres = write("metres.stl", stlBox({0, 0, 0}, {0.1, 0.05, 0.03}, "m"));
+  EXPECT_EQ(problemOf(metres), "the object would be 0.1 mm across: absurd scale (expected 1 to 5000 mm); "
+                               "pass --mesh-unit m");
+  // A unit that makes it absurd stays a plain error.
+  EXPECT_EQ(problemOf(metres, MeshUnits{0.001, 'z'}),
+            "the object would be 0.0001 mm across: absurd scale (expected 1 to 5000 mm)");
+  EXPECT_EQ(problemOf(write("huge.stl", stlBox({0, 0, 0}, {100, 50, 30}, "m")), MeshUnits{1000, 'z'}),
+            "the object would be 100000 mm across: absurd scale (expected 1 to 5000 mm)");
+}
+
+TEST_F(Mesh, UnitsAndUpAxis) {
+  EXPECT_EQ(gripsim::io::meshUnitMm("mm"), 1.0);
+  EXPECT_EQ(gripsim::io::meshUnitMm("cm"), 10.0);
+  EXPECT_EQ(gripsim::io::meshUnitMm("m"), 1000.0);
+  EXPECT_EQ(gripsim::io::meshUnitMm("in"), 25.4);
+  EXPECT_EQ(gripsim::io::meshUnitMm("ft"), 0.0);
+  // An irregular outline so that the ranking has no ties; the same object in mm (Z-up), in
+  // metres Z-up and in metres Y-up ranks alike.
+  const std::vector<Vec2> poly = {{0, 0}, {90, 0}, {110, 40}, {60, 70}, {40, 45}, {10, 60}};
+  const std::string mm = objExtrusion(poly, 20);
+  const gripsim::Ranking ref = gripsim::rankContour(readMeshSilhouette(write("mm.obj", mm), nullptr));
+  LoadNotes metres_notes;
+  const Contour zm = readMeshSilhouette(write("zup_m.obj", rewritten(mm, 0.001, false)), MeshUnits{1000, 'z'},
+                                        &metres_notes);
+  const Contour ym = readMeshSilhouette(write("yup_m.obj", rewritten(mm, 0.001, true)), MeshUnits{1000, 'y'}, nullptr);
+  EXPECT_TRUE(metres_notes.lines.empty());
+  for (const Contour* c : {&zm, &ym}) {
+    const gripsim::Ranking r = gripsim::rankContour(*c);
+    ASSERT_EQ(r.configs.size(), ref.configs.size());
+    ASSERT_EQ(r.grasps.size(), ref.grasps.size());
+    for (size_t k = 0; k < r.config_order.size(); ++k) {
+      const auto &a = r.configs[r.config_order[k]], &b = ref.configs[ref.config_order[k]];
+      EXPECT_NEAR(a.quality, b.quality, 1e-6 * b.quality) << "rank " << k + 1;
+      for (int f = 0; f < 3; ++f)
+        EXPECT_LT((a.config.contacts_mm[f] - b.config.contacts_mm[f]).norm(), 1e-6) << "rank " << k + 1;
+    }
+  }
+  // Without the unit a small mesh gets a note; a Y-up mesh read Z-up is its side view.
+  LoadNotes notes;
+  readMeshSilhouette(write("small.obj", rewritten(mm, 0.02, true)), MeshUnits{0, 'y'}, &notes);
+  ASSERT_EQ(notes.lines.size(), 1u);
+  EXPECT_EQ(notes.lines[0], "only 2.2 mm across: if the file is in metres, pass --mesh-unit m");
+  const Contour side = readMeshSilhouette(write("side.obj", rewritten(mm, 1, true)), nullptr);
+  EXPECT_NEAR(side.area_mm2, 110 * 20, 0.02 * 2200);
 }
 
 }  // namespace

@@ -15,6 +15,11 @@ void addShapeOptions(CLI::App& cmd, ShapeOptions& o, const std::string& prefix) 
       ->required();
   cmd.add_option("--mm-per-px", o.scale.mm_per_px, "image scale, mm per pixel");
   cmd.add_option("--size-mm", o.scale.size_mm, "image scale: the object's longest side, mm");
+  cmd.add_option("--mesh-unit", o.mesh_unit, "mesh length unit: mm (default), cm, m or in")
+      ->check(CLI::IsMember({"mm", "cm", "m", "in"}));
+  cmd.add_option("--up", o.up, "mesh up axis, the top view looks down it: x, y or z")
+      ->check(CLI::IsMember({"x", "y", "z"}))
+      ->capture_default_str();
   auto& c = o.params.criteria;
   cmd.add_option(pre + "mu", c.mu, "friction coefficient threshold of the criteria")->capture_default_str();
   cmd.add_option(pre + "pos-error-mm", c.pos_error_mm, "positioning error threshold lambda, mm")
@@ -30,7 +35,8 @@ void addShapeOptions(CLI::App& cmd, ShapeOptions& o, const std::string& prefix) 
 
 Contour loadShapeContour(const ShapeOptions& o) {
   io::LoadNotes notes;
-  Contour c = io::loadShape(o.shape, o.scale, &notes);
+  const io::MeshUnits mesh{o.mesh_unit.empty() ? 0.0 : io::meshUnitMm(o.mesh_unit), o.up.at(0)};
+  Contour c = io::loadShape(o.shape, o.scale, mesh, &notes);
   for (const auto& line : notes.lines) std::cerr << "gripsim: note: " << o.shape << ": " << line << "\n";
   return c;
 }

@@ -14,11 +14,13 @@ namespace gripsim::cli {
 struct ShapeOptions {
   std::string shape;              // built-in name or file
   io::ImageScale scale;           // for images
+  std::string mesh_unit;          // for meshes: --mesh-unit mm|cm|m|in, empty = mm
+  std::string up = "z";           // for meshes: --up x|y|z
   SelectionParams params;         // thesis parameters and generation thresholds
   std::string flag_prefix;        // of the selection flags: "" (--mu) or "select-" (--select-mu)
 };
 
-// Adds SHAPE, --mm-per-px, --size-mm and the selection parameters --mu, --pos-error-mm,
+// Adds SHAPE, --mm-per-px, --size-mm, --mesh-unit, --up and the selection parameters --mu, --pos-error-mm,
 // --weight, --eta-mm, --generation-mu, --min-region-mm to a command. Commands whose --mu,
 // --weight and --pos-error-mm are a physics trial's conditions (simulate, snapshot) pass
 // selection_prefix "select-": their ranking then uses --select-mu ... with the thesis's

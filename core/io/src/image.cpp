@@ -159,13 +159,17 @@ Contour contourFromOutline(const Outline& outline,
   return makeContour(convert(outline.chain), source);
 }
 
+std::string objectSizeProblem(double extent_mm) {
+  if (extent_mm >= kMinObjectMm && extent_mm <= kMaxObjectMm) return "";
+  std::ostringstream s;
+  s << "the object would be " << extent_mm << " mm across: absurd scale (expected "
+    << kMinObjectMm << " to " << kMaxObjectMm << " mm)";
+  return s.str();
+}
+
 void checkObjectSize(double extent_mm, const std::string& source) {
-  if (!(extent_mm >= kMinObjectMm && extent_mm <= kMaxObjectMm)) {
-    std::ostringstream s;
-    s << "the object would be " << extent_mm << " mm across: absurd scale (expected "
-      << kMinObjectMm << " to " << kMaxObjectMm << " mm)";
-    throw InputError(source, s.str());
-  }
+  if (const std::string problem = objectSizeProblem(extent_mm); !problem.empty())
+    throw InputError(source, problem);
 }
 
 }  // namespace detail

@@ -2,6 +2,7 @@
 // rasterised at about 1/1000 of the object's extent, then the outer contour as for images.
 #include <array>
 #include <cmath>
+#include <sstream>
 #include <vector>
 
 #include <assimp/Importer.hpp>
@@ -20,11 +21,20 @@ namespace {
 constexpr double kPixelsAcross = 1000;  // raster resolution: extent / 1000 per pixel
 constexpr int kMarginPx = 4;            // background frame around the silhouette
 constexpr int kShiftBits = 8;           // sub-pixel precision of the rasteriser
+constexpr double kMetresHintMm = 10;    // no object for a Barrett hand is smaller: likely metres
 
 using Triangle = std::array<Vec2, 3>;
 
-// Collects the triangles of node and its children in scene coordinates (mm, as in the file).
-void collect(const aiScene* scene, const aiNode* node, const aiMatrix4x4& parent,
+// Scene coordinates to the top view: right-handed seen from above the up axis, in mm.
+Vec2 topView(const aiVector3D& p, const MeshUnits& units) {
+  const double mm = units.mm_per_unit > 0 ? units.mm_per_unit : 1.0;
+  if (units.up == 'y') return mm * Vec2(p.x, -p.z);
+  if (units.up == 'x') return mm * Vec2(p.y, p.z);
+  return mm * Vec2(p.x, p.y);
+}
+
+// Collects the triangles of node and its children, seen from above.
+void collect(const aiScene* scene, const aiNode* node, const aiMatrix4x4& parent, const MeshUnits& units,
              std::vector<Triangle>* out) {
   const aiMatrix4x4 transform = parent * node->mTransformation;
   for (unsigned m = 0; m < node->mNumMeshes; ++m) {
@@ -34,13 +44,12 @@ void collect(const aiScene* scene, const aiNode* node, const aiMatrix4x4& parent
       if (face.mNumIndices != 3) continue;  // points and lines have no area
       Triangle t;
       for (int k = 0; k < 3; ++k) {
-        const aiVector3D p = transform * mesh->mVertices[face.mIndices[k]];
-        t[k] = Vec2(p.x, p.y);
+        t[k] = topView(transform * mesh->mVertices[face.mIndices[k]], units);
       }
       out->push_back(t);
     }
   }
-  for (unsigned c = 0; c < node->mNumChildren; ++c) collect(scene, node->mChildren[c], transform, out);
+  for (unsigned c = 0; c < node->mNumChildren; ++c) collect(scene, node->mChildren[c], transform, units, out);
 }
 
 std::string oneLine(std::string s) {
@@ -53,7 +62,12 @@ std::string oneLine(std::string s) {
 }  // namespace
 
 Contour readMeshSilhouette(const std::string& path, LoadNotes* notes) {
+  return readMeshSilhouette(path, MeshUnits{}, notes);
+}
+
+Contour readMeshSilhouette(const std::string& path, const MeshUnits& units, LoadNotes* notes) {
   requireRegularFile(path);
+  GRIPSIM_DEMAND(units.up == 'x' || units.up == 'y' || units.up == 'z');
   Assimp::Importer importer;
   // No normal generation: it would split shared vertices and changes nothing seen from above;
   // validation makes assimp reject out-of-range indices instead of handing them to us.
@@ -62,7 +76,7 @@ Contour readMeshSilhouette(const std::string& path, LoadNotes* notes) {
   if (!scene || !scene->mRootNode)
     throw InputError(path, "cannot read the mesh: " + oneLine(importer.GetErrorString()));
   std::vector<Triangle> tris;
-  collect(scene, scene->mRootNode, aiMatrix4x4(), &tris);
+  collect(scene, scene->mRootNode, aiMatrix4x4(), units, &tris);
   if (tris.empty()) throw InputError(path, "the mesh contains no triangles");
 
   double min_x = INFINITY, max_x = -INFINITY, min_y = INFINITY, max_y = -INFINITY;
@@ -76,7 +90,17 @@ Contour readMeshSilhouette(const std::string& path, LoadNotes* notes) {
   const double extent = std::max(max_x - min_x, max_y - min_y);
   if (!(std::min(max_x - min_x, max_y - min_y) > 1e-9 * extent) || extent <= 0)
     throw InputError(path, "the mesh is degenerate: it covers no area seen from above (zero xy extent)");
-  detail::checkObjectSize(extent, path);
+  // Robotics meshes (URDF, YCB) are in metres: without a unit, a mesh that would make a
+  // sensible object in metres gets the hint, as an error when absurd in mm, else as a note.
+  const bool looks_metres = units.mm_per_unit == 0 && extent < kMetresHintMm &&
+                            detail::objectSizeProblem(extent * 1000).empty();
+  if (const std::string problem = detail::objectSizeProblem(extent); !problem.empty())
+    throw InputError(path, problem + (looks_metres ? "; pass --mesh-unit m" : ""));
+  if (looks_metres && notes) {
+    std::ostringstream s;
+    s << "only " << extent << " mm across: if the file is in metres, pass --mesh-unit m";
+    notes->lines.push_back(s.str());
+  }
 
   const double mm_per_px = extent / kPixelsAcross;
   const int cols = static_cast<int>(std::ceil((max_x - min_x) / mm_per_px)) + 2 * kMarginPx + 1;

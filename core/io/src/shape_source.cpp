@@ -67,15 +67,31 @@ bool isBuiltinShape(const std::string& name) {
 
 Contour builtinShape(const std::string& name) { return parseContourText(builtinText(name), name); }
 
+double meshUnitMm(const std::string& unit) {
+  static const std::map<std::string, double> kUnits = {{"mm", 1.0}, {"cm", 10.0}, {"m", 1000.0}, {"in", 25.4}};
+  const auto it = kUnits.find(unit);
+  return it == kUnits.end() ? 0.0 : it->second;
+}
+
 Contour loadShape(const std::string& shape, const ImageScale& scale, LoadNotes* notes) {
+  return loadShape(shape, scale, MeshUnits{}, notes);
+}
+
+Contour loadShape(const std::string& shape, const ImageScale& scale, const MeshUnits& mesh,
+                  LoadNotes* notes) {
   if (shape.empty()) throw InputError("SHAPE", "empty shape name");
   const bool scaled = scale.mm_per_px != 0 || scale.size_mm != 0;
+  const bool mesh_framed = mesh.mm_per_unit != 0 || mesh.up != 'z';
   auto noteUnusedScale = [&] {
     if (scaled && notes)
       notes->lines.push_back("--mm-per-px and --size-mm ignored: only images need a scale");
   };
+  auto noteUnusedMeshUnits = [&] {
+    if (mesh_framed && notes) notes->lines.push_back("--mesh-unit and --up ignored: only meshes have them");
+  };
   if (isBuiltinShape(shape)) {
     noteUnusedScale();
+    noteUnusedMeshUnits();
     return builtinShape(shape);
   }
   namespace fs = std::filesystem;
@@ -87,12 +103,16 @@ Contour loadShape(const std::string& shape, const ImageScale& scale, LoadNotes* 
   const std::string ext = lowerExtension(shape);
   if (contains(kContourExtensions, ext)) {
     noteUnusedScale();
+    noteUnusedMeshUnits();
     return readContourFile(shape);
   }
-  if (contains(kImageExtensions, ext)) return readSilhouetteImage(shape, scale, notes);
+  if (contains(kImageExtensions, ext)) {
+    noteUnusedMeshUnits();
+    return readSilhouetteImage(shape, scale, notes);
+  }
   if (contains(kMeshExtensions, ext)) {
     noteUnusedScale();
-    return readMeshSilhouette(shape, notes);
+    return readMeshSilhouette(shape, mesh, notes);
   }
   throw InputError(shape, (ext.empty() ? std::string("no file extension")
                                       : "unknown file type '" + ext + "'") +

@@ -30,8 +30,9 @@ Contour contourFromOutline(const Outline& outline,
                            const std::function<Vec2(const cv::Point&)>& px_to_mm,
                            const std::string& source);
 
-// Throws InputError(source, ...) unless extent_mm is a size a scene can hold (1 to 5000 mm):
-// anything else is a wrong scale or unit.
+// What is wrong with an object extent_mm across, empty when a scene can hold it (1 to 5000
+// mm): anything else is a wrong scale or unit. checkObjectSize throws it as InputError(source, ...).
+std::string objectSizeProblem(double extent_mm);
 void checkObjectSize(double extent_mm, const std::string& source);
 
 }  // namespace gripsim::io::detail

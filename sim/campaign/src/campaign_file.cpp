@@ -331,14 +331,15 @@ void readSelectionParams(const Reader& r, const YAML::Node& key, const YAML::Nod
   }
 }
 
-// A mapping entry of 'shapes': {builtin|file: ..., mm_per_px|size_mm: ..., configurations: ...}.
+// A mapping entry of 'shapes': {builtin|file: ..., mm_per_px|size_mm: ..., mesh_unit: ..., up: ...,
+// configurations: ...}.
 void readShapeEntry(const Reader& r, const YAML::Node& e, const ConfigSelection& default_sel,
                     const std::string& base_dir, std::vector<CampaignShape>* out) {
   CampaignShape proto;
   proto.configs = default_sel;
   std::string spec, spec_key;
   YAML::Node spec_at;
-  r.forEach(e, "shapes", {"builtin", "file", "mm_per_px", "size_mm", "configurations"},
+  r.forEach(e, "shapes", {"builtin", "file", "mm_per_px", "size_mm", "mesh_unit", "up", "configurations"},
             [&](const std::string& k, const YAML::Node& key, const YAML::Node& v) {
               if (k == "builtin" || k == "file") {
                 if (!spec_key.empty()) r.fail(key, k, "give either 'builtin' or 'file', not both");
@@ -348,6 +349,15 @@ void readShapeEntry(const Reader& r, const YAML::Node& e, const ConfigSelection&
                 const double x = r.number(key, k, v);
                 if (!(x > 0)) r.fail(key, k, "must be positive");
                 (k == "mm_per_px" ? proto.scale.mm_per_px : proto.scale.size_mm) = x;
+              }
+              if (k == "mesh_unit") {
+                proto.mesh.mm_per_unit = io::meshUnitMm(r.text(key, k, v));
+                if (proto.mesh.mm_per_unit == 0) r.fail(key, k, "expected mm, cm, m or in");
+              }
+              if (k == "up") {
+                const std::string axis = r.text(key, k, v);
+                if (axis != "x" && axis != "y" && axis != "z") r.fail(key, k, "expected x, y or z");
+                proto.mesh.up = axis[0];
               }
               if (k == "configurations") proto.configs = readSelection(r, key, v, default_sel);
             });
@@ -523,8 +533,11 @@ std::string Campaign::canonical() const {
   o << "name " << name << "\n";
   o << "seed " << seed << "\n";
   for (const auto& s : shapes) {
-    o << "shape " << s.name << " mm_per_px=" << n(s.scale.mm_per_px) << " size_mm=" << n(s.scale.size_mm)
-      << " configurations=";
+    o << "shape " << s.name << " mm_per_px=" << n(s.scale.mm_per_px) << " size_mm=" << n(s.scale.size_mm);
+    // Only when given, so that campaigns written before these keys keep their identity.
+    if (s.mesh.mm_per_unit > 0) o << " mm_per_mesh_unit=" << n(s.mesh.mm_per_unit);
+    if (s.mesh.up != 'z') o << " up=" << s.mesh.up;
+    o << " configurations=";
     if (s.configs.all) o << "all";
     else o << "top:" << s.configs.top << ",sample:" << s.configs.sample;
     o << "\n";

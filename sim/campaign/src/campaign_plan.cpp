@@ -59,7 +59,7 @@ std::vector<Ranking> rankCampaignShapes(const Campaign& c, int jobs) {
         i = next++;
       }
       try {
-        Contour contour = io::loadShape(c.shapes[i].source, c.shapes[i].scale, &notes[i]);
+        Contour contour = io::loadShape(c.shapes[i].source, c.shapes[i].scale, c.shapes[i].mesh, &notes[i]);
         out[i] = rankContour(contour, c.selection);
       } catch (...) {
         errors[i] = std::current_exception();

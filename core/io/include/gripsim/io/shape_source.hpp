@@ -15,6 +15,15 @@ struct ImageScale {
   double size_mm = 0;    // > 0 when given: the object's longest bounding-box side, mm
 };
 
+// How a mesh file's coordinates map to the top view: its length unit and its up axis.
+struct MeshUnits {
+  double mm_per_unit = 0;  // > 0 when given (--mesh-unit); otherwise the file is read in mm
+  char up = 'z';           // 'x', 'y' or 'z': the top view looks down this axis
+};
+
+// mm per unit of "mm", "cm", "m", "in"; 0 for anything else.
+double meshUnitMm(const std::string& unit);
+
 // Non-fatal remarks a loader makes (several objects, holes ...), printed by the caller.
 struct LoadNotes {
   std::vector<std::string> lines;
@@ -29,9 +38,12 @@ Contour parseContourText(const std::string& text, const std::string& source);
 // counter-clockwise, scaled by `scale` (one of its two fields must be set).
 Contour readSilhouetteImage(const std::string& path, const ImageScale& scale, LoadNotes* notes);
 
-// Top-view silhouette of a mesh (STL, OBJ, PLY, glTF) in mm: the outer boundary of the
-// union of its triangles projected on the xy plane.
+// Top-view silhouette of a mesh (STL, OBJ, PLY, glTF): the outer boundary of the union of its
+// triangles projected along the up axis (z: on xy; y: on (x, -z); x: on (y, z), right-handed
+// seen from above), scaled to mm by units.mm_per_unit (mm when not given). An extent that is
+// absurd in mm but sensible in metres says "pass --mesh-unit m".
 Contour readMeshSilhouette(const std::string& path, LoadNotes* notes);
+Contour readMeshSilhouette(const std::string& path, const MeshUnits& units, LoadNotes* notes);
 
 // Built-in shapes (models/objects, embedded in the executable at build time).
 std::vector<std::string> builtinShapeNames();
@@ -42,5 +54,7 @@ Contour builtinShape(const std::string& name);
 // Dispatches on SHAPE as the command line gives it: a built-in name, else a file by its
 // extension. Throws InputError(SHAPE, ...) naming the problem.
 Contour loadShape(const std::string& shape, const ImageScale& scale, LoadNotes* notes);
+Contour loadShape(const std::string& shape, const ImageScale& scale, const MeshUnits& mesh,
+                  LoadNotes* notes);
 
 }  // namespace gripsim::io

@@ -26,6 +26,7 @@ struct CampaignShape {
   std::string name;     // the trial key's shape: built-in name, or path as written (glob matched)
   std::string source;   // what io::loadShape receives: built-in name or resolved path
   io::ImageScale scale; // for silhouette images
+  io::MeshUnits mesh;   // for meshes: unit and up axis
   ConfigSelection configs;
 };
 
