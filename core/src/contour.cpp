@@ -180,8 +180,10 @@ Contour transformContour(const Contour& c, double angle_rad, const Vec2& transla
 
 namespace {
 
-// Moments are compared at kRelativeTolerance of area x radius^n: below it, an exact symmetry.
 constexpr int kMaxMomentOrder = 16;
+// Moments are compared at this fraction of area x radius^n: below it, a symmetry (exact, or to
+// the precision of coordinates written to six significant digits).
+constexpr double kMomentTolerance = 1e-4;
 
 using Complex = std::complex<double>;
 
@@ -218,7 +220,7 @@ CanonicalFrame canonicalFrame(const Contour& c) {
   double radius = 0;
   for (const Vec2& p : c.vertices) radius = std::max(radius, (p - c.centroid_mm).norm());
   const std::vector<Complex> m = areaMoments(c.vertices, c.centroid_mm, radius);
-  const double tol = kRelativeTolerance * std::abs(m[0]);
+  const double tol = kMomentTolerance * std::abs(m[0]);
   int order = 0;
   for (int n = 2; n <= kMaxMomentOrder && order == 0; ++n)
     if (std::abs(m[n]) > tol) order = n;
@@ -312,8 +314,10 @@ std::vector<ContourSample> sampleContour(const Contour& c, double spacing_mm,
   // quarter window (pixel staircases and vision noise are below that scale); curvature as the
   // signed turning between the tangents half a window before and after. Positions stay raw.
   const auto wrap = [n](long i) { return static_cast<size_t>(((i % static_cast<long>(n)) + static_cast<long>(n)) % static_cast<long>(n)); };
-  const long t = std::max(1L, roundCount(curvature_window_mm / 4.0 / step));
-  const long m = std::max(1L, roundCount(curvature_window_mm / 2.0 / step));
+  // Chord and turning spans in samples from the nominal spacing, not the outline's own step:
+  // a 2.5-sample span then rounds the same way whatever the perimeter and its rounding.
+  const long t = std::max(1L, roundCount(curvature_window_mm / 4.0 / spacing_mm));
+  const long m = std::max(1L, roundCount(curvature_window_mm / 2.0 / spacing_mm));
   const double sigma = curvature_window_mm / 4.0 / step;  // in samples
   const long reach = std::min(static_cast<long>(n / 2), static_cast<long>(std::ceil(3 * sigma)));
   std::vector<double> kernel(static_cast<size_t>(reach) + 1);

@@ -80,7 +80,7 @@ std::vector<Region> extractRegions(const Contour& c, const RegionParams& p) {
   const std::vector<ContourSample> s = sampleContour(c, p.sample_spacing_mm, p.curvature_window_mm);
   const size_t n = s.size();
   const double step = c.perimeter_mm / static_cast<double>(n);
-  const long m = std::max(1L, roundCount(p.curvature_window_mm / 2.0 / step));
+  const long m = std::max(1L, roundCount(p.curvature_window_mm / 2.0 / p.sample_spacing_mm));  // as sampleContour's
 
   // A sample breaks a run where the contour is too sharp or its curvature changes too fast
   // (measured across one window, so that pixel noise averages out). The test is symmetric in
