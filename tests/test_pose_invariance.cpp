@@ -1,6 +1,6 @@
 // Pose invariance (issue 15): every built-in shape, every MPEG-7 silhouette, noisy and exactly
 // symmetric outlines rank the same after random rigid motions (angles, offsets up to a metre)
-// and in their mirror image: counts, the top-5 qualities and, without a symmetry, the top-5
+// and in their mirror image, from any starting vertex: counts, the top-5 qualities and, without a symmetry, the top-5
 // configurations themselves (contacts mapped through the motion).
 #include <gtest/gtest.h>
 
@@ -44,6 +44,11 @@ std::vector<Outline> syntheticOutlines() {
   for (int i = 0; i < 6; ++i) hexagon.push_back(50 * unitFromAngle(2 * kPi * i / 6));
   for (int i = 0; i < 8; ++i) octagon.push_back(45 * unitFromAngle(2 * kPi * i / 8 + 0.1));
   out.push_back({polygon(hexagon, "hexagon"), true});
+  std::vector<Vec2> gear;  // twelve trapezoidal teeth
+  for (int k = 0; k < 12; ++k)
+    for (const auto& [da, r] : {std::pair{0.0, 40.0}, {0.08, 48.0}, {0.32, 48.0}, {0.4, 40.0}})
+      gear.push_back(r * unitFromAngle(2 * kPi * k / 12 + da));
+  out.push_back({polygon(gear, "gear"), true});
   out.push_back({polygon(octagon, "octagon"), true});
   // Staircase: a disc of radius 45 rasterised on a 1.5 mm grid, boundary walked along pixel edges.
   std::vector<Vec2> stairs;
@@ -144,7 +149,10 @@ TEST(PoseInvariance, RigidMotionsAndMirrorImagesRankTheSame) {
     bool differs = false;
     for (int i = 0; i <= kMotions; ++i) {
       const Motion m{angle(rng), Vec2(offset(rng), offset(rng)), i == kMotions};
-      const Ranking moved = rankContour(transformContour(o.contour, m.angle, m.offset, m.mirror));
+      Contour c = transformContour(o.contour, m.angle, m.offset, m.mirror);
+      // Any vertex may come first.
+      std::rotate(c.vertices.begin(), c.vertices.begin() + static_cast<long>(i % c.vertices.size()), c.vertices.end());
+      const Ranking moved = rankContour(c);
       const std::string why = difference(base, moved, m, o.symmetric, &worst);
       ++motions;
       if (why.empty()) continue;
