@@ -8,6 +8,7 @@ add_library(gripsim_core
   src/configuration.cpp
   src/criteria.cpp
   src/ranking.cpp
+  src/ranking_tables.cpp
   src/analysis_correlation.cpp
   src/analysis_parameters.cpp
   src/analysis_stability.cpp

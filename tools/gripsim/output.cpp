@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "gripsim/error.hpp"
+#include "gripsim/ranking_tables.hpp"
 
 namespace gripsim::cli {
 namespace {
@@ -22,8 +23,6 @@ std::string num(double v) {
   std::snprintf(buf, sizeof buf, "%.6f", v);
   return buf;
 }
-
-const char* kFingers[3] = {"f1", "f2", "thumb"};
 
 }  // namespace
 
@@ -51,57 +50,31 @@ void writeFileAtomic(const std::string& path, const std::string& content) {
   }
 }
 
-std::string configurationsCsv(const Ranking& r) {
-  std::ostringstream o;
-  o << "config_id,rank,grasp_id,two_finger,thumb,quality";
-  for (int c = 0; c < kNumCriteria; ++c) o << "," << criterionName(c);
-  o << ",grasp_rank,grasp_quality";
-  for (const char* f : kFingers) o << ",region_" << f;
-  for (const char* f : kFingers) o << ",contact_" << f << "_x_mm,contact_" << f << "_y_mm";
-  for (const char* f : kFingers) o << ",force_" << f << "_deg";
-  for (const char* f : kFingers) o << ",deviation_" << f << "_deg";
-  for (const char* f : kFingers) o << ",extension_" << f << "_mm";
-  o << ",spread_deg,palm_x_mm,palm_y_mm,palm_yaw_deg,focus_x_mm,focus_y_mm,real_focus_x_mm,real_focus_y_mm\n";
-  for (int id : r.config_order) {
-    const RankedConfiguration& rc = r.configs[id];
-    const Configuration& c = rc.config;
-    const RankedGrasp& g = r.grasps[c.grasp_id];
-    o << c.id << "," << rc.rank << "," << c.grasp_id << "," << (c.two_finger ? 1 : 0) << "," << c.thumb
-      << "," << num(rc.quality);
-    for (double v : rc.criteria) o << "," << num(v);
-    o << "," << g.rank << "," << num(g.quality);
-    for (int f = 0; f < 3; ++f) o << "," << c.regions[f];
-    for (int f = 0; f < 3; ++f) o << "," << num(c.contacts_mm[f].x()) << "," << num(c.contacts_mm[f].y());
-    for (int f = 0; f < 3; ++f) o << "," << num(std::atan2(c.forces[f].y(), c.forces[f].x()) * kDeg);
-    for (int f = 0; f < 3; ++f) o << "," << num(c.deviation_rad[f] * kDeg);
-    for (int f = 0; f < 3; ++f) o << "," << num(c.extension_mm[f]);
-    o << "," << num(c.spread_rad * kDeg) << "," << num(c.palm.centre_mm.x()) << "," << num(c.palm.centre_mm.y())
-      << "," << num(c.palm.yaw_rad * kDeg) << "," << num(g.grasp.focus_mm.x()) << ","
-      << num(g.grasp.focus_mm.y()) << "," << num(c.real_focus_mm.x()) << "," << num(c.real_focus_mm.y()) << "\n";
-  }
-  return o.str();
-}
+namespace {
 
-std::string graspsCsv(const Ranking& r) {
+// One CSV row per id, the cells of the column table (ranking_tables.hpp) in order.
+std::string tableCsv(const Ranking& r, const std::vector<RankingColumn>& columns, const std::vector<int>& ids) {
   std::ostringstream o;
-  o << "grasp_id,rank,two_finger,quality,s1,s2,s3,s4,g1,g2,region_1,region_2,region_3";
-  for (int i = 1; i <= 3; ++i) o << ",contact_" << i << "_x_mm,contact_" << i << "_y_mm";
-  o << ",focus_x_mm,focus_y_mm,config_ids,config_ranks\n";
-  for (int id : r.grasp_order) {
-    const RankedGrasp& g = r.grasps[id];
-    o << g.grasp.id << "," << g.rank << "," << (g.grasp.two_finger ? 1 : 0) << "," << num(g.quality);
-    for (int c : {S1, S2, S3, S4, G1, G2}) o << "," << num(g.criteria[c]);
-    for (int i = 0; i < 3; ++i) o << "," << g.grasp.regions[i];
-    for (int i = 0; i < 3; ++i) o << "," << num(g.grasp.contacts_mm[i].x()) << "," << num(g.grasp.contacts_mm[i].y());
-    o << "," << num(g.grasp.focus_mm.x()) << "," << num(g.grasp.focus_mm.y()) << ",";
-    // Lists inside one field, space-separated, best configuration first.
-    for (size_t k = 0; k < g.config_ids.size(); ++k) o << (k ? " " : "") << g.config_ids[k];
-    o << ",";
-    for (size_t k = 0; k < g.config_ids.size(); ++k) o << (k ? " " : "") << r.configs[g.config_ids[k]].rank;
+  for (size_t k = 0; k < columns.size(); ++k) o << (k ? "," : "") << columns[k].name;
+  o << "\n";
+  for (int id : ids) {
+    for (size_t k = 0; k < columns.size(); ++k) {
+      if (k) o << ",";
+      const CellValue v = columns[k].get(r, id);
+      if (const auto* n = std::get_if<long long>(&v)) o << *n;
+      else if (const auto* x = std::get_if<double>(&v)) o << num(*x);
+      else o << std::get<std::string>(v);
+    }
     o << "\n";
   }
   return o.str();
 }
+
+}  // namespace
+
+std::string configurationsCsv(const Ranking& r) { return tableCsv(r, configurationColumns(), r.config_order); }
+
+std::string graspsCsv(const Ranking& r) { return tableCsv(r, graspColumns(), r.grasp_order); }
 
 std::string summaryJson(const Ranking& r) {
   using nlohmann::json;

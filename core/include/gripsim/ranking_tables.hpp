@@ -1,0 +1,30 @@
+// The columns of configurations.csv and grasps.csv (DESIGN 6), each described once: the CSV
+// writer of `gripsim rank` and the Python module's arrays are both generated from these tables.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "gripsim/ranking.hpp"
+
+namespace gripsim {
+
+enum class ColumnType { Integer, Real, Text };
+// A cell: Integer as long long, Real as double (NaN: no value), Text as string.
+using CellValue = std::variant<long long, double, std::string>;
+
+struct RankingColumn {
+  std::string name;  // CSV header, unit last ("palm_x_mm", "spread_deg")
+  ColumnType type = ColumnType::Real;
+  std::function<CellValue(const Ranking&, int id)> get;  // id: a configuration or grasp id
+};
+
+// One row per configuration, best first (Ranking::config_order).
+const std::vector<RankingColumn>& configurationColumns();
+// One row per grasp, best first (Ranking::grasp_order); config_ids and config_ranks are
+// space-separated lists, best configuration first.
+const std::vector<RankingColumn>& graspColumns();
+
+}  // namespace gripsim
