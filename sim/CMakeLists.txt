@@ -13,6 +13,7 @@ pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 find_package(yaml-cpp REQUIRED)
 find_package(SQLite3 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(nlohmann_json REQUIRED)  # simulate --json's object (physics/trial_frontend)
 
 add_subdirectory(physics)
 add_subdirectory(render)

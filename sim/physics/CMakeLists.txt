@@ -7,9 +7,10 @@ add_library(gripsim_physics
   src/scene.cpp
   src/trial.cpp
   src/trial_fields.cpp
+  src/trial_frontend.cpp
 )
 target_include_directories(gripsim_physics PUBLIC include)
-target_link_libraries(gripsim_physics PUBLIC gripsim_core PkgConfig::BULLET
+target_link_libraries(gripsim_physics PUBLIC gripsim_core PkgConfig::BULLET nlohmann_json::nlohmann_json
   PRIVATE gripsim_io PkgConfig::URDFDOM PkgConfig::ASSIMP)
 # The hand description of this source tree (models/barrett), used when no URDF is given.
 target_compile_definitions(gripsim_physics PRIVATE GRIPSIM_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")

@@ -1,5 +1,6 @@
 // gripsim simulate: one physics trial of one ranked configuration (DESIGN 6, issue 4), printed
 // as a table or, with --json, as one JSON object with units in the key names.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -9,12 +10,11 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 #include "commands.hpp"
 #include "gripsim/error.hpp"
 #include "gripsim/physics/trial.hpp"
 #include "gripsim/physics/trial_fields.hpp"
+#include "gripsim/physics/trial_frontend.hpp"
 #include "options.hpp"
 
 namespace gripsim::cli {
@@ -98,62 +98,22 @@ void printTable(const std::string& shape, const RankedConfiguration& rc, const p
   }
 }
 
-// NaN is not JSON: a measure that does not exist (a finger that never touched) is null.
-template <class Field>
-nlohmann::json toJsonValue(const Field& f, const FieldValue& v) {
-  switch (f.type) {
-    case FieldType::Integer: return std::get<long long>(v);
-    case FieldType::Unsigned: return static_cast<std::uint64_t>(std::get<long long>(v));
-    case FieldType::Boolean: return std::get<long long>(v) != 0;
-    case FieldType::Text: return std::get<std::string>(v);
-    case FieldType::Real: break;
-  }
-  const double x = std::get<double>(v);
-  return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json();
-}
-
-// Every field of a record as JSON members of `j`; a finger group as one array of three.
-template <class Fields, class Record>
-void addFields(nlohmann::json& j, const Fields& fields, const Record& record) {
-  for (const auto& f : fields) {
-    nlohmann::json v = toJsonValue(f, f.get(record));
-    if (f.group.empty()) j[f.name] = std::move(v);
-    else j[f.group][static_cast<std::size_t>(f.finger)] = std::move(v);
-  }
-}
-
-nlohmann::json toJson(const std::string& shape, const RankedConfiguration& rc, const physics::TrialConditions& c,
-                      const physics::PhysicsSettings& p, const physics::TrialResult& r) {
-  nlohmann::json j;
-  j["shape"] = shape;
-  j["config_id"] = rc.config.id;
-  j["rank"] = rc.rank;
-  j["quality"] = rc.quality;
-  addFields(j, physics::resultFields(), r);
-  addFields(j["conditions"], physics::conditionFields(), c);
-  // Every physics setting, as the campaign file's `physics:` keys name them.
-  nlohmann::json& settings = j["physics"];
-  for (const auto& f : physics::physicsFields())
-    std::visit([&](auto member) { settings[f.name] = p.*member; }, f.member);
-  return j;
-}
-
 void run(SimulateOptions& o) {
   physics::TrialConditions cond = o.conditions;
-  if (!(cond.mu > 0 && cond.mu < 10)) throw InputError("--mu", "must be in (0, 10)");
-  if (!(cond.weight > 0 && cond.weight <= 100)) throw InputError("--weight", "must be in (0, 100]");
-  if (!(cond.pos_error_mm >= 0 && cond.pos_error_mm <= 100))
-    throw InputError("--pos-error-mm", "must be in [0, 100] mm");
   cond.yaw_error_deg = o.yaw_error_deg;
   cond.seed = o.seed;
-  if (!(o.yaw_error_deg >= 0 && o.yaw_error_deg <= 90)) throw InputError("--yaw-error-deg", "must be in [0, 90] deg");
+  if (const ParamProblem p = physics::conditionsProblem(cond); !p.empty()) {
+    std::string flag = "--" + p.field;
+    std::replace(flag.begin() + 2, flag.end(), '_', '-');
+    throw InputError(flag, p.problem);
+  }
   if (const std::string problem = o.physics.validate(); !problem.empty()) throw InputError("physics", problem);
 
   const Ranking ranking = loadAndRank(o.shape);
   const RankedConfiguration& rc = ranking.configs[configId(ranking, o.config)];
   const physics::TrialResult r = physics::runTrial(ranking.contour, rc.config, cond, o.physics);
   const std::string name = ranking.contour.name.empty() ? o.shape.shape : ranking.contour.name;
-  if (o.json) std::cout << toJson(name, rc, cond, o.physics, r).dump() << "\n";
+  if (o.json) std::cout << physics::trialJson(name, rc, cond, o.physics, r).dump() << "\n";
   else printTable(name, rc, cond, r);
 }
 

@@ -1,0 +1,25 @@
+// What every front end of one trial shares (gripsim simulate, the Python module's simulate()):
+// the check of its conditions and the trial as one JSON object, generated from the field
+// tables (resultFields, conditionFields, physicsFields).
+#pragma once
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "gripsim/error.hpp"
+#include "gripsim/physics/trial.hpp"
+#include "gripsim/ranking.hpp"
+
+namespace gripsim::physics {
+
+// The first condition out of its range (mu in (0, 10), weight in (0, 100], pos_error_mm in
+// [0, 100], yaw_error_deg in [0, 90]), named as TrialConditions names it; empty() when valid.
+ParamProblem conditionsProblem(const TrialConditions& c);
+
+// shape, config_id, rank, quality, every measure (a finger group as one array of three,
+// NaN as null), "conditions" and "physics" objects.
+nlohmann::json trialJson(const std::string& shape, const RankedConfiguration& rc, const TrialConditions& conditions,
+                         const PhysicsSettings& physics, const TrialResult& result);
+
+}  // namespace gripsim::physics

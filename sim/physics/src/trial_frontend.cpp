@@ -1,0 +1,59 @@
+#include "gripsim/physics/trial_frontend.hpp"
+
+#include <cmath>
+
+#include "gripsim/physics/trial_fields.hpp"
+
+namespace gripsim::physics {
+namespace {
+
+// NaN is not JSON: a measure that does not exist (a finger that never touched) is null.
+template <class Field>
+nlohmann::json toJsonValue(const Field& f, const FieldValue& v) {
+  switch (f.type) {
+    case FieldType::Integer: return std::get<long long>(v);
+    case FieldType::Unsigned: return static_cast<std::uint64_t>(std::get<long long>(v));
+    case FieldType::Boolean: return std::get<long long>(v) != 0;
+    case FieldType::Text: return std::get<std::string>(v);
+    case FieldType::Real: break;
+  }
+  const double x = std::get<double>(v);
+  return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json();
+}
+
+// Every field of a record as JSON members of `j`; a finger group as one array of three.
+template <class Fields, class Record>
+void addFields(nlohmann::json& j, const Fields& fields, const Record& record) {
+  for (const auto& f : fields) {
+    nlohmann::json v = toJsonValue(f, f.get(record));
+    if (f.group.empty()) j[f.name] = std::move(v);
+    else j[f.group][static_cast<std::size_t>(f.finger)] = std::move(v);
+  }
+}
+
+}  // namespace
+
+ParamProblem conditionsProblem(const TrialConditions& c) {
+  if (!(c.mu > 0 && c.mu < 10)) return {"mu", "must be in (0, 10)"};
+  if (!(c.weight > 0 && c.weight <= 100)) return {"weight", "must be in (0, 100]"};
+  if (!(c.pos_error_mm >= 0 && c.pos_error_mm <= 100)) return {"pos_error_mm", "must be in [0, 100] mm"};
+  if (!(c.yaw_error_deg >= 0 && c.yaw_error_deg <= 90)) return {"yaw_error_deg", "must be in [0, 90] deg"};
+  return {};
+}
+
+nlohmann::json trialJson(const std::string& shape, const RankedConfiguration& rc, const TrialConditions& c,
+                         const PhysicsSettings& p, const TrialResult& r) {
+  nlohmann::json j;
+  j["shape"] = shape;
+  j["config_id"] = rc.config.id;
+  j["rank"] = rc.rank;
+  j["quality"] = rc.quality;
+  addFields(j, resultFields(), r);
+  addFields(j["conditions"], conditionFields(), c);
+  // Every physics setting, as the campaign file's `physics:` keys name them.
+  nlohmann::json& settings = j["physics"];
+  for (const auto& f : physicsFields()) std::visit([&](auto member) { settings[f.name] = p.*member; }, f.member);
+  return j;
+}
+
+}  // namespace gripsim::physics
