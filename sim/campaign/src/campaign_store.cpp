@@ -395,6 +395,13 @@ void exportCsv(const std::string& db_path, std::ostream& out) {
   if (rc != SQLITE_DONE) throw InputError(db_path, errorText(db.get()));
 }
 
+std::vector<Field<TrialRecord>> exportedFields() {
+  std::vector<Field<TrialRecord>> out;
+  for (const auto& c : columns())
+    if (c.exported) out.push_back(c.field);
+  return out;
+}
+
 long mergeStores(const std::string& out_path, const std::vector<std::string>& shard_paths, bool overwrite) {
   if (shard_paths.empty()) throw InputError(out_path, "merge needs at least one shard database");
   std::vector<StoreMeta> metas;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "gripsim/campaign/campaign.hpp"
+#include "gripsim/physics/trial_fields.hpp"
 
 struct sqlite3;
 struct sqlite3_stmt;
@@ -81,6 +82,10 @@ struct StoredTrials {
   std::vector<TrialRecord> trials;
 };
 StoredTrials readTrials(const std::string& db_path);
+
+// The columns exportCsv writes, in its order, as fields of a record (the Python module's
+// read_campaign builds its arrays from them).
+std::vector<physics::Field<TrialRecord>> exportedFields();
 
 // The status a record is stored with: "success", "failure", "unstable", or "error" when the
 // trial threw.
