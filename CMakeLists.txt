@@ -46,6 +46,27 @@ if(NOT GRIPSIM_CORE_ONLY)
   add_subdirectory(core/io)
   add_subdirectory(sim)
   add_subdirectory(tools)
+  # The Python module (issue 17) when pybind11 is installed. Not under the sanitizers: a
+  # sanitized extension only loads into python3 with libasan preloaded, which ctest cannot
+  # give one test without giving it to every interpreter the test starts.
+  # Debian's interpreter, whose numpy, pytest and pybind11 install-deps installs (a pyenv
+  # python3 earlier on PATH has none of them); -DPython_EXECUTABLE=... chooses another.
+  if(NOT Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 CONFIG QUIET)
+  if(NOT pybind11_FOUND)
+    message(STATUS "pybind11 not found: no Python module (tools/install-deps.sh installs pybind11-dev)")
+  elseif(GRIPSIM_SANITIZE OR GRIPSIM_FUZZ)
+    message(STATUS "Python module and its test skipped under GRIPSIM_SANITIZE / GRIPSIM_FUZZ")
+  else()
+    # The libraries as position-independent code, so that the one build of each links into
+    # the programs and into the module (a shared object) alike.
+    set_target_properties(gripsim_core gripsim_quality gripsim_io gripsim_physics gripsim_render gripsim_campaign
+      PROPERTIES POSITION_INDEPENDENT_CODE ON)
+    add_subdirectory(python)
+  endif()
 endif()
 if(GRIPSIM_BUILD_TESTS)
   add_subdirectory(tests)

@@ -29,9 +29,14 @@ packages=(
   nlohmann-json3-dev
   openmpi-bin
   pkg-config
+  pybind11-dev
   python3
+  python3-dev
   python3-matplotlib
   python3-numpy
+  python3-pandas
+  python3-pybind11
+  python3-pytest
 )
 
 missing=()

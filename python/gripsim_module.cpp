@@ -1,0 +1,585 @@
+// `import gripsim` (issue 17): the selection, the trials and the campaign data from Python, thin
+// over the C++ API. Tables come from the same column descriptions as the command line's files
+// (ranking_tables.hpp, trial_fields.hpp, campaign_store.hpp); errors are Python exceptions.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cerrno>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "gripsim/campaign/campaign_store.hpp"
+#include "gripsim/error.hpp"
+#include "gripsim/io/shape_source.hpp"
+#include "gripsim/physics/hand_model.hpp"
+#include "gripsim/physics/physics_settings.hpp"
+#include "gripsim/physics/trial.hpp"
+#include "gripsim/physics/trial_fields.hpp"
+#include "gripsim/physics/trial_frontend.hpp"
+#include "gripsim/ranking.hpp"
+#include "gripsim/ranking_tables.hpp"
+#include "gripsim/render/snapshot.hpp"
+
+namespace py = pybind11;
+using namespace pybind11::literals;
+
+namespace gripsim::python {
+namespace {
+
+constexpr double kDeg = 180.0 / kPi;
+
+// A loaded outline with the loader's notes.
+struct Shape {
+  Contour contour;
+  std::vector<std::string> notes;
+};
+
+// A ranking; shared so that simulate() and snapshot() can use it without copying.
+struct Result {
+  std::shared_ptr<const Ranking> ranking;
+  std::vector<std::string> notes;
+};
+
+bool exists(const std::string& path) {
+  std::error_code ec;
+  return std::filesystem::exists(path, ec);
+}
+
+// FileNotFoundError(ENOENT, "<path>: <problem>", path): the command line's message.
+[[noreturn]] void fileNotFound(const InputError& e, const std::string& path) {
+  PyErr_SetObject(PyExc_FileNotFoundError, py::make_tuple(ENOENT, std::string(e.what()), path).ptr());
+  throw py::error_already_set();
+}
+
+// The source as a string when it is a str or os.PathLike, else nullopt.
+std::optional<std::string> pathText(const py::handle& source) {
+  if (py::isinstance<py::str>(source)) return source.cast<std::string>();
+  if (py::hasattr(source, "__fspath__")) return py::str(source.attr("__fspath__")()).cast<std::string>();
+  return std::nullopt;
+}
+
+double optionalPositive(const std::optional<double>& v) { return v ? *v : 0.0; }
+
+// Meshes are read in mm; other units scale the outline to mm.
+double meshScale(const std::optional<std::string>& unit) {
+  if (!unit || *unit == "mm") return 1;
+  if (*unit == "cm") return 10;
+  if (*unit == "m") return 1000;
+  throw InputError("mesh_unit", "unknown unit '" + *unit + "' (mm, cm, m)");
+}
+
+Shape load(const py::handle& source, std::optional<double> mm_per_px, std::optional<double> size_mm,
+           std::optional<std::string> mesh_unit) {
+  const double scale = meshScale(mesh_unit);
+  if (const auto text = pathText(source)) {
+    Shape s;
+    io::LoadNotes notes;
+    try {
+      s.contour = io::loadShape(*text, {optionalPositive(mm_per_px), optionalPositive(size_mm)}, &notes);
+    } catch (const InputError& e) {
+      if (!io::isBuiltinShape(*text) && !exists(*text)) fileNotFound(e, *text);
+      throw;
+    }
+    s.notes = notes.lines;
+    if (scale != 1) {
+      std::vector<Vec2> v = s.contour.vertices;
+      for (auto& p : v) p *= scale;
+      s.contour = makeContour(std::move(v), s.contour.name);
+    }
+    return s;
+  }
+  if (mm_per_px || size_mm) throw InputError("array", "mm_per_px and size_mm scale images; the vertices are in mm");
+  auto array = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(source);
+  if (!array) {
+    PyErr_Clear();
+    throw py::type_error("gripsim.load: source must be a shape name, a file path or an (N, 2) array of vertices in mm, got " +
+                         std::string(py::str(py::type::of(source).attr("__name__"))));
+  }
+  if (array.ndim() != 2 || array.shape(1) != 2)
+    throw InputError("array", "expected an (N, 2) array of vertices in mm, got shape " +
+                                  std::string(py::str(py::tuple(py::cast(std::vector<py::ssize_t>(
+                                      array.shape(), array.shape() + array.ndim()))))));
+  std::vector<Vec2> v;
+  v.reserve(static_cast<std::size_t>(array.shape(0)));
+  const auto a = array.unchecked<2>();
+  for (py::ssize_t i = 0; i < a.shape(0); ++i) v.emplace_back(a(i, 0) * scale, a(i, 1) * scale);
+  Shape s;
+  s.contour = makeContour(std::move(v), "array");
+  s.contour.name = "array";
+  return s;
+}
+
+
+// A structured array: one field per column, one row per id.
+py::array table(const Ranking& r, const std::vector<RankingColumn>& columns, const std::vector<int>& ids) {
+  py::module_ np = py::module_::import("numpy");
+  py::list fields, values;
+  for (const auto& c : columns) {
+    switch (c.type) {
+      case ColumnType::Integer: {
+        py::array_t<long long> col(static_cast<py::ssize_t>(ids.size()));
+        auto w = col.mutable_unchecked<1>();
+        for (std::size_t k = 0; k < ids.size(); ++k) w(k) = std::get<long long>(c.get(r, ids[k]));
+        fields.append(py::make_tuple(c.name, "<i8"));
+        values.append(col);
+        break;
+      }
+      case ColumnType::Real: {
+        py::array_t<double> col(static_cast<py::ssize_t>(ids.size()));
+        auto w = col.mutable_unchecked<1>();
+        for (std::size_t k = 0; k < ids.size(); ++k) w(k) = std::get<double>(c.get(r, ids[k]));
+        fields.append(py::make_tuple(c.name, "<f8"));
+        values.append(col);
+        break;
+      }
+      case ColumnType::Text: {
+        py::list col;
+        for (int id : ids) col.append(std::get<std::string>(c.get(r, id)));
+        py::array text = np.attr("array")(col, "dtype"_a = "U");
+        fields.append(py::make_tuple(c.name, text.attr("dtype")));
+        values.append(text);
+        break;
+      }
+    }
+  }
+  py::array out = np.attr("empty")(ids.size(), "dtype"_a = fields);
+  for (std::size_t k = 0; k < columns.size(); ++k) out[py::str(columns[k].name)] = values[k];
+  return out;
+}
+
+py::object toPandas(const py::array& records) {
+  py::module_ pd;
+  try {
+    pd = py::module_::import("pandas");
+  } catch (py::error_already_set&) {
+    throw py::import_error("to_pandas() needs pandas (Debian: apt-get install python3-pandas); the structured "
+                           "arrays need nothing more than NumPy");
+  }
+  return pd.attr("DataFrame").attr("from_records")(records);
+}
+
+SelectionParams selectionParams(double mu, double pos_error_mm, double weight, double eta_mm, double generation_mu,
+                                double min_region_mm) {
+  SelectionParams p;
+  p.criteria.mu = mu;
+  p.criteria.pos_error_mm = pos_error_mm;
+  p.criteria.weight = weight;
+  p.criteria.eta_mm = eta_mm;
+  p.grasps.generation_mu = generation_mu;
+  p.regions.min_region_mm = min_region_mm;
+  // A value out of range is named by the keyword it came from.
+  if (const ParamProblem problem = p.validate(); !problem.empty()) throw InputError(problem.field, problem.problem);
+  return p;
+}
+
+Result rankShape(const Shape& shape, const SelectionParams& params) {
+  Result res;
+  res.notes = shape.notes;
+  {
+    py::gil_scoped_release unlocked;
+    res.ranking = std::make_shared<const Ranking>(rankContour(shape.contour, params));
+  }
+  return res;
+}
+
+// A Shape (not copied), or anything load() takes (loaded with the default scale), ranked.
+Result rankAny(const py::handle& shape, const SelectionParams& params) {
+  if (py::isinstance<Shape>(shape)) return rankShape(shape.cast<const Shape&>(), params);
+  return rankShape(load(shape, std::nullopt, std::nullopt, std::nullopt), params);
+}
+
+// A ranking result, or a shape ranked with the thesis's selection parameters (as the command
+// line's simulate does without --select-*), so that configuration ids match rank().
+Result asResult(const py::handle& shape) {
+  if (py::isinstance<Result>(shape)) return shape.cast<Result>();
+  return rankAny(shape, SelectionParams{});
+}
+
+int configId(const Ranking& ranking, const py::handle& config) {
+  if (ranking.config_order.empty()) throw InputError(ranking.contour.name, "no feasible configuration to simulate");
+  if (py::isinstance<py::str>(config) && config.cast<std::string>() == "best") return ranking.config_order.front();
+  if (!py::isinstance<py::int_>(config) || py::isinstance<py::bool_>(config))
+    throw py::type_error("config must be \"best\" or a configuration id (int)");
+  const long long id = config.cast<long long>();
+  if (id < 0 || id >= static_cast<long long>(ranking.configs.size()))
+    throw InputError("config", "no configuration '" + std::to_string(id) + "' (ids 0.." +
+                                   std::to_string(ranking.configs.size() - 1) + " or best)");
+  return static_cast<int>(id);
+}
+
+void checkEngine(const std::string& engine) {
+  if (engine != "bullet") throw InputError("engine", "unknown engine '" + engine + "' (accepted: bullet)");
+}
+
+physics::TrialConditions conditions(double mu, double weight, double pos_error_mm, double yaw_error_deg,
+                                    std::uint64_t seed) {
+  physics::TrialConditions c;
+  c.mu = mu;
+  c.weight = weight;
+  c.pos_error_mm = pos_error_mm;
+  c.yaw_error_deg = yaw_error_deg;
+  c.seed = seed;
+  if (const ParamProblem p = physics::conditionsProblem(c); !p.empty()) throw InputError(p.field, p.problem);
+  return c;
+}
+
+// Physics settings from a dict keyed like the campaign file's `physics:` (physicsFields).
+physics::PhysicsSettings physicsSettings(const std::optional<py::dict>& overrides) {
+  physics::PhysicsSettings p;
+  if (overrides) {
+    for (const auto& [key, value] : *overrides) {
+      const std::string name = py::str(key);
+      bool known = false;
+      for (const auto& f : physics::physicsFields()) {
+        if (f.name != name) continue;
+        known = true;
+        std::visit([&](auto member) { p.*member = value.cast<std::decay_t<decltype(p.*member)>>(); }, f.member);
+      }
+      if (!known) throw InputError("physics", "unknown setting '" + name + "'");
+    }
+  }
+  if (const std::string problem = p.validate(); !problem.empty()) throw InputError("physics", problem);
+  return p;
+}
+
+// nlohmann::json to Python objects: null None, integers int, numbers float (the same double).
+py::object toPython(const nlohmann::json& j) {
+  switch (j.type()) {
+    case nlohmann::json::value_t::null: return py::none();
+    case nlohmann::json::value_t::boolean: return py::bool_(j.get<bool>());
+    case nlohmann::json::value_t::number_integer: return py::int_(j.get<long long>());
+    case nlohmann::json::value_t::number_unsigned: return py::int_(j.get<unsigned long long>());
+    case nlohmann::json::value_t::number_float: return py::float_(j.get<double>());
+    case nlohmann::json::value_t::string: return py::str(j.get<std::string>());
+    case nlohmann::json::value_t::array: {
+      py::list l;
+      for (const auto& e : j) l.append(toPython(e));
+      return std::move(l);
+    }
+    case nlohmann::json::value_t::object: {
+      py::dict d;
+      for (const auto& [k, v] : j.items()) d[py::str(k)] = toPython(v);
+      return std::move(d);
+    }
+    default: return py::none();
+  }
+}
+
+py::dict simulate(const py::handle& shape, const py::handle& config, double mu, double weight, double pos_error_mm,
+                  double yaw_error_deg, std::uint64_t seed, const std::string& engine,
+                  const std::optional<py::dict>& physics_overrides) {
+  checkEngine(engine);
+  const physics::TrialConditions c = conditions(mu, weight, pos_error_mm, yaw_error_deg, seed);
+  const physics::PhysicsSettings p = physicsSettings(physics_overrides);
+  const Result res = asResult(shape);
+  const Ranking& r = *res.ranking;
+  const RankedConfiguration& rc = r.configs[configId(r, config)];
+  nlohmann::json j;
+  {
+    py::gil_scoped_release unlocked;
+    const physics::TrialResult result = physics::runTrial(r.contour, rc.config, c, p);
+    j = physics::trialJson(r.contour.name, rc, c, p, result);
+  }
+  return toPython(j);
+}
+
+py::dict snapshot(const py::handle& shape, const py::handle& config, const std::optional<std::vector<std::string>>& moments,
+                  const std::string& camera, int width, int height, int samples, bool overlay_contacts,
+                  bool overlay_planned, double mu, double weight, double pos_error_mm, std::uint64_t seed,
+                  const std::optional<py::dict>& physics_overrides) {
+  render::SnapshotOptions snap;
+  if (width < 16 || height < 16 || width > 8192 || height > 8192)
+    throw InputError("size", "each side must be 16..8192 pixels");
+  snap.width = width;
+  snap.height = height;
+  if (samples < 1 || samples > 16) throw InputError("samples", "must be 1..16");
+  snap.samples = samples;
+  if (!render::parseCameraPreset(camera, &snap.preset))
+    throw InputError("camera", "unknown camera '" + camera + "' (top, oblique, side)");
+  snap.overlay_contacts = overlay_contacts;
+  snap.overlay_planned = overlay_planned;
+  const auto& names = render::trialMomentNames();
+  for (const auto& m : moments.value_or(std::vector<std::string>{})) {
+    if (std::find(names.begin(), names.end(), m) == names.end())
+      throw InputError("moments", "unknown moment '" + m + "' (before_closing, closed, lifted, end)");
+    snap.moments.push_back(m);
+  }
+  const physics::TrialConditions c = conditions(mu, weight, pos_error_mm, 0, seed);
+  const physics::PhysicsSettings p = physicsSettings(physics_overrides);
+  const Result res = asResult(shape);
+  const Ranking& r = *res.ranking;
+  const RankedConfiguration& rc = r.configs[configId(r, config)];
+  std::vector<render::Snapshot> shots;
+  {
+    py::gil_scoped_release unlocked;
+    const physics::HandModel hand =
+        physics::loadHandModel(p.hand_urdf.empty() ? physics::defaultHandUrdf() : p.hand_urdf);
+    const render::SnapshotModels models = render::makeSnapshotModels(hand, r.contour, p.object_height_mm);
+    render::TrialSnapshotter snapshotter(models, snap, rc.config);
+    physics::runTrial(r.contour, rc.config, c, p, snapshotter.observer());
+    shots = snapshotter.render();
+  }
+  py::dict out;
+  for (auto& s : shots) {
+    if (!s.ok) throw std::runtime_error("snapshot " + s.moment + " not rendered: " + s.failure);
+    py::array_t<std::uint8_t> image({s.image.height, s.image.width, 3});
+    std::copy(s.image.rgb.begin(), s.image.rgb.end(), image.mutable_data());
+    out[py::str(s.moment)] = image;
+  }
+  return out;
+}
+
+py::array readCampaign(const std::string& db) {
+  campaign::StoredTrials stored;
+  try {
+    py::gil_scoped_release unlocked;
+    stored = campaign::readTrials(db);
+  } catch (const InputError& e) {
+    if (!exists(db)) fileNotFound(e, db);
+    throw;
+  }
+  py::module_ np = py::module_::import("numpy");
+  const auto fields = campaign::exportedFields();
+  const auto n = static_cast<py::ssize_t>(stored.trials.size());
+  py::list dtype, values;
+  for (const auto& f : fields) {
+    py::list col;
+    for (const auto& t : stored.trials) {
+      const physics::FieldValue v = f.get(t);
+      switch (f.type) {
+        case physics::FieldType::Integer: col.append(std::get<long long>(v)); break;
+        case physics::FieldType::Unsigned: col.append(static_cast<std::uint64_t>(std::get<long long>(v))); break;
+        case physics::FieldType::Boolean: col.append(std::get<long long>(v) != 0); break;
+        case physics::FieldType::Real: col.append(std::get<double>(v)); break;
+        case physics::FieldType::Text: col.append(std::get<std::string>(v)); break;
+      }
+    }
+    const char* type = "U";
+    switch (f.type) {
+      case physics::FieldType::Integer: type = "<i8"; break;
+      case physics::FieldType::Unsigned: type = "<u8"; break;
+      case physics::FieldType::Boolean: type = "?"; break;
+      case physics::FieldType::Real: type = "<f8"; break;
+      case physics::FieldType::Text: type = "U"; break;
+    }
+    py::array a = np.attr("array")(col, "dtype"_a = type);
+    dtype.append(py::make_tuple(f.name, a.attr("dtype")));
+    values.append(a);
+  }
+  py::array out = np.attr("empty")(n, "dtype"_a = dtype);
+  for (std::size_t k = 0; k < fields.size(); ++k) out[py::str(fields[k].name)] = values[k];
+  return out;
+}
+
+py::dict counts(const Ranking& r) {
+  const GraspCounts& gc = r.grasp_counts;
+  const ConfigurationCounts& cc = r.config_counts;
+  return py::dict("regions"_a = r.regions.size(), "triplets_tried"_a = gc.triplets_tried,
+                  "triplets_not_spanning"_a = gc.not_spanning, "triplets_cones_disjoint"_a = gc.cones_disjoint,
+                  "triplets_contact_off_region"_a = gc.contact_off_region, "pairs_tried"_a = gc.pairs_tried,
+                  "grasps"_a = r.grasps.size(), "three_finger_grasps"_a = gc.three_finger,
+                  "two_finger_grasps"_a = gc.two_finger, "configurations"_a = r.configs.size(),
+                  "configuration_attempts"_a = cc.attempted, "dropped_spread_over_limit"_a = cc.spread_too_wide,
+                  "dropped_contact_behind_finger"_a = cc.contact_behind, "dropped_out_of_reach"_a = cc.out_of_reach,
+                  "dropped_contacts_same_side"_a = cc.same_side, "dropped_parallel_finger_lines"_a = cc.parallel);
+}
+
+// The best configuration as one row of the configurations table, or None.
+py::object best(const Result& res) {
+  const Ranking& r = *res.ranking;
+  if (r.config_order.empty()) return py::none();
+  py::array row = table(r, configurationColumns(), {r.config_order.front()});
+  return row[py::int_(0)];
+}
+
+py::array vertices(const Contour& c) {
+  py::array_t<double> v({static_cast<py::ssize_t>(c.vertices.size()), py::ssize_t{2}});
+  auto w = v.mutable_unchecked<2>();
+  for (std::size_t i = 0; i < c.vertices.size(); ++i) {
+    w(i, 0) = c.vertices[i].x();
+    w(i, 1) = c.vertices[i].y();
+  }
+  return std::move(v);
+}
+
+void bindShape(py::module_& m) {
+  py::class_<Shape>(m, "Shape", "An object outline seen from above: a simple counter-clockwise polygon in mm.")
+      .def_property_readonly("name", [](const Shape& s) { return s.contour.name; }, "shape name or file it came from")
+      .def_property_readonly("vertices", [](const Shape& s) { return vertices(s.contour); },
+                             "(N, 2) float array of the vertices, mm, counter-clockwise")
+      .def_property_readonly("area_mm2", [](const Shape& s) { return s.contour.area_mm2; }, "enclosed area, mm2")
+      .def_property_readonly("perimeter_mm", [](const Shape& s) { return s.contour.perimeter_mm; }, "perimeter, mm")
+      .def_property_readonly("centroid_mm", [](const Shape& s) { return py::make_tuple(s.contour.centroid_mm.x(), s.contour.centroid_mm.y()); },
+                             "area centroid (x, y), mm")
+      .def_property_readonly("major_axis_deg", [](const Shape& s) { return s.contour.major_axis_rad * kDeg; },
+                             "direction of the major principal inertia axis, degrees")
+      .def_property_readonly("semi_axes_mm", [](const Shape& s) { return py::make_tuple(s.contour.semi_major_mm, s.contour.semi_minor_mm); },
+                             "(major, minor) semi-axes of the ellipse with the same second moments, mm")
+      .def_property_readonly("notes", [](const Shape& s) { return s.notes; }, "the loader's remarks (several objects, holes ...)")
+      .def("__repr__", [](const Shape& s) {
+        return "<gripsim.Shape '" + s.contour.name + "': " + std::to_string(s.contour.vertices.size()) + " vertices, area " +
+               std::to_string(static_cast<long>(std::lround(s.contour.area_mm2))) + " mm2>";
+      });
+}
+
+void bindResult(py::module_& m) {
+  py::class_<Result>(m, "RankResult",
+                     "A ranking: every feasible Barrett configuration of a shape, scored by the thesis's criteria.")
+      .def_property_readonly("configurations",
+                             [](const Result& r) { return table(*r.ranking, configurationColumns(), r.ranking->config_order); },
+                             "structured array, one row per configuration, best first: the columns and units of "
+                             "configurations.csv (config_id, rank, grasp_id, two_finger, thumb, quality, c1..g2, "
+                             "grasp_rank, grasp_quality, regions, contacts mm, force/deviation deg, extensions mm, "
+                             "spread_deg, palm_x_mm, palm_y_mm, palm_yaw_deg, focus mm)")
+      .def_property_readonly("grasps", [](const Result& r) { return table(*r.ranking, graspColumns(), r.ranking->grasp_order); },
+                             "structured array, one row per grasp, best first: the columns and units of grasps.csv")
+      .def_property_readonly("best", &best, "the best configuration as one configurations row, or None")
+      .def_property_readonly("counts", [](const Result& r) { return counts(*r.ranking); },
+                             "regions, grasps, configurations and why placements were dropped (summary.json's counts)")
+      .def_property_readonly("notes", [](const Result& r) { return r.notes; }, "the loader's remarks")
+      .def_property_readonly("shape", [](const Result& r) { return Shape{r.ranking->contour, r.notes}; }, "the ranked Shape")
+      .def("to_pandas",
+           [](const Result& r, const std::string& which) {
+             if (which == "configurations") return toPandas(table(*r.ranking, configurationColumns(), r.ranking->config_order));
+             if (which == "grasps") return toPandas(table(*r.ranking, graspColumns(), r.ranking->grasp_order));
+             throw InputError("table", "unknown table '" + which + "' (configurations, grasps)");
+           },
+           "table"_a = "configurations",
+           "The configurations (or table=\"grasps\") as a pandas DataFrame; ImportError without pandas.")
+      .def("__len__", [](const Result& r) { return r.ranking->configs.size(); })
+      .def("__repr__", [](const Result& r) {
+        return "<gripsim.RankResult '" + r.ranking->contour.name + "': " + std::to_string(r.ranking->grasps.size()) +
+               " grasps, " + std::to_string(r.ranking->configs.size()) + " configurations>";
+      });
+}
+
+}  // namespace
+}  // namespace gripsim::python
+
+PYBIND11_MODULE(gripsim, m) {
+  using namespace gripsim;
+  using namespace gripsim::python;
+  m.doc() = "gripsim: rank planar three-finger Barrett-hand grips of an object outline (thesis criteria) and "
+            "simulate them in Bullet. Lengths in mm, angles in degrees, forces in N, times in s.";
+  m.attr("__version__") = GRIPSIM_VERSION;
+
+  // Bad input is ValueError with the command line's message "<source>: <problem>".
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const InputError& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    }
+  });
+
+  bindShape(m);
+  bindResult(m);
+
+  m.def("shapes", [] {
+    py::dict d;
+    for (const auto& n : io::builtinShapeNames()) d[py::str(n)] = io::builtinShapeDescription(n);
+    return d;
+  }, "The built-in shapes: {name: description}, as `gripsim shapes` lists them.");
+
+  m.def("load", [](const py::object& source, std::optional<double> mm_per_px, std::optional<double> size_mm,
+                   std::optional<std::string> mesh_unit) { return load(source, mm_per_px, size_mm, mesh_unit); },
+        "source"_a, "mm_per_px"_a = py::none(), "size_mm"_a = py::none(), "mesh_unit"_a = py::none(),
+        R"(Load an outline.
+
+source     a built-in shape name (gripsim.shapes()), a contour file (x y in mm per line),
+           a silhouette image, a mesh seen from above (STL, OBJ, PLY, glTF), or an (N, 2)
+           array of vertices in mm
+mm_per_px  image scale, mm per pixel (images only)
+size_mm    image scale: the object's longest side, mm (images only)
+mesh_unit  the mesh's length unit: "mm" (default), "cm" or "m"
+
+Returns a Shape (area_mm2, centroid_mm, major_axis_deg, semi_axes_mm, vertices).
+Raises ValueError for a bad outline (NaN, self-intersecting, too few vertices) with the
+command line's message, FileNotFoundError for a missing file, TypeError for a wrong type.)");
+
+  const SelectionParams d;
+  m.def("rank",
+        [](const py::object& shape, double mu, double pos_error_mm, double weight, double eta_mm, double generation_mu,
+           double min_region_mm) {
+          const SelectionParams p = selectionParams(mu, pos_error_mm, weight, eta_mm, generation_mu, min_region_mm);
+          return rankAny(shape, p);
+        },
+        "shape"_a, "mu"_a = d.criteria.mu, "pos_error_mm"_a = d.criteria.pos_error_mm, "weight"_a = d.criteria.weight,
+        "eta_mm"_a = d.criteria.eta_mm, "generation_mu"_a = d.grasps.generation_mu,
+        "min_region_mm"_a = d.regions.min_region_mm,
+        R"(Rank every feasible Barrett configuration of a shape (gripsim rank).
+
+shape          a Shape, or anything gripsim.load() takes
+mu             friction coefficient threshold of the criteria (thesis 0.4)
+pos_error_mm   positioning error threshold lambda, mm (thesis 2)
+weight         object weight index W: 0.5 light, 1 medium, 2 heavy
+eta_mm         optimal maximum finger extension, mm (thesis 101.5)
+generation_mu  friction of the grasp-generation cones
+min_region_mm  shortest grasping region, mm
+
+Returns a RankResult: .configurations and .grasps (structured arrays with the columns and
+units of configurations.csv and grasps.csv, best first), .best, .counts, .notes,
+.to_pandas(). The GIL is released while ranking.)");
+
+  m.def("simulate",
+        [](const py::object& shape, const py::object& config, double mu, double weight, double pos_error_mm,
+           double yaw_error_deg, std::uint64_t seed, const std::string& engine, std::optional<py::dict> physics) {
+          return simulate(shape, config, mu, weight, pos_error_mm, yaw_error_deg, seed, engine, physics);
+        },
+        "shape"_a, "config"_a = "best", "mu"_a = physics::TrialConditions{}.mu,
+        "weight"_a = physics::TrialConditions{}.weight, "pos_error_mm"_a = physics::TrialConditions{}.pos_error_mm,
+        "yaw_error_deg"_a = 0.0, "seed"_a = 1, "engine"_a = "bullet", "physics"_a = py::none(),
+        R"(One physics trial of a ranked configuration (gripsim simulate --json): the Barrett hand
+closes on the extruded object, lifts, holds and shakes it.
+
+shape          a RankResult (its configuration ids), or a Shape or anything gripsim.load()
+               takes, ranked with the thesis's selection parameters (as gripsim rank)
+config         "best" or a configuration id (config_id of the configurations table)
+mu             friction coefficient of the trial's finger contacts, (0, 10)
+weight         weight index of the object: mass = base_mass_kg x weight, (0, 100]
+pos_error_mm   spread (std dev) of the palm's xy positioning error, mm, [0, 100]
+yaw_error_deg  spread (std dev) of the palm's yaw error, degrees, [0, 90]
+seed           seed of every random draw of the trial
+engine         the physics engine: "bullet" (the only one for now)
+physics        {setting: value} overrides, keyed like a campaign file's physics: block
+               (object_height_mm, base_mass_kg, time_step_s, lift_mm, hold_s ...)
+
+Returns a dict with the keys of simulate --json: status, success, failure_reason, slip_time_s,
+drop_time_s, com displacements mm, rotation_out_of_plane_deg, finger_slide_mm,
+contact_force_n, contact_error_mm (three per finger, None where a finger never touched), ...,
+conditions and physics. The GIL is released during the trial: threads run trials in parallel
+with the same results as one thread.)");
+
+  m.def("snapshot",
+        [](const py::object& shape, const py::object& config, std::optional<std::vector<std::string>> moments,
+           const std::string& camera, int width, int height, int samples, bool overlay_contacts, bool overlay_planned,
+           double mu, double weight, double pos_error_mm, std::uint64_t seed, std::optional<py::dict> physics) {
+          return snapshot(shape, config, moments, camera, width, height, samples, overlay_contacts, overlay_planned, mu,
+                          weight, pos_error_mm, seed, physics);
+        },
+        "shape"_a, "config"_a = "best", "moments"_a = py::none(), "camera"_a = "oblique", "width"_a = 640,
+        "height"_a = 480, "samples"_a = render::SnapshotOptions{}.samples, "overlay_contacts"_a = false,
+        "overlay_planned"_a = false, "mu"_a = physics::TrialConditions{}.mu, "weight"_a = physics::TrialConditions{}.weight,
+        "pos_error_mm"_a = physics::TrialConditions{}.pos_error_mm, "seed"_a = 1, "physics"_a = py::none(),
+        R"(Rendered key moments of one trial (gripsim snapshot).
+
+shape, config, mu, weight, pos_error_mm, seed, physics   as simulate()
+moments     a list of before_closing, closed, lifted, end (default: all)
+camera      "top", "oblique" or "side"
+width, height   pixels, 16..8192
+samples     multisampling per pixel, 1..16
+
+Returns {moment: (height, width, 3) uint8 RGB array}, top row first.)");
+
+  m.def("read_campaign", &readCampaign, "db"_a,
+        R"(Every trial of a campaign database as a structured array, the rows and columns of
+gripsim export (ordered by shape, config_id, condition_index, repeat_index; NaN where the
+export's field is empty). pandas.DataFrame(gripsim.read_campaign(db)) gives a DataFrame.
+Raises FileNotFoundError for a missing file, ValueError for a file that is not a campaign
+database.)");
+}

@@ -1,0 +1,108 @@
+# rank() equals configurations.csv / grasps.csv to the last printed digit, simulate() equals
+# simulate --json exactly, read_campaign() equals gripsim export row for row.
+import csv
+import io
+import json
+import math
+
+import numpy as np
+import pytest
+
+import gripsim
+
+
+def printed(value):
+    """A cell as the CSV prints it: integers as such, reals with six decimals, NaN empty."""
+    if isinstance(value, (np.integer, int)):
+        return str(int(value))
+    if isinstance(value, str):
+        return value
+    if math.isnan(value):
+        return ""
+    if math.isinf(value):
+        return "inf" if value > 0 else "-inf"
+    return "%.6f" % value
+
+
+def csv_rows(path):
+    with open(path, newline="") as f:
+        return list(csv.reader(f))
+
+
+def assert_table_equals_csv(table, path):
+    rows = csv_rows(path)
+    assert list(table.dtype.names) == rows[0]
+    assert len(table) == len(rows) - 1
+    for record, row in zip(table, rows[1:]):
+        assert [printed(record[name]) for name in table.dtype.names] == row
+
+
+@pytest.mark.parametrize("shape,args,kwargs", [
+    ("duck", [], {}),
+    ("star", [], {}),
+    ("disk", [], {}),
+    ("lshape", ["--mu", "0.3", "--weight", "2", "--pos-error-mm", "3"], {"mu": 0.3, "weight": 2, "pos_error_mm": 3}),
+    ("shazia", ["--eta-mm", "90", "--min-region-mm", "8"], {"eta_mm": 90, "min_region_mm": 8}),
+])
+def test_rank_equals_csv(tmp_path, run, shape, args, kwargs):
+    run("rank", shape, *args, "--out", str(tmp_path))
+    result = gripsim.rank(shape, **kwargs)
+    assert_table_equals_csv(result.configurations, tmp_path / "configurations.csv")
+    assert_table_equals_csv(result.grasps, tmp_path / "grasps.csv")
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    assert result.counts == summary["counts"]
+    assert result.best["config_id"] == summary["best"]["config_id"]
+    assert result.best["quality"] == summary["best"]["quality"]
+
+
+def test_rank_of_an_array_equals_its_contour_file(tmp_path, run):
+    vertices = gripsim.load("triangle").vertices
+    path = tmp_path / "triangle.txt"
+    path.write_text("".join("%r %r\n" % (x, y) for x, y in vertices))
+    run("rank", str(path), "--out", str(tmp_path))
+    assert_table_equals_csv(gripsim.rank(vertices).configurations, tmp_path / "configurations.csv")
+
+
+@pytest.mark.parametrize("shape,config,kwargs", [
+    ("duck", "best", {}),
+    ("star", 2, {"mu": 0.3, "seed": 7, "pos_error_mm": 2}),
+    ("disk", "best", {"mu": 0.8, "weight": 2, "seed": 3}),
+    ("square", 1, {"mu": 0.4, "seed": 11, "pos_error_mm": 1.5, "yaw_error_deg": 3, "physics": {"hold_s": 0.2}}),
+])
+def test_simulate_equals_json(run, shape, config, kwargs):
+    args = ["simulate", shape, "--json", "--config", str(config)]
+    flags = {"mu": "--mu", "seed": "--seed", "pos_error_mm": "--pos-error-mm", "weight": "--weight",
+             "yaw_error_deg": "--yaw-error-deg"}
+    for key, value in kwargs.items():
+        if key == "physics":
+            args += ["--hold-s", str(value["hold_s"])]
+        else:
+            args += [flags[key], str(value)]
+    expected = json.loads(run(*args))
+    assert gripsim.simulate(shape, config=config, **kwargs) == expected
+
+
+def test_simulate_of_a_rank_result_uses_its_ids(run):
+    result = gripsim.rank("nut")
+    cid = int(result.configurations["config_id"][3])
+    expected = json.loads(run("simulate", "nut", "--json", "--config", str(cid), "--seed", "4"))
+    assert gripsim.simulate(result, config=cid, seed=4) == expected
+
+
+def test_read_campaign_equals_export(tmp_path, run, campaign_db):
+    out = tmp_path / "export.csv"
+    run("export", str(campaign_db), "--csv", str(out))
+    rows = csv_rows(out)
+    trials = gripsim.read_campaign(str(campaign_db))
+    assert list(trials.dtype.names) == rows[0]
+    assert len(trials) == len(rows) - 1 == 8
+    for record, row in zip(trials, rows[1:]):
+        for name, text in zip(rows[0], row):
+            value = record[name]
+            kind = trials.dtype[name].kind
+            if kind == "f":
+                assert (math.isnan(value) and text == "") or value == float(text), name
+            elif kind == "b":
+                assert str(int(value)) == text, name
+            else:
+                assert str(value) == text, name
