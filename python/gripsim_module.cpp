@@ -5,8 +5,10 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -115,40 +117,60 @@ Shape load(const py::handle& source, std::optional<double> mm_per_px, std::optio
 }
 
 
-// A structured array: one field per column, one row per id.
+// A structured array: one field per column, one row per id, written straight into its
+// buffer (texts are ASCII lists of ids: fixed-width little-endian UCS4, "<U").
 py::array table(const Ranking& r, const std::vector<RankingColumn>& columns, const std::vector<int>& ids) {
-  py::module_ np = py::module_::import("numpy");
-  py::list fields, values;
-  for (const auto& c : columns) {
-    switch (c.type) {
-      case ColumnType::Integer: {
-        py::array_t<long long> col(static_cast<py::ssize_t>(ids.size()));
-        auto w = col.mutable_unchecked<1>();
-        for (std::size_t k = 0; k < ids.size(); ++k) w(k) = std::get<long long>(c.get(r, ids[k]));
-        fields.append(py::make_tuple(c.name, "<i8"));
-        values.append(col);
-        break;
+  const std::size_t n = ids.size();
+  std::vector<std::vector<std::string>> texts(columns.size());
+  std::vector<std::size_t> sizes(columns.size(), 8), offsets(columns.size(), 0);  // packed fields
+  std::vector<std::pair<std::string, std::string>> fields;
+  std::string key;
+  for (std::size_t k = 0; k < columns.size(); ++k) {
+    const RankingColumn& c = columns[k];
+    if (k) offsets[k] = offsets[k - 1] + sizes[k - 1];
+    if (c.type != ColumnType::Text) {
+      fields.emplace_back(c.name, c.type == ColumnType::Integer ? "<i8" : "<f8");
+    } else {
+      std::size_t width = 1;
+      for (int id : ids) {
+        texts[k].push_back(std::get<std::string>(c.get(r, id)));
+        width = std::max(width, texts[k].back().size());
       }
-      case ColumnType::Real: {
-        py::array_t<double> col(static_cast<py::ssize_t>(ids.size()));
-        auto w = col.mutable_unchecked<1>();
-        for (std::size_t k = 0; k < ids.size(); ++k) w(k) = std::get<double>(c.get(r, ids[k]));
-        fields.append(py::make_tuple(c.name, "<f8"));
-        values.append(col);
-        break;
-      }
-      case ColumnType::Text: {
-        py::list col;
-        for (int id : ids) col.append(std::get<std::string>(c.get(r, id)));
-        py::array text = np.attr("array")(col, "dtype"_a = "U");
-        fields.append(py::make_tuple(c.name, text.attr("dtype")));
-        values.append(text);
-        break;
+      sizes[k] = 4 * width;
+      fields.emplace_back(c.name, "<U" + std::to_string(width));
+    }
+    key += fields.back().first + ":" + fields.back().second + ",";
+  }
+  // Building a 50-field dtype costs more than filling the array: each layout is built once
+  // (never freed: NumPy may be gone when static destructors run).
+  static std::map<std::string, py::dtype*> layouts;
+  py::dtype*& cached = layouts[key];
+  if (!cached) cached = new py::dtype(py::dtype::from_args(py::cast(fields)));
+  const py::dtype& dtype = *cached;
+  const std::size_t stride = offsets.back() + sizes.back();
+  GRIPSIM_DEMAND(static_cast<std::size_t>(dtype.itemsize()) == stride);
+  py::array out(dtype, std::vector<py::ssize_t>{static_cast<py::ssize_t>(n)});
+  char* base = static_cast<char*>(out.mutable_data());
+  for (std::size_t k = 0; k < columns.size(); ++k) {
+    const RankingColumn& c = columns[k];
+    const std::size_t size = sizes[k];
+    for (std::size_t row = 0; row < n; ++row) {
+      char* cell = base + row * stride + offsets[k];
+      if (c.type == ColumnType::Text) {
+        std::fill(cell, cell + size, 0);
+        for (std::size_t i = 0; i < texts[k][row].size(); ++i) {
+          const auto code = static_cast<std::uint32_t>(static_cast<unsigned char>(texts[k][row][i]));
+          std::memcpy(cell + 4 * i, &code, 4);
+        }
+      } else if (c.type == ColumnType::Integer) {
+        const long long v = std::get<long long>(c.get(r, ids[row]));
+        std::memcpy(cell, &v, sizeof v);
+      } else {
+        const double v = std::get<double>(c.get(r, ids[row]));
+        std::memcpy(cell, &v, sizeof v);
       }
     }
   }
-  py::array out = np.attr("empty")(ids.size(), "dtype"_a = fields);
-  for (std::size_t k = 0; k < columns.size(); ++k) out[py::str(columns[k].name)] = values[k];
   return out;
 }
 
