@@ -139,3 +139,26 @@ def test_to_pandas_without_pandas_is_an_import_error(monkeypatch):
     monkeypatch.delitem(__import__("sys").modules, "pandas", raising=False)
     with pytest.raises(ImportError, match="needs pandas"):
         gripsim.rank("square").to_pandas()
+
+
+TRIAL_RANGES = {"mu": lambda v: 0 < v < 10, "weight": lambda v: 0 < v <= 100,
+                "pos_error_mm": lambda v: 0 <= v <= 100, "yaw_error_deg": lambda v: 0 <= v <= 90}
+
+
+def test_fuzz_parameters():
+    rng = random.Random(7)
+    triangle = gripsim.load("triangle")
+    values = [math.nan, math.inf, -math.inf, -1.0, 0.0, 1e-300, 0.4, 2.0, 1e300, "0.4", None, [1], -(2 ** 70)]
+    for _ in range(1000):
+        kwargs = {k: rng.choice(values) for k in rng.sample(["mu", "pos_error_mm", "weight", "eta_mm",
+                                                             "generation_mu", "min_region_mm"], rng.randint(1, 3))}
+        try:
+            gripsim.rank(triangle, **kwargs)
+        except (ValueError, TypeError):
+            pass
+        trial = {k: rng.choice(values) for k in rng.sample(list(TRIAL_RANGES), 2)}
+        seed = rng.choice([0, 1, -1, 2 ** 64, "x"])
+        if seed in (0, 1) and all(isinstance(v, float) and TRIAL_RANGES[k](v) for k, v in trial.items()):
+            continue  # a valid trial: not what this test is about
+        with pytest.raises((ValueError, TypeError)):
+            gripsim.simulate(triangle, seed=seed, **trial)
