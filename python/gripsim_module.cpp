@@ -67,7 +67,7 @@ std::optional<std::string> pathText(const py::handle& source) {
 
 double optionalPositive(const std::optional<double>& v) { return v ? *v : 0.0; }
 
-// Meshes are read in mm; other units scale the outline to mm.
+// mm per unit of a mesh file.
 double meshScale(const std::optional<std::string>& unit) {
   if (!unit || *unit == "mm") return 1;
   if (*unit == "cm") return 10;
@@ -77,25 +77,21 @@ double meshScale(const std::optional<std::string>& unit) {
 
 Shape load(const py::handle& source, std::optional<double> mm_per_px, std::optional<double> size_mm,
            std::optional<std::string> mesh_unit) {
-  const double scale = meshScale(mesh_unit);
   if (const auto text = pathText(source)) {
     Shape s;
     io::LoadNotes notes;
     try {
-      s.contour = io::loadShape(*text, {optionalPositive(mm_per_px), optionalPositive(size_mm)}, &notes);
+      s.contour = io::loadShape(*text, {optionalPositive(mm_per_px), optionalPositive(size_mm), meshScale(mesh_unit)},
+                                &notes);
     } catch (const InputError& e) {
       if (!io::isBuiltinShape(*text) && !exists(*text)) fileNotFound(e, *text);
       throw;
     }
     s.notes = notes.lines;
-    if (scale != 1) {
-      std::vector<Vec2> v = s.contour.vertices;
-      for (auto& p : v) p *= scale;
-      s.contour = makeContour(std::move(v), s.contour.name);
-    }
     return s;
   }
-  if (mm_per_px || size_mm) throw InputError("array", "mm_per_px and size_mm scale images; the vertices are in mm");
+  if (mm_per_px || size_mm || mesh_unit)
+    throw InputError("array", "mm_per_px, size_mm and mesh_unit scale files; the vertices are in mm");
   auto array = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(source);
   if (!array) {
     PyErr_Clear();
@@ -109,7 +105,7 @@ Shape load(const py::handle& source, std::optional<double> mm_per_px, std::optio
   std::vector<Vec2> v;
   v.reserve(static_cast<std::size_t>(array.shape(0)));
   const auto a = array.unchecked<2>();
-  for (py::ssize_t i = 0; i < a.shape(0); ++i) v.emplace_back(a(i, 0) * scale, a(i, 1) * scale);
+  for (py::ssize_t i = 0; i < a.shape(0); ++i) v.emplace_back(a(i, 0), a(i, 1));
   Shape s;
   s.contour = makeContour(std::move(v), "array");
   s.contour.name = "array";

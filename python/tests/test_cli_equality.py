@@ -106,3 +106,34 @@ def test_read_campaign_equals_export(tmp_path, run, campaign_db):
                 assert str(int(value)) == text, name
             else:
                 assert str(value) == text, name
+
+
+DATA = __import__("pathlib").Path(__file__).resolve().parents[2] / "tests" / "data"
+
+
+def box_obj(path, scale):
+    """An 80 x 40 x 20 mm box as an OBJ mesh, coordinates multiplied by scale."""
+    corners = [(x, y, z) for x in (0, 80) for y in (0, 40) for z in (0, 20)]
+    faces = [(1, 2, 4), (1, 4, 3), (5, 7, 8), (5, 8, 6), (1, 5, 6), (1, 6, 2),
+             (3, 4, 8), (3, 8, 7), (1, 3, 7), (1, 7, 5), (2, 6, 8), (2, 8, 4)]
+    path.write_text("".join("v %r %r %r\n" % tuple(c * scale for c in v) for v in corners) +
+                    "".join("f %d %d %d\n" % f for f in faces))
+
+
+def test_rank_of_an_image_equals_the_cli(tmp_path, run):
+    image = DATA / "mpeg7" / "apple-1.png"
+    run("rank", str(image), "--size-mm", "150", "--out", str(tmp_path))
+    assert_table_equals_csv(gripsim.rank(gripsim.load(image, size_mm=150)).configurations,
+                            tmp_path / "configurations.csv")
+
+
+def test_rank_of_a_mesh_equals_the_cli_and_mesh_unit_scales(tmp_path, run):
+    box_obj(tmp_path / "box_mm.obj", 1)
+    box_obj(tmp_path / "box_m.obj", 0.001)
+    run("rank", str(tmp_path / "box_mm.obj"), "--out", str(tmp_path))
+    in_mm = gripsim.load(tmp_path / "box_mm.obj")
+    assert_table_equals_csv(gripsim.rank(in_mm).configurations, tmp_path / "configurations.csv")
+    in_m = gripsim.load(tmp_path / "box_m.obj", mesh_unit="m")
+    assert in_m.area_mm2 == pytest.approx(3200) and in_mm.area_mm2 == pytest.approx(3200)
+    with pytest.raises(ValueError, match="^mesh_unit: "):
+        gripsim.load(tmp_path / "box_mm.obj", mesh_unit="inch")

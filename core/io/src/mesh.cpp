@@ -23,7 +23,7 @@ constexpr int kShiftBits = 8;           // sub-pixel precision of the rasteriser
 
 using Triangle = std::array<Vec2, 3>;
 
-// Collects the triangles of node and its children in scene coordinates (mm, as in the file).
+// Collects the triangles of node and its children in scene coordinates (the file's unit).
 void collect(const aiScene* scene, const aiNode* node, const aiMatrix4x4& parent,
              std::vector<Triangle>* out) {
   const aiMatrix4x4 transform = parent * node->mTransformation;
@@ -52,7 +52,7 @@ std::string oneLine(std::string s) {
 
 }  // namespace
 
-Contour readMeshSilhouette(const std::string& path, LoadNotes* notes) {
+Contour readMeshSilhouette(const std::string& path, LoadNotes* notes, double mm_per_unit) {
   requireRegularFile(path);
   Assimp::Importer importer;
   // No normal generation: it would split shared vertices and changes nothing seen from above;
@@ -64,6 +64,8 @@ Contour readMeshSilhouette(const std::string& path, LoadNotes* notes) {
   std::vector<Triangle> tris;
   collect(scene, scene->mRootNode, aiMatrix4x4(), &tris);
   if (tris.empty()) throw InputError(path, "the mesh contains no triangles");
+  for (Triangle& t : tris)
+    for (Vec2& p : t) p *= mm_per_unit;
 
   double min_x = INFINITY, max_x = -INFINITY, min_y = INFINITY, max_y = -INFINITY;
   for (const Triangle& t : tris)

@@ -92,7 +92,7 @@ Contour loadShape(const std::string& shape, const ImageScale& scale, LoadNotes* 
   if (contains(kImageExtensions, ext)) return readSilhouetteImage(shape, scale, notes);
   if (contains(kMeshExtensions, ext)) {
     noteUnusedScale();
-    return readMeshSilhouette(shape, notes);
+    return readMeshSilhouette(shape, notes, scale.mesh_mm_per_unit);
   }
   throw InputError(shape, (ext.empty() ? std::string("no file extension")
                                       : "unknown file type '" + ext + "'") +

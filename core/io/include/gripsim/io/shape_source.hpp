@@ -13,6 +13,7 @@ namespace gripsim::io {
 struct ImageScale {
   double mm_per_px = 0;  // > 0 when given
   double size_mm = 0;    // > 0 when given: the object's longest bounding-box side, mm
+  double mesh_mm_per_unit = 1;  // meshes: mm per length unit of the file (10: cm, 1000: m)
 };
 
 // Non-fatal remarks a loader makes (several objects, holes ...), printed by the caller.
@@ -29,9 +30,9 @@ Contour parseContourText(const std::string& text, const std::string& source);
 // counter-clockwise, scaled by `scale` (one of its two fields must be set).
 Contour readSilhouetteImage(const std::string& path, const ImageScale& scale, LoadNotes* notes);
 
-// Top-view silhouette of a mesh (STL, OBJ, PLY, glTF) in mm: the outer boundary of the
-// union of its triangles projected on the xy plane.
-Contour readMeshSilhouette(const std::string& path, LoadNotes* notes);
+// Top-view silhouette of a mesh (STL, OBJ, PLY, glTF): the outer boundary of the union of its
+// triangles projected on the xy plane, coordinates times mm_per_unit (the file's unit in mm).
+Contour readMeshSilhouette(const std::string& path, LoadNotes* notes, double mm_per_unit = 1);
 
 // Built-in shapes (models/objects, embedded in the executable at build time).
 std::vector<std::string> builtinShapeNames();
