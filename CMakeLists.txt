@@ -47,8 +47,9 @@ if(NOT GRIPSIM_CORE_ONLY)
   add_subdirectory(sim)
   add_subdirectory(tools)
   # The Python module (issue 17) when pybind11 is installed. Not under the sanitizers: a
-  # sanitized extension only loads into python3 with libasan preloaded, which ctest cannot
-  # give one test without giving it to every interpreter the test starts.
+  # sanitized extension loads into python3 only with libasan preloaded, and LeakSanitizer then
+  # reports the interpreter's own allocations kept at exit; the C++ behind the module is the
+  # library the sanitized suite already runs.
   # Debian's interpreter, whose numpy, pytest and pybind11 install-deps installs (a pyenv
   # python3 earlier on PATH has none of them); -DPython_EXECUTABLE=... chooses another.
   if(NOT Python_EXECUTABLE AND EXISTS /usr/bin/python3)
