@@ -18,4 +18,4 @@ def test_readme_session(tmp_path, campaign_db, monkeypatch, capsys):
     out = capsys.readouterr().out
     assert "configurations, best" in out
     assert out.count("mu 0.") == 3
-    assert "Q4 (best)" in out
+    assert "Q1 (best)" in out
