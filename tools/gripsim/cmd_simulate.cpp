@@ -53,8 +53,7 @@ using physics::FieldValue;
 
 // A field's printed text: NaN (a finger that never touched) as "-", a negative time as the
 // field's word for never ("none").
-template <class Field>
-std::string printed(const Field& f, const FieldValue& v) {
+std::string printed(const physics::FieldInfo& f, const FieldValue& v) {
   if (const auto* s = std::get_if<std::string>(&v)) return *s;
   if (const auto* n = std::get_if<long long>(&v)) return std::to_string(*n);
   const double x = std::get<double>(v);
@@ -63,8 +62,7 @@ std::string printed(const Field& f, const FieldValue& v) {
   return formatFixed(x, f.decimals);
 }
 
-template <class Field>
-std::string rowName(const Field& f) {
+std::string rowName(const physics::FieldInfo& f) {
   return f.unit.empty() ? f.label : f.label + " (" + f.unit + ")";
 }
 
