@@ -9,6 +9,7 @@
 #include <set>
 
 
+#include "mesh_fixtures.hpp"
 #include "gripsim/error.hpp"
 #include "gripsim/campaign/campaign.hpp"
 #include "temp_dir.hpp"
@@ -180,19 +181,7 @@ TEST(CampaignFile, ImageScaleNeedsOneOfTwo) {
 
 TEST(CampaignFile, MeshUnitAndUpAxis) {
   const fs::path d = tempDir("mesh");
-  // The same prism in mm (Z-up) and in metres (Y-up: (x, y, z) written as (x, z, -y)).
-  const std::vector<std::array<double, 2>> poly = {{0, 0}, {90, 0}, {110, 40}, {60, 70}, {40, 45}, {10, 60}};
-  std::ofstream mm(d / "mm.obj"), m(d / "m.obj");
-  for (double z : {0.0, 20.0})
-    for (const auto& p : poly) {
-      mm << "v " << p[0] << " " << p[1] << " " << z << "\n";
-      m << "v " << p[0] / 1000 << " " << z / 1000 << " " << -p[1] / 1000 << "\n";
-    }
-  for (std::ofstream* f : {&mm, &m}) {
-    *f << "f 6 5 4 3 2 1\nf 7 8 9 10 11 12\n";
-    for (int i = 0; i < 6; ++i) *f << "f " << i + 1 << " " << (i + 1) % 6 + 1 << " " << (i + 1) % 6 + 7 << " " << i + 7 << "\n";
-    f->close();
-  }
+  gripsim::testing::writePrismInMmAndMetres(d);
   const Campaign c = parse("shapes:\n  - {file: mm.obj}\n  - {file: m.obj, mesh_unit: m, up: y}\n", d.string());
   ASSERT_EQ(c.shapes.size(), 2u);
   EXPECT_EQ(c.shapes[1].mesh.mm_per_unit, 1000);

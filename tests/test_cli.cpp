@@ -8,6 +8,7 @@
 #include <sstream>
 #include <sys/wait.h>
 
+#include "mesh_fixtures.hpp"
 #include "gripsim/io/shape_source.hpp"
 #include "temp_dir.hpp"
 
@@ -150,19 +151,7 @@ TEST(Cli, BadInputIsOneLineAndExitCodeTwo) {
 
 TEST(Cli, MeshInMetresYUpRanksLikeTheMillimetreMesh) {
   const fs::path dir = tempDir("mesh");
-  // A prism in mm (Z-up) and the same in metres written Y-up ((x, y, z) as (x, z, -y)).
-  const std::array<std::array<double, 2>, 6> poly = {{{0, 0}, {90, 0}, {110, 40}, {60, 70}, {40, 45}, {10, 60}}};
-  std::ofstream mm(dir / "mm.obj"), m(dir / "m.obj");
-  for (double z : {0.0, 20.0})
-    for (const auto& p : poly) {
-      mm << "v " << p[0] << " " << p[1] << " " << z << "\n";
-      m << "v " << p[0] / 1000 << " " << z / 1000 << " " << -p[1] / 1000 << "\n";
-    }
-  for (std::ofstream* f : {&mm, &m}) {
-    *f << "f 6 5 4 3 2 1\nf 7 8 9 10 11 12\n";
-    for (int i = 0; i < 6; ++i) *f << "f " << i + 1 << " " << (i + 1) % 6 + 1 << " " << (i + 1) % 6 + 7 << " " << i + 7 << "\n";
-    f->close();
-  }
+  gripsim::testing::writePrismInMmAndMetres(dir);
   const std::string mm_path = (dir / "mm.obj").string(), m_path = (dir / "m.obj").string();
   const CliResult a = runGripsim("rank " + mm_path + " --top 5 --table 0");
   const CliResult b = runGripsim("rank " + m_path + " --mesh-unit m --up y --top 5 --table 0");
