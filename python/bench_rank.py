@@ -85,8 +85,8 @@ def main():
         print("| %s | %.1f | %.1f | %.3f | %.1f | %.3f |" % (name, c, a, a / c, b, b / c))
     print("\nMachine load (1, 5, 15 min) before: %.2f %.2f %.2f; after: %.2f %.2f %.2f; `uptime` after: %s"
           % (*load_before, *load_after, uptime))
-    print("\nThe machine was shared with other builds while this ran (2 cores): absolute times are")
-    print("noisy, the ratios are the figures to read.")
+    print("\nThe load above says whether anything else ran beside it (2 cores here; about 1 is this")
+    print("benchmark alone). C++ and Python share the load: the ratios are the figures to read.")
 
 
 if __name__ == "__main__":
