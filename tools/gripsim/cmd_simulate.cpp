@@ -1,6 +1,5 @@
 // gripsim simulate: one physics trial of one ranked configuration (DESIGN 6, issue 4), printed
 // as a table or, with --json, as one JSON object with units in the key names.
-#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -99,11 +98,7 @@ void run(SimulateOptions& o) {
   physics::TrialConditions cond = o.conditions;
   cond.yaw_error_deg = o.yaw_error_deg;
   cond.seed = o.seed;
-  if (const ParamProblem p = physics::conditionsProblem(cond); !p.empty()) {
-    std::string flag = "--" + p.field;
-    std::replace(flag.begin() + 2, flag.end(), '_', '-');
-    throw InputError(flag, p.problem);
-  }
+  if (const ParamProblem p = physics::conditionsProblem(cond); !p.empty()) throw InputError(flagOf("", p.field), p.problem);
   if (const std::string problem = o.physics.validate(); !problem.empty()) throw InputError("physics", problem);
 
   const Ranking ranking = loadAndRank(o.shape);

@@ -41,14 +41,18 @@ Contour loadShapeContour(const ShapeOptions& o) {
   return c;
 }
 
+std::string flagOf(const std::string& prefix, const std::string& field) {
+  std::string flag = "--" + prefix + field;
+  std::replace(flag.begin() + 2, flag.end(), '_', '-');
+  return flag;
+}
+
 Ranking loadAndRank(const ShapeOptions& o) {
   // A value out of range is named by the flag it came from; the rest have no flag.
   if (const ParamProblem p = o.params.validate(); !p.empty()) {
     for (const char* field : {"mu", "pos_error_mm", "weight", "eta_mm", "generation_mu", "min_region_mm"})
       if (p.field == field) {
-        std::string flag = "--" + o.flag_prefix + field;
-        std::replace(flag.begin() + 2, flag.end(), '_', '-');
-        throw InputError(flag, p.problem);
+        throw InputError(flagOf(o.flag_prefix, field), p.problem);
       }
     throw InputError("parameters", p.text());
   }

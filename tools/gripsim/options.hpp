@@ -32,4 +32,7 @@ void addShapeOptions(CLI::App& cmd, ShapeOptions& opts, const std::string& selec
 Contour loadShapeContour(const ShapeOptions& opts);
 Ranking loadAndRank(const ShapeOptions& opts);
 
+// The command-line flag of a parameter field: ("select-", "pos_error_mm") -> "--select-pos-error-mm".
+std::string flagOf(const std::string& prefix, const std::string& field);
+
 }  // namespace gripsim::cli
