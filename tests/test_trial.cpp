@@ -70,8 +70,8 @@ PinchOutcome pinch(double mu, double force_n, double mass_kg, double hold_s) {
     pt.setOrigin(btVector3(btScalar(side * (w / 2 + 1 + 10 + 0.2) * 1e-3), 0, btScalar((lift + h / 2) * 1e-3)));
     btRigidBody::btRigidBodyConstructionInfo info(0.2f, nullptr, &pad_shape, btVector3(1e-4f, 1e-4f, 1e-4f));
     info.m_startWorldTransform = pt;
-    info.m_friction = btScalar(kHandFriction);
     auto pad = std::make_unique<btRigidBody>(info);
+    setHandLink(*pad);  // the pads play the fingers: contacts take the brick's mu
     pad->setLinearFactor(btVector3(1, 0, 0));
     pad->setAngularFactor(btVector3(0, 0, 0));
     pad->setActivationState(DISABLE_DEACTIVATION);
@@ -93,16 +93,25 @@ PinchOutcome pinch(double mu, double force_n, double mass_kg, double hold_s) {
 
 }  // namespace
 
-TEST(Scene, FrictionRuleTakesTheSmallerCoefficientExceptAtTheTable) {
+TEST(Scene, HandContactsTakeTheObjectsFrictionExactlyAndTheTableItsOwn) {
   installFrictionRule();
-  btCollisionObject a, b, table;
-  a.setFriction(1.0f);
-  b.setFriction(0.37f);
+  btCollisionObject hand, object, other, table;
+  setHandLink(hand);
+  hand.setFriction(0.1f);  // a hand link's own coefficient never matters
   setFixedFriction(table, kTableFriction);
-  EXPECT_FLOAT_EQ(combinedFriction(a, b), 0.37f);
-  EXPECT_FLOAT_EQ(combinedFriction(b, a), 0.37f);
-  EXPECT_FLOAT_EQ(combinedFriction(b, table), float(kTableFriction));
-  EXPECT_FLOAT_EQ(combinedFriction(table, a), float(kTableFriction));
+  for (double mu : {0.05, 0.37, 1.0, 1.2, 2.0, 4.0}) {
+    object.setFriction(btScalar(mu));
+    object.setSpinningFriction(btScalar(padTorsionM(mu)));
+    EXPECT_FLOAT_EQ(combinedFriction(hand, object), float(mu));
+    EXPECT_FLOAT_EQ(combinedFriction(object, hand), float(mu));
+    EXPECT_FLOAT_EQ(combinedSpinningFriction(hand, object), float(padTorsionM(mu)));
+    EXPECT_FLOAT_EQ(combinedFriction(object, table), float(kTableFriction));
+    EXPECT_FLOAT_EQ(combinedSpinningFriction(object, table), 0.0f);
+  }
+  object.setFriction(0.5f);
+  other.setFriction(0.3f);
+  EXPECT_FLOAT_EQ(combinedFriction(object, other), 0.3f);
+  EXPECT_FLOAT_EQ(combinedFriction(table, hand), float(kTableFriction));
 }
 
 TEST(Scene, ObjectOnTheTableNeitherDriftsNorSinksOverFiveSeconds) {
@@ -250,6 +259,26 @@ TEST(Trial, HeavierNeverSucceedsMoreOften) {
   for (std::size_t i = 1; i < successes.size(); ++i) EXPECT_LE(successes[i], successes[i - 1]);
   EXPECT_GT(successes.front(), 0);
   EXPECT_LT(successes.back(), 3);
+}
+
+// The friction law through the hand (issue 13): in the brick's symmetric grip a downward load
+// ramped at the centre of mass slides the brick at mu times the fingers' total normal force,
+// within 15 percent, for a low, a middle and a high mu.
+TEST(Trial, CoulombRampThroughTheHand) {
+  const Grip g = bestGrip("brick");
+  PhysicsSettings p;
+  p.shake_accel_mps2 = 0;
+  for (double mu : {0.3, 0.8, 1.5}) {
+    TrialConditions c;
+    c.mu = mu;
+    c.weight = 0.2;  // light, so that the grip holds before the ramp at mu 0.3
+    const SlipRampResult r = runSlipRamp(g.contour, g.config, c, p);
+    ASSERT_TRUE(r.held) << "mu " << mu << ": " << r.trial.failure_reason << r.trial.unstable_reason;
+    ASSERT_TRUE(std::isfinite(r.slip_load_n)) << "mu " << mu << ": never slid";
+    std::printf("coulomb ramp mu %.2f: slip load %.2f N, normal %.2f N, mu N %.2f N, ratio %.3f\n", mu,
+                r.slip_load_n, r.normal_force_n, r.coulomb_n, r.slip_load_n / r.coulomb_n);
+    EXPECT_NEAR(r.slip_load_n / r.coulomb_n, 1.0, 0.15) << "mu " << mu;
+  }
 }
 
 TEST(Trial, SameSeedGivesBitIdenticalMeasures) {

@@ -66,3 +66,6 @@ endif()
 # gripsim report (issue 7): the criterion-versus-success report of a campaign database.
 target_sources(gripsim PRIVATE gripsim/cmd_report.cpp)
 target_link_libraries(gripsim PRIVATE gripsim_report)
+
+# gripsim fidelity (issue 13): the physics oracle's convergence study and friction-law ramp.
+target_sources(gripsim PRIVATE gripsim/cmd_fidelity.cpp)

@@ -34,12 +34,12 @@ const Case& caseOf(const std::string& shape) {
 }
 
 void report(benchmark::State& state, long trials, long steps, double simulated_s,
-            const std::array<double, 7>& phase_s, long successes) {
+            const std::array<double, 8>& phase_s, long successes) {
   state.counters["trials_per_core_s"] = benchmark::Counter(double(trials), benchmark::Counter::kIsRate);
   state.counters["steps_per_core_s"] = benchmark::Counter(double(steps), benchmark::Counter::kIsRate);
   state.counters["simulated_s_per_trial"] = simulated_s / double(trials);
   state.counters["success_rate"] = double(successes) / double(trials);
-  for (int i = 0; i < 7; ++i)
+  for (std::size_t i = 0; i < phase_s.size(); ++i)
     state.counters[std::string("ms_") + gripsim::physics::trialPhaseNames()[i]] = 1e3 * phase_s[i] / double(trials);
 }
 
@@ -51,7 +51,7 @@ void runCases(benchmark::State& state, const std::vector<std::string>& shapes) {
   gripsim::physics::runTrial(caseOf(shapes[0]).contour, caseOf(shapes[0]).config, cond, physics);
   long trials = 0, steps = 0, successes = 0;
   double simulated_s = 0;
-  std::array<double, 7> phase_s{};
+  std::array<double, 8> phase_s{};
   for (auto _ : state) {
     for (const auto& s : shapes) {
       const auto r = gripsim::physics::runTrial(caseOf(s).contour, caseOf(s).config, cond, physics);
@@ -59,7 +59,7 @@ void runCases(benchmark::State& state, const std::vector<std::string>& shapes) {
       steps += r.steps;
       simulated_s += r.simulated_s;
       successes += r.success ? 1 : 0;
-      for (int i = 0; i < 7; ++i) phase_s[i] += r.phase_wall_s[i];
+      for (std::size_t i = 0; i < phase_s.size(); ++i) phase_s[i] += r.phase_wall_s[i];
       benchmark::DoNotOptimize(r.com_displacement_grasp_mm);
     }
   }

@@ -16,5 +16,6 @@ void addExportCommand(CLI::App& app);
 void addMergeCommand(CLI::App& app);
 void addSnapshotCommand(CLI::App& app);
 void addReportCommand(CLI::App& app);
+void addFidelityCommand(CLI::App& app);  // cmd_fidelity.cpp
 
 }  // namespace gripsim::cli

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   gripsim::cli::addMergeCommand(app);
   gripsim::cli::addSnapshotCommand(app);
   gripsim::cli::addReportCommand(app);
+  gripsim::cli::addFidelityCommand(app);
 
   try {
     app.parse(argc, argv);

@@ -289,6 +289,8 @@ void readPhysics(const Reader& r, const YAML::Node& key, const YAML::Node& v, co
       if (!fileExists(resolved)) r.fail(kk, k, "file not found: " + resolved);
     } else if (const auto* integer = std::get_if<int PhysicsSettings::*>(&f.member)) {
       p.*(*integer) = static_cast<int>(r.integer(kk, k, vv, lowestInteger(f)));
+    } else if (const auto* flag = std::get_if<bool PhysicsSettings::*>(&f.member)) {
+      p.*(*flag) = r.boolean(kk, k, vv);
     } else {
       p.*std::get<double PhysicsSettings::*>(f.member) = r.number(kk, k, vv);
     }
@@ -552,6 +554,8 @@ std::string Campaign::canonical() const {
     o << " " << f.name << "=";
     if (const auto* d = std::get_if<double physics::PhysicsSettings::*>(&f.member)) o << n(physics.*(*d));
     else if (const auto* i = std::get_if<int physics::PhysicsSettings::*>(&f.member)) o << physics.*(*i);
+    else if (const auto* b = std::get_if<bool physics::PhysicsSettings::*>(&f.member))
+      o << (physics.*(*b) ? "true" : "false");
     else o << hand_urdf_as_written;  // as written: the resolved path depends on where it was loaded from
   }
   o << "\n";

@@ -27,6 +27,7 @@
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 
 #include "gripsim/error.hpp"
+#include "gripsim/physics/scene.hpp"
 
 namespace gripsim::physics {
 namespace {
@@ -312,6 +313,7 @@ struct HandInstance::Impl {
   std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;
   std::vector<std::unique_ptr<btMultiBodyConstraint>> constraints;  // motors and limits
   std::vector<int> link_finger;                                       // per multibody link
+  std::vector<HandInstance::Segment> link_segment;                    // per multibody link
 
   std::array<btMultiBodyJointMotor*, 4> mount{};                       // x, y, z, yaw
   std::array<double, 4> mount_target{}, mount_velocity{};
@@ -323,6 +325,7 @@ struct HandInstance::Impl {
   bool closing = false;
   double close_velocity = 0;
   std::array<double, 3> close_torque{};
+  std::array<bool, 3> broken_away{};
 
   Impl(btMultiBodyDynamicsWorld& w, const HandModel& m) : world(w), model(m) {}
   // Building the instance, in this order.
@@ -446,10 +449,15 @@ void HandInstance::Impl::buildBody() {
 void HandInstance::Impl::addLinkColliders() {
   btMultiBody& mb = *body;
   link_finger.assign(mb.getNumLinks(), -1);
+  link_segment.assign(mb.getNumLinks(), HandInstance::Segment::Other);
   for (std::size_t i = 1; i < model.links.size(); ++i) {
     const std::string& name = model.links[i].name;
     if (name.size() > 3 && name[0] == 'f' && name[2] == '_' && name[1] >= '1' && name[1] <= '3')
       link_finger[mbLinkOfModelLink(static_cast<int>(i))] = name[1] - '1';
+  }
+  for (int f = 0; f < 3; ++f) {
+    link_segment[mbLinkOfJoint(proximal_joint[f])] = HandInstance::Segment::Proximal;
+    link_segment[mbLinkOfJoint(distal_joint[f])] = HandInstance::Segment::Distal;
   }
   for (std::size_t i = 0; i < model.links.size(); ++i) {
     const HandModel::Link& link = model.links[i];
@@ -463,7 +471,7 @@ void HandInstance::Impl::addLinkColliders() {
     const int mb_link = mbLinkOfModelLink(static_cast<int>(i));
     auto col = std::make_unique<btMultiBodyLinkCollider>(&mb, mb_link);
     col->setCollisionShape(shape.get());
-    col->setFriction(1.0);  // the scene's combine rule makes the object's friction the contact's
+    setHandLink(*col);  // the scene's combine rules give its contacts the object's friction
     col->setRestitution(0.0);
     col->setActivationState(DISABLE_DEACTIVATION);
     world.addCollisionObject(col.get(), btBroadphaseProxy::DefaultFilter, btBroadphaseProxy::AllFilter);
@@ -559,6 +567,7 @@ void HandInstance::placePalm(const btVector3& centre_m, double yaw_rad, double s
   for (int f = 0; f < 3; ++f) mb.setJointPos(Impl::mbLinkOfJoint(d.proximal_joint[f]), 0.0);
   for (int f = 0; f < 3; ++f) mb.setJointPos(Impl::mbLinkOfJoint(d.distal_joint[f]), d.mimicTarget(d.distal_joint[f]));
   d.closing = false;
+  d.broken_away = {};
   d.refreshTransforms();
 }
 
@@ -572,7 +581,14 @@ void HandInstance::closeFingers(double velocity_radps, const std::array<double, 
     d.close_torque[f] = std::clamp(torque_nm[f], 0.0, d.joint(d.proximal_joint[f]).effort_nm);
 }
 
-void HandInstance::openFingers() { impl_->closing = false; }
+void HandInstance::openFingers() {
+  impl_->closing = false;
+  impl_->broken_away = {};
+}
+
+void HandInstance::breakAway(int finger) { impl_->broken_away.at(finger) = impl_->closing; }
+
+bool HandInstance::brokenAway(int finger) const { return impl_->broken_away.at(finger); }
 
 void HandInstance::preStep(double dt_s) {
   Impl& d = *impl_;
@@ -608,9 +624,19 @@ void HandInstance::preStep(double dt_s) {
       motor->setVelocityTarget(0.0, 1.0);
       motor->setMaxAppliedImpulse(prox.effort_nm * dt_s);
     }
-    // Distal slaved to the proximal through its mimic relation, position plus feed-forward.
     const int dj = d.distal_joint[f];
     const auto& dist = d.joint(dj);
+    if (d.broken_away[f]) {
+      // After the breakaway: a torque-limited velocity motor, tapering at the upper limit as
+      // the proximal one does.
+      const double q = mb.getJointPos(Impl::mbLinkOfJoint(dj));
+      const double v = dist.mimic_multiplier * d.close_velocity;
+      d.distal_motor[f]->setPositionTarget(0.0, 0.0);
+      d.distal_motor[f]->setVelocityTarget(std::min(v, std::max(0.0, dist.upper_rad - q) / kJointTimeConstantS), 1.0);
+      d.distal_motor[f]->setMaxAppliedImpulse(std::min(d.close_torque[f], dist.effort_nm) * dt_s);
+      continue;
+    }
+    // Distal slaved to the proximal through its mimic relation, position plus feed-forward.
     const double prox_vel = mb.getJointVel(Impl::mbLinkOfJoint(d.proximal_joint[f]));
     d.distal_motor[f]->setPositionTarget(d.mimicTarget(dj), kp_joint);
     d.distal_motor[f]->setVelocityTarget(dist.mimic_multiplier * prox_vel, 1.0);
@@ -641,6 +667,11 @@ std::vector<std::pair<std::string, btTransform>> HandInstance::linkTransforms() 
   for (std::size_t i = 0; i < impl_->model.links.size(); ++i)
     out.emplace_back(impl_->model.links[i].name, impl_->modelLinkWorld(static_cast<int>(i)));
   return out;
+}
+
+HandInstance::Segment HandInstance::segmentOfLink(int multibody_link) const {
+  if (multibody_link < 0 || multibody_link >= static_cast<int>(impl_->link_segment.size())) return Segment::Other;
+  return impl_->link_segment[static_cast<std::size_t>(multibody_link)];
 }
 
 int HandInstance::fingerOfLink(int multibody_link) const {

@@ -18,11 +18,16 @@
 namespace gripsim::physics {
 namespace {
 
-// userIndex3 value of collision objects whose own friction applies to all their contacts.
+// userIndex3 tags: a collision object whose own friction applies to all its contacts (the
+// table), and a hand link, whose contacts take the other body's coefficients.
 constexpr int kFixedFrictionTag = 0x7ab1e;
+constexpr int kHandLinkTag = 0x4a4d;
 
 btScalar frictionRule(const btCollisionObject* a, const btCollisionObject* b) {
   return btScalar(combinedFriction(*a, *b));
+}
+btScalar spinningRule(const btCollisionObject* a, const btCollisionObject* b) {
+  return btScalar(combinedSpinningFriction(*a, *b));
 }
 
 }  // namespace
@@ -30,18 +35,32 @@ btScalar frictionRule(const btCollisionObject* a, const btCollisionObject* b) {
 double combinedFriction(const btCollisionObject& a, const btCollisionObject& b) {
   if (a.getUserIndex3() == kFixedFrictionTag) return a.getFriction();
   if (b.getUserIndex3() == kFixedFrictionTag) return b.getFriction();
+  if (a.getUserIndex3() == kHandLinkTag) return b.getFriction();
+  if (b.getUserIndex3() == kHandLinkTag) return a.getFriction();
   return std::min(a.getFriction(), b.getFriction());
+}
+
+double combinedSpinningFriction(const btCollisionObject& a, const btCollisionObject& b) {
+  if (a.getUserIndex3() == kFixedFrictionTag || b.getUserIndex3() == kFixedFrictionTag) return 0;
+  if (a.getUserIndex3() == kHandLinkTag) return b.getSpinningFriction();
+  if (b.getUserIndex3() == kHandLinkTag) return a.getSpinningFriction();
+  return 0;
 }
 
 void installFrictionRule() {
   static std::once_flag once;
-  std::call_once(once, [] { gCalculateCombinedFrictionCallback = &frictionRule; });
+  std::call_once(once, [] {
+    gCalculateCombinedFrictionCallback = &frictionRule;
+    gCalculateCombinedSpinningFrictionCallback = &spinningRule;
+  });
 }
 
 void setFixedFriction(btCollisionObject& o, double friction) {
   o.setFriction(btScalar(friction));
   o.setUserIndex3(kFixedFrictionTag);
 }
+
+void setHandLink(btCollisionObject& o) { o.setUserIndex3(kHandLinkTag); }
 
 Scene::Scene(const SceneSettings& settings) : settings_(settings) {
   installFrictionRule();
@@ -53,6 +72,14 @@ Scene::Scene(const SceneSettings& settings) : settings_(settings) {
                                                       config_.get());
   world_->setGravity(btVector3(0, 0, btScalar(-settings_.gravity_mps2)));
   world_->getSolverInfo().m_numIterations = settings_.solver_iterations;
+  // Two friction directions per contact, each limited to mu N on its own (a friction pyramid).
+  // Bullet's default "implicit cone" couples them and let a hand grip carry 25 % more than
+  // mu N at mu 0.3 in the Coulomb ramp (test_trial CoulombRampThroughTheHand); the pyramid
+  // is exact along its two directions, which at a vertical side are the vertical (the
+  // weight) and the horizontal tangent (an in-plane load), and up to sqrt(2) times mu N
+  // for a slip between them.
+  world_->getSolverInfo().m_solverMode = SOLVER_USE_WARMSTARTING | SOLVER_SIMD | SOLVER_USE_2_FRICTION_DIRECTIONS |
+                                         SOLVER_DISABLE_IMPLICIT_CONE_FRICTION;
 
   // Table: a static 2 m x 2 m slab whose top face is z = 0 (a box's margin is inside it).
   table_shape_ = std::make_unique<btBoxShape>(btVector3(1, 1, 0.05f));
@@ -79,12 +106,6 @@ void Scene::addObject(ObjectBody& object) { world_->addRigidBody(object.body());
 void Scene::removeObject(ObjectBody& object) { world_->removeRigidBody(object.body()); }
 void Scene::addRigidBody(btRigidBody& body) { world_->addRigidBody(&body); }
 void Scene::removeRigidBody(btRigidBody& body) { world_->removeRigidBody(&body); }
-
-void Scene::setMultiBodyFriction(btMultiBody& mb, double friction) {
-  if (mb.getBaseCollider()) mb.getBaseCollider()->setFriction(btScalar(friction));
-  for (int i = 0; i < mb.getNumLinks(); ++i)
-    if (mb.getLinkCollider(i)) mb.getLinkCollider(i)->setFriction(btScalar(friction));
-}
 
 void Scene::setSolverIterations(int iterations) { world_->getSolverInfo().m_numIterations = iterations; }
 

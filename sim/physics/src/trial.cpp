@@ -36,8 +36,19 @@ const char* statusName(TrialStatus s) {
   return "unknown";
 }
 
-const std::array<const char*, 7>& trialPhaseNames() {
-  static const std::array<const char*, 7> names = {"setup", "settle", "approach", "close", "lift", "hold", "shake"};
+const char* outcomeName(TrialOutcome o) {
+  switch (o) {
+    case TrialOutcome::Clean: return "clean";
+    case TrialOutcome::Held: return "held";
+    case TrialOutcome::Dropped: return "dropped";
+    case TrialOutcome::Unstable: return "unstable";
+  }
+  return "unknown";
+}
+
+const std::array<const char*, 8>& trialPhaseNames() {
+  static const std::array<const char*, 8> names = {"setup", "settle", "approach", "close",
+                                                   "lift",  "hold",   "shake",    "disturb"};
   return names;
 }
 
@@ -60,6 +71,21 @@ constexpr double kDropMm = 40;               // object this far from its grasped
 constexpr double kLostContactS = 0.1;        // or no finger touching it this long: dropped
 constexpr double kMaxSpeedMps = 20, kMaxSpinRadps = 500;  // beyond: the state has exploded
 constexpr double kRatchetBacklashRad = 0.002;
+// The ratchet resists opening with at most this many times the finger's closing torque: a
+// worm drive is not backdrivable, but its strength is finite (an unbounded ratchet let
+// penetration correction make pad forces of hundreds of newtons).
+constexpr double kRatchetTorqueFactor = 1.0;
+constexpr double kJamFactor = 3;             // a pad force above this many times its estimate: a jam
+constexpr double kForceWindowS = 0.01;       // peak_pad_force_n is a mean over this window
+// The disturbance phase: force and torque ramps at the centre of mass, each until the object
+// moved kDisturbMoveMm or kDisturbTurnDeg in the palm frame, or the ramp reached its cap.
+// The ramps are fast enough for a short phase and slow enough that the object's inertia adds
+// little (at 250 N/s a 0.3 kg object overshoots a 5 mm slip by about 8 N).
+constexpr double kDisturbForceCapN = 80, kDisturbForceRateNps = 250;
+constexpr double kDisturbTorqueCapNmm = 4000, kDisturbTorqueRateNmmps = 12500;
+constexpr double kDisturbMoveMm = 5, kDisturbTurnDeg = 5;
+constexpr double kDisturbRestS = 0.03;       // no load between two ramps
+constexpr int kDisturbDirections = 8;
 constexpr int kIdleSolverIterations = 5;
 constexpr double kMinLeverMm = 10;           // a pad almost level with its knuckle
 constexpr double kMinThumbShare = 0.25;      // the thumb closes even at a 90 deg spread
@@ -145,6 +171,7 @@ int fingerCount(const std::array<bool, 3>& on) { return int(on[0]) + int(on[1]) 
 
 struct FingerContact {
   int finger;
+  HandInstance::Segment segment;
   btVector3 point_world;   // on the object, m
   btVector3 normal_force;  // on the object, N
   double normal_n;
@@ -166,6 +193,7 @@ public:
   }
 
   TrialResult run();
+  SlipRampResult runSlipRamp();
 
 private:
   // The protocol, phase by phase; a phase returns false when the trial stopped in it (unstable).
@@ -179,9 +207,17 @@ private:
   bool hold();
   bool shake();
   void measure();
+  void measureForces();
+  bool disturb();
+  void slipRamp(SlipRampResult* out);
+  // One ramp of the disturbance phase: force (N) along `direction`, or torque (N mm) about it.
+  // Returns the load resisted; false in `ok` when the trial became unstable.
+  double ramp(const btVector3& direction, bool torque, bool* ok);
+  void breakAwayBlockedFingers(const std::vector<std::array<double, 6>>& history, long window);
 
   bool stepOrStop();
-  void step();
+  // One step; load_n and load_nm: a force and torque on the object's centre of mass.
+  void step(const btVector3& load_n = btVector3(0, 0, 0), const btVector3& load_nm = btVector3(0, 0, 0));
   bool unstable();
   bool dropped(double since_s);
   std::vector<FingerContact> contacts() const;
@@ -219,6 +255,12 @@ private:
   std::array<bool, 3> touched_at_close_{};
   std::array<double, 3> force_sum_{};
   long force_steps_ = 0;
+  std::vector<std::array<double, 3>> force_window_;  // ring of the last kForceWindowS of finger forces
+  std::array<double, 3> force_window_sum_{};
+  long force_window_next_ = 0;
+  std::array<double, 3> peak_force_n_{};             // largest window mean per finger, from the lift on
+  btVector3 settled_m_;                              // object centre after settling, world
+  bool watch_shove_ = false;                         // approach and closing: shove_mm is tracked
   bool held_ = false;          // from the lift on: contact forces are averaged, drops watched
   bool gone_ = false;          // the object has left the hand
   int drop_phase_ = 0;         // index into trialPhaseNames() of the phase it left in
@@ -232,7 +274,7 @@ private:
   // still close under its torque but not open; without it the thumb yields to F1 + F2 and
   // the object is rolled out of the grasp.
   std::array<std::unique_ptr<btMultiBodyJointLimitConstraint>, 3> guides_;
-  std::array<double, 3> guide_rate_radps_{}, joint_upper_rad_{};
+  std::array<double, 3> guide_rate_radps_{}, joint_upper_rad_{}, torque_nm_{};
   bool ratchet_ = false;
   double close_start_s_ = 0;
   void startGuides(const std::array<double, 3>& planned_rad, double velocity_radps);
@@ -277,6 +319,7 @@ void TrialRun::advanceGuides(double closing_s) {
       guides_[f]->setUpperBound(btScalar(joint_upper_rad_[f]));
       guides_[f]->setLowerBound(std::max(guides_[f]->getLowerBound(),
                                          btScalar(hand_->proximalAngle(f) - kRatchetBacklashRad)));
+      guides_[f]->setMaxAppliedImpulse(btScalar(kRatchetTorqueFactor * torque_nm_[f] * dt_));
     } else {
       guides_[f]->setUpperBound(btScalar(std::min(joint_upper_rad_[f], guide_rate_radps_[f] * closing_s)));
     }
@@ -301,7 +344,8 @@ std::vector<FingerContact> TrialRun::contacts() const {
       // The normal points from B to A: the force on the object pushes it away from the finger.
       const double n = p.getAppliedImpulse() / dt_;
       const btVector3 dir = obj_is_a ? p.m_normalWorldOnB : -p.m_normalWorldOnB;
-      out.push_back({finger, obj_is_a ? p.getPositionWorldOnA() : p.getPositionWorldOnB(), dir * btScalar(n), n});
+      out.push_back({finger, hand_->segmentOfLink(col->m_link), obj_is_a ? p.getPositionWorldOnA() : p.getPositionWorldOnB(),
+                     dir * btScalar(n), n});
     }
   }
   return out;
@@ -342,6 +386,7 @@ bool TrialRun::unstable() {
     for (int f = 0; f < 3; ++f)
       if (!std::isfinite(hand_->proximalAngle(f))) why << "non-finite finger angle";
   if (why.str().empty()) return false;
+  r_.outcome = TrialOutcome::Unstable;
   r_.status = TrialStatus::Unstable;
   r_.success = false;
   r_.unstable_reason = why.str() + " during " + trialPhaseNames()[static_cast<std::size_t>(phase_)] + " at step " +
@@ -349,9 +394,12 @@ bool TrialRun::unstable() {
   return true;
 }
 
-void TrialRun::step() {
+void TrialRun::step(const btVector3& load_n, const btVector3& load_nm) {
   advanceGuides(scene_->timeS() + dt_ - close_start_s_);
   hand_->preStep(dt_);
+  // Bullet clears applied loads after every step.
+  if (!load_n.isZero()) object_->body()->applyCentralForce(load_n);
+  if (!load_nm.isZero()) object_->body()->applyTorque(load_nm);
   scene_->step();
   if (scene_->steps() == faults_.nan_object_velocity_at_step)
     object_->body()->setLinearVelocity(btVector3(btScalar(kNaN), 0, 0));
@@ -372,7 +420,17 @@ void TrialRun::step() {
   if (held_) {
     for (int f = 0; f < 3; ++f) force_sum_[f] += force[f];
     ++force_steps_;
+    // The window mean of each finger's force (a step's impulse alone is noisy).
+    auto& slot = force_window_[static_cast<std::size_t>(force_window_next_++ % long(force_window_.size()))];
+    for (int f = 0; f < 3; ++f) {
+      force_window_sum_[f] += force[f] - slot[f];
+      slot[f] = force[f];
+      if (force_window_next_ >= long(force_window_.size()))
+        peak_force_n_[f] = std::max(peak_force_n_[f], force_window_sum_[f] / double(force_window_.size()));
+    }
   }
+  if (watch_shove_)
+    r_.shove_mm = std::max(r_.shove_mm, double((object_->body()->getCenterOfMassPosition() - settled_m_).length()) / kMmToM);
 }
 
 // After closing: the object has left the hand (too far from its grasped pose in the palm, or
@@ -403,7 +461,7 @@ void TrialRun::endPhase(int index) {
   const auto now = Clock::now();
   r_.phase_wall_s[index] = std::chrono::duration<double>(now - t_phase_).count();
   t_phase_ = now;
-  phase_ = std::min(index + 1, 6);
+  phase_ = std::min(index + 1, 7);
 }
 
 TrialResult TrialRun::finish() {
@@ -424,8 +482,21 @@ TrialResult TrialRun::run() {
   setUp();
   t_phase_ = Clock::now();
   r_.phase_wall_s[0] = std::chrono::duration<double>(t_phase_ - t_setup).count();
-  if (settle() && approach() && close() && lift() && hold() && shake()) measure();
+  if (settle() && approach() && close() && lift() && hold() && shake()) {
+    measure();
+    disturb();
+  }
   return finish();
+}
+
+SlipRampResult TrialRun::runSlipRamp() {
+  SlipRampResult out;
+  checkInputs();
+  setUp();
+  t_phase_ = Clock::now();
+  if (settle() && approach() && close() && lift() && hold()) slipRamp(&out);
+  out.trial = finish();
+  return out;
 }
 
 void TrialRun::checkInputs() const {
@@ -451,6 +522,7 @@ void TrialRun::setUp() {
   om.mass = prismMassProperties(contour_.vertices, om.height_mm, physics_.base_mass_kg * cond_.weight);
   om.pieces_mm = cachedPartition(contour_);
   object_ = std::make_unique<ObjectBody>(om, cond_.mu);
+  object_->body()->setSpinningFriction(btScalar(padTorsionM(cond_.mu)));
   scene_->addObject(*object_);
 
   // Positioning error: every draw comes from the trial's seed, always in the same order.
@@ -469,7 +541,6 @@ void TrialRun::setUp() {
   above_m_ = grasp_m_ + btVector3(0, 0, btScalar(kApproachHeightMm * kMmToM));
 
   hand_ = std::make_unique<HandInstance>(scene_->world(), *model_, geometry_);
-  Scene::setMultiBodyFriction(*hand_->body(), kHandFriction);
   hand_->placePalm(above_m_, yaw_, config_.spread_rad);
 }
 
@@ -497,6 +568,8 @@ bool TrialRun::settle() {
   for (long i = 0; i < steps(kSettleS); ++i)
     if (stepOrStop()) return false;
   endPhase(1);
+  settled_m_ = object_->body()->getCenterOfMassPosition();
+  watch_shove_ = true;
   return true;
 }
 
@@ -516,27 +589,47 @@ bool TrialRun::approach() {
   return true;
 }
 
+// The TorqueSwitch: a finger whose proximal link touches the object and has stopped, while its
+// distal link touches nothing, breaks away (hand_model.hpp).
+void TrialRun::breakAwayBlockedFingers(const std::vector<std::array<double, 6>>& history, long window) {
+  std::array<bool, 3> proximal_on{}, distal_on{};
+  for (const auto& c : last_contacts_) {
+    if (c.segment == HandInstance::Segment::Proximal) proximal_on[c.finger] = true;
+    if (c.segment == HandInstance::Segment::Distal) distal_on[c.finger] = true;
+  }
+  const auto& now = history.back();
+  const auto& then = history[history.size() - 1 - static_cast<std::size_t>(window)];
+  for (int f = 0; f < 3; ++f)
+    if (!hand_->brokenAway(f) && proximal_on[f] && !distal_on[f] && std::abs(now[f] - then[f]) < kStallRad)
+      hand_->breakAway(f);
+}
+
 // Close under torque control until every finger has stalled, then record where the contacts
 // landed (contour frame) against the plan.
 bool TrialRun::close() {
   scene_->setSolverIterations(physics_.solver_iterations);
   close_start_s_ = scene_->timeS();
   startGuides(planned_rad_, physics_.close_velocity_radps);
-  hand_->closeFingers(physics_.close_velocity_radps, closingTorques(planned_rad_));
-  // Stalled: every proximal angle has moved less than kStallRad over the last kStallS
-  // (joint velocities chatter at contact; the angles settle).
+  torque_nm_ = closingTorques(planned_rad_);
+  hand_->closeFingers(physics_.close_velocity_radps, torque_nm_);
+  // Stalled: every proximal and distal angle has moved less than kStallRad over the last
+  // kStallS (joint velocities chatter at contact; the angles settle).
   const long window = steps(kStallS);
-  std::vector<std::array<double, 3>> history;
+  std::vector<std::array<double, 6>> history;
   for (long i = 0; i < steps(kCloseMaxS); ++i) {
     if (stepOrStop()) return false;
-    history.push_back({hand_->proximalAngle(0), hand_->proximalAngle(1), hand_->proximalAngle(2)});
-    if (i * dt_ < kCloseMinS || static_cast<long>(history.size()) <= window) continue;
+    history.push_back({hand_->proximalAngle(0), hand_->proximalAngle(1), hand_->proximalAngle(2),
+                       hand_->distalAngle(0), hand_->distalAngle(1), hand_->distalAngle(2)});
+    if (static_cast<long>(history.size()) <= window) continue;
+    breakAwayBlockedFingers(history, window);
+    if (i * dt_ < kCloseMinS) continue;
     const auto& then = history[history.size() - 1 - window];
     bool still = true;
-    for (int f = 0; f < 3; ++f) still = still && std::abs(history.back()[f] - then[f]) < kStallRad;
+    for (int k = 0; k < 6; ++k) still = still && std::abs(history.back()[k] - then[k]) < kStallRad;
     if (still) break;
   }
   endPhase(3);
+  watch_shove_ = false;
   ratchet_ = true;
   grasped_in_palm_ = objectInPalm();
   touched_at_close_ = fingersTouching();
@@ -555,6 +648,7 @@ bool TrialRun::lift() {
   close_end_s_ = scene_->timeS();
   last_touch_s_ = std::max(last_touch_s_, close_end_s_);
   held_ = true;
+  force_window_.assign(static_cast<std::size_t>(steps(kForceWindowS)), {0.0, 0.0, 0.0});
   const double lift_m = physics_.lift_mm * kMmToM, T = kLiftS;
   const long n = physics_.lift_mm > 0 ? steps(T) : 0;
   for (long i = 1; i <= n && !gone_; ++i) {
@@ -606,9 +700,10 @@ bool TrialRun::shake() {
   return true;
 }
 
-// Measures at the end (or at the drop), and the verdict of thesis 7.3.1.
+// Measures at the end of the shake (or at the drop), and the graded outcome (trial.hpp).
 void TrialRun::measure() {
   r_.com_displacement_transport_mm = (objectInPalm() - lifted_in_palm_).length() / kMmToM;
+  r_.in_hand_shift_mm = (objectInPalm() - grasped_in_palm_).length() / kMmToM;
   const btVector3 obj_up = object_->body()->getWorldTransform().getBasis().getColumn(2);
   const btVector3 palm_up = hand_->palmTransform().getBasis().getColumn(2);
   r_.rotation_out_of_plane_deg = std::acos(std::clamp<double>(obj_up.dot(palm_up), -1, 1)) * 180 / kPi;
@@ -617,18 +712,113 @@ void TrialRun::measure() {
         ? (last_contact_obj_[f] - closed_contact_obj_[f]).length() / kMmToM : kNaN;
     r_.contact_force_n[f] = force_steps_ > 0 ? force_sum_[f] / force_steps_ : 0;
   }
+  measureForces();
   const double rise_mm =
       (object_->body()->getCenterOfMassPosition().z() / kMmToM) - object_->model().mass.centre_mm.z();
-  const int fingers_now = fingerCount(fingersTouching());
-  r_.success = !gone_ && fingers_now >= 2 && rise_mm > 0.5 * physics_.lift_mm;
-  r_.status = r_.success ? TrialStatus::Success : TrialStatus::Failure;
-  if (!r_.success) {
-    if (fingerCount(touched_at_close_) == 0) r_.failure_reason = "no finger on the object after closing";
-    else if (gone_) r_.failure_reason = std::string("dropped during ") + trialPhaseNames()[std::size_t(drop_phase_)];
-    else if (fingers_now < 2) r_.failure_reason = "fewer than two fingers on the object at the end";
-    else r_.failure_reason = "object not lifted";
+  const std::array<bool, 3> on = fingersTouching();
+  const int fingers_now = fingerCount(on);
+  const bool held = !gone_ && fingers_now >= 2 && rise_mm > 0.5 * physics_.lift_mm;
+  std::ostringstream why;  // the first reason it is not clean
+  if (!held) {
+    if (fingerCount(touched_at_close_) == 0) why << "no finger on the object after closing";
+    else if (gone_) why << "dropped during " << trialPhaseNames()[std::size_t(drop_phase_)];
+    else if (fingers_now < 2) why << "fewer than two fingers on the object at the end";
+    else why << "object not lifted";
+  } else if (fingers_now < 3) {
+    why << "finger F" << (!on[0] ? 1 : !on[1] ? 2 : 3) << " off the object at the end";
+  } else if (r_.rotation_out_of_plane_deg > physics_.clean_tilt_deg) {
+    why << "tilted " << std::lround(r_.rotation_out_of_plane_deg) << " deg";
+  } else if (r_.in_hand_shift_mm > physics_.clean_shift_mm) {
+    why << "shifted " << std::lround(r_.in_hand_shift_mm) << " mm in the hand";
+  } else if (r_.shove_mm > physics_.clean_shove_mm) {
+    why << "shoved " << std::lround(r_.shove_mm) << " mm while closing";
   }
+  r_.failure_reason = why.str();
+  r_.outcome = !held ? TrialOutcome::Dropped : r_.failure_reason.empty() ? TrialOutcome::Clean : TrialOutcome::Held;
+  r_.success = r_.outcome == TrialOutcome::Clean || (!physics_.success_is_clean && r_.outcome == TrialOutcome::Held);
+  r_.status = r_.success ? TrialStatus::Success : TrialStatus::Failure;
+  if (r_.success) r_.failure_reason.clear();
   moment("end");
+}
+
+// The torque-lever estimate of each finger's pad force (its closing torque over the pad's
+// depth below the knuckle at the landed angle, the lever of a horizontal push) against the
+// largest window mean seen from the lift on.
+void TrialRun::measureForces() {
+  for (int f = 0; f < 3; ++f) {
+    const double lever_m = std::max(kMinLeverMm, padDepthMm(geometry_, hand_->proximalAngle(f))) * kMmToM;
+    r_.pad_force_estimate_n[f] = torque_nm_[f] / lever_m;
+    r_.peak_pad_force_n = std::max(r_.peak_pad_force_n, peak_force_n_[f]);
+    r_.jam = r_.jam || peak_force_n_[f] > kJamFactor * r_.pad_force_estimate_n[f];
+  }
+}
+
+// The Coulomb ramp of runSlipRamp (trial.hpp), at kSlipRampRateNps: slow enough that the
+// object's inertia adds well under 1 N to the load at which it slides 2 mm.
+void TrialRun::slipRamp(SlipRampResult* out) {
+  constexpr double kSlipRampRateNps = 20, kSlipRampMm = 2, kSlipRampMaxN = 400;
+  out->held = !gone_ && fingerCount(fingersTouching()) >= 2;
+  if (!out->held) return;
+  const double weight_n = object_->model().mass.mass_kg * scene_->settings().gravity_mps2;
+  const btVector3 start = objectInPalm();
+  const long n = steps(kSlipRampMaxN / kSlipRampRateNps);
+  double before_n = 0;  // the window mean of the total normal force one step earlier
+  for (long i = 1; i <= n; ++i) {
+    const double force_n = kSlipRampMaxN * double(i) / double(n);
+    before_n = (force_window_sum_[0] + force_window_sum_[1] + force_window_sum_[2]) / double(force_window_.size());
+    step(btVector3(0, 0, btScalar(-force_n)));
+    if (unstable()) return;
+    if ((start - objectInPalm()).length() / kMmToM > kSlipRampMm) {
+      out->slip_load_n = weight_n + kSlipRampMaxN * double(i - 1) / double(n);
+      out->normal_force_n = before_n;
+      out->coulomb_n = cond_.mu * before_n;
+      return;
+    }
+  }
+}
+
+// The in-plane disturbance phase (trial.hpp): force ramps in kDisturbDirections directions of
+// the grasp plane (the table's plane), then a torque about the vertical axis in both senses.
+bool TrialRun::disturb() {
+  if (physics_.disturbance && (r_.outcome == TrialOutcome::Clean || r_.outcome == TrialOutcome::Held)) {
+    held_ = false;  // the hold's measures are taken; a disturbance may move or drop the object
+    bool ok = true;
+    double force = kDisturbForceCapN, torque = kDisturbTorqueCapNmm;
+    // Opposite directions in turn (0, 180, 45, 225 ... deg): a ramp that slid the object
+    // 5 mm is followed by one that pushes it back, so later ramps meet a grip much like the
+    // first one (the phase is path dependent; a fresh trial per direction costs 8 times more).
+    for (int k = 0; k < kDisturbDirections && ok; ++k) {
+      const double a = kPi * (k % 2) + 2 * kPi * (k / 2) / kDisturbDirections;
+      force = std::min(force, ramp(btVector3(btScalar(std::cos(a)), btScalar(std::sin(a)), 0), false, &ok));
+    }
+    for (double sense : {1.0, -1.0})
+      if (ok) torque = std::min(torque, ramp(btVector3(0, 0, btScalar(sense)), true, &ok));
+    if (!ok) return false;
+    r_.resisted_force_n = force;
+    r_.resisted_torque_nmm = torque;
+  }
+  endPhase(7);
+  return true;
+}
+
+double TrialRun::ramp(const btVector3& direction, bool torque, bool* ok) {
+  for (long i = 0; i < steps(kDisturbRestS); ++i)
+    if (stepOrStop()) return *ok = false, 0.0;
+  const btTransform start = hand_->palmTransform().inverse() * object_->body()->getWorldTransform();
+  const double cap = torque ? kDisturbTorqueCapNmm : kDisturbForceCapN;
+  const double rate = torque ? kDisturbTorqueRateNmmps : kDisturbForceRateNps;
+  const long n = steps(cap / rate);
+  for (long i = 1; i <= n; ++i) {
+    const double load = cap * double(i) / double(n);  // N, or N mm
+    const btVector3 v = direction * btScalar(torque ? load * kMmToM : load);
+    step(torque ? btVector3(0, 0, 0) : v, torque ? v : btVector3(0, 0, 0));
+    if (unstable()) return *ok = false, 0.0;
+    const btTransform now = hand_->palmTransform().inverse() * object_->body()->getWorldTransform();
+    const double moved_mm = (now.getOrigin() - start.getOrigin()).length() / kMmToM;
+    const double turned_deg = (start.getRotation().inverse() * now.getRotation()).getAngleShortestPath() * 180 / kPi;
+    if (moved_mm > kDisturbMoveMm || turned_deg > kDisturbTurnDeg) return cap * double(i - 1) / double(n);
+  }
+  return cap;
 }
 
 }  // namespace
@@ -637,6 +827,14 @@ TrialResult runTrial(const Contour& contour, const Configuration& config, const 
                      const PhysicsSettings& physics, const MomentObserver& observer, const TrialFaults& faults) {
   TrialRun run(contour, config, conditions, physics, observer, faults);
   return run.run();
+}
+
+SlipRampResult runSlipRamp(const Contour& contour, const Configuration& config, const TrialConditions& conditions,
+                           const PhysicsSettings& physics) {
+  const MomentObserver none;
+  const TrialFaults no_faults;
+  TrialRun run(contour, config, conditions, physics, none, no_faults);
+  return run.runSlipRamp();
 }
 
 }  // namespace gripsim::physics

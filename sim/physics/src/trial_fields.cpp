@@ -57,6 +57,15 @@ bool parseStatus(const std::string& text, TrialStatus* status) {
   return false;
 }
 
+bool parseOutcome(const std::string& text, TrialOutcome* outcome) {
+  for (TrialOutcome o : {TrialOutcome::Clean, TrialOutcome::Held, TrialOutcome::Dropped, TrialOutcome::Unstable})
+    if (text == outcomeName(o)) {
+      *outcome = o;
+      return true;
+    }
+  return false;
+}
+
 const std::vector<Field<TrialConditions>>& conditionFields() {
   using C = TrialConditions;
   static const std::vector<Field<C>> fields = [] {
@@ -80,12 +89,19 @@ const std::vector<Field<TrialResult>>& resultFields() {
   using R = TrialResult;
   static const std::vector<Field<R>> fields = [] {
     std::vector<Field<R>> f;
+    Field<R> outcome;
+    outcome.name = "outcome";
+    outcome.type = FieldType::Text;
+    outcome.get = [](const R& r) { return FieldValue(std::string(outcomeName(r.outcome))); };
+    outcome.set = [](R& r, const FieldValue& v) { parseOutcome(std::get<std::string>(v), &r.outcome); };
+    outcome.label = "outcome";
+    f.push_back(std::move(outcome));
     Field<R> status;
     status.name = "status";
     status.type = FieldType::Text;
     status.get = [](const R& r) { return FieldValue(std::string(statusName(r.status))); };
     status.set = [](R& r, const FieldValue& v) { parseStatus(std::get<std::string>(v), &r.status); };
-    status.label = "outcome";
+    status.label = "status";
     f.push_back(std::move(status));
     Field<R> success;
     success.name = "success";
@@ -102,11 +118,24 @@ const std::vector<Field<TrialResult>>& resultFields() {
     f.push_back(real("com_displacement_transport_mm", "mm", &R::com_displacement_transport_mm,
                      "centre shift, lifted-end"));
     f.push_back(real("rotation_out_of_plane_deg", "deg", &R::rotation_out_of_plane_deg, "rotation out of plane"));
+    f.push_back(real("in_hand_shift_mm", "mm", &R::in_hand_shift_mm, "centre shift in the hand, closing-end"));
+    f.push_back(real("shove_mm", "mm", &R::shove_mm, "shove, approach and closing"));
+    f.push_back(real("peak_pad_force_n", "N", &R::peak_pad_force_n, "peak pad force (10 ms mean)"));
+    Field<R> jam;
+    jam.name = "jam";
+    jam.type = FieldType::Boolean;
+    jam.get = [](const R& r) { return FieldValue(r.jam ? 1LL : 0LL); };
+    jam.set = [](R& r, const FieldValue& v) { r.jam = std::get<long long>(v) != 0; };
+    jam.label = "jam (peak over 3x estimate)";
+    f.push_back(std::move(jam));
+    f.push_back(real("resisted_force_n", "N", &R::resisted_force_n, "in-plane force resisted"));
+    f.push_back(real("resisted_torque_nmm", "N mm", &R::resisted_torque_nmm, "torque resisted, vertical axis", 0));
     // Finger by finger (the store's column order), each a row of the printed table.
     for (int k = 0; k < 3; ++k) {
       f.push_back(fingerField("finger_slide", "mm", "mm", &R::finger_slide_mm, "slide along the side", k));
       f.push_back(fingerField("contact_force", "n", "N", &R::contact_force_n, "mean normal force held", k));
       f.push_back(fingerField("contact_error", "mm", "mm", &R::contact_error_mm, "landed vs planned contact", k));
+      f.push_back(fingerField("pad_force_estimate", "n", "N", &R::pad_force_estimate_n, "pad force, torque / lever", k));
     }
     f.push_back(real("applied_palm_offset_mm", "mm", &R::applied_palm_offset_mm, "applied palm offset"));
     f.push_back(real("applied_yaw_offset_deg", "deg", &R::applied_yaw_offset_deg, "applied yaw offset"));

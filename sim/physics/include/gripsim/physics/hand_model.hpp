@@ -83,6 +83,11 @@ public:
   // joints follow their URDF mimic relation. torque_nm per finger: {F1, F2, F3}, each capped
   // at the proximal joint's URDF effort.
   void closeFingers(double velocity_radps, const std::array<double, 3>& torque_nm);
+  // The BH8's TorqueSwitch breakaway: once a finger's proximal link is blocked, its distal link
+  // leaves the mimic relation and closes on by itself, driven with the finger's closing torque
+  // at the coupled speed, until contact or its joint limit.
+  void breakAway(int finger);
+  bool brokenAway(int finger) const;
   void openFingers();
   // Call once before every simulation step (updates the mimic targets).
   void preStep(double dt_s);
@@ -97,6 +102,9 @@ public:
   std::vector<std::pair<std::string, btTransform>> linkTransforms() const;
   // Finger (0..2) that multibody link index belongs to, or -1 (palm, mount).
   int fingerOfLink(int multibody_link) const;
+  // Which part of its finger a multibody link is: the proximal or distal link, or another.
+  enum class Segment { Other, Proximal, Distal };
+  Segment segmentOfLink(int multibody_link) const;
 
 private:
   struct Impl;

@@ -17,7 +17,7 @@ struct PhysicsSettings {
   double object_height_mm = 50.0;
   double base_mass_kg = 0.3;
   double time_step_s = 0.002;
-  int solver_iterations = 20;
+  int solver_iterations = 50;
   double lift_mm = 100.0;
   double hold_s = 0.5;
   double shake_accel_mps2 = 5.0;
@@ -25,6 +25,12 @@ struct PhysicsSettings {
   double finger_torque_nm = 1.0;
   double thumb_torque_nm = 2.0;
   double close_velocity_radps = 2.5;
+  // The graded outcome (trial.hpp TrialOutcome): a held trial is clean within these.
+  double clean_tilt_deg = 15.0;
+  double clean_shift_mm = 10.0;
+  double clean_shove_mm = 10.0;
+  bool success_is_clean = true;  // success = clean; false: success = held or clean
+  bool disturbance = true;       // the in-plane disturbance phase after the hold
   std::string hand_urdf;
   std::string validate() const;  // empty when valid; else the first field out of its range
 };
@@ -43,11 +49,12 @@ struct ValueRange {
 
 // One key of PhysicsSettings.
 struct PhysicsField {
-  using Member = std::variant<double PhysicsSettings::*, int PhysicsSettings::*, std::string PhysicsSettings::*>;
+  using Member = std::variant<double PhysicsSettings::*, int PhysicsSettings::*, bool PhysicsSettings::*,
+                              std::string PhysicsSettings::*>;
   const char* name;                 // the campaign file's key, unit in the name
   const char* description;          // one line, with the unit
   Member member;                    // the value; a std::string member is a file path
-  std::optional<ValueRange> range;  // for numbers; an integer below its lo is refused where it is written
+  std::optional<ValueRange> range;  // for numbers (not for a bool); an integer below its lo is refused where it is written
   const char* problem = nullptr;    // validate()'s message out of range; nullptr: "<name> must be in <range>"
 };
 
@@ -79,6 +86,16 @@ inline const std::vector<PhysicsField>& physicsFields() {
        &P::thumb_torque_nm, R::positive(), kTorques},
       {"close_velocity_radps", "proximal closing speed before contact, BH8: about 1 s to close (rad/s)",
        &P::close_velocity_radps, R::leftOpen(0, 20)},
+      {"clean_tilt_deg", "largest tilt of the object in the hand at the end of a clean trial (deg)",
+       &P::clean_tilt_deg, R::closed(0, 180)},
+      {"clean_shift_mm", "largest in-hand shift of the object's centre, closed to end, of a clean trial (mm)",
+       &P::clean_shift_mm, R::closed(0, 1000)},
+      {"clean_shove_mm", "largest shove of the object by the hand during approach and closing of a clean trial (mm)",
+       &P::clean_shove_mm, R::closed(0, 1000)},
+      {"success_is_clean", "success means the clean outcome (true) or held or clean (false)", &P::success_is_clean,
+       std::nullopt},
+      {"disturbance", "run the in-plane disturbance phase after the hold (resisted force and torque)",
+       &P::disturbance, std::nullopt},
       {"hand_urdf", "hand URDF file (path); empty: models/barrett/barrett.urdf of this build", &P::hand_urdf,
        std::nullopt},
   };

@@ -11,7 +11,6 @@ class btCollisionDispatcher;
 class btCollisionObject;
 class btCollisionShape;
 class btDefaultCollisionConfiguration;
-class btMultiBody;
 class btMultiBodyConstraintSolver;
 class btMultiBodyDynamicsWorld;
 class btRigidBody;
@@ -24,18 +23,26 @@ struct SceneSettings {
   double gravity_mps2 = 9.81;
 };
 
-// Friction law of every scene. Bullet multiplies the two bodies' coefficients by default;
-// gripsim installs a combine rule taking the smaller one instead, and gives the hand links
-// kHandFriction = 1, so a finger-object contact's coefficient is exactly the object's mu.
-// The table is tagged so that table contacts always use kTableFriction, whatever the mu.
-constexpr double kHandFriction = 1.0;
+// Friction law of every scene (DESIGN 5 "Friction is exactly the trial's mu"). Bullet
+// multiplies the two bodies' coefficients by default; gripsim installs a combine rule instead:
+// a contact with a hand link takes the other body's coefficient, exactly (any mu, no cap), and
+// table contacts always use kTableFriction. Other pairs take the smaller coefficient.
+// Torsional friction (about the contact normal) is what a soft pad's contact patch resists:
+// for a uniform pressure over a disk of radius a, the largest torque is (2/3) mu a N.
+// Hand contacts take the other body's spinning coefficient (padTorsionM); table contacts none.
 constexpr double kTableFriction = 0.6;
-// Installs the combine rule (idempotent, thread-safe; every Scene calls it).
+constexpr double kPadPatchRadiusM = 0.006;  // BH8 rubber pads, about 12 mm wide where they press
+// Bullet's spinning-friction coefficient (m) of a soft pad at friction coefficient mu.
+constexpr double padTorsionM(double mu) { return 2.0 / 3.0 * mu * kPadPatchRadiusM; }
+// Installs the combine rules (idempotent, thread-safe; every Scene calls it).
 void installFrictionRule();
-// The coefficient the installed rule gives a contact between a and b.
+// The coefficients the installed rules give a contact between a and b.
 double combinedFriction(const btCollisionObject& a, const btCollisionObject& b);
+double combinedSpinningFriction(const btCollisionObject& a, const btCollisionObject& b);
 // Marks a collision object as using its own friction against everything (the table).
 void setFixedFriction(btCollisionObject& o, double friction);
+// Marks a collision object as a hand link: its contacts take the other body's coefficients.
+void setHandLink(btCollisionObject& o);
 
 class Scene {
 public:
@@ -52,8 +59,6 @@ public:
   void removeObject(ObjectBody& object);
   void addRigidBody(btRigidBody& body);
   void removeRigidBody(btRigidBody& body);
-  // Gives every collider of a multibody (a hand) kHandFriction.
-  static void setMultiBodyFriction(btMultiBody& mb, double friction);
 
   // Solver effort where it matters: few iterations while nothing touches the hand.
   void setSolverIterations(int iterations);

@@ -46,11 +46,12 @@ struct Field : FieldInfo {
 
 // mu, weight, pos_error_mm, yaw_error_deg, seed.
 const std::vector<Field<TrialConditions>>& conditionFields();
-// Every measure of TrialResult, in the store's column order: status, success, failure_reason,
-// slip_time_s ... unstable_reason. Wall times per phase are not measures and not listed.
+// Every measure of TrialResult, in the store's column order: outcome, status, success,
+// failure_reason, slip_time_s ... unstable_reason. Wall times per phase are not measures and not listed.
 const std::vector<Field<TrialResult>>& resultFields();
 
-// TrialStatus from statusName's text; false for any other text.
+// TrialStatus from statusName's text, TrialOutcome from outcomeName's; false for any other text.
 bool parseStatus(const std::string& text, TrialStatus* status);
+bool parseOutcome(const std::string& text, TrialOutcome* outcome);
 
 }  // namespace gripsim::physics

@@ -1,0 +1,157 @@
+// gripsim fidelity (issue 13): the physics oracle's convergence study and friction-law ramp,
+// written under --out (results/fidelity/ by default): convergence.csv (one row per candidate
+// setting), convergence_trials.csv (every trial at the setting and at its reference),
+// friction_ramp.csv, and README.md with the tables and the chosen setting.
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <memory>
+#include <sstream>
+#include <thread>
+
+#include "commands.hpp"
+#include "gripsim/campaign/fidelity.hpp"
+#include "gripsim/error.hpp"
+#include "gripsim/format.hpp"
+#include "gripsim/io/files.hpp"
+
+namespace gripsim::cli {
+namespace {
+
+struct Opts {
+  std::string out = "results/fidelity";
+  int trials = 252;                          // every stratum of the sample
+  std::vector<std::string> settings = {"2:20", "2:50", "2:100", "1:50"};  // time step ms : iterations
+  int jobs = std::max(1u, std::thread::hardware_concurrency());
+  physics::PhysicsSettings base;
+};
+
+physics::PhysicsSettings parseSetting(const std::string& text, const physics::PhysicsSettings& base) {
+  const auto colon = text.find(':');
+  physics::PhysicsSettings s = base;
+  try {
+    if (colon == std::string::npos) throw std::invalid_argument("no colon");
+    std::size_t used = 0;
+    s.time_step_s = std::stod(text.substr(0, colon), &used) * 1e-3;
+    if (used != colon) throw std::invalid_argument("time step");
+    s.solver_iterations = std::stoi(text.substr(colon + 1), &used);
+    if (used != text.size() - colon - 1) throw std::invalid_argument("iterations");
+  } catch (const std::exception&) {
+    throw InputError("--settings", "expected TIME_STEP_MS:ITERATIONS, got '" + text + "'");
+  }
+  if (const std::string p = s.validate(); !p.empty()) throw InputError("--settings", text + ": " + p);
+  if (const std::string p = campaign::referenceOf(s).validate(); !p.empty())
+    throw InputError("--settings", text + ": its reference: " + p);
+  return s;
+}
+
+std::string n(double x, int d = 3) { return formatFixed(x, d); }
+
+std::string largestSlide(const physics::TrialResult& r) {
+  double m = 0;
+  for (double s : r.finger_slide_mm)
+    if (std::isfinite(s)) m = std::max(m, s);
+  return n(m);
+}
+
+void run(const Opts& o) {
+  std::vector<physics::PhysicsSettings> candidates;
+  for (const auto& t : o.settings) candidates.push_back(parseSetting(t, o.base));
+  const auto cases = campaign::fidelitySample(o.trials);
+  std::filesystem::create_directories(o.out);
+
+  std::vector<campaign::ConvergenceRow> rows;
+  std::ostringstream trials_csv;
+  io::writeCsvRow(trials_csv, {"time_step_ms", "solver_iterations", "shape", "config_id", "rank", "mu", "weight",
+                               "seed", "outcome", "outcome_ref", "success", "success_ref", "tilt_deg", "tilt_ref_deg",
+                               "slide_mm", "slide_ref_mm", "shift_mm", "shift_ref_mm", "core_s"});
+  for (const auto& s : candidates) {
+    std::fprintf(stderr, "fidelity: %zu trials at %.3g ms, %d iterations, and at the reference\n", cases.size(),
+                 s.time_step_s * 1e3, s.solver_iterations);
+    const auto pairs = campaign::runConvergence(cases, s, o.jobs);
+    rows.push_back(campaign::summarise(pairs, s));
+    for (const auto& p : pairs)
+      io::writeCsvRow(trials_csv,
+                      {formatShortest(s.time_step_s * 1e3), std::to_string(s.solver_iterations), p.c.shape,
+                       std::to_string(p.c.config_id), std::to_string(p.c.rank), formatShortest(p.c.conditions.mu),
+                       formatShortest(p.c.conditions.weight), std::to_string(p.c.conditions.seed),
+                       physics::outcomeName(p.at.outcome), physics::outcomeName(p.ref.outcome),
+                       p.at.success ? "1" : "0", p.ref.success ? "1" : "0", n(p.at.rotation_out_of_plane_deg),
+                       n(p.ref.rotation_out_of_plane_deg), largestSlide(p.at), largestSlide(p.ref),
+                       n(p.at.in_hand_shift_mm), n(p.ref.in_hand_shift_mm), n(p.core_s, 4)});
+  }
+  io::writeFileAtomic(o.out + "/convergence_trials.csv", trials_csv.str());
+
+  // The cheapest converged setting.
+  const campaign::ConvergenceRow* chosen = nullptr;
+  for (const auto& r : rows)
+    if (r.converged && (!chosen || r.core_s_per_trial < chosen->core_s_per_trial)) chosen = &r;
+
+  std::ostringstream csv, md;
+  io::writeCsvRow(csv, {"time_step_ms", "solver_iterations", "trials", "label_agreement", "kappa",
+                        "outcome_agreement", "tilt_diff_deg", "slide_diff_mm", "shift_diff_mm", "core_s_per_trial",
+                        "converged"});
+  md << "# Physics oracle fidelity\n\n"
+     << "Regenerate: `build/gripsim fidelity --out results/fidelity` (issue 13; about 20 minutes on 2 cores).\n\n"
+     << "## Convergence study\n\n"
+     << cases.size() << " trials: every built-in shape, its two best configurations and its worst, at mu 0.3, 0.8 "
+     << "and 1.5 and weight 1 and 3, palm positioning error 2 mm (one seed each), disturbance phase off. Each "
+     << "setting is compared with its reference: half the time step and four times the solver iterations. "
+     << "Label: success (clean). Differences of tilt, largest finger slide and in-hand shift are means over "
+     << "the trials held at both. Converged: label agreement >= 97 %, Cohen's kappa >= 0.9, the three means "
+     << "within 2 deg / 2 mm.\n\n"
+     << "| time step ms | iterations | trials | label agreement | kappa | outcome agreement | tilt diff deg | "
+        "slide diff mm | shift diff mm | core s per trial | converged |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& r : rows) {
+    io::writeCsvRow(csv, {formatShortest(r.time_step_ms), std::to_string(r.solver_iterations), std::to_string(r.trials),
+                          n(r.agreement), n(r.kappa), n(r.outcome_agreement), n(r.tilt_deg), n(r.slide_mm),
+                          n(r.shift_mm), n(r.core_s_per_trial, 4), r.converged ? "yes" : "no"});
+    md << "| " << formatShortest(r.time_step_ms) << " | " << r.solver_iterations << " | " << r.trials << " | "
+       << n(r.agreement) << " | " << n(r.kappa) << " | " << n(r.outcome_agreement) << " | " << n(r.tilt_deg, 2)
+       << " | " << n(r.slide_mm, 2) << " | " << n(r.shift_mm, 2) << " | " << n(r.core_s_per_trial, 4) << " | "
+       << (r.converged ? "yes" : "no") << " |\n";
+  }
+  md << "\n"
+     << (chosen ? "Cheapest converged setting: " + formatShortest(chosen->time_step_ms) + " ms, " +
+                      std::to_string(chosen->solver_iterations) + " iterations."
+                : std::string("No candidate setting converged."))
+     << "\n";
+  io::writeFileAtomic(o.out + "/convergence.csv", csv.str());
+
+  const auto ramp = campaign::frictionRamp({0.3, 0.8, 1.5, 2.0}, o.base);
+  std::ostringstream rcsv;
+  io::writeCsvRow(rcsv, {"mu", "held", "slip_load_n", "normal_force_n", "coulomb_n", "ratio"});
+  md << "\n## Friction law through the hand\n\n"
+     << "The brick's best grip (weight 0.2) at the default settings (" << formatShortest(o.base.time_step_s * 1e3)
+     << " ms, " << o.base.solver_iterations << " iterations): after the hold a downward force at the centre of "
+     << "mass is ramped at 20 N/s until the brick slides 2 mm in the hand. Coulomb predicts a slip load (weight "
+     << "plus force) of mu times the fingers' total normal force (10 ms mean just before).\n\n"
+     << "| mu | slip load N | total normal N | mu N | ratio |\n|---|---|---|---|---|\n";
+  for (const auto& r : ramp) {
+    const double ratio = r.r.slip_load_n / r.r.coulomb_n;
+    io::writeCsvRow(rcsv, {formatShortest(r.mu), r.r.held ? "1" : "0", n(r.r.slip_load_n), n(r.r.normal_force_n),
+                           n(r.r.coulomb_n), n(ratio)});
+    md << "| " << formatShortest(r.mu) << " | " << n(r.r.slip_load_n, 2) << " | " << n(r.r.normal_force_n, 2)
+       << " | " << n(r.r.coulomb_n, 2) << " | " << n(ratio) << " |\n";
+  }
+  io::writeFileAtomic(o.out + "/friction_ramp.csv", rcsv.str());
+  io::writeFileAtomic(o.out + "/README.md", md.str());
+  std::printf("%s", md.str().c_str());
+}
+
+}  // namespace
+
+void addFidelityCommand(CLI::App& app) {
+  auto o = std::make_shared<Opts>();
+  auto* cmd = app.add_subcommand("fidelity", "the physics oracle's convergence study and friction-law ramp (issue 13)");
+  cmd->add_option("--out", o->out, "output folder")->capture_default_str();
+  cmd->add_option("--trials", o->trials, "trials in the sample (252: every stratum)")
+      ->check(CLI::Range(1, 100000))->capture_default_str();
+  cmd->add_option("--settings", o->settings, "candidate settings, TIME_STEP_MS:ITERATIONS each")
+      ->delimiter(',')->capture_default_str();
+  cmd->add_option("--jobs", o->jobs, "threads")->check(CLI::Range(1, 256))->capture_default_str();
+  cmd->callback([o] { run(*o); });
+}
+
+}  // namespace gripsim::cli
