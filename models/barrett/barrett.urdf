@@ -67,7 +67,7 @@
     <inertial>
       <origin xyz="0.035 0 0" rpy="0 0 0"/>
       <mass value="0.08"/>
-      <inertia ixx="6.573333333e-06" ixy="0" ixz="0" iyy="5.171333333e-05" iyz="0" izz="5.347333333e-05"/>
+      <inertia ixx="6.464585674e-06" ixy="0" ixz="0" iyy="5.052214683e-05" iyz="0" izz="5.239089449e-05"/>
     </inertial>
     <visual>
       <origin xyz="0 0 0" rpy="0 0 0"/>
@@ -80,9 +80,9 @@
   </link>
   <link name="f1_distal_link">
     <inertial>
-      <origin xyz="0.02629589495 0 -0.001124936257" rpy="0 0 0"/>
+      <origin xyz="0.02798443786 0 2.38245837e-05" rpy="0 0 0"/>
       <mass value="0.05"/>
-      <inertia ixx="3.180532493e-06" ixy="0" ixz="5.998232595e-07" iyy="2.154007372e-05" iyz="0" izz="2.22707141e-05"/>
+      <inertia ixx="2.935396981e-06" ixy="0" ixz="1.429583479e-06" iyy="2.048022254e-05" iyz="0" izz="2.145191944e-05"/>
     </inertial>
     <visual>
       <origin xyz="0 0 0" rpy="0 0 0"/>
@@ -97,7 +97,7 @@
     <inertial>
       <origin xyz="0.035 0 0" rpy="0 0 0"/>
       <mass value="0.08"/>
-      <inertia ixx="6.573333333e-06" ixy="0" ixz="0" iyy="5.171333333e-05" iyz="0" izz="5.347333333e-05"/>
+      <inertia ixx="6.464585674e-06" ixy="0" ixz="0" iyy="5.052214683e-05" iyz="0" izz="5.239089449e-05"/>
     </inertial>
     <visual>
       <origin xyz="0 0 0" rpy="0 0 0"/>
@@ -110,9 +110,9 @@
   </link>
   <link name="f2_distal_link">
     <inertial>
-      <origin xyz="0.02629589495 0 -0.001124936257" rpy="0 0 0"/>
+      <origin xyz="0.02798443786 0 2.38245837e-05" rpy="0 0 0"/>
       <mass value="0.05"/>
-      <inertia ixx="3.180532493e-06" ixy="0" ixz="5.998232595e-07" iyy="2.154007372e-05" iyz="0" izz="2.22707141e-05"/>
+      <inertia ixx="2.935396981e-06" ixy="0" ixz="1.429583479e-06" iyy="2.048022254e-05" iyz="0" izz="2.145191944e-05"/>
     </inertial>
     <visual>
       <origin xyz="0 0 0" rpy="0 0 0"/>
@@ -127,7 +127,7 @@
     <inertial>
       <origin xyz="0.035 0 0" rpy="0 0 0"/>
       <mass value="0.08"/>
-      <inertia ixx="6.573333333e-06" ixy="0" ixz="0" iyy="5.171333333e-05" iyz="0" izz="5.347333333e-05"/>
+      <inertia ixx="6.464585674e-06" ixy="0" ixz="0" iyy="5.052214683e-05" iyz="0" izz="5.239089449e-05"/>
     </inertial>
     <visual>
       <origin xyz="0 0 0" rpy="0 0 0"/>
@@ -140,9 +140,9 @@
   </link>
   <link name="f3_distal_link">
     <inertial>
-      <origin xyz="0.02629589495 0 -0.001124936257" rpy="0 0 0"/>
+      <origin xyz="0.02798443786 0 2.38245837e-05" rpy="0 0 0"/>
       <mass value="0.05"/>
-      <inertia ixx="3.180532493e-06" ixy="0" ixz="5.998232595e-07" iyy="2.154007372e-05" iyz="0" izz="2.22707141e-05"/>
+      <inertia ixx="2.935396981e-06" ixy="0" ixz="1.429583479e-06" iyy="2.048022254e-05" iyz="0" izz="2.145191944e-05"/>
     </inertial>
     <visual>
       <origin xyz="0 0 0" rpy="0 0 0"/>

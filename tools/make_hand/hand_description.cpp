@@ -4,6 +4,7 @@
 #include "hand_description.hpp"
 
 #include <Eigen/Geometry>  // cross()
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <filesystem>
@@ -50,6 +51,98 @@ Solid loft(const std::vector<Section>& sections) {
   s.triangles.push_back({last, last + 1, last + 2});
   s.triangles.push_back({last, last + 2, last + 3});
   return s;
+}
+
+// Side profiles (x along the link, z) are lines and circular arcs. Angle a on an arc is
+// measured from -z towards +x: a = 0 is its lowest point, a = pi/2 its far end.
+Vec2 outward(double a) { return {std::sin(a), -std::cos(a)}; }
+struct Arc {
+  Vec2 centre;
+  double radius;
+  Vec2 at(double a) const { return centre + radius * outward(a); }
+  double angleOf(const Vec2& p) const { return std::atan2(p.x() - centre.x(), centre.y() - p.y()); }
+  double halfChord(double x) const {
+    return std::sqrt(std::max(0.0, radius * radius - (x - centre.x()) * (x - centre.x())));
+  }
+  double lowerZ(double x) const { return centre.y() - halfChord(x); }
+  double upperZ(double x) const { return centre.y() + halfChord(x); }
+};
+
+// Loft stations sample arcs so that chords lie inside them by at most this much.
+constexpr double kChordToleranceMm = 0.1;
+double maxChordAngle(const Arc& arc) { return 2 * std::acos(1 - kChordToleranceMm / arc.radius); }
+// A link's end face is one more chord, centred on its arc's far end: it spans this either side.
+double endFaceHalfAngle(const Arc& arc) { return maxChordAngle(arc) / 2; }
+
+// The x of points from a0 to a1 on the arc, in equal steps within the chord tolerance.
+void addArcStations(std::vector<double>& xs, const Arc& arc, double a0, double a1) {
+  const int n = std::max(1, static_cast<int>(std::ceil(std::abs(a1 - a0) / maxChordAngle(arc))));
+  for (int i = 0; i <= n; ++i) xs.push_back(arc.at(a0 + (a1 - a0) * i / n).x());
+}
+
+// A profile's sections at the stations xs (sorted, duplicates dropped).
+template <typename SectionAt>
+std::vector<Section> sections(std::vector<double> xs, SectionAt section_at) {
+  std::sort(xs.begin(), xs.end());
+  xs.erase(std::unique(xs.begin(), xs.end(), [](double a, double b) { return b - a < 1e-9; }), xs.end());
+  std::vector<Section> out;
+  for (double x : xs) out.push_back(section_at(x));
+  return out;
+}
+
+// Where a line from p outside the arc touches it, on the side clockwise from p (x right, z
+// up): the upper side for a p above and behind the arc.
+Vec2 tangentPointClockwise(const Arc& arc, const Vec2& p) {
+  const Vec2 to_p = p - arc.centre;
+  return arc.centre + arc.radius * rotate(to_p.normalized(), -std::acos(arc.radius / to_p.norm()));
+}
+
+// The proximal link: pad and back flat between its joint axes, half rounds about them.
+Solid proximalLink(const BarrettGeometry& g, const HandBodyParameters& b) {
+  const double r = g.pad_thickness_mm;
+  const Arc knuckle{{0, 0}, r}, distal_joint{{g.proximal_mm, 0}, r};
+  std::vector<double> xs;
+  addArcStations(xs, knuckle, -kPi / 2 + endFaceHalfAngle(knuckle), 0);
+  addArcStations(xs, distal_joint, 0, kPi / 2 - endFaceHalfAngle(distal_joint));
+  return loft(sections(xs, [&](double x) {
+    const double half = x < 0 ? knuckle.halfChord(x) : x > g.proximal_mm ? distal_joint.halfChord(x) : r;
+    return Section{x, b.proximal_width_mm / 2, -half, half};
+  }));
+}
+
+// The distal link: the pad arc touches the pad surface at the pad middle (distal_mm), tangent
+// to a straight heel towards the joint and to the tip round; the back is flat to the taper,
+// then straight and tangent onto the tip round.
+Solid distalLink(const BarrettGeometry& g, const HandBodyParameters& b) {
+  const double R = b.distal_pad_radius_mm, r = b.distal_tip_radius_mm;
+  const Arc pad{{g.distal_mm, -g.pad_thickness_mm + R}, R};
+  // The tip round touches the pad arc from inside at a_tip and ends distal_tip_length beyond
+  // the pad middle: (R - r) sin a_tip + r = distal_tip_length.
+  const double a_tip = std::asin((b.distal_tip_length_mm - r) / (R - r));
+  const Arc tip{pad.centre + (R - r) * outward(a_tip), r};
+  const double heel = b.distal_heel_deg * kPi / 180;
+  const Vec2 heel_start = pad.at(-heel), tip_start = pad.at(a_tip);
+  const double taper_start = g.distal_mm - b.distal_tip_length_mm;
+  const double tip_end = g.distal_mm + b.distal_tip_length_mm;
+  const Vec2 back_end(taper_start, b.distal_back_mm);
+  const Vec2 back_tip = tangentPointClockwise(tip, back_end);
+
+  std::vector<double> xs{-b.distal_overhang_mm, taper_start};
+  addArcStations(xs, pad, -heel, 0);  // a station at the pad middle: the hull touches it there
+  addArcStations(xs, pad, 0, a_tip);
+  addArcStations(xs, tip, a_tip, kPi / 2 - endFaceHalfAngle(tip));
+  addArcStations(xs, tip, kPi / 2 + endFaceHalfAngle(tip), tip.angleOf(back_tip));
+  return loft(sections(xs, [&](double x) {
+    const double low = x < heel_start.x() ? heel_start.y() + std::tan(heel) * (heel_start.x() - x)
+                       : x < tip_start.x() ? pad.lowerZ(x)
+                                           : tip.lowerZ(x);
+    const double high = x < taper_start   ? b.distal_back_mm
+                        : x < back_tip.x() ? back_end.y() + (back_tip.y() - back_end.y()) * (x - taper_start) /
+                                                                 (back_tip.x() - taper_start)
+                                           : tip.upperZ(x);
+    const double taper = std::max(0.0, (x - taper_start) / (tip_end - taper_start));
+    return Section{x, (b.distal_width_mm + taper * (b.distal_tip_width_mm - b.distal_width_mm)) / 2, low, high};
+  }));
 }
 
 std::string objText(const std::string& name, const Solid& s) {
@@ -149,13 +242,8 @@ std::vector<GeneratedFile> describeBarrettHand(const BarrettGeometry& g, const H
   const Solid spread_base = loft({{-bw, bw, -b.base_thickness_mm, 0}, {b.base_length_mm, bw, -b.base_thickness_mm, 0}});
   const Solid thumb_base = loft({{b.thumb_base_start_mm, bw, -b.base_thickness_mm, 0},
                                  {b.base_length_mm, bw, -b.base_thickness_mm, 0}});
-  const double pad = g.pad_thickness_mm;
-  const Solid proximal = loft({{-b.link_overhang_mm, b.proximal_width_mm / 2, -pad, pad},
-                               {g.proximal_mm + b.link_overhang_mm, b.proximal_width_mm / 2, -pad, pad}});
-  const double taper_start = g.distal_mm - b.distal_tip_length_mm;
-  const Solid distal = loft({{-b.link_overhang_mm, b.distal_width_mm / 2, -pad, b.distal_back_mm},
-                             {taper_start, b.distal_width_mm / 2, -pad, b.distal_back_mm},
-                             {g.distal_mm + b.distal_tip_length_mm, b.distal_tip_width_mm / 2, -pad, -pad + b.distal_tip_height_mm}});
+  const Solid proximal = proximalLink(g, b);
+  const Solid distal = distalLink(g, b);
 
   std::ostringstream urdf;
   urdf << "<?xml version=\"1.0\"?>\n"

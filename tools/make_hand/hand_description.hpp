@@ -18,12 +18,22 @@ struct HandBodyParameters {
   double base_length_mm = 42;       // from the spread axis to the end of the base (knuckle at 50)
   double thumb_base_start_mm = 25;  // the thumb's base starts this far out from the palm centre
   double knuckle_depth_mm = 10;     // knuckle axes this far below the palm face
-  double link_overhang_mm = 8;      // links reach this far behind their joint axis
-  double proximal_width_mm = 25;
+  double proximal_width_mm = 25;    // its ends are half rounds of pad_thickness about the joint axes
+  double distal_overhang_mm = 8;    // the distal link reaches this far behind its joint axis
   double distal_width_mm = 22, distal_tip_width_mm = 18;
   double distal_back_mm = 8;        // distal link's back face above its axis
-  double distal_tip_length_mm = 10; // the tip beyond the pad middle, tapering
-  double distal_tip_height_mm = 9;  // the tip's thickness above the pad surface
+  double distal_tip_length_mm = 10; // the tip's end beyond the pad middle (keeps its table clearance)
+  // The distal pad is an arc along the finger touching the pad surface at the pad middle, so a
+  // tilted link meets a flat side on its curve, not at an edge. 30 mm, a fingertip pad's gentle
+  // curve: a tilt t moves the contact R sin t along the pad and R (1 - cos t) in from the
+  // flat-pad plane (5.2 and 0.5 mm at 10 deg), small beside the planner's fingertip point.
+  double distal_pad_radius_mm = 30;
+  // The tip end rounds off from the pad arc, tangent to it, at this radius (a 9 mm thick tip);
+  // tilts beyond about 12 deg touch there.
+  double distal_tip_radius_mm = 4.5;
+  // Towards the joint the pad runs straight, tangent to the arc this far from the pad middle: a
+  // convex link cannot keep the arc's slope over the 64 mm to its joint end (5 deg rises 5.5 mm).
+  double distal_heel_deg = 5;
   double palm_mass_kg = 0.65, spread_base_mass_kg = 0.05, thumb_base_mass_kg = 0.03;
   double proximal_mass_kg = 0.08, distal_mass_kg = 0.05;
   double finger_effort_nm = 5, spread_effort_nm = 5;  // generous simulation bounds
