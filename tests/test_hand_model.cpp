@@ -1,8 +1,10 @@
 // The hand description agrees with itself and with the core: committed files = generator
 // output, URDF structure and mimics, finger lines seen from above = gripsim::fingerLine,
-// fingertip reach = BarrettGeometry::tipReach, mass, and a clean close in an empty world.
+// fingertip reach = BarrettGeometry::tipReach, the rounded pads, mass, and a clean close in an
+// empty world.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -237,6 +239,68 @@ TEST(HandModel, FingertipReachMatchesTheCore) {
               "axis %.1f mm, pad surface %.1f mm\n",
               open_reach_mm, kEtaMm, open_reach_mm - kEtaMm, q_vertical / kDeg, vertical_axis_extension_mm,
               vertical_pad_extension_mm);
+}
+
+// A flat side meets a link as the collision hull's support along the side's normal. Tilted t
+// (rad) in the finger's plane from the pad normal (-z) towards the tip (+x): mm.
+double padSupportMm(const physics::TriangleMesh& mesh, double t) {
+  double best = -1e300;
+  for (const auto& v : mesh.vertices_m) best = std::max(best, (v[0] * std::sin(t) - v[2] * std::cos(t)) * 1e3);
+  return best;
+}
+
+// The distal pad is the arcs models/barrett/README.md describes, as a flat side tilted from the
+// heel's angle to 90 deg towards the tip meets it: the pad arc touching the pad surface at the
+// pad middle only, then the tip's round; the hull lies inside them by under 0.2 mm.
+TEST(HandModel, DistalPadIsTheDocumentedArc) {
+  const BarrettGeometry g;
+  const hand::HandBodyParameters body;
+  const auto& mesh = *model().links[model().linkIndex("f1_distal_link")].collision;
+  const double R = body.distal_pad_radius_mm, r = body.distal_tip_radius_mm;
+  const Vec2 pad_centre(g.distal_mm, -g.pad_thickness_mm + R);
+  const double a_tip = std::asin((body.distal_tip_length_mm - r) / (R - r));  // tangent, tip end as set
+  const Vec2 tip_centre = pad_centre + (R - r) * Vec2(std::sin(a_tip), -std::cos(a_tip));
+  double worst_mm = 0, outside_mm = 0;
+  for (double t_deg = -body.distal_heel_deg; t_deg <= 90; t_deg += 0.25) {
+    const double t = t_deg * kDeg;
+    const Vec2 n(std::sin(t), -std::cos(t));
+    const double arc_mm = t < a_tip ? pad_centre.dot(n) + R : tip_centre.dot(n) + r;
+    const double inside_mm = arc_mm - padSupportMm(mesh, t);
+    worst_mm = std::max(worst_mm, inside_mm);
+    outside_mm = std::max(outside_mm, -inside_mm);
+  }
+  EXPECT_LT(worst_mm, 0.2);
+  EXPECT_LT(outside_mm, 1e-4);  // an edge sticking out of the arcs
+  EXPECT_NEAR(padSupportMm(mesh, 0), g.pad_thickness_mm, 1e-4);
+  for (const auto& v : mesh.vertices_m)
+    if (v[2] * 1e3 < -g.pad_thickness_mm + 1e-3) {
+      EXPECT_NEAR(v[0] * 1e3, g.distal_mm, 1e-4);
+    }
+  std::printf("distal pad: hull at most %.3f mm inside the %.0f mm pad arc and %.1f mm tip round\n", worst_mm, R, r);
+}
+
+// The proximal pad is flat between the joint axes and its ends are half rounds about them.
+TEST(HandModel, ProximalPadIsFlatWithRoundEnds) {
+  const BarrettGeometry g;
+  const auto& mesh = *model().links[model().linkIndex("f1_proximal_link")].collision;
+  double worst_mm = 0, outside_mm = 0;
+  for (double t_deg = -90; t_deg <= 90; t_deg += 0.25) {
+    const double t = t_deg * kDeg;
+    const double axis_x_mm = t < 0 ? 0 : g.proximal_mm;  // the end the side tilts towards
+    const double inside_mm = axis_x_mm * std::sin(t) + g.pad_thickness_mm - padSupportMm(mesh, t);
+    worst_mm = std::max(worst_mm, inside_mm);
+    outside_mm = std::max(outside_mm, -inside_mm);
+  }
+  EXPECT_LT(worst_mm, 0.2);
+  EXPECT_LT(outside_mm, 1e-4);
+  double flat_from = 1e300, flat_to = -1e300;
+  for (const auto& v : mesh.vertices_m)
+    if (v[2] * 1e3 < -g.pad_thickness_mm + 1e-3) {
+      flat_from = std::min(flat_from, v[0] * 1e3);
+      flat_to = std::max(flat_to, v[0] * 1e3);
+    }
+  EXPECT_NEAR(flat_from, 0, 1e-4);
+  EXPECT_NEAR(flat_to, g.proximal_mm, 1e-4);
 }
 
 // Gravity on, mount holding: the fingers close under their velocity motors to the joint
