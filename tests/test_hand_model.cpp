@@ -17,6 +17,7 @@
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
+#include <BulletDynamics/Featherstone/btMultiBodyJointLimitConstraint.h>
 
 #include "gripsim/error.hpp"
 #include "gripsim/physics/hand_model.hpp"
@@ -342,6 +343,51 @@ TEST(HandModel, ClosesToTheLimitInAnEmptyWorld) {
     w.world.stepSimulation(dt, 0, dt);
   }
   for (int f = 0; f < 3; ++f) EXPECT_NEAR(hand.proximalAngle(f) / kDeg, 0.0, 1.0);
+}
+
+// The TorqueSwitch (issue 13): with the proximal joints held at 50 deg (as a contact on the
+// proximal link would), the distal links stop at their mimic angle; once F1's and F2's break
+// away they close on by themselves to their joint limit while the proximal joints stay put.
+// The thumb is left out: after its breakaway its proximal joint ran through the 50 deg limit
+// to 140 deg and its distal below its lower limit (not understood), so the trial never
+// breaks it away (trial.cpp breakAwayBlockedFingers).
+TEST(HandModel, DistalLinksCloseOnAfterTheBreakaway) {
+  World w;
+  const BarrettGeometry g;
+  HandInstance hand(w.world, model(), g);
+  hand.placePalm(btVector3(0, 0, 0.5), 0.0, 0.0);
+  std::vector<std::unique_ptr<btMultiBodyJointLimitConstraint>> blocks;
+  for (const char* name : {"f1_proximal", "f2_proximal", "f3_proximal"}) {
+    const int link = 4 + model().jointIndex(name);  // hand_model.hpp: the child of joint j is link 4 + j
+    blocks.push_back(std::make_unique<btMultiBodyJointLimitConstraint>(hand.body(), link, 0.0, 50 * kDeg));
+    w.world.addMultiBodyConstraint(blocks.back().get());
+  }
+  hand.closeFingers(1.5, {1.0, 1.0, 2.0});
+  const double dt = 0.002;
+  auto run = [&](int steps) {
+    for (int step = 0; step < steps; ++step) {
+      hand.preStep(dt);
+      w.world.stepSimulation(dt, 0, dt);
+    }
+  };
+  run(500);
+  const double mimic = g.distal_offset_rad + g.distal_coupling * 50 * kDeg;
+  for (int f = 0; f < 3; ++f) {
+    EXPECT_NEAR(hand.proximalAngle(f) / kDeg, 50, 2) << kFinger[f];
+    EXPECT_NEAR(hand.distalAngle(f), mimic, 1 * kDeg) << kFinger[f];
+    EXPECT_FALSE(hand.brokenAway(f));
+  }
+  for (int f = 0; f < 2; ++f) {
+    hand.breakAway(f);
+    EXPECT_TRUE(hand.brokenAway(f));
+  }
+  run(1000);
+  const double distal_upper = g.distal_offset_rad + g.distal_coupling * g.proximal_max_rad;
+  for (int f = 0; f < 3; ++f) {
+    EXPECT_NEAR(hand.proximalAngle(f) / kDeg, 50, 2) << kFinger[f];
+    EXPECT_NEAR(hand.distalAngle(f) / kDeg, (f < 2 ? distal_upper : mimic) / kDeg, 1.0) << kFinger[f];
+  }
+  for (auto& b : blocks) w.world.removeMultiBodyConstraint(b.get());
 }
 
 TEST(HandModel, BadDescriptionsAreInputErrors) {

@@ -22,7 +22,7 @@ namespace {
 const std::vector<std::string> kCampaignKeys = {
     "object_height_mm", "base_mass_kg", "time_step_s", "solver_iterations", "lift_mm", "hold_s",
     "shake_accel_mps2", "shake_frequency_hz", "finger_torque_nm", "thumb_torque_nm", "close_velocity_radps",
-    "hand_urdf"};
+    "clean_tilt_deg", "clean_shift_mm", "clean_shove_mm", "success_is_clean", "disturbance", "hand_urdf"};
 
 // Each key's member, read directly (not through the table).
 const std::map<std::string, std::function<std::string(const PhysicsSettings&)>> kDirect = {
@@ -37,6 +37,11 @@ const std::map<std::string, std::function<std::string(const PhysicsSettings&)>> 
     {"finger_torque_nm", [](const PhysicsSettings& p) { return std::to_string(p.finger_torque_nm); }},
     {"thumb_torque_nm", [](const PhysicsSettings& p) { return std::to_string(p.thumb_torque_nm); }},
     {"close_velocity_radps", [](const PhysicsSettings& p) { return std::to_string(p.close_velocity_radps); }},
+    {"clean_tilt_deg", [](const PhysicsSettings& p) { return std::to_string(p.clean_tilt_deg); }},
+    {"clean_shift_mm", [](const PhysicsSettings& p) { return std::to_string(p.clean_shift_mm); }},
+    {"clean_shove_mm", [](const PhysicsSettings& p) { return std::to_string(p.clean_shove_mm); }},
+    {"success_is_clean", [](const PhysicsSettings& p) { return std::string(p.success_is_clean ? "true" : "false"); }},
+    {"disturbance", [](const PhysicsSettings& p) { return std::string(p.disturbance ? "true" : "false"); }},
     {"hand_urdf", [](const PhysicsSettings& p) { return p.hand_urdf; }},
 };
 
@@ -53,12 +58,16 @@ const std::map<std::string, std::string> kProblems = {
     {"finger_torque_nm", "finger and thumb torques must be positive"},
     {"thumb_torque_nm", "finger and thumb torques must be positive"},
     {"close_velocity_radps", "close_velocity_radps must be in (0, 20]"},
+    {"clean_tilt_deg", "clean_tilt_deg must be in [0, 180]"},
+    {"clean_shift_mm", "clean_shift_mm must be in [0, 1000]"},
+    {"clean_shove_mm", "clean_shove_mm must be in [0, 1000]"},
 };
 
 // The value of a field through the table, as text.
 std::string throughTable(const PhysicsSettings& p, const PhysicsField& f) {
   if (const auto* d = std::get_if<double PhysicsSettings::*>(&f.member)) return std::to_string(p.*(*d));
   if (const auto* i = std::get_if<int PhysicsSettings::*>(&f.member)) return std::to_string(p.*(*i));
+  if (const auto* b = std::get_if<bool PhysicsSettings::*>(&f.member)) return p.*(*b) ? "true" : "false";
   return p.*std::get<std::string PhysicsSettings::*>(f.member);
 }
 
@@ -96,6 +105,9 @@ TEST(PhysicsSettings, EachKeyRoundTripsThroughItsOwnMember) {
     if (const auto* s = std::get_if<std::string PhysicsSettings::*>(&f.member)) {
       written = "hand_" + std::to_string(++n) + ".urdf";
       p.*(*s) = written;
+    } else if (const auto* b = std::get_if<bool PhysicsSettings::*>(&f.member)) {
+      p.*(*b) = !(p.*(*b));
+      written = p.*(*b) ? "true" : "false";
     } else {
       setNumber(&p, f, 7 + ++n);
       written = isInteger(f) ? std::to_string(7 + n) : std::to_string(7.0 + n);

@@ -226,21 +226,98 @@ TEST(Trial, TripodClosesWithBalancedForces) {
   }
 }
 
-// Success never drops as friction rises, for a fixed seed; with almost no friction nothing
-// holds, with plenty the best grip does.
+// Success never drops as friction rises, for a fixed seed, also above mu 1 (friction is the
+// trial's mu, not capped); with almost no friction nothing holds, with plenty the best grip
+// does.
 TEST(Trial, SuccessIsMonotoneInFriction) {
   const Grip g = bestGrip("lshape");
   bool previous = false;
   std::vector<bool> outcome;
-  for (double mu : {0.05, 0.15, 0.3, 0.6, 1.0}) {
-    const TrialResult r = trial(g, mu, 1.0);
+  for (double mu : {0.05, 0.15, 0.3, 0.6, 1.0, 1.5, 2.0}) {
+    const TrialResult r = trial(g, mu, 3.0);
     ASSERT_NE(r.status, TrialStatus::Unstable) << r.unstable_reason;
     outcome.push_back(r.success);
     EXPECT_TRUE(r.success || !previous) << "mu " << mu << " failed after a lower mu held: " << r.failure_reason;
     previous = r.success;
   }
   EXPECT_FALSE(outcome.front()) << "mu 0.05 should not carry the object";
-  EXPECT_TRUE(outcome.back()) << "mu 1.0 should";
+  EXPECT_TRUE(outcome.back()) << "mu 2 should";
+}
+
+// Forces the hand can make (issue 13): over a 5 s hold of symmetric grips each finger's mean
+// pad force lies within 15 percent of its closing torque over its pad lever, and no pad
+// force peaks above three times that (a jam).
+TEST(Trial, BoundedForcesFollowTheMotorTorques) {
+  PhysicsSettings p;
+  p.hold_s = 5;
+  p.shake_accel_mps2 = 0;
+  p.disturbance = false;
+  for (const char* shape : {"brick", "square", "disk"}) {
+    SCOPED_TRACE(shape);
+    const Grip g = bestGrip(shape);
+    TrialConditions c;
+    c.mu = 0.8;
+    const TrialResult r = runTrial(g.contour, g.config, c, p);
+    ASSERT_EQ(r.outcome, TrialOutcome::Clean) << r.failure_reason << r.unstable_reason;
+    for (int f = 0; f < 3; ++f) {
+      std::printf("%s F%d: mean %.2f N, torque / lever %.2f N\n", shape, f + 1, r.contact_force_n[f],
+                  r.pad_force_estimate_n[f]);
+      EXPECT_NEAR(r.contact_force_n[f] / r.pad_force_estimate_n[f], 1.0, 0.15) << "finger " << f + 1;
+    }
+    EXPECT_FALSE(r.jam) << "peak " << r.peak_pad_force_n << " N";
+  }
+}
+
+// The graded outcome follows its documented settings: a clean grip is held but not clean
+// under a zero tilt limit, and counts as a success then only when held is enough.
+TEST(Trial, OutcomeFollowsTheCleanLimits) {
+  const Grip g = bestGrip("brick");
+  PhysicsSettings p;
+  p.disturbance = false;
+  const TrialResult clean = runTrial(g.contour, g.config, TrialConditions{}, p);
+  ASSERT_EQ(clean.outcome, TrialOutcome::Clean) << clean.failure_reason;
+  EXPECT_TRUE(clean.success);
+  EXPECT_TRUE(clean.failure_reason.empty());
+  EXPECT_LE(clean.rotation_out_of_plane_deg, p.clean_tilt_deg);
+  EXPECT_LE(clean.in_hand_shift_mm, p.clean_shift_mm);
+  EXPECT_LE(clean.shove_mm, p.clean_shove_mm);
+  p.clean_tilt_deg = 0;
+  const TrialResult strict = runTrial(g.contour, g.config, TrialConditions{}, p);
+  EXPECT_EQ(strict.outcome, TrialOutcome::Held);
+  EXPECT_FALSE(strict.success);
+  EXPECT_EQ(strict.failure_reason.rfind("tilted", 0), 0u) << strict.failure_reason;
+  p.success_is_clean = false;
+  const TrialResult lenient = runTrial(g.contour, g.config, TrialConditions{}, p);
+  EXPECT_EQ(lenient.outcome, TrialOutcome::Held);
+  EXPECT_TRUE(lenient.success);
+  EXPECT_EQ(lenient.status, TrialStatus::Success);
+  // A heavy brick at almost no friction is dropped.
+  TrialConditions slippery;
+  slippery.mu = 0.03;
+  slippery.weight = 8;
+  EXPECT_EQ(runTrial(g.contour, g.config, slippery, p).outcome, TrialOutcome::Dropped);
+}
+
+// The disturbance phase measures and never judges: with it off the outcome and every measure
+// of the hold are the same and the resisted loads are NaN; with it on they are positive and
+// the force no more than its cap. (The loads are not monotone in mu: each ramp starts from
+// the grip the previous ones left, see trial.cpp.)
+TEST(Trial, DisturbancePhaseMeasuresWithoutChangingTheOutcome) {
+  const Grip g = bestGrip("brick");
+  PhysicsSettings on, off;
+  off.disturbance = false;
+  TrialConditions c;
+  c.mu = 0.3;
+  const TrialResult a = runTrial(g.contour, g.config, c, on), b = runTrial(g.contour, g.config, c, off);
+  EXPECT_EQ(a.outcome, b.outcome);
+  EXPECT_EQ(a.rotation_out_of_plane_deg, b.rotation_out_of_plane_deg);
+  EXPECT_EQ(a.contact_force_n, b.contact_force_n);
+  EXPECT_TRUE(std::isnan(b.resisted_force_n) && std::isnan(b.resisted_torque_nmm));
+  ASSERT_TRUE(std::isfinite(a.resisted_force_n) && std::isfinite(a.resisted_torque_nmm));
+  EXPECT_GT(a.resisted_force_n, 0);
+  EXPECT_GT(a.resisted_torque_nmm, 0);
+  EXPECT_LE(a.resisted_force_n, 80);
+  EXPECT_GT(a.steps, b.steps);
 }
 
 // Heavier objects never succeed more often than lighter ones (same seeds, same friction).

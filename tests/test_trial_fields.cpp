@@ -71,11 +71,12 @@ TEST(TrialFields, FingerGroupsHaveThreeFingersInOrder) {
   std::map<std::string, std::vector<int>> groups;
   for (const auto& f : resultFields())
     if (!f.group.empty()) groups[f.group].push_back(f.finger);
-  EXPECT_EQ(groups.size(), 3u);
+  EXPECT_EQ(groups.size(), 4u);
   for (const auto& [g, fingers] : groups) EXPECT_EQ(fingers, (std::vector<int>{0, 1, 2})) << g;
   EXPECT_TRUE(groups.count("finger_slide_mm"));
   EXPECT_TRUE(groups.count("contact_force_n"));
   EXPECT_TRUE(groups.count("contact_error_mm"));
+  EXPECT_TRUE(groups.count("pad_force_estimate_n"));
 }
 
 TEST(TrialFields, ConditionsRoundTripIncludingTheWholeSeedRange) {

@@ -60,9 +60,10 @@ TEST(TrialWatchdog, NaNInjectedInAnyPhaseEndsTheTrialAsUnstableAtThatStep) {
   const TrialResult clean = runTrial(rk.contour, config, plan.trials[0].conditions, c.physics);
   ASSERT_NE(clean.status, TrialStatus::Unstable) << clean.unstable_reason;
   ASSERT_GT(clean.steps, 100);
-  // Steps spread over the whole trial: the first, the last and one in every fourteenth of it.
+  // Steps spread over the whole trial: the first, the last and one in every fortieth of it
+  // (the approach is a twentieth of the trial).
   std::vector<long> at = {1, clean.steps};
-  for (int k = 1; k < 14; ++k) at.push_back(clean.steps * k / 14);
+  for (int k = 1; k < 40; ++k) at.push_back(clean.steps * k / 40);
   std::set<std::string> phases;
   for (const long step : at) {
     TrialFaults faults;
@@ -79,7 +80,7 @@ TEST(TrialWatchdog, NaNInjectedInAnyPhaseEndsTheTrialAsUnstableAtThatStep) {
     phases.insert(r.unstable_reason.substr(during + 8, r.unstable_reason.size() - tail.size() - during - 8));
   }
   // The injections fell in every stepped phase of the protocol.
-  EXPECT_EQ(phases, (std::set<std::string>{"settle", "approach", "close", "lift", "hold", "shake"}));
+  EXPECT_EQ(phases, (std::set<std::string>{"settle", "approach", "close", "lift", "hold", "shake", "disturb"}));
 }
 
 TEST(TrialWatchdog, NonFiniteInitialStateEndsTheTrialAsUnstableWithItsStep) {

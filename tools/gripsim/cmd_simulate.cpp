@@ -54,7 +54,7 @@ using physics::FieldValue;
 // field's word for never ("none").
 std::string printed(const physics::FieldInfo& f, const FieldValue& v) {
   if (const auto* s = std::get_if<std::string>(&v)) return *s;
-  if (const auto* n = std::get_if<long long>(&v)) return std::to_string(*n);
+  if (const auto* n = std::get_if<long long>(&v)) return f.type == FieldType::Boolean ? (*n ? "yes" : "no") : std::to_string(*n);
   const double x = std::get<double>(v);
   if (!std::isfinite(x)) return "-";
   if (x < 0 && f.negative) return f.negative;
@@ -139,8 +139,13 @@ void addSimulateCommand(CLI::App& app) {
   cmd->add_option("--hold-s", p.hold_s, "hold time after the lift")->capture_default_str();
   cmd->add_option("--shake-accel-mps2", p.shake_accel_mps2, "peak acceleration of the shake (0: none)")
       ->capture_default_str();
-  cmd->add_option("--time-step-s", p.time_step_s, "physics time step")->capture_default_str();
-  cmd->add_option("--solver-iterations", p.solver_iterations, "constraint solver iterations")->capture_default_str();
+  cmd->add_option_function<double>(
+         "--time-step-ms", [&p](double ms) { p.time_step_s = ms * 1e-3; }, "physics time step, ms")
+      ->default_str(formatShortest(p.time_step_s * 1e3));
+  cmd->add_option("--solver-iterations", p.solver_iterations, "constraint solver iterations per step")
+      ->capture_default_str();
+  cmd->add_flag_callback("--no-disturbance", [&p] { p.disturbance = false; },
+                         "skip the in-plane disturbance phase (resisted force and torque not measured)");
   cmd->add_option("--hand", p.hand_urdf, "hand URDF (default models/barrett/barrett.urdf)");
   cmd->callback([o] { run(*o); });
 }

@@ -12,6 +12,7 @@
 
 #include "commands.hpp"
 #include "gripsim/error.hpp"
+#include "gripsim/format.hpp"
 #include "gripsim/physics/hand_model.hpp"
 #include "gripsim/render/snapshot.hpp"
 #include "gripsim/physics/trial.hpp"
@@ -37,6 +38,7 @@ struct SnapshotCliOptions {
   std::uint64_t seed = 1;
   physics::TrialConditions trial;          // --mu, --weight of the trial (as gripsim simulate)
   double object_height_mm = physics::PhysicsSettings{}.object_height_mm;
+  physics::PhysicsSettings physics;        // --time-step-ms, --solver-iterations
   std::string hand_urdf;
 };
 
@@ -79,11 +81,11 @@ std::string shapeStem(const std::string& shape) {
   return stem.empty() ? "shape" : stem;
 }
 
+// The graded outcome and why it is not clean: "held: tilted 23 deg".
 std::string outcome(const physics::TrialResult& r) {
-  std::string s = physics::statusName(r.status);
-  if (r.status == physics::TrialStatus::Failure && !r.failure_reason.empty()) s += ": " + r.failure_reason;
-  if (r.status == physics::TrialStatus::Unstable && !r.unstable_reason.empty()) s += ": " + r.unstable_reason;
-  return s;
+  std::string s = physics::outcomeName(r.outcome);
+  if (r.status == physics::TrialStatus::Unstable) return r.unstable_reason.empty() ? s : s + ": " + r.unstable_reason;
+  return r.failure_reason.empty() ? s : s + ": " + r.failure_reason;
 }
 
 void run(const SnapshotCliOptions& o) {
@@ -113,9 +115,10 @@ void run(const SnapshotCliOptions& o) {
   if (!(o.trial.weight > 0 && o.trial.weight <= 100)) throw InputError("--weight", "must be in (0, 100]");
   if (!(o.fov_deg > 1 && o.fov_deg < 170)) throw InputError("--fov-deg", "must be between 1 and 170 degrees");
 
-  physics::PhysicsSettings physics;
+  physics::PhysicsSettings physics = o.physics;
   physics.object_height_mm = o.object_height_mm;
   physics.hand_urdf = o.hand_urdf;
+  physics.disturbance = false;  // every moment is taken before it
   if (const std::string problem = physics.validate(); !problem.empty()) throw InputError("physics", problem);
 
   const Ranking ranking = loadAndRank(o.shape);
@@ -244,6 +247,12 @@ void addSnapshotCommand(CLI::App& app) {
   cmd->add_option("--seed", o->seed, "trial seed")->capture_default_str();
   cmd->add_option("--object-height-mm", o->object_height_mm, "extrusion height of the object")->capture_default_str();
   cmd->add_option("--hand", o->hand_urdf, "hand URDF (default models/barrett/barrett.urdf)");
+  auto& p = o->physics;
+  cmd->add_option_function<double>(
+         "--time-step-ms", [&p](double ms) { p.time_step_s = ms * 1e-3; }, "physics time step, ms")
+      ->default_str(formatShortest(p.time_step_s * 1e3));
+  cmd->add_option("--solver-iterations", p.solver_iterations, "constraint solver iterations per step")
+      ->capture_default_str();
   cmd->callback([o] { run(*o); });
 }
 

@@ -326,6 +326,7 @@ struct HandInstance::Impl {
   double close_velocity = 0;
   std::array<double, 3> close_torque{};
   std::array<bool, 3> broken_away{};
+  std::array<double, 3> open_rad{};  // proximal angle an open finger holds (placePalm's pre-shape)
 
   Impl(btMultiBodyDynamicsWorld& w, const HandModel& m) : world(w), model(m) {}
   // Building the instance, in this order.
@@ -547,7 +548,8 @@ void HandInstance::setPalmTarget(const btVector3& centre_m, double yaw_rad, cons
   d.mount_velocity = {velocity_mps.x(), velocity_mps.y(), velocity_mps.z(), 0.0};
 }
 
-void HandInstance::placePalm(const btVector3& centre_m, double yaw_rad, double spread_rad) {
+void HandInstance::placePalm(const btVector3& centre_m, double yaw_rad, double spread_rad,
+                             const std::array<double, 3>& proximal_rad) {
   Impl& d = *impl_;
   btMultiBody& mb = *d.body;
   setPalmTarget(centre_m, yaw_rad);
@@ -564,7 +566,11 @@ void HandInstance::placePalm(const btVector3& centre_m, double yaw_rad, double s
     mb.setJointPos(Impl::mbLinkOfJoint(j), jt.mimic_of.empty() ? spread_rad
                                                                  : jt.mimic_multiplier * spread_rad + jt.mimic_offset_rad);
   }
-  for (int f = 0; f < 3; ++f) mb.setJointPos(Impl::mbLinkOfJoint(d.proximal_joint[f]), 0.0);
+  for (int f = 0; f < 3; ++f) {
+    const auto& prox = d.joint(d.proximal_joint[f]);
+    d.open_rad[f] = std::clamp(proximal_rad[f], prox.lower_rad, prox.upper_rad);
+    mb.setJointPos(Impl::mbLinkOfJoint(d.proximal_joint[f]), d.open_rad[f]);
+  }
   for (int f = 0; f < 3; ++f) mb.setJointPos(Impl::mbLinkOfJoint(d.distal_joint[f]), d.mimicTarget(d.distal_joint[f]));
   d.closing = false;
   d.broken_away = {};
@@ -620,7 +626,7 @@ void HandInstance::preStep(double dt_s) {
       motor->setVelocityTarget(speed, 1.0);
       motor->setMaxAppliedImpulse(d.close_torque[f] * dt_s);
     } else {
-      motor->setPositionTarget(prox.lower_rad, kp_joint);
+      motor->setPositionTarget(d.open_rad[f], kp_joint);
       motor->setVelocityTarget(0.0, 1.0);
       motor->setMaxAppliedImpulse(prox.effort_nm * dt_s);
     }
@@ -657,6 +663,9 @@ double HandInstance::proximalAngle(int finger) const {
 double HandInstance::distalAngle(int finger) const {
   return impl_->body->getJointPos(Impl::mbLinkOfJoint(impl_->distal_joint.at(finger)));
 }
+
+// hand_model.hpp: joints[i] has child links[i + 1].
+btTransform HandInstance::distalTransform(int finger) const { return impl_->modelLinkWorld(impl_->distal_joint.at(finger) + 1); }
 
 double HandInstance::spreadAngle() const {
   return impl_->body->getJointPos(Impl::mbLinkOfJoint(impl_->spread_joint[0]));

@@ -59,7 +59,7 @@ constexpr double kMmToM = 1e-3;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // Protocol constants (s, mm, rad/s): short phases keep a trial near 2.5 simulated seconds.
-constexpr double kSettleS = 0.1;
+constexpr double kSettleS = 0.02;            // the object is placed at rest: a few steps suffice
 constexpr double kApproachHeightMm = 40;     // the open hand starts this far above the grasp height
 constexpr double kApproachS = 0.12;
 constexpr double kApproachRestS = 0.04;
@@ -70,26 +70,37 @@ constexpr double kSlipMm = 10;               // TrialResult::slip_time_s
 constexpr double kDropMm = 40;               // object this far from its grasped pose in the palm: dropped
 constexpr double kLostContactS = 0.1;        // or no finger touching it this long: dropped
 constexpr double kMaxSpeedMps = 20, kMaxSpinRadps = 500;  // beyond: the state has exploded
-constexpr double kRatchetBacklashRad = 0.002;
-// The ratchet resists opening with at most this many times the finger's closing torque: a
-// worm drive is not backdrivable, but its strength is finite (an unbounded ratchet let
-// penetration correction make pad forces of hundreds of newtons).
+constexpr double kRatchetBacklashRad = 0.005;  // the ratchet catches this far below the stall angle (0.6 mm at the pad)
+// The ratchet resists opening with at most this many times the finger's closing torque, so
+// a stalled finger gives way at twice its active pad force. A worm drive holds more than
+// that, but a stronger ratchet locks in the squeeze of the contacts' penetration correction:
+// at 3 the brick's steady pad forces were 25-50 % above what the motor torques imply
+// (test_trial BoundedForcesFollowTheMotorTorques), at 1 within 1 %; an unbounded one gave
+// hundreds of newtons.
 constexpr double kRatchetTorqueFactor = 1.0;
 constexpr double kJamFactor = 3;             // a pad force above this many times its estimate: a jam
 constexpr double kForceWindowS = 0.01;       // peak_pad_force_n is a mean over this window
 // The disturbance phase: force and torque ramps at the centre of mass, each until the object
-// moved kDisturbMoveMm or kDisturbTurnDeg in the palm frame, or the ramp reached its cap.
-// The ramps are fast enough for a short phase and slow enough that the object's inertia adds
-// little (at 250 N/s a 0.3 kg object overshoots a 5 mm slip by about 8 N).
+// moved kDisturbMoveMm or kDisturbTurnDeg in the palm frame, or the ramp reached its cap;
+// between two ramps the grip rests kDisturbRestS unloaded, for the fingers to close again.
 constexpr double kDisturbForceCapN = 80, kDisturbForceRateNps = 250;
 constexpr double kDisturbTorqueCapNmm = 4000, kDisturbTorqueRateNmmps = 12500;
 constexpr double kDisturbMoveMm = 5, kDisturbTurnDeg = 5;
-constexpr double kDisturbRestS = 0.03;       // no load between two ramps
+// The load reported is the last one before those limits were crossed; it includes what the
+// object's inertia took while it accelerated from the slip's onset (up to about 8 N at
+// 250 N/s for a 0.3 kg object). A report that the load was resisted "at its onset" (the
+// last step within 1 mm) was tried and dropped: the ratchets' backlash lets the object
+// travel about 1 mm under almost no load.
+constexpr double kDisturbRestS = 0.1;
 constexpr int kDisturbDirections = 8;
 constexpr int kIdleSolverIterations = 5;
 constexpr double kMinLeverMm = 10;           // a pad almost level with its knuckle
 constexpr double kMinThumbShare = 0.25;      // the thumb closes even at a 90 deg spread
 constexpr double kGuideOvershootRad = 0.15;  // paced closing runs this far past the plan
+// The open fingers are pre-shaped this far short of their planned contact angle: closing
+// then takes a fraction of the time from fully open, and the pads still come down clear of
+// the object's sides (about 25 mm outside the contact for these link lengths).
+constexpr double kPreshapeRad = 0.2;
 constexpr double kMinPadHeightMm = 15;      // the deepest pad's middle above the table
 constexpr double kTopClearanceMm = 8;        // knuckles stay this far above the object's top
 
@@ -269,17 +280,18 @@ private:
   // One joint limit per proximal joint, driven by the trial. While closing, its upper bound
   // paces the fingers so that all three reach their planned contact angles together (the
   // real hand is commanded per finger; a finger arriving early would push a light object off
-  // the table before the others touch it). After the stall its lower bound follows the angle
-  // (a ratchet): the real hand's worm drives are not backdrivable, so a stalled finger can
-  // still close under its torque but not open; without it the thumb yields to F1 + F2 and
-  // the object is rolled out of the grasp.
+  // the table before the others touch it). At the stall its lower bound is set just below the
+  // angle (a ratchet, of bounded strength): the real hand's worm drives are not backdrivable,
+  // so a stalled finger can still close under its torque but not open; without it the thumb
+  // yields to F1 + F2 and the object is rolled out of the grasp.
   std::array<std::unique_ptr<btMultiBodyJointLimitConstraint>, 3> guides_;
-  std::array<double, 3> guide_rate_radps_{}, joint_upper_rad_{}, torque_nm_{};
+  std::array<double, 3> guide_rate_radps_{}, guide_start_rad_{}, joint_upper_rad_{}, torque_nm_{};
   bool ratchet_ = false;
   double close_start_s_ = 0;
   void startGuides(const std::array<double, 3>& planned_rad, double velocity_radps);
   std::array<double, 3> closingTorques(const std::array<double, 3>& planned_rad) const;
   void advanceGuides(double closing_s);
+  void engageRatchets();
 };
 
 // Torques whose pad forces balance in the plan (thesis 2.3's force directions): F1 and F2 push
@@ -300,11 +312,16 @@ std::array<double, 3> TrialRun::closingTorques(const std::array<double, 3>& plan
 
 void TrialRun::startGuides(const std::array<double, 3>& planned_rad, double velocity_radps) {
   const char* names[3] = {"f1_proximal", "f2_proximal", "f3_proximal"};
-  const double slowest = *std::max_element(planned_rad.begin(), planned_rad.end()) + kGuideOvershootRad;
+  std::array<double, 3> travel{};
+  for (int f = 0; f < 3; ++f) {
+    guide_start_rad_[f] = hand_->proximalAngle(f);
+    travel[f] = std::max(0.0, planned_rad[f] + kGuideOvershootRad - guide_start_rad_[f]);
+  }
+  const double slowest = std::max(1e-9, *std::max_element(travel.begin(), travel.end()));
   for (int f = 0; f < 3; ++f) {
     const int j = model_->jointIndex(names[f]);
     joint_upper_rad_[f] = model_->joints[j].upper_rad;
-    guide_rate_radps_[f] = velocity_radps * (planned_rad[f] + kGuideOvershootRad) / slowest;
+    guide_rate_radps_[f] = velocity_radps * travel[f] / slowest;
     // hand_model.hpp: multibody link 3 + i is model link i, the child of joint i - 1.
     guides_[f] = std::make_unique<btMultiBodyJointLimitConstraint>(
         hand_->body(), 4 + j, btScalar(model_->joints[j].lower_rad), btScalar(hand_->proximalAngle(f)));
@@ -312,17 +329,24 @@ void TrialRun::startGuides(const std::array<double, 3>& planned_rad, double velo
   }
 }
 
+// At the stall the guides become ratchets, engaged once: a ratchet that kept following the
+// angle locked in every squeeze of the lift and the shake (pad forces 25-80 % above the
+// motors' in a 5 s hold, test_trial BoundedForcesFollowTheMotorTorques).
+void TrialRun::engageRatchets() {
+  ratchet_ = true;
+  for (int f = 0; f < 3; ++f) {
+    guides_[f]->setLowerBound(btScalar(hand_->proximalAngle(f) - kRatchetBacklashRad));
+    guides_[f]->setUpperBound(btScalar(joint_upper_rad_[f]));
+    guides_[f]->setMaxAppliedImpulse(btScalar(kRatchetTorqueFactor * torque_nm_[f] * dt_));
+  }
+}
+
 void TrialRun::advanceGuides(double closing_s) {
   for (int f = 0; f < 3; ++f) {
     if (!guides_[f]) continue;
-    if (ratchet_) {
-      guides_[f]->setUpperBound(btScalar(joint_upper_rad_[f]));
-      guides_[f]->setLowerBound(std::max(guides_[f]->getLowerBound(),
-                                         btScalar(hand_->proximalAngle(f) - kRatchetBacklashRad)));
-      guides_[f]->setMaxAppliedImpulse(btScalar(kRatchetTorqueFactor * torque_nm_[f] * dt_));
-    } else {
-      guides_[f]->setUpperBound(btScalar(std::min(joint_upper_rad_[f], guide_rate_radps_[f] * closing_s)));
-    }
+    if (!ratchet_)
+      guides_[f]->setUpperBound(
+          btScalar(std::min(joint_upper_rad_[f], guide_start_rad_[f] + guide_rate_radps_[f] * closing_s)));
   }
 }
 
@@ -541,7 +565,9 @@ void TrialRun::setUp() {
   above_m_ = grasp_m_ + btVector3(0, 0, btScalar(kApproachHeightMm * kMmToM));
 
   hand_ = std::make_unique<HandInstance>(scene_->world(), *model_, geometry_);
-  hand_->placePalm(above_m_, yaw_, config_.spread_rad);
+  std::array<double, 3> preshape{};
+  for (int f = 0; f < 3; ++f) preshape[f] = std::max(0.0, planned_rad_[f] - kPreshapeRad);
+  hand_->placePalm(above_m_, yaw_, config_.spread_rad, preshape);
 }
 
 // Grasp height, from each finger's closing angle at its planned contact (planned_rad_): the
@@ -590,7 +616,8 @@ bool TrialRun::approach() {
 }
 
 // The TorqueSwitch: a finger whose proximal link touches the object and has stopped, while its
-// distal link touches nothing, breaks away (hand_model.hpp).
+// distal link touches nothing, breaks away (hand_model.hpp). F1 and F2 only: the thumb's
+// breakaway misbehaved in Bullet (test_hand_model DistalLinksCloseOnAfterTheBreakaway).
 void TrialRun::breakAwayBlockedFingers(const std::vector<std::array<double, 6>>& history, long window) {
   std::array<bool, 3> proximal_on{}, distal_on{};
   for (const auto& c : last_contacts_) {
@@ -599,7 +626,7 @@ void TrialRun::breakAwayBlockedFingers(const std::vector<std::array<double, 6>>&
   }
   const auto& now = history.back();
   const auto& then = history[history.size() - 1 - static_cast<std::size_t>(window)];
-  for (int f = 0; f < 3; ++f)
+  for (int f = 0; f < 2; ++f)
     if (!hand_->brokenAway(f) && proximal_on[f] && !distal_on[f] && std::abs(now[f] - then[f]) < kStallRad)
       hand_->breakAway(f);
 }
@@ -630,7 +657,7 @@ bool TrialRun::close() {
   }
   endPhase(3);
   watch_shove_ = false;
-  ratchet_ = true;
+  engageRatchets();
   grasped_in_palm_ = objectInPalm();
   touched_at_close_ = fingersTouching();
   for (int f = 0; f < 3; ++f) {
@@ -760,7 +787,20 @@ void TrialRun::slipRamp(SlipRampResult* out) {
   out->held = !gone_ && fingerCount(fingersTouching()) >= 2;
   if (!out->held) return;
   const double weight_n = object_->model().mass.mass_kg * scene_->settings().gravity_mps2;
-  const btVector3 start = objectInPalm();
+  // Sliding is the object's travel against the pads (the fingers' own give is not a slip):
+  // the mean over the touching fingers of its centre's shift in each distal link's frame.
+  const std::array<bool, 3> on = fingersTouching();
+  std::array<btVector3, 3> start{};
+  auto centreIn = [&](int f) {
+    return hand_->distalTransform(f).inverse() * object_->body()->getCenterOfMassPosition();
+  };
+  for (int f = 0; f < 3; ++f) start[f] = centreIn(f);
+  auto slid_mm = [&] {
+    double sum = 0;
+    for (int f = 0; f < 3; ++f)
+      if (on[f]) sum += (centreIn(f) - start[f]).length() / kMmToM;
+    return sum / fingerCount(on);
+  };
   const long n = steps(kSlipRampMaxN / kSlipRampRateNps);
   double before_n = 0;  // the window mean of the total normal force one step earlier
   for (long i = 1; i <= n; ++i) {
@@ -768,7 +808,7 @@ void TrialRun::slipRamp(SlipRampResult* out) {
     before_n = (force_window_sum_[0] + force_window_sum_[1] + force_window_sum_[2]) / double(force_window_.size());
     step(btVector3(0, 0, btScalar(-force_n)));
     if (unstable()) return;
-    if ((start - objectInPalm()).length() / kMmToM > kSlipRampMm) {
+    if (slid_mm() > kSlipRampMm) {
       out->slip_load_n = weight_n + kSlipRampMaxN * double(i - 1) / double(n);
       out->normal_force_n = before_n;
       out->coulomb_n = cond_.mu * before_n;

@@ -129,7 +129,7 @@ const std::vector<Field<TrialResult>>& resultFields() {
     jam.label = "jam (peak over 3x estimate)";
     f.push_back(std::move(jam));
     f.push_back(real("resisted_force_n", "N", &R::resisted_force_n, "in-plane force resisted"));
-    f.push_back(real("resisted_torque_nmm", "N mm", &R::resisted_torque_nmm, "torque resisted, vertical axis", 0));
+    f.push_back(real("resisted_torque_nmm", "Nmm", &R::resisted_torque_nmm, "torque resisted, vertical axis", 0));
     // Finger by finger (the store's column order), each a row of the printed table.
     for (int k = 0; k < 3; ++k) {
       f.push_back(fingerField("finger_slide", "mm", "mm", &R::finger_slide_mm, "slide along the side", k));

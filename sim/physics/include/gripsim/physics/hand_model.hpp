@@ -75,9 +75,11 @@ public:
   void setPalmTarget(const btVector3& centre_m, double yaw_rad);
   // The same with a feed-forward velocity (m/s, world) for moving targets (lift, shake).
   void setPalmTarget(const btVector3& centre_m, double yaw_rad, const btVector3& velocity_mps);
-  // Puts the palm, spread and open fingers there at once, at rest, and makes it the target:
-  // call before the first step (the instance starts with the palm centre at the world origin).
-  void placePalm(const btVector3& centre_m, double yaw_rad, double spread_rad);
+  // Puts the palm, spread and fingers there at once, at rest, and makes it the target: call
+  // before the first step (the instance starts with the palm centre at the world origin).
+  // proximal_rad: the pre-shape each open finger holds until it closes (0: fully open).
+  void placePalm(const btVector3& centre_m, double yaw_rad, double spread_rad,
+                 const std::array<double, 3>& proximal_rad = {});
   void setSpreadTarget(double spread_rad);           // F1 and F2 together
   // Torque-limited velocity motors on the three proximal joints (stall at contact); the distal
   // joints follow their URDF mimic relation. torque_nm per finger: {F1, F2, F3}, each capped
@@ -98,6 +100,7 @@ public:
   double proximalAngle(int finger) const;            // rad, finger 0 = F1, 1 = F2, 2 = F3
   double distalAngle(int finger) const;              // rad, the distal joint's own angle
   double spreadAngle() const;                        // rad, F1's spread joint
+  btTransform distalTransform(int finger) const;     // the distal link's frame in the world
   // World transform of every link (palm first), names as in the model, for renderers.
   std::vector<std::pair<std::string, btTransform>> linkTransforms() const;
   // Finger (0..2) that multibody link index belongs to, or -1 (palm, mount).

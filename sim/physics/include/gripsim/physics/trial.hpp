@@ -100,7 +100,7 @@ TrialResult runTrial(const Contour& contour, const Configuration& config,
 
 // The friction law through the hand (issue 13): the trial's settle, approach, close, lift
 // and hold, then a downward force at the object's centre of mass ramped slowly until the
-// object slides 2 mm down in the hand. Coulomb predicts a slip load (weight plus the force)
+// object has slid 2 mm against the fingers' distal links (their mean). Coulomb predicts a slip load (weight plus the force)
 // of mu times the fingers' total normal force.
 struct SlipRampResult {
   TrialResult trial;                  // the trial up to the ramp (outcome not judged)
