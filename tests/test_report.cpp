@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <regex>
 #include <sstream>
 
 #include "gripsim/error.hpp"
@@ -42,8 +43,9 @@ StoreMeta syntheticMeta() {
 }
 
 // 8 shapes x 12 configurations x 10 trials. Criteria drawn per configuration; a trial
-// succeeds when c3 plus small noise is below 0.5 (so c3 predicts, c5 does not); every 23rd
-// trial is unstable; epsilon is stored for two configurations in three.
+// succeeds (clean) when c3 plus small noise is below 0.5 (so c3 predicts, c5 does not), else
+// it is dropped; every 23rd trial is unstable; epsilon is stored for two configurations in
+// three. No trial is held, and none has a resisted force (the disturbance phase was off).
 std::vector<TrialRecord> syntheticRecords() {
   std::mt19937_64 gen(2026);
   std::uniform_real_distribution<double> u;
@@ -73,6 +75,7 @@ std::vector<TrialRecord> syntheticRecords() {
         const bool ok = v[C3] + noise(gen) < 0.5;
         r.result.status = count % 23 == 0 ? TrialStatus::Unstable : ok ? TrialStatus::Success : TrialStatus::Failure;
         r.result.success = r.result.status == TrialStatus::Success;
+        r.result.outcome = count % 23 == 0 ? TrialOutcome::Unstable : ok ? TrialOutcome::Clean : TrialOutcome::Dropped;
         r.result.com_displacement_grasp_mm = 10 * v[C3] + u(gen);
         r.result.finger_slide_mm = {u(gen), u(gen), u(gen)};
         r.result.contact_force_n = {1, 2, 3};
@@ -87,6 +90,80 @@ std::string syntheticDb(const fs::path& dir) {
   CampaignStore store(db, syntheticMeta());
   store.insert(syntheticRecords());
   return db;
+}
+
+// Seven used trials, one shape each, small enough to work out by hand; c1 = quality = 1 -
+// epsilon, the other criteria 0. In order of c1 (lower is better):
+//   c1     0.1    0.2    0.3    0.4    0.45   0.5      0.6
+//   outcome clean held   held   clean  held   dropped  dropped
+//   force   40     30     20     10    NaN    99       NaN
+//   torque 100    300    200    400    NaN    99       NaN
+// Clean AUC: of the 2 x 5 (clean, other) pairs, 0.1 wins 5 and 0.4 wins 3: 0.8. Held-or-clean
+// AUC: the five held or clean trials all beat both dropped ones: 1. Resistance over the four
+// held trials with both values (not the dropped one's 99, not the NaN): force ranks reversed,
+// Spearman -1; torque ranks 1 3 2 4, 1 - 6 (0 + 1 + 1 + 0) / (4 (16 - 1)) = 0.8. Besides, an
+// unstable trial and one that threw; the first held trial is a jam.
+std::vector<TrialRecord> handRecords() {
+  struct Row {
+    double c1;
+    TrialOutcome outcome;
+    double force, torque, tilt, shift, shove;
+  };
+  const Row rows[] = {{0.1, TrialOutcome::Clean, 40, 100, 2, 1, 0.5},
+                      {0.2, TrialOutcome::Held, 30, 300, 10, 5, 2},
+                      {0.3, TrialOutcome::Held, 20, 200, 20, 6, 4},
+                      {0.4, TrialOutcome::Clean, 10, 400, 4, 3, 1.5},
+                      {0.45, TrialOutcome::Held, NAN, NAN, 30, 7, 8},
+                      {0.5, TrialOutcome::Dropped, 99, 99, 80, 50, 9},
+                      {0.6, TrialOutcome::Dropped, NAN, NAN, 90, 60, 9},
+                      {0.7, TrialOutcome::Unstable, NAN, NAN, 0, 0, 0},   // left out
+                      {0.8, TrialOutcome::Dropped, NAN, NAN, 0, 0, 0}};   // threw (below)
+  std::vector<TrialRecord> out;
+  for (std::size_t i = 0; i < std::size(rows); ++i) {
+    const Row& row = rows[i];
+    TrialRecord r;
+    r.trial.key = {"s" + std::to_string(i), 0, 0, 0};
+    r.trial.rank = 1;
+    r.trial.criteria[C1] = row.c1;
+    r.trial.quality = row.c1;
+    r.trial.epsilon = 1 - row.c1;
+    r.trial.conditions.seed = i + 1;
+    r.result.outcome = row.outcome;
+    r.result.status = row.outcome == TrialOutcome::Clean      ? TrialStatus::Success
+                      : row.outcome == TrialOutcome::Unstable ? TrialStatus::Unstable
+                                                              : TrialStatus::Failure;
+    r.result.success = row.outcome == TrialOutcome::Clean;
+    r.result.resisted_force_n = row.force;
+    r.result.resisted_torque_nmm = row.torque;
+    r.result.rotation_out_of_plane_deg = row.tilt;
+    r.result.in_hand_shift_mm = row.shift;
+    r.result.shove_mm = row.shove;
+    r.result.jam = i == 1;
+    if (i == 8) r.error = "the trial threw";
+    out.push_back(r);
+  }
+  return out;
+}
+
+std::string handDb(const fs::path& dir) {
+  const std::string db = (dir / "hand.db").string();
+  CampaignStore store(db, syntheticMeta());
+  store.insert(handRecords());
+  return db;
+}
+
+// The row of `table` whose first cell is `first`.
+const std::vector<ReportCell>& rowOf(const ReportTable& table, const std::string& first) {
+  for (const auto& row : table.rows)
+    if (row[0].text == first) return row;
+  throw std::runtime_error(table.name + " has no row " + first);
+}
+
+// The text of `page` from the heading with id `id` to the next heading.
+std::string section(const std::string& page, const std::string& id) {
+  const auto from = page.find("<h2 id=\"" + id + "\">");
+  if (from == std::string::npos) return "";
+  return page.substr(from, page.find("<h2", from + 1) - from);
 }
 
 double pairCountAuc(const std::vector<double>& score, const std::vector<int>& label) {
@@ -209,12 +286,109 @@ TEST(Report, WritesCriteriaCsvWithTheIssuesColumnsAndRows) {
     EXPECT_EQ(rows[i + 1][0], names[i]);
     EXPECT_NEAR(std::stod(rows[i + 1][1]), rep.predictor(names[i])->auc, 1e-5) << names[i];
   }
-  for (const char* f : {"index.html", "summary.md", "baselines.csv", "selection.csv", "selection_summary.csv",
+  for (const char* f : {"index.html", "summary.md", "outcomes.csv", "labels.csv", "resistance.csv", "baselines.csv",
+                        "selection.csv", "selection_summary.csv",
                         "calibration.csv", "reliability.csv", "conditions.csv", "learned_weights.csv", "measures.csv",
                         "roc.csv", "configurations.csv", "status.csv"})
     EXPECT_TRUE(fs::is_regular_file(dir / "out" / f)) << f;
   EXPECT_NE(slurp(dir / "out" / "summary.md").find("41 unstable"), std::string::npos);
   EXPECT_NE(slurp(dir / "out" / "index.html").find("Plots are missing"), std::string::npos);
+}
+
+TEST(Report, HeldOrCleanAucAndResistanceMatchTheHandComputedFigures) {
+  const auto dir = tempDir("hand");
+  const Report rep = computeReport(loadReportData(handDb(dir)), fastOptions());
+  EXPECT_EQ(rep.used, 7);
+  EXPECT_EQ(rep.successes, 2);
+  EXPECT_EQ(rep.held_or_clean, 5);
+  EXPECT_EQ(rep.resisted, 4);
+  for (const std::string name : {"c1", "quality", "epsilon"}) {
+    const PredictorStats& p = *rep.predictor(name);
+    EXPECT_DOUBLE_EQ(p.auc, 0.8) << name;
+    EXPECT_DOUBLE_EQ(p.auc_held, 1.0) << name;
+    // Every replicate with both classes ranks the held-or-clean trials first.
+    EXPECT_DOUBLE_EQ(p.auc_held_lo, 1.0) << name;
+    EXPECT_DOUBLE_EQ(p.auc_held_hi, 1.0) << name;
+    EXPECT_EQ(p.n_held, 5) << name;
+    EXPECT_EQ(p.n_resisted, 4) << name;
+    // Raw values: epsilon = 1 - c1 turns both signs.
+    const double sign = name == "epsilon" ? -1 : 1;
+    EXPECT_NEAR(p.spearman_force, -sign, 1e-12) << name;
+    EXPECT_NEAR(p.spearman_torque, 0.8 * sign, 1e-12) << name;
+    EXPECT_NEAR(p.force_lo, -sign, 1e-12) << name;
+    EXPECT_NEAR(p.force_hi, -sign, 1e-12) << name;
+    EXPECT_LE(p.torque_lo, p.torque_hi) << name;
+  }
+  // A constant predictor: chance under both labels, no rank correlation.
+  const PredictorStats& c2 = *rep.predictor("c2");
+  EXPECT_DOUBLE_EQ(c2.auc, 0.5);
+  EXPECT_DOUBLE_EQ(c2.auc_held, 0.5);
+  EXPECT_TRUE(std::isnan(c2.spearman_force));
+
+  // labels: predictor, better, n_trials, n_clean, n_held_or_clean, auc_clean, clean_lo, clean_hi,
+  // auc_held_or_clean, held_or_clean_lo, held_or_clean_hi; one row per predictor.
+  const ReportTable& labels = *rep.table("labels");
+  EXPECT_EQ(labels.rows.size(), rep.predictors.size());
+  const auto& q = rowOf(labels, "quality");
+  EXPECT_EQ(q[1].text, "lower");
+  EXPECT_EQ(q[2].number, 7);
+  EXPECT_EQ(q[3].number, 2);
+  EXPECT_EQ(q[4].number, 5);
+  EXPECT_DOUBLE_EQ(q[5].number, 0.8);
+  EXPECT_DOUBLE_EQ(q[8].number, 1.0);
+  EXPECT_EQ(rowOf(labels, "epsilon")[1].text, "higher");
+  // resistance: predictor, better, n, spearman_force, force_lo, force_hi, spearman_torque, ...
+  const ReportTable& res = *rep.table("resistance");
+  EXPECT_EQ(res.rows.size(), rep.predictors.size());
+  EXPECT_EQ(rowOf(res, "c1")[2].number, 4);
+  EXPECT_NEAR(rowOf(res, "c1")[3].number, -1, 1e-12);
+  EXPECT_NEAR(rowOf(res, "c1")[6].number, 0.8, 1e-12);
+  EXPECT_NE(res.note.find("NEGATIVE"), std::string::npos) << res.note;
+
+  // outcomes: outcome, n_trials, share, n_jam, median tilt, shift, shove, force, torque.
+  const ReportTable& out = *rep.table("outcomes");
+  const std::vector<std::pair<std::string, long>> counts{{"clean", 2}, {"held", 3},  {"dropped", 2},
+                                                         {"unstable", 1}, {"error", 1}, {"all", 9}};
+  ASSERT_EQ(out.rows.size(), counts.size());
+  for (std::size_t i = 0; i < counts.size(); ++i) {
+    EXPECT_EQ(out.rows[i][0].text, counts[i].first);
+    EXPECT_EQ(out.rows[i][1].number, counts[i].second) << counts[i].first;
+    EXPECT_DOUBLE_EQ(out.rows[i][2].number, counts[i].second / 9.0) << counts[i].first;
+  }
+  EXPECT_EQ(rowOf(out, "held")[3].number, 1);
+  EXPECT_EQ(rowOf(out, "clean")[3].number, 0);
+  EXPECT_EQ(rowOf(out, "all")[3].number, 1);
+  const std::vector<double> clean{3, 2, 1, 25, 250}, held{20, 6, 4, 25, 250};
+  for (std::size_t k = 0; k < clean.size(); ++k) {
+    EXPECT_DOUBLE_EQ(rowOf(out, "clean")[4 + k].number, clean[k]) << out.columns[4 + k];
+    EXPECT_DOUBLE_EQ(rowOf(out, "held")[4 + k].number, held[k]) << out.columns[4 + k];
+    EXPECT_TRUE(std::isnan(rowOf(out, "dropped")[4 + k].number)) << out.columns[4 + k];
+  }
+}
+
+TEST(Report, WithoutHeldTrialsOrResistanceTheLabelsAgreeAndTheTableSaysSo) {
+  const auto dir = tempDir("no_resistance");
+  const ReportOptions opt = fastOptions();
+  const Report rep = computeReport(loadReportData(syntheticDb(dir)), opt);
+  EXPECT_EQ(rep.held_or_clean, rep.successes);
+  EXPECT_EQ(rep.resisted, 0);
+  for (const auto& p : rep.predictors) {
+    EXPECT_EQ(p.auc_held, p.auc) << p.name;
+    EXPECT_EQ(p.auc_held_lo, p.auc_lo) << p.name;
+    EXPECT_EQ(p.n_resisted, 0) << p.name;
+  }
+  const ReportTable& res = *rep.table("resistance");
+  EXPECT_TRUE(res.rows.empty());
+  EXPECT_NE(res.note.find("disturbance phase was off"), std::string::npos) << res.note;
+
+  writeReport(rep, (dir / "out").string(), opt);
+  EXPECT_EQ(readCsv(dir / "out" / "resistance.csv").size(), 1u);  // the header only
+  const std::string page = section(slurp(dir / "out" / "index.html"), "resistance");
+  EXPECT_NE(page.find("No trial in this database has a resisted force"), std::string::npos) << page;
+  EXPECT_EQ(page.find("<table>"), std::string::npos) << page;
+  const std::string md = slurp(dir / "out" / "summary.md");
+  EXPECT_NE(md.find("In-plane resistance: no trial has a resisted force or torque"), std::string::npos);
+  EXPECT_FALSE(std::regex_search(md, std::regex("\\bnan\\b", std::regex::icase)));
 }
 
 TEST(Report, SelectionPrefersTheDecidingCriterion) {

@@ -28,6 +28,15 @@ double mean(const std::vector<double>& v) {
   return v.empty() ? kNaN : std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
 }
 
+// The median of the finite values (NaN when there is none).
+double median(std::vector<double> v) {
+  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
+  if (v.empty()) return kNaN;
+  std::sort(v.begin(), v.end());
+  const std::size_t h = v.size() / 2;
+  return v.size() % 2 ? v[h] : (v[h - 1] + v[h]) / 2;
+}
+
 // A predictor of success: one value per used trial (NaN: not available for that trial).
 struct Predictor {
   std::string name;
@@ -95,21 +104,22 @@ std::vector<double> configValues(const Predictor& p, const Grouping& g) {
 }
 
 // AUC, AP and the per-configuration Spearman of a predictor on the trials of `shapes`
-// (a shape drawn twice counts twice).
+// (a shape drawn twice counts twice), and its AUC under the held-or-clean label `y_held`.
 struct Discrimination {
-  double auc = kNaN, ap = kNaN, spearman = kNaN;
-  long n = 0, successes = 0;
+  double auc = kNaN, ap = kNaN, spearman = kNaN, auc_held = kNaN;
+  long n = 0, successes = 0, held = 0;
   int configs = 0;
 };
 Discrimination discriminate(const Predictor& p, const std::vector<double>& config_value, const Grouping& g,
-                            const std::vector<int>& y, const std::vector<int>& shapes) {
+                            const std::vector<int>& y, const std::vector<int>& y_held, const std::vector<int>& shapes) {
   std::vector<double> score, cscore, crate;
-  std::vector<int> label;
+  std::vector<int> label, label_held;
   for (int s : shapes) {
     for (int i : g.shape_trials[static_cast<std::size_t>(s)])
       if (std::isfinite(p.value[static_cast<std::size_t>(i)])) {
         score.push_back(p.score(static_cast<std::size_t>(i)));
         label.push_back(y[static_cast<std::size_t>(i)]);
+        label_held.push_back(y_held[static_cast<std::size_t>(i)]);
       }
     for (int c : g.shape_configs[static_cast<std::size_t>(s)])
       if (std::isfinite(config_value[static_cast<std::size_t>(c)])) {
@@ -121,9 +131,11 @@ Discrimination discriminate(const Predictor& p, const std::vector<double>& confi
   Discrimination d;
   d.n = static_cast<long>(score.size());
   d.successes = std::count(label.begin(), label.end(), 1);
+  d.held = std::count(label_held.begin(), label_held.end(), 1);
   d.configs = static_cast<int>(cscore.size());
   if (score.empty()) return d;
   d.auc = stats::rocAuc(score, label);
+  d.auc_held = stats::rocAuc(score, label_held);
   d.ap = stats::averagePrecision(score, label);
   d.spearman = spearmanCorrelation(cscore, crate);
   return d;
@@ -238,7 +250,9 @@ struct Prepared {
   std::map<std::string, long> by_status;  // every stored trial
   long unstable = 0, errors = 0, successes = 0;
   Grouping g;
-  std::vector<int> y;  // per used trial: 1 success, 0 failure
+  std::vector<int> y;       // per used trial: 1 success, 0 failure
+  std::vector<int> y_held;  // per used trial: 1 when the outcome is clean or held
+  long held_or_clean = 0, resisted = 0;
   Models models;
   std::vector<Predictor> preds;
   std::size_t criteria_rows = 0;  // criteria.csv stops before c1_c3
@@ -266,10 +280,39 @@ Prepared prepare(const ReportData& data, const ReportOptions& opt) {
   p.y.resize(p.n());
   for (std::size_t i = 0; i < p.n(); ++i) p.y[i] = p.used[i]->result.success ? 1 : 0;
   p.successes = std::accumulate(p.y.begin(), p.y.end(), 0L);
+  for (const auto* t : p.used) {
+    const auto o = t->result.outcome;
+    const bool held = o == physics::TrialOutcome::Clean || o == physics::TrialOutcome::Held;
+    p.y_held.push_back(held ? 1 : 0);
+    p.held_or_clean += held;
+    p.resisted += held && std::isfinite(t->result.resisted_force_n) && std::isfinite(t->result.resisted_torque_nmm);
+  }
   p.models = fitModels(p.used, p.g, p.y, opt.ridge);
   p.preds = makePredictors(p.used, p.models.learned_cv);
   p.criteria_rows = p.preds.size() - 1;
   return p;
+}
+
+// Raw Spearman of a predictor with the resisted force and torque over the held-or-clean
+// trials of `shapes` (pooled; a shape drawn twice counts twice) where all three are finite.
+struct Resistance {
+  double force = kNaN, torque = kNaN;
+  long n = 0;
+};
+Resistance resistance(const Predictor& p, const Prepared& prep, const std::vector<int>& shapes) {
+  std::vector<double> value, force, torque;
+  for (int s : shapes)
+    for (int i : prep.g.shape_trials[static_cast<std::size_t>(s)]) {
+      const auto k = static_cast<std::size_t>(i);
+      const auto& r = prep.used[k]->result;
+      if (prep.y_held[k] && std::isfinite(p.value[k]) && std::isfinite(r.resisted_force_n) &&
+          std::isfinite(r.resisted_torque_nmm)) {
+        value.push_back(p.value[k]);
+        force.push_back(r.resisted_force_n);
+        torque.push_back(r.resisted_torque_nmm);
+      }
+    }
+  return {spearmanCorrelation(value, force), spearmanCorrelation(value, torque), static_cast<long>(value.size())};
 }
 
 // Discrimination of one predictor over every shape, with 95% bootstrap intervals over shapes.
@@ -278,7 +321,8 @@ PredictorStats predictorStats(const Predictor& p, const Prepared& prep, const Re
   std::vector<int> all_shapes(static_cast<std::size_t>(prep.shapes()));
   std::iota(all_shapes.begin(), all_shapes.end(), 0);
   const auto cv = configValues(p, g);
-  const Discrimination d = discriminate(p, cv, g, prep.y, all_shapes);
+  const Discrimination d = discriminate(p, cv, g, prep.y, prep.y_held, all_shapes);
+  const Resistance res = resistance(p, prep, all_shapes);
   PredictorStats ps;
   ps.name = p.name;
   ps.higher_better = p.higher_better;
@@ -288,24 +332,44 @@ PredictorStats predictorStats(const Predictor& p, const Prepared& prep, const Re
   ps.auc = d.auc;
   ps.average_precision = d.ap;
   ps.spearman = d.spearman;
+  ps.n_held = d.held;
+  ps.auc_held = d.auc_held;
+  ps.n_resisted = res.n;
+  ps.spearman_force = res.force;
+  ps.spearman_torque = res.torque;
   // The same seed for every predictor: the replicates draw the same shapes (paired).
-  std::vector<double> aps, rhos;
+  std::vector<double> aps, rhos, aucs_held, forces, torques;
   const auto replicate = [&](const std::vector<int>& drawn) {
-    const Discrimination b = discriminate(p, cv, g, prep.y, drawn);
+    const Discrimination b = discriminate(p, cv, g, prep.y, prep.y_held, drawn);
     aps.push_back(b.ap);
     rhos.push_back(b.spearman);
+    aucs_held.push_back(b.auc_held);
+    if (res.n > 0) {
+      const Resistance r = resistance(p, prep, drawn);
+      forces.push_back(r.force);
+      torques.push_back(r.torque);
+    }
     return b.auc;
   };
   ps.auc_replicates = stats::bootstrapGroups(prep.shapes(), opt.bootstrap, opt.seed, replicate);
   const auto ci_auc = stats::percentileInterval(ps.auc_replicates);
   const auto ci_ap = stats::percentileInterval(aps);
   const auto ci_rho = stats::percentileInterval(rhos);
+  const auto ci_held = stats::percentileInterval(aucs_held);
+  const auto ci_force = stats::percentileInterval(forces);
+  const auto ci_torque = stats::percentileInterval(torques);
   ps.auc_lo = ci_auc.lo;
   ps.auc_hi = ci_auc.hi;
   ps.ap_lo = ci_ap.lo;
   ps.ap_hi = ci_ap.hi;
   ps.spearman_lo = ci_rho.lo;
   ps.spearman_hi = ci_rho.hi;
+  ps.auc_held_lo = ci_held.lo;
+  ps.auc_held_hi = ci_held.hi;
+  ps.force_lo = ci_force.lo;
+  ps.force_hi = ci_force.hi;
+  ps.torque_lo = ci_torque.lo;
+  ps.torque_hi = ci_torque.hi;
   return ps;
 }
 
@@ -341,6 +405,99 @@ ReportTable criteriaDetailTable(const Prepared& prep, const Report& rep, const R
                       p.auc_lo, p.auc_hi, p.average_precision, p.ap_lo, p.ap_hi, p.spearman, p.spearman_lo,
                       p.spearman_hi});
   }
+  return t;
+}
+
+// Every trial by its graded outcome, with the measures that grade it.
+ReportTable outcomesTable(const ReportData& data) {
+  ReportTable t{"outcomes", "Trial outcomes",
+                "Every stored trial by its graded outcome: clean (held to the end within the campaign's tilt, "
+                "in-hand shift and shove limits, every planned finger on the object; the success of every other "
+                "table), held (lifted and still in the hand at the end, but not clean), dropped, unstable, and "
+                "error (the trial threw). n_jam: trials with a finger's peak pad force above three times its "
+                "torque-lever estimate. Medians over the clean and over the held trials: tilt out of the grasp "
+                "plane at the end, in-hand shift from closing to the end, shove during approach and closing, and "
+                "the in-plane force and torque resisted (where the disturbance phase ran).",
+                {"outcome", "n_trials", "share", "n_jam", "median_tilt_deg", "median_in_hand_shift_mm",
+                 "median_shove_mm", "median_resisted_force_n", "median_resisted_torque_nmm"},
+                {}};
+  const auto outcomeOf = [](const TrialRecord& r) {
+    return r.error.empty() ? std::string(physics::outcomeName(r.result.outcome)) : campaign::storedStatus(r);
+  };
+  const double total = static_cast<double>(data.trials.size());
+  long all_jam = 0;
+  for (const std::string name : {"clean", "held", "dropped", "unstable", "error"}) {
+    long cnt = 0, jam = 0;
+    std::vector<double> tilt, shift, shove, force, torque;
+    for (const auto& r : data.trials) {
+      if (outcomeOf(r) != name) continue;
+      ++cnt;
+      jam += r.result.jam;
+      tilt.push_back(r.result.rotation_out_of_plane_deg);
+      shift.push_back(r.result.in_hand_shift_mm);
+      shove.push_back(r.result.shove_mm);
+      force.push_back(r.result.resisted_force_n);
+      torque.push_back(r.result.resisted_torque_nmm);
+    }
+    all_jam += jam;
+    // A dropped or unstable trial's tilt and shift describe its fall, not a grip.
+    const bool graded = name == "clean" || name == "held";
+    t.rows.push_back({name, cnt, static_cast<double>(cnt) / total, jam, graded ? median(tilt) : kNaN,
+                      graded ? median(shift) : kNaN, graded ? median(shove) : kNaN, graded ? median(force) : kNaN,
+                      graded ? median(torque) : kNaN});
+  }
+  t.rows.push_back({"all", static_cast<long>(data.trials.size()), 1.0, all_jam, kNaN, kNaN, kNaN, kNaN, kNaN});
+  return t;
+}
+
+// Every predictor's AUC under the stored success (clean) and under held-or-clean.
+ReportTable labelsTable(const Report& rep, const ReportOptions& opt) {
+  ReportTable t{"labels", "Criteria against the clean and the held-or-clean label",
+                "ROC-AUC of every predictor for two labels of the same trials: clean (the stored success, the label "
+                "of every other table) and held-or-clean (the outcome is clean or held: the object was still in the "
+                "hand at the end, however tilted or shifted). Oriented as the criteria table (lower criterion "
+                "values count as better; epsilon and learned higher): AUC > 0.5 means better values go with the "
+                "label. learned is the leave-one-shape-out probability fitted to the clean label. Intervals: 95% "
+                "percentile bootstrap over shapes (" +
+                    std::to_string(opt.bootstrap) + " replicates, seed " + std::to_string(opt.seed) +
+                    "), the same draws for both labels.",
+                {"predictor", "better", "n_trials", "n_clean", "n_held_or_clean", "auc_clean", "clean_lo",
+                 "clean_hi", "auc_held_or_clean", "held_or_clean_lo", "held_or_clean_hi"},
+                {}};
+  for (const auto& p : rep.predictors)
+    t.rows.push_back({p.name, p.higher_better ? "higher" : "lower", p.n_trials, p.n_success, p.n_held, p.auc,
+                      p.auc_lo, p.auc_hi, p.auc_held, p.auc_held_lo, p.auc_held_hi});
+  return t;
+}
+
+// The in-plane resistance (the disturbance phase) against every predictor.
+ReportTable resistanceTable(const Report& rep, const ReportOptions& opt) {
+  ReportTable t{"resistance", "In-plane resistance against the criteria", "",
+                {"predictor", "better", "n", "spearman_force", "force_lo", "force_hi", "spearman_torque", "torque_lo",
+                 "torque_hi"},
+                {}};
+  if (rep.resisted == 0) {
+    const std::string why = rep.held_or_clean == 0
+                                ? "no trial was clean or held (the disturbance phase loads held grips only)."
+                                : "the disturbance phase was off (physics: disturbance: false) for its " +
+                                      std::to_string(rep.held_or_clean) + " clean or held trials.";
+    t.note = "No trial in this database has a resisted force or torque, so there is nothing to correlate: " + why;
+    return t;
+  }
+  t.note = "Mind the sign: these are Spearman correlations of each predictor's raw value, not oriented as in the "
+           "criteria table. The criteria, both qualities and c1_c3 are lower-is-better, so one that predicts "
+           "resistance has a NEGATIVE Spearman; epsilon and learned are higher-is-better, so for them a positive "
+           "Spearman is predictive. Correlated with the largest in-plane force at the centre of mass "
+           "(resisted_force_n, N, the weakest of 8 directions) and torque about the vertical axis "
+           "(resisted_torque_nmm, N mm, the weaker sense) that the grip resisted, over the " +
+           std::to_string(rep.resisted) +
+           " clean or held trials that have both; '-': the predictor is constant over them. A grip that resisted a "
+           "whole ramp is stored at the ramp's cap (ties at the top). Intervals: 95% percentile bootstrap over "
+           "shapes (shapes drawn with replacement, their trials pooled; " +
+           std::to_string(opt.bootstrap) + " replicates, seed " + std::to_string(opt.seed) + ").";
+  for (const auto& p : rep.predictors)
+    t.rows.push_back({p.name, p.higher_better ? "higher" : "lower", p.n_resisted, p.spearman_force, p.force_lo,
+                      p.force_hi, p.spearman_torque, p.torque_lo, p.torque_hi});
   return t;
 }
 
@@ -729,6 +886,8 @@ Report computeReport(const ReportData& data, const ReportOptions& opt) {
   rep.unstable = prep.unstable;
   rep.errors = prep.errors;
   rep.successes = prep.successes;
+  rep.held_or_clean = prep.held_or_clean;
+  rep.resisted = prep.resisted;
   rep.shapes = prep.shapes();
   rep.configs = static_cast<int>(prep.g.config_id.size());
   // Before the tables: the criteria and baselines tables read these, replicates included.
@@ -738,6 +897,9 @@ Report computeReport(const ReportData& data, const ReportOptions& opt) {
   const std::vector<Selection> selections = selectPerShape(prep, opt);
   rep.tables.push_back(criteriaTable(prep, rep, opt));
   rep.tables.push_back(criteriaDetailTable(prep, rep, opt));
+  rep.tables.push_back(outcomesTable(data));
+  rep.tables.push_back(labelsTable(rep, opt));
+  rep.tables.push_back(resistanceTable(rep, opt));
   rep.tables.push_back(baselinesTable(rep, selections));
   rep.tables.push_back(selectionSummaryTable(selections, opt));
   rep.tables.push_back(selectionTable(prep, selections));

@@ -97,7 +97,7 @@ std::string toHtml(const ReportTable& t) {
   std::ostringstream o;
   o << "<h2 id=\"" << t.name << "\">" << html(t.title) << "</h2>\n<p>" << html(t.note) << " <a href=\"" << t.name
     << ".csv\">" << t.name << ".csv</a> (" << t.rows.size() << " rows)</p>\n";
-  if (t.page_rows <= 0) return o.str();
+  if (t.page_rows <= 0 || t.rows.empty()) return o.str();  // an empty table's note says why
   o << "<table>\n<tr>";
   for (const auto& c : t.columns) o << "<th>" << html(c) << "</th>";
   o << "</tr>\n";
@@ -149,6 +149,26 @@ std::string runPlotScript(const std::string& python, const std::string& script, 
   return python + " " + script + " failed" + (last.empty() ? "" : ": " + last) + " (see plots.log)";
 }
 
+std::string interval(double v, double lo, double hi) {
+  return pageText(v) + " [" + pageText(lo) + ", " + pageText(hi) + "]";
+}
+
+// The quality under the held-or-clean label and against the in-plane resistance, for both pages.
+std::string oracleHeadline(const Report& rep) {
+  const PredictorStats* q = rep.predictor("quality");
+  std::string s = "Under the held-or-clean label (" + std::to_string(rep.held_or_clean) + " of " +
+                  std::to_string(rep.used) + " used trials clean or held) the merged quality has AUC " +
+                  interval(q->auc_held, q->auc_held_lo, q->auc_held_hi) + ". ";
+  if (rep.resisted == 0)
+    return s + "In-plane resistance: no trial has a resisted force or torque (" +
+           (rep.held_or_clean == 0 ? "no trial was clean or held" : "the disturbance phase was off") + ").";
+  return s + "In-plane resistance over " + std::to_string(rep.resisted) +
+         " clean or held trials: Spearman of the quality with the resisted force " +
+         interval(q->spearman_force, q->force_lo, q->force_hi) + " and torque " +
+         interval(q->spearman_torque, q->torque_lo, q->torque_hi) +
+         " (lower quality values are better, so a negative Spearman means that better grips resist more).";
+}
+
 }  // namespace
 
 PlotOutcome writeReport(const Report& rep, const std::string& out_dir, const ReportOptions& opt) {
@@ -188,15 +208,19 @@ PlotOutcome writeReport(const Report& rep, const std::string& out_dir, const Rep
      << rep.shapes << " shapes and " << rep.configs << " configurations; " << rep.used << " used ("
      << rep.successes << " successes, " << pageText(static_cast<double>(rep.successes) / static_cast<double>(rep.used))
      << "), " << rep.unstable << " unstable and " << rep.errors << " failed to run, left out.\n\n";
-  auto ci = [](double v, double lo, double hi) { return pageText(v) + " [" + pageText(lo) + ", " + pageText(hi) + "]"; };
-  md << "Headline: the thesis's merged quality has ROC-AUC " << ci(q->auc, q->auc_lo, q->auc_hi)
-     << " for success and Spearman " << ci(q->spearman, q->spearman_lo, q->spearman_hi)
+  md << "Headline: the thesis's merged quality has ROC-AUC " << interval(q->auc, q->auc_lo, q->auc_hi)
+     << " for success (clean) and Spearman " << interval(q->spearman, q->spearman_lo, q->spearman_hi)
      << " with the per-configuration success rate; the Ferrari-Canny epsilon has AUC "
-     << ci(eps->auc, eps->auc_lo, eps->auc_hi) << ".\n\n"
+     << interval(eps->auc, eps->auc_lo, eps->auc_hi) << ".\n\n"
+     << oracleHeadline(rep) << "\n\n"
      << "Sign convention: " << rep.tables.front().note << "\n\n";
-  for (const char* name : {"criteria", "baselines", "selection_summary", "calibration", "learned_weights"}) {
+  for (const char* name : {"criteria", "outcomes", "labels", "resistance", "baselines", "selection_summary",
+                           "calibration", "learned_weights"}) {
     const ReportTable* t = rep.table(name);
-    md << "## " << t->title << "\n\n" << toMarkdown(*t) << "\n";
+    md << "## " << t->title << "\n\n";
+    // Every table's note but the criteria's, which is the sign convention above.
+    if (t->note != rep.tables.front().note) md << t->note << "\n\n";
+    if (!t->rows.empty()) md << toMarkdown(*t) << "\n";
   }
   md << "Every table is in a CSV file beside this summary";
   if (plots.ok) md << "; the plots are PNG files beside it and in index.html.\n";
@@ -214,9 +238,11 @@ PlotOutcome writeReport(const Report& rep, const std::string& out_dir, const Rep
     << "</b> (" << html(fs::path(rep.db_path).filename().string()) << "): " << rep.trials << " trials, " << rep.shapes
     << " shapes, " << rep.configs << " configurations; " << rep.used << " used (" << rep.successes
     << " successes), " << rep.unstable << " unstable and " << rep.errors << " failed to run, left out.</p>\n<p>"
-    << html("Merged quality: AUC " + ci(q->auc, q->auc_lo, q->auc_hi) + ", Spearman " +
-            ci(q->spearman, q->spearman_lo, q->spearman_hi) + "; epsilon: AUC " + ci(eps->auc, eps->auc_lo, eps->auc_hi) + ".")
-    << "</p>\n<p>" << html(rep.tables.front().note) << "</p>\n<h2>Figures</h2>\n";
+    << html("Merged quality, clean label: AUC " + interval(q->auc, q->auc_lo, q->auc_hi) + ", Spearman " +
+            interval(q->spearman, q->spearman_lo, q->spearman_hi) + "; epsilon: AUC " +
+            interval(eps->auc, eps->auc_lo, eps->auc_hi) + ".")
+    << "</p>\n<p>" << html(oracleHeadline(rep)) << "</p>\n<p>" << html(rep.tables.front().note)
+    << "</p>\n<h2>Figures</h2>\n";
   if (!plots.ok) h << "<p class=\"warn\">Plots are missing: " << html(plots.problem) << ".</p>\n";
   for (const auto& [file, caption] : kFigures)
     if (std::find(plots.written.begin(), plots.written.end(), file) != plots.written.end())

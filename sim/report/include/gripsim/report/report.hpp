@@ -1,6 +1,7 @@
 // The criterion-versus-success report (issue 7): does the thesis's ranking predict which
 // grips really hold? Reads a campaign database, computes the tables (discrimination of every
-// criterion, baselines, selection, calibration, conditions, learned weights, measures),
+// criterion under the clean and the held-or-clean label, in-plane resistance, outcomes,
+// baselines, selection, calibration, conditions, learned weights, measures),
 // writes them as CSV, a Markdown summary and an HTML page with matplotlib plots beside it.
 #pragma once
 
@@ -56,8 +57,10 @@ struct ReportTable {
   int page_rows = 60;  // rows shown in the HTML page (all are in the CSV)
 };
 
-// Discrimination of one predictor of success.
+// What one predictor predicts: success (the clean label, stored as success), held-or-clean,
+// and the in-plane resistance. Every interval comes from the same bootstrap draws of shapes.
 struct PredictorStats {
+  static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   std::string name;          // "c1" ... "g2", "quality", "grasp_quality", "epsilon", "learned", "c1_c3"
   bool higher_better = false;
   long n_trials = 0, n_success = 0;
@@ -66,11 +69,22 @@ struct PredictorStats {
   double average_precision = 0, ap_lo = 0, ap_hi = 0;
   double spearman = 0, spearman_lo = 0, spearman_hi = 0;  // oriented: > 0 means predictive
   std::vector<double> auc_replicates;                     // paired across predictors
+  // Under the held-or-clean label (outcome clean or held).
+  long n_held = 0;
+  double auc_held = kNaN, auc_held_lo = kNaN, auc_held_hi = kNaN;
+  // Spearman of the raw value (not oriented: a lower-is-better predictor of resistance is
+  // negative) with resisted_force_n and resisted_torque_nmm, over the held-or-clean trials
+  // where the value and both are finite.
+  long n_resisted = 0;
+  double spearman_force = kNaN, force_lo = kNaN, force_hi = kNaN;
+  double spearman_torque = kNaN, torque_lo = kNaN, torque_hi = kNaN;
 };
 
 struct Report {
   std::string db_path, campaign;
   long trials = 0, used = 0, unstable = 0, errors = 0, successes = 0;
+  long held_or_clean = 0;  // used trials whose outcome is clean or held
+  long resisted = 0;       // of those, the ones with a finite resisted force and torque
   int shapes = 0, configs = 0;
   std::vector<PredictorStats> predictors;  // criteria.csv's rows, then c1_c3
   std::vector<ReportTable> tables;         // in page order; criteria.csv first
