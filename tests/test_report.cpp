@@ -458,6 +458,26 @@ TEST(ReportCommand, BadDatabasesExitTwoWithOneLine) {
   }
 }
 
+TEST(ReportCommand, PrintsTheHeldOrCleanAucAndTheResistance) {
+  const std::string exe = GRIPSIM_EXE;
+  if (exe.empty()) GTEST_SKIP() << "gripsim executable not built";
+  const auto dir = tempDir("cli_oracle");
+  const std::string out = (dir / "stdout.txt").string();
+  ASSERT_EQ(run(exe + " report " + handDb(dir) + " --out " + (dir / "hand").string() +
+                " --bootstrap 50 --no-plots >" + out),
+            0);
+  std::string text = slurp(out);
+  EXPECT_NE(text.find("quality AUC held-or-clean 1.000 [1.000, 1.000] (5 of 7 used trials clean or held)"),
+            std::string::npos) << text;
+  EXPECT_NE(text.find("quality spearman with resisted force -1.000 [-1.000, -1.000], torque 0.800"),
+            std::string::npos) << text;
+  ASSERT_EQ(run(exe + " report " + syntheticDb(dir) + " --out " + (dir / "synthetic").string() +
+                " --bootstrap 10 --no-plots >" + out),
+            0);
+  text = slurp(out);
+  EXPECT_NE(text.find("in-plane resistance: none stored (disturbance phase off)"), std::string::npos) << text;
+}
+
 TEST(ReportCommand, WritesPlotsAndIsDeterministic) {
   const std::string exe = GRIPSIM_EXE;
   if (exe.empty()) GTEST_SKIP() << "gripsim executable not built";

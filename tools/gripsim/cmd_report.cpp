@@ -38,6 +38,16 @@ void addReportCommand(CLI::App& app) {
                 rep.campaign.c_str(), rep.trials, rep.used, rep.successes, rep.unstable, rep.errors);
     std::printf("quality AUC %.3f [%.3f, %.3f], spearman %.3f; epsilon AUC %.3f\n", q->auc, q->auc_lo, q->auc_hi,
                 q->spearman, e->auc);
+    std::printf("quality AUC held-or-clean %.3f [%.3f, %.3f] (%ld of %ld used trials clean or held)\n", q->auc_held,
+                q->auc_held_lo, q->auc_held_hi, rep.held_or_clean, rep.used);
+    if (rep.resisted == 0)
+      std::printf("in-plane resistance: none stored (%s)\n",
+                  rep.held_or_clean == 0 ? "no trial clean or held" : "disturbance phase off");
+    else
+      std::printf("quality spearman with resisted force %.3f [%.3f, %.3f], torque %.3f [%.3f, %.3f] over %ld trials "
+                  "(negative: better grips resist more)\n",
+                  q->spearman_force, q->force_lo, q->force_hi, q->spearman_torque, q->torque_lo, q->torque_hi,
+                  q->n_resisted);
     std::printf("written to %s/index.html%s\n", o->out.c_str(), plots.ok ? "" : " (without plots)");
   });
 }
