@@ -489,7 +489,7 @@ TEST(ReportCommand, WritesPlotsAndIsDeterministic) {
   for (const char* f : {"criteria.csv", "criteria_detail.csv", "baselines.csv", "selection.csv", "conditions.csv"})
     EXPECT_EQ(slurp(fs::path(a) / f), slurp(fs::path(b) / f)) << f;
   // Plots come from matplotlib under /usr/bin/python3 (Debian's python3-matplotlib).
-  for (const char* png : {"auc.png", "roc.png", "selection.png", "reliability.png", "conditions.png",
+  for (const char* png : {"auc.png", "resistance.png", "roc.png", "selection.png", "reliability.png", "conditions.png",
                           "learned_weights.png", "measures.png", "spearman.png"}) {
     EXPECT_TRUE(fs::is_regular_file(fs::path(a) / png)) << png;
     EXPECT_FALSE(fs::exists(fs::path(b) / png)) << png;

@@ -34,22 +34,68 @@ def save(fig, dir_, name):
     plt.close(fig)
 
 
+def errors(rows, value, lo, hi):
+    """Bar heights and matplotlib's yerr from a table's value and interval columns: no bar and no
+    error bar where the value is undefined."""
+    v = [num(r[value]) for r in rows]
+    below = [a - num(r[lo]) for a, r in zip(v, rows)]
+    above = [num(r[hi]) - a for a, r in zip(v, rows)]
+    return [0 if math.isnan(a) else a for a in v], [below, above]
+
+
+def bars_per_predictor(ax, rows, series, ylim, mark_higher=False):
+    """Two bars per predictor (one per (value, lo, hi, label) of series) with their intervals; a
+    predictor without a value gets "n/a" instead of a bar that would read as zero. mark_higher:
+    higher-is-better predictors on grey, where raw values make their sign read the other way."""
+    names = [r["predictor"] for r in rows]
+    x = range(len(names))
+    w = 0.4
+    for k, (value, lo, hi, label) in enumerate(series):
+        v, err = errors(rows, value, lo, hi)
+        ax.bar([i + (k - 0.5) * w for i in x], v, w, yerr=err, capsize=2, label=label)
+    for i, r in enumerate(rows):
+        if all(math.isnan(num(r[column])) for column, *_ in series):
+            ax.text(i, max(ylim[0], 0) + 0.02 * (ylim[1] - ylim[0]), "n/a", ha="center", fontsize="small")
+    for i, r in enumerate(rows):
+        if mark_higher and r["better"] == "higher":
+            ax.axvspan(i - 0.5, i + 0.5, color="0.9", zorder=0)
+    ax.set_xticks(list(x))
+    ax.set_xticklabels(names, rotation=45, ha="right")
+    ax.set_xlim(-0.6, len(names) - 0.4)
+    ax.set_ylim(*ylim)
+    ax.legend(loc="upper left", bbox_to_anchor=(1.0, 1.0), fontsize="small")
+
+
 def plot_auc(d):
-    rows = read(d, "criteria")
-    names = [r["criterion"] for r in rows]
-    auc = [num(r["auc"]) for r in rows]
-    lo = [a - num(r["auc_lo"]) if not math.isnan(num(r["auc_lo"])) else 0 for a, r in zip(auc, rows)]
-    hi = [num(r["auc_hi"]) - a if not math.isnan(num(r["auc_hi"])) else 0 for a, r in zip(auc, rows)]
-    fig, ax = plt.subplots(figsize=(9, 4))
-    colors = ["C0" if n not in ("quality", "grasp_quality", "epsilon", "learned") else "C1" for n in names]
-    ax.bar(names, [0 if math.isnan(a) else a for a in auc], yerr=[lo, hi], color=colors, capsize=3)
-    ax.axhline(0.5, color="k", lw=1, ls="--", label="chance")
-    ax.set_ylim(0, 1)
-    ax.set_ylabel("ROC-AUC for success")
-    ax.set_title("Criteria against success (lower value = better; epsilon, learned: higher)")
-    ax.tick_params(axis="x", rotation=45)
-    ax.legend(loc="lower right")
+    rows = read(d, "labels")
+    fig, ax = plt.subplots(figsize=(11, 4))
+    bars_per_predictor(ax, rows, (("auc_clean", "clean_lo", "clean_hi", "clean (success)"),
+                                  ("auc_held_or_clean", "held_or_clean_lo", "held_or_clean_hi", "held or clean")),
+                       (0, 1))
+    ax.axhline(0.5, color="k", lw=1, ls="--")
+    ax.set_ylabel("ROC-AUC (0.5: chance)")
+    ax.set_title("Predictors against the two labels (oriented: lower criterion values count as better; "
+                 "epsilon, learned: higher)", fontsize="medium")
     save(fig, d, "auc.png")
+
+
+def plot_resistance(d):
+    rows = read(d, "resistance")
+    fig, ax = plt.subplots(figsize=(11, 4))
+    if not rows:
+        ax.axis("off")
+        ax.text(0.5, 0.5, "No trial has a resisted force or torque\n(the disturbance phase was off or no grip held)",
+                ha="center", va="center")
+        save(fig, d, "resistance.png")
+        return
+    bars_per_predictor(ax, rows, (("spearman_force", "force_lo", "force_hi", "resisted force"),
+                                  ("spearman_torque", "torque_lo", "torque_hi", "resisted torque")), (-1, 1),
+                       mark_higher=True)
+    ax.axhline(0, color="k", lw=0.5)
+    ax.set_ylabel("Spearman of the raw value")
+    ax.set_title("In-plane resistance of held grips: predictive when NEGATIVE (grey: higher values better, "
+                 "predictive when positive)", fontsize="medium")
+    save(fig, d, "resistance.png")
 
 
 def plot_roc(d):
@@ -172,7 +218,7 @@ def main():
     if len(sys.argv) != 2:
         sys.exit("usage: report_plots.py DIR")
     d = sys.argv[1]
-    for plot in (plot_auc, plot_roc, plot_spearman, plot_selection, plot_reliability, plot_conditions,
+    for plot in (plot_auc, plot_resistance, plot_roc, plot_spearman, plot_selection, plot_reliability, plot_conditions,
                  plot_weights, plot_measures):
         plot(d)
 

@@ -26,14 +26,27 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The figures report_plots.py draws, with their captions, in page order.
-const std::pair<const char*, const char*> kFigures[] = {
-    {"auc.png", "ROC-AUC of every predictor with its 95% bootstrap interval over shapes (0.5: chance)."},
+// The figures report_plots.py draws, with their captions, in page order. A wide figure (a bar
+// per predictor, or three panels) takes the page's width: at half of it its labels are unreadable.
+struct Figure {
+  const char* file;
+  const char* caption;
+  bool wide = false;
+};
+const Figure kFigures[] = {
+    {"auc.png",
+     "ROC-AUC of every predictor under the clean and the held-or-clean label, with 95% bootstrap intervals over "
+     "shapes (0.5: chance).",
+     true},
+    {"resistance.png",
+     "Spearman of every predictor with the in-plane force and torque the grip resisted, with 95% bootstrap "
+     "intervals over shapes (raw values: for the criteria and qualities, negative is predictive).",
+     true},
     {"roc.png", "ROC curves of the merged quality and the baselines."},
     {"spearman.png", "Per-configuration success rate against the overall quality (lower is better)."},
     {"selection.png", "Selection: mean over shapes of the top-1 and top-k success rate against a random grip."},
     {"reliability.png", "Reliability diagram of the calibrated quality and of the learned weights."},
-    {"conditions.png", "Success rate against friction, weight and positioning error per quality quartile."},
+    {"conditions.png", "Success rate against friction, weight and positioning error per quality quartile.", true},
     {"learned_weights.png", "Learned logistic weights of the ten criteria against the thesis's equal weights."},
     {"measures.png", "Spearman correlation of each criterion with the thesis's experimental measures."},
 };
@@ -60,6 +73,17 @@ std::string html(const std::string& t) {
       case '"': o += "&quot;"; break;
       default: o += ch;
     }
+  }
+  return o;
+}
+
+// A column name that may break after each underscore: long names otherwise push wide tables
+// past the page's width.
+std::string breakableHeader(const std::string& name) {
+  std::string o;
+  for (char ch : html(name)) {
+    o += ch;
+    if (ch == '_') o += "<wbr>";
   }
   return o;
 }
@@ -99,7 +123,7 @@ std::string toHtml(const ReportTable& t) {
     << ".csv\">" << t.name << ".csv</a> (" << t.rows.size() << " rows)</p>\n";
   if (t.page_rows <= 0 || t.rows.empty()) return o.str();  // an empty table's note says why
   o << "<table>\n<tr>";
-  for (const auto& c : t.columns) o << "<th>" << html(c) << "</th>";
+  for (const auto& c : t.columns) o << "<th>" << breakableHeader(c) << "</th>";
   o << "</tr>\n";
   for (std::size_t r = 0; r < t.rows.size() && r < static_cast<std::size_t>(t.page_rows); ++r) {
     o << "<tr>";
@@ -180,7 +204,7 @@ PlotOutcome writeReport(const Report& rep, const std::string& out_dir, const Rep
 
   // Plots: stale ones first removed, so that a failed run cannot show old figures.
   PlotOutcome plots;
-  for (const auto& [file, caption] : kFigures) fs::remove(dir / file, ec);
+  for (const auto& f : kFigures) fs::remove(dir / f.file, ec);
   if (!opt.plots) {
     plots.problem = "plots not requested (--no-plots)";
   } else {
@@ -191,8 +215,8 @@ PlotOutcome writeReport(const Report& rep, const std::string& out_dir, const Rep
     plots.problem = runPlotScript(python, script, dir);
     plots.ok = plots.problem.empty();
   }
-  for (const auto& [file, caption] : kFigures)
-    if (fs::is_regular_file(dir / file, ec)) plots.written.push_back(file);
+  for (const auto& f : kFigures)
+    if (fs::is_regular_file(dir / f.file, ec)) plots.written.push_back(f.file);
   if (plots.ok && plots.written.size() != std::size(kFigures)) {
     plots.ok = false;
     plots.problem = "the plotting script wrote " + std::to_string(plots.written.size()) + " of " +
@@ -233,7 +257,8 @@ PlotOutcome writeReport(const Report& rep, const std::string& out_dir, const Rep
     << html(rep.campaign) << "</title>\n<style>body{font-family:sans-serif;max-width:70em;margin:auto;padding:1em}"
     << "table{border-collapse:collapse;margin:0.5em 0}td,th{border:1px solid #bbb;padding:2px 6px}"
     << "td.n{text-align:right;font-variant-numeric:tabular-nums}figure{display:inline-block;margin:0.5em;"
-    << "max-width:45%}figure img{max-width:100%}.warn{color:#a00}</style></head><body>\n"
+    << "max-width:45%}figure.wide{display:block;max-width:100%}figure img{max-width:100%}.warn{color:#a00}"
+    << "</style></head><body>\n"
     << "<h1>Do the thesis's criteria predict which grips hold?</h1>\n<p>Campaign <b>" << html(rep.campaign)
     << "</b> (" << html(fs::path(rep.db_path).filename().string()) << "): " << rep.trials << " trials, " << rep.shapes
     << " shapes, " << rep.configs << " configurations; " << rep.used << " used (" << rep.successes
@@ -244,10 +269,10 @@ PlotOutcome writeReport(const Report& rep, const std::string& out_dir, const Rep
     << "</p>\n<p>" << html(oracleHeadline(rep)) << "</p>\n<p>" << html(rep.tables.front().note)
     << "</p>\n<h2>Figures</h2>\n";
   if (!plots.ok) h << "<p class=\"warn\">Plots are missing: " << html(plots.problem) << ".</p>\n";
-  for (const auto& [file, caption] : kFigures)
-    if (std::find(plots.written.begin(), plots.written.end(), file) != plots.written.end())
-      h << "<figure><img src=\"" << file << "\" alt=\"" << html(caption) << "\"><figcaption>" << html(caption)
-        << "</figcaption></figure>\n";
+  for (const auto& f : kFigures)
+    if (std::find(plots.written.begin(), plots.written.end(), f.file) != plots.written.end())
+      h << (f.wide ? "<figure class=\"wide\">" : "<figure>") << "<img src=\"" << f.file << "\" alt=\""
+        << html(f.caption) << "\"><figcaption>" << html(f.caption) << "</figcaption></figure>\n";
   for (const auto& t : rep.tables) h << toHtml(t);
   h << "<p>Written by <code>gripsim report</code>; summary in <a href=\"summary.md\">summary.md</a>.</p>\n</body></html>\n";
   writeFile(dir / "index.html", h.str());
