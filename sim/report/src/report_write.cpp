@@ -26,14 +26,27 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The figures report_plots.py draws, with their captions, in page order.
-const std::pair<const char*, const char*> kFigures[] = {
-    {"auc.png", "ROC-AUC of every predictor with its 95% bootstrap interval over shapes (0.5: chance)."},
+// The figures report_plots.py draws, with their captions, in page order. A wide figure (a bar
+// per predictor, or three panels) takes the page's width: at half of it its labels are unreadable.
+struct Figure {
+  const char* file;
+  const char* caption;
+  bool wide = false;
+};
+const Figure kFigures[] = {
+    {"auc.png",
+     "ROC-AUC of every predictor under the clean and the held-or-clean label, with 95% bootstrap intervals over "
+     "shapes (0.5: chance).",
+     true},
+    {"resistance.png",
+     "Spearman of every predictor with the in-plane force and torque the grip resisted, with 95% bootstrap "
+     "intervals over shapes (raw values: for the criteria and qualities, negative is predictive).",
+     true},
     {"roc.png", "ROC curves of the merged quality and the baselines."},
     {"spearman.png", "Per-configuration success rate against the overall quality (lower is better)."},
     {"selection.png", "Selection: mean over shapes of the top-1 and top-k success rate against a random grip."},
     {"reliability.png", "Reliability diagram of the calibrated quality and of the learned weights."},
-    {"conditions.png", "Success rate against friction, weight and positioning error per quality quartile."},
+    {"conditions.png", "Success rate against friction, weight and positioning error per quality quartile.", true},
     {"learned_weights.png", "Learned logistic weights of the ten criteria against the thesis's equal weights."},
     {"measures.png", "Spearman correlation of each criterion with the thesis's experimental measures."},
 };
@@ -60,6 +73,17 @@ std::string html(const std::string& t) {
       case '"': o += "&quot;"; break;
       default: o += ch;
     }
+  }
+  return o;
+}
+
+// A column name that may break after each underscore: long names otherwise push wide tables
+// past the page's width.
+std::string breakableHeader(const std::string& name) {
+  std::string o;
+  for (char ch : html(name)) {
+    o += ch;
+    if (ch == '_') o += "<wbr>";
   }
   return o;
 }
@@ -97,9 +121,9 @@ std::string toHtml(const ReportTable& t) {
   std::ostringstream o;
   o << "<h2 id=\"" << t.name << "\">" << html(t.title) << "</h2>\n<p>" << html(t.note) << " <a href=\"" << t.name
     << ".csv\">" << t.name << ".csv</a> (" << t.rows.size() << " rows)</p>\n";
-  if (t.page_rows <= 0) return o.str();
+  if (t.page_rows <= 0 || t.rows.empty()) return o.str();  // an empty table's note says why
   o << "<table>\n<tr>";
-  for (const auto& c : t.columns) o << "<th>" << html(c) << "</th>";
+  for (const auto& c : t.columns) o << "<th>" << breakableHeader(c) << "</th>";
   o << "</tr>\n";
   for (std::size_t r = 0; r < t.rows.size() && r < static_cast<std::size_t>(t.page_rows); ++r) {
     o << "<tr>";
@@ -149,6 +173,26 @@ std::string runPlotScript(const std::string& python, const std::string& script, 
   return python + " " + script + " failed" + (last.empty() ? "" : ": " + last) + " (see plots.log)";
 }
 
+std::string interval(double v, double lo, double hi) {
+  return pageText(v) + " [" + pageText(lo) + ", " + pageText(hi) + "]";
+}
+
+// The quality under the held-or-clean label and against the in-plane resistance, for both pages.
+std::string oracleHeadline(const Report& rep) {
+  const PredictorStats* q = rep.predictor("quality");
+  std::string s = "Under the held-or-clean label (" + std::to_string(rep.held_or_clean) + " of " +
+                  std::to_string(rep.used) + " used trials clean or held) the merged quality has AUC " +
+                  interval(q->auc_held, q->auc_held_lo, q->auc_held_hi) + ". ";
+  if (rep.resisted == 0)
+    return s + "In-plane resistance: no trial has a resisted force or torque (" +
+           (rep.held_or_clean == 0 ? "no trial was clean or held" : "the disturbance phase was off") + ").";
+  return s + "In-plane resistance over " + std::to_string(rep.resisted) +
+         " clean or held trials: Spearman of the quality with the resisted force " +
+         interval(q->spearman_force, q->force_lo, q->force_hi) + " and torque " +
+         interval(q->spearman_torque, q->torque_lo, q->torque_hi) +
+         " (lower quality values are better, so a negative Spearman means that better grips resist more).";
+}
+
 }  // namespace
 
 PlotOutcome writeReport(const Report& rep, const std::string& out_dir, const ReportOptions& opt) {
@@ -160,7 +204,7 @@ PlotOutcome writeReport(const Report& rep, const std::string& out_dir, const Rep
 
   // Plots: stale ones first removed, so that a failed run cannot show old figures.
   PlotOutcome plots;
-  for (const auto& [file, caption] : kFigures) fs::remove(dir / file, ec);
+  for (const auto& f : kFigures) fs::remove(dir / f.file, ec);
   if (!opt.plots) {
     plots.problem = "plots not requested (--no-plots)";
   } else {
@@ -171,8 +215,8 @@ PlotOutcome writeReport(const Report& rep, const std::string& out_dir, const Rep
     plots.problem = runPlotScript(python, script, dir);
     plots.ok = plots.problem.empty();
   }
-  for (const auto& [file, caption] : kFigures)
-    if (fs::is_regular_file(dir / file, ec)) plots.written.push_back(file);
+  for (const auto& f : kFigures)
+    if (fs::is_regular_file(dir / f.file, ec)) plots.written.push_back(f.file);
   if (plots.ok && plots.written.size() != std::size(kFigures)) {
     plots.ok = false;
     plots.problem = "the plotting script wrote " + std::to_string(plots.written.size()) + " of " +
@@ -188,15 +232,19 @@ PlotOutcome writeReport(const Report& rep, const std::string& out_dir, const Rep
      << rep.shapes << " shapes and " << rep.configs << " configurations; " << rep.used << " used ("
      << rep.successes << " successes, " << pageText(static_cast<double>(rep.successes) / static_cast<double>(rep.used))
      << "), " << rep.unstable << " unstable and " << rep.errors << " failed to run, left out.\n\n";
-  auto ci = [](double v, double lo, double hi) { return pageText(v) + " [" + pageText(lo) + ", " + pageText(hi) + "]"; };
-  md << "Headline: the thesis's merged quality has ROC-AUC " << ci(q->auc, q->auc_lo, q->auc_hi)
-     << " for success and Spearman " << ci(q->spearman, q->spearman_lo, q->spearman_hi)
+  md << "Headline: the thesis's merged quality has ROC-AUC " << interval(q->auc, q->auc_lo, q->auc_hi)
+     << " for success (clean) and Spearman " << interval(q->spearman, q->spearman_lo, q->spearman_hi)
      << " with the per-configuration success rate; the Ferrari-Canny epsilon has AUC "
-     << ci(eps->auc, eps->auc_lo, eps->auc_hi) << ".\n\n"
+     << interval(eps->auc, eps->auc_lo, eps->auc_hi) << ".\n\n"
+     << oracleHeadline(rep) << "\n\n"
      << "Sign convention: " << rep.tables.front().note << "\n\n";
-  for (const char* name : {"criteria", "baselines", "selection_summary", "calibration", "learned_weights"}) {
+  for (const char* name : {"criteria", "outcomes", "labels", "resistance", "baselines", "selection_summary",
+                           "calibration", "learned_weights"}) {
     const ReportTable* t = rep.table(name);
-    md << "## " << t->title << "\n\n" << toMarkdown(*t) << "\n";
+    md << "## " << t->title << "\n\n";
+    // Every table's note but the criteria's, which is the sign convention above.
+    if (t->note != rep.tables.front().note) md << t->note << "\n\n";
+    if (!t->rows.empty()) md << toMarkdown(*t) << "\n";
   }
   md << "Every table is in a CSV file beside this summary";
   if (plots.ok) md << "; the plots are PNG files beside it and in index.html.\n";
@@ -209,19 +257,22 @@ PlotOutcome writeReport(const Report& rep, const std::string& out_dir, const Rep
     << html(rep.campaign) << "</title>\n<style>body{font-family:sans-serif;max-width:70em;margin:auto;padding:1em}"
     << "table{border-collapse:collapse;margin:0.5em 0}td,th{border:1px solid #bbb;padding:2px 6px}"
     << "td.n{text-align:right;font-variant-numeric:tabular-nums}figure{display:inline-block;margin:0.5em;"
-    << "max-width:45%}figure img{max-width:100%}.warn{color:#a00}</style></head><body>\n"
+    << "max-width:45%}figure.wide{display:block;max-width:100%}figure img{max-width:100%}.warn{color:#a00}"
+    << "</style></head><body>\n"
     << "<h1>Do the thesis's criteria predict which grips hold?</h1>\n<p>Campaign <b>" << html(rep.campaign)
     << "</b> (" << html(fs::path(rep.db_path).filename().string()) << "): " << rep.trials << " trials, " << rep.shapes
     << " shapes, " << rep.configs << " configurations; " << rep.used << " used (" << rep.successes
     << " successes), " << rep.unstable << " unstable and " << rep.errors << " failed to run, left out.</p>\n<p>"
-    << html("Merged quality: AUC " + ci(q->auc, q->auc_lo, q->auc_hi) + ", Spearman " +
-            ci(q->spearman, q->spearman_lo, q->spearman_hi) + "; epsilon: AUC " + ci(eps->auc, eps->auc_lo, eps->auc_hi) + ".")
-    << "</p>\n<p>" << html(rep.tables.front().note) << "</p>\n<h2>Figures</h2>\n";
+    << html("Merged quality, clean label: AUC " + interval(q->auc, q->auc_lo, q->auc_hi) + ", Spearman " +
+            interval(q->spearman, q->spearman_lo, q->spearman_hi) + "; epsilon: AUC " +
+            interval(eps->auc, eps->auc_lo, eps->auc_hi) + ".")
+    << "</p>\n<p>" << html(oracleHeadline(rep)) << "</p>\n<p>" << html(rep.tables.front().note)
+    << "</p>\n<h2>Figures</h2>\n";
   if (!plots.ok) h << "<p class=\"warn\">Plots are missing: " << html(plots.problem) << ".</p>\n";
-  for (const auto& [file, caption] : kFigures)
-    if (std::find(plots.written.begin(), plots.written.end(), file) != plots.written.end())
-      h << "<figure><img src=\"" << file << "\" alt=\"" << html(caption) << "\"><figcaption>" << html(caption)
-        << "</figcaption></figure>\n";
+  for (const auto& f : kFigures)
+    if (std::find(plots.written.begin(), plots.written.end(), f.file) != plots.written.end())
+      h << (f.wide ? "<figure class=\"wide\">" : "<figure>") << "<img src=\"" << f.file << "\" alt=\""
+        << html(f.caption) << "\"><figcaption>" << html(f.caption) << "</figcaption></figure>\n";
   for (const auto& t : rep.tables) h << toHtml(t);
   h << "<p>Written by <code>gripsim report</code>; summary in <a href=\"summary.md\">summary.md</a>.</p>\n</body></html>\n";
   writeFile(dir / "index.html", h.str());
