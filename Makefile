@@ -3,7 +3,7 @@
 BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
 
-.PHONY: deps build test demo bench clean check-hardening reliability
+.PHONY: deps build test demo reference fidelity bench clean check-hardening reliability
 
 deps:
 	tools/install-deps.sh
@@ -17,6 +17,14 @@ test: build
 
 demo: build
 	tools/demo.sh $(BUILD_DIR)
+
+# The reference campaign and report from scratch (tools/reference.sh), and the physics
+# oracle's convergence study and friction-law ramp (results/fidelity/).
+reference: build
+	tools/reference.sh $(BUILD_DIR)
+
+fidelity: build
+	$(BUILD_DIR)/gripsim fidelity --out results/fidelity
 
 bench: build
 	tools/bench.sh $(BUILD_DIR)
