@@ -47,12 +47,15 @@ if(GRIPSIM_BUILD_BENCH)
   target_link_libraries(bench_campaign PRIVATE gripsim_campaign benchmark::benchmark)
 endif()
 
-# gripsim simulate (issue 4): one physics trial; whole-trial throughput benchmark.
+# gripsim simulate (issue 4): one physics trial; whole-trial throughput benchmark, and the
+# trial rate beside the physics anchor (issue 13, tools/bench_physics_speed.sh).
 target_sources(gripsim PRIVATE gripsim/cmd_simulate.cpp)
 target_link_libraries(gripsim PRIVATE gripsim_physics)
 if(GRIPSIM_BUILD_BENCH)
   add_executable(bench_trial bench/bench_trial.cpp)
   target_link_libraries(bench_trial PRIVATE gripsim_physics gripsim_io benchmark::benchmark)
+  add_executable(bench_trial_rate bench/bench_trial_rate.cpp)
+  target_link_libraries(bench_trial_rate PRIVATE gripsim_physics gripsim_io)
 endif()
 
 # gripsim snapshot (issue 6): trials rendered off-screen; the renderer's frame-rate benchmark.
