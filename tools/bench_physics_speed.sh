@@ -102,7 +102,7 @@ cat > "$out.tmp" <<EOF
 Written by \`$command\` (from the repository root), $date, gripsim at $commit.
 Machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ //').
 Load (\`uptime\`) before: \`$load_before\`
-Load after: \`$load_after\`
+Load after: \`$load_after\` (the run's own thread adds about 1)
 
 | | median of $alternations alternations |
 | --- | --- |
