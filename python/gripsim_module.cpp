@@ -562,7 +562,7 @@ units of configurations.csv and grasps.csv, best first), .best, .counts, .notes,
         "weight"_a = physics::TrialConditions{}.weight, "pos_error_mm"_a = physics::TrialConditions{}.pos_error_mm,
         "yaw_error_deg"_a = 0.0, "seed"_a = 1, "engine"_a = "bullet", "physics"_a = py::none(),
         R"(One physics trial of a ranked configuration (gripsim simulate --json): the Barrett hand
-closes on the extruded object, lifts, holds and shakes it.
+closes on the extruded object, lifts, holds and shakes it, then loads it in the grasp plane.
 
 shape          a RankResult (its configuration ids), or a Shape or anything gripsim.load()
                takes, ranked with the thesis's selection parameters (as gripsim rank)
@@ -574,9 +574,12 @@ yaw_error_deg  spread (std dev) of the palm's yaw error, degrees, [0, 90]
 seed           seed of every random draw of the trial
 engine         the physics engine: "bullet" (the only one for now)
 physics        {setting: value} overrides, keyed like a campaign file's physics: block
-               (object_height_mm, base_mass_kg, time_step_s, lift_mm, hold_s ...)
+               (object_height_mm, base_mass_kg, time_step_s, solver_iterations, hold_s,
+               clean_tilt_deg, disturbance ...)
 
-Returns a dict with the keys of simulate --json: status, success, failure_reason, slip_time_s,
+Returns a dict with the keys of simulate --json: outcome (clean, held, dropped, unstable),
+status, success (clean by default), failure_reason, slip_time_s, shove_mm, in_hand_shift_mm,
+peak_pad_force_n, jam, resisted_force_n, resisted_torque_nmm,
 drop_time_s, com displacements mm, rotation_out_of_plane_deg, finger_slide_mm,
 contact_force_n, contact_error_mm (three per finger, None where a finger never touched), ...,
 conditions and physics. The GIL is released during the trial: threads run trials in parallel

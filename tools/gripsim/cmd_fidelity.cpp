@@ -21,7 +21,7 @@ namespace {
 struct Opts {
   std::string out = "results/fidelity";
   int trials = 252;                          // every stratum of the sample
-  std::vector<std::string> settings = {"2:20", "2:50", "2:100", "1:50"};  // time step ms : iterations
+  std::vector<std::string> settings = {"2:20", "2:50", "2:100", "1:20", "1:50"};  // time step ms : iterations
   int jobs = std::max(1u, std::thread::hardware_concurrency());
   physics::PhysicsSettings base;
 };
@@ -92,7 +92,7 @@ void run(const Opts& o) {
                         "outcome_agreement", "tilt_diff_deg", "slide_diff_mm", "shift_diff_mm", "core_s_per_trial",
                         "converged"});
   md << "# Physics oracle fidelity\n\n"
-     << "Regenerate: `build/gripsim fidelity --out results/fidelity` (issue 13; about 20 minutes on 2 cores).\n\n"
+     << "Regenerate: `build/gripsim fidelity --out results/fidelity` (issue 13; about 10 minutes on 2 cores).\n\n"
      << "## Convergence study\n\n"
      << cases.size() << " trials: every built-in shape, its two best configurations and its worst, at mu 0.3, 0.8 "
      << "and 1.5 and weight 1 and 3, palm positioning error 2 mm (one seed each), disturbance phase off. Each "
