@@ -80,17 +80,17 @@ void printTable(const std::string& shape, const RankedConfiguration& rc, const p
     if (f.label.empty()) continue;
     const std::string text = printed(f, f.get(r));
     if (f.group.empty()) {
-      if (!(f.type == FieldType::Text && text.empty())) std::printf("%-34s %s\n", rowName(f).c_str(), text.c_str());
+      if (!(f.type == FieldType::Text && text.empty())) std::printf("%-38s %s\n", rowName(f).c_str(), text.c_str());
       continue;
     }
     if (!group_rows.count(f.group)) groups.push_back(f.group);
     group_rows[f.group] = rowName(f);
     finger_cells[f.group][static_cast<std::size_t>(f.finger)] = text;
   }
-  std::printf("\n%-34s %8s %8s %8s\n", "per finger", "F1", "F2", "F3");
+  std::printf("\n%-38s %8s %8s %8s\n", "per finger", "F1", "F2", "F3");
   for (const auto& g : groups) {
     const auto& v = finger_cells[g];
-    std::printf("%-34s %8s %8s %8s\n", group_rows[g].c_str(), v[0].c_str(), v[1].c_str(), v[2].c_str());
+    std::printf("%-38s %8s %8s %8s\n", group_rows[g].c_str(), v[0].c_str(), v[1].c_str(), v[2].c_str());
   }
 }
 
