@@ -10,6 +10,7 @@ add_library(gripsim_core
   src/criteria.cpp
   src/ranking.cpp
   src/ranking_tables.cpp
+  src/learned_weights.cpp
   src/analysis_correlation.cpp
   src/analysis_parameters.cpp
   src/analysis_stability.cpp

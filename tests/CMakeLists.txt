@@ -21,6 +21,7 @@ gripsim_test(test_barrett gripsim_core)
 gripsim_test(test_configuration gripsim_core)
 gripsim_test(test_criteria gripsim_core)
 gripsim_test(test_ranking gripsim_core)
+gripsim_test(test_learned_weights gripsim_core)
 gripsim_test(test_analysis gripsim_core)
 gripsim_test(test_epsilon gripsim_quality)
 
@@ -93,6 +94,7 @@ endif()
 # a synthetic campaign database written through the store, the command's errors.
 if(NOT GRIPSIM_CORE_ONLY)
   gripsim_test(test_report_stats gripsim_report)
+  gripsim_test(test_learned_model gripsim_report)
   gripsim_test(test_report gripsim_report gripsim_campaign SQLite::SQLite3)
   add_dependencies(test_report gripsim)  # runs gripsim report
 endif()

@@ -235,15 +235,39 @@ TEST(Report, RecoversTheCriterionThatDecidesSuccess) {
   EXPECT_GT(c5->auc_hi, 0.5);
   EXPECT_LE(c3->auc_lo, c3->auc);
   EXPECT_GE(c3->auc_hi, c3->auc);
-  // The learned weights find c3 (leave-one-shape-out) and the other nine barely matter.
+  // The learned weights find c3 on held-out shapes and the other nine barely matter.
   EXPECT_GT(rep.predictor("learned")->auc, 0.9);
   const ReportTable* w = rep.table("learned_weights");
   ASSERT_TRUE(w);
+  ASSERT_EQ(w->columns[5], "weight_per_sd");
   for (const auto& row : w->rows) {
     if (row[0].text == "c3" || row[0].text == "intercept") continue;
-    EXPECT_LT(std::abs(row[3].number), std::abs(w->rows[C3][3].number) / 3) << row[0].text;  // per sd
+    EXPECT_LT(std::abs(row[5].number), std::abs(w->rows[C3][5].number) / 3) << row[0].text;
   }
-  EXPECT_LT(w->rows[C3][2].number, 0);  // lower c3, more success
+  EXPECT_GT(w->rows[C3][4].number, 0);  // lower c3, more success: a positive weight
+  EXPECT_EQ(w->rows[C3][6].text, "lower is better");
+  // What weights.json gets: the model of the table, its campaign and its validation figures.
+  EXPECT_EQ(rep.learned.campaign, data.campaign);
+  EXPECT_DOUBLE_EQ(rep.learned.criteria[C3].weight, w->rows[C3][4].number);
+  const auto figure = [&](const std::string& name) {
+    for (const auto& [k, v] : rep.learned.validation)
+      if (k == name) return v;
+    return std::nan("");
+  };
+  EXPECT_DOUBLE_EQ(figure("nested_loso_auc"), rep.predictor("learned")->auc);
+  EXPECT_DOUBLE_EQ(figure("sum_auc"), rep.predictor("quality")->auc);
+  EXPECT_EQ(figure("n_shapes"), 8);
+  const auto& nested = rowOf(*rep.table("calibration"), "learned");
+  EXPECT_EQ(nested[1].text, "nested leave-one-shape-out");
+  EXPECT_DOUBLE_EQ(nested[3].number, rep.predictor("learned")->auc);
+  EXPECT_LT(nested[4].number, rowOf(*rep.table("calibration"), "base rate")[4].number);  // Brier beats the base rate
+  EXPECT_EQ(rep.table("learned_folds")->rows.size(), 8u);
+  // Ten equal-count bins of the nested probability.
+  const ReportTable* rel = rep.table("reliability");
+  ASSERT_EQ(rel->rows.size(), 10u);
+  long binned = 0;
+  for (const auto& row : rel->rows) binned += static_cast<long>(row[4].number);
+  EXPECT_EQ(binned, rep.used);
   // Epsilon was stored for two thirds of the configurations only.
   EXPECT_EQ(rep.predictor("epsilon")->n_configs, 64);
 }
@@ -288,7 +312,8 @@ TEST(Report, WritesCriteriaCsvWithTheIssuesColumnsAndRows) {
   }
   for (const char* f : {"index.html", "summary.md", "outcomes.csv", "labels.csv", "resistance.csv", "baselines.csv",
                         "selection.csv", "selection_summary.csv",
-                        "calibration.csv", "reliability.csv", "conditions.csv", "learned_weights.csv", "measures.csv",
+                        "calibration.csv", "reliability.csv", "conditions.csv", "learned_weights.csv", "learned_folds.csv",
+                        "selection_shapes.csv", "measures.csv",
                         "roc.csv", "configurations.csv", "status.csv"})
     EXPECT_TRUE(fs::is_regular_file(dir / "out" / f)) << f;
   EXPECT_NE(slurp(dir / "out" / "summary.md").find("41 unstable"), std::string::npos);
@@ -406,6 +431,44 @@ TEST(Report, SelectionPrefersTheDecidingCriterion) {
       EXPECT_GT(row[6].number, 0.8) << row[0].text;
     }
   EXPECT_EQ(seen, 2);
+}
+
+TEST(Report, SelectionPerShapeHasTheBaselinesAndTheirMean) {
+  const auto dir = tempDir("selection_shapes");
+  const Report rep = computeReport(loadReportData(syntheticDb(dir)), fastOptions());
+  const ReportTable* t = rep.table("selection_shapes");
+  ASSERT_TRUE(t);
+  ASSERT_EQ(t->rows.size(), 9u);  // eight shapes and the mean
+  EXPECT_EQ(t->columns, (std::vector<std::string>{"shape", "n_configs", "random_rate", "quality_top1", "quality_topk",
+                                                  "learned_top1", "learned_topk"}));
+  const auto& mean_row = t->rows.back();
+  EXPECT_EQ(mean_row[0].text, "mean over shapes");
+  for (const auto& [predictor, col] : {std::pair<std::string, int>{"quality", 3}, {"learned", 5}}) {
+    const auto& summary = rowOf(*rep.table("selection_summary"), predictor);
+    EXPECT_NEAR(mean_row[static_cast<std::size_t>(col)].number, summary[4].number, 1e-12) << predictor;
+    EXPECT_NEAR(mean_row[static_cast<std::size_t>(col) + 1].number, summary[5].number, 1e-12) << predictor;
+    EXPECT_NEAR(mean_row[2].number, summary[3].number, 1e-12);
+  }
+}
+
+// Issue 16's complaint: a model column that prints only zeros (the old thesis-weight column).
+// (Counts and medians of the measures may be zero in the synthetic data: not checked.)
+TEST(Report, NoModelTableHasANumericColumnOfOnlyZeros) {
+  const auto dir = tempDir("zeros");
+  const Report rep = computeReport(loadReportData(syntheticDb(dir)), fastOptions());
+  for (const char* name : {"calibration", "reliability", "learned_weights", "learned_folds", "selection_shapes",
+                           "selection_summary", "baselines", "criteria"}) {
+    const ReportTable& t = *rep.table(name);
+    for (std::size_t c = 0; c < t.columns.size() && !t.rows.empty(); ++c) {
+      bool numeric = false, all_zero = true;
+      for (const auto& row : t.rows) {
+        if (!row[c].numeric || !std::isfinite(row[c].number)) continue;
+        numeric = true;
+        all_zero = all_zero && std::abs(row[c].number) < 5e-4;  // prints 0.000
+      }
+      EXPECT_FALSE(numeric && all_zero) << t.name << "." << t.columns[c];
+    }
+  }
 }
 
 TEST(Report, EmptyAndForeignDatabasesAreClearInputErrors) {

@@ -137,13 +137,19 @@ TEST(ReportStats, LogisticRegressionStaysFiniteOnSeparableData) {
 TEST(ReportStats, BrierLogLossAndReliability) {
   EXPECT_DOUBLE_EQ(brierScore({1, 0, 0.5}, {1, 0, 1}), 0.25 / 3);
   EXPECT_NEAR(logLoss({0.5, 0.5}, {1, 0}), std::log(2.0), 1e-12);
-  const auto bins = reliability({0.05, 0.07, 0.95, 1.0}, {0, 1, 1, 1}, 10);
-  ASSERT_EQ(bins.size(), 10u);
-  EXPECT_EQ(bins[0].n, 2);
-  EXPECT_DOUBLE_EQ(bins[0].mean_predicted, 0.06);
-  EXPECT_DOUBLE_EQ(bins[0].observed_rate, 0.5);
-  EXPECT_EQ(bins[9].n, 2);  // p = 1 lands in the last bin
-  EXPECT_TRUE(std::isnan(bins[5].observed_rate));
+  // Equal-count bins, lowest probabilities first; the first n % bins bins one larger.
+  const auto bins = reliability({0.9, 0.05, 0.5, 0.07, 0.95}, {1, 0, 1, 1, 0}, 2);
+  ASSERT_EQ(bins.size(), 2u);
+  EXPECT_EQ(bins[0].n, 3);
+  EXPECT_DOUBLE_EQ(bins[0].p_lo, 0.05);
+  EXPECT_DOUBLE_EQ(bins[0].p_hi, 0.5);
+  EXPECT_NEAR(bins[0].mean_predicted, 0.62 / 3, 1e-12);
+  EXPECT_NEAR(bins[0].observed_rate, 2.0 / 3, 1e-12);
+  EXPECT_EQ(bins[1].n, 2);
+  EXPECT_DOUBLE_EQ(bins[1].p_lo, 0.9);
+  EXPECT_DOUBLE_EQ(bins[1].p_hi, 0.95);
+  EXPECT_DOUBLE_EQ(bins[1].observed_rate, 0.5);
+  EXPECT_EQ(reliability({0.2}, {1}, 10).size(), 1u);  // fewer trials than bins
 }
 
 TEST(ReportStats, PercentileIntervalInterpolatesAndSkipsNaN) {

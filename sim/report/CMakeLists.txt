@@ -4,6 +4,7 @@
 add_library(gripsim_report
   src/report.cpp
   src/report_stats.cpp
+  src/learned_model.cpp
   src/report_write.cpp
 )
 target_include_directories(gripsim_report PUBLIC include)

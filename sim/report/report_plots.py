@@ -16,6 +16,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 DPI = 110
+# One size for the half-width figures and one for the wide ones: the page shows them side by side.
+HALF = (6.5, 5)
+WIDE = (11, 4)
 METADATA = {"Software": None}  # no version stamp: the same tables give the same PNG bytes
 
 
@@ -68,7 +71,7 @@ def bars_per_predictor(ax, rows, series, ylim, mark_higher=False):
 
 def plot_auc(d):
     rows = read(d, "labels")
-    fig, ax = plt.subplots(figsize=(11, 4))
+    fig, ax = plt.subplots(figsize=WIDE)
     bars_per_predictor(ax, rows, (("auc_clean", "clean_lo", "clean_hi", "clean (success)"),
                                   ("auc_held_or_clean", "held_or_clean_lo", "held_or_clean_hi", "held or clean")),
                        (0, 1))
@@ -81,7 +84,7 @@ def plot_auc(d):
 
 def plot_resistance(d):
     rows = read(d, "resistance")
-    fig, ax = plt.subplots(figsize=(11, 4))
+    fig, ax = plt.subplots(figsize=WIDE)
     if not rows:
         ax.axis("off")
         ax.text(0.5, 0.5, "No trial has a resisted force or torque\n(the disturbance phase was off or no grip held)",
@@ -100,7 +103,7 @@ def plot_resistance(d):
 
 def plot_roc(d):
     rows = read(d, "roc")
-    fig, ax = plt.subplots(figsize=(5, 5))
+    fig, ax = plt.subplots(figsize=HALF)
     for name in dict.fromkeys(r["predictor"] for r in rows):
         pts = [(num(r["fpr"]), num(r["tpr"])) for r in rows if r["predictor"] == name]
         ax.plot([p[0] for p in pts], [p[1] for p in pts], label=name)
@@ -114,13 +117,29 @@ def plot_roc(d):
 
 def plot_spearman(d):
     rows = read(d, "configurations")
-    fig, ax = plt.subplots(figsize=(6, 4))
-    ax.scatter([num(r["quality"]) for r in rows], [num(r["success_rate"]) for r in rows],
-               s=[6 + 2 * num(r["n_trials"]) for r in rows], alpha=0.5)
-    ax.set_xlabel("overall quality (sum of ten criteria; lower is better)")
+    fig, axes = plt.subplots(1, 2, figsize=WIDE, sharey=True)
+    sizes = [6 + 2 * num(r["n_trials"]) for r in rows]
+    rate = [num(r["success_rate"]) for r in rows]
+    # The sum is heavy-tailed (a singular criterion reaches the thousands): a log axis.
+    ax = axes[0]
+    ax.scatter([num(r["quality"]) for r in rows], rate, s=sizes, alpha=0.5)
+    ax.set_xscale("log")
+    ax.set_xlabel("overall quality (sum of ten criteria; log axis, lower is better)")
     ax.set_ylabel("success rate of the configuration")
     ax.set_ylim(-0.05, 1.05)
-    ax.set_title("Configurations: quality against success")
+    ax.set_title("Plain sum")
+    ax = axes[1]
+    learned = [num(r["learned"]) for r in rows]
+    if all(math.isnan(v) for v in learned):
+        ax.text(0.5, 0.5, "no held-out learned probability\n(fewer than three shapes)", ha="center", va="center",
+                transform=ax.transAxes)
+    else:
+        ax.scatter(learned, rate, s=sizes, alpha=0.5, color="C1")
+        ax.plot([0, 1], [0, 1], "k--", lw=1)
+    ax.set_xlim(-0.02, 1.02)
+    ax.set_xlabel("learned probability (nested leave-one-shape-out; higher is better)")
+    ax.set_title("Learned weights")
+    fig.suptitle("Configurations: predictor against success (marker area: trials)")
     save(fig, d, "spearman.png")
 
 
@@ -130,7 +149,7 @@ def plot_selection(d):
     x = range(len(names))
     w = 0.27
     k = rows[0]["k"] if rows else "k"
-    fig, ax = plt.subplots(figsize=(8, 4))
+    fig, ax = plt.subplots(figsize=HALF)
     ax.bar([i - w for i in x], [num(r["random_rate"]) for r in rows], w, label="random grip")
     ax.bar(list(x), [num(r["top1_rate"]) for r in rows], w, label="top-1")
     ax.bar([i + w for i in x], [num(r["topk_rate"]) for r in rows], w, label=f"top-{k}")
@@ -144,26 +163,31 @@ def plot_selection(d):
 
 
 def plot_reliability(d):
-    rows = read(d, "reliability")
-    fig, ax = plt.subplots(figsize=(5, 5))
+    rows = [r for r in read(d, "reliability") if num(r["n_trials"]) > 0]
+    fig, ax = plt.subplots(figsize=HALF)
     ax.plot([0, 1], [0, 1], "k--", lw=1, label="perfect calibration")
     for name in dict.fromkeys(r["model"] for r in rows):
-        pts = [(num(r["mean_predicted"]), num(r["observed_rate"]), num(r["n_trials"]))
-               for r in rows if r["model"] == name and num(r["n_trials"]) > 0]
-        ax.plot([p[0] for p in pts], [p[1] for p in pts], "o-", label=name)
+        pts = [r for r in rows if r["model"] == name]
+        x = [num(r["mean_predicted"]) for r in pts]
+        y = [num(r["observed_rate"]) for r in pts]
+        # Horizontal bars: the bin's range of prediction.
+        ax.errorbar(x, y, xerr=[[a - num(r["p_lo"]) for a, r in zip(x, pts)], [num(r["p_hi"]) - a for a, r in zip(x, pts)]],
+                    fmt="o-", capsize=2, label=name)
+        for xi, yi, r in zip(x, y, pts):
+            ax.annotate(r["n_trials"], (xi, yi), textcoords="offset points", xytext=(4, -10), fontsize="x-small")
     ax.set_xlim(0, 1)
     ax.set_ylim(0, 1)
-    ax.set_xlabel("predicted success probability")
-    ax.set_ylabel("observed success rate")
-    ax.set_title("Reliability diagram")
-    ax.legend(fontsize="small")
+    ax.set_xlabel("predicted probability of a clean grip")
+    ax.set_ylabel("observed clean rate")
+    ax.set_title("Reliability (equal-count bins; labels: trials)")
+    ax.legend(fontsize="small", loc="upper left")
     save(fig, d, "reliability.png")
 
 
 def plot_conditions(d):
     rows = read(d, "conditions")
     conds = list(dict.fromkeys(r["condition"] for r in rows))
-    fig, axes = plt.subplots(1, max(1, len(conds)), figsize=(4 * max(1, len(conds)), 3.6), squeeze=False)
+    fig, axes = plt.subplots(1, max(1, len(conds)), figsize=WIDE, squeeze=False)
     for ax, c in zip(axes[0], conds):
         for q in sorted({int(r["quality_quartile"]) for r in rows if r["condition"] == c}):
             pts = [r for r in rows if r["condition"] == c and int(r["quality_quartile"]) == q]
@@ -180,15 +204,14 @@ def plot_conditions(d):
 def plot_weights(d):
     rows = [r for r in read(d, "learned_weights") if r["criterion"] != "intercept"]
     names = [r["criterion"] for r in rows]
-    fig, ax = plt.subplots(figsize=(7, 4))
-    # Per standard deviation: a rarely non-zero criterion gets a huge weight per unit.
-    ax.bar(names, [num(r["weight_per_sd"]) for r in rows], label="learned")
-    ax.plot(names, [num(r["thesis_weight_per_sd"]) for r in rows], "k_", ms=20, mew=2,
-            label="thesis (equal per unit, calibrated)")
+    per_sd = [num(r["weight_per_sd"]) for r in rows]
+    fig, ax = plt.subplots(figsize=HALF)
+    # Per standard deviation of the transformed criterion: comparable between criteria.
+    ax.bar(names, per_sd, color=["C3" if v < 0 else "C0" for v in per_sd])
+    ax.set_xlabel("criterion (transform: " + ", ".join(dict.fromkeys(r["transform"] for r in rows)) + ")")
     ax.axhline(0, color="k", lw=0.5)
-    ax.set_ylabel("logistic weight per sd of the criterion")
-    ax.set_title("Learned weights (negative: lower value, more success)")
-    ax.legend(fontsize="small")
+    ax.set_ylabel("weight per sd of the transformed criterion")
+    ax.set_title("Learned weights (positive: lower value, more clean grips; red: warning)", fontsize="medium")
     save(fig, d, "learned_weights.png")
 
 
@@ -199,7 +222,7 @@ def plot_measures(d):
     grid = [[math.nan] * len(meas) for _ in crit]
     for r in rows:
         grid[crit.index(r["criterion"])][meas.index(r["measure"])] = num(r["spearman"])
-    fig, ax = plt.subplots(figsize=(7, 6))
+    fig, ax = plt.subplots(figsize=HALF)
     im = ax.imshow(grid, cmap="RdBu_r", vmin=-1, vmax=1, aspect="auto")
     ax.set_xticks(range(len(meas)))
     ax.set_xticklabels(meas, rotation=30, ha="right", fontsize="small")

@@ -24,6 +24,8 @@ void addReportCommand(CLI::App& app) {
   cmd->add_option("--top-k", o->report.top_k, "k of the top-k selection and precision at k")
       ->check(CLI::Range(1, 1000))->capture_default_str();
   cmd->add_option("--python", o->report.python, "Python with matplotlib (default $GRIPSIM_PYTHON or /usr/bin/python3)");
+  cmd->add_flag("--nonneg-weights", o->report.nonneg_weights,
+                "constrain the learned weights to >= 0 (every criterion is lower-is-better)");
   cmd->add_flag("--no-plots", o->no_plots, "write the tables and pages only");
   cmd->add_flag("--quiet,-q", o->quiet, "print nothing on success");
   cmd->callback([o] {
@@ -31,6 +33,7 @@ void addReportCommand(CLI::App& app) {
     const report::Report rep = report::computeReport(report::loadReportData(o->db), o->report);
     const report::PlotOutcome plots = report::writeReport(rep, o->out, o->report);
     if (!plots.ok && o->report.plots) std::cerr << "gripsim: warning: " << o->out << ": plots missing: " << plots.problem << "\n";
+    for (const auto& w : rep.warnings) std::cerr << "gripsim: warning: " << o->db << ": " << w << "\n";
     if (o->quiet) return;
     const auto* q = rep.predictor("quality");
     const auto* e = rep.predictor("epsilon");
@@ -38,6 +41,9 @@ void addReportCommand(CLI::App& app) {
                 rep.campaign.c_str(), rep.trials, rep.used, rep.successes, rep.unstable, rep.errors);
     std::printf("quality AUC %.3f [%.3f, %.3f], spearman %.3f; epsilon AUC %.3f\n", q->auc, q->auc_lo, q->auc_hi,
                 q->spearman, e->auc);
+    const auto* l = rep.predictor("learned");
+    std::printf("learned weights AUC %.3f [%.3f, %.3f] (nested leave-one-shape-out) against the sum's %.3f\n", l->auc,
+                l->auc_lo, l->auc_hi, q->auc);
     std::printf("quality AUC held-or-clean %.3f [%.3f, %.3f] (%ld of %ld used trials clean or held)\n", q->auc_held,
                 q->auc_held_lo, q->auc_held_hi, rep.held_or_clean, rep.used);
     if (rep.resisted == 0)

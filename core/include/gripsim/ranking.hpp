@@ -2,6 +2,7 @@
 // and both ranks (thesis 4.3 and the grasp table of 5.2).
 #pragma once
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -34,7 +35,8 @@ struct RankedConfiguration {
   Configuration config;             // config.id is the thesis's C1-order name
   CriteriaValues criteria;          // all twelve
   double quality = 0;               // sum of the ten configuration criteria
-  int rank = 0;                     // 1 = best
+  int rank = 0;                     // 1 = best (by quality, or by learned_score when learned weights rank)
+  double learned_score = std::numeric_limits<double>::quiet_NaN();  // P(clean) of learned weights; NaN: none
 };
 
 struct Ranking {

@@ -13,6 +13,7 @@
 #include "gripsim/analysis.hpp"
 #include "gripsim/error.hpp"
 #include "gripsim/format.hpp"
+#include "gripsim/report/learned_model.hpp"
 #include "gripsim/report/report_stats.hpp"
 
 namespace gripsim::report {
@@ -20,7 +21,6 @@ namespace {
 
 using campaign::TrialRecord;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr int kNumQualityCriteria = 10;  // c1..c6, s1..s4: the terms of the overall quality
 
 // ---- Small helpers ----
 
@@ -162,64 +162,27 @@ std::vector<std::pair<double, double>> conditionBins(std::vector<double> v) {
   return bins;
 }
 
-// The logistic models: the learned weights (thesis 7.3.1) on c1..c6, s1..s4 and the
-// calibration on the overall quality, with their in-sample and leave-one-shape-out predictions.
+// The learned weights (thesis 7.3.1): fitted on every used trial, evaluated by nested
+// leave-one-shape-out (learned_model.hpp).
 struct Models {
-  stats::LogisticModel learned, calibration;    // fitted on every used trial
-  std::vector<double> learned_p, calibration_p;  // in-sample, per used trial
-  std::vector<double> learned_cv, quality_cv;    // leave-one-shape-out (NaN with one shape)
+  LearnedFit fit;
+  std::vector<double> learned_p;  // in-sample probability of the final model, per used trial
+  std::vector<double> learned_cv; // nested leave-one-shape-out probability (NaN with < 3 shapes)
 };
 
-Eigen::MatrixXd rowsOf(const Eigen::MatrixXd& m, const std::vector<int>& idx) {
-  Eigen::MatrixXd out(static_cast<Eigen::Index>(idx.size()), m.cols());
-  for (std::size_t r = 0; r < idx.size(); ++r) out.row(static_cast<Eigen::Index>(r)) = m.row(idx[r]);
-  return out;
-}
-
-// Leave-one-shape-out: each shape predicted by a model fitted on the others only.
-void leaveOneShapeOut(const Eigen::MatrixXd& features, const Eigen::MatrixXd& quality_only, const Grouping& g,
-                      const std::vector<int>& y, double ridge, Models& m) {
-  const std::size_t n = y.size();
-  m.learned_cv.assign(n, kNaN);
-  m.quality_cv.assign(n, kNaN);
-  if (g.shape_names.size() < 2) return;
-  for (int s = 0; s < static_cast<int>(g.shape_names.size()); ++s) {
-    std::vector<int> train;
-    std::vector<int> ytrain;
-    for (std::size_t i = 0; i < n; ++i)
-      if (g.shape_of[i] != s) {
-        train.push_back(static_cast<int>(i));
-        ytrain.push_back(y[i]);
-      }
-    const auto m_learned = stats::fitLogistic(rowsOf(features, train), ytrain, ridge);
-    const auto m_quality = stats::fitLogistic(rowsOf(quality_only, train), ytrain, ridge);
-    for (int i : g.shape_trials[static_cast<std::size_t>(s)]) {
-      m.learned_cv[static_cast<std::size_t>(i)] = m_learned.predict(features.row(i).transpose());
-      m.quality_cv[static_cast<std::size_t>(i)] = m_quality.predict(quality_only.row(i).transpose());
-    }
-  }
-}
-
 Models fitModels(const std::vector<const TrialRecord*>& used, const Grouping& g, const std::vector<int>& y,
-                 double ridge) {
+                 const ReportOptions& opt) {
   const std::size_t n = used.size();
   Eigen::MatrixXd features(static_cast<Eigen::Index>(n), kNumQualityCriteria);
-  Eigen::MatrixXd quality_only(static_cast<Eigen::Index>(n), 1);
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = 0; i < n; ++i)
     for (int k = 0; k < kNumQualityCriteria; ++k)
       features(static_cast<Eigen::Index>(i), k) = used[i]->trial.criteria[static_cast<std::size_t>(k)];
-    quality_only(static_cast<Eigen::Index>(i), 0) = used[i]->trial.quality;
-  }
+  LearnedModelOptions lo;
+  lo.nonneg = opt.nonneg_weights;
   Models m;
-  leaveOneShapeOut(features, quality_only, g, y, ridge, m);
-  m.learned = stats::fitLogistic(features, y, ridge);
-  m.calibration = stats::fitLogistic(quality_only, y, ridge);
-  m.calibration_p.resize(n);
-  m.learned_p.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    m.calibration_p[i] = m.calibration.predict(quality_only.row(static_cast<Eigen::Index>(i)).transpose());
-    m.learned_p[i] = m.learned.predict(features.row(static_cast<Eigen::Index>(i)).transpose());
-  }
+  m.fit = fitLearnedWeights(features, y, g.shape_of, static_cast<int>(g.shape_names.size()), lo);
+  m.learned_cv = m.fit.nested_p;
+  for (const auto* t : used) m.learned_p.push_back(learnedProbability(m.fit.weights, t->trial.criteria));
   return m;
 }
 
@@ -287,7 +250,7 @@ Prepared prepare(const ReportData& data, const ReportOptions& opt) {
     p.held_or_clean += held;
     p.resisted += held && std::isfinite(t->result.resisted_force_n) && std::isfinite(t->result.resisted_torque_nmm);
   }
-  p.models = fitModels(p.used, p.g, p.y, opt.ridge);
+  p.models = fitModels(p.used, p.g, p.y, opt);
   p.preds = makePredictors(p.used, p.models.learned_cv);
   p.criteria_rows = p.preds.size() - 1;
   return p;
@@ -594,6 +557,40 @@ ReportTable selectionSummaryTable(const std::vector<Selection>& selections, cons
   return t;
 }
 
+// Per shape, the sum's and the learned probability's picks against a random grip, with the mean.
+ReportTable selectionShapesTable(const Prepared& prep, const std::vector<Selection>& selections,
+                                 const ReportOptions& opt) {
+  const std::string k = std::to_string(opt.top_k);
+  ReportTable t{"selection_shapes", "Selection per shape: the sum against the learned weights",
+                "Per shape, the success rate of a random tried grip (the mean over its tried configurations), of "
+                "the best one by the plain sum (quality_top1) and of its best " + k + " (quality_topk), and the "
+                "same for the learned probability (nested leave-one-shape-out: each shape ranked by a model that "
+                "never saw it). The last row is the mean over shapes.",
+                {"shape", "n_configs", "random_rate", "quality_top1", "quality_topk", "learned_top1", "learned_topk"},
+                {}};
+  const auto find = [&](const char* name) {
+    return *std::find_if(selections.begin(), selections.end(), [&](const Selection& s) { return s.predictor == name; });
+  };
+  const Selection& q = find("quality");
+  const Selection& l = find("learned");
+  std::map<int, const ShapeSelection*> learned_of;
+  for (const auto& s : l.shapes) learned_of[s.shape] = &s;
+  std::array<std::vector<double>, 5> columns;
+  for (const auto& s : q.shapes) {
+    const auto it = learned_of.find(s.shape);
+    const double l1 = it == learned_of.end() ? kNaN : it->second->top1_rate;
+    const double lk = it == learned_of.end() ? kNaN : it->second->topk_rate;
+    t.rows.push_back({prep.g.shape_names[static_cast<std::size_t>(s.shape)], s.n_configs, s.random_rate, s.top1_rate,
+                      s.topk_rate, l1, lk});
+    const std::array<double, 5> v{s.random_rate, s.top1_rate, s.topk_rate, l1, lk};
+    for (std::size_t c = 0; c < v.size(); ++c)
+      if (std::isfinite(v[c])) columns[c].push_back(v[c]);
+  }
+  t.rows.push_back({"mean over shapes", kNaN, mean(columns[0]), mean(columns[1]), mean(columns[2]), mean(columns[3]),
+                    mean(columns[4])});
+  return t;
+}
+
 // The merged quality against epsilon, C1 alone and C1 with C3, with a paired bootstrap difference.
 ReportTable baselinesTable(const Report& rep, const std::vector<Selection>& selections) {
   const PredictorStats& q = *rep.predictor("quality");
@@ -616,71 +613,123 @@ ReportTable baselinesTable(const Report& rep, const std::vector<Selection>& sele
   return t;
 }
 
-// A logistic map from overall quality to success probability, against the base rate.
-ReportTable calibrationTable(const Prepared& prep, const ReportOptions& opt) {
+std::string choiceText(const ModelChoice& c) {
+  return std::string(transformName(c.transform)) + " at the " + fmt(100 * c.clip_level, 0) + "th percentile, penalty " +
+         formatSignificant(c.penalty, 3);
+}
+
+// The learned probability against the base rate, on shapes the fit never saw.
+ReportTable calibrationTable(const Prepared& prep) {
   const Models& m = prep.models;
   const std::vector<int>& y = prep.y;
   const long n = static_cast<long>(prep.n());
-  const double base = static_cast<double>(prep.successes) / static_cast<double>(prep.n());
-  std::vector<double> base_p(prep.n(), base);
-  ReportTable t{"calibration", "Calibration",
-                "P(success) = 1 / (1 + exp(-(intercept + slope * quality))), fitted by logistic regression (IRLS, "
-                "ridge " + fmt(opt.ridge, 2) + " on the standardised slope). 'in-sample': fitted on every trial; "
-                "'leave-one-shape-out': each shape predicted by a fit on the other shapes. Brier score: mean squared "
-                "error of the probability (the base rate's is the reference).",
-                {"model", "evaluation", "n_trials", "auc", "brier", "log_loss", "intercept", "slope"},
+  ReportTable t{"calibration", "Calibration of the learned probability",
+                "Learned: the probability of a clean grip from the learned weights (see the learned weights table). "
+                "'nested leave-one-shape-out': each shape predicted by a model fitted, and its transform and penalty "
+                "chosen, on the other shapes only; 'in-sample': the final model on the trials it was fitted to "
+                "(optimistic). Base rate: each shape predicted by the other shapes' success rate. The plain sum "
+                "(quality) is a ranking, not a probability: only its AUC is comparable. Brier score: mean squared "
+                "error of the probability; log loss: mean negative log-likelihood (lower is better for both).",
+                {"model", "evaluation", "n_trials", "auc", "brier", "log_loss"},
                 {}};
-  t.rows.push_back({"base rate", "in-sample", n, kNaN, stats::brierScore(base_p, y), stats::logLoss(base_p, y),
-                    std::log(base / (1 - base)), 0.0});
-  t.rows.push_back({"quality (logistic)", "in-sample", n, stats::rocAuc(m.calibration_p, y),
-                    stats::brierScore(m.calibration_p, y), stats::logLoss(m.calibration_p, y),
-                    m.calibration.rawIntercept(), m.calibration.rawCoefficients()[0]});
-  t.rows.push_back({"learned (10 criteria)", "in-sample", n, stats::rocAuc(m.learned_p, y),
-                    stats::brierScore(m.learned_p, y), stats::logLoss(m.learned_p, y), m.learned.rawIntercept(),
-                    kNaN});
-  if (prep.shapes() >= 2) {
-    t.rows.push_back({"quality (logistic)", "leave-one-shape-out", n, stats::rocAuc(m.quality_cv, y),
-                      stats::brierScore(m.quality_cv, y), stats::logLoss(m.quality_cv, y), kNaN, kNaN});
-    t.rows.push_back({"learned (10 criteria)", "leave-one-shape-out", n, stats::rocAuc(m.learned_cv, y),
-                      stats::brierScore(m.learned_cv, y), stats::logLoss(m.learned_cv, y), kNaN, kNaN});
+  std::vector<double> sum_score;
+  for (std::size_t i = 0; i < prep.n(); ++i) sum_score.push_back(prep.predictor("quality").score(i));
+  t.rows.push_back({"quality (sum of ten)", "no fit", n, stats::rocAuc(sum_score, y), kNaN, kNaN});
+  if (m.fit.validated) {
+    std::vector<double> base_cv(prep.n());
+    for (int s = 0; s < prep.shapes(); ++s) {
+      long ok = 0, cnt = 0;
+      for (std::size_t i = 0; i < prep.n(); ++i)
+        if (prep.g.shape_of[i] != s) {
+          ok += y[i];
+          ++cnt;
+        }
+      for (int i : prep.g.shape_trials[static_cast<std::size_t>(s)])
+        base_cv[static_cast<std::size_t>(i)] = static_cast<double>(ok) / static_cast<double>(cnt);
+    }
+    t.rows.push_back({"base rate", "leave-one-shape-out", n, kNaN, stats::brierScore(base_cv, y),
+                      stats::logLoss(base_cv, y)});
+    t.rows.push_back({"learned", "nested leave-one-shape-out", n, stats::rocAuc(m.learned_cv, y),
+                      stats::brierScore(m.learned_cv, y), stats::logLoss(m.learned_cv, y)});
   }
+  t.rows.push_back({"learned", "in-sample", n, stats::rocAuc(m.learned_p, y), stats::brierScore(m.learned_p, y),
+                    stats::logLoss(m.learned_p, y)});
   return t;
 }
+
+constexpr int kReliabilityBins = 10;
 
 ReportTable reliabilityTable(const Prepared& prep) {
-  ReportTable t{"reliability", "Reliability diagram",
-                "Ten equal-width bins of predicted success probability: the mean prediction against the observed "
-                "success rate (a calibrated model lies on the diagonal).",
+  const bool cv = prep.models.fit.validated;
+  ReportTable t{"reliability", "Reliability diagram of the learned probability",
+                std::to_string(kReliabilityBins) + " bins of equal count of the trials ordered by the learned "
+                "probability (" + std::string(cv ? "nested leave-one-shape-out" : "in-sample: fewer than three shapes") +
+                "): the range and mean of the prediction against the observed clean rate (a calibrated model lies "
+                "on the diagonal).",
                 {"model", "bin", "p_lo", "p_hi", "n_trials", "mean_predicted", "observed_rate"},
                 {}};
-  auto addBins = [&](const std::string& model, const std::vector<double>& p) {
-    const auto bins = stats::reliability(p, prep.y, 10);
-    for (std::size_t b = 0; b < bins.size(); ++b)
-      t.rows.push_back({model, static_cast<int>(b + 1), bins[b].p_lo, bins[b].p_hi, bins[b].n,
-                        bins[b].mean_predicted, bins[b].observed_rate});
-  };
-  addBins("quality (logistic, in-sample)", prep.models.calibration_p);
-  if (prep.shapes() >= 2) addBins("learned (leave-one-shape-out)", prep.models.learned_cv);
+  const auto bins = stats::reliability(cv ? prep.models.learned_cv : prep.models.learned_p, prep.y, kReliabilityBins);
+  const std::string model = cv ? "learned (nested leave-one-shape-out)" : "learned (in-sample)";
+  for (std::size_t b = 0; b < bins.size(); ++b)
+    t.rows.push_back({model, static_cast<int>(b + 1), bins[b].p_lo, bins[b].p_hi, bins[b].n, bins[b].mean_predicted,
+                      bins[b].observed_rate});
   return t;
 }
 
-// The learned weights (thesis 7.3.1) against the thesis's plain sum.
+// The learned weights (thesis 7.3.1): what weights.json holds.
 ReportTable learnedWeightsTable(const Prepared& prep) {
-  const stats::LogisticModel& learned = prep.models.learned;
+  const LearnedFit& fit = prep.models.fit;
   ReportTable t{"learned_weights", "Learned weights",
-                "Logistic regression of success on the ten normalised criteria (all trials): weight per unit of "
-                "each criterion and per standard deviation (sd) of it over the trials. The thesis's plain sum "
-                "corresponds to ten equal weights per unit; thesis_weight is the calibrated slope on the sum "
-                "(negative: lower values, more success), and per sd that slope times the criterion's sd. Leave-one-shape-out performance is in the calibration table.",
-                {"criterion", "sd", "weight", "weight_per_sd", "thesis_weight", "thesis_weight_per_sd"},
+                "P(clean) = 1 / (1 + exp(-(intercept - sum of weight x transformed criterion))), L2-regularised "
+                "logistic regression on every used trial. Each criterion is bounded first: clip = min(x, clip_at), "
+                "log1p_clip = log(1 + min(x, clip_at)), clip_at the criterion's percentile over the trials. "
+                "Transform, percentile and penalty: " + choiceText(fit.choice) +
+                (fit.validated ? ", chosen by the best leave-one-shape-out AUC (" + fmt(fit.choice_loso_auc) +
+                                     ") over a grid of both transforms, the 90th and 99th percentiles and penalties "
+                                     "0.1 to 10000"
+                               : " (fewer than three shapes: no validation, the default)") +
+                ". weight: per unit of the transformed criterion; weight_per_sd: per standard deviation (sd) of it "
+                "over the trials, comparable between criteria. The thesis's plain sum is one weight per unit of "
+                "every raw criterion. Every criterion is lower-is-better, so a weight should be positive; a "
+                "negative one is marked (warning: the fit rewards a worse value). " +
+                "Its honest performance is the nested leave-one-shape-out row of the calibration table.",
+                {"criterion", "transform", "clip_at", "sd", "weight", "weight_per_sd", "direction"},
                 {}};
-  const auto raw = learned.rawCoefficients();
-  const double slope = prep.models.calibration.rawCoefficients()[0];
-  for (int k = 0; k < kNumQualityCriteria; ++k)
-    t.rows.push_back({criterionName(k), learned.scale[k], raw[k], learned.coef_std[k], slope,
-                      slope * learned.scale[k]});
-  t.rows.push_back({"intercept", kNaN, learned.rawIntercept(), learned.intercept_std,
-                    prep.models.calibration.rawIntercept(), kNaN});
+  for (int k = 0; k < kNumQualityCriteria; ++k) {
+    const CriterionWeight& c = fit.weights.criteria[static_cast<std::size_t>(k)];
+    const double sd = fit.feature_sd[static_cast<std::size_t>(k)];
+    t.rows.push_back({criterionName(k), transformName(c.transform), c.clip_at, sd, c.weight, c.weight * sd,
+                      c.weight > 0 ? "lower is better" : c.weight < 0 ? "WARNING: negative" : "unused"});
+  }
+  t.rows.push_back({"intercept", "-", kNaN, kNaN, fit.weights.intercept, kNaN, "-"});
+  return t;
+}
+
+// The nested validation fold by fold: what each held-out shape's prediction was chosen as.
+ReportTable learnedFoldsTable(const Prepared& prep) {
+  const LearnedFit& fit = prep.models.fit;
+  ReportTable t{"learned_folds", "Learned weights, fold by fold",
+                "Nested leave-one-shape-out: for each shape, the transform, percentile and penalty chosen by "
+                "leave-one-shape-out on the other shapes, and the AUC of the resulting model on the shape itself "
+                "('-': the shape's trials are all clean or all not).",
+                {"shape", "transform", "clip_level", "penalty", "n_trials", "n_success", "auc"},
+                {}};
+  if (!fit.validated) {
+    t.note = "Fewer than three shapes: no nested validation.";
+    return t;
+  }
+  for (int s = 0; s < prep.shapes(); ++s) {
+    std::vector<double> p;
+    std::vector<int> l;
+    for (int i : prep.g.shape_trials[static_cast<std::size_t>(s)]) {
+      p.push_back(prep.models.learned_cv[static_cast<std::size_t>(i)]);
+      l.push_back(prep.y[static_cast<std::size_t>(i)]);
+    }
+    const ModelChoice& c = fit.outer_choices[static_cast<std::size_t>(s)];
+    t.rows.push_back({prep.g.shape_names[static_cast<std::size_t>(s)], transformName(c.transform), c.clip_level,
+                      c.penalty, static_cast<long>(p.size()), static_cast<long>(std::count(l.begin(), l.end(), 1)),
+                      stats::rocAuc(p, l)});
+  }
   return t;
 }
 
@@ -893,6 +942,27 @@ Report computeReport(const ReportData& data, const ReportOptions& opt) {
   // Before the tables: the criteria and baselines tables read these, replicates included.
   for (const auto& p : prep.preds) rep.predictors.push_back(predictorStats(p, prep, opt));
 
+  const LearnedFit& fit = prep.models.fit;
+  rep.learned = fit.weights;
+  rep.learned.campaign = data.campaign;
+  auto& v = rep.learned.validation;
+  v.emplace_back("n_trials", static_cast<double>(prep.n()));
+  v.emplace_back("n_shapes", static_cast<double>(prep.shapes()));
+  v.emplace_back("penalty", fit.choice.penalty);
+  v.emplace_back("sum_auc", rep.predictor("quality")->auc);
+  v.emplace_back("in_sample_auc", stats::rocAuc(prep.models.learned_p, prep.y));
+  if (fit.validated) {
+    v.emplace_back("choice_loso_auc", fit.choice_loso_auc);
+    v.emplace_back("nested_loso_auc", stats::rocAuc(prep.models.learned_cv, prep.y));
+    v.emplace_back("nested_loso_brier", stats::brierScore(prep.models.learned_cv, prep.y));
+    v.emplace_back("nested_loso_log_loss", stats::logLoss(prep.models.learned_cv, prep.y));
+  }
+  for (int k = 0; k < kNumQualityCriteria; ++k)
+    if (const double w = fit.weights.criteria[static_cast<std::size_t>(k)].weight; w < 0)
+      rep.warnings.push_back(std::string("the learned weight of ") + criterionName(k) + " is negative (" +
+                             formatSignificant(w, 3) + "): the fit rewards a worse " + criterionName(k) +
+                             " (report --nonneg-weights constrains the weights to >= 0)");
+
   // The tables in page order; the selection feeds the baselines and both selection tables.
   const std::vector<Selection> selections = selectPerShape(prep, opt);
   rep.tables.push_back(criteriaTable(prep, rep, opt));
@@ -902,10 +972,12 @@ Report computeReport(const ReportData& data, const ReportOptions& opt) {
   rep.tables.push_back(resistanceTable(rep, opt));
   rep.tables.push_back(baselinesTable(rep, selections));
   rep.tables.push_back(selectionSummaryTable(selections, opt));
+  rep.tables.push_back(selectionShapesTable(prep, selections, opt));
   rep.tables.push_back(selectionTable(prep, selections));
-  rep.tables.push_back(calibrationTable(prep, opt));
+  rep.tables.push_back(calibrationTable(prep));
   rep.tables.push_back(reliabilityTable(prep));
   rep.tables.push_back(learnedWeightsTable(prep));
+  rep.tables.push_back(learnedFoldsTable(prep));
   rep.tables.push_back(conditionsTable(prep));
   rep.tables.push_back(measuresTable(prep));
   rep.tables.push_back(rocTable(prep));

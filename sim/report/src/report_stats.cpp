@@ -161,19 +161,26 @@ double logLoss(const std::vector<double>& p, const std::vector<int>& y) {
 }
 
 std::vector<ReliabilityBin> reliability(const std::vector<double>& p, const std::vector<int>& y, int bins) {
-  std::vector<ReliabilityBin> out(static_cast<std::size_t>(bins));
-  std::vector<double> sum_p(out.size(), 0), sum_y(out.size(), 0);
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const int b = std::clamp(static_cast<int>(p[i] * bins), 0, bins - 1);
-    out[static_cast<std::size_t>(b)].n += 1;
-    sum_p[static_cast<std::size_t>(b)] += p[i];
-    sum_y[static_cast<std::size_t>(b)] += y[i];
-  }
-  for (std::size_t b = 0; b < out.size(); ++b) {
-    out[b].p_lo = static_cast<double>(b) / bins;
-    out[b].p_hi = static_cast<double>(b + 1) / bins;
-    out[b].mean_predicted = out[b].n ? sum_p[b] / out[b].n : kNaN;
-    out[b].observed_rate = out[b].n ? sum_y[b] / out[b].n : kNaN;
+  GRIPSIM_DEMAND(p.size() == y.size() && bins > 0);
+  const auto order = orderDescending(p);
+  const std::size_t n = p.size(), nb = std::min(n, static_cast<std::size_t>(bins));
+  std::vector<ReliabilityBin> out;
+  std::size_t start = 0;
+  for (std::size_t b = 0; b < nb; ++b) {
+    const std::size_t size = n / nb + (b < n % nb ? 1 : 0);
+    ReliabilityBin bin;
+    bin.n = static_cast<int>(size);
+    double sum_p = 0, sum_y = 0;
+    bin.p_lo = p[order[n - 1 - start]];
+    bin.p_hi = p[order[n - start - size]];
+    for (std::size_t i = start; i < start + size; ++i) {  // lowest probabilities first
+      sum_p += p[order[n - 1 - i]];
+      sum_y += y[order[n - 1 - i]];
+    }
+    bin.mean_predicted = sum_p / static_cast<double>(size);
+    bin.observed_rate = sum_y / static_cast<double>(size);
+    out.push_back(bin);
+    start += size;
   }
   return out;
 }

@@ -43,11 +43,14 @@ const Figure kFigures[] = {
      "intervals over shapes (raw values: for the criteria and qualities, negative is predictive).",
      true},
     {"roc.png", "ROC curves of the merged quality and the baselines."},
-    {"spearman.png", "Per-configuration success rate against the overall quality (lower is better)."},
+    {"spearman.png", "Per-configuration success rate against the overall quality (log axis, lower is better) and against "
+                     "the learned probability on held-out shapes.", true},
     {"selection.png", "Selection: mean over shapes of the top-1 and top-k success rate against a random grip."},
-    {"reliability.png", "Reliability diagram of the calibrated quality and of the learned weights."},
+    {"reliability.png", "Reliability diagram of the learned probability on held-out shapes (equal-count bins), with "
+                        "the number of trials per bin."},
     {"conditions.png", "Success rate against friction, weight and positioning error per quality quartile.", true},
-    {"learned_weights.png", "Learned logistic weights of the ten criteria against the thesis's equal weights."},
+    {"learned_weights.png", "Learned weights of the ten criteria per standard deviation of the transformed criterion "
+                            "(positive: lower values, more clean grips)."},
     {"measures.png", "Spearman correlation of each criterion with the thesis's experimental measures."},
 };
 
@@ -193,6 +196,17 @@ std::string oracleHeadline(const Report& rep) {
          " (lower quality values are better, so a negative Spearman means that better grips resist more).";
 }
 
+// The learned weights on held-out shapes against the plain sum, for both pages.
+std::string learnedHeadline(const Report& rep) {
+  const PredictorStats* q = rep.predictor("quality");
+  const PredictorStats* l = rep.predictor("learned");
+  if (!std::isfinite(l->auc)) return "Learned weights: fewer than three shapes, no held-out evaluation.";
+  const bool at_least = l->auc >= q->auc;
+  return "Learned weights (nested leave-one-shape-out, every shape predicted by a model that never saw it): AUC " +
+         interval(l->auc, l->auc_lo, l->auc_hi) + (at_least ? ", at least" : ", BELOW") + " the plain sum's " +
+         interval(q->auc, q->auc_lo, q->auc_hi) + ".";
+}
+
 }  // namespace
 
 PlotOutcome writeReport(const Report& rep, const std::string& out_dir, const ReportOptions& opt) {
@@ -236,10 +250,11 @@ PlotOutcome writeReport(const Report& rep, const std::string& out_dir, const Rep
      << " for success (clean) and Spearman " << interval(q->spearman, q->spearman_lo, q->spearman_hi)
      << " with the per-configuration success rate; the Ferrari-Canny epsilon has AUC "
      << interval(eps->auc, eps->auc_lo, eps->auc_hi) << ".\n\n"
-     << oracleHeadline(rep) << "\n\n"
-     << "Sign convention: " << rep.tables.front().note << "\n\n";
+     << oracleHeadline(rep) << "\n\n" << learnedHeadline(rep) << "\n\n";
+  for (const auto& w : rep.warnings) md << "**Warning:** " << w << ".\n\n";
+  md << "Sign convention: " << rep.tables.front().note << "\n\n";
   for (const char* name : {"criteria", "outcomes", "labels", "resistance", "baselines", "selection_summary",
-                           "calibration", "learned_weights"}) {
+                           "selection_shapes", "calibration", "learned_weights", "learned_folds"}) {
     const ReportTable* t = rep.table(name);
     md << "## " << t->title << "\n\n";
     // Every table's note but the criteria's, which is the sign convention above.
@@ -266,8 +281,9 @@ PlotOutcome writeReport(const Report& rep, const std::string& out_dir, const Rep
     << html("Merged quality, clean label: AUC " + interval(q->auc, q->auc_lo, q->auc_hi) + ", Spearman " +
             interval(q->spearman, q->spearman_lo, q->spearman_hi) + "; epsilon: AUC " +
             interval(eps->auc, eps->auc_lo, eps->auc_hi) + ".")
-    << "</p>\n<p>" << html(oracleHeadline(rep)) << "</p>\n<p>" << html(rep.tables.front().note)
-    << "</p>\n<h2>Figures</h2>\n";
+    << "</p>\n<p>" << html(oracleHeadline(rep)) << "</p>\n<p>" << html(learnedHeadline(rep)) << "</p>\n";
+  for (const auto& w : rep.warnings) h << "<p class=\"warn\">Warning: " << html(w) << ".</p>\n";
+  h << "<p>" << html(rep.tables.front().note) << "</p>\n<h2>Figures</h2>\n";
   if (!plots.ok) h << "<p class=\"warn\">Plots are missing: " << html(plots.problem) << ".</p>\n";
   for (const auto& f : kFigures)
     if (std::find(plots.written.begin(), plots.written.end(), f.file) != plots.written.end())

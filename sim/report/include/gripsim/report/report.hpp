@@ -13,6 +13,7 @@
 
 #include "gripsim/campaign/campaign_store.hpp"
 #include "gripsim/criteria.hpp"
+#include "gripsim/learned_weights.hpp"
 
 namespace gripsim::report {
 
@@ -30,7 +31,7 @@ struct ReportOptions {
   int bootstrap = 1000;           // bootstrap replicates (resampling shapes)
   std::uint64_t seed = 1;         // of the bootstrap's generator
   int top_k = 3;                  // k of the selection table and of precision at k
-  double ridge = 1.0;             // logistic regression penalty on standardised weights
+  bool nonneg_weights = false;    // learned weights constrained to >= 0 (learned_model.hpp)
   bool plots = true;              // run the plotting script
   std::string python;             // interpreter of the plotting script (default /usr/bin/python3)
   std::string plot_script;        // default: sim/report/report_plots.py of this source tree
@@ -88,6 +89,8 @@ struct Report {
   int shapes = 0, configs = 0;
   std::vector<PredictorStats> predictors;  // criteria.csv's rows, then c1_c3
   std::vector<ReportTable> tables;         // in page order; criteria.csv first
+  LearnedWeights learned;                  // the fitted model of weights.json, validation figures included
+  std::vector<std::string> warnings;       // one sentence each: negative learned weights
   const PredictorStats* predictor(const std::string& name) const;
   const ReportTable* table(const std::string& name) const;
 };

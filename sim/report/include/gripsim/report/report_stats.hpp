@@ -49,11 +49,13 @@ double brierScore(const std::vector<double>& p, const std::vector<int>& y);
 double logLoss(const std::vector<double>& p, const std::vector<int>& y);
 
 struct ReliabilityBin {
-  double p_lo = 0, p_hi = 0;      // the bin's range of predicted probability
+  double p_lo = 0, p_hi = 0;      // the bin's smallest and largest predicted probability
   int n = 0;
-  double mean_predicted = 0, observed_rate = 0;  // NaN when the bin is empty
+  double mean_predicted = 0, observed_rate = 0;
 };
-// `bins` equal-width bins of predicted probability over [0, 1].
+// `bins` bins of equal count (the first n % bins one larger) of the trials ordered by predicted
+// probability: equal-width bins leave most of them empty when the predictions crowd together.
+// Fewer bins when there are fewer trials than bins.
 std::vector<ReliabilityBin> reliability(const std::vector<double>& p, const std::vector<int>& y, int bins);
 
 struct Interval {
