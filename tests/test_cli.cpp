@@ -10,6 +10,7 @@
 
 #include "mesh_fixtures.hpp"
 #include "gripsim/io/shape_source.hpp"
+#include "gripsim/io/weights_file.hpp"
 #include "temp_dir.hpp"
 
 namespace fs = std::filesystem;
@@ -93,6 +94,77 @@ TEST(Cli, RankWritesTheContractFiles) {
   for (const char* key : {"\"shape\"", "\"vertices\"", "\"area_mm2\"", "\"centroid_mm\"", "\"regions\"",
                           "\"grasps\"", "\"configurations\"", "\"parameters\"", "\"best\""})
     EXPECT_NE(s.str().find(key), std::string::npos) << key;
+}
+
+// Splits a CSV line without quoted cells (configurations.csv has none).
+std::vector<std::string> cells(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream ss(line);
+  std::string cell;
+  while (std::getline(ss, cell, ',')) out.push_back(cell);
+  return out;
+}
+
+TEST(Cli, RankByLearnedWeightsOrdersByTheLearnedScoreAndKeepsTheSum) {
+  const fs::path dir = tempDir("rank_weights");
+  gripsim::LearnedWeights w;
+  w.campaign = "probe";
+  w.criteria[gripsim::C2] = {gripsim::Transform::Clip, 1e9, 3};  // only C2 counts: lower is better
+  {
+    std::ofstream f(dir / "weights.json");
+    f << gripsim::io::weightsJson(w);
+  }
+  const CliResult r = runGripsim("rank duck --weights " + (dir / "weights.json").string() + " --out " + dir.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("Rank  Config   Value  Learned"), std::string::npos);
+  std::ifstream configs(dir / "configurations.csv");
+  std::string line;
+  std::getline(configs, line);
+  const auto header = cells(line);
+  ASSERT_EQ(header.back(), "learned_score");
+  const auto col = [&](const std::string& name) {
+    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  };
+  int expected_rank = 1;
+  double last_c2 = -1, last_score = 2;
+  while (std::getline(configs, line)) {
+    const auto row = cells(line);
+    EXPECT_EQ(std::stoi(row[col("rank")]), expected_rank++);
+    const double c2 = std::stod(row[col("c2")]), score = std::stod(row[col("learned_score")]);
+    EXPECT_GE(c2, last_c2 - 1e-6);
+    EXPECT_LE(score, last_score);
+    last_c2 = c2;
+    last_score = score;
+    double sum = 0;  // quality stays the thesis's sum of the ten
+    for (const char* k : {"c1", "c2", "c3", "c4", "c5", "c6", "s1", "s2", "s3", "s4"}) sum += std::stod(row[col(k)]);
+    EXPECT_NEAR(std::stod(row[col("quality")]), sum, 1e-5);
+  }
+  EXPECT_GT(expected_rank, 3);
+  std::ifstream summary(dir / "summary.json");
+  std::stringstream s;
+  s << summary.rdbuf();
+  EXPECT_NE(s.str().find("\"ranked_by\": \"learned_score\""), std::string::npos);
+  // Without --weights: no learned_score column.
+  ASSERT_EQ(runGripsim("rank duck --out " + dir.string()).code, 0);
+  std::ifstream plain(dir / "configurations.csv");
+  std::getline(plain, line);
+  EXPECT_EQ(line.find("learned_score"), std::string::npos);
+}
+
+TEST(Cli, ABadWeightsFileNamesTheFileAndTheKey) {
+  const fs::path dir = tempDir("bad_weights");
+  std::string text = gripsim::io::weightsJson(gripsim::LearnedWeights{});
+  text.replace(text.find("\"weight\": 0.0"), 13, "\"weight\": \"x\"");
+  const fs::path bad = dir / "weights.json";
+  {
+    std::ofstream f(bad);
+    f << text;
+  }
+  for (const char* cmd : {"rank", "simulate", "snapshot"}) {
+    const CliResult r = runGripsim(std::string(cmd) + " disk --weights " + bad.string());
+    EXPECT_EQ(r.code, 2) << cmd;
+    EXPECT_EQ(r.err, "gripsim: error: " + bad.string() + ": key 'criteria.c1.weight': must be a finite number\n") << cmd;
+  }
 }
 
 TEST(Cli, EveryBuiltinShapeRanks) {

@@ -44,7 +44,9 @@ TEST(LearnedWeights, RanksByTheLearnedScoreAndKeepsTheQuality) {
   // order is the id order up to ties, which go to the lower quality.
   LearnedWeights w;
   w.criteria[C1] = {Transform::Clip, 1e9, 1};
+  EXPECT_FALSE(rankedByLearnedWeights(r));
   rankByLearnedWeights(r, w);
+  EXPECT_TRUE(rankedByLearnedWeights(r));
   ASSERT_EQ(r.config_order.size(), r.configs.size());
   for (std::size_t k = 0; k < r.config_order.size(); ++k) {
     const auto& rc = r.configs[static_cast<std::size_t>(r.config_order[k])];

@@ -19,10 +19,12 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include <tuple>
 #include <vector>
 
 #include "gripsim/error.hpp"
 #include "gripsim/io/shape_source.hpp"
+#include "gripsim/io/weights_file.hpp"
 #include "gripsim/ranking.hpp"
 #include "gripsim/campaign/campaign.hpp"
 #include "process_util.hpp"
@@ -513,6 +515,71 @@ TEST(MalformedInputs, CampaignFilesWithWrongTypesAndBrokenYaml) {
   addToTotal(t);
 }
 
+// A valid weights.json (what gripsim report writes) and its broken variants.
+std::string validWeights() {
+  LearnedWeights w;
+  w.campaign = "probe";
+  w.clip_level = 0.9;
+  w.intercept = 1.5;
+  for (int k = 0; k < kNumQualityCriteria; ++k)
+    w.criteria[static_cast<std::size_t>(k)] = {k % 2 ? Transform::Clip : Transform::Log1pClip, 1.0 + k, 0.1 * k};
+  w.validation = {{"nested_loso_auc", 0.8}, {"sum_auc", std::nan("")}};
+  return io::weightsJson(w);
+}
+
+// Each: a replacement in the valid file and the key its one-line error must name.
+const std::vector<std::tuple<std::string, std::string, std::string>> kBadWeights = {
+    {"\"weight\": 0.1", "\"weight\": \"heavy\"", "key 'criteria.c2.weight'"},
+    {"\"weight\": 0.1", "\"weight\": null", "key 'criteria.c2.weight'"},
+    {"\"clip_at\": 2.0", "\"clip_at\": [2]", "key 'criteria.c2.clip_at'"},
+    {"\"transform\": \"clip\"", "\"transform\": \"square\"", "key 'criteria.c2.transform'"},
+    {"\"intercept\": 1.5", "\"intercept\": 1e999", "not a weights file"},  // out of double range: not JSON
+    {"\"intercept\": 1.5", "\"intercept\": true", "key 'intercept'"},
+    {"\"intercept\": 1.5,", "", "key 'intercept'"},
+    {"\"clip_level\": 0.9", "\"clip_level\": 1.5", "key 'clip_level'"},
+    {"\"format\": \"gripsim-weights 1\"", "\"format\": \"gripsim-weights 2\"", "key 'format'"},
+    {"\"campaign\": \"probe\"", "\"campaign\": 7", "key 'campaign'"},
+    {"\"c2\": {", "\"c2x\": {", "key 'criteria.c2x'"},
+    {"\"model\":", "\"frobnicate\": 1, \"model\":", "key 'frobnicate'"},
+    {"\"nested_loso_auc\": 0.8", "\"nested_loso_auc\": \"good\"", "key 'validation.nested_loso_auc'"},
+    {"\"transform\": \"clip\",", "\"transform\": \"clip\", \"scale\": 2,", "key 'criteria.c2.scale'"},
+};
+
+TEST(MalformedInputs, WeightsFilesWithWrongTypesMissingAndUnknownKeys) {
+  Watchdog dog(60);
+  Rng rng(8005);
+  Tally t;
+  const std::string base = validWeights();
+  auto parse = [&](const std::string& label, const std::string& text, Expect e) {
+    tryInput(dog, t, label, e, [&] { (void)io::parseWeights(text, "bad.json"); });
+  };
+  parse("the valid weights", base, Expect::Either);
+  EXPECT_EQ(t.accepted, 1);
+  for (const auto& [from, to, key] : kBadWeights) {
+    std::string text = base;
+    const auto at = text.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+    parse("weights " + to, text, Expect::Reject);
+    try {
+      (void)io::parseWeights(text, "bad.json");
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.source(), "bad.json");
+      EXPECT_EQ(e.problem().rfind(key, 0), 0u) << to << ": " << e.problem();
+    }
+  }
+  for (const char* must : {"", "[]", "{}", "null", "{\"format\": \"gripsim-weights 1\"}", "{\"format\""})
+    parse(std::string("must-reject ") + must, must, Expect::Reject);
+  for (int i = 0; i < 100; ++i) parse("cut#" + std::to_string(i), base.substr(0, rng.next() % base.size()), Expect::Either);
+  for (int i = 0; i < 100; ++i) {
+    std::string s = base;
+    for (int k = rng.integer(1, 4); k > 0; --k) s[rng.next() % s.size()] = static_cast<char>(rng.integer(1, 255));
+    parse("edit#" + std::to_string(i), s, Expect::Either);
+  }
+  std::cout << "weights inputs: " << t.tried << " tried, " << t.rejected << " rejected, " << t.accepted << " accepted\n";
+  addToTotal(t);
+}
+
 // Through the executable: a sample of every family, each with a deadline, each either exit 0
 // or exactly one "gripsim: error: ..." line and exit 2; never a signal, never a hang.
 TEST(MalformedInputs, TheExecutableGivesOneLineAndExitTwo) {
@@ -572,6 +639,19 @@ TEST(MalformedInputs, TheExecutableGivesOneLineAndExitTwo) {
   cases.push_back({{exe, "campaign", (dir / "empty.yaml").string(), "--db", (dir / "never.db").string()}, Expect::Reject});
   cases.push_back({{exe, "campaign", (dir / "folder.txt").string()}, Expect::Reject});
   cases.push_back({{exe, "campaign", "scenes/none.yaml", "--shard", "3/2"}, Expect::Reject});
+  // Weights files that are not weights files, for every command that takes --weights.
+  {
+    std::string text = validWeights();
+    text.replace(text.find("\"weight\": 0.1"), 13, "\"weight\": \"heavy\"");
+    writeBytes(dir / "bad_weights.json", text);
+    writeBytes(dir / "junk_weights.json", randomBytes(rng, 200));
+    for (const char* f : {"bad_weights.json", "junk_weights.json", "missing_weights.json"})
+      for (const char* cmd : {"rank", "simulate", "snapshot"}) {
+        std::vector<std::string> a{exe, cmd, "disk", "--weights", (dir / f).string()};
+        if (std::string(cmd) != "simulate") a.insert(a.end(), {"--out", out.string()});
+        cases.push_back({a, Expect::Reject});
+      }
+  }
   // Databases that are not databases.
   writeBytes(dir / "junk.db", randomBytes(rng, 5000));
   writeBytes(dir / "empty.db", "");

@@ -14,6 +14,7 @@
 
 #include "gripsim/error.hpp"
 #include "gripsim/campaign/campaign_store.hpp"
+#include "gripsim/io/weights_file.hpp"
 #include "gripsim/report/report.hpp"
 #include "temp_dir.hpp"
 
@@ -316,6 +317,12 @@ TEST(Report, WritesCriteriaCsvWithTheIssuesColumnsAndRows) {
                         "selection_shapes.csv", "measures.csv",
                         "roc.csv", "configurations.csv", "status.csv"})
     EXPECT_TRUE(fs::is_regular_file(dir / "out" / f)) << f;
+  // weights.json: the learned model, read back as written.
+  const LearnedWeights w = io::readWeightsFile((dir / "out" / "weights.json").string());
+  EXPECT_EQ(w.campaign, rep.learned.campaign);
+  EXPECT_EQ(w.intercept, rep.learned.intercept);
+  for (std::size_t k = 0; k < w.criteria.size(); ++k) EXPECT_EQ(w.criteria[k].weight, rep.learned.criteria[k].weight);
+  EXPECT_EQ(w.validation.size(), rep.learned.validation.size());
   EXPECT_NE(slurp(dir / "out" / "summary.md").find("41 unstable"), std::string::npos);
   EXPECT_NE(slurp(dir / "out" / "index.html").find("Plots are missing"), std::string::npos);
 }

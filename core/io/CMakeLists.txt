@@ -30,11 +30,13 @@ add_library(gripsim_io
   src/mesh.cpp
   src/raster.cpp
   src/shape_source.cpp
+  src/weights_file.cpp
   ${BUILTIN_CPP}
 )
 target_include_directories(gripsim_io PUBLIC include)
+find_package(nlohmann_json REQUIRED)  # weights.json (weights_file)
 target_link_libraries(gripsim_io PUBLIC gripsim_core
-  PRIVATE opencv::core opencv::imgproc opencv::imgcodecs PkgConfig::ASSIMP)
+  PRIVATE nlohmann_json::nlohmann_json opencv::core opencv::imgproc opencv::imgcodecs PkgConfig::ASSIMP)
 
 # Grip figures (issue 3), OpenCV drawing.
 target_sources(gripsim_io PRIVATE src/draw.cpp)

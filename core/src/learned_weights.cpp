@@ -55,4 +55,8 @@ void rankByLearnedWeights(Ranking& r, const LearnedWeights& w) {
     r.grasps[static_cast<std::size_t>(r.configs[static_cast<std::size_t>(id)].config.grasp_id)].config_ids.push_back(id);
 }
 
+bool rankedByLearnedWeights(const Ranking& r) {
+  return !r.configs.empty() && std::isfinite(r.configs.front().learned_score);
+}
+
 }  // namespace gripsim

@@ -106,4 +106,9 @@ const std::vector<RankingColumn>& graspColumns() {
   return cols;
 }
 
+const RankingColumn& learnedScoreColumn() {
+  static const RankingColumn col = configReal("learned_score", [](const Ranking&, Cfg rc) { return rc.learned_score; });
+  return col;
+}
+
 }  // namespace gripsim

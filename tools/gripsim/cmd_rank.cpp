@@ -18,6 +18,7 @@ void addRankCommand(CLI::App& app) {
   auto args = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand("rank", "Rank every feasible Barrett configuration of a shape");
   addShapeOptions(*cmd, args->shape);
+  addWeightsOption(*cmd, args->shape);
   cmd->add_option("--out", args->out_dir, "write configurations.csv, grasps.csv and summary.json here");
   cmd->add_option("--top", args->top, "rows of the rank and grasp tables")->capture_default_str()
       ->check(CLI::Range(0, 1000000));
@@ -30,6 +31,9 @@ void addRankCommand(CLI::App& app) {
       io::writeFileAtomic(args->out_dir + "/grasps.csv", graspsCsv(r));
       io::writeFileAtomic(args->out_dir + "/summary.json", summaryJson(r));
     }
+    if (!args->shape.weights.empty())
+      std::cout << "ranked by the learned weights of " << args->shape.weights
+                << " (Learned: P(clean), rank 1 highest; Value: the thesis's sum)\n";
     printRankTables(std::cout, r, args->top, args->table);
   });
 }

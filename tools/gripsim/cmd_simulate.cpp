@@ -120,6 +120,7 @@ void addSimulateCommand(CLI::App& app) {
       "default, so ids match gripsim rank)");
   auto o = std::make_shared<SimulateOptions>();
   addShapeOptions(*cmd, o->shape, "select-");
+  addWeightsOption(*cmd, o->shape);
   cmd->add_option("--mu", o->conditions.mu, "friction coefficient of the trial's finger contacts")
       ->capture_default_str();
   cmd->add_option("--weight", o->conditions.weight, "weight index of the object (mass = base mass x weight)")

@@ -227,6 +227,7 @@ void addSnapshotCommand(CLI::App& app) {
   auto o = std::make_shared<SnapshotCliOptions>();
   // As in gripsim simulate: --mu and --weight are the trial's, the ranking's are --select-*.
   addShapeOptions(*cmd, o->shape, "select-");
+  addWeightsOption(*cmd, o->shape);
   cmd->add_option("--mu", o->trial.mu, "friction coefficient of the trial's finger contacts")->capture_default_str();
   cmd->add_option("--weight", o->trial.weight, "weight index of the object in the trial")->capture_default_str();
   cmd->add_option("--config", o->config, "configuration id (config_id of configurations.csv) or best")

@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <iostream>
+#include <optional>
 
 #include "gripsim/error.hpp"
+#include "gripsim/io/weights_file.hpp"
+#include "gripsim/learned_weights.hpp"
 
 namespace gripsim::cli {
 
@@ -33,6 +36,11 @@ void addShapeOptions(CLI::App& cmd, ShapeOptions& o, const std::string& prefix) 
       ->capture_default_str();
 }
 
+void addWeightsOption(CLI::App& cmd, ShapeOptions& o) {
+  cmd.add_option("--weights", o.weights,
+                 "rank by the learned weights of this weights.json (from gripsim report) instead of the sum");
+}
+
 Contour loadShapeContour(const ShapeOptions& o) {
   io::LoadNotes notes;
   const io::MeshUnits mesh{o.mesh_unit.empty() ? 0.0 : io::meshUnitMm(o.mesh_unit), o.up.at(0)};
@@ -56,7 +64,12 @@ Ranking loadAndRank(const ShapeOptions& o) {
       }
     throw InputError("parameters", p.text());
   }
-  return rankContour(loadShapeContour(o), o.params);
+  // The weights file first: a bad one is reported before the shape's work.
+  const std::optional<LearnedWeights> weights =
+      o.weights.empty() ? std::nullopt : std::optional<LearnedWeights>(io::readWeightsFile(o.weights));
+  Ranking r = rankContour(loadShapeContour(o), o.params);
+  if (weights) rankByLearnedWeights(r, *weights);
+  return r;
 }
 
 }  // namespace gripsim::cli

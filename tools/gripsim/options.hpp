@@ -18,6 +18,7 @@ struct ShapeOptions {
   std::string up = "z";           // for meshes: --up x|y|z
   SelectionParams params;         // thesis parameters and generation thresholds
   std::string flag_prefix;        // of the selection flags: "" (--mu) or "select-" (--select-mu)
+  std::string weights;            // --weights FILE: rank by a learned weights.json; empty = by quality
 };
 
 // Adds SHAPE, --mm-per-px, --size-mm, --mesh-unit, --up and the selection parameters --mu, --pos-error-mm,
@@ -26,6 +27,10 @@ struct ShapeOptions {
 // selection_prefix "select-": their ranking then uses --select-mu ... with the thesis's
 // defaults, so that configuration ids are the ones `gripsim rank` prints.
 void addShapeOptions(CLI::App& cmd, ShapeOptions& opts, const std::string& selection_prefix = "");
+
+// Adds --weights FILE (rank, simulate, snapshot): the configurations are then ranked by the
+// learned score of FILE (rank 1 = highest), quality staying the thesis's sum.
+void addWeightsOption(CLI::App& cmd, ShapeOptions& opts);
 
 // Loads the contour (printing the loader's notes on stderr) and validates the parameters;
 // throws InputError on either.

@@ -7,6 +7,7 @@
 
 #include "gripsim/format.hpp"
 #include "gripsim/io/files.hpp"
+#include "gripsim/learned_weights.hpp"
 #include "gripsim/ranking_tables.hpp"
 
 namespace gripsim::cli {
@@ -38,7 +39,11 @@ std::string tableCsv(const Ranking& r, const std::vector<RankingColumn>& columns
 
 }  // namespace
 
-std::string configurationsCsv(const Ranking& r) { return tableCsv(r, configurationColumns(), r.config_order); }
+std::string configurationsCsv(const Ranking& r) {
+  std::vector<RankingColumn> columns = configurationColumns();
+  if (rankedByLearnedWeights(r)) columns.push_back(learnedScoreColumn());
+  return tableCsv(r, columns, r.config_order);
+}
 
 std::string graspsCsv(const Ranking& r) { return tableCsv(r, graspColumns(), r.grasp_order); }
 
@@ -89,6 +94,7 @@ std::string summaryJson(const Ranking& r) {
                      {"max_spread_deg", p.configurations.max_spread_rad * kDeg},
                      {"search_samples", p.configurations.search_samples},
                      {"search_refinements", p.configurations.search_refinements}};
+  j["ranked_by"] = rankedByLearnedWeights(r) ? "learned_score" : "quality";
   if (r.configs.empty()) {
     j["best"] = nullptr;
   } else {
@@ -99,6 +105,7 @@ std::string summaryJson(const Ranking& r) {
                  {"grasp_id", b.config.grasp_id},
                  {"two_finger", b.config.two_finger},
                  {"quality", b.quality},
+                 {"learned_score", std::isfinite(b.learned_score) ? json(b.learned_score) : json()},
                  {"criteria", crit},
                  {"palm_mm", {b.config.palm.centre_mm.x(), b.config.palm.centre_mm.y()}},
                  {"palm_yaw_deg", b.config.palm.yaw_rad * kDeg},
@@ -131,10 +138,12 @@ void printRankTables(std::ostream& out, const Ranking& r, int top, int table_row
     out << "no feasible configuration: the Barrett hand cannot grasp this outline with these parameters\n";
     return;
   }
-  out << "\nRank  Config   Value\n";
+  const bool learned = rankedByLearnedWeights(r);
+  out << (learned ? "\nRank  Config   Value  Learned\n" : "\nRank  Config   Value\n");
   for (int k = 0; k < std::min<int>(top, static_cast<int>(r.config_order.size())); ++k) {
     const RankedConfiguration& c = r.configs[r.config_order[k]];
-    std::snprintf(line, sizeof line, "%4d  %6d  %6.3f\n", c.rank, c.config.id, c.quality);
+    if (learned) std::snprintf(line, sizeof line, "%4d  %6d  %6.3f  %7.3f\n", c.rank, c.config.id, c.quality, c.learned_score);
+    else std::snprintf(line, sizeof line, "%4d  %6d  %6.3f\n", c.rank, c.config.id, c.quality);
     out << line;
   }
   out << "\n  Cf   Rk 2F Th";

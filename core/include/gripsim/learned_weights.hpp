@@ -49,5 +49,7 @@ double learnedProbability(const LearnedWeights& w, const CriteriaValues& v);
 // then lower id): sets every learned_score, rank and config_order. quality is untouched (it
 // stays the thesis's sum); grasps keep their ranks, their config_ids follow the new order.
 void rankByLearnedWeights(Ranking& r, const LearnedWeights& w);
+// Whether rankByLearnedWeights ranked `r` (its configurations have a learned_score).
+bool rankedByLearnedWeights(const Ranking& r);
 
 }  // namespace gripsim

@@ -26,5 +26,8 @@ const std::vector<RankingColumn>& configurationColumns();
 // One row per grasp, best first (Ranking::grasp_order); config_ids and config_ranks are
 // space-separated lists, best configuration first.
 const std::vector<RankingColumn>& graspColumns();
+// learned_score, after the configuration columns of a ranking by learned weights only
+// (rankByLearnedWeights): the learned P(clean), higher is better; rank then follows it.
+const RankingColumn& learnedScoreColumn();
 
 }  // namespace gripsim

@@ -15,6 +15,7 @@
 #include "gripsim/error.hpp"
 #include "gripsim/format.hpp"
 #include "gripsim/io/files.hpp"
+#include "gripsim/io/weights_file.hpp"
 #include "gripsim/report/report.hpp"
 
 #ifndef GRIPSIM_REPORT_PLOTS
@@ -200,11 +201,13 @@ std::string oracleHeadline(const Report& rep) {
 std::string learnedHeadline(const Report& rep) {
   const PredictorStats* q = rep.predictor("quality");
   const PredictorStats* l = rep.predictor("learned");
-  if (!std::isfinite(l->auc)) return "Learned weights: fewer than three shapes, no held-out evaluation.";
+  if (!std::isfinite(l->auc))
+    return "Learned weights (in weights.json): fewer than three shapes, no held-out evaluation.";
   const bool at_least = l->auc >= q->auc;
   return "Learned weights (nested leave-one-shape-out, every shape predicted by a model that never saw it): AUC " +
          interval(l->auc, l->auc_lo, l->auc_hi) + (at_least ? ", at least" : ", BELOW") + " the plain sum's " +
-         interval(q->auc, q->auc_lo, q->auc_hi) + ".";
+         interval(q->auc, q->auc_lo, q->auc_hi) +
+         ". The model is in weights.json (gripsim rank --weights weights.json ranks by it).";
 }
 
 }  // namespace
@@ -215,6 +218,7 @@ PlotOutcome writeReport(const Report& rep, const std::string& out_dir, const Rep
   fs::create_directories(dir, ec);
   if (!fs::is_directory(dir, ec)) throw InputError(out_dir, "cannot create the output folder");
   for (const auto& t : rep.tables) writeFile(dir / (t.name + ".csv"), toCsv(t));
+  writeFile(dir / "weights.json", io::weightsJson(rep.learned));
 
   // Plots: stale ones first removed, so that a failed run cannot show old figures.
   PlotOutcome plots;
