@@ -12,6 +12,7 @@
 #include "mesh_fixtures.hpp"
 #include "gripsim/error.hpp"
 #include "gripsim/campaign/campaign.hpp"
+#include "gripsim/io/weights_file.hpp"
 #include "temp_dir.hpp"
 
 using namespace gripsim;
@@ -286,6 +287,62 @@ TEST(CampaignPlan, SelectsTopAndOnePerStratum) {
   sel.top = 40;
   sel.sample = 5;
   EXPECT_EQ(selectConfigurations(r, sel, 1).size(), 23u);  // never more than there are
+}
+
+// Weights on C2 only, lower is better: the learned order is the order of C2.
+LearnedWeights c2Weights() {
+  LearnedWeights w;
+  w.campaign = "learned-on-others";
+  w.criteria[C2] = {Transform::Clip, 1e9, 2};
+  return w;
+}
+
+TEST(CampaignFile, SelectionWeightsRankTheTrialsAndAreInTheDefinition) {
+  const fs::path dir = tempDir("weights");
+  writeFile(dir / "w.json", io::weightsJson(c2Weights()));
+  const std::string base = "name: learned\nshapes: [duck]\nconfigurations: {top: 3, sample: 0}\n";
+  const Campaign plain = parse(base, dir.string());
+  const Campaign learned = parse(base + "selection: {mu: 0.4, weights: w.json}\n", dir.string());
+  EXPECT_FALSE(plain.weights);
+  ASSERT_TRUE(learned.weights);
+  EXPECT_EQ(learned.weights->campaign, "learned-on-others");
+  EXPECT_EQ(plain.ranking(), "quality");
+  EXPECT_EQ(learned.ranking().rfind("learned_score weights=w.json campaign=learned-on-others fnv1a64=", 0), 0u)
+      << learned.ranking();
+  EXPECT_EQ(plain.canonical().find("ranking"), std::string::npos);  // old campaigns keep their identity
+  EXPECT_NE(learned.canonical().find("ranking " + learned.ranking() + "\n"), std::string::npos);
+  // Other weights in the same file name: another definition.
+  LearnedWeights w2 = c2Weights();
+  w2.criteria[C2].weight = 3;
+  writeFile(dir / "w.json", io::weightsJson(w2));
+  EXPECT_NE(parse(base + "selection: {weights: w.json}\n", dir.string()).canonical(), learned.canonical());
+  // The top 3 are the three lowest C2, not the three lowest sums.
+  const Plan plan = buildPlan(learned, rankCampaignShapes(learned, 1), false);
+  const Ranking sum_ranked = rankCampaignShapes(plain, 1).front();
+  std::vector<double> c2;
+  for (const auto& rc : sum_ranked.configs) c2.push_back(rc.criteria[C2]);
+  std::sort(c2.begin(), c2.end());
+  std::set<int> ids;
+  for (const auto& t : plan.trials) {
+    ids.insert(t.key.config_id);
+    EXPECT_LE(t.criteria[C2], c2[2] + 1e-12);
+    EXPECT_LE(t.rank, 3);
+    EXPECT_EQ(t.quality, sum_ranked.configs[static_cast<std::size_t>(t.key.config_id)].quality);  // still the sum
+  }
+  EXPECT_EQ(ids.size(), 3u);
+}
+
+TEST(CampaignFile, ABadWeightsFileIsNamedWithItsKey) {
+  const fs::path dir = tempDir("bad_weights");
+  std::string text = io::weightsJson(c2Weights());
+  text.replace(text.find("\"transform\": \"clip\""), 19, "\"transform\": 3");
+  writeFile(dir / "w.json", text);
+  const std::string base = "shapes: [duck]\nselection: {weights: ";
+  EXPECT_EQ(errorOf(base + "w.json}\n", dir.string()),
+            (dir / "w.json").string() + ": key 'criteria.c1.transform': must be \"clip\" or \"log1p_clip\"");
+  EXPECT_NE(errorOf(base + "none.json}\n", dir.string()).find("none.json: cannot read the weights file"),
+            std::string::npos);
+  EXPECT_NE(errorOf(base + "[w.json]}\n", dir.string()).find("key 'weights'"), std::string::npos);
 }
 
 TEST(CampaignPlan, ShardsPartitionTheTrials) {

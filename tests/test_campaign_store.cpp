@@ -131,6 +131,29 @@ TEST(CampaignStore, RefusesAnotherCampaignOrVersion) {
   EXPECT_EQ(readStoreMeta(db2).plan, m.plan);
 }
 
+TEST(CampaignStore, NeverMixesTrialsRankedByLearnedWeightsAndByTheSum) {
+  const Campaign c = fakeCampaign();
+  StoreMeta sum = makeStoreMeta(c, "gripsim 1", 1, 1);
+  EXPECT_EQ(sum.ranking, "quality");
+  StoreMeta learned = sum;
+  learned.ranking = "learned_score weights=w.json campaign=x fnv1a64=0123456789abcdef";
+  learned.definition += "ranking " + learned.ranking + "\n";
+  const auto db = tempPath("ranking.db").string();
+  { CampaignStore s(db, learned); }
+  EXPECT_EQ(readStoreMeta(db).ranking, learned.ranking);
+  EXPECT_NO_THROW(CampaignStore(db, learned));  // resumes itself
+  EXPECT_EQ(errorOf([&] { CampaignStore s(db, sum); }),
+            db + ": holds trials of campaign 'fake' ranked by " + learned.ranking +
+                ", not by quality as the campaign being run: a campaign ranked by learned weights is never mixed "
+                "with one ranked otherwise; use another database");
+  // Merge: the same refusal between shards.
+  const auto a = tempPath("ranking_a.db").string(), out = tempPath("ranking_out.db").string();
+  { CampaignStore s(a, sum); }
+  EXPECT_NE(errorOf([&] { mergeStores(out, {a, db}); }).find(db + ": holds trials of campaign 'fake' ranked by"),
+            std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
 TEST(CampaignStore, RefusesFilesThatAreNotCampaignDatabases) {
   const auto junk = tempPath("junk.db").string();
   std::ofstream(junk) << "this is not sqlite, not at all; it is long enough to have a header........";

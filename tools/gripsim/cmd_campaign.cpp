@@ -161,6 +161,7 @@ void addCampaignCommand(CLI::App& app) {
     // Refuse a database of another campaign before the (possibly long) ranking.
     if (!campaign::isFreshStore(db)) {
       const campaign::StoreMeta have = campaign::readStoreMeta(db);
+      campaign::checkSameRanking(have, c.ranking(), db, o->file);
       if (have.definition != c.canonical())
         throw InputError(db, "holds campaign '" + have.campaign + "' with a different definition than " + o->file +
                                  "; use another --db or delete it");

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -21,6 +22,7 @@
 #include "campaign_util.hpp"
 #include "gripsim/error.hpp"
 #include "gripsim/format.hpp"
+#include "gripsim/io/weights_file.hpp"
 #include "gripsim/campaign/campaign.hpp"
 #include "gripsim/physics/physics_settings.hpp"
 
@@ -316,9 +318,17 @@ std::string fileStem(const std::string& file) {
   return base.substr(0, base.find_last_of('.'));
 }
 
-void readSelectionParams(const Reader& r, const YAML::Node& key, const YAML::Node& v, SelectionParams* p) {
-  r.forEach(v, "selection", {"mu", "pos_error_mm", "weight", "eta_mm", "generation_mu", "min_region_mm"},
+void readSelectionParams(const Reader& r, const YAML::Node& key, const YAML::Node& v, const std::string& base_dir,
+                         Campaign* c) {
+  SelectionParams* p = &c->selection;
+  r.forEach(v, "selection", {"mu", "pos_error_mm", "weight", "eta_mm", "generation_mu", "min_region_mm", "weights"},
             [&](const std::string& k, const YAML::Node& kk, const YAML::Node& vv) {
+              if (k == "weights") {
+                // A bad weights file is named with its own key by its reader.
+                c->weights_as_written = r.text(kk, k, vv);
+                c->weights = io::readWeightsFile(joinPath(base_dir, c->weights_as_written));
+                return;
+              }
               const double x = r.number(kk, k, vv);
               if (k == "mu") p->criteria.mu = x;
               if (k == "pos_error_mm") p->criteria.pos_error_mm = x;
@@ -499,7 +509,7 @@ Campaign parseCampaign(const std::string& yaml_text, const std::string& file, co
                 if (k == "shapes") shapes = {key, v, true};
                 if (k == "conditions") conditions = {key, v, true};
                 if (k == "configurations") default_sel = readSelection(r, key, v, default_sel);
-                if (k == "selection") readSelectionParams(r, key, v, &c.selection);
+                if (k == "selection") readSelectionParams(r, key, v, base_dir, &c);
                 if (k == "physics") readPhysics(r, key, v, base_dir, &c);
               });
     if (!shapes.given) throw InputError(file, "key 'shapes': missing (a list of built-in names, files or globs)");
@@ -529,6 +539,13 @@ Campaign loadCampaignFile(const std::string& path) {
   return parseCampaign(ss.str(), path, slash == std::string::npos ? "." : path.substr(0, slash));
 }
 
+std::string Campaign::ranking() const {
+  if (!weights) return "quality";
+  char hash[17];
+  std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(fnv1a64(io::weightsJson(*weights))));
+  return "learned_score weights=" + weights_as_written + " campaign=" + weights->campaign + " fnv1a64=" + hash;
+}
+
 std::string Campaign::canonical() const {
   std::ostringstream o;
   auto n = [](double x) { return formatShortest(x); };
@@ -549,6 +566,8 @@ std::string Campaign::canonical() const {
   o << "selection mu=" << n(p.criteria.mu) << " pos_error_mm=" << n(p.criteria.pos_error_mm)
     << " weight=" << n(p.criteria.weight) << " eta_mm=" << n(p.criteria.eta_mm)
     << " generation_mu=" << n(p.grasps.generation_mu) << " min_region_mm=" << n(p.regions.min_region_mm) << "\n";
+  // Only when given, so that campaigns ranked by the sum keep their identity.
+  if (weights) o << "ranking " << ranking() << "\n";
   o << "physics";
   for (const auto& f : physics::physicsFields()) {
     o << " " << f.name << "=";

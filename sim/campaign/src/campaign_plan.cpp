@@ -62,6 +62,7 @@ std::vector<Ranking> rankCampaignShapes(const Campaign& c, int jobs) {
       try {
         Contour contour = io::loadShape(c.shapes[i].source, c.shapes[i].scale, c.shapes[i].mesh, &notes[i]);
         out[i] = rankContour(contour, c.selection);
+        if (c.weights) rankByLearnedWeights(out[i], *c.weights);
       } catch (...) {
         errors[i] = std::current_exception();
       }

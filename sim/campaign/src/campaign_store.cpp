@@ -222,6 +222,7 @@ StoreMeta readMeta(sqlite3* db, const std::string& path) {
       if (k == "campaign") m.campaign = v;
       if (k == "shard") m.shard = v;
       if (k == "plan") m.plan = v;
+      if (k == "ranking") m.ranking = v;
     }
     if (rc != SQLITE_DONE) throw InputError(path, errorText(db));
   }
@@ -239,7 +240,8 @@ void createSchema(sqlite3* db, const std::string& path, const StoreMeta& m) {
   Stmt st(db, path, "INSERT INTO meta(key, value) VALUES(?, ?)");
   const std::pair<const char*, std::string> rows[] = {
       {"format", kStoreFormat}, {"definition", m.definition}, {"version", m.version}, {"selection", m.selection},
-      {"campaign", m.campaign}, {"shard", m.shard},           {"plan", m.plan}};
+      {"campaign", m.campaign}, {"shard", m.shard},           {"plan", m.plan},
+      {"ranking", m.ranking.empty() ? "quality" : m.ranking}};
   for (const auto& [k, v] : rows) {
     sqlite3_reset(st.s);
     bindText(st.s, 1, k);
@@ -256,6 +258,8 @@ bool hasTable(sqlite3* db, const std::string& path, const char* name) {
 
 void checkSameCampaign(const StoreMeta& have, const StoreMeta& want, const std::string& path,
                        const std::string& other) {
+  // Before the definition (which holds the ranking too): the specific reason.
+  checkSameRanking(have, want.ranking, path, other);
   if (have.definition != want.definition)
     throw InputError(path, "holds campaign '" + have.campaign + "' with a different definition than " + other +
                                "; use another database or delete this one");
@@ -269,6 +273,16 @@ void checkSameCampaign(const StoreMeta& have, const StoreMeta& want, const std::
 
 }  // namespace
 
+void checkSameRanking(const StoreMeta& have, const std::string& want, const std::string& path,
+                      const std::string& other) {
+  const auto name = [](const std::string& r) { return r.empty() ? std::string("quality") : r; };
+  if (name(have.ranking) != name(want))
+    throw InputError(path, "holds trials of campaign '" + have.campaign + "' ranked by " + name(have.ranking) +
+                               ", not by " + name(want) + " as " + other +
+                               ": a campaign ranked by learned weights is never mixed with one ranked otherwise; "
+                               "use another database");
+}
+
 StoreMeta makeStoreMeta(const Campaign& c, const std::string& version, int shard_k, int shard_n) {
   StoreMeta m;
   m.definition = c.canonical();
@@ -279,6 +293,7 @@ StoreMeta makeStoreMeta(const Campaign& c, const std::string& version, int shard
                 " generation_mu=" + formatShortest(p.grasps.generation_mu) +
                 " min_region_mm=" + formatShortest(p.regions.min_region_mm);
   m.campaign = c.name;
+  m.ranking = c.ranking();
   m.shard = std::to_string(shard_k) + "/" + std::to_string(shard_n);
   return m;
 }

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "gripsim/io/shape_source.hpp"
+#include "gripsim/learned_weights.hpp"
 #include "gripsim/ranking.hpp"
 #include "gripsim/physics/trial.hpp"
 
@@ -44,6 +45,13 @@ struct Campaign {
   std::uint64_t seed = 1;
   std::vector<CampaignShape> shapes;
   SelectionParams selection;      // parameters of the ranking (mu, pos_error_mm, weight ...)
+  // selection: {weights: FILE}: the configurations ranked (top K, strata) by learned weights
+  // instead of the sum; the path as written (relative to the campaign file's folder).
+  std::optional<LearnedWeights> weights;
+  std::string weights_as_written;
+  // "quality", or "learned_score weights=FILE campaign=NAME fnv1a64=HASH" (the hash of the
+  // weights' canonical JSON): stored in the database, compared on resume and merge.
+  std::string ranking() const;
   physics::PhysicsSettings physics;        // hand_urdf resolved against the campaign file's folder
   std::string hand_urdf_as_written;
   std::vector<ConditionSet> conditions;  // grid of the list axes x samples of the distributions

@@ -23,8 +23,13 @@ struct StoreMeta {
   std::string campaign;    // the campaign's name
   std::string shard;       // "K/N", or "merged" (informative; not compared)
   std::string plan;        // planFingerprint of the trial list; compared when both are set
+  std::string ranking;     // Campaign::ranking(); empty in databases older than it: "quality"
 };
 StoreMeta makeStoreMeta(const Campaign& c, const std::string& version, int shard_k, int shard_n);
+// Throws InputError(path, ...) when `have` was ranked otherwise than `want` (StoreMeta::ranking):
+// trials ranked by learned weights and by the sum are never resumed or merged into one store.
+void checkSameRanking(const StoreMeta& have, const std::string& want, const std::string& path,
+                      const std::string& other);
 
 // One finished trial: its inputs, what it measured, and its wall time (kept in the store for
 // benchmarks, never exported).
