@@ -3,7 +3,7 @@
 BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
 
-.PHONY: deps build test demo reference fidelity bench clean check-hardening reliability
+.PHONY: deps build test demo reference fidelity bench clean check-hardening reliability loop
 
 deps:
 	tools/install-deps.sh
@@ -25,6 +25,11 @@ reference: build
 
 fidelity: build
 	$(BUILD_DIR)/gripsim fidelity --out results/fidelity
+
+# Closing the loop (issue 16, tools/loop.sh): weights learned on seven shapes, the other seven
+# ranked by the sum and by them; results/loop/summary.md.
+loop: build
+	tools/loop.sh $(BUILD_DIR)
 
 bench: build
 	tools/bench.sh $(BUILD_DIR)
