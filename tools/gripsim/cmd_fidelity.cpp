@@ -125,7 +125,7 @@ void run(const Opts& o) {
   md << "\n## Friction law through the hand\n\n"
      << "The brick's best grip (weight 0.2) at the default settings (" << formatShortest(o.base.time_step_s * 1e3)
      << " ms, " << o.base.solver_iterations << " iterations): after the hold a downward force at the centre of "
-     << "mass is ramped at 20 N/s until the brick slides 2 mm in the hand. Coulomb predicts a slip load (weight "
+     << "mass is ramped at 20 N/s until the brick has slid 2 mm against the fingers' distal links. Coulomb predicts a slip load (weight "
      << "plus force) of mu times the fingers' total normal force (10 ms mean just before).\n\n"
      << "| mu | slip load N | total normal N | mu N | ratio |\n|---|---|---|---|---|\n";
   for (const auto& r : ramp) {

@@ -118,7 +118,7 @@ const std::vector<Field<TrialResult>>& resultFields() {
     f.push_back(real("com_displacement_transport_mm", "mm", &R::com_displacement_transport_mm,
                      "centre shift, lifted-end"));
     f.push_back(real("rotation_out_of_plane_deg", "deg", &R::rotation_out_of_plane_deg, "rotation out of plane"));
-    f.push_back(real("in_hand_shift_mm", "mm", &R::in_hand_shift_mm, "centre shift in the hand, closing-end"));
+    f.push_back(real("in_hand_shift_mm", "mm", &R::in_hand_shift_mm, "in-hand shift, closing-end"));
     f.push_back(real("shove_mm", "mm", &R::shove_mm, "shove, approach and closing"));
     f.push_back(real("peak_pad_force_n", "N", &R::peak_pad_force_n, "peak pad force (10 ms mean)"));
     Field<R> jam;
