@@ -58,7 +58,8 @@ using Clock = std::chrono::steady_clock;
 constexpr double kMmToM = 1e-3;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// Protocol constants (s, mm, rad/s): short phases keep a trial near 2.5 simulated seconds.
+// Protocol constants (s, mm, rad/s): short phases keep a trial near 1.7 simulated seconds
+// (hold 0.5 s; the disturbance phase adds up to 4.2 s).
 constexpr double kSettleS = 0.02;            // the object is placed at rest: a few steps suffice
 constexpr double kApproachHeightMm = 40;     // the open hand starts this far above the grasp height
 constexpr double kApproachS = 0.12;
