@@ -47,13 +47,6 @@ physics::PhysicsSettings parseSetting(const std::string& text, const physics::Ph
 
 std::string n(double x, int d = 3) { return formatFixed(x, d); }
 
-std::string largestSlide(const physics::TrialResult& r) {
-  double m = 0;
-  for (double s : r.finger_slide_mm)
-    if (std::isfinite(s)) m = std::max(m, s);
-  return n(m);
-}
-
 void run(const Opts& o) {
   std::vector<physics::PhysicsSettings> candidates;
   for (const auto& t : o.settings) candidates.push_back(parseSetting(t, o.base));
@@ -77,7 +70,7 @@ void run(const Opts& o) {
                        formatShortest(p.c.conditions.weight), std::to_string(p.c.conditions.seed),
                        physics::outcomeName(p.at.outcome), physics::outcomeName(p.ref.outcome),
                        p.at.success ? "1" : "0", p.ref.success ? "1" : "0", n(p.at.rotation_out_of_plane_deg),
-                       n(p.ref.rotation_out_of_plane_deg), largestSlide(p.at), largestSlide(p.ref),
+                       n(p.ref.rotation_out_of_plane_deg), n(campaign::largestSlideMm(p.at)), n(campaign::largestSlideMm(p.ref)),
                        n(p.at.in_hand_shift_mm), n(p.ref.in_hand_shift_mm), n(p.core_s, 4)});
   }
   io::writeFileAtomic(o.out + "/convergence_trials.csv", trials_csv.str());

@@ -140,11 +140,7 @@ void addSimulateCommand(CLI::App& app) {
   cmd->add_option("--hold-s", p.hold_s, "hold time after the lift")->capture_default_str();
   cmd->add_option("--shake-accel-mps2", p.shake_accel_mps2, "peak acceleration of the shake (0: none)")
       ->capture_default_str();
-  cmd->add_option_function<double>(
-         "--time-step-ms", [&p](double ms) { p.time_step_s = ms * 1e-3; }, "physics time step, ms")
-      ->default_str(formatShortest(p.time_step_s * 1e3));
-  cmd->add_option("--solver-iterations", p.solver_iterations, "constraint solver iterations per step")
-      ->capture_default_str();
+  addSolverOptions(*cmd, p);
   cmd->add_flag_callback("--no-disturbance", [&p] { p.disturbance = false; },
                          "skip the in-plane disturbance phase (resisted force and torque not measured)");
   cmd->add_option("--hand", p.hand_urdf, "hand URDF (default models/barrett/barrett.urdf)");

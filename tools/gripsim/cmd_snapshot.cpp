@@ -12,7 +12,6 @@
 
 #include "commands.hpp"
 #include "gripsim/error.hpp"
-#include "gripsim/format.hpp"
 #include "gripsim/physics/hand_model.hpp"
 #include "gripsim/render/snapshot.hpp"
 #include "gripsim/physics/trial.hpp"
@@ -248,12 +247,7 @@ void addSnapshotCommand(CLI::App& app) {
   cmd->add_option("--seed", o->seed, "trial seed")->capture_default_str();
   cmd->add_option("--object-height-mm", o->object_height_mm, "extrusion height of the object")->capture_default_str();
   cmd->add_option("--hand", o->hand_urdf, "hand URDF (default models/barrett/barrett.urdf)");
-  auto& p = o->physics;
-  cmd->add_option_function<double>(
-         "--time-step-ms", [&p](double ms) { p.time_step_s = ms * 1e-3; }, "physics time step, ms")
-      ->default_str(formatShortest(p.time_step_s * 1e3));
-  cmd->add_option("--solver-iterations", p.solver_iterations, "constraint solver iterations per step")
-      ->capture_default_str();
+  addSolverOptions(*cmd, o->physics);
   cmd->callback([o] { run(*o); });
 }
 

@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "gripsim/error.hpp"
+#include "gripsim/format.hpp"
 #include "gripsim/io/weights_file.hpp"
 #include "gripsim/learned_weights.hpp"
 
@@ -39,6 +40,14 @@ void addShapeOptions(CLI::App& cmd, ShapeOptions& o, const std::string& prefix) 
 void addWeightsOption(CLI::App& cmd, ShapeOptions& o) {
   cmd.add_option("--weights", o.weights,
                  "rank by the learned weights of this weights.json (from gripsim report) instead of the sum");
+}
+
+void addSolverOptions(CLI::App& cmd, physics::PhysicsSettings& p) {
+  cmd.add_option_function<double>(
+         "--time-step-ms", [&p](double ms) { p.time_step_s = ms * 1e-3; }, "physics time step, ms")
+      ->default_str(formatShortest(p.time_step_s * 1e3));
+  cmd.add_option("--solver-iterations", p.solver_iterations, "constraint solver iterations per step")
+      ->capture_default_str();
 }
 
 Contour loadShapeContour(const ShapeOptions& o) {

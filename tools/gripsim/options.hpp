@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 
 #include "gripsim/io/shape_source.hpp"
+#include "gripsim/physics/physics_settings.hpp"
 #include "gripsim/ranking.hpp"
 
 namespace gripsim::cli {
@@ -31,6 +32,9 @@ void addShapeOptions(CLI::App& cmd, ShapeOptions& opts, const std::string& selec
 // Adds --weights FILE (rank, simulate, snapshot): the configurations are then ranked by the
 // learned score of FILE (rank 1 = highest), quality staying the thesis's sum.
 void addWeightsOption(CLI::App& cmd, ShapeOptions& opts);
+
+// Adds --time-step-ms and --solver-iterations (simulate, snapshot), written into `physics`.
+void addSolverOptions(CLI::App& cmd, physics::PhysicsSettings& physics);
 
 // Loads the contour (printing the loader's notes on stderr) and validates the parameters;
 // throws InputError on either.

@@ -31,17 +31,6 @@ const ShapeCase& shapeCase(const std::string& name) {
   return it->second;
 }
 
-double largestSlide(const physics::TrialResult& r) {
-  double m = 0;
-  for (double s : r.finger_slide_mm)
-    if (std::isfinite(s)) m = std::max(m, s);
-  return m;
-}
-
-bool held(const physics::TrialResult& r) {
-  return r.outcome == physics::TrialOutcome::Clean || r.outcome == physics::TrialOutcome::Held;
-}
-
 double threadCpuS() {
   timespec t{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
@@ -49,6 +38,13 @@ double threadCpuS() {
 }
 
 }  // namespace
+
+double largestSlideMm(const physics::TrialResult& r) {
+  double m = 0;
+  for (double s : r.finger_slide_mm)
+    if (std::isfinite(s)) m = std::max(m, s);
+  return m;
+}
 
 std::vector<FidelityCase> fidelitySample(int min_trials) {
   std::vector<FidelityCase> strata;
@@ -128,10 +124,10 @@ ConvergenceRow summarise(const std::vector<FidelityPair>& pairs, const physics::
     same += a == b;
     same_outcome += p.at.outcome == p.ref.outcome;
     (a ? (b ? n11 : n10) : (b ? n01 : n00)) += 1;
-    if (held(p.at) && held(p.ref)) {
+    if (physics::heldOrClean(p.at.outcome) && physics::heldOrClean(p.ref.outcome)) {
       ++both_held;
       row.tilt_deg += std::abs(p.at.rotation_out_of_plane_deg - p.ref.rotation_out_of_plane_deg);
-      row.slide_mm += std::abs(largestSlide(p.at) - largestSlide(p.ref));
+      row.slide_mm += std::abs(largestSlideMm(p.at) - largestSlideMm(p.ref));
       row.shift_mm += std::abs(p.at.in_hand_shift_mm - p.ref.in_hand_shift_mm);
     }
   }

@@ -763,7 +763,7 @@ void TrialRun::measure() {
   }
   r_.failure_reason = why.str();
   r_.outcome = !held ? TrialOutcome::Dropped : r_.failure_reason.empty() ? TrialOutcome::Clean : TrialOutcome::Held;
-  r_.success = r_.outcome == TrialOutcome::Clean || (!physics_.success_is_clean && r_.outcome == TrialOutcome::Held);
+  r_.success = physics_.success_is_clean ? r_.outcome == TrialOutcome::Clean : heldOrClean(r_.outcome);
   r_.status = r_.success ? TrialStatus::Success : TrialStatus::Failure;
   if (r_.success) r_.failure_reason.clear();
   moment("end");
@@ -821,7 +821,7 @@ void TrialRun::slipRamp(SlipRampResult* out) {
 // The in-plane disturbance phase (trial.hpp): force ramps in kDisturbDirections directions of
 // the grasp plane (the table's plane), then a torque about the vertical axis in both senses.
 bool TrialRun::disturb() {
-  if (physics_.disturbance && (r_.outcome == TrialOutcome::Clean || r_.outcome == TrialOutcome::Held)) {
+  if (physics_.disturbance && heldOrClean(r_.outcome)) {
     held_ = false;  // the hold's measures are taken; a disturbance may move or drop the object
     bool ok = true;
     double force = kDisturbForceCapN, torque = kDisturbTorqueCapNmm;

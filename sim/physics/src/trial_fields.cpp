@@ -30,6 +30,30 @@ Field<R> text(std::string name, std::string R::*m, std::string label) {
   return f;
 }
 
+template <class R>
+Field<R> boolean(std::string name, bool R::*m, std::string label) {
+  Field<R> f;
+  f.name = std::move(name);
+  f.type = FieldType::Boolean;
+  f.get = [m](const R& r) { return FieldValue(r.*m ? 1LL : 0LL); };
+  f.set = [m](R& r, const FieldValue& v) { r.*m = std::get<long long>(v) != 0; };
+  f.label = std::move(label);
+  return f;
+}
+
+// An enum stored as its name: nameOf gives the text, parse reads it back.
+template <class R, class E>
+Field<R> enumText(std::string name, E R::*m, const char* (*nameOf)(E), bool (*parse)(const std::string&, E*),
+                  std::string label) {
+  Field<R> f;
+  f.name = std::move(name);
+  f.type = FieldType::Text;
+  f.get = [m, nameOf](const R& r) { return FieldValue(std::string(nameOf(r.*m))); };
+  f.set = [m, parse](R& r, const FieldValue& v) { parse(std::get<std::string>(v), &(r.*m)); };
+  f.label = std::move(label);
+  return f;
+}
+
 // The three fields of one finger array, for finger `k`: "<stem>_f<k+1>_<suffix>".
 Field<TrialResult> fingerField(const std::string& stem, const std::string& suffix, std::string unit,
                                std::array<double, 3> TrialResult::*m, std::string label, int k) {
@@ -89,26 +113,9 @@ const std::vector<Field<TrialResult>>& resultFields() {
   using R = TrialResult;
   static const std::vector<Field<R>> fields = [] {
     std::vector<Field<R>> f;
-    Field<R> outcome;
-    outcome.name = "outcome";
-    outcome.type = FieldType::Text;
-    outcome.get = [](const R& r) { return FieldValue(std::string(outcomeName(r.outcome))); };
-    outcome.set = [](R& r, const FieldValue& v) { parseOutcome(std::get<std::string>(v), &r.outcome); };
-    outcome.label = "outcome";
-    f.push_back(std::move(outcome));
-    Field<R> status;
-    status.name = "status";
-    status.type = FieldType::Text;
-    status.get = [](const R& r) { return FieldValue(std::string(statusName(r.status))); };
-    status.set = [](R& r, const FieldValue& v) { parseStatus(std::get<std::string>(v), &r.status); };
-    status.label = "status";
-    f.push_back(std::move(status));
-    Field<R> success;
-    success.name = "success";
-    success.type = FieldType::Boolean;
-    success.get = [](const R& r) { return FieldValue(r.success ? 1LL : 0LL); };
-    success.set = [](R& r, const FieldValue& v) { r.success = std::get<long long>(v) != 0; };
-    f.push_back(std::move(success));
+    f.push_back(enumText("outcome", &R::outcome, outcomeName, parseOutcome, "outcome"));
+    f.push_back(enumText("status", &R::status, statusName, parseStatus, "status"));
+    f.push_back(boolean("success", &R::success, ""));
     f.push_back(text("failure_reason", &R::failure_reason, "failure"));
     f.push_back(real("slip_time_s", "s", &R::slip_time_s, "slip time", 3));
     f.back().negative = "none";
@@ -121,13 +128,7 @@ const std::vector<Field<TrialResult>>& resultFields() {
     f.push_back(real("in_hand_shift_mm", "mm", &R::in_hand_shift_mm, "in-hand shift, closing-end"));
     f.push_back(real("shove_mm", "mm", &R::shove_mm, "shove, approach and closing"));
     f.push_back(real("peak_pad_force_n", "N", &R::peak_pad_force_n, "peak pad force (10 ms mean)"));
-    Field<R> jam;
-    jam.name = "jam";
-    jam.type = FieldType::Boolean;
-    jam.get = [](const R& r) { return FieldValue(r.jam ? 1LL : 0LL); };
-    jam.set = [](R& r, const FieldValue& v) { r.jam = std::get<long long>(v) != 0; };
-    jam.label = "jam (peak over 3x estimate)";
-    f.push_back(std::move(jam));
+    f.push_back(boolean("jam", &R::jam, "jam (peak over 3x estimate)"));
     f.push_back(real("resisted_force_n", "N", &R::resisted_force_n, "in-plane force resisted"));
     f.push_back(real("resisted_torque_nmm", "Nmm", &R::resisted_torque_nmm, "torque resisted, vertical axis", 0));
     // Finger by finger (the store's column order), each a row of the printed table.

@@ -244,8 +244,7 @@ Prepared prepare(const ReportData& data, const ReportOptions& opt) {
   for (std::size_t i = 0; i < p.n(); ++i) p.y[i] = p.used[i]->result.success ? 1 : 0;
   p.successes = std::accumulate(p.y.begin(), p.y.end(), 0L);
   for (const auto* t : p.used) {
-    const auto o = t->result.outcome;
-    const bool held = o == physics::TrialOutcome::Clean || o == physics::TrialOutcome::Held;
+    const bool held = physics::heldOrClean(t->result.outcome);
     p.y_held.push_back(held ? 1 : 0);
     p.held_or_clean += held;
     p.resisted += held && std::isfinite(t->result.resisted_force_n) && std::isfinite(t->result.resisted_torque_nmm);

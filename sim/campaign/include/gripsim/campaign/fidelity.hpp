@@ -29,6 +29,9 @@ std::vector<FidelityCase> fidelitySample(int min_trials);
 // The reference of a setting: half the time step, four times the iterations.
 physics::PhysicsSettings referenceOf(const physics::PhysicsSettings& s);
 
+// The largest finger slide of a trial (mm; 0 when no finger touched after closing).
+double largestSlideMm(const physics::TrialResult& r);
+
 // One case at a setting and at its reference.
 struct FidelityPair {
   FidelityCase c;

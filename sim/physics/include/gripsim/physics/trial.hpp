@@ -36,6 +36,8 @@ const char* statusName(TrialStatus s);  // "success", "failure", "unstable"
 // before the disturbance phase, which measures but never changes it.
 enum class TrialOutcome { Clean, Held, Dropped, Unstable };
 const char* outcomeName(TrialOutcome o);  // "clean", "held", "dropped", "unstable"
+// Clean or held: the object was lifted and still in the hand at the end.
+inline bool heldOrClean(TrialOutcome o) { return o == TrialOutcome::Clean || o == TrialOutcome::Held; }
 
 // What one trial measured (thesis 7.3.1), units in the names.
 struct TrialResult {
