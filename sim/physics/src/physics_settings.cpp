@@ -6,6 +6,14 @@
 
 namespace gripsim::physics {
 
+const char* engineName(EngineKind e) { return e == EngineKind::Mujoco ? "mujoco" : "bullet"; }
+
+std::optional<EngineKind> parseEngine(std::string_view name) {
+  if (name == "bullet") return EngineKind::Bullet;
+  if (name == "mujoco") return EngineKind::Mujoco;
+  return std::nullopt;
+}
+
 bool ValueRange::contains(double v) const {
   return std::isfinite(v) && (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
 }

@@ -12,6 +12,11 @@
 
 namespace gripsim::physics {
 
+// The physics engine of a trial (engine.hpp): Bullet is the default, MuJoCo the cross-check.
+enum class EngineKind { Bullet, Mujoco };
+const char* engineName(EngineKind e);                   // "bullet", "mujoco"
+std::optional<EngineKind> parseEngine(std::string_view name);  // nullopt for another name
+
 // Each member's meaning, unit and valid range: its row in physicsFields() below.
 struct PhysicsSettings {
   double object_height_mm = 50.0;
@@ -32,6 +37,7 @@ struct PhysicsSettings {
   bool success_is_clean = true;  // success = clean; false: success = held or clean
   bool disturbance = true;       // the in-plane disturbance phase after the hold
   std::string hand_urdf;
+  EngineKind engine = EngineKind::Bullet;
   std::string validate() const;  // empty when valid; else the first field out of its range
 };
 

@@ -1,0 +1,112 @@
+// The physics engine behind the trial protocol (DESIGN 1 and 5, issue 14): one world holding
+// the table (top at z = 0), the extruded object and the Barrett hand on its x, y, z, yaw
+// mount, built from the shared descriptions (HandModel from the URDF, ObjectModel from the
+// contour's convex pieces). The protocol (trial.cpp) owns the phases, the schedule, the
+// measures and the outcome; an engine only builds its scene and steps it. One adapter per
+// engine: bullet/ (the default) and mujoco/.
+//
+// SI units (m, kg, s, N, rad). Poses and vectors are LinearMath's (Bullet's header-only math,
+// which HandModel already uses); the MuJoCo adapter converts at its boundary.
+#pragma once
+
+#include <array>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <LinearMath/btTransform.h>
+
+#include "gripsim/barrett.hpp"
+#include "gripsim/physics/physics_settings.hpp"
+
+namespace gripsim::physics {
+
+struct HandModel;
+struct ObjectModel;
+
+// Everything an engine needs to build one trial's world.
+struct EngineSetup {
+  const HandModel* hand = nullptr;      // parsed URDF, shared and immutable
+  BarrettGeometry geometry;             // the planner's hand, checked against the URDF
+  const ObjectModel* object = nullptr;  // convex pieces and exact mass properties
+  double mu = 0.5;                      // finger-object friction, exactly (no combine rule)
+  double pad_patch_radius_m = 0.006;    // soft pads: torsional friction (2/3) mu a
+  double table_friction = 0.6;          // object-table friction
+  double time_step_s = 0.002;
+  int solver_iterations = 50;
+  double gravity_mps2 = 9.81;
+};
+
+// Which part of its finger a hand link is.
+enum class FingerSegment { Other, Proximal, Distal };
+
+// One contact point between a finger link and the object after the last step.
+struct HandContact {
+  int finger = 0;                              // 0 = F1, 1 = F2, 2 = F3
+  FingerSegment segment = FingerSegment::Other;
+  btVector3 point_world{0, 0, 0};              // on the object, m
+  btVector3 normal_force{0, 0, 0};             // normal force on the object, N (pushes it away from the finger)
+  double normal_n = 0;                         // its magnitude
+};
+
+class Engine {
+public:
+  virtual ~Engine() = default;
+
+  // --- The world
+  // Solver effort per step (iterations, where the engine has that knob): the protocol lowers
+  // it while nothing touches the hand.
+  virtual void setSolverIterations(int iterations) = 0;
+  // One fixed time step; load_n (N) and load_nm (N m) act at the object's centre of mass
+  // during this step only.
+  virtual void step(const btVector3& load_n, const btVector3& load_nm) = 0;
+  virtual long steps() const = 0;
+  double timeS() const { return double(steps()) * timeStepS(); }
+  virtual double timeStepS() const = 0;
+  virtual btTransform tableTransform() const = 0;  // the table's box frame (top at z = 0)
+
+  // --- The object
+  virtual btTransform objectTransform() const = 0;     // body frame (centre of mass, principal axes) in the world
+  virtual btTransform objectContourFrame() const = 0;  // the contour's frame (z = 0 at its base) in the world
+  virtual btVector3 objectLinearVelocity() const = 0;  // m/s
+  virtual btVector3 objectAngularVelocity() const = 0; // rad/s
+  virtual void setObjectLinearVelocity(const btVector3& v) = 0;  // fault injection (tests only)
+
+  // --- The hand
+  // Puts the palm (centre m, yaw rad), the spread and the proximal joints (the distal ones by
+  // their coupling) there at once, at rest, and makes it the mount's target. Before the first step.
+  virtual void placePalm(const btVector3& centre_m, double yaw_rad, double spread_rad,
+                         const std::array<double, 3>& proximal_rad) = 0;
+  // The mount's target, with a feed-forward velocity (m/s) for moving targets.
+  virtual void setPalmTarget(const btVector3& centre_m, double yaw_rad, const btVector3& velocity_mps) = 0;
+  // Torque-limited velocity drives on the proximal joints (stall at contact), torque per
+  // finger {F1, F2, F3} capped at the URDF effort; the distal joints follow the URDF coupling
+  // with a servo that holds at most twice the closing torque.
+  virtual void closeFingers(double velocity_radps, const std::array<double, 3>& torque_nm) = 0;
+  // The BH8 TorqueSwitch: the finger's distal link leaves the coupling and closes on by itself
+  // with the finger's closing torque at the coupled speed.
+  virtual void breakAway(int finger) = 0;
+  virtual bool brokenAway(int finger) const = 0;
+  // Bounds on a proximal joint's travel beyond its URDF limits, held by a constraint that
+  // pushes with at most max_torque_nm (infinity: rigid). The protocol's closing guides and the
+  // ratchets of the non-backdrivable drive (trial.cpp). Takes effect from the next step.
+  virtual void setProximalBounds(int finger, double lower_rad, double upper_rad, double max_torque_nm) = 0;
+
+  virtual double proximalAngle(int finger) const = 0;  // rad
+  virtual double distalAngle(int finger) const = 0;    // rad, the distal joint's own angle
+  virtual btTransform palmTransform() const = 0;       // the palm link's frame in the world
+  virtual btTransform distalTransform(int finger) const = 0;
+  // Every hand link's frame in the world, palm first, names as in the URDF (for renderers).
+  virtual std::vector<std::pair<std::string, btTransform>> linkTransforms() const = 0;
+  // The finger-object contacts after the last step.
+  virtual std::vector<HandContact> handContacts() const = 0;
+};
+
+// The engine's world of one trial, bodies created in the order table, object, hand.
+// Throws InputError(hand URDF, ...) when the hand description does not fit the geometry.
+std::unique_ptr<Engine> makeEngine(EngineKind kind, const EngineSetup& setup);
+std::unique_ptr<Engine> makeBulletEngine(const EngineSetup& setup);
+std::unique_ptr<Engine> makeMujocoEngine(const EngineSetup& setup);
+
+}  // namespace gripsim::physics
