@@ -14,6 +14,10 @@ find_package(yaml-cpp REQUIRED)
 find_package(SQLite3 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(nlohmann_json REQUIRED)  # simulate --json's object (physics/trial_frontend)
+# MuJoCo (libmujoco-dev 2.2.2) by header and library: Debian's mujocoConfig.cmake lists
+# /usr/include/libqhull_r/, which exists only with libqhull-dev, and CMake then rejects its target.
+find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h REQUIRED)
+find_library(MUJOCO_LIBRARY mujoco REQUIRED)
 
 add_subdirectory(physics)
 add_subdirectory(render)

@@ -16,6 +16,7 @@ packages=(
   libcli11-dev
   libeigen3-dev
   libgtest-dev
+  libmujoco-dev
   libopencv-core-dev
   libopencv-imgcodecs-dev
   libopencv-imgproc-dev

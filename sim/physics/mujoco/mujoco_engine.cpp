@@ -1,0 +1,714 @@
+// The MuJoCo adapter behind physics::Engine (DESIGN 5, issue 14): the trial's table, object and
+// Barrett hand as one MJCF model written in memory from the shared descriptions (HandModel from
+// the URDF, ObjectModel from the contour's convex pieces), compiled by MuJoCo 2.2, and the
+// hand's drives as controllers evaluated inside step(). SI inside, like the interface.
+#include <mujoco/mujoco.h>
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <functional>
+#include <limits>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "gripsim/error.hpp"
+#include "gripsim/physics/engine.hpp"
+#include "gripsim/physics/hand_model.hpp"
+#include "gripsim/physics/object_body.hpp"
+
+namespace gripsim::physics {
+namespace {
+
+constexpr double kMmToM = 1e-3;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// ---- MuJoCo's contact model, fixed once from physical reasoning (not tuned to agree with
+// Bullet; the physics-speed anchor, ../shared/anchors/physics-speed/RESULTS.md, measured the
+// first two on a grasp-and-lift trial):
+// * The friction cone is elliptic: the Coulomb cone itself. MuJoCo's default pyramid is soft,
+//   and under a steady tangential load the anchor's grasp crept 12 mm in 2 s.
+// * impratio 10: the friction rows of a contact ten times stiffer than its normal row, so
+//   that static friction holds (the anchor: 0.8 mm) instead of creeping like a viscous film.
+// * Contacts and joint limits reach their reference critically damped with a 10 ms time
+//   constant (five 2 ms steps; MuJoCo itself keeps it at two steps or more), and their
+//   impedance rises from 0.95 to 0.99 over the first millimetre of penetration. MuJoCo's soft
+//   contact sinks in by about (1 - d) d tau^2 F / m_eff: for a 10 N pad force on a 0.3 kg
+//   object that is 0.2 mm, a rubber pad's compression, where the defaults (0.02 s, 0.9-0.95)
+//   give about 4 mm, enough to change where a pad meets a side.
+constexpr double kImpRatio = 10;
+constexpr double kSolrefTimeS = 0.01, kSolrefDampingRatio = 1;
+constexpr double kSolimpMin = 0.95, kSolimpMax = 0.99, kSolimpWidthM = 0.001;
+// * Multi-point convex collision (multiccd): a pad meets a flat side along a line across its
+//   22 mm width, and a proximal link's flat pad a side over an area. MuJoCo's convex collider
+//   otherwise returns one point per pair, at an arbitrary place on that line (up to 11 mm off
+//   the finger's plane): the grip then rocks about the single points, and the brick's grip
+//   slid at 0.83 of mu N where the line contact's several points (as Bullet's manifolds have)
+//   take mu N (test_mujoco_engine HandContactsTakeTheTrialsMuExactly).
+// * Armature: the BH8 drives every finger joint through a worm gear, whose rotor inertia,
+//   reflected through the reduction, is of the order of a finger's own (0.65e-3 kg m^2 about
+//   its knuckle). It also keeps the contact effective masses of the gram-scale distal links
+//   from making their contacts soft (above); the anchor found no grasp held without it.
+constexpr double kFingerArmatureKgm2 = 5e-4;
+// * Collision margins as the Bullet scene's: every hull there carries a 1 mm margin outside it
+//   (the hand links', hand_model.cpp, and the object pieces' sides, whose top and bottom are
+//   pulled in by it, ObjectModel::margin_m); a MuJoCo pair margin of the two margins' sum makes
+//   the same surfaces touch. The table's box has its margin inside.
+constexpr double kHandMarginM = 0.001;
+
+// ---- The drives. MuJoCo has no velocity-constraint motor like Bullet's; each drive is an
+// explicit controller whose gains follow the joint's effective inertia (1 / (M^-1)_ii, armature
+// included) so that it is critically damped with its time constant and stable at any step:
+// kp = I / tau^2, kd = 2 I / tau, tau never below two steps. Gravity and velocity-product
+// forces (qfrc_bias) are fed forward and position servos have integral action (time 4 tau):
+// like Bullet's rigid motors they hold their target without a steady error up to their cap.
+// The time constants and caps are the Bullet hand's (hand_model.cpp).
+constexpr double kMountTimeConstantS = 0.01;   // mount position servos
+constexpr double kJointTimeConstantS = 0.005;  // spread, distal and proximal servos, bounds
+constexpr double kMinServoSteps = 2;
+constexpr double kIntegralFactor = 4;
+constexpr double kCarriageMassKg = 0.05, kCarriageInertiaKgm2 = 1e-5;
+constexpr double kMountForceN = 400, kMountTorqueNm = 40;
+constexpr double kDistalHoldFactor = 2;  // a closing distal servo's torque, in closing torques
+
+const char* const kSpreadNames[2] = {"f1_spread", "f2_spread"};
+const char* const kProximalNames[3] = {"f1_proximal", "f2_proximal", "f3_proximal"};
+const char* const kDistalNames[3] = {"f1_distal", "f2_distal", "f3_distal"};
+
+// MuJoCo's default handlers print, append to MUJOCO_LOG.TXT in the working directory and exit.
+// Warnings are read from mjData instead (a diverged step is the watchdog's unstable trial);
+// errors can only be ours (a model that compiled but cannot be simulated) and must not return.
+void silentWarning(const char*) {}
+[[noreturn]] void fatalError(const char* msg) {
+  std::fprintf(stderr, "gripsim: internal error: MuJoCo: %s\n", msg);
+  std::fflush(stderr);
+  std::_Exit(1);
+}
+void installHandlers() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    mju_user_warning = silentWarning;
+    mju_user_error = fatalError;
+  });
+}
+
+// A step that went bad: MuJoCo then resets the data and counts one of these.
+constexpr int kDivergenceWarnings[] = {mjWARN_BADQPOS, mjWARN_BADQVEL, mjWARN_BADQACC, mjWARN_CONTACTFULL,
+                                       mjWARN_CNSTRFULL};
+
+struct ModelDeleter {
+  void operator()(mjModel* m) const { mj_deleteModel(m); }
+};
+struct DataDeleter {
+  void operator()(mjData* d) const { mj_deleteData(d); }
+};
+
+// Numbers in the MJCF at full precision.
+class Xml {
+public:
+  Xml() { out_.precision(17); }
+  template <typename T>
+  Xml& operator<<(const T& v) {
+    out_ << v;
+    return *this;
+  }
+  Xml& vec(const btVector3& v) {
+    out_ << double(v.x()) << ' ' << double(v.y()) << ' ' << double(v.z());
+    return *this;
+  }
+  // MuJoCo's quaternions are w x y z.
+  Xml& quat(const btQuaternion& q) {
+    out_ << double(q.w()) << ' ' << double(q.x()) << ' ' << double(q.y()) << ' ' << double(q.z());
+    return *this;
+  }
+  Xml& pose(const btTransform& t) {
+    out_ << " pos='";
+    vec(t.getOrigin());
+    out_ << "' quat='";
+    quat(t.getRotation());
+    out_ << "'";
+    return *this;
+  }
+  std::string str() const { return out_.str(); }
+
+private:
+  std::ostringstream out_;
+};
+
+// Compiles MJCF text from memory (an mjVFS: nothing is written to disk). mj_loadXML reports
+// its problems in a buffer, never through mju_error; the parser is guarded all the same. A
+// rejection is the description's (InputError naming it), on one line, our element names
+// (link<i>) given as the URDF's.
+std::unique_ptr<mjModel, ModelDeleter> compile(const std::string& xml, const HandModel& hand) {
+  const std::string& source = hand.urdf_path;
+  static std::mutex parser;
+  std::lock_guard<std::mutex> lock(parser);
+  const std::unique_ptr<mjVFS> vfs(new mjVFS);  // about 2 MB: off the stack, not zeroed
+  mj_defaultVFS(vfs.get());
+  const char* name = "gripsim.xml";
+  if (mj_makeEmptyFileVFS(vfs.get(), name, static_cast<int>(xml.size())) != 0)
+    throw InputError(source, "MuJoCo: cannot hold the scene's model in memory");
+  std::memcpy(vfs->filedata[mj_findFileVFS(vfs.get(), name)], xml.data(), xml.size());
+  char error[1000] = "";
+  mjModel* m = mj_loadXML(name, vfs.get(), error, sizeof error);
+  mj_deleteVFS(vfs.get());
+  if (!m) {
+    std::string why;
+    for (const char* c = error; *c;) {
+      if (std::strncmp(c, "link", 4) == 0 && std::isdigit(static_cast<unsigned char>(c[4]))) {
+        char* end = nullptr;
+        const unsigned long i = std::strtoul(c + 4, &end, 10);
+        if (i < hand.links.size()) {
+          why += "link " + hand.links[i].name;
+          c = end;
+          continue;
+        }
+      }
+      if (*c != '\n') why += *c;
+      else if (c[1]) why += "; ";
+      ++c;
+    }
+    throw InputError(source, "MuJoCo rejected the scene: " + why);
+  }
+  return std::unique_ptr<mjModel, ModelDeleter>(m);
+}
+
+btTransform transformOf(const mjtNum* pos, const mjtNum* mat) {
+  return btTransform(btMatrix3x3(btScalar(mat[0]), btScalar(mat[1]), btScalar(mat[2]), btScalar(mat[3]),
+                                 btScalar(mat[4]), btScalar(mat[5]), btScalar(mat[6]), btScalar(mat[7]),
+                                 btScalar(mat[8])),
+                     btVector3(btScalar(pos[0]), btScalar(pos[1]), btScalar(pos[2])));
+}
+
+class MujocoEngine final : public Engine {
+public:
+  explicit MujocoEngine(const EngineSetup& setup);
+
+  void setSolverIterations(int iterations) override { m_->opt.iterations = iterations; }
+  void step(const btVector3& load_n, const btVector3& load_nm) override;
+  long steps() const override { return steps_; }
+  double timeStepS() const override { return m_->opt.timestep; }
+  btTransform tableTransform() const override;
+
+  btTransform objectTransform() const override;
+  btTransform objectContourFrame() const override { return objectTransform() * body_from_contour_; }
+  btVector3 objectLinearVelocity() const override;
+  btVector3 objectAngularVelocity() const override;
+  void setObjectLinearVelocity(const btVector3& v) override;
+
+  void placePalm(const btVector3& centre_m, double yaw_rad, double spread_rad,
+                 const std::array<double, 3>& proximal_rad) override;
+  void setPalmTarget(const btVector3& centre_m, double yaw_rad, const btVector3& velocity_mps) override;
+  void closeFingers(double velocity_radps, const std::array<double, 3>& torque_nm) override;
+  void breakAway(int finger) override { broken_away_.at(finger) = closing_; }
+  bool brokenAway(int finger) const override { return broken_away_.at(finger); }
+  void setProximalBounds(int finger, double lower_rad, double upper_rad, double max_torque_nm) override;
+
+  double proximalAngle(int finger) const override { return q(proximal_.at(finger)); }
+  double distalAngle(int finger) const override { return q(distal_.at(finger)); }
+  btTransform palmTransform() const override { return bodyPose(link_body_[0]); }
+  btTransform distalTransform(int finger) const override;
+  std::vector<std::pair<std::string, btTransform>> linkTransforms() const override;
+  std::vector<HandContact> handContacts() const override;
+
+private:
+  // A driven joint: its model joint (-1 for the mount), MuJoCo joint, qpos and dof addresses.
+  struct Joint {
+    int model = -1, id = 0, qpos = 0, dof = 0;
+    double lower = 0, upper = 0, effort = 0;  // URDF limits and effort
+    double mimic_multiplier = 1, mimic_offset = 0;
+  };
+  // A finger's bounds beyond its URDF limits (setProximalBounds).
+  struct Bounds {
+    double lower = -std::numeric_limits<double>::infinity(), upper = std::numeric_limits<double>::infinity();
+    double max_torque = std::numeric_limits<double>::infinity();
+  };
+
+  std::string mjcf(const EngineSetup& setup) const;
+  void findJoints(const BarrettGeometry& geometry);
+  Joint joint(const std::string& mjcf_name, int model_joint) const;
+  double q(const Joint& j) const { return d_->qpos[j.qpos]; }
+  double qd(const Joint& j) const { return d_->qvel[j.dof]; }
+  btTransform bodyPose(int body) const { return transformOf(d_->xpos + 3 * body, d_->xmat + 9 * body); }
+  bool diverged() const;
+
+  // The controllers, once per step after mj_step1 (state-derived quantities are current).
+  void control();
+  double servoTimeConstant(double tau) const { return std::max(tau, kMinServoSteps * m_->opt.timestep); }
+  double inertia(const Joint& j) const;
+  // Position servo to target (feed-forward velocity target_vel), at most cap; integral: its state.
+  double servo(const Joint& j, double target, double target_vel, double cap, double tau, double* integral) const;
+  // Torque-limited velocity drive at speed up to upper, at most cap: its reference angle *ref
+  // runs ahead at speed but never more than cap / kp ahead of the joint, so the drive stalls
+  // with exactly cap against an obstacle.
+  double drive(const Joint& j, double speed, double upper, double cap, double tau, double* ref) const;
+  // A bound of finite strength: pushes back once the joint is beyond it, at most max_torque.
+  double bound(const Joint& j, const Bounds& b) const;
+
+  const HandModel& hand_;
+  std::unique_ptr<mjModel, ModelDeleter> m_;
+  std::unique_ptr<mjData, DataDeleter> d_;
+  long steps_ = 0;
+  bool diverged_ = false;
+
+  // The scene's indices.
+  int object_body_ = -1, object_qpos_ = 0, object_dof_ = 0;
+  btTransform body_from_contour_;
+  std::vector<int> link_body_;   // model link -> MuJoCo body
+  std::vector<int> geom_link_;   // MuJoCo geom -> model link, or -1
+  std::vector<bool> geom_object_;  // MuJoCo geom -> an object piece
+  std::vector<int> link_finger_;   // model link -> finger, or -1
+  std::vector<FingerSegment> link_segment_;
+
+  // The hand's joints and drives.
+  std::array<Joint, 4> mount_{};  // x, y, z, yaw
+  std::array<Joint, 2> spread_{};
+  std::array<Joint, 3> proximal_{}, distal_{};
+  std::array<double, 4> mount_target_{}, mount_velocity_{}, mount_integral_{};
+  std::array<double, 2> spread_integral_{};
+  std::array<double, 3> proximal_integral_{}, distal_integral_{}, proximal_ref_{}, distal_ref_{};
+  double spread_target_ = 0;
+  std::array<double, 3> open_rad_{};
+  bool closing_ = false;
+  double close_velocity_ = 0;
+  std::array<double, 3> close_torque_{};
+  std::array<bool, 3> broken_away_{};
+  std::array<Bounds, 3> bounds_{};
+  mutable std::vector<mjtNum> unit_, column_;  // scratch for the effective inertias
+};
+
+MujocoEngine::MujocoEngine(const EngineSetup& setup) : hand_(*setup.hand) {
+  installHandlers();
+  GRIPSIM_DEMAND(setup.hand && setup.object);
+  const auto& mp = setup.object->mass;
+  btTransform world_from_body;  // as ObjectBody's: at rest on the table, contour frame = world frame
+  world_from_body.setOrigin(btVector3(btScalar(mp.centre_mm.x() * kMmToM), btScalar(mp.centre_mm.y() * kMmToM),
+                                      btScalar(mp.centre_mm.z() * kMmToM)));
+  world_from_body.setBasis(btMatrix3x3(btQuaternion(btVector3(0, 0, 1), btScalar(mp.principal_angle_rad))));
+  body_from_contour_ = world_from_body.inverse();
+
+  m_ = compile(mjcf(setup), hand_);
+  d_.reset(mj_makeData(m_.get()));
+  GRIPSIM_DEMAND(d_ != nullptr);
+
+  object_body_ = mj_name2id(m_.get(), mjOBJ_BODY, "object");
+  const int object_joint = mj_name2id(m_.get(), mjOBJ_JOINT, "object");
+  GRIPSIM_DEMAND(object_body_ >= 0 && object_joint >= 0);
+  object_qpos_ = m_->jnt_qposadr[object_joint];
+  object_dof_ = m_->jnt_dofadr[object_joint];
+  for (std::size_t i = 0; i < hand_.links.size(); ++i)
+    link_body_.push_back(mj_name2id(m_.get(), mjOBJ_BODY, ("link" + std::to_string(i)).c_str()));
+  geom_link_.assign(static_cast<std::size_t>(m_->ngeom), -1);
+  geom_object_.assign(static_cast<std::size_t>(m_->ngeom), false);
+  for (int g = 0; g < m_->ngeom; ++g) {
+    const int body = m_->geom_bodyid[g];
+    geom_object_[g] = body == object_body_;
+    for (std::size_t i = 0; i < link_body_.size(); ++i)
+      if (link_body_[i] == body) geom_link_[g] = static_cast<int>(i);
+  }
+  const char* mount_names[4] = {"mount_x", "mount_y", "mount_z", "mount_yaw"};
+  for (int k = 0; k < 4; ++k) {
+    mount_[k] = joint(mount_names[k], -1);
+    mount_[k].effort = k < 3 ? kMountForceN : kMountTorqueNm;
+  }
+  findJoints(setup.geometry);
+  unit_.assign(static_cast<std::size_t>(m_->nv), 0);
+  column_.assign(static_cast<std::size_t>(m_->nv), 0);
+  placePalm(btVector3(0, 0, 0), 0.0, 0.0, {});
+}
+
+MujocoEngine::Joint MujocoEngine::joint(const std::string& mjcf_name, int model_joint) const {
+  const int id = mj_name2id(m_.get(), mjOBJ_JOINT, mjcf_name.c_str());
+  GRIPSIM_DEMAND(id >= 0);
+  Joint j;
+  j.model = model_joint;
+  j.id = id;
+  j.qpos = m_->jnt_qposadr[id];
+  j.dof = m_->jnt_dofadr[id];
+  if (model_joint >= 0) {
+    const HandModel::Joint& jt = hand_.joints[static_cast<std::size_t>(model_joint)];
+    j.lower = jt.lower_rad;
+    j.upper = jt.upper_rad;
+    j.effort = jt.effort_nm;
+    j.mimic_multiplier = jt.mimic_multiplier;
+    j.mimic_offset = jt.mimic_offset_rad;
+  }
+  return j;
+}
+
+// The hand's joints by name (models/barrett/README.md) and their couplings.
+void MujocoEngine::findJoints(const BarrettGeometry&) {
+  auto need = [&](const char* name) {
+    const int j = hand_.jointIndex(name);
+    if (j < 0) throw InputError(hand_.urdf_path, std::string("the hand has no joint ") + name);
+    if (hand_.joints[static_cast<std::size_t>(j)].type != HandModel::Joint::Type::Revolute)
+      throw InputError(hand_.urdf_path, std::string("joint ") + name + " must be revolute");
+    return joint("j" + std::to_string(j), j);
+  };
+  for (int f = 0; f < 2; ++f) spread_[f] = need(kSpreadNames[f]);
+  for (int f = 0; f < 3; ++f) {
+    proximal_[f] = need(kProximalNames[f]);
+    distal_[f] = need(kDistalNames[f]);
+    if (hand_.joints[static_cast<std::size_t>(distal_[f].model)].mimic_of != kProximalNames[f])
+      throw InputError(hand_.urdf_path, std::string("joint ") + kDistalNames[f] + " must mimic " + kProximalNames[f]);
+  }
+  if (hand_.joints[static_cast<std::size_t>(spread_[1].model)].mimic_of != kSpreadNames[0])
+    throw InputError(hand_.urdf_path, "joint f2_spread must mimic f1_spread");
+
+  link_finger_.assign(hand_.links.size(), -1);
+  link_segment_.assign(hand_.links.size(), FingerSegment::Other);
+  for (std::size_t i = 1; i < hand_.links.size(); ++i) {
+    const std::string& name = hand_.links[i].name;
+    if (name.size() > 3 && name[0] == 'f' && name[2] == '_' && name[1] >= '1' && name[1] <= '3')
+      link_finger_[i] = name[1] - '1';
+  }
+  // hand_model.hpp: joints[i] has child links[i + 1].
+  for (int f = 0; f < 3; ++f) {
+    link_segment_[static_cast<std::size_t>(proximal_[f].model + 1)] = FingerSegment::Proximal;
+    link_segment_[static_cast<std::size_t>(distal_[f].model + 1)] = FingerSegment::Distal;
+  }
+}
+
+// The scene as MJCF. Every name is ours (link<i>, j<i>, piece<k>), never one from the URDF, so
+// that no description can make the text invalid. Every contact is an explicit pair with its
+// own friction, margin and softness: no geom collides by contype/conaffinity, so MuJoCo's
+// combine rules (the larger friction, the larger margin) never apply.
+std::string MujocoEngine::mjcf(const EngineSetup& s) const {
+  const ObjectModel& obj = *s.object;
+  const auto& mp = obj.mass;
+  Xml x;
+  x << "<mujoco model='gripsim'>\n<compiler angle='radian' inertiafromgeom='false'/>\n"
+    << "<option timestep='" << s.time_step_s << "' iterations='" << s.solver_iterations << "' gravity='0 0 "
+    << -s.gravity_mps2 << "' integrator='Euler' solver='Newton' cone='elliptic' impratio='" << kImpRatio << "'><flag multiccd='enable'/></option>\n";
+  // Room for every contact the pairs can make (a piece on the table up to four, a finger link
+  // one per piece) and every constraint row; running out would be reported as divergence.
+  const std::size_t n_pieces = obj.pieces_mm.size(), n_links = hand_.links.size();
+  const std::size_t ncon = 4 * n_pieces + n_links * n_pieces + 4 * n_links + 64;
+  x << "<size nconmax='" << ncon << "' njmax='" << 6 * ncon + 64 << "'/>\n";
+  x << "<default><geom contype='0' conaffinity='0'/><joint solreflimit='" << kSolrefTimeS << ' '
+    << kSolrefDampingRatio << "' solimplimit='" << kSolimpMin << ' ' << kSolimpMax << ' ' << kSolimpWidthM
+    << "'/></default>\n";
+
+  // Meshes: each hand collision mesh once, and one prism per convex piece, in the object's body
+  // frame, its top and bottom pulled in by the margin as in ObjectBody. MuJoCo collides with
+  // their convex hulls.
+  x << "<asset>\n";
+  std::map<const TriangleMesh*, int> mesh_id;
+  for (const auto& link : hand_.links)
+    if (link.collision && !mesh_id.count(link.collision.get())) {
+      const int id = static_cast<int>(mesh_id.size());
+      mesh_id[link.collision.get()] = id;
+      x << "<mesh name='hand" << id << "' vertex='";
+      for (const auto& v : link.collision->vertices_m) x << v[0] << ' ' << v[1] << ' ' << v[2] << ' ';
+      x << "'/>\n";
+    }
+  const double m_mm = obj.margin_m / kMmToM;
+  for (std::size_t k = 0; k < n_pieces; ++k) {
+    x << "<mesh name='piece" << k << "' vertex='";
+    for (double z : {m_mm, obj.height_mm - m_mm})
+      for (const auto& v : obj.pieces_mm[k]) {
+        x.vec(body_from_contour_ * btVector3(btScalar(v.x() * kMmToM), btScalar(v.y() * kMmToM), btScalar(z * kMmToM)));
+        x << ' ';
+      }
+    x << "'/>\n";
+  }
+  x << "</asset>\n<worldbody>\n";
+  // The table top is the plane z = 0 (a plane's size only draws it): MuJoCo's plane-convex
+  // collider gives a piece resting on it several support points, a box would give one.
+  x << "<geom name='table' type='plane' size='1 1 0.05'/>\n";
+
+  // The object: body frame at the centre of mass along the principal axes, exactly ObjectBody's.
+  x << "<body name='object'";
+  x.pose(body_from_contour_.inverse());
+  x << ">\n<freejoint name='object'/>\n<inertial pos='0 0 0' mass='" << mp.mass_kg << "' diaginertia='"
+    << mp.principal_kgmm2.x() * 1e-6 << ' ' << mp.principal_kgmm2.y() * 1e-6 << ' ' << mp.principal_kgmm2.z() * 1e-6
+    << "'/>\n";
+  for (std::size_t k = 0; k < n_pieces; ++k) x << "<geom name='piece" << k << "' type='mesh' mesh='piece" << k << "'/>\n";
+  x << "</body>\n";
+
+  // The mount (x, y, z carriages, then the palm on the yaw joint) and the URDF tree below it.
+  const char* axes[3] = {"1 0 0", "0 1 0", "0 0 1"};
+  for (int k = 0; k < 3; ++k)
+    x << "<body name='carriage" << k << "'><joint name='mount_" << "xyz"[k] << "' type='slide' axis='" << axes[k]
+      << "' limited='false'/><inertial pos='0 0 0' mass='" << kCarriageMassKg << "' diaginertia='"
+      << kCarriageInertiaKgm2 << ' ' << kCarriageInertiaKgm2 << ' ' << kCarriageInertiaKgm2 << "'/>\n";
+  std::vector<std::vector<int>> children(n_links);
+  for (std::size_t j = 0; j < hand_.joints.size(); ++j)
+    children[static_cast<std::size_t>(hand_.linkIndex(hand_.joints[j].parent))].push_back(static_cast<int>(j));
+  std::function<void(int, int)> link = [&](int i, int via_joint) {
+    const HandModel::Link& l = hand_.links[static_cast<std::size_t>(i)];
+    x << "<body name='link" << i << "'";
+    if (via_joint >= 0) x.pose(hand_.joints[static_cast<std::size_t>(via_joint)].origin);
+    x << ">\n";
+    if (via_joint < 0) {
+      x << "<joint name='mount_yaw' type='hinge' axis='0 0 1' limited='false'/>\n";
+    } else {
+      const HandModel::Joint& jt = hand_.joints[static_cast<std::size_t>(via_joint)];
+      using T = HandModel::Joint::Type;
+      if (jt.type != T::Fixed) {
+        x << "<joint name='j" << via_joint << "' type='" << (jt.type == T::Prismatic ? "slide" : "hinge") << "' axis='";
+        x.vec(jt.axis);
+        x << "' armature='" << kFingerArmatureKgm2 << "'";
+        if (jt.type == T::Continuous) x << " limited='false'";
+        else x << " limited='true' range='" << jt.lower_rad << ' ' << jt.upper_rad << "'";
+        x << "/>\n";
+      }
+    }
+    x << "<inertial";
+    x.pose(l.inertial_origin);
+    x << " mass='" << l.mass_kg << "' diaginertia='" << l.inertia_diag_kgm2[0] << ' ' << l.inertia_diag_kgm2[1] << ' '
+      << l.inertia_diag_kgm2[2] << "'/>\n";
+    if (l.collision) {
+      x << "<geom name='link" << i << "' type='mesh' mesh='hand" << mesh_id.at(l.collision.get()) << "'";
+      x.pose(l.collision_origin);
+      x << "/>\n";
+    }
+    for (int j : children[static_cast<std::size_t>(i)]) link(j + 1, j);  // joints[j] has child links[j + 1]
+    x << "</body>\n";
+  };
+  link(0, -1);
+  x << "</body></body></body>\n</worldbody>\n<contact>\n";
+
+  // Hand-object: the trial's mu exactly, with the soft pads' torsional friction (condim 4;
+  // frictionless at mu 0); object-table and hand-table: the table's friction, no torsion.
+  auto pair = [&](const std::string& g1, const std::string& g2, int condim, double mu, double torsion,
+                  double margin) {
+    x << "<pair geom1='" << g1 << "' geom2='" << g2 << "' condim='" << condim << "' friction='" << mu << ' ' << mu
+      << ' ' << torsion << " 0 0' margin='" << margin << "' solref='" << kSolrefTimeS << ' ' << kSolrefDampingRatio
+      << "' solimp='" << kSolimpMin << ' ' << kSolimpMax << ' ' << kSolimpWidthM << "'/>\n";
+  };
+  const double pad_torsion = 2.0 / 3.0 * s.mu * s.pad_patch_radius_m;
+  for (std::size_t i = 0; i < n_links; ++i) {
+    if (!hand_.links[i].collision) continue;
+    const std::string g = "link" + std::to_string(i);
+    for (std::size_t k = 0; k < n_pieces; ++k)
+      pair(g, "piece" + std::to_string(k), s.mu > 0 ? 4 : 1, s.mu, pad_torsion, kHandMarginM + obj.margin_m);
+    pair(g, "table", 3, s.table_friction, 0, kHandMarginM);
+  }
+  for (std::size_t k = 0; k < n_pieces; ++k) pair("piece" + std::to_string(k), "table", 3, s.table_friction, 0, obj.margin_m);
+  x << "</contact>\n</mujoco>\n";
+  return x.str();
+}
+
+btTransform MujocoEngine::tableTransform() const {
+  btTransform t = btTransform::getIdentity();  // the Bullet table's 2 m x 2 m x 0.1 m box frame
+  t.setOrigin(btVector3(0, 0, -0.05f));
+  return t;
+}
+
+btTransform MujocoEngine::objectTransform() const {
+  const mjtNum* p = d_->qpos + object_qpos_;
+  return btTransform(btQuaternion(btScalar(p[4]), btScalar(p[5]), btScalar(p[6]), btScalar(p[3])),
+                     btVector3(btScalar(p[0]), btScalar(p[1]), btScalar(p[2])));
+}
+
+// A diverged world (MuJoCo reset its data) reads as a non-finite object: the protocol's
+// watchdog reports the trial unstable instead of going on from the reset state.
+btVector3 MujocoEngine::objectLinearVelocity() const {
+  if (diverged_) return btVector3(btScalar(kNaN), btScalar(kNaN), btScalar(kNaN));
+  const mjtNum* v = d_->qvel + object_dof_;
+  return btVector3(btScalar(v[0]), btScalar(v[1]), btScalar(v[2]));
+}
+
+// A free joint's angular velocity is in the body frame.
+btVector3 MujocoEngine::objectAngularVelocity() const {
+  if (diverged_) return btVector3(btScalar(kNaN), btScalar(kNaN), btScalar(kNaN));
+  const mjtNum* w = d_->qvel + object_dof_ + 3;
+  return objectTransform().getBasis() * btVector3(btScalar(w[0]), btScalar(w[1]), btScalar(w[2]));
+}
+
+void MujocoEngine::setObjectLinearVelocity(const btVector3& v) {
+  for (int i = 0; i < 3; ++i) d_->qvel[object_dof_ + i] = v[i];
+}
+
+void MujocoEngine::placePalm(const btVector3& centre_m, double yaw_rad, double spread_rad,
+                             const std::array<double, 3>& proximal_rad) {
+  for (int i = 0; i < m_->nv; ++i) {
+    if (i >= object_dof_ && i < object_dof_ + 6) continue;
+    d_->qvel[i] = 0;
+  }
+  setPalmTarget(centre_m, yaw_rad, btVector3(0, 0, 0));
+  for (int k = 0; k < 4; ++k) d_->qpos[mount_[k].qpos] = mount_target_[k];
+  spread_target_ = spread_rad;
+  for (int f = 0; f < 2; ++f) d_->qpos[spread_[f].qpos] = spread_[f].mimic_multiplier * spread_rad + spread_[f].mimic_offset;
+  for (int f = 0; f < 3; ++f) {
+    open_rad_[f] = std::clamp(proximal_rad[f], proximal_[f].lower, proximal_[f].upper);
+    d_->qpos[proximal_[f].qpos] = open_rad_[f];
+    d_->qpos[distal_[f].qpos] = distal_[f].mimic_multiplier * open_rad_[f] + distal_[f].mimic_offset;
+  }
+  closing_ = false;
+  broken_away_ = {};
+  mount_integral_ = {};
+  spread_integral_ = {};
+  proximal_integral_ = {};
+  distal_integral_ = {};
+  mj_kinematics(m_.get(), d_.get());
+}
+
+void MujocoEngine::setPalmTarget(const btVector3& centre_m, double yaw_rad, const btVector3& velocity_mps) {
+  mount_target_ = {centre_m.x(), centre_m.y(), centre_m.z(), yaw_rad};
+  mount_velocity_ = {velocity_mps.x(), velocity_mps.y(), velocity_mps.z(), 0.0};
+}
+
+void MujocoEngine::closeFingers(double velocity_radps, const std::array<double, 3>& torque_nm) {
+  closing_ = true;
+  close_velocity_ = velocity_radps;
+  for (int f = 0; f < 3; ++f) {
+    close_torque_[f] = std::clamp(torque_nm[f], 0.0, proximal_[f].effort);
+    proximal_ref_[f] = q(proximal_[f]);
+    distal_ref_[f] = q(distal_[f]);
+  }
+}
+
+void MujocoEngine::setProximalBounds(int finger, double lower_rad, double upper_rad, double max_torque_nm) {
+  bounds_.at(finger) = {lower_rad, upper_rad, max_torque_nm};
+}
+
+btTransform MujocoEngine::distalTransform(int finger) const {
+  return bodyPose(link_body_[static_cast<std::size_t>(distal_.at(finger).model + 1)]);  // joints[i] has child links[i + 1]
+}
+
+std::vector<std::pair<std::string, btTransform>> MujocoEngine::linkTransforms() const {
+  std::vector<std::pair<std::string, btTransform>> out;
+  for (std::size_t i = 0; i < hand_.links.size(); ++i) out.emplace_back(hand_.links[i].name, bodyPose(link_body_[i]));
+  return out;
+}
+
+// The contact frame's normal points from geom1 to geom2 and a positive normal force pushes them
+// apart: on geom2 along the normal, on geom1 against it. The point is MuJoCo's, in the overlap of
+// the two surfaces grown by the pair's margin: within a margin (1 mm) of the object's mesh,
+// where Bullet's lies on its margin.
+std::vector<HandContact> MujocoEngine::handContacts() const {
+  std::vector<HandContact> out;
+  if (diverged_) return out;
+  for (int i = 0; i < d_->ncon; ++i) {
+    const mjContact& c = d_->contact[i];
+    if (c.exclude != 0 || c.efc_address < 0) continue;
+    const bool object_first = geom_object_[c.geom1];
+    const int link = object_first ? geom_link_[c.geom2] : geom_link_[c.geom1];
+    if (link < 0 || (!object_first && !geom_object_[c.geom2])) continue;
+    const int finger = link_finger_[static_cast<std::size_t>(link)];
+    if (finger < 0) continue;
+    mjtNum f[6];
+    mj_contactForce(m_.get(), d_.get(), i, f);
+    if (!(f[0] > 0)) continue;
+    const btVector3 normal(btScalar(c.frame[0]), btScalar(c.frame[1]), btScalar(c.frame[2]));
+    const btVector3 away = object_first ? normal : -normal;  // from the object towards the finger
+    const btVector3 point(btScalar(c.pos[0]), btScalar(c.pos[1]), btScalar(c.pos[2]));
+    out.push_back({finger, link_segment_[static_cast<std::size_t>(link)], point, -away * btScalar(f[0]), double(f[0])});
+  }
+  return out;
+}
+
+bool MujocoEngine::diverged() const {
+  for (int w : kDivergenceWarnings)
+    if (d_->warning[w].number > 0) return true;
+  return false;
+}
+
+void MujocoEngine::step(const btVector3& load_n, const btVector3& load_nm) {
+  ++steps_;
+  if (diverged_) return;  // the data were reset: nothing left to simulate
+  mj_step1(m_.get(), d_.get());
+  control();
+  mjtNum* xfrc = d_->xfrc_applied + 6 * object_body_;
+  for (int i = 0; i < 3; ++i) {
+    xfrc[i] = load_n[i];
+    xfrc[3 + i] = load_nm[i];
+  }
+  mj_step2(m_.get(), d_.get());
+  diverged_ = diverged();
+  mj_kinematics(m_.get(), d_.get());  // link poses of the new state for the accessors
+}
+
+// Effective inertia of a joint: 1 / (M^-1)_ii, the inertia it shows when every other joint is
+// free (the smallest, so the one that bounds the servo's stability).
+double MujocoEngine::inertia(const Joint& j) const {
+  const auto i = static_cast<std::size_t>(j.dof);
+  unit_[i] = 1;
+  mj_solveM(m_.get(), d_.get(), column_.data(), unit_.data(), 1);
+  unit_[i] = 0;
+  return 1.0 / column_[i];
+}
+
+double MujocoEngine::servo(const Joint& j, double target, double target_vel, double cap, double tau,
+                           double* integral) const {
+  const double I = inertia(j), kp = I / (tau * tau), kd = 2 * I / tau;
+  const double error = target - q(j);
+  *integral = std::clamp(*integral + kp * error * m_->opt.timestep / (kIntegralFactor * tau), -cap, cap);
+  return std::clamp(d_->qfrc_bias[j.dof] + kp * error + kd * (target_vel - qd(j)) + *integral, -cap, cap);
+}
+
+double MujocoEngine::drive(const Joint& j, double speed, double upper, double cap, double tau, double* ref) const {
+  const double I = inertia(j), kp = I / (tau * tau), kd = 2 * I / tau;
+  const double qj = q(j);
+  *ref = std::clamp(std::min(*ref + speed * m_->opt.timestep, upper), qj - cap / kp, qj + cap / kp);
+  const double v = *ref < upper ? speed : 0.0;
+  return std::clamp(d_->qfrc_bias[j.dof] + kp * (*ref - qj) + kd * (v - qd(j)), -cap, cap);
+}
+
+double MujocoEngine::bound(const Joint& j, const Bounds& b) const {
+  const double tau = servoTimeConstant(kJointTimeConstantS);
+  const double I = inertia(j), kp = I / (tau * tau), kd = 2 * I / tau;
+  const double qj = q(j);
+  if (qj < b.lower) return std::clamp(kp * (b.lower - qj) - kd * qd(j), 0.0, b.max_torque);
+  if (qj > b.upper) return std::clamp(kp * (b.upper - qj) - kd * qd(j), -b.max_torque, 0.0);
+  return 0;
+}
+
+// Every drive of the hand, as hand_model.cpp's HandInstance::preStep drives the Bullet hand.
+void MujocoEngine::control() {
+  std::fill(d_->qfrc_applied, d_->qfrc_applied + m_->nv, 0.0);
+  const double tau_mount = servoTimeConstant(kMountTimeConstantS), tau_joint = servoTimeConstant(kJointTimeConstantS);
+  for (int k = 0; k < 4; ++k)
+    d_->qfrc_applied[mount_[k].dof] = servo(mount_[k], mount_target_[k], mount_velocity_[k], mount_[k].effort,
+                                            tau_mount, &mount_integral_[k]);
+  for (int f = 0; f < 2; ++f) {
+    const Joint& s = spread_[f];
+    d_->qfrc_applied[s.dof] = servo(s, s.mimic_multiplier * spread_target_ + s.mimic_offset, 0.0, s.effort, tau_joint,
+                                    &spread_integral_[f]);
+  }
+  for (int f = 0; f < 3; ++f) {
+    const Joint& p = proximal_[f];
+    const Joint& dj = distal_[f];
+    // The proximal bounds: rigid ones as the joint's range (a limit constraint), others as a
+    // bounded push of their own.
+    const Bounds& b = bounds_[f];
+    const bool rigid = std::isinf(b.max_torque);
+    m_->jnt_range[2 * p.id] = rigid ? std::max(p.lower, b.lower) : p.lower;
+    m_->jnt_range[2 * p.id + 1] = rigid ? std::min(p.upper, b.upper) : p.upper;
+    double u = rigid ? 0.0 : bound(p, b);
+    // Closing: a torque-limited velocity drive that stalls at contact; open: a position servo
+    // on the pre-shape.
+    if (closing_)
+      u += drive(p, close_velocity_, p.upper, close_torque_[f], tau_joint, &proximal_ref_[f]);
+    else
+      u += servo(p, open_rad_[f], 0.0, p.effort, tau_joint, &proximal_integral_[f]);
+    d_->qfrc_applied[p.dof] = u;
+    if (broken_away_[f]) {
+      // After the TorqueSwitch: the distal link's own velocity drive at the coupled speed.
+      d_->qfrc_applied[dj.dof] = drive(dj, dj.mimic_multiplier * close_velocity_, dj.upper,
+                                       std::min(close_torque_[f], dj.effort), tau_joint, &distal_ref_[f]);
+      continue;
+    }
+    // The distal joint follows its proximal one through the URDF mimic relation; while closing
+    // it holds at most twice the closing torque (the non-backdrivable drive, hand_model.cpp).
+    const double hold = closing_ ? std::min(kDistalHoldFactor * close_torque_[f], dj.effort) : dj.effort;
+    d_->qfrc_applied[dj.dof] = servo(dj, dj.mimic_multiplier * q(p) + dj.mimic_offset, dj.mimic_multiplier * qd(p),
+                                     hold, tau_joint, &distal_integral_[f]);
+  }
+}
+
+}  // namespace
+
+std::unique_ptr<Engine> makeMujocoEngine(const EngineSetup& setup) { return std::make_unique<MujocoEngine>(setup); }
+
+}  // namespace gripsim::physics
