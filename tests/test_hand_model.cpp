@@ -20,7 +20,8 @@
 #include <BulletDynamics/Featherstone/btMultiBodyJointLimitConstraint.h>
 
 #include "gripsim/error.hpp"
-#include "gripsim/physics/hand_model.hpp"
+#include "gripsim/physics/bullet/hand_instance.hpp"
+#include "gripsim/physics/bullet/scene.hpp"
 #include "hand_description.hpp"
 
 namespace fs = std::filesystem;

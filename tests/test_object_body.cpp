@@ -11,7 +11,7 @@
 #include <BulletDynamics/Dynamics/btRigidBody.h>
 
 #include "gripsim/io/shape_source.hpp"
-#include "gripsim/physics/object_body.hpp"
+#include "gripsim/physics/bullet/object_body.hpp"
 #include "polygon_checks.hpp"
 
 using gripsim::Vec2;

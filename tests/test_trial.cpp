@@ -24,8 +24,8 @@
 #include "gripsim/io/shape_source.hpp"
 #include "gripsim/physics/trial_fields.hpp"
 #include "gripsim/ranking.hpp"
-#include "gripsim/physics/object_body.hpp"
-#include "gripsim/physics/scene.hpp"
+#include "gripsim/physics/bullet/object_body.hpp"
+#include "gripsim/physics/bullet/scene.hpp"
 #include "gripsim/physics/trial.hpp"
 
 using gripsim::Vec2;

@@ -1,15 +1,19 @@
-# One physics trial: the hand from its URDF, the extruded object, the Bullet scene, the
-# trial protocol and its measures.
+# One physics trial: the engine-neutral protocol, measures and outcome (src/), the hand and
+# object descriptions every engine builds from, and one adapter per engine (bullet/; mujoco/).
 add_library(gripsim_physics
+  src/engine.cpp
   src/hand_model.cpp
-  src/object_body.cpp
+  src/object_model.cpp
   src/physics_settings.cpp
-  src/scene.cpp
   src/trial.cpp
   src/trial_fields.cpp
   src/trial_frontend.cpp
+  bullet/src/bullet_engine.cpp
+  bullet/src/hand_instance.cpp
+  bullet/src/object_body.cpp
+  bullet/src/scene.cpp
 )
-target_include_directories(gripsim_physics PUBLIC include)
+target_include_directories(gripsim_physics PUBLIC include bullet/include)
 target_link_libraries(gripsim_physics PUBLIC gripsim_core PkgConfig::BULLET nlohmann_json::nlohmann_json
   PRIVATE gripsim_io PkgConfig::URDFDOM PkgConfig::ASSIMP)
 # The hand description of this source tree (models/barrett), used when no URDF is given.

@@ -1,5 +1,6 @@
 // One physics trial (DESIGN 5, issue 4 "Trial protocol"): settle, approach, close under
-// torque control, lift, hold, shake; every measure of thesis 7.3.1 recorded on the way.
+// torque control, lift, hold, shake; every measure of thesis 7.3.1 recorded on the way. The
+// protocol is engine-neutral: it runs on any Engine (engine.hpp; PhysicsSettings::engine).
 #include "gripsim/physics/trial.hpp"
 
 #include <algorithm>
@@ -11,18 +12,10 @@
 #include <random>
 #include <sstream>
 
-#include <BulletCollision/CollisionDispatch/btCollisionDispatcher.h>
-#include <BulletCollision/NarrowPhaseCollision/btPersistentManifold.h>
-#include <BulletDynamics/Dynamics/btRigidBody.h>
-#include <BulletDynamics/Featherstone/btMultiBody.h>
-#include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
-#include <BulletDynamics/Featherstone/btMultiBodyJointLimitConstraint.h>
-#include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
-
 #include "gripsim/error.hpp"
+#include "gripsim/physics/engine.hpp"
 #include "gripsim/physics/hand_model.hpp"
-#include "gripsim/physics/object_body.hpp"
-#include "gripsim/physics/scene.hpp"
+#include "gripsim/physics/object_model.hpp"
 #include "gripsim/polygon.hpp"
 
 namespace gripsim::physics {
@@ -57,6 +50,9 @@ namespace {
 using Clock = std::chrono::steady_clock;
 constexpr double kMmToM = 1e-3;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kRigid = std::numeric_limits<double>::infinity();  // Engine::setProximalBounds
+constexpr double kGravityMps2 = 9.81;
+const btVector3 kAtRest(0, 0, 0);  // a palm target's feed-forward velocity
 
 // Protocol constants (s, mm, rad/s): short phases keep a trial near 1.7 simulated seconds
 // (hold 0.5 s; the disturbance phase adds up to 4.2 s).
@@ -131,9 +127,8 @@ const std::vector<std::vector<Vec2>>& cachedPartition(const Contour& c) {
 // q = 0 (spread joints turn about the palm normal and leave it unchanged).
 std::array<double, 3> knuckleHeightsMm(const HandModel& model) {
   std::array<double, 3> out{};
-  const char* names[3] = {"f1_proximal", "f2_proximal", "f3_proximal"};
   for (int f = 0; f < 3; ++f) {
-    int j = model.jointIndex(names[f]);
+    int j = model.jointIndex(kProximalJointNames[f]);
     btTransform t = btTransform::getIdentity();
     while (j >= 0) {
       t = model.joints[j].origin * t;
@@ -181,28 +176,11 @@ std::array<double, 16> columnMajorMm(const btTransform& t) {
 
 int fingerCount(const std::array<bool, 3>& on) { return int(on[0]) + int(on[1]) + int(on[2]); }
 
-struct FingerContact {
-  int finger;
-  HandInstance::Segment segment;
-  btVector3 point_world;   // on the object, m
-  btVector3 normal_force;  // on the object, N
-  double normal_n;
-};
-
 class TrialRun {
 public:
   TrialRun(const Contour& contour, const Configuration& config, const TrialConditions& cond,
            const PhysicsSettings& physics, const MomentObserver& observer, const TrialFaults& faults)
       : contour_(contour), config_(config), cond_(cond), physics_(physics), observer_(observer), faults_(faults) {}
-  // Bodies leave the world before they, and then the world, are freed.
-  ~TrialRun() {
-    for (auto& r : guides_)
-      if (r) scene_->world().removeMultiBodyConstraint(r.get()), r.reset();
-    hand_.reset();
-    if (object_) scene_->removeObject(*object_);
-    object_.reset();
-    scene_.reset();
-  }
 
   TrialResult run();
   SlipRampResult runSlipRamp();
@@ -232,7 +210,6 @@ private:
   void step(const btVector3& load_n = btVector3(0, 0, 0), const btVector3& load_nm = btVector3(0, 0, 0));
   bool unstable();
   bool dropped(double since_s);
-  std::vector<FingerContact> contacts() const;
   std::array<bool, 3> fingersTouching() const;
   btVector3 objectInPalm() const;
   void moment(const std::string& name);
@@ -250,16 +227,15 @@ private:
   int phase_ = 1;  // index into trialPhaseNames() of the phase being stepped (set-up steps nothing)
   Clock::time_point t_phase_;  // start of the phase being stepped
 
-  std::unique_ptr<Scene> scene_;
-  std::unique_ptr<ObjectBody> object_;
-  std::unique_ptr<HandInstance> hand_;
+  std::unique_ptr<Engine> engine_;
+  ObjectModel object_model_;
   std::shared_ptr<const HandModel> model_;
   BarrettGeometry geometry_;
   double dt_ = 0;
   std::array<double, 3> planned_rad_{};     // proximal angle of each finger at its planned contact
   double yaw_ = 0;                          // palm yaw, drawn error included
   btVector3 above_m_, grasp_m_, lifted_m_;  // palm targets: approach start, grasp, lifted
-  std::vector<FingerContact> last_contacts_;
+  std::vector<HandContact> last_contacts_;
   double last_touch_s_ = 0;
   btVector3 grasped_in_palm_;           // object centre in the palm frame at "closed"
   std::array<btVector3, 3> closed_contact_obj_{};  // per finger, object contour frame, m
@@ -278,16 +254,15 @@ private:
   int drop_phase_ = 0;         // index into trialPhaseNames() of the phase it left in
   double close_end_s_ = 0;     // the fingers stalled: the lift starts
   btVector3 lifted_in_palm_;   // object centre in the palm frame at "lifted"
-  // One joint limit per proximal joint, driven by the trial. While closing, its upper bound
+  // Bounds on each proximal joint (Engine::setProximalBounds), driven by the trial. While closing, its upper bound
   // paces the fingers so that all three reach their planned contact angles together (the
   // real hand is commanded per finger; a finger arriving early would push a light object off
   // the table before the others touch it). At the stall its lower bound is set just below the
   // angle (a ratchet, of bounded strength): the real hand's worm drives are not backdrivable,
   // so a stalled finger can still close under its torque but not open; without it the thumb
   // yields to F1 + F2 and the object is rolled out of the grasp.
-  std::array<std::unique_ptr<btMultiBodyJointLimitConstraint>, 3> guides_;
-  std::array<double, 3> guide_rate_radps_{}, guide_start_rad_{}, joint_upper_rad_{}, torque_nm_{};
-  bool ratchet_ = false;
+  std::array<double, 3> guide_rate_radps_{}, guide_start_rad_{}, joint_lower_rad_{}, joint_upper_rad_{}, torque_nm_{};
+  bool guides_ = false, ratchet_ = false;
   double close_start_s_ = 0;
   void startGuides(const std::array<double, 3>& planned_rad, double velocity_radps);
   std::array<double, 3> closingTorques(const std::array<double, 3>& planned_rad) const;
@@ -312,22 +287,20 @@ std::array<double, 3> TrialRun::closingTorques(const std::array<double, 3>& plan
 }
 
 void TrialRun::startGuides(const std::array<double, 3>& planned_rad, double velocity_radps) {
-  const char* names[3] = {"f1_proximal", "f2_proximal", "f3_proximal"};
   std::array<double, 3> travel{};
   for (int f = 0; f < 3; ++f) {
-    guide_start_rad_[f] = hand_->proximalAngle(f);
+    guide_start_rad_[f] = engine_->proximalAngle(f);
     travel[f] = std::max(0.0, planned_rad[f] + kGuideOvershootRad - guide_start_rad_[f]);
   }
   const double slowest = std::max(1e-9, *std::max_element(travel.begin(), travel.end()));
   for (int f = 0; f < 3; ++f) {
-    const int j = model_->jointIndex(names[f]);
-    joint_upper_rad_[f] = model_->joints[j].upper_rad;
+    const HandModel::Joint& j = model_->joints[model_->jointIndex(kProximalJointNames[f])];
+    joint_lower_rad_[f] = j.lower_rad;
+    joint_upper_rad_[f] = j.upper_rad;
     guide_rate_radps_[f] = velocity_radps * travel[f] / slowest;
-    // hand_model.hpp: multibody link 3 + i is model link i, the child of joint i - 1.
-    guides_[f] = std::make_unique<btMultiBodyJointLimitConstraint>(
-        hand_->body(), 4 + j, btScalar(model_->joints[j].lower_rad), btScalar(hand_->proximalAngle(f)));
-    scene_->world().addMultiBodyConstraint(guides_[f].get());
+    engine_->setProximalBounds(f, joint_lower_rad_[f], engine_->proximalAngle(f), kRigid);
   }
+  guides_ = true;
 }
 
 // At the stall the guides become ratchets, engaged once: a ratchet that kept following the
@@ -335,59 +308,31 @@ void TrialRun::startGuides(const std::array<double, 3>& planned_rad, double velo
 // motors' in a 5 s hold, test_trial BoundedForcesFollowTheMotorTorques).
 void TrialRun::engageRatchets() {
   ratchet_ = true;
-  for (int f = 0; f < 3; ++f) {
-    guides_[f]->setLowerBound(btScalar(hand_->proximalAngle(f) - kRatchetBacklashRad));
-    guides_[f]->setUpperBound(btScalar(joint_upper_rad_[f]));
-    guides_[f]->setMaxAppliedImpulse(btScalar(kRatchetTorqueFactor * torque_nm_[f] * dt_));
-  }
+  for (int f = 0; f < 3; ++f)
+    engine_->setProximalBounds(f, engine_->proximalAngle(f) - kRatchetBacklashRad, joint_upper_rad_[f],
+                               kRatchetTorqueFactor * torque_nm_[f]);
 }
 
 void TrialRun::advanceGuides(double closing_s) {
-  for (int f = 0; f < 3; ++f) {
-    if (!guides_[f]) continue;
-    if (!ratchet_)
-      guides_[f]->setUpperBound(
-          btScalar(std::min(joint_upper_rad_[f], guide_start_rad_[f] + guide_rate_radps_[f] * closing_s)));
-  }
-}
-
-std::vector<FingerContact> TrialRun::contacts() const {
-  std::vector<FingerContact> out;
-  btCollisionDispatcher* disp = static_cast<btCollisionDispatcher*>(scene_->world().getDispatcher());
-  const btCollisionObject* obj = object_->body();
-  for (int i = 0; i < disp->getNumManifolds(); ++i) {
-    const btPersistentManifold* m = disp->getManifoldByIndexInternal(i);
-    const bool obj_is_a = m->getBody0() == obj;
-    if (!obj_is_a && m->getBody1() != obj) continue;
-    const auto* col = btMultiBodyLinkCollider::upcast(obj_is_a ? m->getBody1() : m->getBody0());
-    if (!col || col->m_multiBody != hand_->body()) continue;
-    const int finger = hand_->fingerOfLink(col->m_link);
-    if (finger < 0) continue;
-    for (int k = 0; k < m->getNumContacts(); ++k) {
-      const btManifoldPoint& p = m->getContactPoint(k);
-      if (p.getDistance() > 0.002f || p.getAppliedImpulse() <= 0) continue;
-      // The normal points from B to A: the force on the object pushes it away from the finger.
-      const double n = p.getAppliedImpulse() / dt_;
-      const btVector3 dir = obj_is_a ? p.m_normalWorldOnB : -p.m_normalWorldOnB;
-      out.push_back({finger, hand_->segmentOfLink(col->m_link), obj_is_a ? p.getPositionWorldOnA() : p.getPositionWorldOnB(),
-                     dir * btScalar(n), n});
-    }
-  }
-  return out;
+  if (!guides_ || ratchet_) return;
+  for (int f = 0; f < 3; ++f)
+    engine_->setProximalBounds(f, joint_lower_rad_[f],
+                               std::min(joint_upper_rad_[f], guide_start_rad_[f] + guide_rate_radps_[f] * closing_s),
+                               kRigid);
 }
 
 btVector3 TrialRun::objectInPalm() const {
-  return hand_->palmTransform().inverse() * object_->body()->getCenterOfMassPosition();
+  return engine_->palmTransform().inverse() * engine_->objectTransform().getOrigin();
 }
 
 void TrialRun::moment(const std::string& name) {
   if (!observer_) return;
   TrialMoment m;
   m.name = name;
-  m.time_s = scene_->timeS();
-  m.bodies.push_back({"table", columnMajorMm(scene_->table().getWorldTransform())});
-  m.bodies.push_back({"object", columnMajorMm(object_->contourFrame())});
-  for (const auto& [link, t] : hand_->linkTransforms()) m.bodies.push_back({link, columnMajorMm(t)});
+  m.time_s = engine_->timeS();
+  m.bodies.push_back({"table", columnMajorMm(engine_->tableTransform())});
+  m.bodies.push_back({"object", columnMajorMm(engine_->objectContourFrame())});
+  for (const auto& [link, t] : engine_->linkTransforms()) m.bodies.push_back({link, columnMajorMm(t)});
   for (const auto& c : last_contacts_)
     m.contacts.push_back({c.point_world.x() / kMmToM, c.point_world.y() / kMmToM, c.point_world.z() / kMmToM,
                           c.normal_force.x(), c.normal_force.y(), c.normal_force.z()});
@@ -395,9 +340,9 @@ void TrialRun::moment(const std::string& name) {
 }
 
 bool TrialRun::unstable() {
-  const btRigidBody& b = *object_->body();
-  const btVector3 p = b.getCenterOfMassPosition(), v = b.getLinearVelocity(), w = b.getAngularVelocity();
-  const btVector3 palm = hand_->palmCentre();
+  const btVector3 p = engine_->objectTransform().getOrigin(), v = engine_->objectLinearVelocity(),
+                  w = engine_->objectAngularVelocity();
+  const btVector3 palm = engine_->palmTransform().getOrigin();
   std::ostringstream why;
   if (!std::isfinite(p.length2() + v.length2() + w.length2() + palm.length2()))
     why << "non-finite object or palm state";
@@ -409,30 +354,26 @@ bool TrialRun::unstable() {
     why << "object left the scene";
   else
     for (int f = 0; f < 3; ++f)
-      if (!std::isfinite(hand_->proximalAngle(f))) why << "non-finite finger angle";
+      if (!std::isfinite(engine_->proximalAngle(f))) why << "non-finite finger angle";
   if (why.str().empty()) return false;
   r_.outcome = TrialOutcome::Unstable;
   r_.status = TrialStatus::Unstable;
   r_.success = false;
   r_.unstable_reason = why.str() + " during " + trialPhaseNames()[static_cast<std::size_t>(phase_)] + " at step " +
-                       std::to_string(scene_->steps());
+                       std::to_string(engine_->steps());
   return true;
 }
 
 void TrialRun::step(const btVector3& load_n, const btVector3& load_nm) {
-  advanceGuides(scene_->timeS() + dt_ - close_start_s_);
-  hand_->preStep(dt_);
-  // Bullet clears applied loads after every step.
-  if (!load_n.isZero()) object_->body()->applyCentralForce(load_n);
-  if (!load_nm.isZero()) object_->body()->applyTorque(load_nm);
-  scene_->step();
-  if (scene_->steps() == faults_.nan_object_velocity_at_step)
-    object_->body()->setLinearVelocity(btVector3(btScalar(kNaN), 0, 0));
-  last_contacts_ = contacts();
+  advanceGuides(engine_->timeS() + dt_ - close_start_s_);
+  engine_->step(load_n, load_nm);
+  if (engine_->steps() == faults_.nan_object_velocity_at_step)
+    engine_->setObjectLinearVelocity(btVector3(btScalar(kNaN), 0, 0));
+  last_contacts_ = engine_->handContacts();
   // Each finger's contact: the force-weighted centre of its contact points, object frame.
   std::array<double, 3> force{};
   std::array<btVector3, 3> centre{btVector3(0, 0, 0), btVector3(0, 0, 0), btVector3(0, 0, 0)};
-  const btTransform contour_from_world = object_->contourFrame().inverse();
+  const btTransform contour_from_world = engine_->objectContourFrame().inverse();
   for (const auto& c : last_contacts_) {
     force[c.finger] += c.normal_n;
     centre[c.finger] += contour_from_world * c.point_world * btScalar(c.normal_n);
@@ -441,7 +382,7 @@ void TrialRun::step(const btVector3& load_n, const btVector3& load_nm) {
     if (force[f] > 0) {
       last_contact_obj_[f] = centre[f] / btScalar(force[f]);
     }
-  if (!last_contacts_.empty()) last_touch_s_ = scene_->timeS();
+  if (!last_contacts_.empty()) last_touch_s_ = engine_->timeS();
   if (held_) {
     for (int f = 0; f < 3; ++f) force_sum_[f] += force[f];
     ++force_steps_;
@@ -455,17 +396,17 @@ void TrialRun::step(const btVector3& load_n, const btVector3& load_nm) {
     }
   }
   if (watch_shove_)
-    r_.shove_mm = std::max(r_.shove_mm, double((object_->body()->getCenterOfMassPosition() - settled_m_).length()) / kMmToM);
+    r_.shove_mm = std::max(r_.shove_mm, double((engine_->objectTransform().getOrigin() - settled_m_).length()) / kMmToM);
 }
 
 // After closing: the object has left the hand (too far from its grasped pose in the palm, or
 // untouched for a while). Also records the first slip.
 bool TrialRun::dropped(double since_s) {
   const double shift_mm = (objectInPalm() - grasped_in_palm_).length() / kMmToM;
-  if (shift_mm > kSlipMm && r_.slip_time_s < 0) r_.slip_time_s = scene_->timeS();
-  const bool gone = shift_mm > kDropMm || scene_->timeS() - std::max(last_touch_s_, since_s) > kLostContactS;
+  if (shift_mm > kSlipMm && r_.slip_time_s < 0) r_.slip_time_s = engine_->timeS();
+  const bool gone = shift_mm > kDropMm || engine_->timeS() - std::max(last_touch_s_, since_s) > kLostContactS;
   if (gone && r_.drop_time_s < 0) {
-    r_.drop_time_s = scene_->timeS();
+    r_.drop_time_s = engine_->timeS();
     drop_phase_ = phase_;
   }
   return gone;
@@ -490,8 +431,8 @@ void TrialRun::endPhase(int index) {
 }
 
 TrialResult TrialRun::finish() {
-  r_.steps = scene_->steps();
-  r_.simulated_s = scene_->timeS();
+  r_.steps = engine_->steps();
+  r_.simulated_s = engine_->timeS();
   return r_;
 }
 
@@ -540,15 +481,19 @@ void TrialRun::checkInputs() const {
 void TrialRun::setUp() {
   model_ = cachedHand(physics_.hand_urdf.empty() ? defaultHandUrdf() : physics_.hand_urdf);
   dt_ = physics_.time_step_s;
-  scene_ = std::make_unique<Scene>(SceneSettings{dt_, physics_.solver_iterations, 9.81});
-
-  ObjectModel om;
+  ObjectModel& om = object_model_;
   om.height_mm = physics_.object_height_mm;
   om.mass = prismMassProperties(contour_.vertices, om.height_mm, physics_.base_mass_kg * cond_.weight);
   om.pieces_mm = cachedPartition(contour_);
-  object_ = std::make_unique<ObjectBody>(om, cond_.mu);
-  object_->body()->setSpinningFriction(btScalar(padTorsionM(cond_.mu)));
-  scene_->addObject(*object_);
+  EngineSetup setup;
+  setup.hand = model_.get();
+  setup.geometry = geometry_;
+  setup.object = &om;
+  setup.mu = cond_.mu;
+  setup.time_step_s = dt_;
+  setup.solver_iterations = physics_.solver_iterations;
+  setup.gravity_mps2 = kGravityMps2;
+  engine_ = makeEngine(physics_.engine, setup);
 
   // Positioning error: every draw comes from the trial's seed, always in the same order.
   std::mt19937_64 rng(cond_.seed);
@@ -565,10 +510,9 @@ void TrialRun::setUp() {
                        btScalar(z_palm_mm * kMmToM));
   above_m_ = grasp_m_ + btVector3(0, 0, btScalar(kApproachHeightMm * kMmToM));
 
-  hand_ = std::make_unique<HandInstance>(scene_->world(), *model_, geometry_);
   std::array<double, 3> preshape{};
   for (int f = 0; f < 3; ++f) preshape[f] = std::max(0.0, planned_rad_[f] - kPreshapeRad);
-  hand_->placePalm(above_m_, yaw_, config_.spread_rad, preshape);
+  engine_->placePalm(above_m_, yaw_, config_.spread_rad, preshape);
 }
 
 // Grasp height, from each finger's closing angle at its planned contact (planned_rad_): the
@@ -591,11 +535,11 @@ double TrialRun::graspHeightMm(double object_height_mm) {
 // Settle the object on the table, hand waiting above. Until the fingers close nothing
 // touches the hand, and the object merely rests: a few solver iterations do.
 bool TrialRun::settle() {
-  scene_->setSolverIterations(std::min(kIdleSolverIterations, physics_.solver_iterations));
+  engine_->setSolverIterations(std::min(kIdleSolverIterations, physics_.solver_iterations));
   for (long i = 0; i < steps(kSettleS); ++i)
     if (stepOrStop()) return false;
   endPhase(1);
-  settled_m_ = object_->body()->getCenterOfMassPosition();
+  settled_m_ = engine_->objectTransform().getOrigin();
   watch_shove_ = true;
   return true;
 }
@@ -605,10 +549,10 @@ bool TrialRun::approach() {
   const long n = steps(kApproachS);
   const btVector3 v = (grasp_m_ - above_m_) / btScalar(kApproachS);
   for (long i = 1; i <= n; ++i) {
-    hand_->setPalmTarget(above_m_ + (grasp_m_ - above_m_) * btScalar(double(i) / n), yaw_, v);
+    engine_->setPalmTarget(above_m_ + (grasp_m_ - above_m_) * btScalar(double(i) / n), yaw_, v);
     if (stepOrStop()) return false;
   }
-  hand_->setPalmTarget(grasp_m_, yaw_);
+  engine_->setPalmTarget(grasp_m_, yaw_, kAtRest);
   for (long i = 0; i < steps(kApproachRestS); ++i)
     if (stepOrStop()) return false;
   endPhase(2);
@@ -622,32 +566,32 @@ bool TrialRun::approach() {
 void TrialRun::breakAwayBlockedFingers(const std::vector<std::array<double, 6>>& history, long window) {
   std::array<bool, 3> proximal_on{}, distal_on{};
   for (const auto& c : last_contacts_) {
-    if (c.segment == HandInstance::Segment::Proximal) proximal_on[c.finger] = true;
-    if (c.segment == HandInstance::Segment::Distal) distal_on[c.finger] = true;
+    if (c.segment == FingerSegment::Proximal) proximal_on[c.finger] = true;
+    if (c.segment == FingerSegment::Distal) distal_on[c.finger] = true;
   }
   const auto& now = history.back();
   const auto& then = history[history.size() - 1 - static_cast<std::size_t>(window)];
   for (int f = 0; f < 2; ++f)
-    if (!hand_->brokenAway(f) && proximal_on[f] && !distal_on[f] && std::abs(now[f] - then[f]) < kStallRad)
-      hand_->breakAway(f);
+    if (!engine_->brokenAway(f) && proximal_on[f] && !distal_on[f] && std::abs(now[f] - then[f]) < kStallRad)
+      engine_->breakAway(f);
 }
 
 // Close under torque control until every finger has stalled, then record where the contacts
 // landed (contour frame) against the plan.
 bool TrialRun::close() {
-  scene_->setSolverIterations(physics_.solver_iterations);
-  close_start_s_ = scene_->timeS();
+  engine_->setSolverIterations(physics_.solver_iterations);
+  close_start_s_ = engine_->timeS();
   startGuides(planned_rad_, physics_.close_velocity_radps);
   torque_nm_ = closingTorques(planned_rad_);
-  hand_->closeFingers(physics_.close_velocity_radps, torque_nm_);
+  engine_->closeFingers(physics_.close_velocity_radps, torque_nm_);
   // Stalled: every proximal and distal angle has moved less than kStallRad over the last
   // kStallS (joint velocities chatter at contact; the angles settle).
   const long window = steps(kStallS);
   std::vector<std::array<double, 6>> history;
   for (long i = 0; i < steps(kCloseMaxS); ++i) {
     if (stepOrStop()) return false;
-    history.push_back({hand_->proximalAngle(0), hand_->proximalAngle(1), hand_->proximalAngle(2),
-                       hand_->distalAngle(0), hand_->distalAngle(1), hand_->distalAngle(2)});
+    history.push_back({engine_->proximalAngle(0), engine_->proximalAngle(1), engine_->proximalAngle(2),
+                       engine_->distalAngle(0), engine_->distalAngle(1), engine_->distalAngle(2)});
     if (static_cast<long>(history.size()) <= window) continue;
     breakAwayBlockedFingers(history, window);
     if (i * dt_ < kCloseMinS) continue;
@@ -673,7 +617,7 @@ bool TrialRun::close() {
 // Lift by lift_mm at a steady speed. Half-cosine profile: no velocity step (a step jerks the
 // object out of the grasp); peak acceleration lift * pi^2 / (2 T^2), 3.1 m/s^2 for 100 mm in 0.4 s.
 bool TrialRun::lift() {
-  close_end_s_ = scene_->timeS();
+  close_end_s_ = engine_->timeS();
   last_touch_s_ = std::max(last_touch_s_, close_end_s_);
   held_ = true;
   force_window_.assign(static_cast<std::size_t>(steps(kForceWindowS)), {0.0, 0.0, 0.0});
@@ -683,11 +627,11 @@ bool TrialRun::lift() {
     const double t = i * dt_;
     const double z = lift_m * (1 - std::cos(kPi * t / T)) / 2;
     const double vz = lift_m * kPi / (2 * T) * std::sin(kPi * t / T);
-    hand_->setPalmTarget(grasp_m_ + btVector3(0, 0, btScalar(z)), yaw_, btVector3(0, 0, btScalar(vz)));
+    engine_->setPalmTarget(grasp_m_ + btVector3(0, 0, btScalar(z)), yaw_, btVector3(0, 0, btScalar(vz)));
     if (stepOrStop()) return false;
   }
   lifted_m_ = grasp_m_ + btVector3(0, 0, btScalar(physics_.lift_mm * kMmToM));
-  hand_->setPalmTarget(lifted_m_, yaw_);
+  engine_->setPalmTarget(lifted_m_, yaw_, kAtRest);
   endPhase(4);
   lifted_in_palm_ = objectInPalm();
   r_.com_displacement_grasp_mm = (lifted_in_palm_ - grasped_in_palm_).length() / kMmToM;
@@ -719,10 +663,10 @@ bool TrialRun::shake() {
         btVector3 off(0, 0, 0), vel(0, 0, 0);
         off[axis] = btScalar(amp_m * (1 - std::cos(w * t)));
         vel[axis] = btScalar(amp_m * w * std::sin(w * t));
-        hand_->setPalmTarget(lifted_m_ + off, yaw_, vel);
+        engine_->setPalmTarget(lifted_m_ + off, yaw_, vel);
         if (stepOrStop()) return false;
       }
-    hand_->setPalmTarget(lifted_m_, yaw_);
+    engine_->setPalmTarget(lifted_m_, yaw_, kAtRest);
   }
   endPhase(6);
   return true;
@@ -732,8 +676,8 @@ bool TrialRun::shake() {
 void TrialRun::measure() {
   r_.com_displacement_transport_mm = (objectInPalm() - lifted_in_palm_).length() / kMmToM;
   r_.in_hand_shift_mm = (objectInPalm() - grasped_in_palm_).length() / kMmToM;
-  const btVector3 obj_up = object_->body()->getWorldTransform().getBasis().getColumn(2);
-  const btVector3 palm_up = hand_->palmTransform().getBasis().getColumn(2);
+  const btVector3 obj_up = engine_->objectTransform().getBasis().getColumn(2);
+  const btVector3 palm_up = engine_->palmTransform().getBasis().getColumn(2);
   r_.rotation_out_of_plane_deg = std::acos(std::clamp<double>(obj_up.dot(palm_up), -1, 1)) * 180 / kPi;
   for (int f = 0; f < 3; ++f) {
     r_.finger_slide_mm[f] = touched_at_close_[f]
@@ -742,7 +686,7 @@ void TrialRun::measure() {
   }
   measureForces();
   const double rise_mm =
-      (object_->body()->getCenterOfMassPosition().z() / kMmToM) - object_->model().mass.centre_mm.z();
+      (engine_->objectTransform().getOrigin().z() / kMmToM) - object_model_.mass.centre_mm.z();
   const std::array<bool, 3> on = fingersTouching();
   const int fingers_now = fingerCount(on);
   const bool held = !gone_ && fingers_now >= 2 && rise_mm > 0.5 * physics_.lift_mm;
@@ -774,7 +718,7 @@ void TrialRun::measure() {
 // largest window mean seen from the lift on.
 void TrialRun::measureForces() {
   for (int f = 0; f < 3; ++f) {
-    const double lever_m = std::max(kMinLeverMm, padDepthMm(geometry_, hand_->proximalAngle(f))) * kMmToM;
+    const double lever_m = std::max(kMinLeverMm, padDepthMm(geometry_, engine_->proximalAngle(f))) * kMmToM;
     r_.pad_force_estimate_n[f] = torque_nm_[f] / lever_m;
     r_.peak_pad_force_n = std::max(r_.peak_pad_force_n, peak_force_n_[f]);
     r_.jam = r_.jam || peak_force_n_[f] > kJamFactor * r_.pad_force_estimate_n[f];
@@ -787,13 +731,13 @@ void TrialRun::slipRamp(SlipRampResult* out) {
   constexpr double kSlipRampRateNps = 20, kSlipRampMm = 2, kSlipRampMaxN = 400;
   out->held = !gone_ && fingerCount(fingersTouching()) >= 2;
   if (!out->held) return;
-  const double weight_n = object_->model().mass.mass_kg * scene_->settings().gravity_mps2;
+  const double weight_n = object_model_.mass.mass_kg * kGravityMps2;
   // Sliding is the object's travel against the pads (the fingers' own give is not a slip):
   // the mean over the touching fingers of its centre's shift in each distal link's frame.
   const std::array<bool, 3> on = fingersTouching();
   std::array<btVector3, 3> start{};
   auto centreIn = [&](int f) {
-    return hand_->distalTransform(f).inverse() * object_->body()->getCenterOfMassPosition();
+    return engine_->distalTransform(f).inverse() * engine_->objectTransform().getOrigin();
   };
   for (int f = 0; f < 3; ++f) start[f] = centreIn(f);
   auto slid_mm = [&] {
@@ -845,7 +789,7 @@ bool TrialRun::disturb() {
 double TrialRun::ramp(const btVector3& direction, bool torque, bool* ok) {
   for (long i = 0; i < steps(kDisturbRestS); ++i)
     if (stepOrStop()) return *ok = false, 0.0;
-  const btTransform start = hand_->palmTransform().inverse() * object_->body()->getWorldTransform();
+  const btTransform start = engine_->palmTransform().inverse() * engine_->objectTransform();
   const double cap = torque ? kDisturbTorqueCapNmm : kDisturbForceCapN;
   const double rate = torque ? kDisturbTorqueRateNmmps : kDisturbForceRateNps;
   const long n = steps(cap / rate);
@@ -854,7 +798,7 @@ double TrialRun::ramp(const btVector3& direction, bool torque, bool* ok) {
     const btVector3 v = direction * btScalar(torque ? load * kMmToM : load);
     step(torque ? btVector3(0, 0, 0) : v, torque ? v : btVector3(0, 0, 0));
     if (unstable()) return *ok = false, 0.0;
-    const btTransform now = hand_->palmTransform().inverse() * object_->body()->getWorldTransform();
+    const btTransform now = engine_->palmTransform().inverse() * engine_->objectTransform();
     const double moved_mm = (now.getOrigin() - start.getOrigin()).length() / kMmToM;
     const double turned_deg = (start.getRotation().inverse() * now.getRotation()).getAngleShortestPath() * 180 / kPi;
     if (moved_mm > kDisturbMoveMm || turned_deg > kDisturbTurnDeg) return cap * double(i - 1) / double(n);

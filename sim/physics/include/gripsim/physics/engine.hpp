@@ -25,14 +25,21 @@ namespace gripsim::physics {
 struct HandModel;
 struct ObjectModel;
 
+// The scene's fixed physical facts, the same in every engine (DESIGN 5 "Friction is exactly the
+// trial's mu"): a hand contact takes the trial's mu exactly, at any mu; the table its own.
+// Torsional friction (about the contact normal) is what a soft pad's contact patch resists:
+// for a uniform pressure over a disk of radius a, the largest torque is (2/3) mu a N.
+constexpr double kTableFriction = 0.6;
+constexpr double kPadPatchRadiusM = 0.006;  // BH8 rubber pads, about 12 mm wide where they press
+// The torsional coefficient (m) of a soft pad at friction coefficient mu: torque <= it times N.
+constexpr double padTorsionM(double mu) { return 2.0 / 3.0 * mu * kPadPatchRadiusM; }
+
 // Everything an engine needs to build one trial's world.
 struct EngineSetup {
   const HandModel* hand = nullptr;      // parsed URDF, shared and immutable
   BarrettGeometry geometry;             // the planner's hand, checked against the URDF
   const ObjectModel* object = nullptr;  // convex pieces and exact mass properties
   double mu = 0.5;                      // finger-object friction, exactly (no combine rule)
-  double pad_patch_radius_m = 0.006;    // soft pads: torsional friction (2/3) mu a
-  double table_friction = 0.6;          // object-table friction
   double time_step_s = 0.002;
   int solver_iterations = 50;
   double gravity_mps2 = 9.81;

@@ -4,7 +4,8 @@
 
 #include <memory>
 
-#include "gripsim/physics/object_body.hpp"
+#include "gripsim/physics/bullet/object_body.hpp"
+#include "gripsim/physics/engine.hpp"
 
 class btBroadphaseInterface;
 class btCollisionDispatcher;
@@ -23,17 +24,11 @@ struct SceneSettings {
   double gravity_mps2 = 9.81;
 };
 
-// Friction law of every scene (DESIGN 5 "Friction is exactly the trial's mu"). Bullet
-// multiplies the two bodies' coefficients by default; gripsim installs a combine rule instead:
-// a contact with a hand link takes the other body's coefficient, exactly (any mu, no cap), and
-// table contacts always use kTableFriction. Other pairs take the smaller coefficient.
-// Torsional friction (about the contact normal) is what a soft pad's contact patch resists:
-// for a uniform pressure over a disk of radius a, the largest torque is (2/3) mu a N.
-// Hand contacts take the other body's spinning coefficient (padTorsionM); table contacts none.
-constexpr double kTableFriction = 0.6;
-constexpr double kPadPatchRadiusM = 0.006;  // BH8 rubber pads, about 12 mm wide where they press
-// Bullet's spinning-friction coefficient (m) of a soft pad at friction coefficient mu.
-constexpr double padTorsionM(double mu) { return 2.0 / 3.0 * mu * kPadPatchRadiusM; }
+// Friction law of every scene (engine.hpp). Bullet multiplies the two bodies' coefficients by
+// default; gripsim installs a combine rule instead: a contact with a hand link takes the other
+// body's coefficient, exactly (any mu, no cap), and table contacts always use kTableFriction.
+// Other pairs take the smaller coefficient. Hand contacts take the other body's spinning
+// coefficient (padTorsionM); table contacts none.
 // Installs the combine rules (idempotent, thread-safe; every Scene calls it).
 void installFrictionRule();
 // The coefficients the installed rules give a contact between a and b.

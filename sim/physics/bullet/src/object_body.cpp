@@ -1,6 +1,6 @@
-// The extruded object (DESIGN 5, issue 4 "Scene"): the Bullet compound built from the
-// contour's convex pieces and exact mass properties (gripsim/polygon.hpp).
-#include "gripsim/physics/object_body.hpp"
+// The extruded object (DESIGN 5, issue 4 "Scene") in Bullet: the compound built from the
+// contour's convex pieces and exact mass properties (object_model.hpp).
+#include "gripsim/physics/bullet/object_body.hpp"
 
 #include <utility>
 
@@ -17,14 +17,6 @@ namespace {
 constexpr double kMmToM = 1e-3;
 
 }  // namespace
-
-ObjectModel makeObjectModel(const Contour& contour, double height_mm, double mass_kg) {
-  ObjectModel m;
-  m.height_mm = height_mm;
-  m.mass = prismMassProperties(contour.vertices, height_mm, mass_kg);
-  m.pieces_mm = collisionPieces(contour.vertices, m.outline_tolerance_mm);
-  return m;
-}
 
 ObjectBody::ObjectBody(const ObjectModel& model, double friction) : model_(model) {
   const auto& mp = model_.mass;

@@ -1,5 +1,5 @@
 // The Bullet world of a trial (issue 4 "Scene"): world, solver, table, friction law.
-#include "gripsim/physics/scene.hpp"
+#include "gripsim/physics/bullet/scene.hpp"
 
 #include <algorithm>
 #include <mutex>

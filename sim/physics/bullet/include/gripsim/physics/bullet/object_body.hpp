@@ -1,5 +1,5 @@
-// The object of a trial: the contour extruded to a prism standing on the table (DESIGN 5),
-// as a Bullet rigid body made of convex pieces, with its exact mass properties.
+// The object of a trial (object_model.hpp) as a Bullet rigid body made of convex pieces, with
+// its exact mass properties.
 #pragma once
 
 #include <memory>
@@ -7,8 +7,7 @@
 
 #include <LinearMath/btTransform.h>
 
-#include "gripsim/contour.hpp"
-#include "gripsim/polygon.hpp"
+#include "gripsim/physics/object_model.hpp"
 
 class btCollisionShape;
 class btCompoundShape;
@@ -17,18 +16,6 @@ class btRigidBody;
 class btDefaultMotionState;
 
 namespace gripsim::physics {
-
-// Immutable description of the object built once per contour (style note 3). The mass
-// properties are those of the exact contour; the collision pieces follow it within
-// outline_tolerance_mm.
-struct ObjectModel {
-  double height_mm = 0;
-  PrismMassProperties mass;                 // at the mass it was built with
-  std::vector<std::vector<Vec2>> pieces_mm; // convex pieces (collisionPieces), contour frame
-  double outline_tolerance_mm = 0.25;       // collision outline vs contour; a quarter of the margin
-  double margin_m = 0.001;                  // Bullet collision margin of every piece
-};
-ObjectModel makeObjectModel(const Contour& contour, double height_mm, double mass_kg);
 
 // The object in one world: compound of convex hulls whose frame is the centre of mass with
 // principal axes, standing on z = 0 at the contour's own xy position. Per-trial state.

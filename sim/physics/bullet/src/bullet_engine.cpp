@@ -1,0 +1,145 @@
+// The Bullet engine behind the trial protocol (engine.hpp): the scene (table, friction law), the
+// object as a compound of convex hulls and the hand as a Featherstone multibody on its mount.
+#include <cmath>
+#include <limits>
+#include <memory>
+
+#include <BulletCollision/CollisionDispatch/btCollisionDispatcher.h>
+#include <BulletCollision/NarrowPhaseCollision/btPersistentManifold.h>
+#include <BulletDynamics/Dynamics/btRigidBody.h>
+#include <BulletDynamics/Featherstone/btMultiBody.h>
+#include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
+#include <BulletDynamics/Featherstone/btMultiBodyJointLimitConstraint.h>
+#include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
+
+#include "gripsim/physics/bullet/hand_instance.hpp"
+#include "gripsim/physics/bullet/object_body.hpp"
+#include "gripsim/physics/bullet/scene.hpp"
+#include "gripsim/physics/engine.hpp"
+
+namespace gripsim::physics {
+namespace {
+
+// A contact point farther apart than this (m) is not a touch (Bullet keeps manifold points up
+// to its contact breaking threshold).
+constexpr double kTouchDistanceM = 0.002;
+
+class BulletEngine final : public Engine {
+public:
+  explicit BulletEngine(const EngineSetup& s)
+      : model_(*s.hand),
+        joints_(findBarrettJoints(model_, s.geometry)),  // throws before any body is in a world
+        scene_(std::make_unique<Scene>(SceneSettings{s.time_step_s, s.solver_iterations, s.gravity_mps2})),
+        object_(std::make_unique<ObjectBody>(*s.object, s.mu)) {
+    object_->body()->setSpinningFriction(btScalar(padTorsionM(s.mu)));
+    scene_->addObject(*object_);
+    hand_ = std::make_unique<HandInstance>(scene_->world(), model_, s.geometry);
+  }
+  // Bodies leave the world before they, and then the world, are freed.
+  ~BulletEngine() override {
+    for (auto& g : guides_)
+      if (g) scene_->world().removeMultiBodyConstraint(g.get()), g.reset();
+    hand_.reset();
+    scene_->removeObject(*object_);
+    object_.reset();
+    scene_.reset();
+  }
+
+  void setSolverIterations(int iterations) override { scene_->setSolverIterations(iterations); }
+
+  void step(const btVector3& load_n, const btVector3& load_nm) override {
+    hand_->preStep(scene_->settings().time_step_s);
+    // Bullet clears applied loads after every step.
+    if (!load_n.isZero()) object_->body()->applyCentralForce(load_n);
+    if (!load_nm.isZero()) object_->body()->applyTorque(load_nm);
+    scene_->step();
+  }
+  long steps() const override { return scene_->steps(); }
+  double timeStepS() const override { return scene_->settings().time_step_s; }
+  btTransform tableTransform() const override { return scene_->table().getWorldTransform(); }
+
+  btTransform objectTransform() const override { return object_->body()->getWorldTransform(); }
+  btTransform objectContourFrame() const override { return object_->contourFrame(); }
+  btVector3 objectLinearVelocity() const override { return object_->body()->getLinearVelocity(); }
+  btVector3 objectAngularVelocity() const override { return object_->body()->getAngularVelocity(); }
+  void setObjectLinearVelocity(const btVector3& v) override { object_->body()->setLinearVelocity(v); }
+
+  void placePalm(const btVector3& centre_m, double yaw_rad, double spread_rad,
+                 const std::array<double, 3>& proximal_rad) override {
+    hand_->placePalm(centre_m, yaw_rad, spread_rad, proximal_rad);
+  }
+  void setPalmTarget(const btVector3& centre_m, double yaw_rad, const btVector3& velocity_mps) override {
+    hand_->setPalmTarget(centre_m, yaw_rad, velocity_mps);
+  }
+  void closeFingers(double velocity_radps, const std::array<double, 3>& torque_nm) override {
+    hand_->closeFingers(velocity_radps, torque_nm);
+  }
+  void breakAway(int finger) override { hand_->breakAway(finger); }
+  bool brokenAway(int finger) const override { return hand_->brokenAway(finger); }
+
+  // A joint-limit constraint per proximal joint, created on first use; its impulse cap is the
+  // torque times the step (Bullet's default, 100 N s, when rigid).
+  void setProximalBounds(int finger, double lower_rad, double upper_rad, double max_torque_nm) override {
+    auto& g = guides_.at(static_cast<std::size_t>(finger));
+    if (!g) {
+      // hand_instance.hpp: multibody link 3 + i is model link i, the child of joint i - 1.
+      g = std::make_unique<btMultiBodyJointLimitConstraint>(hand_->body(), 4 + joints_.proximal[finger],
+                                                            btScalar(lower_rad), btScalar(upper_rad));
+      rigid_impulse_[finger] = g->getMaxAppliedImpulse();
+      scene_->world().addMultiBodyConstraint(g.get());
+    }
+    g->setLowerBound(btScalar(lower_rad));
+    g->setUpperBound(btScalar(upper_rad));
+    g->setMaxAppliedImpulse(std::isfinite(max_torque_nm) ? btScalar(max_torque_nm * timeStepS())
+                                                         : rigid_impulse_[finger]);
+  }
+
+  double proximalAngle(int finger) const override { return hand_->proximalAngle(finger); }
+  double distalAngle(int finger) const override { return hand_->distalAngle(finger); }
+  btTransform palmTransform() const override { return hand_->palmTransform(); }
+  btTransform distalTransform(int finger) const override { return hand_->distalTransform(finger); }
+  std::vector<std::pair<std::string, btTransform>> linkTransforms() const override { return hand_->linkTransforms(); }
+
+  // Bullet's manifold points with a positive impulse; impulse / dt is the force (split impulse
+  // is off on the multibody path, so it includes the penetration push-out: toolchain.md).
+  std::vector<HandContact> handContacts() const override {
+    std::vector<HandContact> out;
+    auto* disp = static_cast<btCollisionDispatcher*>(scene_->world().getDispatcher());
+    const btCollisionObject* obj = object_->body();
+    const double dt = timeStepS();
+    for (int i = 0; i < disp->getNumManifolds(); ++i) {
+      const btPersistentManifold* m = disp->getManifoldByIndexInternal(i);
+      const bool obj_is_a = m->getBody0() == obj;
+      if (!obj_is_a && m->getBody1() != obj) continue;
+      const auto* col = btMultiBodyLinkCollider::upcast(obj_is_a ? m->getBody1() : m->getBody0());
+      if (!col || col->m_multiBody != hand_->body()) continue;
+      const int finger = hand_->fingerOfLink(col->m_link);
+      if (finger < 0) continue;
+      for (int k = 0; k < m->getNumContacts(); ++k) {
+        const btManifoldPoint& p = m->getContactPoint(k);
+        if (p.getDistance() > btScalar(kTouchDistanceM) || p.getAppliedImpulse() <= 0) continue;
+        // The normal points from B to A: the force on the object pushes it away from the finger.
+        const double n = p.getAppliedImpulse() / dt;
+        const btVector3 dir = obj_is_a ? p.m_normalWorldOnB : -p.m_normalWorldOnB;
+        out.push_back({finger, hand_->segmentOfLink(col->m_link),
+                       obj_is_a ? p.getPositionWorldOnA() : p.getPositionWorldOnB(), dir * btScalar(n), n});
+      }
+    }
+    return out;
+  }
+
+private:
+  const HandModel& model_;
+  BarrettJoints joints_;
+  std::unique_ptr<Scene> scene_;
+  std::unique_ptr<ObjectBody> object_;
+  std::unique_ptr<HandInstance> hand_;
+  std::array<std::unique_ptr<btMultiBodyJointLimitConstraint>, 3> guides_;
+  std::array<btScalar, 3> rigid_impulse_{};
+};
+
+}  // namespace
+
+std::unique_ptr<Engine> makeBulletEngine(const EngineSetup& setup) { return std::make_unique<BulletEngine>(setup); }
+
+}  // namespace gripsim::physics
