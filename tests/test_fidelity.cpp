@@ -94,3 +94,18 @@ TEST(Fidelity, DefaultSettingsAgreeWithTheirReferenceOnThirtyTrials) {
   EXPECT_LE(row.slide_mm, 3.0);
   EXPECT_LE(row.shift_mm, 2.0);
 }
+
+// The sensitivity run compares a setting with itself, the positioning error scaled by
+// 1 + relative: at 0 every trial repeats exactly, at 0.5 the drawn palm offset is 1.5 times.
+TEST(Fidelity, SensitivityRunScalesOnlyThePositioningError) {
+  const physics::PhysicsSettings defaults;
+  const auto cases = campaign::fidelitySample(3);
+  const auto same = campaign::runSensitivity(cases, defaults, 2, 0.0);
+  const auto row = campaign::summarise(same, defaults);
+  EXPECT_EQ(row.trials, 3);
+  EXPECT_DOUBLE_EQ(row.agreement, 1.0);
+  EXPECT_DOUBLE_EQ(row.tilt_deg, 0.0);
+  for (const auto& p : same) EXPECT_EQ(p.at.steps, p.ref.steps);
+  for (const auto& p : campaign::runSensitivity(cases, defaults, 2, 0.5))
+    EXPECT_NEAR(p.ref.applied_palm_offset_mm, 1.5 * p.at.applied_palm_offset_mm, 1e-9);
+}

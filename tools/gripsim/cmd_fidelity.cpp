@@ -23,6 +23,8 @@ struct Opts {
   int trials = 252;                          // every stratum of the sample
   std::vector<std::string> settings = {"2:20", "2:50", "2:100", "1:20", "1:50"};  // time step ms : iterations
   int jobs = std::max(1u, std::thread::hardware_concurrency());
+  std::string engine = "bullet";
+  double perturbation = 1e-4;  // runSensitivity's relative change of the positioning error
   physics::PhysicsSettings base;
 };
 
@@ -47,7 +49,8 @@ physics::PhysicsSettings parseSetting(const std::string& text, const physics::Ph
 
 std::string n(double x, int d = 3) { return formatFixed(x, d); }
 
-void run(const Opts& o) {
+void run(Opts o) {
+  o.base.engine = *physics::parseEngine(o.engine);  // checked by the option
   std::vector<physics::PhysicsSettings> candidates;
   for (const auto& t : o.settings) candidates.push_back(parseSetting(t, o.base));
   const auto cases = campaign::fidelitySample(o.trials);
@@ -84,8 +87,10 @@ void run(const Opts& o) {
   io::writeCsvRow(csv, {"time_step_ms", "solver_iterations", "trials", "label_agreement", "kappa",
                         "outcome_agreement", "tilt_diff_deg", "slide_diff_mm", "shift_diff_mm", "core_s_per_trial",
                         "converged"});
-  md << "# Physics oracle fidelity\n\n"
-     << "Regenerate: `build/gripsim fidelity --out results/fidelity` (issue 13; about 10 minutes on 2 cores).\n\n"
+  const std::string engine = physics::engineName(o.base.engine);
+  md << "# Physics oracle fidelity: " << engine << "\n\n"
+     << "Regenerate: `build/gripsim fidelity --engine " << engine << " --out " << o.out
+     << "` (issue 13; about 10 minutes on 2 cores for Bullet).\n\n"
      << "## Convergence study\n\n"
      << cases.size() << " trials: every built-in shape, its two best configurations and its worst, at mu 0.3, 0.8 "
      << "and 1.5 and weight 1 and 3, palm positioning error 2 mm (one seed each), disturbance phase off. Each "
@@ -111,6 +116,30 @@ void run(const Opts& o) {
                 : std::string("No candidate setting converged."))
      << "\n";
   io::writeFileAtomic(o.out + "/convergence.csv", csv.str());
+
+  // The noise floor: the default setting against itself, the palm offset moved by a fraction of a micrometre.
+  std::fprintf(stderr, "fidelity: %zu trials at the default setting, palm error scaled by 1 + %g\n", cases.size(),
+               o.perturbation);
+  const auto floor = campaign::summarise(campaign::runSensitivity(cases, o.base, o.jobs, o.perturbation), o.base);
+  md << "\n## Sensitivity: the noise floor of the labels\n\n"
+     << "The same " << cases.size() << " trials at the default setting (" << formatShortest(o.base.time_step_s * 1e3)
+     << " ms, " << o.base.solver_iterations << " iterations), run again with each palm positioning error scaled by 1 + "
+     << formatShortest(o.perturbation) << ": the drawn palm offset moves by about "
+     << formatShortest(o.perturbation * 2e3) << " um. A label that flips under this is decided by the trial's "
+     << "sensitivity to its initial state (a grip on the edge of holding, the order in which fingers touch), "
+     << "not by the solver; no setting can agree with its reference better than the labels agree here.\n\n"
+     << "| trials | label agreement | kappa | outcome agreement | tilt diff deg | slide diff mm | shift diff mm |\n"
+     << "|---|---|---|---|---|---|---|\n"
+     << "| " << floor.trials << " | " << n(floor.agreement) << " | " << n(floor.kappa) << " | "
+     << n(floor.outcome_agreement) << " | " << n(floor.tilt_deg, 2) << " | " << n(floor.slide_mm, 2) << " | "
+     << n(floor.shift_mm, 2) << " |\n";
+  std::ostringstream fcsv;
+  io::writeCsvRow(fcsv, {"perturbation", "trials", "label_agreement", "kappa", "outcome_agreement", "tilt_diff_deg",
+                         "slide_diff_mm", "shift_diff_mm"});
+  io::writeCsvRow(fcsv, {formatShortest(o.perturbation), std::to_string(floor.trials), n(floor.agreement),
+                         n(floor.kappa), n(floor.outcome_agreement), n(floor.tilt_deg), n(floor.slide_mm),
+                         n(floor.shift_mm)});
+  io::writeFileAtomic(o.out + "/sensitivity.csv", fcsv.str());
 
   const auto ramp = campaign::frictionRamp({0.3, 0.8, 1.5, 2.0}, o.base);
   std::ostringstream rcsv;
@@ -144,6 +173,11 @@ void addFidelityCommand(CLI::App& app) {
   cmd->add_option("--settings", o->settings, "candidate settings, TIME_STEP_MS:ITERATIONS each")
       ->delimiter(',')->capture_default_str();
   cmd->add_option("--jobs", o->jobs, "threads")->check(CLI::Range(1, 256))->capture_default_str();
+  cmd->add_option("--engine", o->engine, "physics engine")->check(CLI::IsMember({"bullet", "mujoco"}))
+      ->capture_default_str();
+  cmd->add_option("--perturbation", o->perturbation,
+                  "relative change of the positioning error in the sensitivity run (noise floor)")
+      ->check(CLI::Range(1e-9, 1.0))->capture_default_str();
   cmd->callback([o] { run(*o); });
 }
 

@@ -85,13 +85,13 @@ physics::PhysicsSettings referenceOf(const physics::PhysicsSettings& s) {
   return r;
 }
 
-std::vector<FidelityPair> runConvergence(const std::vector<FidelityCase>& cases, const physics::PhysicsSettings& s,
-                                         int jobs) {
+namespace {
+
+// Every case at `at` and at `ref`; the reference's palm positioning error scaled by ref_error_scale.
+std::vector<FidelityPair> runPairs(const std::vector<FidelityCase>& cases, const physics::PhysicsSettings& at,
+                                   const physics::PhysicsSettings& ref, double ref_error_scale, int jobs) {
   for (const auto& c : cases) shapeCase(c.shape);
   std::vector<FidelityPair> out(cases.size());
-  physics::PhysicsSettings at = s;
-  at.disturbance = false;  // it never changes the outcome, and it costs
-  const physics::PhysicsSettings ref = referenceOf(at);
   std::atomic<std::size_t> next{0};
   auto work = [&] {
     for (std::size_t i; (i = next++) < cases.size();) {
@@ -101,13 +101,34 @@ std::vector<FidelityPair> runConvergence(const std::vector<FidelityCase>& cases,
       const double t0 = threadCpuS();
       out[i].at = physics::runTrial(sc.contour, cfg, cases[i].conditions, at);
       out[i].core_s = threadCpuS() - t0;
-      out[i].ref = physics::runTrial(sc.contour, cfg, cases[i].conditions, ref);
+      physics::TrialConditions ref_conditions = cases[i].conditions;
+      ref_conditions.pos_error_mm *= ref_error_scale;
+      out[i].ref = physics::runTrial(sc.contour, cfg, ref_conditions, ref);
     }
   };
   std::vector<std::thread> pool;
   for (int j = 0; j < std::max(1, jobs); ++j) pool.emplace_back(work);
   for (auto& t : pool) t.join();
   return out;
+}
+
+physics::PhysicsSettings withoutDisturbance(physics::PhysicsSettings s) {
+  s.disturbance = false;  // it never changes the outcome, and it costs
+  return s;
+}
+
+}  // namespace
+
+std::vector<FidelityPair> runConvergence(const std::vector<FidelityCase>& cases, const physics::PhysicsSettings& s,
+                                         int jobs) {
+  const physics::PhysicsSettings at = withoutDisturbance(s);
+  return runPairs(cases, at, referenceOf(at), 1.0, jobs);
+}
+
+std::vector<FidelityPair> runSensitivity(const std::vector<FidelityCase>& cases, const physics::PhysicsSettings& s,
+                                         int jobs, double relative) {
+  const physics::PhysicsSettings at = withoutDisturbance(s);
+  return runPairs(cases, at, at, 1.0 + relative, jobs);
 }
 
 ConvergenceRow summarise(const std::vector<FidelityPair>& pairs, const physics::PhysicsSettings& s) {

@@ -55,6 +55,13 @@ struct ConvergenceRow {
 // Runs every case at `s` and at referenceOf(s) on `jobs` threads.
 std::vector<FidelityPair> runConvergence(const std::vector<FidelityCase>& cases, const physics::PhysicsSettings& s,
                                          int jobs);
+// The noise floor of any such comparison: every case at `s`, and again at `s` with its palm
+// positioning error scaled by (1 + relative), which moves the drawn palm offset by `relative`
+// times it (about 0.2 um for 1e-4 at the sample's 2 mm). A label that flips under that is
+// decided by the trial's sensitivity to its initial state (a grip on the edge of holding, which
+// finger touches first), not by the solver: no reference can agree better than this.
+std::vector<FidelityPair> runSensitivity(const std::vector<FidelityCase>& cases, const physics::PhysicsSettings& s,
+                                         int jobs, double relative = 1e-4);
 ConvergenceRow summarise(const std::vector<FidelityPair>& pairs, const physics::PhysicsSettings& s);
 
 // The friction-law ramp (physics::runSlipRamp) in the brick's best grip, weight 0.2.
