@@ -1,7 +1,7 @@
 // gripsim fidelity (issue 13): the physics oracle's convergence study and friction-law ramp,
 // written under --out (results/fidelity/ by default): convergence.csv (one row per candidate
 // setting), convergence_trials.csv (every trial at the setting and at its reference),
-// friction_ramp.csv, and README.md with the tables and the chosen setting.
+// friction_ramp.csv, sensitivity.csv and sensitivity_trials.csv (the noise floor), and README.md with the tables and the chosen setting.
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
@@ -49,6 +49,25 @@ physics::PhysicsSettings parseSetting(const std::string& text, const physics::Ph
 
 std::string n(double x, int d = 3) { return formatFixed(x, d); }
 
+// One row per trial of a comparison: the trial at the setting, and its reference ("_ref").
+void writePairsHeader(std::ostringstream& csv) {
+  io::writeCsvRow(csv, {"time_step_ms", "solver_iterations", "shape", "config_id", "rank", "mu", "weight", "seed",
+                        "outcome", "outcome_ref", "success", "success_ref", "tilt_deg", "tilt_ref_deg", "slide_mm",
+                        "slide_ref_mm", "shift_mm", "shift_ref_mm", "core_s"});
+}
+
+void writePairs(std::ostringstream& csv, const physics::PhysicsSettings& s, const std::vector<campaign::FidelityPair>& pairs) {
+  for (const auto& p : pairs)
+    io::writeCsvRow(csv, {formatShortest(s.time_step_s * 1e3), std::to_string(s.solver_iterations), p.c.shape,
+                          std::to_string(p.c.config_id), std::to_string(p.c.rank), formatShortest(p.c.conditions.mu),
+                          formatShortest(p.c.conditions.weight), std::to_string(p.c.conditions.seed),
+                          physics::outcomeName(p.at.outcome), physics::outcomeName(p.ref.outcome),
+                          p.at.success ? "1" : "0", p.ref.success ? "1" : "0", n(p.at.rotation_out_of_plane_deg),
+                          n(p.ref.rotation_out_of_plane_deg), n(campaign::largestSlideMm(p.at)),
+                          n(campaign::largestSlideMm(p.ref)), n(p.at.in_hand_shift_mm), n(p.ref.in_hand_shift_mm),
+                          n(p.core_s, 4)});
+}
+
 void run(Opts o) {
   o.base.engine = *physics::parseEngine(o.engine);  // checked by the option
   std::vector<physics::PhysicsSettings> candidates;
@@ -58,23 +77,13 @@ void run(Opts o) {
 
   std::vector<campaign::ConvergenceRow> rows;
   std::ostringstream trials_csv;
-  io::writeCsvRow(trials_csv, {"time_step_ms", "solver_iterations", "shape", "config_id", "rank", "mu", "weight",
-                               "seed", "outcome", "outcome_ref", "success", "success_ref", "tilt_deg", "tilt_ref_deg",
-                               "slide_mm", "slide_ref_mm", "shift_mm", "shift_ref_mm", "core_s"});
+  writePairsHeader(trials_csv);
   for (const auto& s : candidates) {
     std::fprintf(stderr, "fidelity: %zu trials at %.3g ms, %d iterations, and at the reference\n", cases.size(),
                  s.time_step_s * 1e3, s.solver_iterations);
     const auto pairs = campaign::runConvergence(cases, s, o.jobs);
     rows.push_back(campaign::summarise(pairs, s));
-    for (const auto& p : pairs)
-      io::writeCsvRow(trials_csv,
-                      {formatShortest(s.time_step_s * 1e3), std::to_string(s.solver_iterations), p.c.shape,
-                       std::to_string(p.c.config_id), std::to_string(p.c.rank), formatShortest(p.c.conditions.mu),
-                       formatShortest(p.c.conditions.weight), std::to_string(p.c.conditions.seed),
-                       physics::outcomeName(p.at.outcome), physics::outcomeName(p.ref.outcome),
-                       p.at.success ? "1" : "0", p.ref.success ? "1" : "0", n(p.at.rotation_out_of_plane_deg),
-                       n(p.ref.rotation_out_of_plane_deg), n(campaign::largestSlideMm(p.at)), n(campaign::largestSlideMm(p.ref)),
-                       n(p.at.in_hand_shift_mm), n(p.ref.in_hand_shift_mm), n(p.core_s, 4)});
+    writePairs(trials_csv, s, pairs);
   }
   io::writeFileAtomic(o.out + "/convergence_trials.csv", trials_csv.str());
 
@@ -120,7 +129,12 @@ void run(Opts o) {
   // The noise floor: the default setting against itself, the palm offset moved by a fraction of a micrometre.
   std::fprintf(stderr, "fidelity: %zu trials at the default setting, palm error scaled by 1 + %g\n", cases.size(),
                o.perturbation);
-  const auto floor = campaign::summarise(campaign::runSensitivity(cases, o.base, o.jobs, o.perturbation), o.base);
+  const auto floor_pairs = campaign::runSensitivity(cases, o.base, o.jobs, o.perturbation);
+  const auto floor = campaign::summarise(floor_pairs, o.base);
+  std::ostringstream floor_csv;  // "_ref": the perturbed run
+  writePairsHeader(floor_csv);
+  writePairs(floor_csv, o.base, floor_pairs);
+  io::writeFileAtomic(o.out + "/sensitivity_trials.csv", floor_csv.str());
   md << "\n## Sensitivity: the noise floor of the labels\n\n"
      << "The same " << cases.size() << " trials at the default setting (" << formatShortest(o.base.time_step_s * 1e3)
      << " ms, " << o.base.solver_iterations << " iterations), run again with each palm positioning error scaled by 1 + "
