@@ -14,7 +14,7 @@
 #include "gripsim/error.hpp"
 #include "gripsim/physics/engine.hpp"
 #include "gripsim/physics/hand_model.hpp"
-#include "gripsim/physics/object_body.hpp"
+#include "gripsim/physics/object_model.hpp"
 
 using namespace gripsim;
 using namespace gripsim::physics;

@@ -1,7 +1,7 @@
 // gripsim fidelity (issue 13): the physics oracle's convergence study and friction-law ramp,
 // written under --out (results/fidelity/ by default): convergence.csv (one row per candidate
 // setting), convergence_trials.csv (every trial at the setting and at its reference),
-// friction_ramp.csv, and README.md with the tables and the chosen setting.
+// friction_ramp.csv, sensitivity.csv and sensitivity_trials.csv (the noise floor), and README.md with the tables and the chosen setting.
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
@@ -23,6 +23,8 @@ struct Opts {
   int trials = 252;                          // every stratum of the sample
   std::vector<std::string> settings = {"2:20", "2:50", "2:100", "1:20", "1:50"};  // time step ms : iterations
   int jobs = std::max(1u, std::thread::hardware_concurrency());
+  std::string engine = "bullet";
+  double perturbation = 1e-4;  // runSensitivity's relative change of the positioning error
   physics::PhysicsSettings base;
 };
 
@@ -47,7 +49,27 @@ physics::PhysicsSettings parseSetting(const std::string& text, const physics::Ph
 
 std::string n(double x, int d = 3) { return formatFixed(x, d); }
 
-void run(const Opts& o) {
+// One row per trial of a comparison: the trial at the setting, and its reference ("_ref").
+void writePairsHeader(std::ostringstream& csv) {
+  io::writeCsvRow(csv, {"time_step_ms", "solver_iterations", "shape", "config_id", "rank", "mu", "weight", "seed",
+                        "outcome", "outcome_ref", "success", "success_ref", "tilt_deg", "tilt_ref_deg", "slide_mm",
+                        "slide_ref_mm", "shift_mm", "shift_ref_mm", "core_s"});
+}
+
+void writePairs(std::ostringstream& csv, const physics::PhysicsSettings& s, const std::vector<campaign::FidelityPair>& pairs) {
+  for (const auto& p : pairs)
+    io::writeCsvRow(csv, {formatShortest(s.time_step_s * 1e3), std::to_string(s.solver_iterations), p.c.shape,
+                          std::to_string(p.c.config_id), std::to_string(p.c.rank), formatShortest(p.c.conditions.mu),
+                          formatShortest(p.c.conditions.weight), std::to_string(p.c.conditions.seed),
+                          physics::outcomeName(p.at.outcome), physics::outcomeName(p.ref.outcome),
+                          p.at.success ? "1" : "0", p.ref.success ? "1" : "0", n(p.at.rotation_out_of_plane_deg),
+                          n(p.ref.rotation_out_of_plane_deg), n(campaign::largestSlideMm(p.at)),
+                          n(campaign::largestSlideMm(p.ref)), n(p.at.in_hand_shift_mm), n(p.ref.in_hand_shift_mm),
+                          n(p.core_s, 4)});
+}
+
+void run(Opts o) {
+  o.base.engine = *physics::parseEngine(o.engine);  // checked by the option
   std::vector<physics::PhysicsSettings> candidates;
   for (const auto& t : o.settings) candidates.push_back(parseSetting(t, o.base));
   const auto cases = campaign::fidelitySample(o.trials);
@@ -55,23 +77,13 @@ void run(const Opts& o) {
 
   std::vector<campaign::ConvergenceRow> rows;
   std::ostringstream trials_csv;
-  io::writeCsvRow(trials_csv, {"time_step_ms", "solver_iterations", "shape", "config_id", "rank", "mu", "weight",
-                               "seed", "outcome", "outcome_ref", "success", "success_ref", "tilt_deg", "tilt_ref_deg",
-                               "slide_mm", "slide_ref_mm", "shift_mm", "shift_ref_mm", "core_s"});
+  writePairsHeader(trials_csv);
   for (const auto& s : candidates) {
     std::fprintf(stderr, "fidelity: %zu trials at %.3g ms, %d iterations, and at the reference\n", cases.size(),
                  s.time_step_s * 1e3, s.solver_iterations);
     const auto pairs = campaign::runConvergence(cases, s, o.jobs);
     rows.push_back(campaign::summarise(pairs, s));
-    for (const auto& p : pairs)
-      io::writeCsvRow(trials_csv,
-                      {formatShortest(s.time_step_s * 1e3), std::to_string(s.solver_iterations), p.c.shape,
-                       std::to_string(p.c.config_id), std::to_string(p.c.rank), formatShortest(p.c.conditions.mu),
-                       formatShortest(p.c.conditions.weight), std::to_string(p.c.conditions.seed),
-                       physics::outcomeName(p.at.outcome), physics::outcomeName(p.ref.outcome),
-                       p.at.success ? "1" : "0", p.ref.success ? "1" : "0", n(p.at.rotation_out_of_plane_deg),
-                       n(p.ref.rotation_out_of_plane_deg), n(campaign::largestSlideMm(p.at)), n(campaign::largestSlideMm(p.ref)),
-                       n(p.at.in_hand_shift_mm), n(p.ref.in_hand_shift_mm), n(p.core_s, 4)});
+    writePairs(trials_csv, s, pairs);
   }
   io::writeFileAtomic(o.out + "/convergence_trials.csv", trials_csv.str());
 
@@ -84,8 +96,10 @@ void run(const Opts& o) {
   io::writeCsvRow(csv, {"time_step_ms", "solver_iterations", "trials", "label_agreement", "kappa",
                         "outcome_agreement", "tilt_diff_deg", "slide_diff_mm", "shift_diff_mm", "core_s_per_trial",
                         "converged"});
-  md << "# Physics oracle fidelity\n\n"
-     << "Regenerate: `build/gripsim fidelity --out results/fidelity` (issue 13; about 10 minutes on 2 cores).\n\n"
+  const std::string engine = physics::engineName(o.base.engine);
+  md << "# Physics oracle fidelity: " << engine << "\n\n"
+     << "Regenerate: `build/gripsim fidelity --engine " << engine << " --out " << o.out
+     << "` (issue 13; about 10 minutes on 2 cores for Bullet).\n\n"
      << "## Convergence study\n\n"
      << cases.size() << " trials: every built-in shape, its two best configurations and its worst, at mu 0.3, 0.8 "
      << "and 1.5 and weight 1 and 3, palm positioning error 2 mm (one seed each), disturbance phase off. Each "
@@ -111,6 +125,35 @@ void run(const Opts& o) {
                 : std::string("No candidate setting converged."))
      << "\n";
   io::writeFileAtomic(o.out + "/convergence.csv", csv.str());
+
+  // The noise floor: the default setting against itself, the palm offset moved by a fraction of a micrometre.
+  std::fprintf(stderr, "fidelity: %zu trials at the default setting, palm error scaled by 1 + %g\n", cases.size(),
+               o.perturbation);
+  const auto floor_pairs = campaign::runSensitivity(cases, o.base, o.jobs, o.perturbation);
+  const auto floor = campaign::summarise(floor_pairs, o.base);
+  std::ostringstream floor_csv;  // "_ref": the perturbed run
+  writePairsHeader(floor_csv);
+  writePairs(floor_csv, o.base, floor_pairs);
+  io::writeFileAtomic(o.out + "/sensitivity_trials.csv", floor_csv.str());
+  md << "\n## Sensitivity: the noise floor of the labels\n\n"
+     << "The same " << cases.size() << " trials at the default setting (" << formatShortest(o.base.time_step_s * 1e3)
+     << " ms, " << o.base.solver_iterations << " iterations), run again with each palm positioning error scaled by 1 + "
+     << formatShortest(o.perturbation) << ": the drawn palm offset moves by about "
+     << formatShortest(o.perturbation * 2e3) << " um. A label that flips under this is decided by the trial's "
+     << "sensitivity to its initial state (a grip on the edge of holding, the order in which fingers touch), "
+     << "not by the solver; no setting can agree with its reference better than the labels agree here.\n\n"
+     << "| trials | label agreement | kappa | outcome agreement | tilt diff deg | slide diff mm | shift diff mm |\n"
+     << "|---|---|---|---|---|---|---|\n"
+     << "| " << floor.trials << " | " << n(floor.agreement) << " | " << n(floor.kappa) << " | "
+     << n(floor.outcome_agreement) << " | " << n(floor.tilt_deg, 2) << " | " << n(floor.slide_mm, 2) << " | "
+     << n(floor.shift_mm, 2) << " |\n";
+  std::ostringstream fcsv;
+  io::writeCsvRow(fcsv, {"perturbation", "trials", "label_agreement", "kappa", "outcome_agreement", "tilt_diff_deg",
+                         "slide_diff_mm", "shift_diff_mm"});
+  io::writeCsvRow(fcsv, {formatShortest(o.perturbation), std::to_string(floor.trials), n(floor.agreement),
+                         n(floor.kappa), n(floor.outcome_agreement), n(floor.tilt_deg), n(floor.slide_mm),
+                         n(floor.shift_mm)});
+  io::writeFileAtomic(o.out + "/sensitivity.csv", fcsv.str());
 
   const auto ramp = campaign::frictionRamp({0.3, 0.8, 1.5, 2.0}, o.base);
   std::ostringstream rcsv;
@@ -144,6 +187,11 @@ void addFidelityCommand(CLI::App& app) {
   cmd->add_option("--settings", o->settings, "candidate settings, TIME_STEP_MS:ITERATIONS each")
       ->delimiter(',')->capture_default_str();
   cmd->add_option("--jobs", o->jobs, "threads")->check(CLI::Range(1, 256))->capture_default_str();
+  cmd->add_option("--engine", o->engine, "physics engine")->check(CLI::IsMember({"bullet", "mujoco"}))
+      ->capture_default_str();
+  cmd->add_option("--perturbation", o->perturbation,
+                  "relative change of the positioning error in the sensitivity run (noise floor)")
+      ->check(CLI::Range(1e-9, 1.0))->capture_default_str();
   cmd->callback([o] { run(*o); });
 }
 

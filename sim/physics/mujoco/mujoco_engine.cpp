@@ -23,7 +23,7 @@
 #include "gripsim/error.hpp"
 #include "gripsim/physics/engine.hpp"
 #include "gripsim/physics/hand_model.hpp"
-#include "gripsim/physics/object_body.hpp"
+#include "gripsim/physics/object_model.hpp"
 
 namespace gripsim::physics {
 namespace {
@@ -78,10 +78,6 @@ constexpr double kIntegralFactor = 4;
 constexpr double kCarriageMassKg = 0.05, kCarriageInertiaKgm2 = 1e-5;
 constexpr double kMountForceN = 400, kMountTorqueNm = 40;
 constexpr double kDistalHoldFactor = 2;  // a closing distal servo's torque, in closing torques
-
-const char* const kSpreadNames[2] = {"f1_spread", "f2_spread"};
-const char* const kProximalNames[3] = {"f1_proximal", "f2_proximal", "f3_proximal"};
-const char* const kDistalNames[3] = {"f1_distal", "f2_distal", "f3_distal"};
 
 // MuJoCo's default handlers print, append to MUJOCO_LOG.TXT in the working directory and exit.
 // Warnings are read from mjData instead (a diverged step is the watchdog's unstable trial);
@@ -344,32 +340,19 @@ MujocoEngine::Joint MujocoEngine::joint(const std::string& mjcf_name, int model_
   return j;
 }
 
-// The hand's joints by name (models/barrett/README.md) and their couplings.
-void MujocoEngine::findJoints(const BarrettGeometry&) {
-  auto need = [&](const char* name) {
-    const int j = hand_.jointIndex(name);
-    if (j < 0) throw InputError(hand_.urdf_path, std::string("the hand has no joint ") + name);
-    if (hand_.joints[static_cast<std::size_t>(j)].type != HandModel::Joint::Type::Revolute)
-      throw InputError(hand_.urdf_path, std::string("joint ") + name + " must be revolute");
-    return joint("j" + std::to_string(j), j);
-  };
-  for (int f = 0; f < 2; ++f) spread_[f] = need(kSpreadNames[f]);
+// The hand's joints (models/barrett/README.md), checked against the planner's hand, and which
+// finger and segment each link is.
+void MujocoEngine::findJoints(const BarrettGeometry& geometry) {
+  const BarrettJoints joints = findBarrettJoints(hand_, geometry);
+  auto driven = [&](int j) { return joint("j" + std::to_string(j), j); };
+  for (int f = 0; f < 2; ++f) spread_[f] = driven(joints.spread[f]);
   for (int f = 0; f < 3; ++f) {
-    proximal_[f] = need(kProximalNames[f]);
-    distal_[f] = need(kDistalNames[f]);
-    if (hand_.joints[static_cast<std::size_t>(distal_[f].model)].mimic_of != kProximalNames[f])
-      throw InputError(hand_.urdf_path, std::string("joint ") + kDistalNames[f] + " must mimic " + kProximalNames[f]);
+    proximal_[f] = driven(joints.proximal[f]);
+    distal_[f] = driven(joints.distal[f]);
   }
-  if (hand_.joints[static_cast<std::size_t>(spread_[1].model)].mimic_of != kSpreadNames[0])
-    throw InputError(hand_.urdf_path, "joint f2_spread must mimic f1_spread");
-
-  link_finger_.assign(hand_.links.size(), -1);
   link_segment_.assign(hand_.links.size(), FingerSegment::Other);
-  for (std::size_t i = 1; i < hand_.links.size(); ++i) {
-    const std::string& name = hand_.links[i].name;
-    if (name.size() > 3 && name[0] == 'f' && name[2] == '_' && name[1] >= '1' && name[1] <= '3')
-      link_finger_[i] = name[1] - '1';
-  }
+  for (const auto& link : hand_.links) link_finger_.push_back(fingerOfLinkName(link.name));
+  link_finger_[0] = -1;  // the palm
   // hand_model.hpp: joints[i] has child links[i + 1].
   for (int f = 0; f < 3; ++f) {
     link_segment_[static_cast<std::size_t>(proximal_[f].model + 1)] = FingerSegment::Proximal;
@@ -485,15 +468,15 @@ std::string MujocoEngine::mjcf(const EngineSetup& s) const {
       << ' ' << torsion << " 0 0' margin='" << margin << "' solref='" << kSolrefTimeS << ' ' << kSolrefDampingRatio
       << "' solimp='" << kSolimpMin << ' ' << kSolimpMax << ' ' << kSolimpWidthM << "'/>\n";
   };
-  const double pad_torsion = 2.0 / 3.0 * s.mu * s.pad_patch_radius_m;
+  const double pad_torsion = padTorsionM(s.mu);
   for (std::size_t i = 0; i < n_links; ++i) {
     if (!hand_.links[i].collision) continue;
     const std::string g = "link" + std::to_string(i);
     for (std::size_t k = 0; k < n_pieces; ++k)
       pair(g, "piece" + std::to_string(k), s.mu > 0 ? 4 : 1, s.mu, pad_torsion, kHandMarginM + obj.margin_m);
-    pair(g, "table", 3, s.table_friction, 0, kHandMarginM);
+    pair(g, "table", 3, kTableFriction, 0, kHandMarginM);
   }
-  for (std::size_t k = 0; k < n_pieces; ++k) pair("piece" + std::to_string(k), "table", 3, s.table_friction, 0, obj.margin_m);
+  for (std::size_t k = 0; k < n_pieces; ++k) pair("piece" + std::to_string(k), "table", 3, kTableFriction, 0, obj.margin_m);
   x << "</contact>\n</mujoco>\n";
   return x.str();
 }
