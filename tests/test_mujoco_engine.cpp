@@ -252,28 +252,32 @@ TEST(MujocoEngine, ClosingOnABrickStallsAtTheMotorTorques) {
 TEST(MujocoEngine, HandContactsTakeTheTrialsMuExactly) {
   for (double mu : {0.3, 0.8, 1.5}) {
     SCOPED_TRACE(mu);
-    World w(brick(), 0.3, mu);
+    World w(brick(), 0.1, mu);  // light: it covers the 1 mm that say "slid" within 0.4 N of its slip load
     closeOnBrick(w);
     for (int f = 0; f < 3; ++f) {
       const double q = w.engine->proximalAngle(f);
       w.engine->setProximalBounds(f, q, q, std::numeric_limits<double>::infinity());
     }
-    const double weight = 0.3 * 9.81, rate = 20;  // N, N/s
+    const double weight = 0.1 * 9.81, rate = 10;  // N, N/s
     std::array<btVector3, 3> start;
     auto inDistal = [&](int f) { return w.engine->distalTransform(f).inverse() * w.engine->objectTransform().getOrigin(); };
     for (int f = 0; f < 3; ++f) start[f] = inDistal(f);
-    double normal = 0, slip_load = -1;
-    for (int i = 1; i < 5000 && slip_load < 0; ++i) {
+    std::vector<double> normals;  // the pads' total normal force, step by step
+    double slip_load = -1;
+    for (int i = 1; i < 10000 && slip_load < 0; ++i) {
       double sum = 0;
       for (const auto& c : w.engine->handContacts()) sum += c.normal_n;
-      normal = i == 1 ? sum : 0.9 * normal + 0.1 * sum;  // smoothed over about 10 steps
+      normals.push_back(sum);
       const double load = rate * i * kDt;
       w.engine->step(btVector3(0, 0, btScalar(load)), btVector3(0, 0, 0));
       double slid = 0;
       for (int f = 0; f < 3; ++f) slid += (inDistal(f) - start[f]).length() / 3;
-      if (slid > 0.002) slip_load = load;
+      if (slid > 0.001) slip_load = load;
     }
     ASSERT_GT(slip_load, 0) << "never slid";
+    const std::size_t window = std::min<std::size_t>(normals.size(), 50);  // the last 0.1 s
+    double normal = 0;
+    for (std::size_t k = normals.size() - window; k < normals.size(); ++k) normal += normals[k] / double(window);
     const double ratio = (slip_load - weight) / (mu * normal);
     std::printf("mu %.1f: slid at %.2f N, weight %.2f N, normal %.2f N: friction / (mu N) = %.3f\n", mu, slip_load,
                 weight, normal, ratio);
@@ -367,13 +371,14 @@ TEST(MujocoEngine, DivergenceReadsAsNonFinite) {
   }
 }
 
-// A description MuJoCo cannot build, or one without the Barrett joints, is the description's
-// error (InputError naming the URDF), never a crash.
+// A description MuJoCo cannot build, one without the Barrett joints or one that is not the
+// planner's hand is the description's error (InputError naming the URDF), never a crash.
 TEST(MujocoEngine, BadHandDescriptionsAreInputErrors) {
   const ObjectModel object = makeObjectModel(brick(), 50, 0.3);
-  auto build = [&](const HandModel& h) {
+  auto build = [&](const HandModel& h, const BarrettGeometry& g = BarrettGeometry{}) {
     EngineSetup s;
     s.hand = &h;
+    s.geometry = g;
     s.object = &object;
     return makeMujocoEngine(s);
   };
@@ -392,5 +397,8 @@ TEST(MujocoEngine, BadHandDescriptionsAreInputErrors) {
   HandModel no_thumb = hand();
   no_thumb.joints[static_cast<std::size_t>(no_thumb.jointIndex("f3_distal"))].name = "f3_tip";
   EXPECT_THROW(build(no_thumb), InputError);
+  BarrettGeometry longer;  // the planner's hand and the description must agree
+  longer.proximal_mm = 72;
+  EXPECT_THROW(build(hand(), longer), InputError);
   EXPECT_NO_THROW(build(hand()));
 }

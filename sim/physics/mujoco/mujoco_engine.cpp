@@ -38,13 +38,19 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 //   and under a steady tangential load the anchor's grasp crept 12 mm in 2 s.
 // * impratio 10: the friction rows of a contact ten times stiffer than its normal row, so
 //   that static friction holds (the anchor: 0.8 mm) instead of creeping like a viscous film.
+constexpr double kImpRatio = 10;
+// * The noslip post-solver on the friction rows: Coulomb friction sticks below mu N, but
+//   MuJoCo's regularised friction still slides at a speed proportional to the load with
+//   impratio 10 (on the brick's grip about 0.5 mm/s under 20 N; the Coulomb ramp through the
+//   hand at mu 1.5 slid its 2 mm at 0.67 of mu N). MuJoCo's noslip pass removes that creep;
+//   three sweeps gave the slip loads of thirty (1.00-1.04 of mu N at mu 0.3-1.5).
+constexpr int kNoslipIterations = 10;
 // * Contacts and joint limits reach their reference critically damped with a 10 ms time
 //   constant (five 2 ms steps; MuJoCo itself keeps it at two steps or more), and their
 //   impedance rises from 0.95 to 0.99 over the first millimetre of penetration. MuJoCo's soft
 //   contact sinks in by about (1 - d) d tau^2 F / m_eff: for a 10 N pad force on a 0.3 kg
 //   object that is 0.2 mm, a rubber pad's compression, where the defaults (0.02 s, 0.9-0.95)
 //   give about 4 mm, enough to change where a pad meets a side.
-constexpr double kImpRatio = 10;
 constexpr double kSolrefTimeS = 0.01, kSolrefDampingRatio = 1;
 constexpr double kSolimpMin = 0.95, kSolimpMax = 0.99, kSolimpWidthM = 0.001;
 // * Multi-point convex collision (multiccd): a pad meets a flat side along a line across its
@@ -59,9 +65,9 @@ constexpr double kSolimpMin = 0.95, kSolimpMax = 0.99, kSolimpWidthM = 0.001;
 //   from making their contacts soft (above); the anchor found no grasp held without it.
 constexpr double kFingerArmatureKgm2 = 5e-4;
 // * Collision margins as the Bullet scene's: every hull there carries a 1 mm margin outside it
-//   (the hand links', hand_model.cpp, and the object pieces' sides, whose top and bottom are
-//   pulled in by it, ObjectModel::margin_m); a MuJoCo pair margin of the two margins' sum makes
-//   the same surfaces touch. The table's box has its margin inside.
+//   (the hand links', bullet/src/hand_instance.cpp, and the object pieces' sides, whose top and
+//   bottom are pulled in by it, ObjectModel::margin_m); a MuJoCo pair margin of the two
+//   margins' sum makes the same surfaces touch. The table's box has its margin inside.
 constexpr double kHandMarginM = 0.001;
 
 // ---- The drives. MuJoCo has no velocity-constraint motor like Bullet's; each drive is an
@@ -70,7 +76,7 @@ constexpr double kHandMarginM = 0.001;
 // kp = I / tau^2, kd = 2 I / tau, tau never below two steps. Gravity and velocity-product
 // forces (qfrc_bias) are fed forward and position servos have integral action (time 4 tau):
 // like Bullet's rigid motors they hold their target without a steady error up to their cap.
-// The time constants and caps are the Bullet hand's (hand_model.cpp).
+// The time constants and caps are the Bullet hand's (bullet/src/hand_instance.cpp).
 constexpr double kMountTimeConstantS = 0.01;   // mount position servos
 constexpr double kJointTimeConstantS = 0.005;  // spread, distal and proximal servos, bounds
 constexpr double kMinServoSteps = 2;
@@ -370,12 +376,15 @@ std::string MujocoEngine::mjcf(const EngineSetup& s) const {
   Xml x;
   x << "<mujoco model='gripsim'>\n<compiler angle='radian' inertiafromgeom='false'/>\n"
     << "<option timestep='" << s.time_step_s << "' iterations='" << s.solver_iterations << "' gravity='0 0 "
-    << -s.gravity_mps2 << "' integrator='Euler' solver='Newton' cone='elliptic' impratio='" << kImpRatio << "'><flag multiccd='enable'/></option>\n";
-  // Room for every contact the pairs can make (a piece on the table up to four, a finger link
-  // one per piece) and every constraint row; running out would be reported as divergence.
+    << -s.gravity_mps2 << "' integrator='Euler' solver='Newton' cone='elliptic' impratio='" << kImpRatio << "' noslip_iterations='" << kNoslipIterations << "'><flag multiccd='enable'/></option>\n";
+  // Room for the contacts and constraint rows a trial can make: a piece or link on the table up
+  // to four points, the hand on the object a few dozen (the duck and the rabbit, the shapes of
+  // most pieces, used at most 53 and 88 contacts, 264 rows). MuJoCo keeps a rows x rows matrix
+  // (efc_AR) in every mjData: room for all pairs' worst case cost 80-130 MB and 40-60 ms a trial.
+  // Running out would be reported as a divergence (unstable), not dropped silently.
   const std::size_t n_pieces = obj.pieces_mm.size(), n_links = hand_.links.size();
-  const std::size_t ncon = 4 * n_pieces + n_links * n_pieces + 4 * n_links + 64;
-  x << "<size nconmax='" << ncon << "' njmax='" << 6 * ncon + 64 << "'/>\n";
+  const std::size_t ncon = 4 * (n_pieces + n_links) + 48;
+  x << "<size nconmax='" << ncon << "' njmax='" << 4 * ncon << "'/>\n";
   x << "<default><geom contype='0' conaffinity='0'/><joint solreflimit='" << kSolrefTimeS << ' '
     << kSolrefDampingRatio << "' solimplimit='" << kSolimpMin << ' ' << kSolimpMax << ' ' << kSolimpWidthM
     << "'/></default>\n";
@@ -647,7 +656,7 @@ double MujocoEngine::bound(const Joint& j, const Bounds& b) const {
   return 0;
 }
 
-// Every drive of the hand, as hand_model.cpp's HandInstance::preStep drives the Bullet hand.
+// Every drive of the hand, as HandInstance::preStep (bullet/src/hand_instance.cpp) drives Bullet's.
 void MujocoEngine::control() {
   std::fill(d_->qfrc_applied, d_->qfrc_applied + m_->nv, 0.0);
   const double tau_mount = servoTimeConstant(kMountTimeConstantS), tau_joint = servoTimeConstant(kJointTimeConstantS);
@@ -683,7 +692,7 @@ void MujocoEngine::control() {
       continue;
     }
     // The distal joint follows its proximal one through the URDF mimic relation; while closing
-    // it holds at most twice the closing torque (the non-backdrivable drive, hand_model.cpp).
+    // it holds at most twice the closing torque (the non-backdrivable drive, as Bullet's).
     const double hold = closing_ ? std::min(kDistalHoldFactor * close_torque_[f], dj.effort) : dj.effort;
     d_->qfrc_applied[dj.dof] = servo(dj, dj.mimic_multiplier * q(p) + dj.mimic_offset, dj.mimic_multiplier * qd(p),
                                      hold, tau_joint, &distal_integral_[f]);
