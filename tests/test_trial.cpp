@@ -1,5 +1,6 @@
 // Physics checks of issue 4: an object at rest stays put, a two-pad pinch obeys the friction
-// law, and (with the hand) whole trials behave monotonically and deterministically.
+// law, and (with the hand) whole trials behave monotonically and deterministically, on both
+// engines (issue 14: the EnginePhysics tests run once on Bullet and once on MuJoCo).
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
@@ -27,6 +28,8 @@
 #include "gripsim/physics/bullet/object_body.hpp"
 #include "gripsim/physics/bullet/scene.hpp"
 #include "gripsim/physics/trial.hpp"
+#include "gripsim/physics/engine.hpp"
+#include "gripsim/physics/hand_model.hpp"
 
 using gripsim::Vec2;
 using namespace gripsim::physics;
@@ -169,22 +172,35 @@ Grip bestGrip(const std::string& shape) {
   return g;
 }
 
-TrialResult trial(const Grip& g, double mu, double weight, std::uint64_t seed = 1, double pos_error_mm = 0) {
+TrialResult trial(const Grip& g, const PhysicsSettings& p, double mu, double weight, std::uint64_t seed = 1,
+                  double pos_error_mm = 0) {
   TrialConditions c;
   c.mu = mu;
   c.weight = weight;
   c.seed = seed;
   c.pos_error_mm = pos_error_mm;
-  return runTrial(g.contour, g.config, c, PhysicsSettings{});
+  return runTrial(g.contour, g.config, c, p);
 }
 
 }  // namespace
 
-TEST(Trial, BrickBestGripHoldsThroughLiftAndShake) {
+// The physics checks hold on every engine (issue 14): one protocol, the same bars.
+class EnginePhysics : public ::testing::TestWithParam<EngineKind> {
+protected:
+  PhysicsSettings physics() const {
+    PhysicsSettings p;
+    p.engine = GetParam();
+    return p;
+  }
+};
+INSTANTIATE_TEST_SUITE_P(Engines, EnginePhysics, ::testing::Values(EngineKind::Bullet, EngineKind::Mujoco),
+                         [](const ::testing::TestParamInfo<EngineKind>& info) { return std::string(engineName(info.param)); });
+
+TEST_P(EnginePhysics, BrickBestGripHoldsThroughLiftAndShake) {
   const Grip g = bestGrip("brick");
   std::vector<TrialMoment> moments;
   TrialConditions c;
-  const TrialResult r = runTrial(g.contour, g.config, c, PhysicsSettings{},
+  const TrialResult r = runTrial(g.contour, g.config, c, physics(),
                                  [&](const TrialMoment& m) { moments.push_back(m); });
   ASSERT_EQ(r.status, TrialStatus::Success) << r.failure_reason << r.unstable_reason;
   EXPECT_TRUE(r.success);
@@ -212,12 +228,12 @@ TEST(Trial, BrickBestGripHoldsThroughLiftAndShake) {
 // Regressions of two closing bugs: a 60 deg tripod with the thumb at twice the fingers' torque
 // shoved the object towards F1/F2 and the disk off across the table before all fingers touched;
 // the balanced torques and paced closing give three equal forces and a still object.
-TEST(Trial, TripodClosesWithBalancedForces) {
+TEST_P(EnginePhysics, TripodClosesWithBalancedForces) {
   for (const char* shape : {"triangle", "disk"}) {
     SCOPED_TRACE(shape);
     const Grip g = bestGrip(shape);
     ASSERT_GT(g.config.spread_rad, 0.5);  // a three-finger grip
-    const TrialResult r = trial(g, 0.5, 1.0);
+    const TrialResult r = trial(g, physics(), 0.5, 1.0);
     ASSERT_EQ(r.status, TrialStatus::Success) << r.failure_reason;
     EXPECT_LT(r.com_displacement_grasp_mm, 5);
     const double mean = (r.contact_force_n[0] + r.contact_force_n[1] + r.contact_force_n[2]) / 3;
@@ -229,12 +245,12 @@ TEST(Trial, TripodClosesWithBalancedForces) {
 // Success never drops as friction rises, for a fixed seed, also above mu 1 (friction is the
 // trial's mu, not capped); with almost no friction nothing holds, with plenty the best grip
 // does.
-TEST(Trial, SuccessIsMonotoneInFriction) {
+TEST_P(EnginePhysics, SuccessIsMonotoneInFriction) {
   const Grip g = bestGrip("lshape");
   bool previous = false;
   std::vector<bool> outcome;
   for (double mu : {0.05, 0.15, 0.3, 0.6, 1.0, 1.5, 2.0}) {
-    const TrialResult r = trial(g, mu, 3.0);
+    const TrialResult r = trial(g, physics(), mu, 3.0);
     ASSERT_NE(r.status, TrialStatus::Unstable) << r.unstable_reason;
     outcome.push_back(r.success);
     EXPECT_TRUE(r.success || !previous) << "mu " << mu << " failed after a lower mu held: " << r.failure_reason;
@@ -247,8 +263,8 @@ TEST(Trial, SuccessIsMonotoneInFriction) {
 // Forces the hand can make (issue 13): over a 5 s hold of symmetric grips each finger's mean
 // pad force lies within 15 percent of its closing torque over its pad lever, and no pad
 // force peaks above three times that (a jam).
-TEST(Trial, BoundedForcesFollowTheMotorTorques) {
-  PhysicsSettings p;
+TEST_P(EnginePhysics, BoundedForcesFollowTheMotorTorques) {
+  PhysicsSettings p = physics();
   p.hold_s = 5;
   p.shake_accel_mps2 = 0;
   p.disturbance = false;
@@ -266,6 +282,45 @@ TEST(Trial, BoundedForcesFollowTheMotorTorques) {
     }
     EXPECT_FALSE(r.jam) << "peak " << r.peak_pad_force_n << " N";
   }
+}
+
+// The issue's bar for every engine: the brick's best grip holds at mu 1, a heavy brick drops at
+// almost no friction, and the same seed gives the same trial.
+TEST_P(EnginePhysics, BrickHoldsAtMuOneAndAHeavyBrickDropsAtAlmostNoFriction) {
+  const Grip g = bestGrip("brick");
+  const TrialResult held = trial(g, physics(), 1.0, 1.0, 5, 1.0);
+  EXPECT_TRUE(heldOrClean(held.outcome)) << outcomeName(held.outcome) << ": " << held.failure_reason;
+  const TrialResult heavy = trial(g, physics(), 0.03, 3.0, 5, 1.0), again = trial(g, physics(), 0.03, 3.0, 5, 1.0);
+  EXPECT_EQ(heavy.outcome, TrialOutcome::Dropped) << heavy.failure_reason << heavy.unstable_reason;
+  EXPECT_EQ(again.outcome, heavy.outcome);
+  EXPECT_EQ(again.steps, heavy.steps);
+  EXPECT_EQ(std::memcmp(&again.drop_time_s, &heavy.drop_time_s, sizeof(double)), 0);
+  EXPECT_EQ(std::memcmp(&again.com_displacement_grasp_mm, &heavy.com_displacement_grasp_mm, sizeof(double)), 0);
+  EXPECT_EQ(trial(g, physics(), 1.0, 1.0, 5, 1.0).in_hand_shift_mm, held.in_hand_shift_mm);
+  std::printf("brick best, %s: mu 1 %s (tilt %.1f deg, shift %.1f mm); weight 3 at mu 0.03 %s at %.2f s\n",
+              engineName(GetParam()), outcomeName(held.outcome), held.rotation_out_of_plane_deg, held.in_hand_shift_mm,
+              outcomeName(heavy.outcome), heavy.drop_time_s);
+}
+
+// The object stands still on the table of every engine's world: over five seconds it neither
+// drifts nor sinks nor tilts.
+TEST_P(EnginePhysics, ObjectOnTheTableStaysPut) {
+  static const HandModel hand = loadHandModel(defaultHandUrdf());
+  const ObjectModel object = makeObjectModel(lShape(), 50, 0.3);
+  EngineSetup s;
+  s.hand = &hand;
+  s.object = &object;
+  const auto engine = makeEngine(GetParam(), s);
+  engine->placePalm(btVector3(0, 0, 0.5), 0, 0, {});
+  const btVector3 p0 = engine->objectTransform().getOrigin();
+  for (int i = 0; i < static_cast<int>(5.0 / s.time_step_s); ++i) engine->step(btVector3(0, 0, 0), btVector3(0, 0, 0));
+  const btVector3 p1 = engine->objectTransform().getOrigin();
+  std::printf("%s: drift %.4f mm, sink %.4f mm\n", engineName(GetParam()),
+              std::hypot(p1.x() - p0.x(), p1.y() - p0.y()) * 1e3, (p0.z() - p1.z()) * 1e3);
+  EXPECT_LT(std::hypot(p1.x() - p0.x(), p1.y() - p0.y()) * 1e3, 0.1) << "horizontal drift, mm";
+  EXPECT_LT(std::abs(p1.z() - p0.z()) * 1e3, 0.5) << "sink, mm";
+  EXPECT_GT(engine->objectTransform().getBasis().getColumn(2).z(), 0.99999);
+  EXPECT_LT(engine->objectLinearVelocity().length(), 1e-3);
 }
 
 // The graded outcome follows its documented settings: a clean grip is held but not clean
@@ -321,13 +376,13 @@ TEST(Trial, DisturbancePhaseMeasuresWithoutChangingTheOutcome) {
 }
 
 // Heavier objects never succeed more often than lighter ones (same seeds, same friction).
-TEST(Trial, HeavierNeverSucceedsMoreOften) {
+TEST_P(EnginePhysics, HeavierNeverSucceedsMoreOften) {
   const Grip g = bestGrip("triangle");
   std::vector<int> successes;
   for (double weight : {0.5, 2.0, 8.0}) {
     int n = 0;
     for (std::uint64_t seed : {1, 2, 3}) {
-      const TrialResult r = trial(g, 0.3, weight, seed, 2.0);
+      const TrialResult r = trial(g, physics(), 0.3, weight, seed, 2.0);
       ASSERT_NE(r.status, TrialStatus::Unstable) << r.unstable_reason;
       n += r.success ? 1 : 0;
     }
@@ -341,9 +396,9 @@ TEST(Trial, HeavierNeverSucceedsMoreOften) {
 // The friction law through the hand (issue 13): in the brick's symmetric grip a downward load
 // ramped at the centre of mass slides the brick at mu times the fingers' total normal force,
 // within 15 percent, for a low, a middle and a high mu.
-TEST(Trial, CoulombRampThroughTheHand) {
+TEST_P(EnginePhysics, CoulombRampThroughTheHand) {
   const Grip g = bestGrip("brick");
-  PhysicsSettings p;
+  PhysicsSettings p = physics();
   p.shake_accel_mps2 = 0;
   for (double mu : {0.3, 0.8, 1.5}) {
     TrialConditions c;
@@ -358,9 +413,9 @@ TEST(Trial, CoulombRampThroughTheHand) {
   }
 }
 
-TEST(Trial, SameSeedGivesBitIdenticalMeasures) {
+TEST_P(EnginePhysics, SameSeedGivesBitIdenticalMeasures) {
   const Grip g = bestGrip("duck");
-  const TrialResult a = trial(g, 0.5, 1.0, 7, 3.0), b = trial(g, 0.5, 1.0, 7, 3.0);
+  const TrialResult a = trial(g, physics(), 0.5, 1.0, 7, 3.0), b = trial(g, physics(), 0.5, 1.0, 7, 3.0);
   EXPECT_EQ(a.status, b.status);
   EXPECT_EQ(a.steps, b.steps);
   EXPECT_GT(a.applied_palm_offset_mm, 0);
@@ -375,17 +430,17 @@ TEST(Trial, SameSeedGivesBitIdenticalMeasures) {
     EXPECT_TRUE(same(a.contact_error_mm[f], b.contact_error_mm[f]));
   }
   // A different seed draws a different positioning error.
-  EXPECT_NE(trial(g, 0.5, 1.0, 8, 3.0).applied_palm_offset_mm, a.applied_palm_offset_mm);
+  EXPECT_NE(trial(g, physics(), 0.5, 1.0, 8, 3.0).applied_palm_offset_mm, a.applied_palm_offset_mm);
 }
 
 // DESIGN 2: the same seed gives the same measures whatever the thread count (each trial owns
 // its world; the shared hand model and friction rule are read-only).
-TEST(Trial, ConcurrentTrialsMatchASequentialOne) {
+TEST_P(EnginePhysics, ConcurrentTrialsMatchASequentialOne) {
   const Grip g = bestGrip("lshape");
-  const TrialResult alone = trial(g, 0.4, 1.0, 5, 2.0);
+  const TrialResult alone = trial(g, physics(), 0.4, 1.0, 5, 2.0);
   std::vector<TrialResult> results(2);
   std::vector<std::thread> threads;
-  for (auto& r : results) threads.emplace_back([&g, &r] { r = trial(g, 0.4, 1.0, 5, 2.0); });
+  for (auto& r : results) threads.emplace_back([&g, &r, p = physics()] { r = trial(g, p, 0.4, 1.0, 5, 2.0); });
   for (auto& t : threads) t.join();
   for (const auto& r : results) {
     EXPECT_EQ(r.steps, alone.steps);
