@@ -214,7 +214,8 @@ TEST(MujocoEngine, ObjectCarriesTheExactMassProperties) {
   const btMatrix3x3 R = w.engine->objectTransform().getBasis();
   const btVector3 in_body = R.transpose() * torque;
   const btVector3 expected =
-      R * btVector3(btScalar(in_body.x() / (mp.principal_kgmm2.x() * 1e-6)), btScalar(in_body.y() / (mp.principal_kgmm2.y() * 1e-6)),
+      R * btVector3(btScalar(in_body.x() / (mp.principal_kgmm2.x() * 1e-6)),
+                    btScalar(in_body.y() / (mp.principal_kgmm2.y() * 1e-6)),
                     btScalar(in_body.z() / (mp.principal_kgmm2.z() * 1e-6))) * btScalar(kDt);
   for (int i = 0; i < 3; ++i) EXPECT_NEAR(dw[i], expected[i], 1e-3 * expected.length()) << i;
 }
@@ -260,7 +261,9 @@ TEST(MujocoEngine, HandContactsTakeTheTrialsMuExactly) {
     }
     const double weight = 0.1 * 9.81, rate = 10;  // N, N/s
     std::array<btVector3, 3> start;
-    auto inDistal = [&](int f) { return w.engine->distalTransform(f).inverse() * w.engine->objectTransform().getOrigin(); };
+    auto inDistal = [&](int f) {
+      return w.engine->distalTransform(f).inverse() * w.engine->objectTransform().getOrigin();
+    };
     for (int f = 0; f < 3; ++f) start[f] = inDistal(f);
     std::vector<double> normals;  // the pads' total normal force, step by step
     double slip_load = -1;
@@ -310,7 +313,8 @@ TEST(MujocoEngine, ProximalBoundsAndBreakaway) {
   EXPECT_TRUE(w.engine->brokenAway(0));
   w.run(2.0);
   EXPECT_NEAR(w.engine->proximalAngle(0) / kDeg, 50, 0.5);
-  EXPECT_NEAR(w.engine->distalAngle(0) / kDeg, (g.distal_offset_rad + g.distal_coupling * g.proximal_max_rad) / kDeg, 1.0);
+  const double distal_upper = g.distal_offset_rad + g.distal_coupling * g.proximal_max_rad;
+  EXPECT_NEAR(w.engine->distalAngle(0) / kDeg, distal_upper / kDeg, 1.0);
   EXPECT_NEAR(w.engine->distalAngle(2), g.distal_offset_rad + g.distal_coupling * w.engine->proximalAngle(2), 1 * kDeg);
 }
 

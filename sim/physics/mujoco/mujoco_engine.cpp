@@ -102,7 +102,8 @@ void installHandlers() {
   });
 }
 
-// A step that went bad: MuJoCo then resets the data and counts one of these.
+// A step that is no longer physics: a bad qpos, qvel or qacc (MuJoCo then resets its data), or
+// no room left for a contact or constraint row (MuJoCo then drops it). Each counts a warning.
 constexpr int kDivergenceWarnings[] = {mjWARN_BADQPOS, mjWARN_BADQVEL, mjWARN_BADQACC, mjWARN_CONTACTFULL,
                                        mjWARN_CNSTRFULL};
 
@@ -235,7 +236,7 @@ private:
   };
 
   std::string mjcf(const EngineSetup& setup) const;
-  void findJoints(const BarrettGeometry& geometry);
+  void findJoints();
   Joint joint(const std::string& mjcf_name, int model_joint) const;
   double q(const Joint& j) const { return d_->qpos[j.qpos]; }
   double qd(const Joint& j) const { return d_->qvel[j.dof]; }
@@ -256,6 +257,7 @@ private:
   double bound(const Joint& j, const Bounds& b) const;
 
   const HandModel& hand_;
+  BarrettJoints joints_;
   std::unique_ptr<mjModel, ModelDeleter> m_;
   std::unique_ptr<mjData, DataDeleter> d_;
   long steps_ = 0;
@@ -287,9 +289,15 @@ private:
   mutable std::vector<mjtNum> unit_, column_;  // scratch for the effective inertias
 };
 
-MujocoEngine::MujocoEngine(const EngineSetup& setup) : hand_(*setup.hand) {
+const HandModel& handOf(const EngineSetup& s) {
+  GRIPSIM_DEMAND(s.hand && s.object);
+  return *s.hand;
+}
+
+// The description is checked against the planner's hand before anything is compiled.
+MujocoEngine::MujocoEngine(const EngineSetup& setup)
+    : hand_(handOf(setup)), joints_(findBarrettJoints(hand_, setup.geometry)) {
   installHandlers();
-  GRIPSIM_DEMAND(setup.hand && setup.object);
   const auto& mp = setup.object->mass;
   btTransform world_from_body;  // as ObjectBody's: at rest on the table, contour frame = world frame
   world_from_body.setOrigin(btVector3(btScalar(mp.centre_mm.x() * kMmToM), btScalar(mp.centre_mm.y() * kMmToM),
@@ -321,7 +329,7 @@ MujocoEngine::MujocoEngine(const EngineSetup& setup) : hand_(*setup.hand) {
     mount_[k] = joint(mount_names[k], -1);
     mount_[k].effort = k < 3 ? kMountForceN : kMountTorqueNm;
   }
-  findJoints(setup.geometry);
+  findJoints();
   unit_.assign(static_cast<std::size_t>(m_->nv), 0);
   column_.assign(static_cast<std::size_t>(m_->nv), 0);
   placePalm(btVector3(0, 0, 0), 0.0, 0.0, {});
@@ -346,15 +354,13 @@ MujocoEngine::Joint MujocoEngine::joint(const std::string& mjcf_name, int model_
   return j;
 }
 
-// The hand's joints (models/barrett/README.md), checked against the planner's hand, and which
-// finger and segment each link is.
-void MujocoEngine::findJoints(const BarrettGeometry& geometry) {
-  const BarrettJoints joints = findBarrettJoints(hand_, geometry);
+// The hand's driven joints in the compiled model, and which finger and segment each link is.
+void MujocoEngine::findJoints() {
   auto driven = [&](int j) { return joint("j" + std::to_string(j), j); };
-  for (int f = 0; f < 2; ++f) spread_[f] = driven(joints.spread[f]);
+  for (int f = 0; f < 2; ++f) spread_[f] = driven(joints_.spread[f]);
   for (int f = 0; f < 3; ++f) {
-    proximal_[f] = driven(joints.proximal[f]);
-    distal_[f] = driven(joints.distal[f]);
+    proximal_[f] = driven(joints_.proximal[f]);
+    distal_[f] = driven(joints_.distal[f]);
   }
   link_segment_.assign(hand_.links.size(), FingerSegment::Other);
   for (const auto& link : hand_.links) link_finger_.push_back(fingerOfLinkName(link.name));
@@ -376,7 +382,8 @@ std::string MujocoEngine::mjcf(const EngineSetup& s) const {
   Xml x;
   x << "<mujoco model='gripsim'>\n<compiler angle='radian' inertiafromgeom='false'/>\n"
     << "<option timestep='" << s.time_step_s << "' iterations='" << s.solver_iterations << "' gravity='0 0 "
-    << -s.gravity_mps2 << "' integrator='Euler' solver='Newton' cone='elliptic' impratio='" << kImpRatio << "' noslip_iterations='" << kNoslipIterations << "'><flag multiccd='enable'/></option>\n";
+    << -s.gravity_mps2 << "' integrator='Euler' solver='Newton' cone='elliptic' impratio='" << kImpRatio
+    << "' noslip_iterations='" << kNoslipIterations << "'><flag multiccd='enable'/></option>\n";
   // Room for the contacts and constraint rows a trial can make: a piece or link on the table up
   // to four points, the hand on the object a few dozen (the duck and the rabbit, the shapes of
   // most pieces, used at most 53 and 88 contacts, 264 rows). MuJoCo keeps a rows x rows matrix
@@ -423,7 +430,8 @@ std::string MujocoEngine::mjcf(const EngineSetup& s) const {
   x << ">\n<freejoint name='object'/>\n<inertial pos='0 0 0' mass='" << mp.mass_kg << "' diaginertia='"
     << mp.principal_kgmm2.x() * 1e-6 << ' ' << mp.principal_kgmm2.y() * 1e-6 << ' ' << mp.principal_kgmm2.z() * 1e-6
     << "'/>\n";
-  for (std::size_t k = 0; k < n_pieces; ++k) x << "<geom name='piece" << k << "' type='mesh' mesh='piece" << k << "'/>\n";
+  for (std::size_t k = 0; k < n_pieces; ++k)
+    x << "<geom name='piece" << k << "' type='mesh' mesh='piece" << k << "'/>\n";
   x << "</body>\n";
 
   // The mount (x, y, z carriages, then the palm on the yaw joint) and the URDF tree below it.
@@ -485,7 +493,8 @@ std::string MujocoEngine::mjcf(const EngineSetup& s) const {
       pair(g, "piece" + std::to_string(k), s.mu > 0 ? 4 : 1, s.mu, pad_torsion, kHandMarginM + obj.margin_m);
     pair(g, "table", 3, kTableFriction, 0, kHandMarginM);
   }
-  for (std::size_t k = 0; k < n_pieces; ++k) pair("piece" + std::to_string(k), "table", 3, kTableFriction, 0, obj.margin_m);
+  for (std::size_t k = 0; k < n_pieces; ++k)
+    pair("piece" + std::to_string(k), "table", 3, kTableFriction, 0, obj.margin_m);
   x << "</contact>\n</mujoco>\n";
   return x.str();
 }
@@ -530,7 +539,8 @@ void MujocoEngine::placePalm(const btVector3& centre_m, double yaw_rad, double s
   setPalmTarget(centre_m, yaw_rad, btVector3(0, 0, 0));
   for (int k = 0; k < 4; ++k) d_->qpos[mount_[k].qpos] = mount_target_[k];
   spread_target_ = spread_rad;
-  for (int f = 0; f < 2; ++f) d_->qpos[spread_[f].qpos] = spread_[f].mimic_multiplier * spread_rad + spread_[f].mimic_offset;
+  for (int f = 0; f < 2; ++f)
+    d_->qpos[spread_[f].qpos] = spread_[f].mimic_multiplier * spread_rad + spread_[f].mimic_offset;
   for (int f = 0; f < 3; ++f) {
     open_rad_[f] = std::clamp(proximal_rad[f], proximal_[f].lower, proximal_[f].upper);
     d_->qpos[proximal_[f].qpos] = open_rad_[f];
@@ -565,7 +575,8 @@ void MujocoEngine::setProximalBounds(int finger, double lower_rad, double upper_
 }
 
 btTransform MujocoEngine::distalTransform(int finger) const {
-  return bodyPose(link_body_[static_cast<std::size_t>(distal_.at(finger).model + 1)]);  // joints[i] has child links[i + 1]
+  // hand_model.hpp: joints[i] has child links[i + 1].
+  return bodyPose(link_body_[static_cast<std::size_t>(distal_.at(finger).model + 1)]);
 }
 
 std::vector<std::pair<std::string, btTransform>> MujocoEngine::linkTransforms() const {
