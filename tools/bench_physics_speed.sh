@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
-# Issue 13 point 6: gripsim's whole-trial rate beside the physics anchor's MuJoCo trial (its
-# "elliptic + impratio 10, dt 2 ms" row), measured in one run on the same machine. Builds the
-# anchor in /tmp/build-physics-speed and gripsim's bench_trial_rate (so the figure is of the
-# current physics), alternates the anchor's `bench 5` and `bench_trial_rate 5` three times and
-# writes results/bench/physics_speed.md. Not part of make build/test/demo/bench: it reads the
-# anchor outside the repository.
+# Issue 13 point 6 and issue 14: gripsim's whole-trial rate in each engine beside the physics
+# anchor's MuJoCo trial (its "elliptic + impratio 10, dt 2 ms" row), measured in one run on the
+# same machine. Builds the anchor in /tmp/build-physics-speed and gripsim's bench_trial_rate (so
+# the figure is of the current physics), alternates the anchor's `bench 5` and
+# `bench_trial_rate 5 ENGINE` for every engine ($ENGINES, default "bullet mujoco") three times
+# and writes results/bench/physics_speed.md. Not part of make build/test/demo/bench: it reads
+# the anchor outside the repository.
 # Usage: tools/bench_physics_speed.sh [ANCHOR_DIR] [BUILD_DIR]   (paths from the repository root)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -18,6 +19,7 @@ rounds=5
 anchor_trial_s=2.7
 anchor_row="elliptic + impratio 10, dt 2 ms"
 out=results/bench/physics_speed.md
+engines=${ENGINES:-bullet mujoco}
 
 fail() { echo "bench_physics_speed: $*" >&2; exit 1; }
 
@@ -39,12 +41,14 @@ trap 'rm -rf "$tmp"' EXIT
 date=$(date -u '+%Y-%m-%d %H:%M UTC')
 load_before=$(uptime)
 for a in $(seq "$alternations"); do
-  echo "== alternation $a/$alternations: anchor bench $rounds, bench_trial_rate $rounds" >&2
+  echo "== alternation $a/$alternations: anchor bench $rounds, bench_trial_rate $rounds for $engines" >&2
   # The anchor times wall time: its process's CPU share of wall time shows how much of that
   # was waiting for a core.
   { TIMEFORMAT='%R %U %S'; time "$anchor_build/bench" "$rounds" > "$tmp/anchor$a.md"; } 2> "$tmp/anchor$a.time" ||
     { cat "$tmp/anchor$a.time" >&2; fail "the anchor's bench failed"; }
-  "$build/tools/bench_trial_rate" "$rounds" > "$tmp/gripsim$a.md"
+  for e in $engines; do
+    "$build/tools/bench_trial_rate" "$rounds" "$e" > "$tmp/$e$a.md" || fail "bench_trial_rate $rounds $e failed"
+  done
 done
 load_after=$(uptime)
 
@@ -62,82 +66,93 @@ median() { sort -g | awk '{ v[NR] = $1 } END { print (NR % 2 ? v[(NR + 1) / 2] :
 
 ratioOf() { awk -v a="$1" -v b="$2" 'BEGIN { printf "%.2f", a / b }'; }
 
-rows=""
+anchor_rows=""
 for a in $(seq "$alternations"); do
   ms=$(anchorMs "$tmp/anchor$a.md")
   [ -n "$ms" ] || fail "the anchor's output has no MuJoCo '$anchor_row' row with a median (see $anchor/bench.cpp)"
-  g=$(gripsimCell "$tmp/gripsim$a.md" "trials per core-second" 1)
-  gw=$(gripsimCell "$tmp/gripsim$a.md" "trials per wall-second" 1)
-  [ -n "$g" ] || fail "bench_trial_rate printed no 'trials per core-second'"
   m=$(awk -v ms="$ms" -v t="$anchor_trial_s" 'BEGIN { printf "%.2f", 1000 / (ms * t) }')
   cpu_share=$(tail -n1 "$tmp/anchor$a.time" | awk '{ printf "%.0f", 100 * ($2 + $3) / $1 }')
   echo "$m" >> "$tmp/anchor_rates"
-  echo "$g" >> "$tmp/gripsim_rates"
-  echo "$gw" >> "$tmp/gripsim_wall_rates"
-  rows+="| $a | $ms | $m | $cpu_share % | $g | $gw | $(ratioOf "$g" "$m") | $(ratioOf "$gw" "$m") |"$'\n'
+  anchor_rows+="| $a | $ms | $m | $cpu_share % |"$'\n'
 done
 anchor_rate=$(median < "$tmp/anchor_rates")
-gripsim_rate=$(median < "$tmp/gripsim_rates")
-gripsim_wall_rate=$(median < "$tmp/gripsim_wall_rates")
-ratio=$(ratioOf "$gripsim_rate" "$anchor_rate")
-wall_ratio=$(ratioOf "$gripsim_wall_rate" "$anchor_rate")
 
-# Phase shares and ms per trial: the median over the alternations of each run's median.
-phases=$(awk -F'|' '/^\| phase \|/ { on = 1; next } on && /^\|---/ { next } on && /^\|/ { n = $2; gsub(/ /, "", n); print n } on && !/^\|/ { exit }' "$tmp/gripsim1.md")
-phase_rows=""
-for p in $phases; do
-  share=$(for a in $(seq "$alternations"); do gripsimCell "$tmp/gripsim$a.md" "$p" 1 | tr -d ' %'; done | median)
-  ms=$(for a in $(seq "$alternations"); do gripsimCell "$tmp/gripsim$a.md" "$p" 2; done | median)
-  phase_rows+="| $p | $(printf '%.1f' "$share") % | $(printf '%.1f' "$ms") |"$'\n'
+# Per engine: the median rates over the alternations, the ratios, and the phase breakdown.
+summary_rows=""
+alternation_rows=""
+phase_sections=""
+for e in $engines; do
+  for a in $(seq "$alternations"); do
+    g=$(gripsimCell "$tmp/$e$a.md" "trials per core-second" 1)
+    gw=$(gripsimCell "$tmp/$e$a.md" "trials per wall-second" 1)
+    [ -n "$g" ] || fail "bench_trial_rate $e printed no 'trials per core-second'"
+    echo "$g" >> "$tmp/${e}_rates"
+    echo "$gw" >> "$tmp/${e}_wall_rates"
+    alternation_rows+="| $e | $a | $g | $gw | $(ratioOf "$g" "$(sed -n "${a}p" "$tmp/anchor_rates")") |"$'\n'
+  done
+  rate=$(median < "$tmp/${e}_rates")
+  wall_rate=$(median < "$tmp/${e}_wall_rates")
+  echo "$rate" > "$tmp/${e}_rate"
+  last="$tmp/$e$alternations.md"
+  summary_rows+="| $e | **$rate** | $wall_rate | **$(ratioOf "$rate" "$anchor_rate")** | $(ratioOf "$wall_rate" "$anchor_rate") | $(gripsimCell "$last" time_step_s 1) / $(gripsimCell "$last" solver_iterations 1) | $(gripsimCell "$last" "steps per trial" 1) / $(gripsimCell "$last" "simulated s per trial" 1) | $(gripsimCell "$last" "successes per round" 1) |"$'\n'
+  # Phase shares and ms per trial: the median over the alternations of each run's median.
+  phases=$(awk -F'|' '/^\| phase \|/ { on = 1; next } on && /^\|---/ { next } on && /^\|/ { n = $2; gsub(/ /, "", n); print n } on && !/^\|/ { exit }' "$tmp/${e}1.md")
+  phase_sections+=$'\n'"**$e**"$'\n\n'"| phase | share of wall time | ms per trial |"$'\n'"| --- | --- | --- |"$'\n'
+  for p in $phases; do
+    share=$(for a in $(seq "$alternations"); do gripsimCell "$tmp/$e$a.md" "$p" 1 | tr -d ' %'; done | median)
+    pms=$(for a in $(seq "$alternations"); do gripsimCell "$tmp/$e$a.md" "$p" 2; done | median)
+    phase_sections+="| $p | $(printf '%.1f' "$share") % | $(printf '%.1f' "$pms") |"$'\n'
+  done
 done
-last="$tmp/gripsim$alternations.md"
-settings=$(awk '/^\| setting \|/ { on = 1 } on' "$last")
+engine_ratio=""
+if [ -f "$tmp/bullet_rate" ] && [ -f "$tmp/mujoco_rate" ]; then
+  engine_ratio="MuJoCo / Bullet, trials per core-second on the same trials: **$(ratioOf "$(cat "$tmp/mujoco_rate")" "$(cat "$tmp/bullet_rate")")** (issue 14's goal: 2.5 at equal convergence; results/fidelity/ has each engine's convergence)."
+fi
+first_engine=${engines%% *}
+settings=$(awk '/^\| setting \|/ { on = 1 } on' "$tmp/$first_engine$alternations.md")
 commit=$(git rev-parse --short HEAD)
 [ -z "$(git status --porcelain -- CMakeLists.txt core sim tools models)" ] || commit+=" plus uncommitted changes"
 
 mkdir -p results/bench
 cat > "$out.tmp" <<EOF
-# Physics speed: gripsim's trial beside the physics anchor (issue 13 point 6)
+# Physics speed: gripsim's trial in each engine beside the physics anchor (issue 13 point 6, issue 14)
 
 Written by \`$command\` (from the repository root), $date, gripsim at $commit.
 Machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ //').
 Load (\`uptime\`) before: \`$load_before\`
 Load after: \`$load_after\` (the run's own thread adds about 1)
 
-| | median of $alternations alternations |
-| --- | --- |
-| gripsim, trials per core-second | **$gripsim_rate** |
-| MuJoCo anchor ($anchor_row), trials per core-second (from its wall time) | **$anchor_rate** |
-| ratio gripsim / MuJoCo anchor | **$ratio** |
-| the same by wall time: gripsim trials per wall-second, ratio | $gripsim_wall_rate, $wall_ratio |
-| gripsim time step (s) / solver iterations | $(gripsimCell "$last" time_step_s 1) / $(gripsimCell "$last" solver_iterations 1) |
-| gripsim steps / simulated s per trial | $(gripsimCell "$last" "steps per trial" 1) / $(gripsimCell "$last" "simulated s per trial" 1) |
-| gripsim successes per round | $(gripsimCell "$last" "successes per round" 1) |
+MuJoCo anchor ($anchor_row): **$anchor_rate** trials per core-second (median of $alternations alternations, from its wall time).
+
+| engine | trials per core-second | per wall-second | ratio to the anchor | by wall time | time step (s) / solver iterations | steps / simulated s per trial | successes per round |
+| --- | --- | --- | --- | --- | --- | --- | --- |
+$summary_rows
+$engine_ratio
 
 Each alternation runs the anchor's \`$anchor_build/bench $rounds\` (Bullet and MuJoCo in
 double precision, $rounds timed runs of each setting after a warm-up), then
-\`$build/tools/bench_trial_rate $rounds\` ($rounds rounds of every built-in shape's rank-1
-configuration under the default TrialConditions and PhysicsSettings, one thread, after one
-warm-up trial). The anchor's rate is 1000 / (ms per simulated second x $anchor_trial_s s of its
-close-lift-hold trial), from the median of its runs; gripsim's is trials per second of process
-CPU time (\`CLOCK_PROCESS_CPUTIME_ID\`), set-up included, median over rounds. The anchor times
-wall time around its stepping loop (set-up excluded), so on a loaded machine its rate counts
-the time it waited for a core and the first ratio flatters gripsim; the ratio by wall time
-counts the waiting on both sides. On a quiet machine (anchor CPU share near 100 %) the two
-agree.
+\`$build/tools/bench_trial_rate $rounds ENGINE\` for each engine ($rounds rounds of every
+built-in shape's rank-1 configuration under the default TrialConditions and PhysicsSettings,
+disturbance phase off, one thread, after one warm-up trial). The anchor's rate is 1000 / (ms per
+simulated second x $anchor_trial_s s of its close-lift-hold trial), from the median of its
+runs; gripsim's is trials per second of process CPU time (\`CLOCK_PROCESS_CPUTIME_ID\`), set-up
+included, median over rounds. The anchor times wall time around its stepping loop (set-up
+excluded), so on a loaded machine its rate counts the time it waited for a core and the ratio
+flatters gripsim; the ratio by wall time counts the waiting on both sides. On a quiet machine
+(anchor CPU share near 100 %) the two agree.
 
-| alternation | anchor ms per sim s (median) | anchor trials per s | anchor process CPU / wall | gripsim trials per core-s | gripsim trials per wall-s | ratio | ratio by wall time |
-| --- | --- | --- | --- | --- | --- | --- | --- |
-$rows
+| alternation | anchor ms per sim s (median) | anchor trials per s | anchor process CPU / wall |
+| --- | --- | --- | --- |
+$anchor_rows
+| engine | alternation | gripsim trials per core-s | per wall-s | ratio to that alternation's anchor |
+| --- | --- | --- | --- | --- |
+$alternation_rows
 Phase breakdown of gripsim's trial: each phase's share of a round's wall time and its ms per
 trial (median over rounds, then over alternations):
-
-| phase | share of wall time | ms per trial |
-| --- | --- | --- |
-$phase_rows
-gripsim's settings and trial conditions:
+$phase_sections
+gripsim's settings and trial conditions (the first engine's run):
 
 $settings
 EOF
 mv "$out.tmp" "$out"
-echo "bench_physics_speed: gripsim $gripsim_rate, MuJoCo anchor $anchor_rate trials per core-second, ratio $ratio; wrote $out" >&2
+echo "bench_physics_speed: MuJoCo anchor $anchor_rate trials per core-second; wrote $out" >&2

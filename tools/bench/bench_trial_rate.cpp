@@ -3,7 +3,7 @@
 // TrialConditions and PhysicsSettings, ROUNDS rounds on one thread. Prints Markdown: trials per
 // core-second (process CPU time; median, min, max over rounds), the median share of each
 // phase in a round's wall time, steps and simulated seconds per trial, and the settings.
-// Usage: bench_trial_rate [ROUNDS=5]
+// Usage: bench_trial_rate [ROUNDS=5] [ENGINE=bullet|mujoco]
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -30,21 +30,12 @@ struct Case {
   Configuration config;
 };
 
-// The issue measures speed with the in-plane disturbance phase off; PhysicsSettings gains that
-// switch with the phase, so it is set only where it exists.
-template <class P, class = void>
-struct HasDisturbance : std::false_type {};
-template <class P>
-struct HasDisturbance<P, std::void_t<decltype(&P::disturbance)>> : std::true_type {};
-// A template, so that the assignment is discarded without the member.
-template <class P>
-void disturbanceOff(P& p) {
-  if constexpr (HasDisturbance<P>::value) p.disturbance = false;
-}
-
-PhysicsSettings benchSettings() {
-  PhysicsSettings p;  // the defaults, as `gripsim simulate` without physics flags
-  disturbanceOff(p);
+// The defaults, as `gripsim simulate` without physics flags, but for the in-plane disturbance
+// phase: the issue measures speed without it.
+PhysicsSettings benchSettings(EngineKind engine) {
+  PhysicsSettings p;
+  p.disturbance = false;
+  p.engine = engine;
   return p;
 }
 
@@ -95,12 +86,13 @@ std::string text(const FieldValue& v) {
 
 int main(int argc, char** argv) {
   const int rounds = argc > 1 ? std::atoi(argv[1]) : 5;
-  if (argc > 2 || rounds < 1) {
-    std::fprintf(stderr, "usage: %s [ROUNDS >= 1]\n", argv[0]);
+  const auto engine = parseEngine(argc > 2 ? argv[2] : "bullet");
+  if (argc > 3 || rounds < 1 || !engine) {
+    std::fprintf(stderr, "usage: %s [ROUNDS >= 1] [ENGINE = bullet | mujoco]\n", argv[0]);
     return 2;
   }
   const TrialConditions cond;
-  const PhysicsSettings physics = benchSettings();
+  const PhysicsSettings physics = benchSettings(*engine);
   std::vector<Case> cases;
   for (const auto& s : io::builtinShapeNames()) {
     Case c{s, io::builtinShape(s), {}};
@@ -118,9 +110,9 @@ int main(int argc, char** argv) {
     cpu_rate.push_back(n / r.cpu_s);
     wall_rate.push_back(n / r.wall_s);
   }
-  std::printf("gripsim trial: %zu built-in shapes, rank-1 configuration each, %d rounds (+1 warm-up trial), one "
-              "thread\n\n",
-              cases.size(), rounds);
+  std::printf("gripsim trial (%s): %zu built-in shapes, rank-1 configuration each, %d rounds (+1 warm-up trial), "
+              "one thread\n\n",
+              engineName(*engine), cases.size(), rounds);
   std::printf("| measure | median | min | max |\n|---|---|---|---|\n");
   const auto row = [](const char* name, const std::vector<double>& v) {
     std::printf("| %s | %.2f | %.2f | %.2f |\n", name, median(v), *std::min_element(v.begin(), v.end()),
@@ -150,7 +142,10 @@ int main(int argc, char** argv) {
   for (const auto& f : physicsFields()) {
     std::ostringstream v;
     v << std::boolalpha;
-    std::visit([&](auto member) { v << physics.*member; }, f.member);
+    std::visit([&](auto member) {
+      if constexpr (std::is_same_v<decltype(physics.*member), const EngineKind&>) v << engineName(physics.*member);
+      else v << physics.*member;
+    }, f.member);
     std::printf("| %s | %s |\n", f.name, v.str().empty() ? "(default)" : v.str().c_str());
   }
   for (const auto& f : conditionFields()) std::printf("| %s | %s |\n", f.name.c_str(), text(f.get(cond)).c_str());
