@@ -570,8 +570,14 @@ void MujocoEngine::closeFingers(double velocity_radps, const std::array<double, 
   }
 }
 
+// A rigid bound is the joint's range (a limit constraint, built by the next step's mj_step1); a
+// bounded one a push of its own (control()) within the URDF range.
 void MujocoEngine::setProximalBounds(int finger, double lower_rad, double upper_rad, double max_torque_nm) {
   bounds_.at(finger) = {lower_rad, upper_rad, max_torque_nm};
+  const Joint& p = proximal_[finger];
+  const bool rigid = std::isinf(max_torque_nm);
+  m_->jnt_range[2 * p.id] = rigid ? std::max(p.lower, lower_rad) : p.lower;
+  m_->jnt_range[2 * p.id + 1] = rigid ? std::min(p.upper, upper_rad) : p.upper;
 }
 
 btTransform MujocoEngine::distalTransform(int finger) const {
@@ -682,13 +688,8 @@ void MujocoEngine::control() {
   for (int f = 0; f < 3; ++f) {
     const Joint& p = proximal_[f];
     const Joint& dj = distal_[f];
-    // The proximal bounds: rigid ones as the joint's range (a limit constraint), others as a
-    // bounded push of their own.
     const Bounds& b = bounds_[f];
-    const bool rigid = std::isinf(b.max_torque);
-    m_->jnt_range[2 * p.id] = rigid ? std::max(p.lower, b.lower) : p.lower;
-    m_->jnt_range[2 * p.id + 1] = rigid ? std::min(p.upper, b.upper) : p.upper;
-    double u = rigid ? 0.0 : bound(p, b);
+    double u = std::isinf(b.max_torque) ? 0.0 : bound(p, b);  // a rigid bound is the joint's range
     // Closing: a torque-limited velocity drive that stalls at contact; open: a position servo
     // on the pre-shape.
     if (closing_)
