@@ -12,9 +12,11 @@ add_library(gripsim_physics
   bullet/src/hand_instance.cpp
   bullet/src/object_body.cpp
   bullet/src/scene.cpp
+  mujoco/mujoco_engine.cpp
 )
 target_include_directories(gripsim_physics PUBLIC include bullet/include)
 target_link_libraries(gripsim_physics PUBLIC gripsim_core PkgConfig::BULLET nlohmann_json::nlohmann_json
-  PRIVATE gripsim_io PkgConfig::URDFDOM PkgConfig::ASSIMP)
+  PRIVATE gripsim_io PkgConfig::URDFDOM PkgConfig::ASSIMP ${MUJOCO_LIBRARY})
+target_include_directories(gripsim_physics SYSTEM PRIVATE ${MUJOCO_INCLUDE_DIR})
 # The hand description of this source tree (models/barrett), used when no URDF is given.
 target_compile_definitions(gripsim_physics PRIVATE GRIPSIM_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
