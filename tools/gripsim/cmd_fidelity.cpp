@@ -1,8 +1,11 @@
 // gripsim fidelity (issue 13): the physics oracle's convergence study and friction-law ramp,
 // written under --out (results/fidelity/ by default): convergence.csv (one row per candidate
 // setting), convergence_trials.csv (every trial at the setting and at its reference),
-// friction_ramp.csv, sensitivity.csv and sensitivity_trials.csv (the noise floor), and README.md with the tables and the chosen setting.
+// disturbance_convergence.csv, friction_ramp.csv, sensitivity.csv and sensitivity_trials.csv (the noise floor), and README.md with the tables and the chosen setting.
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <limits>
 #include <ctime>
 #include <filesystem>
 #include <memory>
@@ -10,6 +13,7 @@
 #include <thread>
 
 #include "commands.hpp"
+#include "gripsim/analysis.hpp"
 #include "gripsim/campaign/fidelity.hpp"
 #include "gripsim/error.hpp"
 #include "gripsim/format.hpp"
@@ -154,6 +158,54 @@ void run(Opts o) {
                          n(floor.kappa), n(floor.outcome_agreement), n(floor.tilt_deg), n(floor.slide_mm),
                          n(floor.shift_mm)});
   io::writeFileAtomic(o.out + "/sensitivity.csv", fcsv.str());
+
+  // The disturbance phase at the default setting against its reference: each shape's best grip at weight 1.
+  std::vector<campaign::FidelityCase> best;
+  for (const auto& c : cases)
+    if (c.rank == 1 && c.conditions.weight == 1.0) best.push_back(c);
+  std::fprintf(stderr, "fidelity: %zu trials with the disturbance phase at the default setting and its reference\n",
+               best.size());
+  const auto disturbed = campaign::runDisturbanceConvergence(best, o.base, o.jobs);
+  std::vector<double> force_at, force_ref, torque_at, torque_ref;
+  std::ostringstream dcsv;
+  io::writeCsvRow(dcsv, {"shape", "config_id", "mu", "outcome", "outcome_ref", "resisted_force_n",
+                         "resisted_force_ref_n", "resisted_torque_nmm", "resisted_torque_ref_nmm"});
+  for (const auto& p : disturbed) {
+    io::writeCsvRow(dcsv, {p.c.shape, std::to_string(p.c.config_id), formatShortest(p.c.conditions.mu),
+                           physics::outcomeName(p.at.outcome), physics::outcomeName(p.ref.outcome),
+                           n(p.at.resisted_force_n), n(p.ref.resisted_force_n), n(p.at.resisted_torque_nmm),
+                           n(p.ref.resisted_torque_nmm)});
+    if (std::isfinite(p.at.resisted_force_n) && std::isfinite(p.ref.resisted_force_n)) {
+      force_at.push_back(p.at.resisted_force_n);
+      force_ref.push_back(p.ref.resisted_force_n);
+      torque_at.push_back(p.at.resisted_torque_nmm);
+      torque_ref.push_back(p.ref.resisted_torque_nmm);
+    }
+  }
+  io::writeFileAtomic(o.out + "/disturbance_convergence.csv", dcsv.str());
+  auto medianOf = [](std::vector<double> v) {
+    if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
+    std::sort(v.begin(), v.end());
+    return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+  };
+  auto absDiffs = [](const std::vector<double>& a, const std::vector<double>& b) {
+    std::vector<double> d;
+    for (std::size_t i = 0; i < a.size(); ++i) d.push_back(std::abs(a[i] - b[i]));
+    return d;
+  };
+  md << "\n## The disturbance phase against its reference\n\n"
+     << best.size() << " trials (each shape's best grip at weight 1, mu 0.3, 0.8 and 1.5) with the in-plane "
+     << "disturbance phase, at the default setting and at its reference (half the step, four times the "
+     << "iterations); " << force_at.size() << " held at both. Medians, the median absolute difference, and "
+     << "Spearman's rho between the two (trial by trial, disturbance_convergence.csv).\n\n"
+     << "| measure | median at the setting | median at the reference | median abs difference | Spearman rho |\n"
+     << "|---|---|---|---|---|\n";
+  const auto drow = [&](const char* name, const std::vector<double>& a, const std::vector<double>& b) {
+    md << "| " << name << " | " << n(medianOf(a), 1) << " | " << n(medianOf(b), 1) << " | "
+       << n(medianOf(absDiffs(a, b)), 1) << " | " << (a.size() > 2 ? n(spearmanCorrelation(a, b), 2) : "-") << " |\n";
+  };
+  drow("resisted force N", force_at, force_ref);
+  drow("resisted torque N mm", torque_at, torque_ref);
 
   const auto ramp = campaign::frictionRamp({0.3, 0.8, 1.5, 2.0}, o.base);
   std::ostringstream rcsv;

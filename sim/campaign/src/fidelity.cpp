@@ -125,6 +125,13 @@ std::vector<FidelityPair> runConvergence(const std::vector<FidelityCase>& cases,
   return runPairs(cases, at, referenceOf(at), 1.0, jobs);
 }
 
+std::vector<FidelityPair> runDisturbanceConvergence(const std::vector<FidelityCase>& cases,
+                                                    const physics::PhysicsSettings& s, int jobs) {
+  physics::PhysicsSettings at = s;
+  at.disturbance = true;
+  return runPairs(cases, at, referenceOf(at), 1.0, jobs);
+}
+
 std::vector<FidelityPair> runSensitivity(const std::vector<FidelityCase>& cases, const physics::PhysicsSettings& s,
                                          int jobs, double relative) {
   const physics::PhysicsSettings at = withoutDisturbance(s);

@@ -62,6 +62,10 @@ std::vector<FidelityPair> runConvergence(const std::vector<FidelityCase>& cases,
 // finger touches first), not by the solver: no reference can agree better than this.
 std::vector<FidelityPair> runSensitivity(const std::vector<FidelityCase>& cases, const physics::PhysicsSettings& s,
                                          int jobs, double relative = 1e-4);
+// The disturbance phase's convergence: every case at `s` and at referenceOf(s), the phase on
+// (resisted_force_n and resisted_torque_nmm are measured only then).
+std::vector<FidelityPair> runDisturbanceConvergence(const std::vector<FidelityCase>& cases,
+                                                    const physics::PhysicsSettings& s, int jobs);
 ConvergenceRow summarise(const std::vector<FidelityPair>& pairs, const physics::PhysicsSettings& s);
 
 // The friction-law ramp (physics::runSlipRamp) in the brick's best grip, weight 0.2.
