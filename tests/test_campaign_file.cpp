@@ -9,6 +9,7 @@
 #include <set>
 
 
+#include "campaign_fakes.hpp"
 #include "mesh_fixtures.hpp"
 #include "gripsim/error.hpp"
 #include "gripsim/campaign/campaign.hpp"
@@ -17,6 +18,7 @@
 
 using namespace gripsim;
 using namespace gripsim::campaign;
+using physics::EngineKind;
 namespace fs = std::filesystem;
 
 namespace {
@@ -243,6 +245,94 @@ TEST(CampaignFile, CanonicalTextIgnoresLayoutButNotValues) {
   EXPECT_NE(a.canonical(), parse("shapes: [disk, star]\nseed: 3\nconditions: {mu: [0.3, 0.7]}\n").canonical());
   EXPECT_NE(a.canonical(), parse("shapes: [disk, star]\nseed: 4\nconditions: {mu: [0.3, 0.6]}\n").canonical());
   EXPECT_NE(a.canonical(), parse("shapes: [star, disk]\nseed: 3\nconditions: {mu: [0.3, 0.6]}\n").canonical());
+}
+
+TEST(CampaignFile, EngineIsAPhysicsKeyAndEnginesATopLevelList) {
+  using V = std::vector<EngineKind>;
+  const Campaign plain = parse("shapes: [disk]\n");
+  EXPECT_EQ(plain.engines, V{EngineKind::Bullet});
+  EXPECT_EQ(plain.physics.engine, EngineKind::Bullet);
+  const Campaign mujoco = parse("shapes: [disk]\nphysics:\n  engine: mujoco\n  hold_s: 0.2\n");
+  EXPECT_EQ(mujoco.engines, V{EngineKind::Mujoco});
+  EXPECT_EQ(mujoco.physics.engine, EngineKind::Mujoco);
+  EXPECT_DOUBLE_EQ(mujoco.physics.hold_s, 0.2);
+  // Either order of the list: the same campaign, in enum order.
+  const Campaign both = parse("shapes: [disk]\nengines: [mujoco, bullet]\n");
+  EXPECT_EQ(both.engines, (V{EngineKind::Bullet, EngineKind::Mujoco}));
+  EXPECT_EQ(both.physics.engine, EngineKind::Bullet);
+  EXPECT_EQ(both.canonical(), parse("shapes: [disk]\nengines: [bullet, mujoco]\n").canonical());
+  EXPECT_NE(both.canonical().find("\nengines bullet mujoco\n"), std::string::npos) << both.canonical();
+
+  // Bullet alone, however spelled, is the campaign it was before engines existed.
+  EXPECT_EQ(plain.canonical().find("engine"), std::string::npos) << plain.canonical();
+  for (const char* bullet : {"physics: {engine: bullet}\n", "engines: [bullet]\n"})
+    EXPECT_EQ(parse(std::string("shapes: [disk]\n") + bullet).canonical(), plain.canonical()) << bullet;
+  // A list of one is the physics key.
+  EXPECT_EQ(mujoco.canonical(), parse("shapes: [disk]\nengines: [mujoco]\nphysics: {hold_s: 0.2}\n").canonical());
+  EXPECT_NE(mujoco.canonical().find("\nengines mujoco\n"), std::string::npos) << mujoco.canonical();
+  EXPECT_NE(both.canonical(), plain.canonical());
+  EXPECT_NE(both.canonical(), parse("shapes: [disk]\nengines: [mujoco]\n").canonical());
+}
+
+TEST(CampaignFile, BadEnginesNameTheKeyAndTheEngines) {
+  EXPECT_EQ(errorOf("shapes: [disk]\nphysics:\n  engine: ode\n"),
+            "t.yaml:3: key 'engine': expected bullet or mujoco, got 'ode'");
+  EXPECT_EQ(errorOf("shapes: [disk]\nphysics: {engine: Bullet}\n"),
+            "t.yaml:2: key 'engine': expected bullet or mujoco, got 'Bullet'");
+  EXPECT_EQ(errorOf("shapes: [disk]\nphysics: {engine: [bullet]}\n"), "t.yaml:2: key 'engine': expected bullet or mujoco");
+  EXPECT_EQ(errorOf("shapes: [disk]\nengines: [bullet, ode]\n"),
+            "t.yaml:2: key 'engines': expected bullet or mujoco, got 'ode'");
+  EXPECT_EQ(errorOf("shapes: [disk]\nengines:\n  - mujoco\n  - mujoco\n"), "t.yaml:4: key 'engines': mujoco is listed twice");
+  for (const char* not_a_list : {"[]", "mujoco", "{bullet: 1}", "~"})
+    EXPECT_EQ(errorOf(std::string("shapes: [disk]\nengines: ") + not_a_list + "\n"),
+              "t.yaml:2: key 'engines': expected a non-empty list of engines (bullet or mujoco)")
+        << not_a_list;
+  const char* both = "t.yaml:2: key 'engines': give either 'engines' or 'physics: engine', not both";
+  EXPECT_EQ(errorOf("shapes: [disk]\nengines: [bullet, mujoco]\nphysics: {engine: mujoco}\n"), both);
+  EXPECT_EQ(errorOf("shapes: [disk]\nengines: [mujoco]\nphysics: {engine: mujoco}\n"), both);
+  EXPECT_EQ(errorOf("physics: {engine: bullet}\nengines: [bullet]\nshapes: [disk]\n"), both);
+}
+
+TEST(CampaignPlan, EveryTrialOncePerEngineWithTheSameConditionsAndSeed) {
+  const std::string text = "shapes: [disk, star]\nseed: 9\nconfigurations: {top: 2, sample: 1}\n"
+                           "conditions: {mu: [0.3, 0.8], pos_error_mm: {uniform: [0, 2]}, samples: 2, repeats: 2}\n";
+  const auto plan = [](const Campaign& c) {
+    std::vector<Ranking> rs;
+    for (const auto& s : c.shapes) rs.push_back(campaign::testing::fakeRanking(s.name, 11));
+    return buildPlan(c, std::move(rs), false);
+  };
+  const Plan one = plan(parse(text));
+  const Plan two = plan(parse(text + "engines: [mujoco, bullet]\n"));
+  const Plan mujoco = plan(parse(text + "physics: {engine: mujoco}\n"));
+  ASSERT_EQ(one.trials.size(), 2u * 3 * 4 * 2);
+  ASSERT_EQ(two.trials.size(), 2 * one.trials.size());
+  ASSERT_EQ(mujoco.trials.size(), one.trials.size());
+  for (std::size_t i = 0; i < one.trials.size(); ++i) {
+    const PlannedTrial& single = one.trials[i];
+    const PlannedTrial& b = two.trials[2 * i];
+    const PlannedTrial& m = two.trials[2 * i + 1];
+    SCOPED_TRACE(single.key.label());
+    EXPECT_EQ(single.key.engine, EngineKind::Bullet);
+    EXPECT_EQ(b.key, single.key);
+    TrialKey on_mujoco = single.key;
+    on_mujoco.engine = EngineKind::Mujoco;
+    EXPECT_EQ(m.key, on_mujoco);
+    EXPECT_EQ(mujoco.trials[i].key, on_mujoco);
+    EXPECT_EQ(m.key.text(), b.key.text());
+    EXPECT_EQ(m.key.label(), m.key.text() + "|mujoco");
+    for (const PlannedTrial* t : {&b, &m, &mujoco.trials[i]}) {
+      EXPECT_EQ(t->conditions.seed, single.conditions.seed);
+      EXPECT_EQ(t->conditions.mu, single.conditions.mu);
+      EXPECT_EQ(t->conditions.weight, single.conditions.weight);
+      EXPECT_EQ(t->conditions.pos_error_mm, single.conditions.pos_error_mm);
+      EXPECT_EQ(t->conditions.yaw_error_deg, single.conditions.yaw_error_deg);
+      EXPECT_EQ(t->rank, single.rank);
+      EXPECT_EQ(t->criteria, single.criteria);
+    }
+  }
+  // A store refuses to mix them: each plan has its own fingerprint.
+  EXPECT_NE(planFingerprint(two), planFingerprint(one));
+  EXPECT_NE(planFingerprint(mujoco), planFingerprint(one));
 }
 
 TEST(CampaignPlan, TrialSeedsDependOnlyOnSeedAndKey) {

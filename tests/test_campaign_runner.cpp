@@ -65,6 +65,60 @@ TEST(CampaignRunner, ThreeShardsMergedEqualOneRun) {
   EXPECT_EQ(exportText(out), exportText(whole));
 }
 
+// Each trial runs on its own engine with the campaign's other settings; resume and shards
+// see the engine as part of the key.
+TEST(CampaignRunner, TwoEnginesRunEachTrialOnEachEngineAndResumeAndShardByEngine) {
+  const Campaign c = parseCampaign(fakeCampaignText() + "engines: [bullet, mujoco]\nphysics: {hold_s: 0.3}\n",
+                                   "fake.yaml", ".");
+  const Plan plan = fakePlan(c);
+  ASSERT_EQ(plan.trials.size(), 480u);
+  std::atomic<long> on_mujoco{0}, wrong_settings{0};
+  // Mujoco trials tilt 100 degrees more, so the store tells the engines apart.
+  const TrialFunction trial = [&](const Contour&, const Configuration& cfg, const TrialConditions& cond,
+                                  const PhysicsSettings& p) {
+    if (p.hold_s != 0.3) ++wrong_settings;
+    TrialResult r = fakeTrialResult(cfg, cond);
+    if (p.engine == EngineKind::Mujoco) {
+      ++on_mujoco;
+      r.rotation_out_of_plane_deg += 100;
+    }
+    return r;
+  };
+  RunOptions o;
+  o.jobs = 2;
+  o.batch_interval_s = 0.05;
+  const auto run = [&](const std::string& db, int k, int n) {
+    CampaignStore store(db, makeStoreMeta(c, "gripsim test", k, n));
+    o.shard_k = k;
+    o.shard_n = n;
+    return runCampaign(c, plan, store, trial, o);
+  };
+  const auto whole = tempPath("engines.db").string();
+  EXPECT_EQ(run(whole, 1, 1).run, 480);
+  EXPECT_EQ(on_mujoco.load(), 240);
+  EXPECT_EQ(wrong_settings.load(), 0);
+  EXPECT_EQ(run(whole, 1, 1).run, 0);  // resumed: every (trial, engine) is there
+  const StoredTrials stored = readTrials(whole);
+  ASSERT_EQ(stored.trials.size(), 480u);
+  for (std::size_t i = 0; i < 480; i += 2) {
+    const TrialRecord& b = stored.trials[i];
+    const TrialRecord& m = stored.trials[i + 1];
+    ASSERT_EQ(b.trial.key.engine, EngineKind::Bullet) << i;
+    ASSERT_EQ(m.trial.key.engine, EngineKind::Mujoco) << i;
+    EXPECT_EQ(b.trial.key.text(), m.trial.key.text());
+    EXPECT_EQ(b.trial.conditions.seed, m.trial.conditions.seed);
+    EXPECT_DOUBLE_EQ(m.result.rotation_out_of_plane_deg - b.result.rotation_out_of_plane_deg, 100);
+  }
+  std::vector<std::string> shards;
+  for (int k = 1; k <= 3; ++k) {
+    shards.push_back(tempPath("engines_shard" + std::to_string(k) + ".db").string());
+    EXPECT_EQ(run(shards.back(), k, 3).in_shard, 160);
+  }
+  const auto merged = tempPath("engines_merged.db").string();
+  EXPECT_EQ(mergeStores(merged, shards), 480);
+  EXPECT_EQ(exportText(merged), exportText(whole));
+}
+
 TEST(CampaignRunner, ResumeRunsOnlyWhatIsMissing) {
   const auto db = tempPath("resume.db").string(), ref = tempPath("resume_ref.db").string();
   runFake(ref, 2);

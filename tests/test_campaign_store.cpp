@@ -52,6 +52,57 @@ std::string errorOf(const std::function<void()>& f) {
   return "";
 }
 
+void exec(sqlite3* h, const std::string& sql) {
+  char* msg = nullptr;
+  ASSERT_EQ(sqlite3_exec(h, sql.c_str(), nullptr, nullptr, &msg), SQLITE_OK) << (msg ? msg : "") << "\n" << sql;
+}
+
+// Rewrites a store into the layout of the builds before engines: the same trials table
+// without the engine column, keyed by the other four.
+void toLayoutBeforeEngines(const std::string& db) {
+  sqlite3* h = nullptr;
+  ASSERT_EQ(sqlite3_open(db.c_str(), &h), SQLITE_OK);
+  sqlite3_stmt* st = nullptr;
+  ASSERT_EQ(sqlite3_prepare_v2(h, "SELECT sql FROM sqlite_master WHERE name = 'trials'", -1, &st, nullptr), SQLITE_OK);
+  ASSERT_EQ(sqlite3_step(st), SQLITE_ROW);
+  std::string ddl = reinterpret_cast<const char*>(sqlite3_column_text(st, 0));
+  sqlite3_finalize(st);
+  for (const std::string cut : {", engine TEXT NOT NULL", ", engine)"}) {
+    const auto at = ddl.find(cut);
+    ASSERT_NE(at, std::string::npos) << ddl;
+    ddl.replace(at, cut.size(), cut.back() == ')' ? ")" : "");
+  }
+  std::string cols;
+  ASSERT_EQ(sqlite3_prepare_v2(h, "PRAGMA table_info(trials)", -1, &st, nullptr), SQLITE_OK);
+  while (sqlite3_step(st) == SQLITE_ROW) {
+    const std::string name = reinterpret_cast<const char*>(sqlite3_column_text(st, 1));
+    if (name != "engine") cols += (cols.empty() ? "" : ", ") + name;
+  }
+  sqlite3_finalize(st);
+  exec(h, "ALTER TABLE trials RENAME TO trials_new; " + ddl + "; INSERT INTO trials SELECT " + cols +
+              " FROM trials_new; DROP TABLE trials_new;");
+  sqlite3_close(h);
+}
+
+std::vector<std::string> columnsOf(const std::string& db) {
+  sqlite3* h = nullptr;
+  sqlite3_open(db.c_str(), &h);
+  sqlite3_stmt* st = nullptr;
+  sqlite3_prepare_v2(h, "PRAGMA table_info(trials)", -1, &st, nullptr);
+  std::vector<std::string> names;
+  while (sqlite3_step(st) == SQLITE_ROW) names.emplace_back(reinterpret_cast<const char*>(sqlite3_column_text(st, 1)));
+  sqlite3_finalize(st);
+  sqlite3_close(h);
+  return names;
+}
+
+bool hasColumn(const std::string& db, const std::string& name) {
+  const auto names = columnsOf(db);
+  return std::find(names.begin(), names.end(), name) != names.end();
+}
+
+Campaign twoEngineCampaign() { return parseCampaign(fakeCampaignText() + "engines: [bullet, mujoco]\n", "fake.yaml", "."); }
+
 }  // namespace
 
 TEST(CampaignStore, ReopensAndResumesFinishedKeys) {
@@ -258,6 +309,119 @@ TEST(CampaignStore, ExportIsOrderedByKeyWithTheIssueColumns) {
   const std::string all = exportText(db);
   EXPECT_NE(all.find(",failure,0,\"slipped, then \"\"dropped\"\" during lift\","), std::string::npos);
   EXPECT_NE(all.find(",success,1,,"), std::string::npos);
+}
+
+// One row per trial and engine, the engine the last column; the rows of a trial adjacent.
+TEST(CampaignStore, ExportHasOneRowPerTrialAndEngineWithTheEngineLast) {
+  const auto db = tempPath("export_engines.db").string(), single = tempPath("export_single.db").string();
+  const Campaign c = twoEngineCampaign();
+  const Plan plan = fakePlan(c);
+  ASSERT_EQ(plan.trials.size(), 480u);
+  {
+    CampaignStore s(db, makeStoreMeta(c, "v", 1, 1));
+    auto recs = records(plan, 0, plan.trials.size());
+    std::reverse(recs.begin(), recs.end());
+    s.insert(recs);
+    const Campaign one = fakeCampaign();
+    CampaignStore s1(single, makeStoreMeta(one, "v", 1, 1));
+    s1.insert(records(fakePlan(one), 0, 240));
+  }
+  const auto rows = lines(exportText(db));
+  ASSERT_EQ(rows.size(), 481u);
+  const auto one_rows = lines(exportText(single));
+  // The columns of before, in their places, then the engine.
+  EXPECT_EQ(rows[0], one_rows[0]);
+  EXPECT_EQ(rows[0].substr(rows[0].rfind(',') + 1), "engine");
+  for (std::size_t i = 0; i < 240; ++i) {
+    const std::string& b = rows[1 + 2 * i];
+    const std::string& m = rows[2 + 2 * i];
+    EXPECT_EQ(b.substr(b.rfind(',') + 1), "bullet") << b;
+    EXPECT_EQ(m.substr(m.rfind(',') + 1), "mujoco") << m;
+    EXPECT_EQ(b, one_rows[1 + i]);  // the fake ignores the engine: the bullet rows are the single run's
+    EXPECT_EQ(b.substr(0, b.rfind(',')), m.substr(0, m.rfind(',')));
+  }
+  CampaignStore s(db, makeStoreMeta(c, "v", 1, 1));
+  const auto keys = s.finishedKeys();
+  EXPECT_EQ(keys.size(), 480u);
+  for (const auto& t : plan.trials) EXPECT_TRUE(keys.count(t.key)) << t.key.label();
+  // Stored twice under one engine is refused; the message names the engine.
+  try {
+    s.insert(records(plan, 1, 2));
+    FAIL() << "a trial stored twice";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("storing trial " + plan.trials[1].key.label()), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("|mujoco"), std::string::npos) << e.what();
+  }
+}
+
+// A store of the builds before engines (results/campaigns/reference.db, a user's campaign)
+// reads as Bullet trials, resumes (gaining the column), exports and merges.
+TEST(CampaignStore, AStoreWrittenBeforeEnginesReadsAsBulletAndResumes) {
+  const Campaign c = fakeCampaign();
+  const Plan plan = fakePlan(c);
+  const auto old_db = tempPath("before_engines.db").string(), now_db = tempPath("with_engines.db").string();
+  StoreMeta meta = makeStoreMeta(c, "v", 1, 1);
+  meta.plan = planFingerprint(plan);
+  {
+    CampaignStore s(old_db, meta);
+    s.insert(records(plan, 0, 100));
+    CampaignStore n(now_db, meta);
+    n.insert(records(plan, 0, 240));
+  }
+  toLayoutBeforeEngines(old_db);
+  ASSERT_FALSE(hasColumn(old_db, "engine"));
+  // Read without changing it.
+  const StoredTrials read = readTrials(old_db);
+  ASSERT_EQ(read.trials.size(), 100u);
+  for (const auto& t : read.trials) EXPECT_EQ(t.trial.key.engine, EngineKind::Bullet);
+  const auto now_rows = lines(exportText(now_db));
+  const auto old_rows = lines(exportText(old_db));
+  ASSERT_EQ(old_rows.size(), 101u);
+  for (std::size_t i = 0; i < old_rows.size(); ++i) EXPECT_EQ(old_rows[i], now_rows[i]);
+  EXPECT_FALSE(hasColumn(old_db, "engine"));  // reading did not change it
+  // A merge of it with a shard of today.
+  const auto shard = tempPath("shard_with_engines.db").string(), merged = tempPath("merged_layouts.db").string();
+  {
+    CampaignStore s(shard, meta);
+    s.insert(records(plan, 100, 240));
+  }
+  EXPECT_EQ(mergeStores(merged, {old_db, shard}), 240);
+  EXPECT_EQ(exportText(merged), exportText(now_db));
+  const std::string dup = errorOf([&] { mergeStores(tempPath("merged_dup.db").string(), {now_db, old_db}); });
+  EXPECT_NE(dup.find(old_db + ": trial " + plan.trials[0].key.label() + " is also in an earlier shard"),
+            std::string::npos) << dup;
+  // Resumed by the same campaign: the column is added, the old trials are Bullet's, the rest
+  // is stored beside them.
+  {
+    CampaignStore s(old_db, meta);
+    EXPECT_EQ(s.finishedKeys().size(), 100u);
+    EXPECT_TRUE(s.finishedKeys().count(plan.trials[99].key));
+    s.insert(records(plan, 100, 240));
+  }
+  EXPECT_EQ(columnsOf(old_db).back(), "engine");
+  EXPECT_EQ(exportText(old_db), exportText(now_db));
+  EXPECT_EQ(integrityCheck(old_db), "ok");
+  // Another campaign, two engines say, is refused before anything is changed.
+  EXPECT_NE(errorOf([&] { CampaignStore s(merged, makeStoreMeta(twoEngineCampaign(), "v", 1, 1)); })
+                .find("with a different definition"),
+            std::string::npos);
+}
+
+TEST(CampaignStore, AnUnknownEngineInTheStoreIsNamed) {
+  const auto db = tempPath("bad_engine.db").string();
+  const Campaign c = fakeCampaign();
+  {
+    CampaignStore s(db, makeStoreMeta(c, "v", 1, 1));
+    s.insert(records(fakePlan(c), 0, 3));
+  }
+  sqlite3* h = nullptr;
+  ASSERT_EQ(sqlite3_open(db.c_str(), &h), SQLITE_OK);
+  exec(h, "UPDATE trials SET engine = 'ode' WHERE rowid = 2");
+  sqlite3_close(h);
+  EXPECT_EQ(errorOf([&] { readTrials(db); }),
+            db + ": column engine: unknown engine 'ode' (expected bullet or mujoco)");
+  EXPECT_EQ(errorOf([&] { CampaignStore(db, makeStoreMeta(c, "v", 1, 1)).finishedKeys(); }),
+            db + ": column engine: unknown engine 'ode' (expected bullet or mujoco)");
 }
 
 // The reader gives back every record as it was written, through the same columns: NaN

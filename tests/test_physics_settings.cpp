@@ -22,7 +22,7 @@ namespace {
 const std::vector<std::string> kCampaignKeys = {
     "object_height_mm", "base_mass_kg", "time_step_s", "solver_iterations", "lift_mm", "hold_s",
     "shake_accel_mps2", "shake_frequency_hz", "finger_torque_nm", "thumb_torque_nm", "close_velocity_radps",
-    "clean_tilt_deg", "clean_shift_mm", "clean_shove_mm", "success_is_clean", "disturbance", "hand_urdf"};
+    "clean_tilt_deg", "clean_shift_mm", "clean_shove_mm", "success_is_clean", "disturbance", "hand_urdf", "engine"};
 
 // Each key's member, read directly (not through the table).
 const std::map<std::string, std::function<std::string(const PhysicsSettings&)>> kDirect = {
@@ -43,6 +43,7 @@ const std::map<std::string, std::function<std::string(const PhysicsSettings&)>> 
     {"success_is_clean", [](const PhysicsSettings& p) { return std::string(p.success_is_clean ? "true" : "false"); }},
     {"disturbance", [](const PhysicsSettings& p) { return std::string(p.disturbance ? "true" : "false"); }},
     {"hand_urdf", [](const PhysicsSettings& p) { return p.hand_urdf; }},
+    {"engine", [](const PhysicsSettings& p) { return std::string(p.engine == EngineKind::Mujoco ? "mujoco" : "bullet"); }},
 };
 
 // validate()'s message for each ranged key, as it was before the table.
@@ -68,6 +69,7 @@ std::string throughTable(const PhysicsSettings& p, const PhysicsField& f) {
   if (const auto* d = std::get_if<double PhysicsSettings::*>(&f.member)) return std::to_string(p.*(*d));
   if (const auto* i = std::get_if<int PhysicsSettings::*>(&f.member)) return std::to_string(p.*(*i));
   if (const auto* b = std::get_if<bool PhysicsSettings::*>(&f.member)) return p.*(*b) ? "true" : "false";
+  if (const auto* e = std::get_if<EngineKind PhysicsSettings::*>(&f.member)) return engineName(p.*(*e));
   return p.*std::get<std::string PhysicsSettings::*>(f.member);
 }
 
@@ -108,6 +110,9 @@ TEST(PhysicsSettings, EachKeyRoundTripsThroughItsOwnMember) {
     } else if (const auto* b = std::get_if<bool PhysicsSettings::*>(&f.member)) {
       p.*(*b) = !(p.*(*b));
       written = p.*(*b) ? "true" : "false";
+    } else if (const auto* e = std::get_if<EngineKind PhysicsSettings::*>(&f.member)) {
+      p.*(*e) = EngineKind::Mujoco;  // not the default
+      written = "mujoco";
     } else {
       setNumber(&p, f, 7 + ++n);
       written = isInteger(f) ? std::to_string(7 + n) : std::to_string(7.0 + n);
@@ -124,6 +129,14 @@ TEST(PhysicsSettings, EachKeyRoundTripsThroughItsOwnMember) {
 }
 
 TEST(PhysicsSettings, DefaultsAreValid) { EXPECT_EQ(PhysicsSettings{}.validate(), ""); }
+
+TEST(PhysicsSettings, EngineNamesParseBackAndNothingElseDoes) {
+  EXPECT_EQ(PhysicsSettings{}.engine, EngineKind::Bullet);
+  for (const EngineKind e : kEngines) EXPECT_EQ(parseEngine(engineName(e)), e) << engineName(e);
+  EXPECT_STREQ(engineName(EngineKind::Mujoco), "mujoco");
+  for (const char* other : {"", "Bullet", "MuJoCo", "ode", "bullet ", "mujoco2"}) EXPECT_EQ(parseEngine(other), std::nullopt) << other;
+  EXPECT_EQ(engineChoices(), "bullet or mujoco");
+}
 
 TEST(PhysicsSettings, ValidateChecksEveryRangeWithItsMessage) {
   for (const auto& f : physicsFields()) {
@@ -153,6 +166,36 @@ TEST(PhysicsSettings, ValidateChecksEveryRangeWithItsMessage) {
       check(std::numeric_limits<double>::infinity(), false);
     }
   }
+}
+
+// Every key from its text, as --physics KEY=VALUE gives it; ranges stay validate()'s.
+TEST(PhysicsSettings, EachKeySetsFromItsTextAndRefusesOtherText) {
+  struct Texts {
+    std::string good, read_back, bad;
+  };
+  // The number keys not listed take "3.5" and refuse "x".
+  const std::map<std::string, Texts> texts = {
+      {"solver_iterations", {"12", "12", "12.5"}},     {"success_is_clean", {"false", "false", "0"}},
+      {"disturbance", {"no", "false", "off"}},        {"hand_urdf", {"h.urdf", "h.urdf", ""}},
+      {"engine", {"mujoco", "mujoco", "MuJoCo"}}};
+  for (const auto& f : physicsFields()) {
+    const Texts t = texts.count(f.name) ? texts.at(f.name) : Texts{"3.5", std::to_string(3.5), "x"};
+    PhysicsSettings p;
+    EXPECT_EQ(setFieldFromText(p, f, t.good), "") << f.name;
+    EXPECT_EQ(kDirect.at(f.name)(p), t.read_back) << f.name;
+    PhysicsSettings untouched;
+    EXPECT_NE(setFieldFromText(untouched, f, t.bad), "") << f.name;
+    EXPECT_EQ(throughTable(untouched, f), throughTable(PhysicsSettings{}, f)) << f.name << " changed by bad text";
+  }
+  PhysicsSettings p;
+  EXPECT_EQ(setFieldFromText(p, *findPhysicsField("engine"), "ode"), "expected bullet or mujoco, got 'ode'");
+  EXPECT_EQ(setFieldFromText(p, *findPhysicsField("hold_s"), "1e999"), "expected a number");
+  EXPECT_EQ(setFieldFromText(p, *findPhysicsField("hold_s"), "nan"), "expected a number");
+  EXPECT_EQ(setFieldFromText(p, *findPhysicsField("solver_iterations"), "99999999999"), "expected an integer");
+  EXPECT_EQ(setFieldFromText(p, *findPhysicsField("disturbance"), "1"), "expected true or false");
+  // In range or not is validate()'s business.
+  EXPECT_EQ(setFieldFromText(p, *findPhysicsField("hold_s"), "-1"), "");
+  EXPECT_EQ(p.validate(), "hold_s must be in [0, 60]");
 }
 
 TEST(PhysicsSettings, FirstFieldOutOfRangeIsReported) {

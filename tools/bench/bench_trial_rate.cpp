@@ -150,7 +150,12 @@ int main(int argc, char** argv) {
   for (const auto& f : physicsFields()) {
     std::ostringstream v;
     v << std::boolalpha;
-    std::visit([&](auto member) { v << physics.*member; }, f.member);
+    std::visit(
+        [&](auto member) {
+          if constexpr (std::is_same_v<decltype(member), EngineKind PhysicsSettings::*>) v << engineName(physics.*member);
+          else v << physics.*member;
+        },
+        f.member);
     std::printf("| %s | %s |\n", f.name, v.str().empty() ? "(default)" : v.str().c_str());
   }
   for (const auto& f : conditionFields()) std::printf("| %s | %s |\n", f.name.c_str(), text(f.get(cond)).c_str());

@@ -85,9 +85,15 @@ bool runShard(const campaign::Campaign& c, const campaign::Plan& plan, const std
 campaign::Plan planCampaign(const campaign::Campaign& c, int jobs, bool verbose) {
   if (verbose) std::cerr << "campaign: " << c.name << ": ranking " << c.shapes.size() << " shapes\n";
   campaign::Plan plan = campaign::buildPlan(c, campaign::rankCampaignShapes(c, jobs > 0 ? jobs : 0));
-  if (verbose)
+  if (verbose) {
     std::cerr << "campaign: " << plan.trials.size() << " trials (" << c.conditions.size() << " condition sets x "
-              << c.repeats << " repeats per configuration)\n";
+              << c.repeats << " repeats per configuration";
+    if (c.engines.size() > 1) {
+      std::cerr << " x " << c.engines.size() << " engines:";
+      for (const auto e : c.engines) std::cerr << " " << physics::engineName(e);
+    }
+    std::cerr << ")\n";
+  }
   return plan;
 }
 

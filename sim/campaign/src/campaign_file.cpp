@@ -13,6 +13,7 @@
 #include <functional>
 #include <limits>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <variant>
@@ -105,6 +106,12 @@ public:
   std::string text(const YAML::Node& key, const std::string& k, const YAML::Node& v) const {
     if (!v.IsScalar() || v.Scalar().empty()) fail(key, k, "expected a non-empty string");
     return v.Scalar();
+  }
+  physics::EngineKind engine(const YAML::Node& key, const std::string& k, const YAML::Node& v) const {
+    const std::optional<physics::EngineKind> e = v.IsScalar() ? physics::parseEngine(v.Scalar()) : std::nullopt;
+    if (!e)
+      fail(key, k, "expected " + physics::engineChoices() + (v.IsScalar() ? ", got '" + v.Scalar() + "'" : ""));
+    return *e;
   }
   bool boolean(const YAML::Node& key, const std::string& k, const YAML::Node& v) const {
     if (v.IsScalar()) {
@@ -277,13 +284,18 @@ long lowestInteger(const physics::PhysicsField& f) {
   return static_cast<long>(f.range->lo_open ? std::floor(f.range->lo) + 1 : std::ceil(f.range->lo));
 }
 
+// *engine_given: whether `engine:` is among the keys.
 void readPhysics(const Reader& r, const YAML::Node& key, const YAML::Node& v, const std::string& base_dir,
-                 Campaign* c) {
+                 Campaign* c, bool* engine_given) {
   using physics::PhysicsSettings;
   PhysicsSettings& p = c->physics;
   r.forEach(v, "physics", physicsKeys(), [&](const std::string& k, const YAML::Node& kk, const YAML::Node& vv) {
     const physics::PhysicsField& f = *physics::findPhysicsField(k);
-    if (const auto* path = std::get_if<std::string PhysicsSettings::*>(&f.member)) {
+    if (const auto* engine = std::get_if<physics::EngineKind PhysicsSettings::*>(&f.member)) {
+      p.*(*engine) = r.engine(kk, k, vv);
+      c->engines = {p.*(*engine)};
+      *engine_given = true;
+    } else if (const auto* path = std::get_if<std::string PhysicsSettings::*>(&f.member)) {
       // The one path key, hand_urdf: resolved here, kept as written for the canonical text.
       c->hand_urdf_as_written = r.text(kk, k, vv);
       std::string& resolved = p.*(*path);
@@ -307,6 +319,24 @@ struct Section {
   YAML::Node key, value;
   bool given = false;  // a default Node is a defined null
 };
+
+// `engines: [bullet, mujoco]`: every trial once per engine, in enum order whatever the list's.
+// physics_engine: `physics: engine:` was given too (the two exclude each other).
+void readEngines(const Reader& r, const Section& s, bool physics_engine, Campaign* c) {
+  if (!s.given) return;
+  if (physics_engine)
+    r.fail(s.key, "engines", "give either 'engines' or 'physics: engine', not both");
+  if (!s.value.IsSequence() || s.value.size() == 0)
+    r.fail(s.key, "engines", "expected a non-empty list of engines (" + physics::engineChoices() + ")");
+  std::set<physics::EngineKind> engines;
+  for (const auto& e : s.value) {
+    const physics::EngineKind kind = r.engine(e, "engines", e);
+    if (!engines.insert(kind).second)
+      r.fail(e, "engines", std::string(physics::engineName(kind)) + " is listed twice");
+  }
+  c->engines.assign(engines.begin(), engines.end());
+  c->physics.engine = c->engines.front();
+}
 
 InputError yamlError(const YAML::Exception& e, const std::string& file) {
   return InputError(e.mark.is_null() ? file : file + ":" + std::to_string(e.mark.line + 1), e.msg);
@@ -501,17 +531,20 @@ Campaign parseCampaign(const std::string& yaml_text, const std::string& file, co
   c.name = fileStem(file);
   try {
     ConfigSelection default_sel;
-    Section shapes, conditions;
-    r.forEach(root, "", {"name", "seed", "shapes", "configurations", "selection", "conditions", "physics"},
+    Section shapes, conditions, engines;
+    bool physics_engine = false;
+    r.forEach(root, "", {"name", "seed", "shapes", "configurations", "selection", "conditions", "physics", "engines"},
               [&](const std::string& k, const YAML::Node& key, const YAML::Node& v) {
                 if (k == "name") c.name = r.text(key, k, v);
                 if (k == "seed") c.seed = r.seed(key, k, v);
                 if (k == "shapes") shapes = {key, v, true};
                 if (k == "conditions") conditions = {key, v, true};
+                if (k == "engines") engines = {key, v, true};
                 if (k == "configurations") default_sel = readSelection(r, key, v, default_sel);
                 if (k == "selection") readSelectionParams(r, key, v, base_dir, &c);
-                if (k == "physics") readPhysics(r, key, v, base_dir, &c);
+                if (k == "physics") readPhysics(r, key, v, base_dir, &c, &physics_engine);
               });
+    readEngines(r, engines, physics_engine, &c);
     if (!shapes.given) throw InputError(file, "key 'shapes': missing (a list of built-in names, files or globs)");
     readShapes(r, shapes, default_sel, base_dir, &c.shapes);
     readConditions(r, conditions, &c);
@@ -570,6 +603,7 @@ std::string Campaign::canonical() const {
   if (weights) o << "ranking " << ranking() << "\n";
   o << "physics";
   for (const auto& f : physics::physicsFields()) {
+    if (std::holds_alternative<physics::EngineKind physics::PhysicsSettings::*>(f.member)) continue;  // the engines line
     o << " " << f.name << "=";
     if (const auto* d = std::get_if<double physics::PhysicsSettings::*>(&f.member)) o << n(physics.*(*d));
     else if (const auto* i = std::get_if<int physics::PhysicsSettings::*>(&f.member)) o << physics.*(*i);
@@ -578,6 +612,12 @@ std::string Campaign::canonical() const {
     else o << hand_urdf_as_written;  // as written: the resolved path depends on where it was loaded from
   }
   o << "\n";
+  // Only when not Bullet alone, so that campaigns written before engines keep their identity.
+  if (engines != std::vector<physics::EngineKind>{physics::EngineKind::Bullet}) {
+    o << "engines";
+    for (const auto e : engines) o << " " << physics::engineName(e);
+    o << "\n";
+  }
   o << "repeats " << repeats << "\n";
   for (std::size_t i = 0; i < conditions.size(); ++i) {
     const auto& cs = conditions[i];

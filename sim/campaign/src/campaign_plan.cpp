@@ -17,11 +17,14 @@ namespace gripsim::campaign {
 std::string TrialKey::text() const {
   return shape + "|" + std::to_string(config_id) + "|" + std::to_string(condition) + "|" + std::to_string(repeat);
 }
+std::string TrialKey::label() const { return text() + "|" + physics::engineName(engine); }
 bool TrialKey::operator<(const TrialKey& o) const {
-  return std::tie(shape, config_id, condition, repeat) < std::tie(o.shape, o.config_id, o.condition, o.repeat);
+  return std::tie(shape, config_id, condition, repeat, engine) <
+         std::tie(o.shape, o.config_id, o.condition, o.repeat, o.engine);
 }
 bool TrialKey::operator==(const TrialKey& o) const {
-  return std::tie(shape, config_id, condition, repeat) == std::tie(o.shape, o.config_id, o.condition, o.repeat);
+  return std::tie(shape, config_id, condition, repeat, engine) ==
+         std::tie(o.shape, o.config_id, o.condition, o.repeat, o.engine);
 }
 
 std::uint64_t trialSeed(std::uint64_t campaign_seed, const TrialKey& key) {
@@ -97,17 +100,18 @@ Plan buildPlan(const Campaign& c, std::vector<Ranking> rankings, bool with_epsil
       base.grasp_quality = r.grasps.at(static_cast<std::size_t>(rc.config.grasp_id)).quality;
       if (with_epsilon) base.epsilon = configurationEpsilon(rc.config, r.contour, c.selection.criteria.mu).l1;
       for (std::size_t ci = 0; ci < c.conditions.size(); ++ci)
-        for (int rep = 0; rep < c.repeats; ++rep) {
-          PlannedTrial t = base;
-          t.key = {shape.name, id, static_cast<int>(ci), rep};
-          const ConditionSet& cs = c.conditions[ci];
-          t.conditions.mu = cs.mu;
-          t.conditions.weight = cs.weight;
-          t.conditions.pos_error_mm = cs.pos_error_mm;
-          t.conditions.yaw_error_deg = cs.yaw_error_deg;
-          t.conditions.seed = trialSeed(c.seed, t.key);
-          plan.trials.push_back(std::move(t));
-        }
+        for (int rep = 0; rep < c.repeats; ++rep)
+          for (const physics::EngineKind engine : c.engines) {
+            PlannedTrial t = base;
+            t.key = {shape.name, id, static_cast<int>(ci), rep, engine};
+            const ConditionSet& cs = c.conditions[ci];
+            t.conditions.mu = cs.mu;
+            t.conditions.weight = cs.weight;
+            t.conditions.pos_error_mm = cs.pos_error_mm;
+            t.conditions.yaw_error_deg = cs.yaw_error_deg;
+            t.conditions.seed = trialSeed(c.seed, t.key);
+            plan.trials.push_back(std::move(t));
+          }
     }
   }
   std::sort(plan.trials.begin(), plan.trials.end(),
@@ -121,6 +125,8 @@ std::string planFingerprint(const Plan& plan) {
   for (const auto& t : plan.trials) {
     std::string s = t.key.text() + " " + std::to_string(t.rank) + " " + std::to_string(t.grasp_id) + " " +
                     (t.two_finger ? "2" : "3");
+    // Bullet trials hash as before engines existed: a store of then keeps its fingerprint.
+    if (t.key.engine != physics::EngineKind::Bullet) s += std::string(" engine=") + physics::engineName(t.key.engine);
     for (double v : t.criteria) s += " " + formatShortest(v);
     s += " " + formatShortest(t.quality) + " " + formatShortest(t.grasp_quality) + " " +
          (t.epsilon ? formatShortest(*t.epsilon) : "-") + " " + formatShortest(t.conditions.mu) + " " +

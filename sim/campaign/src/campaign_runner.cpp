@@ -95,10 +95,13 @@ private:
       const Ranking& r = plan_.rankings[static_cast<std::size_t>(t.shape_index)];
       TrialRecord rec;
       rec.trial = t;
+      // The campaign's settings on the trial's own engine.
+      physics::PhysicsSettings physics = campaign_.physics;
+      physics.engine = t.key.engine;
       const auto start = Clock::now();
       try {
         rec.result = trial_(r.contour, r.configs.at(static_cast<std::size_t>(t.key.config_id)).config, t.conditions,
-                            campaign_.physics);
+                            physics);
       } catch (const InputError&) {
         std::lock_guard<std::mutex> lock(m_);
         if (!fatal_) fatal_ = std::current_exception();

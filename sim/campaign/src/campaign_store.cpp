@@ -6,6 +6,7 @@
 #include <functional>
 #include <memory>
 #include <ostream>
+#include <set>
 #include <sstream>
 
 #include "campaign_util.hpp"
@@ -25,6 +26,8 @@ using physics::FieldValue;
 
 constexpr const char* kErrorStatus = "error";
 constexpr const char* kNotACampaignDb = "not a gripsim campaign database";
+// A trial's identity: the UNIQUE key of the table and the order of the export.
+constexpr const char* kKeyColumns = "shape, config_id, condition_index, repeat_index, engine";
 
 // A field of a part of the record (its conditions, its result ...) as a field of the record.
 template <class Part, class Access>
@@ -62,10 +65,14 @@ Field<TrialRecord> real(std::string name, double PlannedTrial::*m) {
       [m](TrialRecord& r, const FieldValue& v) { r.trial.*m = std::get<double>(v); });
 }
 
-// One column of the trials table: a field of the record, and whether the export shows it.
+// One column of the trials table: a field of the record, whether the export shows it, and for
+// a column added after the first layout, the SQL value that a store written before it means
+// (such a store is read with that value and gains the column when resumed; a column without
+// one is required, and an older store without it is refused with "no such column").
 struct Column {
   Field<TrialRecord> field;
   bool exported = true;
+  const char* older_stores = nullptr;
 };
 
 // The planned trial's columns: the key, then the configuration and its criteria.
@@ -122,6 +129,12 @@ void addResultColumns(std::vector<Column>& c) {
   }
 }
 
+physics::EngineKind engineOf(const std::string& name) {
+  const auto e = physics::parseEngine(name);
+  if (!e) throw InputError("column engine", "unknown engine '" + name + "' (expected " + physics::engineChoices() + ")");
+  return *e;
+}
+
 // Every column of the trials table, in table order.
 const std::vector<Column>& columns() {
   static const std::vector<Column> cols = [] {
@@ -135,6 +148,13 @@ const std::vector<Column>& columns() {
                      "wall_s", FieldType::Real, [](const TrialRecord& r) { return FieldValue(r.wall_s); },
                      [](TrialRecord& r, const FieldValue& v) { r.wall_s = std::get<double>(v); }),
                  false});
+    // The engine, part of the key, last in the table and the export: columns readers index by
+    // position keep their places. Every trial before engines was a Bullet trial.
+    c.push_back({recordField(
+                     "engine", FieldType::Text,
+                     [](const TrialRecord& r) { return FieldValue(std::string(physics::engineName(r.trial.key.engine))); },
+                     [](TrialRecord& r, const FieldValue& v) { r.trial.key.engine = engineOf(std::get<std::string>(v)); }),
+                 true, "'bullet'"});
     return c;
   }();
   return cols;
@@ -202,6 +222,37 @@ struct Stmt {
   sqlite3_stmt* s = nullptr;
 };
 
+// The column names of `schema`.trials ("main", or an attached shard).
+std::set<std::string> storedColumns(sqlite3* db, const std::string& path, const std::string& schema) {
+  std::set<std::string> names;
+  Stmt st(db, path, "PRAGMA " + schema + ".table_info(trials)");
+  while (sqlite3_step(st.s) == SQLITE_ROW) names.insert(columnText(st.s, 1));
+  return names;
+}
+
+// The key of a row whose first columns are kKeyColumns.
+TrialKey keyOfRow(sqlite3_stmt* s, const std::string& path) {
+  try {
+    return {columnText(s, 0), sqlite3_column_int(s, 1), sqlite3_column_int(s, 2), sqlite3_column_int(s, 3),
+            engineOf(columnText(s, 4))};
+  } catch (const InputError& e) {
+    throw InputError(path, e.source() + ": " + e.problem());
+  }
+}
+
+// What to SELECT from `schema`.trials for columnList(exported_only): a column the store
+// predates reads as the value older stores mean.
+std::string selectList(sqlite3* db, const std::string& path, const std::string& schema, bool exported_only) {
+  const std::set<std::string> have = storedColumns(db, path, schema);
+  std::string s;
+  for (const auto& c : columns()) {
+    if (!c.exported && exported_only) continue;
+    s += s.empty() ? "" : ", ";
+    s += !have.count(c.field.name) && c.older_stores ? std::string(c.older_stores) + " AS " + c.field.name : c.field.name;
+  }
+  return s;
+}
+
 StoreMeta readMeta(sqlite3* db, const std::string& path) {
   StoreMeta m;
   std::string format;
@@ -235,7 +286,7 @@ StoreMeta readMeta(sqlite3* db, const std::string& path) {
 void createSchema(sqlite3* db, const std::string& path, const StoreMeta& m) {
   std::string sql = "CREATE TABLE meta(key TEXT PRIMARY KEY, value TEXT NOT NULL);\nCREATE TABLE trials(";
   for (const auto& c : columns()) sql += c.field.name + " " + sqlType(c.field.type) + ", ";
-  sql += "UNIQUE(shape, config_id, condition_index, repeat_index));";
+  sql += std::string("UNIQUE(") + kKeyColumns + "));";
   Db::execOn(db, path, sql);
   Stmt st(db, path, "INSERT INTO meta(key, value) VALUES(?, ?)");
   const std::pair<const char*, std::string> rows[] = {
@@ -311,6 +362,22 @@ CampaignStore::CampaignStore(const std::string& path, const StoreMeta& meta) : p
   }
   db.exec("COMMIT");
   checkSameCampaign(readMeta(db.get(), path), meta, path, "the campaign being run");
+  // A store of an older layout (of the same campaign: its trials are what the value means)
+  // gains the columns it predates, so that this run's trials can be stored beside them.
+  const auto predated = [&] {
+    const std::set<std::string> have = storedColumns(db.get(), path, "main");
+    std::vector<const Column*> out;
+    for (const auto& c : columns())
+      if (!have.count(c.field.name) && c.older_stores) out.push_back(&c);
+    return out;
+  };
+  if (!predated().empty()) {
+    db.exec("BEGIN IMMEDIATE");
+    for (const Column* c : predated())  // again under the lock: another run may have added them
+      db.exec("ALTER TABLE trials ADD COLUMN " + c->field.name + " " + sqlType(c->field.type) + " DEFAULT " +
+              c->older_stores);
+    db.exec("COMMIT");
+  }
   std::string sql = "INSERT INTO trials(" + columnList(false) + ") VALUES(";
   for (std::size_t i = 0; i < columns().size(); ++i) sql += i ? ", ?" : "?";
   sql += ")";
@@ -326,10 +393,8 @@ CampaignStore::~CampaignStore() {
 
 std::set<TrialKey> CampaignStore::finishedKeys() const {
   std::set<TrialKey> keys;
-  Stmt st(db_, path_, "SELECT shape, config_id, condition_index, repeat_index FROM trials");
-  while (sqlite3_step(st.s) == SQLITE_ROW)
-    keys.insert({columnText(st.s, 0), sqlite3_column_int(st.s, 1), sqlite3_column_int(st.s, 2),
-                 sqlite3_column_int(st.s, 3)});
+  Stmt st(db_, path_, std::string("SELECT ") + kKeyColumns + " FROM trials");
+  while (sqlite3_step(st.s) == SQLITE_ROW) keys.insert(keyOfRow(st.s, path_));
   return keys;
 }
 
@@ -351,7 +416,7 @@ void CampaignStore::insert(const std::vector<TrialRecord>& records) {
       sqlite3_reset(insert_);
       // An I/O error may have rolled the transaction back already.
       if (!sqlite3_get_autocommit(db_)) sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
-      throw std::runtime_error(path_ + ": storing trial " + r.trial.key.text() + ": " + msg);
+      throw std::runtime_error(path_ + ": storing trial " + r.trial.key.label() + ": " + msg);
     }
   }
   Db::execOn(db_, path_, "COMMIT");
@@ -376,7 +441,7 @@ void exportCsv(const std::string& db_path, std::ostream& out) {
   Db db(db_path, Db::Mode::Read);
   readMeta(db.get(), db_path);
   Stmt st(db.get(), db_path,
-          "SELECT " + columnList(true) + " FROM trials ORDER BY shape, config_id, condition_index, repeat_index");
+          "SELECT " + selectList(db.get(), db_path, "main", true) + " FROM trials ORDER BY " + kKeyColumns);
   const int n = sqlite3_column_count(st.s);
   std::vector<std::string> cells(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) cells[static_cast<std::size_t>(i)] = sqlite3_column_name(st.s, i);
@@ -431,17 +496,16 @@ long mergeStores(const std::string& out_path, const std::vector<std::string>& sh
       bindText(attach.s, 1, p);
       if (sqlite3_step(attach.s) != SQLITE_DONE) throw InputError(p, errorText(db.get()));
       db.exec("BEGIN");
+      const std::string shard_rows = "(SELECT " + selectList(db.get(), p, "shard", false) + " FROM shard.trials)";
       {
         Stmt dup(db.get(), p,
-                 "SELECT s.shape, s.config_id, s.condition_index, s.repeat_index FROM shard.trials s JOIN main.trials m "
-                 "USING(shape, config_id, condition_index, repeat_index) LIMIT 1");
-        if (sqlite3_step(dup.s) == SQLITE_ROW) {
-          const TrialKey k{columnText(dup.s, 0), sqlite3_column_int(dup.s, 1), sqlite3_column_int(dup.s, 2),
-                           sqlite3_column_int(dup.s, 3)};
-          throw InputError(p, "trial " + k.text() + " is also in an earlier shard; refusing to merge duplicates");
-        }
+                 std::string("SELECT ") + kKeyColumns + " FROM " + shard_rows + " JOIN main.trials USING(" +
+                     kKeyColumns + ") LIMIT 1");
+        if (sqlite3_step(dup.s) == SQLITE_ROW)
+          throw InputError(p, "trial " + keyOfRow(dup.s, p).label() +
+                                  " is also in an earlier shard; refusing to merge duplicates");
       }
-      db.exec("INSERT INTO main.trials(" + cols + ") SELECT " + cols + " FROM shard.trials");
+      db.exec("INSERT INTO main.trials(" + cols + ") SELECT " + cols + " FROM " + shard_rows);
       total += sqlite3_changes(db.get());
       db.exec("COMMIT");
       db.exec("DETACH DATABASE shard");
@@ -459,13 +523,17 @@ StoredTrials readTrials(const std::string& db_path) {
   StoredTrials out;
   out.meta = readMeta(db.get(), db_path);
   Stmt st(db.get(), db_path,
-          "SELECT " + columnList(false) + " FROM trials ORDER BY shape, config_id, condition_index, repeat_index");
+          "SELECT " + selectList(db.get(), db_path, "main", false) + " FROM trials ORDER BY " + kKeyColumns);
   const auto& cols = columns();
   int rc;
   while ((rc = sqlite3_step(st.s)) == SQLITE_ROW) {
     TrialRecord r;
-    for (std::size_t i = 0; i < cols.size(); ++i)
-      cols[i].field.set(r, columnValue(st.s, static_cast<int>(i), cols[i].field.type));
+    try {
+      for (std::size_t i = 0; i < cols.size(); ++i)
+        cols[i].field.set(r, columnValue(st.s, static_cast<int>(i), cols[i].field.type));
+    } catch (const InputError& e) {
+      throw InputError(db_path, e.source() + ": " + e.problem());
+    }
     out.trials.push_back(std::move(r));
   }
   if (rc != SQLITE_DONE) throw InputError(db_path, errorText(db.get()));

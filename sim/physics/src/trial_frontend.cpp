@@ -1,6 +1,7 @@
 #include "gripsim/physics/trial_frontend.hpp"
 
 #include <cmath>
+#include <type_traits>
 
 #include "gripsim/physics/trial_fields.hpp"
 
@@ -48,11 +49,20 @@ nlohmann::json trialJson(const std::string& shape, const RankedConfiguration& rc
   j["config_id"] = rc.config.id;
   j["rank"] = rc.rank;
   j["quality"] = rc.quality;
+  j["engine"] = engineName(p.engine);  // beside the key, as the campaign store's engine column
   addFields(j, resultFields(), r);
   addFields(j["conditions"], conditionFields(), c);
   // Every physics setting, as the campaign file's `physics:` keys name them.
   nlohmann::json& settings = j["physics"];
-  for (const auto& f : physicsFields()) std::visit([&](auto member) { settings[f.name] = p.*member; }, f.member);
+  for (const auto& f : physicsFields())
+    std::visit(
+        [&](auto member) {
+          if constexpr (std::is_same_v<decltype(member), EngineKind PhysicsSettings::*>)
+            settings[f.name] = engineName(p.*member);
+          else
+            settings[f.name] = p.*member;
+        },
+        f.member);
   return j;
 }
 

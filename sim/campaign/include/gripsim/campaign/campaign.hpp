@@ -54,6 +54,10 @@ struct Campaign {
   std::string ranking() const;
   physics::PhysicsSettings physics;        // hand_urdf resolved against the campaign file's folder
   std::string hand_urdf_as_written;
+  // The engines every trial runs on (`engines: [...]`, or `physics: engine:`), in enum order,
+  // without repeats; physics.engine is the first. Each trial runs once per engine with the
+  // same conditions and seed.
+  std::vector<physics::EngineKind> engines{physics::EngineKind::Bullet};
   std::vector<ConditionSet> conditions;  // grid of the list axes x samples of the distributions
   int repeats = 1;                       // trials per (configuration, condition), distinct seeds
 
@@ -77,13 +81,18 @@ struct TrialKey {
   int config_id = 0;
   int condition = 0;  // index into Campaign::conditions
   int repeat = 0;
-  std::string text() const;  // "shape|config|condition|repeat", the seed's input
+  physics::EngineKind engine = physics::EngineKind::Bullet;
+  // "shape|config|condition|repeat", the seed's input: without the engine, so that every
+  // engine runs a trial with the same seed (and single-engine campaigns keep theirs).
+  std::string text() const;
+  std::string label() const;  // text() + "|engine", for messages
+  // Ordered by shape, config, condition, repeat, then engine: a trial's engines are adjacent.
   bool operator<(const TrialKey& o) const;
   bool operator==(const TrialKey& o) const;
 };
 
-// splitmix64 of the campaign seed mixed with a 64-bit FNV-1a hash of the key text; 63 bits
-// so that it fits SQLite's signed integers, never 0.
+// splitmix64 of the campaign seed mixed with a 64-bit FNV-1a hash of the key text (no
+// engine); 63 bits so that it fits SQLite's signed integers, never 0.
 std::uint64_t trialSeed(std::uint64_t campaign_seed, const TrialKey& key);
 
 // Everything a trial needs and everything stored about its inputs.
@@ -113,7 +122,8 @@ std::vector<int> selectConfigurations(const Ranking& r, const ConfigSelection& s
 // Loads and ranks every shape of the campaign on up to `jobs` threads.
 std::vector<Ranking> rankCampaignShapes(const Campaign& c, int jobs);
 
-// The trial list from the rankings (one per campaign shape). with_epsilon: compute each chosen
+// The trial list from the rankings (one per campaign shape): every chosen configuration under
+// every condition set and repeat, once per engine. with_epsilon: compute each chosen
 // configuration's Ferrari-Canny epsilon (L1, with the selection's mu) for the store.
 Plan buildPlan(const Campaign& c, std::vector<Ranking> rankings, bool with_epsilon = true);
 

@@ -69,8 +69,9 @@ StoreMeta readStoreMeta(const std::string& path);
 // when it is not an SQLite database.
 bool isFreshStore(const std::string& path);
 
-// The trials as CSV, ordered by trial key (shape, config_id, condition_index, repeat_index),
-// every column but the wall time. Throws InputError(db_path, ...) on a bad database.
+// The trials as CSV, ordered by trial key (shape, config_id, condition_index, repeat_index,
+// engine), every column but the wall time; the engine is the last column. Throws
+// InputError(db_path, ...) on a bad database.
 void exportCsv(const std::string& db_path, std::ostream& out);
 
 // Combines shard databases into a new one; refuses (InputError) shards of different
@@ -80,8 +81,10 @@ long mergeStores(const std::string& out_path, const std::vector<std::string>& sh
                  bool overwrite = false);
 
 // Every trial of a campaign database in trial-key order, read back through the columns it
-// was written with (PlannedTrial::shape_index is not stored and reads as 0). Throws
-// InputError(db_path, ...) for a missing file or one that is not a gripsim campaign database.
+// was written with (PlannedTrial::shape_index is not stored and reads as 0). A store written
+// before the engine column reads as Bullet trials (all trials were), and gains the column
+// when a campaign resumes it; a store without another column is refused ("no such column").
+// Throws InputError(db_path, ...) for a missing file or one that is not a gripsim campaign database.
 struct StoredTrials {
   StoreMeta meta;
   std::vector<TrialRecord> trials;

@@ -3,6 +3,7 @@
 // are all generated from it, so a new setting is a member here plus one row of the table.
 #pragma once
 
+#include <array>
 #include <limits>
 #include <optional>
 #include <string>
@@ -14,8 +15,10 @@ namespace gripsim::physics {
 
 // The physics engine of a trial (engine.hpp): Bullet is the default, MuJoCo the cross-check.
 enum class EngineKind { Bullet, Mujoco };
+inline constexpr std::array<EngineKind, 2> kEngines{EngineKind::Bullet, EngineKind::Mujoco};  // in enum order
 const char* engineName(EngineKind e);                   // "bullet", "mujoco"
 std::optional<EngineKind> parseEngine(std::string_view name);  // nullopt for another name
+std::string engineChoices();                            // "bullet or mujoco", for messages
 
 // Each member's meaning, unit and valid range: its row in physicsFields() below.
 struct PhysicsSettings {
@@ -56,11 +59,11 @@ struct ValueRange {
 // One key of PhysicsSettings.
 struct PhysicsField {
   using Member = std::variant<double PhysicsSettings::*, int PhysicsSettings::*, bool PhysicsSettings::*,
-                              std::string PhysicsSettings::*>;
+                              std::string PhysicsSettings::*, EngineKind PhysicsSettings::*>;
   const char* name;                 // the campaign file's key, unit in the name
   const char* description;          // one line, with the unit
   Member member;                    // the value; a std::string member is a file path
-  std::optional<ValueRange> range;  // for numbers (not for a bool); an integer below its lo is refused where it is written
+  std::optional<ValueRange> range;  // for numbers (not for a bool or the engine); an integer below its lo is refused where it is written
   const char* problem = nullptr;    // validate()'s message out of range; nullptr: "<name> must be in <range>"
 };
 
@@ -104,11 +107,20 @@ inline const std::vector<PhysicsField>& physicsFields() {
        &P::disturbance, std::nullopt},
       {"hand_urdf", "hand URDF file (path); empty: models/barrett/barrett.urdf of this build", &P::hand_urdf,
        std::nullopt},
+      // Not on the canonical text's physics line: a campaign's engines (this key, or its
+      // top-level `engines: [...]`) are a line of their own, written only when not bullet alone,
+      // so that campaigns written before engines existed keep their identity.
+      {"engine", "physics engine of the trial: bullet (the default) or mujoco", &P::engine, std::nullopt},
   };
   return fields;
 }
 
 // The field of that key, or nullptr.
 const PhysicsField* findPhysicsField(std::string_view name);
+
+// Sets the field from its text (a number, an integer, true/false, a path, an engine's name);
+// the problem when the text is not one ("expected a number"), else empty. Ranges are
+// validate()'s. For command lines (--physics KEY=VALUE); campaign files read YAML values.
+std::string setFieldFromText(PhysicsSettings& p, const PhysicsField& f, std::string_view text);
 
 }  // namespace gripsim::physics
