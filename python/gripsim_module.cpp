@@ -13,6 +13,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "gripsim/campaign/campaign_store.hpp"
@@ -236,8 +237,10 @@ int configId(const Ranking& ranking, const py::handle& config) {
   return static_cast<int>(id);
 }
 
-void checkEngine(const std::string& engine) {
-  if (engine != "bullet") throw InputError("engine", "unknown engine '" + engine + "' (accepted: bullet)");
+physics::EngineKind engineArg(const std::string& source, const std::string& name) {
+  const auto e = physics::parseEngine(name);
+  if (!e) throw InputError(source, "unknown engine '" + name + "' (expected " + physics::engineChoices() + ")");
+  return *e;
 }
 
 physics::TrialConditions conditions(double mu, double weight, double pos_error_mm, double yaw_error_deg,
@@ -252,20 +255,36 @@ physics::TrialConditions conditions(double mu, double weight, double pos_error_m
   return c;
 }
 
-// Physics settings from a dict keyed like the campaign file's `physics:` (physicsFields).
-physics::PhysicsSettings physicsSettings(const std::optional<py::dict>& overrides) {
+// Physics settings from a dict keyed like the campaign file's `physics:` (physicsFields), the
+// engine by its name; `engine` (the engine= keyword) when given, which must agree with the dict's.
+physics::PhysicsSettings physicsSettings(const std::optional<py::dict>& overrides,
+                                         const std::optional<std::string>& engine) {
   physics::PhysicsSettings p;
+  bool engine_in_dict = false;
   if (overrides) {
     for (const auto& [key, value] : *overrides) {
       const std::string name = py::str(key);
-      bool known = false;
-      for (const auto& f : physics::physicsFields()) {
-        if (f.name != name) continue;
-        known = true;
-        std::visit([&](auto member) { p.*member = value.cast<std::decay_t<decltype(p.*member)>>(); }, f.member);
-      }
-      if (!known) throw InputError("physics", "unknown setting '" + name + "'");
+      const physics::PhysicsField* f = physics::findPhysicsField(name);
+      if (!f) throw InputError("physics", "unknown setting '" + name + "'");
+      std::visit(
+          [&](auto member) {
+            using T = std::decay_t<decltype(p.*member)>;
+            if constexpr (std::is_same_v<T, physics::EngineKind>) {
+              p.*member = engineArg("physics", value.cast<std::string>());
+              engine_in_dict = true;
+            } else {
+              p.*member = value.cast<T>();
+            }
+          },
+          f->member);
     }
+  }
+  if (engine) {
+    const physics::EngineKind e = engineArg("engine", *engine);
+    if (engine_in_dict && e != p.engine)
+      throw InputError("engine", "'" + *engine + "' disagrees with physics' engine '" + physics::engineName(p.engine) +
+                                     "': give it once");
+    p.engine = e;
   }
   if (const std::string problem = p.validate(); !problem.empty()) throw InputError("physics", problem);
   return p;
@@ -295,11 +314,10 @@ py::object toPython(const nlohmann::json& j) {
 }
 
 py::dict simulate(const py::handle& shape, const py::handle& config, double mu, double weight, double pos_error_mm,
-                  double yaw_error_deg, std::uint64_t seed, const std::string& engine,
+                  double yaw_error_deg, std::uint64_t seed, const std::optional<std::string>& engine,
                   const std::optional<py::dict>& physics_overrides) {
-  checkEngine(engine);
   const physics::TrialConditions c = conditions(mu, weight, pos_error_mm, yaw_error_deg, seed);
-  const physics::PhysicsSettings p = physicsSettings(physics_overrides);
+  const physics::PhysicsSettings p = physicsSettings(physics_overrides, engine);
   const Result res = asResult(shape);
   const Ranking& r = *res.ranking;
   const RankedConfiguration& rc = r.configs[configId(r, config)];
@@ -315,7 +333,7 @@ py::dict simulate(const py::handle& shape, const py::handle& config, double mu, 
 py::dict snapshot(const py::handle& shape, const py::handle& config, const std::optional<std::vector<std::string>>& moments,
                   const std::string& camera, int width, int height, int samples, bool overlay_contacts,
                   bool overlay_planned, double mu, double weight, double pos_error_mm, std::uint64_t seed,
-                  const std::optional<py::dict>& physics_overrides) {
+                  const std::optional<std::string>& engine, const std::optional<py::dict>& physics_overrides) {
   render::SnapshotOptions snap;
   if (width < 16 || height < 16 || width > 8192 || height > 8192)
     throw InputError("size", "each side must be 16..8192 pixels");
@@ -334,7 +352,7 @@ py::dict snapshot(const py::handle& shape, const py::handle& config, const std::
     snap.moments.push_back(m);
   }
   const physics::TrialConditions c = conditions(mu, weight, pos_error_mm, 0, seed);
-  const physics::PhysicsSettings p = physicsSettings(physics_overrides);
+  const physics::PhysicsSettings p = physicsSettings(physics_overrides, engine);
   const Result res = asResult(shape);
   const Ranking& r = *res.ranking;
   const RankedConfiguration& rc = r.configs[configId(r, config)];
@@ -555,12 +573,12 @@ units of configurations.csv and grasps.csv, best first), .best, .counts, .notes,
 
   m.def("simulate",
         [](const py::object& shape, const py::object& config, double mu, double weight, double pos_error_mm,
-           double yaw_error_deg, std::uint64_t seed, const std::string& engine, std::optional<py::dict> physics) {
+           double yaw_error_deg, std::uint64_t seed, std::optional<std::string> engine, std::optional<py::dict> physics) {
           return simulate(shape, config, mu, weight, pos_error_mm, yaw_error_deg, seed, engine, physics);
         },
         "shape"_a, "config"_a = "best", "mu"_a = physics::TrialConditions{}.mu,
         "weight"_a = physics::TrialConditions{}.weight, "pos_error_mm"_a = physics::TrialConditions{}.pos_error_mm,
-        "yaw_error_deg"_a = 0.0, "seed"_a = 1, "engine"_a = "bullet", "physics"_a = py::none(),
+        "yaw_error_deg"_a = 0.0, "seed"_a = 1, "engine"_a = py::none(), "physics"_a = py::none(),
         R"(One physics trial of a ranked configuration (gripsim simulate --json): the Barrett hand
 closes on the extruded object, lifts, holds and shakes it, then loads it in the grasp plane.
 
@@ -572,33 +590,36 @@ weight         weight index of the object: mass = base_mass_kg x weight, (0, 100
 pos_error_mm   spread (std dev) of the palm's xy positioning error, mm, [0, 100]
 yaw_error_deg  spread (std dev) of the palm's yaw error, degrees, [0, 90]
 seed           seed of every random draw of the trial
-engine         the physics engine: "bullet" (the only one for now)
+engine         the physics engine, "bullet" (default) or "mujoco" (as --engine, or
+               physics={"engine": ...}; given both ways, they must agree)
 physics        {setting: value} overrides, keyed like a campaign file's physics: block
                (object_height_mm, base_mass_kg, time_step_s, solver_iterations, hold_s,
-               clean_tilt_deg, disturbance ...)
+               clean_tilt_deg, disturbance, engine ...)
 
 Returns a dict with the keys of simulate --json: outcome (clean, held, dropped, unstable),
 status, success (clean by default), failure_reason, slip_time_s, shove_mm, in_hand_shift_mm,
 peak_pad_force_n, jam, resisted_force_n, resisted_torque_nmm,
 drop_time_s, com displacements mm, rotation_out_of_plane_deg, finger_slide_mm,
 contact_force_n, contact_error_mm (three per finger, None where a finger never touched), ...,
-conditions and physics. The GIL is released during the trial: threads run trials in parallel
+engine, conditions and physics. The GIL is released during the trial: threads run trials in parallel
 with the same results as one thread.)");
 
   m.def("snapshot",
         [](const py::object& shape, const py::object& config, std::optional<std::vector<std::string>> moments,
            const std::string& camera, int width, int height, int samples, bool overlay_contacts, bool overlay_planned,
-           double mu, double weight, double pos_error_mm, std::uint64_t seed, std::optional<py::dict> physics) {
+           double mu, double weight, double pos_error_mm, std::uint64_t seed, std::optional<std::string> engine,
+           std::optional<py::dict> physics) {
           return snapshot(shape, config, moments, camera, width, height, samples, overlay_contacts, overlay_planned, mu,
-                          weight, pos_error_mm, seed, physics);
+                          weight, pos_error_mm, seed, engine, physics);
         },
         "shape"_a, "config"_a = "best", "moments"_a = py::none(), "camera"_a = "oblique", "width"_a = 640,
         "height"_a = 480, "samples"_a = render::SnapshotOptions{}.samples, "overlay_contacts"_a = false,
         "overlay_planned"_a = false, "mu"_a = physics::TrialConditions{}.mu, "weight"_a = physics::TrialConditions{}.weight,
-        "pos_error_mm"_a = physics::TrialConditions{}.pos_error_mm, "seed"_a = 1, "physics"_a = py::none(),
+        "pos_error_mm"_a = physics::TrialConditions{}.pos_error_mm, "seed"_a = 1, "engine"_a = py::none(),
+        "physics"_a = py::none(),
         R"(Rendered key moments of one trial (gripsim snapshot).
 
-shape, config, mu, weight, pos_error_mm, seed, physics   as simulate()
+shape, config, mu, weight, pos_error_mm, seed, engine, physics   as simulate()
 moments     a list of before_closing, closed, lifted, end (default: all)
 camera      "top", "oblique" or "side"
 width, height   pixels, 16..8192
@@ -608,8 +629,8 @@ Returns {moment: (height, width, 3) uint8 RGB array}, top row first.)");
 
   m.def("read_campaign", &readCampaign, "db"_a,
         R"(Every trial of a campaign database as a structured array, the rows and columns of
-gripsim export (ordered by shape, config_id, condition_index, repeat_index; NaN where the
-export's field is empty). pandas.DataFrame(gripsim.read_campaign(db)) gives a DataFrame.
+gripsim export (ordered by shape, config_id, condition_index, repeat_index, engine; NaN where
+the export's field is empty). pandas.DataFrame(gripsim.read_campaign(db)) gives a DataFrame.
 Raises FileNotFoundError for a missing file, ValueError for a file that is not a campaign
 database.)");
 }

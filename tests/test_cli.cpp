@@ -221,6 +221,36 @@ TEST(Cli, BadInputIsOneLineAndExitCodeTwo) {
   expectBadInput("rank duck --out /proc/gripsim_nope", "/proc/gripsim_nope");
 }
 
+// --engine and --physics KEY=VALUE (DESIGN 6's shared physics options): the engine is in the
+// JSON beside the key and among the settings; a key set by --physics overrides its flag.
+TEST(Cli, SimulateTakesTheEngineAndAnyPhysicsKey) {
+  const CliResult plain = runGripsim("simulate square --json --physics hold_s=0.1 --physics disturbance=false");
+  ASSERT_EQ(plain.code, 0) << plain.err;
+  EXPECT_NE(plain.out.find("\"engine\":\"bullet\""), std::string::npos) << plain.out;
+  EXPECT_NE(plain.out.find("\"hold_s\":0.1,"), std::string::npos) << plain.out;
+  EXPECT_NE(plain.out.find("\"disturbance\":false"), std::string::npos) << plain.out;
+  EXPECT_NE(plain.out.find("\"resisted_force_n\":null"), std::string::npos) << plain.out;  // the phase was off
+  // Bullet is the default, however it is said.
+  for (const char* same : {"--engine bullet --physics hold_s=0.1 --physics disturbance=false",
+                           "--hold-s 3 --no-disturbance --physics hold_s=0.1 --physics engine=bullet"})
+    EXPECT_EQ(runGripsim(std::string("simulate square --json ") + same).out, plain.out) << same;
+  const CliResult longer = runGripsim("simulate square --json --physics hold_s=0.3 --physics disturbance=false");
+  EXPECT_NE(longer.out.find("\"hold_s\":0.3,"), std::string::npos) << longer.out;
+  EXPECT_NE(longer.out, plain.out);
+
+  for (const char* cmd : {"simulate", "snapshot"}) {
+    const std::string c = std::string(cmd) + " square ";
+    expectBadInput(c + "--engine ode", "--engine: unknown engine 'ode' (expected bullet or mujoco)");
+    expectBadInput(c + "--physics engine=ode", "--physics: engine: expected bullet or mujoco, got 'ode'");
+    expectBadInput(c + "--physics warp_drive=9", "--physics: unknown key 'warp_drive'");
+    expectBadInput(c + "--physics hold_s", "--physics: expected KEY=VALUE, got 'hold_s'");
+    expectBadInput(c + "--physics hold_s=long", "--physics: hold_s: expected a number");
+    expectBadInput(c + "--physics hold_s=-1", "physics: hold_s must be in [0, 60]");
+  }
+  expectBadInput("snapshot square --pos-error-mm -1", "--pos-error-mm: must be in [0, 100] mm");
+  expectBadInput("snapshot square --yaw-error-deg 91", "--yaw-error-deg: must be in [0, 90] deg");
+}
+
 TEST(Cli, MeshInMetresYUpRanksLikeTheMillimetreMesh) {
   const fs::path dir = tempDir("mesh");
   gripsim::testing::writePrismInMmAndMetres(dir);

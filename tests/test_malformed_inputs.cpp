@@ -493,13 +493,19 @@ TEST(MalformedInputs, CampaignFilesWithWrongTypesAndBrokenYaml) {
       "shapes: [disk]\n\tseed: 1\n", "shapes: [disk\n", "shapes: {disk\n", "shapes: [disk]\nseed: 'unterminated\n",
       "shapes:\n  - disk\n - square\n", "%YAML 9.9\n---\nshapes: [disk]\n", "shapes: [disk]\n---\nshapes: [square]\n",
       "shapes: &a [disk, *a]\n", "shapes: [disk]\nconditions: {mu: [0.3, .nan]}\n",
-      "shapes: [disk]\nconditions: {weight: [0, 1]}\n", "shapes: [disk]\nconditions: {yaw_error_deg: -5}\n"};
+      "shapes: [disk]\nconditions: {weight: [0, 1]}\n", "shapes: [disk]\nconditions: {yaw_error_deg: -5}\n",
+      "shapes: [disk]\nphysics: {engine: ode}\n", "shapes: [disk]\nphysics: {engine: [bullet]}\n",
+      "shapes: [disk]\nengines: [bullet, ode]\n", "shapes: [disk]\nengines: []\n", "shapes: [disk]\nengines: mujoco\n",
+      "shapes: [disk]\nengines: [bullet, bullet]\n", "shapes: [disk]\nengines: [mujoco]\nphysics: {engine: mujoco}\n",
+      "shapes: [disk]\nengines: [[bullet]]\n", "shapes: [disk]\nengines: {bullet: mujoco}\n"};
   for (size_t i = 0; i < broken.size(); ++i) parse("broken#" + std::to_string(i), broken[i], i == 0 ? Expect::Reject : Expect::Either);
   // Definitely wrong: these must all be refused.
   for (const char* must : {"shapes: [disk]\nseed: abc\n", "shapes: [disk]\nconditions: {mu: .nan}\n",
                            "shapes: [disk]\nconditions: {mu: lots}\n", "shapes: [disk]\nfrobnicate: 1\n",
                            "shapes: [disk]\nshapes: [square]\n", "shapes: [disk]\nphysics: {hold_s: [1]}\n",
-                           "shapes: [disk\n", "seed: 1\n"})
+                           "shapes: [disk\n", "seed: 1\n", "shapes: [disk]\nphysics: {engine: ode}\n",
+                           "shapes: [disk]\nengines: [bullet, ode]\n", "shapes: [disk]\nengines: []\n",
+                           "shapes: [disk]\nengines: [bullet]\nphysics: {engine: bullet}\n"})
     parse(std::string("must-reject ") + must, must, Expect::Reject);
   // Truncations and random byte edits of the valid file.
   const std::string base = kCampaign;
@@ -639,6 +645,25 @@ TEST(MalformedInputs, TheExecutableGivesOneLineAndExitTwo) {
   cases.push_back({{exe, "campaign", (dir / "empty.yaml").string(), "--db", (dir / "never.db").string()}, Expect::Reject});
   cases.push_back({{exe, "campaign", (dir / "folder.txt").string()}, Expect::Reject});
   cases.push_back({{exe, "campaign", "scenes/none.yaml", "--shard", "3/2"}, Expect::Reject});
+  // Engines: a campaign's, and simulate's and snapshot's flags.
+  std::string both = kCampaign;  // engines and physics: engine
+  both.replace(both.find("  hold_s: 0.3\n"), 14, "  hold_s: 0.3\n  engine: mujoco\n");
+  for (const std::string& text : {kCampaign + std::string("engines: [bullet, ode]\n"), kCampaign + std::string("engines: []\n"),
+                                  kCampaign + std::string("engines: [mujoco, mujoco]\n"), both + "engines: [mujoco]\n"}) {
+    const fs::path p = dir / ("engines" + std::to_string(k++) + ".yaml");
+    writeBytes(p, text);
+    cases.push_back({{exe, "campaign", p.string(), "--db", (dir / "never.db").string(), "-q"}, Expect::Reject});
+  }
+  for (const char* cmd : {"simulate", "snapshot"})
+    for (const std::vector<std::string> bad :
+         {std::vector<std::string>{"--engine", "ode"}, {"--engine", ""}, {"--engine", "Bullet"}, {"--physics", "engine=ode"},
+          {"--physics", "hold_s"}, {"--physics", "hold_s=lots"}, {"--physics", "warp=9"}, {"--physics", "hold_s=-1"},
+          {"--physics", "solver_iterations=1.5"}, {"--physics", "=1"}}) {
+      std::vector<std::string> a{exe, cmd, "disk"};
+      a.insert(a.end(), bad.begin(), bad.end());
+      if (std::string(cmd) == "snapshot") a.insert(a.end(), {"--out", out.string()});
+      cases.push_back({a, Expect::Reject});
+    }
   // Weights files that are not weights files, for every command that takes --weights.
   {
     std::string text = validWeights();

@@ -8,6 +8,8 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <limits>
 #include <sys/wait.h>
 
@@ -183,4 +185,48 @@ TEST(SnapshotCommand, WritesTheAskedMomentsAndRejectsBadInput) {
   fs::remove_all(dir);
   fs::remove(dir.string() + ".log");
   fs::remove(dir.string() + ".err");
+}
+
+// A stored trial rendered again: snapshot runs the trial simulate runs for the same
+// configuration, conditions (palm errors included), seed, engine and physics keys, so its
+// outcome is simulate's (tools/engine_snapshots.py relies on it).
+TEST(SnapshotCommand, RunsTheTrialSimulateRunsForTheSameConditionsAndSettings) {
+  const std::string exe = GRIPSIM_EXE;
+  if (exe.empty()) GTEST_SKIP() << "gripsim is not built in this configuration";
+  const fs::path dir = gripsim::testing::processTempDir() / "snapcond";
+  fs::remove_all(dir);
+  const auto trialWith = [](const char* pos_error_mm) {
+    return std::string(" duck --config 3 --mu 0.2 --weight 2 --pos-error-mm ") + pos_error_mm +
+           " --yaw-error-deg 4 --seed 7 --engine bullet --physics hold_s=0.2 --physics base_mass_kg=0.25";
+  };
+  const std::string trial = trialWith("2");
+  const std::string log = dir.string() + ".log", json = dir.string() + ".json";
+  const std::string snap = "env -u DISPLAY " + exe + " snapshot" + trial + " --moments end --size 64x48 --samples 1 --out " +
+                           dir.string() + " > " + log + " 2>&1";
+  ASSERT_EQ(std::system(snap.c_str()), 0) << snap;
+  EXPECT_TRUE(fs::is_regular_file(dir / "duck_config3_end.png"));
+  const std::string sim = exe + " simulate" + trial + " --no-disturbance --json > " + json;
+  ASSERT_EQ(std::system(sim.c_str()), 0) << sim;
+  const auto slurp = [](const std::string& p) {
+    std::ifstream in(p);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  };
+  // "duck config 3 (rank R): OUTCOME[: reason]" against the JSON's outcome and reason.
+  const std::string printed = slurp(log), j = slurp(json);
+  const auto field = [&](const std::string& key) {
+    const auto at = j.find("\"" + key + "\":\"");
+    return at == std::string::npos ? std::string("?") : j.substr(at + key.size() + 4, j.find('"', at + key.size() + 4) - at - key.size() - 4);
+  };
+  const std::string outcome = field("outcome"), reason = field("failure_reason");
+  EXPECT_NE(printed.find("): " + outcome + (reason.empty() ? "\n" : ": " + reason + "\n")), std::string::npos)
+      << printed << "\n" << j;
+  // And a different palm error gives a different trial.
+  const std::string other = exe + " simulate" + trialWith("0") + " --no-disturbance --json > " + json + "0";
+  ASSERT_EQ(std::system(other.c_str()), 0);
+  EXPECT_NE(slurp(json + "0").substr(slurp(json + "0").find("\"applied_palm_offset_mm\"")),
+            j.substr(j.find("\"applied_palm_offset_mm\"")));
+  fs::remove_all(dir);
+  for (const auto& f : {log, json, json + "0"}) fs::remove(f);
 }

@@ -68,17 +68,19 @@ def test_rank_of_an_array_equals_its_contour_file(tmp_path, run):
     ("star", 2, {"mu": 0.3, "seed": 7, "pos_error_mm": 2}),
     ("disk", "best", {"mu": 0.8, "weight": 2, "seed": 3}),
     ("square", 1, {"mu": 0.4, "seed": 11, "pos_error_mm": 1.5, "yaw_error_deg": 3, "physics": {"hold_s": 0.2}}),
+    ("brick", "best", {"engine": "bullet", "seed": 2, "physics": {"hold_s": 0.1, "engine": "bullet"}}),
 ])
 def test_simulate_equals_json(run, shape, config, kwargs):
     args = ["simulate", shape, "--json", "--config", str(config)]
     flags = {"mu": "--mu", "seed": "--seed", "pos_error_mm": "--pos-error-mm", "weight": "--weight",
-             "yaw_error_deg": "--yaw-error-deg"}
+             "yaw_error_deg": "--yaw-error-deg", "engine": "--engine"}
     for key, value in kwargs.items():
         if key == "physics":
-            args += ["--hold-s", str(value["hold_s"])]
+            args += [arg for k, v in value.items() for arg in ("--physics", f"{k}={v}")]
         else:
             args += [flags[key], str(value)]
     expected = json.loads(run(*args))
+    assert expected["engine"] == expected["physics"]["engine"] == kwargs.get("engine", "bullet")
     assert gripsim.simulate(shape, config=config, **kwargs) == expected
 
 

@@ -85,9 +85,16 @@ def test_parameters_out_of_range_name_the_keyword():
         gripsim.rank("duck", mu="high")
 
 
-def test_engine_other_than_bullet_names_the_accepted_ones():
-    with pytest.raises(ValueError, match=r"accepted: bullet"):
-        gripsim.simulate("duck", engine="mujoco")
+def test_an_unknown_engine_names_the_accepted_ones(exe):
+    with pytest.raises(ValueError, match=r"^engine: unknown engine 'ode' \(expected bullet or mujoco\)$"):
+        gripsim.simulate("duck", engine="ode")
+    with pytest.raises(ValueError, match=r"^physics: unknown engine 'Bullet'"):
+        gripsim.simulate("duck", physics={"engine": "Bullet"})
+    with pytest.raises(ValueError, match=r"^engine: 'mujoco' disagrees with physics' engine 'bullet'"):
+        gripsim.simulate("duck", engine="mujoco", physics={"engine": "bullet"})
+    with pytest.raises(ValueError, match=r"^engine: unknown engine"):
+        gripsim.snapshot("duck", engine="ode")
+    assert "bullet or mujoco" in cli_error(exe, "simulate", "duck", "--engine", "ode")
 
 
 @pytest.mark.filterwarnings("ignore:Casting complex values")  # complex arrays are cast on purpose

@@ -28,6 +28,7 @@ struct SimulateOptions {
   std::uint64_t seed = 1;
   bool json = false;
   physics::PhysicsSettings physics;
+  std::vector<std::string> physics_items;  // --physics KEY=VALUE
 };
 
 int configId(const Ranking& ranking, const std::string& text) {
@@ -99,6 +100,7 @@ void run(SimulateOptions& o) {
   cond.yaw_error_deg = o.yaw_error_deg;
   cond.seed = o.seed;
   if (const ParamProblem p = physics::conditionsProblem(cond); !p.empty()) throw InputError(flagOf("", p.field), p.problem);
+  applyPhysicsOptions(o.physics_items, o.physics);
   if (const std::string problem = o.physics.validate(); !problem.empty()) throw InputError("physics", problem);
 
   const Ranking ranking = loadAndRank(o.shape);
@@ -141,9 +143,11 @@ void addSimulateCommand(CLI::App& app) {
   cmd->add_option("--shake-accel-mps2", p.shake_accel_mps2, "peak acceleration of the shake (0: none)")
       ->capture_default_str();
   addSolverOptions(*cmd, p);
+  addEngineOption(*cmd, p);
   cmd->add_flag_callback("--no-disturbance", [&p] { p.disturbance = false; },
                          "skip the in-plane disturbance phase (resisted force and torque not measured)");
   cmd->add_option("--hand", p.hand_urdf, "hand URDF (default models/barrett/barrett.urdf)");
+  addPhysicsOption(*cmd, o->physics_items);
   cmd->callback([o] { run(*o); });
 }
 

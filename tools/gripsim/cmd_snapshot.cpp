@@ -15,6 +15,7 @@
 #include "gripsim/physics/hand_model.hpp"
 #include "gripsim/render/snapshot.hpp"
 #include "gripsim/physics/trial.hpp"
+#include "gripsim/physics/trial_frontend.hpp"
 #include "options.hpp"
 
 namespace gripsim::cli {
@@ -35,10 +36,11 @@ struct SnapshotCliOptions {
   int top = 0;                         // > 0: contact sheet of the top N configurations
   std::string sheet_moment = "lifted";
   std::uint64_t seed = 1;
-  physics::TrialConditions trial;          // --mu, --weight of the trial (as gripsim simulate)
+  physics::TrialConditions trial;          // --mu, --weight, --pos-error-mm, --yaw-error-deg (as gripsim simulate)
   double object_height_mm = physics::PhysicsSettings{}.object_height_mm;
-  physics::PhysicsSettings physics;        // --time-step-ms, --solver-iterations
+  physics::PhysicsSettings physics;        // --time-step-ms, --solver-iterations, --engine
   std::string hand_urdf;
+  std::vector<std::string> physics_items;  // --physics KEY=VALUE
 };
 
 std::vector<std::string> splitList(const std::string& s) {
@@ -110,13 +112,14 @@ void run(const SnapshotCliOptions& o) {
   }
   if (o.top < 0) throw InputError("--top", "must be positive");
   if (o.top > 0) checkMoment(o.sheet_moment, "--sheet-moment");
-  if (!(o.trial.mu > 0 && o.trial.mu < 10)) throw InputError("--mu", "must be in (0, 10)");
-  if (!(o.trial.weight > 0 && o.trial.weight <= 100)) throw InputError("--weight", "must be in (0, 100]");
+  if (const ParamProblem p = physics::conditionsProblem(o.trial); !p.empty())
+    throw InputError(flagOf("", p.field), p.problem);
   if (!(o.fov_deg > 1 && o.fov_deg < 170)) throw InputError("--fov-deg", "must be between 1 and 170 degrees");
 
   physics::PhysicsSettings physics = o.physics;
   physics.object_height_mm = o.object_height_mm;
   physics.hand_urdf = o.hand_urdf;
+  applyPhysicsOptions(o.physics_items, physics);
   physics.disturbance = false;  // every moment is taken before it
   if (const std::string problem = physics.validate(); !problem.empty()) throw InputError("physics", problem);
 
@@ -127,7 +130,7 @@ void run(const SnapshotCliOptions& o) {
     render::Camera cam;
     cam.eye_mm = parseVec3(o.eye, "--eye");
     const Vec2& c = ranking.contour.centroid_mm;
-    cam.target_mm = o.target.empty() ? render::Vec3d{c.x(), c.y(), 0.5 * o.object_height_mm}
+    cam.target_mm = o.target.empty() ? render::Vec3d{c.x(), c.y(), 0.5 * physics.object_height_mm}
                                      : parseVec3(o.target, "--target");
     cam.fov_y_deg = o.fov_deg;
     snap.camera = cam;
@@ -229,6 +232,10 @@ void addSnapshotCommand(CLI::App& app) {
   addWeightsOption(*cmd, o->shape);
   cmd->add_option("--mu", o->trial.mu, "friction coefficient of the trial's finger contacts")->capture_default_str();
   cmd->add_option("--weight", o->trial.weight, "weight index of the object in the trial")->capture_default_str();
+  cmd->add_option("--pos-error-mm", o->trial.pos_error_mm, "spread (std dev) of the palm's xy positioning error, mm")
+      ->capture_default_str();
+  cmd->add_option("--yaw-error-deg", o->trial.yaw_error_deg, "spread (std dev) of the palm's yaw error, degrees")
+      ->capture_default_str();
   cmd->add_option("--config", o->config, "configuration id (config_id of configurations.csv) or best")
       ->capture_default_str();
   cmd->add_option("--moments", o->moments, "comma-separated: before_closing,closed,lifted,end (default all)");
@@ -248,6 +255,8 @@ void addSnapshotCommand(CLI::App& app) {
   cmd->add_option("--object-height-mm", o->object_height_mm, "extrusion height of the object")->capture_default_str();
   cmd->add_option("--hand", o->hand_urdf, "hand URDF (default models/barrett/barrett.urdf)");
   addSolverOptions(*cmd, o->physics);
+  addEngineOption(*cmd, o->physics);
+  addPhysicsOption(*cmd, o->physics_items);
   cmd->callback([o] { run(*o); });
 }
 

@@ -50,6 +50,41 @@ void addSolverOptions(CLI::App& cmd, physics::PhysicsSettings& p) {
       ->capture_default_str();
 }
 
+void addEngineOption(CLI::App& cmd, physics::PhysicsSettings& p) {
+  cmd.add_option_function<std::string>(
+         "--engine",
+         [&p](const std::string& name) {
+           const auto e = physics::parseEngine(name);
+           if (!e)
+             throw InputError("--engine", "unknown engine '" + name + "' (expected " + physics::engineChoices() + ")");
+           p.engine = *e;
+         },
+         "physics engine of the trial: " + physics::engineChoices())
+      ->default_str(physics::engineName(p.engine));
+}
+
+void addPhysicsOption(CLI::App& cmd, std::vector<std::string>& items) {
+  std::string keys;
+  for (const auto& f : physics::physicsFields()) keys += std::string(keys.empty() ? "" : ", ") + f.name;
+  cmd.add_option("--physics", items,
+                 "KEY=VALUE, repeatable: any physics setting by its campaign file key, after the other flags (" +
+                     keys + ")")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+}
+
+void applyPhysicsOptions(const std::vector<std::string>& items, physics::PhysicsSettings& p) {
+  for (const auto& item : items) {
+    const auto eq = item.find('=');
+    if (eq == std::string::npos) throw InputError("--physics", "expected KEY=VALUE, got '" + item + "'");
+    const std::string key = item.substr(0, eq);
+    const physics::PhysicsField* f = physics::findPhysicsField(key);
+    if (!f) throw InputError("--physics", "unknown key '" + key + "' (the keys of a campaign file's physics:)");
+    if (const std::string problem = physics::setFieldFromText(p, *f, item.substr(eq + 1)); !problem.empty())
+      throw InputError("--physics", key + ": " + problem);
+  }
+}
+
 Contour loadShapeContour(const ShapeOptions& o) {
   io::LoadNotes notes;
   const io::MeshUnits mesh{o.mesh_unit.empty() ? 0.0 : io::meshUnitMm(o.mesh_unit), o.up.at(0)};

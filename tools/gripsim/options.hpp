@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -35,6 +36,16 @@ void addWeightsOption(CLI::App& cmd, ShapeOptions& opts);
 
 // Adds --time-step-ms and --solver-iterations (simulate, snapshot), written into `physics`.
 void addSolverOptions(CLI::App& cmd, physics::PhysicsSettings& physics);
+
+// Adds --engine bullet|mujoco (simulate, snapshot), written into `physics`.
+void addEngineOption(CLI::App& cmd, physics::PhysicsSettings& physics);
+
+// Adds --physics KEY=VALUE (simulate, snapshot; repeatable): any physics setting by its
+// campaign file key (physicsFields), so that a stored trial can be rerun with its campaign's
+// settings. The items land in `items`; applyPhysicsOptions sets them after the other flags.
+void addPhysicsOption(CLI::App& cmd, std::vector<std::string>& items);
+// Throws InputError("--physics", ...) for an item that is not KEY=VALUE of a known key.
+void applyPhysicsOptions(const std::vector<std::string>& items, physics::PhysicsSettings& physics);
 
 // Loads the contour (printing the loader's notes on stderr) and validates the parameters;
 // throws InputError on either.
