@@ -98,6 +98,8 @@ if(NOT GRIPSIM_CORE_ONLY)
   gripsim_test(test_learned_model gripsim_report)
   gripsim_test(test_loop_compare gripsim_core)  # tools/loop_compare.py
   target_compile_definitions(test_loop_compare PRIVATE GRIPSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gripsim_test(test_compare_trials gripsim_core)  # tools/compare_trials.py (make demo)
+  target_compile_definitions(test_compare_trials PRIVATE GRIPSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gripsim_test(test_report gripsim_report gripsim_campaign SQLite::SQLite3)
   add_dependencies(test_report gripsim)  # runs gripsim report
 endif()

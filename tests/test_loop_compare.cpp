@@ -57,3 +57,20 @@ TEST(LoopCompare, TopOneAndTopThreeMeanOverShapesWithPairedIntervals) {
             "a,1,0.5,8,0.5,0.5,6\nb,0.5,0.5,6,1,1,6\n");
   EXPECT_EQ(slurp(dir / "stdout"), md + "\n");
 }
+
+// A two-engine export would pool the engines' outcomes: refused, naming them.
+TEST(LoopCompare, RefusesAnExportOfSeveralEngines) {
+  const fs::path dir = gripsim::testing::processTempDir() / "loop_compare_engines";
+  fs::create_directories(dir);
+  std::ofstream(dir / "two.csv") << "shape,config_id,rank,status,success,engine\n"
+                                    "a,11,1,success,1,bullet\na,11,1,failure,0,mujoco\n";
+  std::ofstream(dir / "weights.json") << R"({"campaign": "probe", "validation": {}})";
+  const std::string cmd = "/usr/bin/python3 " GRIPSIM_SOURCE_DIR "/tools/loop_compare.py " + (dir / "two.csv").string() +
+                          " " + (dir / "two.csv").string() + " " + (dir / "weights.json").string() + " " +
+                          (dir / "out").string() + " 2> " + (dir / "stderr").string();
+  const int rc = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(rc));
+  EXPECT_EQ(WEXITSTATUS(rc), 1);
+  EXPECT_EQ(slurp(dir / "stderr"), "loop_compare.py: " + (dir / "two.csv").string() +
+                                       " holds trials of several engines (bullet, mujoco); compare one engine's trials\n");
+}

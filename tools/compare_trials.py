@@ -1,17 +1,22 @@
 #!/usr/bin/env python3
 """Compare the trials of one campaign export (CSV) with another's: every trial of the first,
-found by its key (shape, config_id, condition_index, repeat_index) in the second, must have the
-same conditions and measures. `make demo` uses it to check its fresh campaign against the
-committed reference database. Prints one line; exit 1 when a trial differs or is missing."""
+found by its key (shape, config_id, condition_index, repeat_index, engine) in the second, must
+have the same conditions and measures. `make demo` uses it to check its fresh campaign against
+the committed reference database. An export written before the engine column holds Bullet
+trials (as the store's reader reads such a database). Prints one line; exit 1 when a trial
+differs or is missing."""
 import csv
 import sys
 
-KEY = ("shape", "config_id", "condition_index", "repeat_index")
+KEY = ("shape", "config_id", "condition_index", "repeat_index", "engine")
 
 
 def rows(path):
     with open(path, newline="") as f:
-        return {tuple(r[k] for k in KEY): r for r in csv.DictReader(f)}
+        trials = list(csv.DictReader(f))
+    for r in trials:
+        r.setdefault("engine", "bullet")
+    return {tuple(r[k] for k in KEY): r for r in trials}
 
 
 def main(new_path, ref_path):

@@ -22,8 +22,12 @@ TOP_K = 3
 
 def per_shape(path):
     """{shape: (top-1 clean rate, top-3 clean rate, trials)} of one exported campaign."""
+    trials = list(csv.DictReader(open(path, newline="")))
+    engines = sorted({r.get("engine", "bullet") for r in trials})  # no column: before engines, Bullet
+    if len(engines) > 1:  # the rates would pool the engines
+        sys.exit(f"loop_compare.py: {path} holds trials of several engines ({', '.join(engines)}); compare one engine's trials")
     by_config = {}
-    for r in csv.DictReader(open(path, newline="")):
+    for r in trials:
         if r["status"] not in ("success", "failure"):  # unstable and errors: neither
             continue
         c = by_config.setdefault((r["shape"], int(r["rank"])), [0, 0])
