@@ -22,6 +22,7 @@ using namespace gripsim;
 using namespace gripsim::physics;
 using namespace gripsim::campaign;
 using namespace gripsim::report;
+using gripsim::physics::EngineKind;
 namespace fs = std::filesystem;
 
 namespace {
@@ -150,6 +151,100 @@ std::string handDb(const fs::path& dir) {
   const std::string db = (dir / "hand.db").string();
   CampaignStore store(db, syntheticMeta());
   store.insert(handRecords());
+  return db;
+}
+
+// Eight trials, one shape each, run by both engines; c1 = quality = 1 - epsilon. Only the
+// tilt differs between engines among the measures compared (the shift, slide and pad force
+// are equal, the resisted force absent):
+//   shape  c1    bullet   tilt   mujoco    tilt
+//   s0     0.1   clean     2     clean      3
+//   s1     0.2   clean     4     held      20
+//   s2     0.3   held     10     held      12
+//   s3     0.4   dropped  80     clean      5
+//   s4     0.5   dropped  85     dropped   88
+//   s5     0.6   clean     0     unstable   0
+//   s6     0.7   held      0     (threw)    0
+//   s7     0.15  clean     1     clean      2
+// Six pairs are used by both (not s5, s6). Clean labels (bullet, mujoco) 11 10 00 01 00 11:
+// 4 of 6 alike, each half clean, kappa (4/6 - 1/2) / (1/2) = 1/3. Held-or-clean 11 11 11 01 00
+// 11: 5 of 6 alike, shares 4/6 and 5/6, p_e 22/36, kappa (30/36 - 22/36) / (14/36) = 4/7.
+// Clean AUC of c1 (lower better): bullet 1; mujoco positives 0.1 0.15 0.4 against 0.2 0.3 0.5:
+// 7 of 9 pairs. Held-or-clean AUC 1 under both.
+std::vector<TrialRecord> twoEngineRecords() {
+  struct Row {
+    double c1;
+    TrialOutcome bullet;
+    double tilt_b;
+    TrialOutcome mujoco;
+    double tilt_m;
+    bool mujoco_threw;
+  };
+  const Row rows[] = {{0.1, TrialOutcome::Clean, 2, TrialOutcome::Clean, 3, false},
+                      {0.2, TrialOutcome::Clean, 4, TrialOutcome::Held, 20, false},
+                      {0.3, TrialOutcome::Held, 10, TrialOutcome::Held, 12, false},
+                      {0.4, TrialOutcome::Dropped, 80, TrialOutcome::Clean, 5, false},
+                      {0.5, TrialOutcome::Dropped, 85, TrialOutcome::Dropped, 88, false},
+                      {0.6, TrialOutcome::Clean, 0, TrialOutcome::Unstable, 0, false},
+                      {0.7, TrialOutcome::Held, 0, TrialOutcome::Dropped, 0, true},
+                      {0.15, TrialOutcome::Clean, 1, TrialOutcome::Clean, 2, false}};
+  std::vector<TrialRecord> out;
+  for (std::size_t i = 0; i < std::size(rows); ++i)
+    for (const EngineKind e : {EngineKind::Bullet, EngineKind::Mujoco}) {
+      const Row& row = rows[i];
+      const TrialOutcome o = e == EngineKind::Bullet ? row.bullet : row.mujoco;
+      TrialRecord r;
+      r.trial.key = {"s" + std::to_string(i), 2, 0, 0, e};
+      r.trial.rank = 1;
+      r.trial.criteria[C1] = row.c1;
+      r.trial.quality = row.c1;
+      r.trial.epsilon = 1 - row.c1;
+      r.trial.conditions.mu = 0.5;
+      r.trial.conditions.weight = 2;
+      r.trial.conditions.pos_error_mm = 1;
+      r.trial.conditions.seed = 100 + i;
+      r.result.outcome = o;
+      r.result.status = o == TrialOutcome::Clean      ? TrialStatus::Success
+                        : o == TrialOutcome::Unstable ? TrialStatus::Unstable
+                                                      : TrialStatus::Failure;
+      r.result.success = o == TrialOutcome::Clean;
+      if (o == TrialOutcome::Dropped) r.result.failure_reason = "dropped during lift";
+      if (o == TrialOutcome::Held) r.result.failure_reason = "tilt over 15 deg";
+      if (o == TrialOutcome::Unstable) r.result.unstable_reason = "non-finite state at step 9";
+      r.result.rotation_out_of_plane_deg = e == EngineKind::Bullet ? row.tilt_b : row.tilt_m;
+      r.result.in_hand_shift_mm = 1;
+      if (e == EngineKind::Mujoco && row.mujoco_threw) r.error = "the engine threw";
+      out.push_back(r);
+    }
+  return out;
+}
+
+std::string twoEngineDb(const fs::path& dir) {
+  const std::string db = (dir / "engines.db").string();
+  CampaignStore store(db, syntheticMeta());
+  store.insert(twoEngineRecords());
+  return db;
+}
+
+// The synthetic campaign run by both engines: Bullet's trials as syntheticRecords(), MuJoCo's
+// decided by c5 instead of c3 (so the engines disagree and c3's AUC differs between them).
+std::string syntheticTwoEngineDb(const fs::path& dir, std::vector<TrialRecord>* bullet_only = nullptr) {
+  std::vector<TrialRecord> bullet = syntheticRecords(), both = bullet;
+  for (TrialRecord r : bullet) {
+    r.trial.key.engine = EngineKind::Mujoco;
+    if (r.result.status != TrialStatus::Unstable) {
+      const bool ok = r.trial.criteria[C5] < 0.5;
+      r.result.status = ok ? TrialStatus::Success : TrialStatus::Failure;
+      r.result.success = ok;
+      r.result.outcome = ok ? TrialOutcome::Clean : TrialOutcome::Dropped;
+      r.result.com_displacement_grasp_mm += 1;
+    }
+    both.push_back(r);
+  }
+  if (bullet_only) *bullet_only = bullet;
+  const std::string db = (dir / "synthetic_engines.db").string();
+  CampaignStore store(db, syntheticMeta());
+  store.insert(both);
   return db;
 }
 
@@ -572,4 +667,278 @@ TEST(ReportCommand, WritesPlotsAndIsDeterministic) {
             0);
   EXPECT_TRUE(fs::is_regular_file(fs::path(c) / "criteria.csv"));
   EXPECT_NE(slurp(fs::path(c) / "summary.md").find("Plots are missing"), std::string::npos);
+}
+
+namespace {
+
+// The row of `table` whose first two cells are `first` and `second`... by column name.
+const std::vector<ReportCell>& rowWhere(const ReportTable& t, const std::string& column, const std::string& value,
+                                        const std::string& column2 = "", const std::string& value2 = "") {
+  const auto col = [&](const std::string& name) {
+    const auto it = std::find(t.columns.begin(), t.columns.end(), name);
+    if (it == t.columns.end()) throw std::runtime_error(t.name + " has no column " + name);
+    return static_cast<std::size_t>(it - t.columns.begin());
+  };
+  for (const auto& row : t.rows)
+    if (row[col(column)].text == value && (column2.empty() || row[col(column2)].text == value2)) return row;
+  throw std::runtime_error(t.name + " has no row " + value + " " + value2);
+}
+
+double cell(const ReportTable& t, const std::vector<ReportCell>& row, const std::string& column) {
+  const auto it = std::find(t.columns.begin(), t.columns.end(), column);
+  if (it == t.columns.end()) throw std::runtime_error(t.name + " has no column " + column);
+  return row[static_cast<std::size_t>(it - t.columns.begin())].number;
+}
+
+bool sameCell(const ReportCell& a, const ReportCell& b) {
+  return a.text == b.text && a.numeric == b.numeric &&
+         (a.number == b.number || (std::isnan(a.number) && std::isnan(b.number)));
+}
+
+}  // namespace
+
+TEST(ReportEngines, AgreementKappaBlandAltmanAndAucMatchTheHandComputedFigures) {
+  const auto dir = tempDir("engines_hand");
+  const Report rep = computeReport(loadReportData(twoEngineDb(dir)), fastOptions());
+  EXPECT_EQ(rep.engine, "bullet");
+  EXPECT_EQ(rep.engine_trials, (std::vector<std::pair<std::string, long>>{{"bullet", 8}, {"mujoco", 8}}));
+  EXPECT_EQ(rep.trials, 8);  // the single-engine tables: Bullet's trials only
+  EXPECT_EQ(rep.used, 8);
+  ASSERT_TRUE(rep.engines);
+  const EngineComparison& c = *rep.engines;
+  EXPECT_EQ(c.engines, (std::array<std::string, 2>{"bullet", "mujoco"}));
+  EXPECT_EQ(c.pairs, 6);
+  EXPECT_NEAR(c.clean_agreement, 4.0 / 6, 1e-12);
+  EXPECT_NEAR(c.clean_kappa, 1.0 / 3, 1e-12);
+  EXPECT_NEAR(c.held_agreement, 5.0 / 6, 1e-12);
+  EXPECT_NEAR(c.held_kappa, 4.0 / 7, 1e-12);
+  EXPECT_LE(c.clean_kappa_lo, c.clean_kappa_hi);
+  EXPECT_DOUBLE_EQ(c.quality_auc[0], 1.0);
+  EXPECT_NEAR(c.quality_auc[1], 7.0 / 9, 1e-12);
+  EXPECT_NEAR(c.quality_delta, -2.0 / 9, 1e-12);
+
+  // The section's tables, last and in order.
+  const auto& names = twoEngineTableNames();
+  ASSERT_GE(rep.tables.size(), names.size());
+  for (std::size_t i = 0; i < names.size(); ++i)
+    EXPECT_EQ(rep.tables[rep.tables.size() - names.size() + i].name, names[i]);
+
+  const ReportTable& engines = *rep.table("engines");
+  const std::vector<std::pair<std::string, std::vector<double>>> counts{
+      {"bullet", {8, 4, 2, 2, 0, 0, 0.5, 6.0 / 8}}, {"mujoco", {8, 3, 2, 1, 1, 1, 0.5, 5.0 / 6}}};
+  for (const auto& [engine, expect] : counts)
+    for (std::size_t k = 0; k < expect.size(); ++k)
+      EXPECT_NEAR(rowOf(engines, engine)[k + 1].number, expect[k], 1e-12) << engine << " " << engines.columns[k + 1];
+
+  const ReportTable& outcomes = *rep.table("engines_outcomes");
+  EXPECT_EQ(outcomes.columns, (std::vector<std::string>{"outcome_bullet", "mujoco_clean", "mujoco_held", "mujoco_dropped",
+                                                        "mujoco_unstable", "mujoco_error", "n_pairs"}));
+  const std::vector<std::pair<std::string, std::vector<long>>> cross{{"clean", {2, 1, 0, 1, 0, 4}},
+                                                                     {"held", {0, 1, 0, 0, 1, 2}},
+                                                                     {"dropped", {1, 0, 1, 0, 0, 2}},
+                                                                     {"unstable", {0, 0, 0, 0, 0, 0}},
+                                                                     {"all", {3, 2, 1, 1, 1, 8}}};
+  for (const auto& [row, expect] : cross)
+    for (std::size_t k = 0; k < expect.size(); ++k)
+      EXPECT_EQ(rowOf(outcomes, row)[k + 1].number, expect[k]) << row << " " << outcomes.columns[k + 1];
+
+  const ReportTable& agree = *rep.table("engines_agreement");
+  const std::vector<std::pair<std::string, std::vector<double>>> labels{{"clean", {6, 2, 1, 1, 2, 4.0 / 6}},
+                                                                        {"held_or_clean", {6, 4, 0, 1, 1, 5.0 / 6}}};
+  for (const auto& [label, expect] : labels)
+    for (std::size_t k = 0; k < expect.size(); ++k)
+      EXPECT_NEAR(rowOf(agree, label)[k + 1].number, expect[k], 1e-12) << label << " " << agree.columns[k + 1];
+  EXPECT_NEAR(cell(agree, rowOf(agree, "held_or_clean"), "kappa"), 4.0 / 7, 1e-12);
+
+  // Tilt over the four pairs both held: differences 1 16 2 1; over the six used: and -75, 3.
+  const ReportTable& ba = *rep.table("engines_bland_altman");
+  const auto& tilt = rowWhere(ba, "measure", "rotation_out_of_plane_deg", "pairs", "both held or clean");
+  EXPECT_EQ(cell(ba, tilt, "n_pairs"), 4);
+  EXPECT_DOUBLE_EQ(cell(ba, tilt, "mean_bullet"), 4.25);
+  EXPECT_DOUBLE_EQ(cell(ba, tilt, "mean_mujoco"), 9.25);
+  EXPECT_DOUBLE_EQ(cell(ba, tilt, "bias"), 5);
+  EXPECT_NEAR(cell(ba, tilt, "sd"), std::sqrt(54.0), 1e-12);
+  EXPECT_NEAR(cell(ba, tilt, "loa_hi"), 5 + 1.96 * std::sqrt(54.0), 1e-12);
+  const auto& tilt_all = rowWhere(ba, "measure", "rotation_out_of_plane_deg", "pairs", "all used");
+  EXPECT_EQ(cell(ba, tilt_all, "n_pairs"), 6);
+  EXPECT_NEAR(cell(ba, tilt_all, "bias"), -52.0 / 6, 1e-12);
+  EXPECT_DOUBLE_EQ(cell(ba, rowWhere(ba, "measure", "in_hand_shift_mm", "pairs", "all used"), "bias"), 0);
+  EXPECT_EQ(cell(ba, rowWhere(ba, "measure", "resisted_force_n", "pairs", "all used"), "n_pairs"), 0);
+  EXPECT_EQ(ba.rows.size(), 10u);
+
+  const ReportTable& auc = *rep.table("engines_auc");
+  EXPECT_EQ(auc.rows.size(), 2 * rep.predictors.size());
+  for (const std::string name : {"quality", "c1", "epsilon"}) {
+    const auto& clean = rowWhere(auc, "predictor", name, "label", "clean");
+    EXPECT_EQ(cell(auc, clean, "n_pairs"), 6) << name;
+    EXPECT_EQ(cell(auc, clean, "n_bullet_positive"), 3) << name;
+    EXPECT_EQ(cell(auc, clean, "n_mujoco_positive"), 3) << name;
+    EXPECT_DOUBLE_EQ(cell(auc, clean, "auc_bullet"), 1) << name;
+    EXPECT_NEAR(cell(auc, clean, "auc_mujoco"), 7.0 / 9, 1e-12) << name;
+    EXPECT_NEAR(cell(auc, clean, "delta_auc"), -2.0 / 9, 1e-12) << name;
+    EXPECT_LE(cell(auc, clean, "delta_lo"), cell(auc, clean, "delta_hi")) << name;
+    const auto& held = rowWhere(auc, "predictor", name, "label", "held_or_clean");
+    EXPECT_DOUBLE_EQ(cell(auc, held, "auc_bullet"), 1) << name;
+    EXPECT_DOUBLE_EQ(cell(auc, held, "auc_mujoco"), 1) << name;
+    EXPECT_DOUBLE_EQ(cell(auc, held, "delta_auc"), 0) << name;
+  }
+}
+
+TEST(ReportEngines, DisagreementsAreOrderedByLabelsThenByTheLargestStandardisedDifference) {
+  const auto dir = tempDir("engines_disagree");
+  ReportOptions opt = fastOptions();
+  opt.disagreements = 5;
+  const Report rep = computeReport(loadReportData(twoEngineDb(dir)), opt);
+  const ReportTable& d = *rep.table("engines_disagreements");
+  ASSERT_EQ(d.rows.size(), 5u);
+  // Two labels apart: s3 (dropped against clean), then s5 (the unstable one has no measure to
+  // compare); one: s1 (clean against held), then s6 (MuJoCo threw); then the pair of none
+  // whose tilt lies farthest from the bias: s4 (3 against a bias of -52/6).
+  const std::vector<std::string> shapes{"s3", "s5", "s1", "s6", "s4"};
+  const std::vector<double> differing{2, 2, 1, 1, 0};
+  for (std::size_t i = 0; i < shapes.size(); ++i) {
+    EXPECT_EQ(d.rows[i][0].text, shapes[i]) << i;
+    EXPECT_EQ(cell(d, d.rows[i], "labels_differing"), differing[i]) << i;
+  }
+  const std::vector<double> diffs{1, 16, 2, -75, 3, 1};
+  double bias = 0, ss = 0;
+  for (double x : diffs) bias += x / 6;
+  for (double x : diffs) ss += (x - bias) * (x - bias);
+  const double sd = std::sqrt(ss / 5);
+  const auto& first = d.rows[0];
+  EXPECT_NEAR(cell(d, first, "largest_z"), std::abs(-75 - bias) / sd, 1e-12);
+  EXPECT_EQ(rowWhere(d, "shape", "s3")[16].text, "rotation_out_of_plane_deg");
+  EXPECT_NEAR(cell(d, d.rows[4], "largest_z"), std::abs(3 - bias) / sd, 1e-12);
+  EXPECT_TRUE(std::isnan(cell(d, d.rows[1], "largest_z")));
+  const auto& s3 = rowWhere(d, "shape", "s3");
+  const auto text = [&](const std::vector<ReportCell>& row, const std::string& column) {
+    return row[static_cast<std::size_t>(std::find(d.columns.begin(), d.columns.end(), column) - d.columns.begin())].text;
+  };
+  EXPECT_EQ(text(s3, "outcome_bullet"), "dropped");
+  EXPECT_EQ(text(s3, "reason_bullet"), "dropped during lift");
+  EXPECT_EQ(text(s3, "outcome_mujoco"), "clean");
+  EXPECT_EQ(text(s3, "reason_mujoco"), "");
+  EXPECT_EQ(text(s3, "seed"), "103");
+  EXPECT_EQ(cell(d, s3, "config_id"), 2);
+  EXPECT_EQ(cell(d, s3, "weight"), 2);
+  EXPECT_EQ(cell(d, s3, "pos_error_mm"), 1);
+  EXPECT_EQ(text(rowWhere(d, "shape", "s5"), "reason_mujoco"), "non-finite state at step 9");
+  EXPECT_EQ(text(rowWhere(d, "shape", "s6"), "outcome_mujoco"), "error");
+  EXPECT_EQ(text(rowWhere(d, "shape", "s6"), "reason_mujoco"), "the engine threw");
+  EXPECT_EQ(text(s3, "snapshot_bullet"), "engine_snapshots/s3_config2_c0_r0_bullet.png");
+  EXPECT_EQ(text(s3, "snapshot_mujoco"), "engine_snapshots/s3_config2_c0_r0_mujoco.png");
+  ASSERT_EQ(rep.engine_snapshots.size(), 5u);
+  EXPECT_EQ(rep.engine_snapshots[0].files[1], "engine_snapshots/s3_config2_c0_r0_mujoco.png");
+  EXPECT_NE(rep.engine_snapshots[0].caption.find("s3 config 2, mu 0.5, weight 2"), std::string::npos)
+      << rep.engine_snapshots[0].caption;
+  EXPECT_NE(rep.engine_snapshots[0].caption.find("bullet dropped, mujoco clean"), std::string::npos);
+}
+
+// Not pooled: the tables outside the section are those of a store of the one engine's trials.
+TEST(ReportEngines, TheSingleEngineTablesAreOneEnginesOwn) {
+  const auto dir = tempDir("engines_own");
+  std::vector<TrialRecord> bullet;
+  const ReportOptions opt = fastOptions();
+  const Report two = computeReport(loadReportData(syntheticTwoEngineDb(dir, &bullet)), opt);
+  const Report one = computeReport(loadReportData(syntheticDb(dir)), opt);
+  EXPECT_FALSE(one.engines);
+  EXPECT_TRUE(one.engine_snapshots.empty());
+  EXPECT_EQ(one.engine, "bullet");
+  for (const auto& name : twoEngineTableNames()) EXPECT_FALSE(one.table(name)) << name;
+  ASSERT_EQ(two.tables.size(), one.tables.size() + twoEngineTableNames().size());
+  for (const auto& t : one.tables) {
+    const ReportTable* u = two.table(t.name);
+    ASSERT_TRUE(u) << t.name;
+    EXPECT_EQ(u->columns, t.columns) << t.name;
+    ASSERT_EQ(u->rows.size(), t.rows.size()) << t.name;
+    for (std::size_t r = 0; r < t.rows.size(); ++r)
+      for (std::size_t k = 0; k < t.rows[r].size(); ++k)
+        EXPECT_TRUE(sameCell(u->rows[r][k], t.rows[r][k])) << t.name << " row " << r << " " << t.columns[k];
+  }
+  // The other engine by --engine: MuJoCo decided by c5.
+  ReportOptions on_mujoco = opt;
+  on_mujoco.engine = EngineKind::Mujoco;
+  const Report m = computeReport(loadReportData(dir / "synthetic_engines.db"), on_mujoco);
+  EXPECT_EQ(m.engine, "mujoco");
+  EXPECT_GT(m.predictor("c5")->auc, 0.95);
+  EXPECT_NEAR(m.predictor("c3")->auc, 0.5, 0.1);
+  ASSERT_TRUE(m.engines);
+  EXPECT_EQ(m.engines->clean_kappa, two.engines->clean_kappa);  // the section does not depend on it
+  // The AUC of each deciding criterion under each engine, and their difference.
+  const ReportTable& auc = *two.table("engines_auc");
+  const auto& c3 = rowWhere(auc, "predictor", "c3", "label", "clean");
+  EXPECT_GT(cell(auc, c3, "auc_bullet"), 0.95);
+  EXPECT_NEAR(cell(auc, c3, "auc_mujoco"), 0.5, 0.1);
+  EXPECT_LT(cell(auc, c3, "delta_hi"), -0.3);
+  EXPECT_GT(cell(auc, rowWhere(auc, "predictor", "c5", "label", "clean"), "delta_lo"), 0.3);
+  // The learned probability is each engine's own fit: it finds c3 under Bullet and c5 under MuJoCo.
+  const auto& learned = rowWhere(auc, "predictor", "learned", "label", "clean");
+  EXPECT_GT(cell(auc, learned, "auc_bullet"), 0.9);
+  EXPECT_GT(cell(auc, learned, "auc_mujoco"), 0.9);
+}
+
+TEST(ReportEngines, PagesShowTheSectionAndTheSnapshotsWhenRendered) {
+  const auto dir = tempDir("engines_pages");
+  const ReportOptions opt = fastOptions();
+  const Report rep = computeReport(loadReportData(twoEngineDb(dir)), opt);
+  const fs::path out = dir / "out";
+  writeReport(rep, out.string(), opt);
+  for (const auto& name : twoEngineTableNames()) EXPECT_TRUE(fs::is_regular_file(out / (name + ".csv"))) << name;
+  const auto rows = readCsv(out / "engines_disagreements.csv");
+  ASSERT_EQ(rows.size(), 1 + 8u);  // every pair, fewer than the default 20
+  EXPECT_EQ(rows[0].back(), "snapshot_mujoco");
+  std::string page = slurp(out / "index.html");
+  EXPECT_NE(page.find("Every table but the Two engines section is over the bullet trials only (8 of the 16 stored)"),
+            std::string::npos);
+  EXPECT_NE(page.find("Cohen's kappa 0.333"), std::string::npos);
+  EXPECT_NE(section(page, "engines_disagreements").find("Not rendered yet"), std::string::npos);
+  EXPECT_EQ(page.find("<img src=\"engine_snapshots/"), std::string::npos);
+  const std::string md = slurp(out / "summary.md");
+  EXPECT_NE(md.find("## Two engines\n"), std::string::npos);
+  EXPECT_NE(md.find("the clean label agrees in 0.667 of them, Cohen's kappa 0.333 ["), std::string::npos) << md;
+  EXPECT_NE(md.find("## Two engines: the largest disagreements"), std::string::npos);
+  EXPECT_EQ(md.find("engines_pairs"), std::string::npos);  // CSV only
+
+  // Rendered (tools/engine_snapshots.py), then the pages written again: the images appear.
+  fs::create_directories(out / "engine_snapshots");
+  for (const auto& s : rep.engine_snapshots)
+    for (const auto& f : s.files) std::ofstream(out / f) << "png";
+  writeReport(rep, out.string(), opt);
+  page = slurp(out / "index.html");
+  EXPECT_NE(page.find("<img src=\"engine_snapshots/s3_config2_c0_r0_bullet.png\""), std::string::npos);
+  EXPECT_NE(page.find("<img src=\"engine_snapshots/s3_config2_c0_r0_mujoco.png\""), std::string::npos);
+  EXPECT_EQ(page.find("Not rendered yet"), std::string::npos);
+
+  // A one-engine report into the same folder leaves no table of the section behind.
+  writeReport(computeReport(loadReportData(syntheticDb(dir)), opt), out.string(), opt);
+  for (const auto& name : twoEngineTableNames()) EXPECT_FALSE(fs::exists(out / (name + ".csv"))) << name;
+  page = slurp(out / "index.html");
+  EXPECT_EQ(page.find("Two engines"), std::string::npos);
+  EXPECT_EQ(page.find("bullet trials only"), std::string::npos);
+}
+
+TEST(ReportCommand, TwoEnginesPrintTheAgreementAndDrawTheirPlots) {
+  const std::string exe = GRIPSIM_EXE;
+  if (exe.empty()) GTEST_SKIP() << "gripsim executable not built";
+  const auto dir = tempDir("cli_engines");
+  const std::string db = twoEngineDb(dir), out = (dir / "stdout.txt").string(), err = (dir / "stderr.txt").string();
+  ASSERT_EQ(run(exe + " report " + db + " --out " + (dir / "r").string() + " --bootstrap 50 >" + out), 0);
+  const std::string text = slurp(out);
+  EXPECT_NE(text.find("report of campaign 'synthetic': 8 bullet trials, 8 used"), std::string::npos) << text;
+  EXPECT_NE(text.find("engines bullet and mujoco: 6 paired trials; clean label agreement 0.667, kappa 0.333 ["),
+            std::string::npos) << text;
+  EXPECT_NE(text.find("quality AUC 1.000 and 0.778, difference -0.222 ["), std::string::npos) << text;
+  for (const char* png : {"engines_auc.png", "engines_bland_altman.png", "auc.png"})
+    EXPECT_TRUE(fs::is_regular_file(dir / "r" / png)) << png;
+  EXPECT_EQ(text.find("without plots"), std::string::npos) << text;
+  ASSERT_EQ(run(exe + " report " + db + " --engine mujoco --out " + (dir / "m").string() + " --bootstrap 20 --no-plots >" + out), 0);
+  EXPECT_NE(slurp(out).find("8 mujoco trials, 6 used"), std::string::npos) << slurp(out);
+  // Bad engines: one line, exit 2.
+  const std::string plain = syntheticDb(dir);
+  for (const auto& [args, expect] :
+       {std::pair<std::string, std::string>{db + " --engine ode", "gripsim: error: --engine: unknown engine 'ode' (expected bullet or mujoco)\n"},
+        {plain + " --engine mujoco", "gripsim: error: " + plain + ": holds no mujoco trials (its engines: bullet)\n"}}) {
+    EXPECT_EQ(run(exe + " report " + args + " --out " + (dir / "x").string() + " --no-plots 2>" + err), 2) << args;
+    EXPECT_EQ(slurp(err), expect);
+  }
 }

@@ -178,3 +178,33 @@ TEST(ReportStats, BootstrapIsSeededAndDrawsGroupsInRange) {
   EXPECT_EQ(a, b);
   EXPECT_NE(a, c);
 }
+
+TEST(ReportStats, CohenKappaByHand) {
+  // 8 of 10 alike, each labelling half positive: p_e 0.5, kappa (0.8 - 0.5) / 0.5.
+  EXPECT_NEAR(cohenKappa({1, 1, 1, 1, 0, 0, 0, 0, 1, 0}, {1, 1, 1, 0, 0, 0, 0, 1, 1, 0}), 0.6, 1e-12);
+  // 7 of 10 alike, positive shares 0.7 and 0.6: p_e 0.7 0.6 + 0.3 0.4 = 0.54.
+  EXPECT_NEAR(cohenKappa({1, 1, 1, 1, 1, 1, 1, 0, 0, 0}, {1, 1, 1, 1, 1, 0, 0, 0, 0, 1}), (0.7 - 0.54) / 0.46, 1e-12);
+  EXPECT_DOUBLE_EQ(cohenKappa({1, 0, 1, 0}, {1, 0, 1, 0}), 1.0);
+  EXPECT_DOUBLE_EQ(cohenKappa({1, 0}, {0, 1}), -1.0);
+  // Agreement by chance alone is 0: b independent of a.
+  EXPECT_NEAR(cohenKappa({1, 1, 0, 0}, {1, 0, 1, 0}), 0.0, 1e-12);
+  EXPECT_TRUE(std::isnan(cohenKappa({1, 1, 1}, {1, 1, 1})));  // p_e 1
+  EXPECT_TRUE(std::isnan(cohenKappa({}, {})));
+}
+
+TEST(ReportStats, BlandAltmanByHand) {
+  // Differences 1, 0, 2, 0: bias 0.75, sd sqrt(2.75 / 3).
+  const BlandAltman ba = blandAltman({1, 2, 3, 4}, {2, 2, 5, 4});
+  EXPECT_EQ(ba.n, 4);
+  EXPECT_DOUBLE_EQ(ba.bias, 0.75);
+  EXPECT_NEAR(ba.sd, std::sqrt(2.75 / 3), 1e-12);
+  EXPECT_NEAR(ba.lo, 0.75 - 1.96 * std::sqrt(2.75 / 3), 1e-12);
+  EXPECT_NEAR(ba.hi, 0.75 + 1.96 * std::sqrt(2.75 / 3), 1e-12);
+  // The sign: b - a.
+  EXPECT_DOUBLE_EQ(blandAltman({2, 2, 5, 4}, {1, 2, 3, 4}).bias, -0.75);
+  const BlandAltman one = blandAltman({1}, {3});
+  EXPECT_DOUBLE_EQ(one.bias, 2);
+  EXPECT_TRUE(std::isnan(one.sd) && std::isnan(one.lo) && std::isnan(one.hi));
+  EXPECT_EQ(blandAltman({}, {}).n, 0);
+  EXPECT_TRUE(std::isnan(blandAltman({}, {}).bias));
+}

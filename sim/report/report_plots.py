@@ -2,7 +2,8 @@
 """Plots of the criterion-versus-success report (issue 7), drawn with matplotlib.
 
 Usage: /usr/bin/python3 tools/report_plots.py DIR
-Reads the CSV tables `gripsim report` wrote into DIR and writes the PNG figures beside them.
+Reads the CSV tables `gripsim report` wrote into DIR and writes the PNG figures beside them;
+the Two engines figures when DIR has the section's tables (a store whose trials both engines ran).
 Exits non-zero (the report then says plots are missing) when a table or matplotlib is absent.
 """
 import csv
@@ -237,12 +238,60 @@ def plot_measures(d):
     save(fig, d, "measures.png")
 
 
+def engine_names(d):
+    """The two engines, from the outcome_<engine> columns of engines_pairs, in order."""
+    with open(os.path.join(d, "engines_pairs.csv"), newline="") as f:
+        return [c[len("outcome_"):] for c in next(csv.reader(f)) if c.startswith("outcome_")]
+
+
+def plot_engines_auc(d):
+    rows = [r for r in read(d, "engines_auc") if r["label"] == "clean"]
+    a, b = engine_names(d)
+    fig, ax = plt.subplots(figsize=WIDE)
+    if not rows:
+        ax.axis("off")
+        ax.text(0.5, 0.5, "No trial succeeded or failed under one of the engines", ha="center", va="center")
+        save(fig, d, "engines_auc.png")
+        return
+    bars_per_predictor(ax, rows, ((f"auc_{a}", f"{a}_lo", f"{a}_hi", a), (f"auc_{b}", f"{b}_lo", f"{b}_hi", b)), (0, 1))
+    ax.axhline(0.5, color="k", lw=1, ls="--")
+    ax.set_ylabel("ROC-AUC, clean label (0.5: chance)")
+    ax.set_title(f"Predictors against each engine's label of the same trials ({a}, {b})", fontsize="medium")
+    save(fig, d, "engines_auc.png")
+
+
+def plot_engines_bland_altman(d):
+    pairs = read(d, "engines_pairs")
+    limits = {r["measure"]: r for r in read(d, "engines_bland_altman") if r["pairs"] == "both held or clean"}
+    a, b = engine_names(d)
+    held = [r for r in pairs if r[f"outcome_{a}"] in ("clean", "held") and r[f"outcome_{b}"] in ("clean", "held")]
+    fig, axes = plt.subplots(1, 2, figsize=WIDE)
+    for ax, (measure, label) in zip(axes, (("rotation_out_of_plane_deg", "tilt (deg)"),
+                                           ("in_hand_shift_mm", "in-hand shift (mm)"))):
+        xy = [(num(r[f"{measure}_{a}"]), num(r[f"{measure}_{b}"])) for r in held]
+        xy = [(x, y) for x, y in xy if not (math.isnan(x) or math.isnan(y))]
+        ax.scatter([(x + y) / 2 for x, y in xy], [y - x for x, y in xy], s=8, alpha=0.4)
+        lim = limits.get(measure)
+        for column, style in (("bias", "-"), ("loa_lo", "--"), ("loa_hi", "--")):
+            if lim and not math.isnan(num(lim[column])):
+                ax.axhline(num(lim[column]), color="C3", lw=1, ls=style)
+        ax.axhline(0, color="k", lw=0.5)
+        ax.set_xlabel(f"mean of the two engines' {label}")
+        ax.set_ylabel(f"{b} - {a}, {label}")
+        ax.set_title(f"{label}: {len(xy)} pairs both held")
+    fig.suptitle("Bland-Altman: bias (solid) and 95% limits of agreement (dashed)")
+    save(fig, d, "engines_bland_altman.png")
+
+
 def main():
     if len(sys.argv) != 2:
         sys.exit("usage: report_plots.py DIR")
     d = sys.argv[1]
-    for plot in (plot_auc, plot_resistance, plot_roc, plot_spearman, plot_selection, plot_reliability, plot_conditions,
-                 plot_weights, plot_measures):
+    plots = [plot_auc, plot_resistance, plot_roc, plot_spearman, plot_selection, plot_reliability, plot_conditions,
+             plot_weights, plot_measures]
+    if os.path.exists(os.path.join(d, "engines_pairs.csv")):  # the writer removes a stale one
+        plots += [plot_engines_auc, plot_engines_bland_altman]
+    for plot in plots:
         plot(d)
 
 

@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "gripsim/error.hpp"
 #include "gripsim/report/report.hpp"
 
 namespace gripsim::cli {
@@ -23,6 +24,17 @@ void addReportCommand(CLI::App& app) {
   cmd->add_option("--seed", o->report.seed, "seed of the bootstrap")->capture_default_str();
   cmd->add_option("--top-k", o->report.top_k, "k of the top-k selection and precision at k")
       ->check(CLI::Range(1, 1000))->capture_default_str();
+  cmd->add_option_function<std::string>(
+      "--engine",
+      [o](const std::string& name) {
+        o->report.engine = physics::parseEngine(name);
+        if (!o->report.engine)
+          throw InputError("--engine", "unknown engine '" + name + "' (expected " + physics::engineChoices() + ")");
+      },
+      "the engine whose trials the tables use (default: bullet when the database holds it); a database of both "
+      "engines also gets the Two engines section");
+  cmd->add_option("--disagreements", o->report.disagreements, "trials listed in engines_disagreements")
+      ->check(CLI::Range(0, 100000))->capture_default_str();
   cmd->add_option("--python", o->report.python, "Python with matplotlib (default $GRIPSIM_PYTHON or /usr/bin/python3)");
   cmd->add_flag("--nonneg-weights", o->report.nonneg_weights,
                 "constrain the learned weights to >= 0 (every criterion is lower-is-better)");
@@ -37,8 +49,9 @@ void addReportCommand(CLI::App& app) {
     if (o->quiet) return;
     const auto* q = rep.predictor("quality");
     const auto* e = rep.predictor("epsilon");
-    std::printf("report of campaign '%s': %ld trials, %ld used (%ld successes), %ld unstable, %ld errors\n",
-                rep.campaign.c_str(), rep.trials, rep.used, rep.successes, rep.unstable, rep.errors);
+    std::printf("report of campaign '%s': %ld %strials, %ld used (%ld successes), %ld unstable, %ld errors\n",
+                rep.campaign.c_str(), rep.trials, rep.engine_trials.size() > 1 ? (rep.engine + " ").c_str() : "",
+                rep.used, rep.successes, rep.unstable, rep.errors);
     std::printf("quality AUC %.3f [%.3f, %.3f], spearman %.3f; epsilon AUC %.3f\n", q->auc, q->auc_lo, q->auc_hi,
                 q->spearman, e->auc);
     const auto* l = rep.predictor("learned");
@@ -54,6 +67,14 @@ void addReportCommand(CLI::App& app) {
                   "(negative: better grips resist more)\n",
                   q->spearman_force, q->force_lo, q->force_hi, q->spearman_torque, q->torque_lo, q->torque_hi,
                   q->n_resisted);
+    if (rep.engines) {
+      const report::EngineComparison& c = *rep.engines;
+      std::printf("engines %s and %s: %ld paired trials; clean label agreement %.3f, kappa %.3f [%.3f, %.3f]; "
+                  "held-or-clean kappa %.3f; quality AUC %.3f and %.3f, difference %.3f [%.3f, %.3f]\n",
+                  c.engines[0].c_str(), c.engines[1].c_str(), c.pairs, c.clean_agreement, c.clean_kappa,
+                  c.clean_kappa_lo, c.clean_kappa_hi, c.held_kappa, c.quality_auc[0], c.quality_auc[1],
+                  c.quality_delta, c.quality_delta_lo, c.quality_delta_hi);
+    }
     std::printf("written to %s/index.html%s\n", o->out.c_str(), plots.ok ? "" : " (without plots)");
   });
 }

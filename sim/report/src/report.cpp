@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <cmath>
 #include <functional>
 #include <map>
@@ -11,6 +12,7 @@
 #include <optional>
 
 #include "gripsim/analysis.hpp"
+#include "gripsim/campaign/fidelity.hpp"
 #include "gripsim/error.hpp"
 #include "gripsim/format.hpp"
 #include "gripsim/report/learned_model.hpp"
@@ -226,7 +228,8 @@ struct Prepared {
   }
 };
 
-Prepared prepare(const ReportData& data, const ReportOptions& opt) {
+// which: "" or the engine's name and a space, for the message of a store of several engines.
+Prepared prepare(const ReportData& data, const ReportOptions& opt, const std::string& which = "") {
   Prepared p;
   // Unstable trials (and trials that threw) are neither successes nor failures: left out.
   for (const auto& t : data.trials) {
@@ -237,8 +240,8 @@ Prepared prepare(const ReportData& data, const ReportOptions& opt) {
     else ++p.errors;
   }
   if (p.used.empty())
-    throw InputError(data.db_path, "no trial succeeded or failed (" + std::to_string(p.unstable) + " unstable, " +
-                                       std::to_string(p.errors) + " errors): nothing to report");
+    throw InputError(data.db_path, "no " + which + "trial succeeded or failed (" + std::to_string(p.unstable) +
+                                       " unstable, " + std::to_string(p.errors) + " errors): nothing to report");
   p.g = groupTrials(p.used);
   p.y.resize(p.n());
   for (std::size_t i = 0; i < p.n(); ++i) p.y[i] = p.used[i]->result.success ? 1 : 0;
@@ -903,6 +906,486 @@ ReportTable statusTable(const Prepared& prep) {
   return t;
 }
 
+// ---- Two engines (issue 14): every trial run by Bullet and by MuJoCo ----
+
+// The store's trials of one engine, as report data of their own.
+ReportData engineData(const ReportData& data, physics::EngineKind e) {
+  ReportData d{data.db_path, data.campaign, {}};
+  for (const auto& t : data.trials)
+    if (t.trial.key.engine == e) d.trials.push_back(t);
+  return d;
+}
+
+bool usedTrial(const TrialRecord& r) {
+  const std::string status = campaign::storedStatus(r);
+  return status == "success" || status == "failure";
+}
+
+// A trial's graded outcome, or "error" when it threw; and why it is not clean.
+std::string outcomeText(const TrialRecord& r) {
+  return r.error.empty() ? std::string(physics::outcomeName(r.result.outcome)) : campaign::storedStatus(r);
+}
+std::string reasonText(const TrialRecord& r) {
+  if (!r.error.empty()) return r.error;
+  return r.result.status == physics::TrialStatus::Unstable ? r.result.unstable_reason : r.result.failure_reason;
+}
+
+// The labels of a trial: clean (the stored success) and held-or-clean; a trial that was
+// unstable or failed to run has neither.
+int cleanLabel(const TrialRecord& r) { return usedTrial(r) && r.result.success ? 1 : 0; }
+int heldLabel(const TrialRecord& r) { return usedTrial(r) && physics::heldOrClean(r.result.outcome) ? 1 : 0; }
+
+// The measures compared between the engines.
+struct EngineMeasure {
+  const char* name;
+  double (*of)(const TrialRecord&);
+};
+const std::array<EngineMeasure, 5> kEngineMeasures{{
+    {"rotation_out_of_plane_deg", [](const TrialRecord& r) { return r.result.rotation_out_of_plane_deg; }},
+    {"in_hand_shift_mm", [](const TrialRecord& r) { return r.result.in_hand_shift_mm; }},
+    {"largest_slide_mm", [](const TrialRecord& r) { return campaign::largestSlideMm(r.result); }},
+    {"peak_pad_force_n", [](const TrialRecord& r) { return r.result.peak_pad_force_n; }},
+    {"resisted_force_n", [](const TrialRecord& r) { return r.result.resisted_force_n; }},
+}};
+
+// One trial (shape, configuration, condition, repeat) that both engines ran; [0] Bullet's.
+struct EnginePair {
+  std::array<const TrialRecord*, 2> trial{};
+  std::array<int, 2> used{-1, -1};  // into each engine's Prepared::used; -1: unstable or an error
+  int shape = 0;                    // into EnginePairs::shape_names
+  bool bothUsed() const { return used[0] >= 0 && used[1] >= 0; }
+};
+
+struct EnginePairs {
+  std::array<std::string, 2> names{physics::engineName(physics::kEngines[0]),
+                                   physics::engineName(physics::kEngines[1])};
+  std::vector<std::string> shape_names;       // of the pairs, sorted
+  std::vector<EnginePair> pairs;              // in trial-key order
+  std::vector<std::vector<int>> shape_used;   // per shape: the pairs whose trials were both used
+  // The used pairs of the drawn shapes (a shape drawn twice counts twice).
+  std::vector<int> usedOf(const std::vector<int>& shapes) const {
+    std::vector<int> out;
+    for (int s : shapes) out.insert(out.end(), shape_used[static_cast<std::size_t>(s)].begin(),
+                                    shape_used[static_cast<std::size_t>(s)].end());
+    return out;
+  }
+  std::vector<int> allShapes() const {
+    std::vector<int> s(shape_names.size());
+    std::iota(s.begin(), s.end(), 0);
+    return s;
+  }
+};
+
+// Pairs the two engines' trials by key. prep[k]: engine k's prepared trials, nullptr when it
+// has no used trial.
+EnginePairs pairEngines(const std::array<const ReportData*, 2>& data, const std::array<const Prepared*, 2>& prep) {
+  EnginePairs ep;
+  std::array<std::map<const TrialRecord*, int>, 2> used_index;
+  for (int k = 0; k < 2; ++k)
+    if (prep[static_cast<std::size_t>(k)])
+      for (std::size_t i = 0; i < prep[static_cast<std::size_t>(k)]->used.size(); ++i)
+        used_index[static_cast<std::size_t>(k)][prep[static_cast<std::size_t>(k)]->used[i]] = static_cast<int>(i);
+  std::map<std::string, const TrialRecord*> second;
+  for (const auto& t : data[1]->trials) second[t.trial.key.text()] = &t;
+  std::map<std::string, int> shape_index;
+  for (const auto& t : data[0]->trials) {
+    const auto it = second.find(t.trial.key.text());
+    if (it == second.end()) continue;
+    EnginePair p;
+    p.trial = {&t, it->second};
+    for (std::size_t k = 0; k < 2; ++k) {
+      const auto u = used_index[k].find(p.trial[k]);
+      if (u != used_index[k].end()) p.used[k] = u->second;
+    }
+    shape_index.emplace(t.trial.key.shape, 0);
+    ep.pairs.push_back(p);
+  }
+  std::sort(ep.pairs.begin(), ep.pairs.end(),
+            [](const EnginePair& a, const EnginePair& b) { return a.trial[0]->trial.key < b.trial[0]->trial.key; });
+  for (auto& [name, index] : shape_index) {
+    index = static_cast<int>(ep.shape_names.size());
+    ep.shape_names.push_back(name);
+  }
+  ep.shape_used.resize(ep.shape_names.size());
+  for (std::size_t i = 0; i < ep.pairs.size(); ++i) {
+    EnginePair& p = ep.pairs[i];
+    p.shape = shape_index.at(p.trial[0]->trial.key.shape);
+    if (p.bothUsed()) ep.shape_used[static_cast<std::size_t>(p.shape)].push_back(static_cast<int>(i));
+  }
+  return ep;
+}
+
+// Every stored trial by engine.
+ReportTable enginesTable(const std::array<const ReportData*, 2>& data, const std::string& primary) {
+  ReportTable t{"engines", "Two engines",
+                "The same trials (shape, configuration, conditions and seed) run by both engines. Every stored trial "
+                "by engine and graded outcome; the rates are over the trials that succeeded or failed. Every table "
+                "before this section is over the " + primary + " trials only: the engines are never pooled "
+                "(gripsim report --engine ENGINE reports another engine's). Pairs below: a trial both engines ran.",
+                {"engine", "n_trials", "n_clean", "n_held", "n_dropped", "n_unstable", "n_error", "clean_rate",
+                 "held_or_clean_rate"},
+                {}};
+  for (std::size_t k = 0; k < 2; ++k) {
+    std::map<std::string, long> n;
+    long used = 0, clean = 0, held = 0;
+    for (const auto& r : data[k]->trials) {
+      n[outcomeText(r)] += 1;
+      used += usedTrial(r);
+      clean += cleanLabel(r);
+      held += heldLabel(r);
+    }
+    const double u = static_cast<double>(used);
+    t.rows.push_back({physics::engineName(physics::kEngines[k]), static_cast<long>(data[k]->trials.size()), n["clean"],
+                      n["held"], n["dropped"], n["unstable"], n["error"], used ? clean / u : kNaN,
+                      used ? held / u : kNaN});
+  }
+  return t;
+}
+
+const std::array<const char*, 5> kOutcomeNames{"clean", "held", "dropped", "unstable", "error"};
+
+// The outcomes of every pair, one engine's against the other's.
+ReportTable engineOutcomesTable(const EnginePairs& ep) {
+  const std::string& a = ep.names[0];
+  const std::string& b = ep.names[1];
+  ReportTable t{"engines_outcomes", "Two engines: outcomes of each pair",
+                "Every trial both engines ran: its graded outcome under " + a + " (rows) and under " + b +
+                    " (columns); the diagonal agrees.",
+                {"outcome_" + a}, {}};
+  for (const char* o : kOutcomeNames) t.columns.push_back(b + "_" + o);
+  t.columns.push_back("n_pairs");
+  std::vector<long> column_sums(kOutcomeNames.size(), 0);
+  for (const char* row : kOutcomeNames) {
+    std::vector<ReportCell> cells{row};
+    long total = 0;
+    for (std::size_t c = 0; c < kOutcomeNames.size(); ++c) {
+      const long n = std::count_if(ep.pairs.begin(), ep.pairs.end(), [&](const EnginePair& p) {
+        return outcomeText(*p.trial[0]) == row && outcomeText(*p.trial[1]) == kOutcomeNames[c];
+      });
+      cells.emplace_back(n);
+      total += n;
+      column_sums[c] += n;
+    }
+    cells.emplace_back(total);
+    t.rows.push_back(std::move(cells));
+  }
+  std::vector<ReportCell> all{"all"};
+  for (long n : column_sums) all.emplace_back(n);
+  all.emplace_back(static_cast<long>(ep.pairs.size()));
+  t.rows.push_back(std::move(all));
+  return t;
+}
+
+// Agreement of the engines' labels over pairs.
+struct LabelAgreement {
+  long n = 0, both = 0, first_only = 0, second_only = 0, neither = 0;
+  double agreement = kNaN, kappa = kNaN;
+};
+LabelAgreement labelAgreement(const EnginePairs& ep, const std::vector<int>& pairs, int (*label)(const TrialRecord&)) {
+  LabelAgreement g;
+  std::vector<int> a, b;
+  for (int i : pairs) {
+    const EnginePair& p = ep.pairs[static_cast<std::size_t>(i)];
+    a.push_back(label(*p.trial[0]));
+    b.push_back(label(*p.trial[1]));
+    g.both += a.back() && b.back();
+    g.first_only += a.back() && !b.back();
+    g.second_only += !a.back() && b.back();
+    g.neither += !a.back() && !b.back();
+  }
+  g.n = static_cast<long>(a.size());
+  if (g.n > 0) g.agreement = static_cast<double>(g.both + g.neither) / static_cast<double>(g.n);
+  g.kappa = stats::cohenKappa(a, b);
+  return g;
+}
+
+// Label agreement and Cohen's kappa on the clean and the held-or-clean label.
+ReportTable engineAgreementTable(const EnginePairs& ep, const ReportOptions& opt, EngineComparison* headline) {
+  const std::string& a = ep.names[0];
+  const std::string& b = ep.names[1];
+  ReportTable t{"engines_agreement", "Two engines: label agreement",
+                "Over the pairs whose trials both succeeded or failed (an unstable trial or one that threw has no "
+                "label): how often the engines give a trial the same label, and Cohen's kappa (agreement beyond "
+                "what each engine's own rate of the label gives by chance; 1: always alike, 0: chance). Clean is "
+                "the stored success of the other tables. Intervals: 95% percentile bootstrap over shapes (" +
+                    std::to_string(opt.bootstrap) + " replicates, seed " + std::to_string(opt.seed) + ").",
+                {"label", "n_pairs", "n_both", "n_" + a + "_only", "n_" + b + "_only", "n_neither", "agreement",
+                 "agreement_lo", "agreement_hi", "kappa", "kappa_lo", "kappa_hi"},
+                {}};
+  const std::pair<const char*, int (*)(const TrialRecord&)> labels[] = {{"clean", cleanLabel},
+                                                                        {"held_or_clean", heldLabel}};
+  for (const auto& [name, label] : labels) {
+    const LabelAgreement g = labelAgreement(ep, ep.usedOf(ep.allShapes()), label);
+    std::vector<double> agreements;
+    const auto kappas = stats::bootstrapGroups(
+        static_cast<int>(ep.shape_names.size()), opt.bootstrap, opt.seed, [&](const std::vector<int>& drawn) {
+          const LabelAgreement d = labelAgreement(ep, ep.usedOf(drawn), label);
+          agreements.push_back(d.agreement);
+          return d.kappa;
+        });
+    const auto ci_a = stats::percentileInterval(agreements), ci_k = stats::percentileInterval(kappas);
+    t.rows.push_back({name, g.n, g.both, g.first_only, g.second_only, g.neither, g.agreement, ci_a.lo, ci_a.hi,
+                      g.kappa, ci_k.lo, ci_k.hi});
+    const bool clean = std::string(name) == "clean";
+    (clean ? headline->clean_agreement : headline->held_agreement) = g.agreement;
+    (clean ? headline->clean_kappa : headline->held_kappa) = g.kappa;
+    (clean ? headline->clean_kappa_lo : headline->held_kappa_lo) = ci_k.lo;
+    (clean ? headline->clean_kappa_hi : headline->held_kappa_hi) = ci_k.hi;
+    headline->pairs = g.n;
+  }
+  return t;
+}
+
+// A measure of the used pairs where both values are finite (both_held: and both trials held
+// or clean), first engine's and second's.
+std::array<std::vector<double>, 2> measurePairs(const EnginePairs& ep, const EngineMeasure& m, bool both_held) {
+  std::array<std::vector<double>, 2> v;
+  for (const auto& p : ep.pairs) {
+    if (!p.bothUsed() || (both_held && !(heldLabel(*p.trial[0]) && heldLabel(*p.trial[1])))) continue;
+    const double x = m.of(*p.trial[0]), y = m.of(*p.trial[1]);
+    if (!std::isfinite(x) || !std::isfinite(y)) continue;
+    v[0].push_back(x);
+    v[1].push_back(y);
+  }
+  return v;
+}
+
+// Bland-Altman bias and limits of agreement of the measures.
+ReportTable engineBlandAltmanTable(const EnginePairs& ep) {
+  const std::string& a = ep.names[0];
+  const std::string& b = ep.names[1];
+  ReportTable t{"engines_bland_altman", "Two engines: agreement of the measures",
+                "Bland-Altman: for each measure, the differences " + b + " - " + a +
+                    " over the pairs where both values are finite, their mean (bias), standard deviation and 95% "
+                    "limits of agreement (bias -+ 1.96 sd), over the pairs both engines held (clean or held: the "
+                    "measures of a grip) and over every pair whose trials both succeeded or failed (a dropped "
+                    "object's tilt and shift describe its fall). Tilt: rotation out of the grasp plane at the end; "
+                    "shift: in-hand shift of the object's centre, closing to end; slide: the largest finger slide "
+                    "along the object; pad force: the largest finger normal force from the lift on; resisted force: "
+                    "the disturbance phase's in-plane force (held grips only).",
+                {"measure", "pairs", "n_pairs", "mean_" + a, "mean_" + b, "bias", "sd", "loa_lo", "loa_hi"},
+                {}};
+  for (const auto& m : kEngineMeasures)
+    for (const bool both_held : {true, false}) {
+      const auto v = measurePairs(ep, m, both_held);
+      const stats::BlandAltman ba = stats::blandAltman(v[0], v[1]);
+      t.rows.push_back({m.name, both_held ? "both held or clean" : "all used", ba.n, mean(v[0]), mean(v[1]), ba.bias,
+                        ba.sd, ba.lo, ba.hi});
+    }
+  return t;
+}
+
+// Every predictor's AUC under each engine's labels and the difference, over the used pairs.
+ReportTable engineAucTable(const EnginePairs& ep, const std::array<const Prepared*, 2>& prep, const ReportOptions& opt,
+                           EngineComparison* headline) {
+  const std::string& a = ep.names[0];
+  const std::string& b = ep.names[1];
+  ReportTable t{"engines_auc", "Two engines: every predictor under each engine",
+                "ROC-AUC of every predictor (oriented as the criteria table) for each engine's labels of the same "
+                "trials: the pairs whose trials both succeeded or failed and where the predictor has a value. The "
+                "criteria, qualities and epsilon are the trial's own, the same under both engines; learned is each "
+                "engine's own nested leave-one-shape-out probability, fitted to that engine's clean label. "
+                "delta_auc = AUC(" + b + ") - AUC(" + a + "); intervals: 95% percentile bootstrap over shapes (" +
+                    std::to_string(opt.bootstrap) + " replicates, seed " + std::to_string(opt.seed) +
+                    "), the same draws for both engines and their paired difference.",
+                {"predictor", "better", "label", "n_pairs", "n_" + a + "_positive", "n_" + b + "_positive",
+                 "auc_" + a, a + "_lo", a + "_hi", "auc_" + b, b + "_lo", b + "_hi", "delta_auc", "delta_lo",
+                 "delta_hi"},
+                {}};
+  for (std::size_t e = 0; e < 2; ++e)
+    if (!prep[e]) {
+      t.note = "No " + ep.names[e] + " trial succeeded or failed: no AUC to compare.";
+      return t;
+    }
+  const auto& preds0 = prep[0]->preds;
+  const auto& preds1 = prep[1]->preds;
+  GRIPSIM_DEMAND(preds0.size() == preds1.size());
+  const std::size_t n_shapes = ep.shape_names.size();
+  for (std::size_t k = 0; k < preds0.size(); ++k) {
+    const Predictor& p0 = preds0[k];
+    const Predictor& p1 = preds1[k];
+    GRIPSIM_DEMAND(p0.name == p1.name && p0.higher_better == p1.higher_better);
+    // Per shape and engine: the oriented scores and both labels of its pairs.
+    struct Side {
+      std::vector<double> score;
+      std::vector<int> clean, held;
+    };
+    std::vector<std::array<Side, 2>> by_shape(n_shapes);
+    for (std::size_t s = 0; s < n_shapes; ++s)
+      for (int i : ep.shape_used[s]) {
+        const EnginePair& pair = ep.pairs[static_cast<std::size_t>(i)];
+        const auto u0 = static_cast<std::size_t>(pair.used[0]), u1 = static_cast<std::size_t>(pair.used[1]);
+        if (!std::isfinite(p0.value[u0]) || !std::isfinite(p1.value[u1])) continue;
+        const std::array<double, 2> score{p0.score(u0), p1.score(u1)};
+        for (std::size_t e = 0; e < 2; ++e) {
+          by_shape[s][e].score.push_back(score[e]);
+          by_shape[s][e].clean.push_back(cleanLabel(*pair.trial[e]));
+          by_shape[s][e].held.push_back(heldLabel(*pair.trial[e]));
+        }
+      }
+    struct Aucs {
+      std::array<double, 2> clean{kNaN, kNaN}, held{kNaN, kNaN};
+      std::array<long, 2> n_clean{}, n_held{};
+      long n = 0;
+    };
+    const auto aucsOf = [&](const std::vector<int>& shapes) {
+      std::array<Side, 2> all;
+      for (int s : shapes)
+        for (std::size_t e = 0; e < 2; ++e) {
+          const Side& from = by_shape[static_cast<std::size_t>(s)][e];
+          all[e].score.insert(all[e].score.end(), from.score.begin(), from.score.end());
+          all[e].clean.insert(all[e].clean.end(), from.clean.begin(), from.clean.end());
+          all[e].held.insert(all[e].held.end(), from.held.begin(), from.held.end());
+        }
+      Aucs r;
+      r.n = static_cast<long>(all[0].score.size());
+      for (std::size_t e = 0; e < 2 && r.n > 0; ++e) {
+        r.clean[e] = stats::rocAuc(all[e].score, all[e].clean);
+        r.held[e] = stats::rocAuc(all[e].score, all[e].held);
+        r.n_clean[e] = std::count(all[e].clean.begin(), all[e].clean.end(), 1);
+        r.n_held[e] = std::count(all[e].held.begin(), all[e].held.end(), 1);
+      }
+      return r;
+    };
+    const Aucs whole = aucsOf(ep.allShapes());
+    std::array<std::vector<double>, 2> clean_rep, held_rep;
+    std::vector<double> held_delta;
+    const auto clean_delta = stats::bootstrapGroups(
+        static_cast<int>(n_shapes), opt.bootstrap, opt.seed, [&](const std::vector<int>& drawn) {
+          const Aucs r = aucsOf(drawn);
+          for (std::size_t e = 0; e < 2; ++e) {
+            clean_rep[e].push_back(r.clean[e]);
+            held_rep[e].push_back(r.held[e]);
+          }
+          held_delta.push_back(r.held[1] - r.held[0]);
+          return r.clean[1] - r.clean[0];
+        });
+    const auto row = [&](const char* label, const std::array<double, 2>& auc, const std::array<long, 2>& positives,
+                         const std::array<std::vector<double>, 2>& reps, const std::vector<double>& deltas) {
+      const auto c0 = stats::percentileInterval(reps[0]), c1 = stats::percentileInterval(reps[1]);
+      const auto cd = stats::percentileInterval(deltas);
+      t.rows.push_back({p0.name, p0.higher_better ? "higher" : "lower", label, whole.n, positives[0], positives[1],
+                        auc[0], c0.lo, c0.hi, auc[1], c1.lo, c1.hi, auc[1] - auc[0], cd.lo, cd.hi});
+      return cd;
+    };
+    const stats::Interval cd = row("clean", whole.clean, whole.n_clean, clean_rep, clean_delta);
+    row("held_or_clean", whole.held, whole.n_held, held_rep, held_delta);
+    if (p0.name == "quality") {
+      headline->quality_auc = whole.clean;
+      headline->quality_delta = whole.clean[1] - whole.clean[0];
+      headline->quality_delta_lo = cd.lo;
+      headline->quality_delta_hi = cd.hi;
+    }
+  }
+  return t;
+}
+
+// A file-name-safe form of a shape's name (a built-in name, or a path as written).
+std::string fileStem(const std::string& shape) {
+  std::string s = shape;
+  for (char& c : s)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_') c = '_';
+  return s;
+}
+
+// The trials on which the engines disagree most, with the files of their end-state snapshots.
+ReportTable engineDisagreementsTable(const EnginePairs& ep, const ReportOptions& opt,
+                                     std::vector<EngineSnapshot>* snapshots) {
+  const std::string& a = ep.names[0];
+  const std::string& b = ep.names[1];
+  ReportTable t{"engines_disagreements", "Two engines: the largest disagreements",
+                "The " + std::to_string(opt.disagreements) +
+                    " trials on which the engines disagree most, ordered by the number of labels they give "
+                    "differently (clean and held-or-clean, 0 to 2; an unstable trial or one that threw has neither), "
+                    "then by the largest standardised difference of a measure (largest_z = |difference - bias| / sd "
+                    "with the bias and sd of the measure's differences over every used pair, the engines_bland_altman "
+                    "'all used' rows; over the pairs whose trials both succeeded or failed; largest_z_measure names "
+                    "it), then by trial key. reason: why the trial was not clean. The snapshot columns name each "
+                    "engine's rendered end state in this folder: tools/engine_snapshots.py DB DIR renders them "
+                    "(gripsim snapshot) and rewrites the pages with them.",
+                {"shape", "config_id", "rank", "condition_index", "repeat_index", "mu", "weight", "pos_error_mm",
+                 "yaw_error_deg", "seed", "outcome_" + a, "reason_" + a, "outcome_" + b, "reason_" + b,
+                 "labels_differing", "largest_z", "largest_z_measure", "snapshot_" + a, "snapshot_" + b},
+                {}};
+  std::array<stats::BlandAltman, kEngineMeasures.size()> all;
+  for (std::size_t m = 0; m < kEngineMeasures.size(); ++m) {
+    const auto v = measurePairs(ep, kEngineMeasures[m], false);
+    all[m] = stats::blandAltman(v[0], v[1]);
+  }
+  struct Scored {
+    int pair = 0, labels = 0;
+    double z = kNaN;
+    const char* measure = "";
+  };
+  std::vector<Scored> scored;
+  for (std::size_t i = 0; i < ep.pairs.size(); ++i) {
+    const EnginePair& p = ep.pairs[i];
+    Scored s;
+    s.pair = static_cast<int>(i);
+    s.labels =
+        (cleanLabel(*p.trial[0]) != cleanLabel(*p.trial[1])) + (heldLabel(*p.trial[0]) != heldLabel(*p.trial[1]));
+    for (std::size_t m = 0; m < kEngineMeasures.size() && p.bothUsed(); ++m) {
+      const double d = kEngineMeasures[m].of(*p.trial[1]) - kEngineMeasures[m].of(*p.trial[0]);
+      if (!std::isfinite(d) || !(all[m].sd > 0)) continue;
+      const double z = std::abs(d - all[m].bias) / all[m].sd;
+      if (!(z <= s.z)) s.z = z, s.measure = kEngineMeasures[m].name;  // s.z starts as NaN
+    }
+    scored.push_back(s);
+  }
+  std::stable_sort(scored.begin(), scored.end(), [](const Scored& x, const Scored& y) {
+    if (x.labels != y.labels) return x.labels > y.labels;
+    const double zx = std::isnan(x.z) ? -1 : x.z, zy = std::isnan(y.z) ? -1 : y.z;
+    return zx > zy;  // pairs are in key order already
+  });
+  scored.resize(std::min(scored.size(), static_cast<std::size_t>(std::max(0, opt.disagreements))));
+  for (const Scored& s : scored) {
+    const EnginePair& p = ep.pairs[static_cast<std::size_t>(s.pair)];
+    const campaign::PlannedTrial& pt = p.trial[0]->trial;
+    const auto& c = pt.conditions;
+    const std::string stem = "engine_snapshots/" + fileStem(pt.key.shape) + "_config" +
+                             std::to_string(pt.key.config_id) + "_c" + std::to_string(pt.key.condition) + "_r" +
+                             std::to_string(pt.key.repeat) + "_";
+    const std::array<std::string, 2> files{stem + a + ".png", stem + b + ".png"};
+    t.rows.push_back({pt.key.shape, pt.key.config_id, pt.rank, pt.key.condition, pt.key.repeat, c.mu, c.weight,
+                      c.pos_error_mm, c.yaw_error_deg, std::to_string(c.seed), outcomeText(*p.trial[0]),
+                      reasonText(*p.trial[0]), outcomeText(*p.trial[1]), reasonText(*p.trial[1]), s.labels, s.z,
+                      s.measure, files[0], files[1]});
+    const std::string caption = pt.key.shape + " config " + std::to_string(pt.key.config_id) + ", mu " +
+                                formatShortest(c.mu) + ", weight " + formatShortest(c.weight) + ", palm error " +
+                                formatShortest(c.pos_error_mm) + " mm / " + formatShortest(c.yaw_error_deg) +
+                                " deg, seed " + std::to_string(c.seed) + ": " + a + " " + outcomeText(*p.trial[0]) +
+                                ", " + b + " " + outcomeText(*p.trial[1]);
+    snapshots->push_back({caption, files});
+  }
+  return t;
+}
+
+// Every used pair with its measures under both engines: for the plots and readers.
+ReportTable enginePairsTable(const EnginePairs& ep) {
+  const std::string& a = ep.names[0];
+  const std::string& b = ep.names[1];
+  ReportTable t{"engines_pairs", "Two engines: every pair", "Every pair whose trials both succeeded or failed.",
+                {"shape", "config_id", "condition_index", "repeat_index", "outcome_" + a, "outcome_" + b},
+                {}};
+  t.page_rows = 0;
+  for (const auto& m : kEngineMeasures) {
+    t.columns.push_back(std::string(m.name) + "_" + a);
+    t.columns.push_back(std::string(m.name) + "_" + b);
+  }
+  for (const auto& p : ep.pairs) {
+    if (!p.bothUsed()) continue;
+    const auto& k = p.trial[0]->trial.key;
+    std::vector<ReportCell> row{k.shape, k.config_id, k.condition, k.repeat, outcomeText(*p.trial[0]),
+                                outcomeText(*p.trial[1])};
+    for (const auto& m : kEngineMeasures) {
+      row.emplace_back(m.of(*p.trial[0]));
+      row.emplace_back(m.of(*p.trial[1]));
+    }
+    t.rows.push_back(std::move(row));
+  }
+  return t;
+}
+
 }  // namespace
 
 // ---------------------------------------------------------------------------------------
@@ -924,12 +1407,36 @@ const ReportTable* Report::table(const std::string& name) const {
   return nullptr;
 }
 
-Report computeReport(const ReportData& data, const ReportOptions& opt) {
+const std::vector<std::string>& twoEngineTableNames() {
+  static const std::vector<std::string> names{"engines",     "engines_outcomes",      "engines_agreement",
+                                              "engines_bland_altman", "engines_auc", "engines_disagreements",
+                                              "engines_pairs"};
+  return names;
+}
+
+Report computeReport(const ReportData& all, const ReportOptions& opt) {
   Report rep;
-  rep.db_path = data.db_path;
-  rep.campaign = data.campaign;
+  rep.db_path = all.db_path;
+  rep.campaign = all.campaign;
+  // One engine's trials for every table but the Two engines section: never pooled.
+  const std::array<ReportData, 2> by_engine{engineData(all, physics::kEngines[0]),
+                                            engineData(all, physics::kEngines[1])};
+  std::string present;
+  for (std::size_t k = 0; k < 2; ++k)
+    if (!by_engine[k].trials.empty()) {
+      rep.engine_trials.emplace_back(physics::engineName(physics::kEngines[k]),
+                                     static_cast<long>(by_engine[k].trials.size()));
+      present += (present.empty() ? "" : ", ") + rep.engine_trials.back().first;
+    }
+  const std::size_t primary =
+      opt.engine ? (*opt.engine == physics::kEngines[0] ? 0 : 1) : (by_engine[0].trials.empty() ? 1 : 0);
+  rep.engine = physics::engineName(physics::kEngines[primary]);
+  const ReportData& data = by_engine[primary];
+  if (data.trials.empty())
+    throw InputError(all.db_path, "holds no " + rep.engine + " trials (its engines: " + present + ")");
+  const bool two_engines = rep.engine_trials.size() == 2;
   rep.trials = static_cast<long>(data.trials.size());
-  const Prepared prep = prepare(data, opt);
+  const Prepared prep = prepare(data, opt, two_engines ? rep.engine + " " : "");
   rep.used = static_cast<long>(prep.n());
   rep.unstable = prep.unstable;
   rep.errors = prep.errors;
@@ -983,6 +1490,27 @@ Report computeReport(const ReportData& data, const ReportOptions& opt) {
   rep.tables.push_back(configurationsTable(prep));
   rep.tables.push_back(shapesTable(prep, data));
   rep.tables.push_back(statusTable(prep));
+  if (two_engines) {
+    // The other engine's predictors (its own learned fit), when it has used trials.
+    const std::size_t other = 1 - primary;
+    std::optional<Prepared> other_prep;
+    if (std::any_of(by_engine[other].trials.begin(), by_engine[other].trials.end(), usedTrial))
+      other_prep = prepare(by_engine[other], opt);
+    std::array<const Prepared*, 2> preps{};
+    preps[primary] = &prep;
+    preps[other] = other_prep ? &*other_prep : nullptr;
+    const EnginePairs ep = pairEngines({&by_engine[0], &by_engine[1]}, preps);
+    EngineComparison cmp;
+    cmp.engines = ep.names;
+    rep.tables.push_back(enginesTable({&by_engine[0], &by_engine[1]}, rep.engine));
+    rep.tables.push_back(engineOutcomesTable(ep));
+    rep.tables.push_back(engineAgreementTable(ep, opt, &cmp));
+    rep.tables.push_back(engineBlandAltmanTable(ep));
+    rep.tables.push_back(engineAucTable(ep, preps, opt, &cmp));
+    rep.tables.push_back(engineDisagreementsTable(ep, opt, &rep.engine_snapshots));
+    rep.tables.push_back(enginePairsTable(ep));
+    rep.engines = cmp;
+  }
   return rep;
 }
 

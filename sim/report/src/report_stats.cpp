@@ -185,6 +185,40 @@ std::vector<ReliabilityBin> reliability(const std::vector<double>& p, const std:
   return out;
 }
 
+double cohenKappa(const std::vector<int>& a, const std::vector<int>& b) {
+  GRIPSIM_DEMAND(a.size() == b.size());
+  if (a.empty()) return kNaN;
+  const double n = static_cast<double>(a.size());
+  double alike = 0, pa = 0, pb = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    alike += (a[i] != 0) == (b[i] != 0);
+    pa += a[i] != 0;
+    pb += b[i] != 0;
+  }
+  const double po = alike / n;
+  pa /= n;
+  pb /= n;
+  const double pe = pa * pb + (1 - pa) * (1 - pb);
+  return pe >= 1 ? kNaN : (po - pe) / (1 - pe);
+}
+
+BlandAltman blandAltman(const std::vector<double>& a, const std::vector<double>& b) {
+  GRIPSIM_DEMAND(a.size() == b.size());
+  BlandAltman ba;
+  ba.n = static_cast<long>(a.size());
+  if (a.empty()) return {0, kNaN, kNaN, kNaN, kNaN};
+  double sum = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) sum += b[i] - a[i];
+  ba.bias = sum / static_cast<double>(ba.n);
+  if (ba.n < 2) return {ba.n, ba.bias, kNaN, kNaN, kNaN};
+  double ss = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) ss += (b[i] - a[i] - ba.bias) * (b[i] - a[i] - ba.bias);
+  ba.sd = std::sqrt(ss / static_cast<double>(ba.n - 1));
+  ba.lo = ba.bias - 1.96 * ba.sd;
+  ba.hi = ba.bias + 1.96 * ba.sd;
+  return ba;
+}
+
 Interval percentileInterval(std::vector<double> values, double level) {
   values.erase(std::remove_if(values.begin(), values.end(), [](double v) { return !std::isfinite(v); }), values.end());
   if (values.empty()) return {kNaN, kNaN};

@@ -33,6 +33,7 @@ struct Figure {
   const char* file;
   const char* caption;
   bool wide = false;
+  bool two_engines = false;  // drawn for a store whose trials both engines ran
 };
 const Figure kFigures[] = {
     {"auc.png",
@@ -53,7 +54,17 @@ const Figure kFigures[] = {
     {"learned_weights.png", "Learned weights of the ten criteria per standard deviation of the transformed criterion "
                             "(positive: lower values, more clean grips)."},
     {"measures.png", "Spearman correlation of each criterion with the thesis's experimental measures."},
+    {"engines_auc.png",
+     "Two engines: ROC-AUC of every predictor for each engine's clean label of the same trials, with 95% bootstrap "
+     "intervals over shapes.",
+     true, true},
+    {"engines_bland_altman.png",
+     "Two engines: Bland-Altman plots of the tilt and the in-hand shift over the pairs both engines held (difference "
+     "against mean; bias and 95% limits of agreement dashed).",
+     true, true},
 };
+
+bool drawn(const Figure& f, const Report& rep) { return !f.two_engines || rep.engines.has_value(); }
 
 // CSV: six significant digits, empty where undefined. Pages: three decimals, "-" where undefined.
 std::string csvNumber(const ReportCell& c) {
@@ -210,6 +221,51 @@ std::string learnedHeadline(const Report& rep) {
          ". The model is in weights.json (gripsim rank --weights weights.json ranks by it).";
 }
 
+// Which trials the tables are over, for a store of both engines; "" for one engine.
+std::string engineScope(const Report& rep) {
+  if (rep.engine_trials.size() < 2) return "";
+  long total = 0;
+  for (const auto& [engine, n] : rep.engine_trials) total += n;
+  return "Every table but the Two engines section is over the " + rep.engine + " trials only (" +
+         std::to_string(rep.trials) + " of the " + std::to_string(total) +
+         " stored): the engines are never pooled (gripsim report --engine ENGINE reports another engine's).";
+}
+
+// The Two engines section's headline, for both pages.
+std::string enginesHeadline(const Report& rep) {
+  const EngineComparison& c = *rep.engines;
+  return "Two engines, " + c.engines[0] + " and " + c.engines[1] + ": over the " + std::to_string(c.pairs) +
+         " trials both ran and both graded, the clean label agrees in " + pageText(c.clean_agreement) +
+         " of them, Cohen's kappa " + interval(c.clean_kappa, c.clean_kappa_lo, c.clean_kappa_hi) +
+         "; held-or-clean agrees in " + pageText(c.held_agreement) + ", kappa " +
+         interval(c.held_kappa, c.held_kappa_lo, c.held_kappa_hi) + ". The merged quality's AUC is " +
+         pageText(c.quality_auc[0]) + " under " + c.engines[0] + " and " + pageText(c.quality_auc[1]) + " under " +
+         c.engines[1] + " (difference " + interval(c.quality_delta, c.quality_delta_lo, c.quality_delta_hi) + ").";
+}
+
+// The rendered end states of the listed disagreements that tools/engine_snapshots.py wrote.
+std::string snapshotGallery(const Report& rep, const fs::path& dir) {
+  std::ostringstream o;
+  o << "<h3 id=\"engine_snapshots\">End states of the listed trials</h3>\n";
+  int shown = 0;
+  for (const auto& s : rep.engine_snapshots) {
+    std::error_code ec;
+    if (!fs::is_regular_file(dir / s.files[0], ec) && !fs::is_regular_file(dir / s.files[1], ec)) continue;
+    ++shown;
+    o << "<figure class=\"pair\">";
+    for (std::size_t k = 0; k < 2; ++k)
+      if (fs::is_regular_file(dir / s.files[k], ec))
+        o << "<img src=\"" << html(s.files[k]) << "\" alt=\"" << html(rep.engines->engines[k]) << " end state\">";
+    o << "<figcaption>" << html(s.caption) << " (left " << html(rep.engines->engines[0]) << ", right "
+      << html(rep.engines->engines[1]) << ")</figcaption></figure>\n";
+  }
+  if (shown == 0)
+    o << "<p>Not rendered yet: <code>tools/engine_snapshots.py " << html(fs::path(rep.db_path).filename().string())
+      << " DIR</code> renders each engine's end state of the listed trials (gripsim snapshot) into this folder and "
+         "rewrites this page.</p>\n";
+  return o.str();
+}
+
 }  // namespace
 
 PlotOutcome writeReport(const Report& rep, const std::string& out_dir, const ReportOptions& opt) {
@@ -217,7 +273,12 @@ PlotOutcome writeReport(const Report& rep, const std::string& out_dir, const Rep
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (!fs::is_directory(dir, ec)) throw InputError(out_dir, "cannot create the output folder");
+  const auto expected_figures = static_cast<std::size_t>(
+      std::count_if(std::begin(kFigures), std::end(kFigures), [&](const Figure& f) { return drawn(f, rep); }));
   for (const auto& t : rep.tables) writeFile(dir / (t.name + ".csv"), toCsv(t));
+  // A Two engines table of an earlier report in this folder would be plotted and read as this one's.
+  for (const auto& name : twoEngineTableNames())
+    if (!rep.table(name)) fs::remove(dir / (name + ".csv"), ec);
   writeFile(dir / "weights.json", io::weightsJson(rep.learned));
 
   // Plots: stale ones first removed, so that a failed run cannot show old figures.
@@ -234,11 +295,11 @@ PlotOutcome writeReport(const Report& rep, const std::string& out_dir, const Rep
     plots.ok = plots.problem.empty();
   }
   for (const auto& f : kFigures)
-    if (fs::is_regular_file(dir / f.file, ec)) plots.written.push_back(f.file);
-  if (plots.ok && plots.written.size() != std::size(kFigures)) {
+    if (drawn(f, rep) && fs::is_regular_file(dir / f.file, ec)) plots.written.push_back(f.file);
+  if (plots.ok && plots.written.size() != expected_figures) {
     plots.ok = false;
     plots.problem = "the plotting script wrote " + std::to_string(plots.written.size()) + " of " +
-                    std::to_string(std::size(kFigures)) + " figures";
+                    std::to_string(expected_figures) + " figures";
   }
 
   // ---- summary.md ----
@@ -250,15 +311,21 @@ PlotOutcome writeReport(const Report& rep, const std::string& out_dir, const Rep
      << rep.shapes << " shapes and " << rep.configs << " configurations; " << rep.used << " used ("
      << rep.successes << " successes, " << pageText(static_cast<double>(rep.successes) / static_cast<double>(rep.used))
      << "), " << rep.unstable << " unstable and " << rep.errors << " failed to run, left out.\n\n";
+  if (const std::string scope = engineScope(rep); !scope.empty()) md << scope << "\n\n";
   md << "Headline: the thesis's merged quality has ROC-AUC " << interval(q->auc, q->auc_lo, q->auc_hi)
      << " for success (clean) and Spearman " << interval(q->spearman, q->spearman_lo, q->spearman_hi)
      << " with the per-configuration success rate; the Ferrari-Canny epsilon has AUC "
      << interval(eps->auc, eps->auc_lo, eps->auc_hi) << ".\n\n"
      << oracleHeadline(rep) << "\n\n" << learnedHeadline(rep) << "\n\n";
+  if (rep.engines) md << enginesHeadline(rep) << "\n\n";
   for (const auto& w : rep.warnings) md << "**Warning:** " << w << ".\n\n";
   md << "Sign convention: " << rep.tables.front().note << "\n\n";
-  for (const char* name : {"criteria", "outcomes", "labels", "resistance", "baselines", "selection_summary",
-                           "selection_shapes", "calibration", "learned_weights", "learned_folds"}) {
+  std::vector<std::string> md_tables{"criteria",         "outcomes",        "labels",      "resistance",
+                                     "baselines",        "selection_summary", "selection_shapes", "calibration",
+                                     "learned_weights",  "learned_folds"};
+  for (const auto& name : twoEngineTableNames())
+    if (name != "engines_pairs" && rep.table(name)) md_tables.push_back(name);  // the pairs: CSV only
+  for (const auto& name : md_tables) {
     const ReportTable* t = rep.table(name);
     md << "## " << t->title << "\n\n";
     // Every table's note but the criteria's, which is the sign convention above.
@@ -277,15 +344,19 @@ PlotOutcome writeReport(const Report& rep, const std::string& out_dir, const Rep
     << "table{border-collapse:collapse;margin:0.5em 0}td,th{border:1px solid #bbb;padding:2px 6px}"
     << "td.n{text-align:right;font-variant-numeric:tabular-nums}figure{display:inline-block;margin:0.5em;"
     << "max-width:45%}figure.wide{display:block;max-width:100%}figure img{max-width:100%}.warn{color:#a00}"
+    << "figure.pair{display:block;max-width:100%}figure.pair img{max-width:49%;margin-right:1%}"
     << "</style></head><body>\n"
     << "<h1>Do the thesis's criteria predict which grips hold?</h1>\n<p>Campaign <b>" << html(rep.campaign)
     << "</b> (" << html(fs::path(rep.db_path).filename().string()) << "): " << rep.trials << " trials, " << rep.shapes
     << " shapes, " << rep.configs << " configurations; " << rep.used << " used (" << rep.successes
-    << " successes), " << rep.unstable << " unstable and " << rep.errors << " failed to run, left out.</p>\n<p>"
+    << " successes), " << rep.unstable << " unstable and " << rep.errors << " failed to run, left out.</p>\n";
+  if (const std::string scope = engineScope(rep); !scope.empty()) h << "<p>" << html(scope) << "</p>\n";
+  h << "<p>"
     << html("Merged quality, clean label: AUC " + interval(q->auc, q->auc_lo, q->auc_hi) + ", Spearman " +
             interval(q->spearman, q->spearman_lo, q->spearman_hi) + "; epsilon: AUC " +
             interval(eps->auc, eps->auc_lo, eps->auc_hi) + ".")
     << "</p>\n<p>" << html(oracleHeadline(rep)) << "</p>\n<p>" << html(learnedHeadline(rep)) << "</p>\n";
+  if (rep.engines) h << "<p>" << html(enginesHeadline(rep)) << "</p>\n";
   for (const auto& w : rep.warnings) h << "<p class=\"warn\">Warning: " << html(w) << ".</p>\n";
   h << "<p>" << html(rep.tables.front().note) << "</p>\n<h2>Figures</h2>\n";
   if (!plots.ok) h << "<p class=\"warn\">Plots are missing: " << html(plots.problem) << ".</p>\n";
@@ -293,7 +364,10 @@ PlotOutcome writeReport(const Report& rep, const std::string& out_dir, const Rep
     if (std::find(plots.written.begin(), plots.written.end(), f.file) != plots.written.end())
       h << (f.wide ? "<figure class=\"wide\">" : "<figure>") << "<img src=\"" << f.file << "\" alt=\""
         << html(f.caption) << "\"><figcaption>" << html(f.caption) << "</figcaption></figure>\n";
-  for (const auto& t : rep.tables) h << toHtml(t);
+  for (const auto& t : rep.tables) {
+    h << toHtml(t);
+    if (t.name == "engines_disagreements") h << snapshotGallery(rep, dir);
+  }
   h << "<p>Written by <code>gripsim report</code>; summary in <a href=\"summary.md\">summary.md</a>.</p>\n</body></html>\n";
   writeFile(dir / "index.html", h.str());
   return plots;

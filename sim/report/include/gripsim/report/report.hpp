@@ -1,13 +1,17 @@
 // The criterion-versus-success report (issue 7): does the thesis's ranking predict which
 // grips really hold? Reads a campaign database, computes the tables (discrimination of every
 // criterion under the clean and the held-or-clean label, in-plane resistance, outcomes,
-// baselines, selection, calibration, conditions, learned weights, measures),
-// writes them as CSV, a Markdown summary and an HTML page with matplotlib plots beside it.
+// baselines, selection, calibration, conditions, learned weights, measures) over the trials
+// of one engine, and, for a store whose trials both engines ran, the Two engines section
+// (issue 14: label agreement, Bland-Altman limits of the measures, every predictor's AUC under
+// each engine, the largest disagreements); writes them as CSV, a Markdown summary and an HTML
+// page with matplotlib plots beside it.
 #pragma once
 
 #include <array>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -28,6 +32,10 @@ struct ReportData {
 ReportData loadReportData(const std::string& db_path);
 
 struct ReportOptions {
+  // The engine whose trials every table but the Two engines section uses; none: Bullet when
+  // the store holds Bullet trials, else its one engine. Engines are never pooled.
+  std::optional<physics::EngineKind> engine;
+  int disagreements = 20;         // trials listed in engines_disagreements
   int bootstrap = 1000;           // bootstrap replicates (resampling shapes)
   std::uint64_t seed = 1;         // of the bootstrap's generator
   int top_k = 3;                  // k of the selection table and of precision at k
@@ -81,8 +89,29 @@ struct PredictorStats {
   double spearman_torque = kNaN, torque_lo = kNaN, torque_hi = kNaN;
 };
 
+// The Two engines section's headline (Bullet first, differences MuJoCo minus Bullet).
+struct EngineComparison {
+  static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  std::array<std::string, 2> engines;  // "bullet", "mujoco"
+  long pairs = 0;                      // trials both engines ran, both used (not unstable, not errors)
+  double clean_agreement = kNaN, clean_kappa = kNaN, clean_kappa_lo = kNaN, clean_kappa_hi = kNaN;
+  double held_agreement = kNaN, held_kappa = kNaN, held_kappa_lo = kNaN, held_kappa_hi = kNaN;
+  std::array<double, 2> quality_auc{kNaN, kNaN};  // clean label, over those pairs
+  double quality_delta = kNaN, quality_delta_lo = kNaN, quality_delta_hi = kNaN;
+};
+
+// A listed disagreement's end states, as tools/engine_snapshots.py renders them.
+struct EngineSnapshot {
+  std::string caption;
+  std::array<std::string, 2> files;  // relative to the report's folder, Bullet's first
+};
+
 struct Report {
   std::string db_path, campaign;
+  std::string engine;  // the engine of every table but the Two engines section
+  std::vector<std::pair<std::string, long>> engine_trials;  // stored trials per engine, in enum order
+  std::optional<EngineComparison> engines;  // a store whose trials both engines ran
+  std::vector<EngineSnapshot> engine_snapshots;  // of engines_disagreements, in its order
   long trials = 0, used = 0, unstable = 0, errors = 0, successes = 0;
   long held_or_clean = 0;  // used trials whose outcome is clean or held
   long resisted = 0;       // of those, the ones with a finite resisted force and torque
@@ -95,6 +124,11 @@ struct Report {
   const ReportTable* table(const std::string& name) const;
 };
 
+// The tables of the Two engines section, in page order (a report of a store without both
+// engines has none of them; the writer removes stale ones).
+const std::vector<std::string>& twoEngineTableNames();
+
+// Throws InputError(db_path, ...) when the store holds no trial of opt.engine.
 Report computeReport(const ReportData& data, const ReportOptions& opt);
 
 // What writeReport did about the plots.

@@ -58,6 +58,20 @@ struct ReliabilityBin {
 // Fewer bins when there are fewer trials than bins.
 std::vector<ReliabilityBin> reliability(const std::vector<double>& p, const std::vector<int>& y, int bins);
 
+// Cohen's kappa of two binary labellings of the same items: (p_o - p_e) / (1 - p_e), p_o the
+// share of items labelled alike, p_e = p_a p_b + (1 - p_a)(1 - p_b) from each labelling's own
+// positive share. NaN without items, or when p_e is 1 (both label every item alike).
+double cohenKappa(const std::vector<int>& a, const std::vector<int>& b);
+
+// Bland-Altman agreement of two measurements of the same items: the differences b - a, their
+// mean (the bias), their sample standard deviation, and the 95% limits of agreement
+// bias -+ 1.96 sd. NaN where undefined (no items; sd and limits with fewer than two).
+struct BlandAltman {
+  long n = 0;
+  double bias = 0, sd = 0, lo = 0, hi = 0;
+};
+BlandAltman blandAltman(const std::vector<double>& a, const std::vector<double>& b);
+
 struct Interval {
   double lo = 0, hi = 0;  // NaN when no finite replicate
 };
