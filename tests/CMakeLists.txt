@@ -102,4 +102,7 @@ if(NOT GRIPSIM_CORE_ONLY)
   target_compile_definitions(test_compare_trials PRIVATE GRIPSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gripsim_test(test_report gripsim_report gripsim_campaign SQLite::SQLite3)
   add_dependencies(test_report gripsim)  # runs gripsim report
+  gripsim_test(test_engine_snapshots gripsim_campaign)  # tools/engine_snapshots.py
+  target_compile_definitions(test_engine_snapshots PRIVATE GRIPSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(test_engine_snapshots gripsim)
 endif()
