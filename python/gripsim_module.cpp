@@ -573,7 +573,8 @@ units of configurations.csv and grasps.csv, best first), .best, .counts, .notes,
 
   m.def("simulate",
         [](const py::object& shape, const py::object& config, double mu, double weight, double pos_error_mm,
-           double yaw_error_deg, std::uint64_t seed, std::optional<std::string> engine, std::optional<py::dict> physics) {
+           double yaw_error_deg, std::uint64_t seed, std::optional<std::string> engine,
+           std::optional<py::dict> physics) {
           return simulate(shape, config, mu, weight, pos_error_mm, yaw_error_deg, seed, engine, physics);
         },
         "shape"_a, "config"_a = "best", "mu"_a = physics::TrialConditions{}.mu,

@@ -152,8 +152,10 @@ int main(int argc, char** argv) {
     v << std::boolalpha;
     std::visit(
         [&](auto member) {
-          if constexpr (std::is_same_v<decltype(member), EngineKind PhysicsSettings::*>) v << engineName(physics.*member);
-          else v << physics.*member;
+          if constexpr (std::is_same_v<decltype(member), EngineKind PhysicsSettings::*>)
+            v << engineName(physics.*member);
+          else
+            v << physics.*member;
         },
         f.member);
     std::printf("| %s | %s |\n", f.name, v.str().empty() ? "(default)" : v.str().c_str());

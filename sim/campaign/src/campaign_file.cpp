@@ -603,7 +603,8 @@ std::string Campaign::canonical() const {
   if (weights) o << "ranking " << ranking() << "\n";
   o << "physics";
   for (const auto& f : physics::physicsFields()) {
-    if (std::holds_alternative<physics::EngineKind physics::PhysicsSettings::*>(f.member)) continue;  // the engines line
+    // The engine is the engines line's.
+    if (std::holds_alternative<physics::EngineKind physics::PhysicsSettings::*>(f.member)) continue;
     o << " " << f.name << "=";
     if (const auto* d = std::get_if<double physics::PhysicsSettings::*>(&f.member)) o << n(physics.*(*d));
     else if (const auto* i = std::get_if<int physics::PhysicsSettings::*>(&f.member)) o << physics.*(*i);

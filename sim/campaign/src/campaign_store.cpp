@@ -131,7 +131,8 @@ void addResultColumns(std::vector<Column>& c) {
 
 physics::EngineKind engineOf(const std::string& name) {
   const auto e = physics::parseEngine(name);
-  if (!e) throw InputError("column engine", "unknown engine '" + name + "' (expected " + physics::engineChoices() + ")");
+  if (!e)
+    throw InputError("column engine", "unknown engine '" + name + "' (expected " + physics::engineChoices() + ")");
   return *e;
 }
 
@@ -150,11 +151,13 @@ const std::vector<Column>& columns() {
                  false});
     // The engine, part of the key, last in the table and the export: columns readers index by
     // position keep their places. Every trial before engines was a Bullet trial.
-    c.push_back({recordField(
-                     "engine", FieldType::Text,
-                     [](const TrialRecord& r) { return FieldValue(std::string(physics::engineName(r.trial.key.engine))); },
-                     [](TrialRecord& r, const FieldValue& v) { r.trial.key.engine = engineOf(std::get<std::string>(v)); }),
-                 true, "'bullet'"});
+    const auto engine_of = [](const TrialRecord& r) {
+      return FieldValue(std::string(physics::engineName(r.trial.key.engine)));
+    };
+    const auto set_engine = [](TrialRecord& r, const FieldValue& v) {
+      r.trial.key.engine = engineOf(std::get<std::string>(v));
+    };
+    c.push_back({recordField("engine", FieldType::Text, engine_of, set_engine), true, "'bullet'"});
     return c;
   }();
   return cols;
@@ -248,7 +251,8 @@ std::string selectList(sqlite3* db, const std::string& path, const std::string& 
   for (const auto& c : columns()) {
     if (!c.exported && exported_only) continue;
     s += s.empty() ? "" : ", ";
-    s += !have.count(c.field.name) && c.older_stores ? std::string(c.older_stores) + " AS " + c.field.name : c.field.name;
+    const bool predated = !have.count(c.field.name) && c.older_stores;
+    s += predated ? std::string(c.older_stores) + " AS " + c.field.name : c.field.name;
   }
   return s;
 }

@@ -63,7 +63,8 @@ struct PhysicsField {
   const char* name;                 // the campaign file's key, unit in the name
   const char* description;          // one line, with the unit
   Member member;                    // the value; a std::string member is a file path
-  std::optional<ValueRange> range;  // for numbers (not for a bool or the engine); an integer below its lo is refused where it is written
+  // For numbers (not for a bool, a path or the engine); an integer below its lo is refused where it is written.
+  std::optional<ValueRange> range;
   const char* problem = nullptr;    // validate()'s message out of range; nullptr: "<name> must be in <range>"
 };
 
