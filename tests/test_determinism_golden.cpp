@@ -4,8 +4,10 @@
 // committed tests/data/golden/golden.fnv1a64.
 // After a deliberate change of the physics or the ranking:
 //   GRIPSIM_UPDATE_GOLDEN=1 <build>/tests/test_determinism_golden
-// rewrites the hash file (commit it, saying why). Last regenerated for issue 13: the rounded
-// finger pads move the fingertip contacts (same configurations, new trial measures).
+// rewrites the hash file (commit it, saying why). Last regenerated for issue 14: the export's
+// last column engine (bullet for every trial; every other cell as before). Before that for
+// issue 13: the rounded finger pads move the fingertip contacts (same configurations, new
+// trial measures).
 #include <gtest/gtest.h>
 
 #include <algorithm>
