@@ -655,7 +655,7 @@ TEST(MalformedInputs, TheExecutableGivesOneLineAndExitTwo) {
     cases.push_back({{exe, "campaign", p.string(), "--db", (dir / "never.db").string(), "-q"}, Expect::Reject});
   }
   for (const char* cmd : {"simulate", "snapshot"})
-    for (const std::vector<std::string> bad :
+    for (const std::vector<std::string>& bad :
          {std::vector<std::string>{"--engine", "ode"}, {"--engine", ""}, {"--engine", "Bullet"}, {"--physics", "engine=ode"},
           {"--physics", "hold_s"}, {"--physics", "hold_s=lots"}, {"--physics", "warp=9"}, {"--physics", "hold_s=-1"},
           {"--physics", "solver_iterations=1.5"}, {"--physics", "=1"}}) {
