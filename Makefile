@@ -3,7 +3,7 @@
 BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
 
-.PHONY: deps build test demo reference fidelity bench clean check-hardening reliability loop
+.PHONY: deps build test demo reference fidelity engines bench clean check-hardening reliability loop
 
 deps:
 	tools/install-deps.sh
@@ -19,12 +19,19 @@ demo: build
 	tools/demo.sh $(BUILD_DIR)
 
 # The reference campaign and report from scratch (tools/reference.sh), and the physics
-# oracle's convergence study and friction-law ramp (results/fidelity/).
+# oracle's convergence study and friction-law ramp for each engine (results/fidelity/, and
+# results/fidelity/mujoco/).
 reference: build
 	tools/reference.sh $(BUILD_DIR)
 
 fidelity: build
 	$(BUILD_DIR)/gripsim fidelity --out results/fidelity
+	$(BUILD_DIR)/gripsim fidelity --engine mujoco --out results/fidelity/mujoco
+
+# The two-engine campaign (issue 14, tools/engines.sh): every trial in Bullet and in MuJoCo,
+# results/engines/ with the report's Two engines section and snapshots of the disagreements.
+engines: build
+	tools/engines.sh $(BUILD_DIR)
 
 # Closing the loop (issue 16, tools/loop.sh): weights learned on seven shapes, the other seven
 # ranked by the sum and by them; results/loop/summary.md.
