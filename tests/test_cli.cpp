@@ -246,6 +246,9 @@ TEST(Cli, SimulateTakesTheEngineAndAnyPhysicsKey) {
     expectBadInput(c + "--physics hold_s", "--physics: expected KEY=VALUE, got 'hold_s'");
     expectBadInput(c + "--physics hold_s=long", "--physics: hold_s: expected a number");
     expectBadInput(c + "--physics hold_s=-1", "physics: hold_s must be in [0, 60]");
+    expectBadInput(c + "--time-step-ms 50", "--time-step-ms: must be in (0, 10] ms, got 50");
+    expectBadInput(c + "--time-step-ms 0", "--time-step-ms: must be in (0, 10] ms, got 0");
+    expectBadInput(c + "--solver-iterations 0", "--solver-iterations: must be in [1, 1000], got 0");
   }
   expectBadInput("snapshot square --pos-error-mm -1", "--pos-error-mm: must be in [0, 100] mm");
   expectBadInput("snapshot square --yaw-error-deg 91", "--yaw-error-deg: must be in [0, 90] deg");

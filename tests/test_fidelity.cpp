@@ -109,3 +109,20 @@ TEST(Fidelity, SensitivityRunScalesOnlyThePositioningError) {
   for (const auto& p : campaign::runSensitivity(cases, defaults, 2, 0.5))
     EXPECT_NEAR(p.ref.applied_palm_offset_mm, 1.5 * p.at.applied_palm_offset_mm, 1e-9);
 }
+
+// MuJoCo (issue 14) at its defaults meets the issue's bar on the same 30 trials: at least 29
+// labels agree, kappa 0.9, and tilt, slide and shift within 2 deg / 2 mm
+// (results/fidelity/mujoco/: 99 % over the 252 of the full study).
+TEST(Fidelity, MujocoDefaultsMeetTheConvergenceBarOnThirtyTrials) {
+  physics::PhysicsSettings mujoco;
+  mujoco.engine = physics::EngineKind::Mujoco;
+  const auto row = campaign::summarise(campaign::runConvergence(campaign::fidelitySample(30), mujoco, 2), mujoco);
+  std::printf("MuJoCo, 30 trials at %g ms: agreement %.3f, kappa %.3f, tilt %.2f deg, slide %.2f mm, shift %.2f mm\n",
+              row.time_step_ms, row.agreement, row.kappa, row.tilt_deg, row.slide_mm, row.shift_mm);
+  EXPECT_EQ(row.trials, 30);
+  EXPECT_GE(row.agreement, 29.0 / 30.0 - 1e-12);
+  EXPECT_GE(row.kappa, 0.9);
+  EXPECT_LE(row.tilt_deg, 2.0);
+  EXPECT_LE(row.slide_mm, 2.0);
+  EXPECT_LE(row.shift_mm, 2.0);
+}

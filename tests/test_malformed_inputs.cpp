@@ -658,7 +658,9 @@ TEST(MalformedInputs, TheExecutableGivesOneLineAndExitTwo) {
     for (const std::vector<std::string>& bad :
          {std::vector<std::string>{"--engine", "ode"}, {"--engine", ""}, {"--engine", "Bullet"}, {"--physics", "engine=ode"},
           {"--physics", "hold_s"}, {"--physics", "hold_s=lots"}, {"--physics", "warp=9"}, {"--physics", "hold_s=-1"},
-          {"--physics", "solver_iterations=1.5"}, {"--physics", "=1"}}) {
+          {"--physics", "solver_iterations=1.5"}, {"--physics", "=1"}, {"--time-step-ms", "50"},
+          {"--time-step-ms", "-1"}, {"--time-step-ms", "nan"}, {"--solver-iterations", "0"},
+          {"--solver-iterations", "1e9"}}) {
       std::vector<std::string> a{exe, cmd, "disk"};
       a.insert(a.end(), bad.begin(), bad.end());
       if (std::string(cmd) == "snapshot") a.insert(a.end(), {"--out", out.string()});

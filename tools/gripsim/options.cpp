@@ -43,11 +43,29 @@ void addWeightsOption(CLI::App& cmd, ShapeOptions& o) {
 }
 
 void addSolverOptions(CLI::App& cmd, physics::PhysicsSettings& p) {
+  // Checked here against the settings' own ranges, so that the error names the flag.
   cmd.add_option_function<double>(
-         "--time-step-ms", [&p](double ms) { p.time_step_s = ms * 1e-3; }, "physics time step, ms")
+         "--time-step-ms",
+         [&p](double ms) {
+           physics::ValueRange range_ms = *physics::findPhysicsField("time_step_s")->range;
+           range_ms.lo *= 1e3;
+           range_ms.hi *= 1e3;
+           if (!range_ms.contains(ms))
+             throw InputError("--time-step-ms", "must be in " + range_ms.text() + " ms, got " + formatShortest(ms));
+           p.time_step_s = ms * 1e-3;
+         },
+         "physics time step, ms")
       ->default_str(formatShortest(p.time_step_s * 1e3));
-  cmd.add_option("--solver-iterations", p.solver_iterations, "constraint solver iterations per step")
-      ->capture_default_str();
+  cmd.add_option_function<int>(
+         "--solver-iterations",
+         [&p](int n) {
+           const physics::ValueRange range = *physics::findPhysicsField("solver_iterations")->range;
+           if (!range.contains(n))
+             throw InputError("--solver-iterations", "must be in " + range.text() + ", got " + std::to_string(n));
+           p.solver_iterations = n;
+         },
+         "constraint solver iterations per step")
+      ->default_str(std::to_string(p.solver_iterations));
 }
 
 void addEngineOption(CLI::App& cmd, physics::PhysicsSettings& p) {
