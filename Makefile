@@ -8,8 +8,9 @@ JOBS ?= $(shell nproc)
 deps:
 	tools/install-deps.sh
 
+# The benchmark programs are built by `make bench` only (they are half a minute of CI's build).
 build: deps
-	cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release
+	cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release -DGRIPSIM_BUILD_BENCH=OFF
 	cmake --build $(BUILD_DIR) -j$(JOBS)
 
 test: build
@@ -38,7 +39,9 @@ engines: build
 loop: build
 	tools/loop.sh $(BUILD_DIR)
 
-bench: build
+bench: deps
+	cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release -DGRIPSIM_BUILD_BENCH=ON
+	cmake --build $(BUILD_DIR) -j$(JOBS)
 	tools/bench.sh $(BUILD_DIR)
 
 # Hardening (issue 8): the whole test suite built with AddressSanitizer (leaks included) and
@@ -52,10 +55,15 @@ SANITIZER_ENV = ASAN_OPTIONS=detect_leaks=1:strict_string_checks=1 \
   LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp:print_suppressions=0 \
   UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 
+# Left out of the sanitizer run: tests of physics figures over dozens of whole trials (the
+# convergence checks, the golden export over job counts), whose code paths the sanitized
+# physics and campaign tests run too; they cost a minute and a half under ASan.
+ASAN_SKIP = ^(Fidelity\.(DefaultSettings|MujocoDefaults).*|DeterminismGolden\..*)$$
+
 check-hardening: deps
 	cmake -S . -B $(ASAN_DIR) -DCMAKE_BUILD_TYPE=Release -DGRIPSIM_SANITIZE=ON -DGRIPSIM_BUILD_BENCH=OFF
 	cmake --build $(ASAN_DIR) -j$(JOBS)
-	cd $(ASAN_DIR) && $(SANITIZER_ENV) ctest --output-on-failure -j$(JOBS)
+	cd $(ASAN_DIR) && $(SANITIZER_ENV) ctest --output-on-failure -j$(JOBS) -E '$(ASAN_SKIP)'
 	$(SANITIZER_ENV) tools/fuzz.sh $(FUZZ_SECONDS)
 
 # results/reliability.md from the sanitizer build's hardening tests and the fuzzers.

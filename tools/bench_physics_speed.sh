@@ -33,6 +33,7 @@ if [ ! -f "$anchor_build/CMakeCache.txt" ]; then
     fail "configuring the anchor failed; it needs: apt-get install -y --no-install-recommends libmujoco-dev libbullet-dev"
 fi
 cmake --build "$anchor_build" --target bench -j2 >&2 || fail "building the anchor in $anchor_build failed"
+cmake -S . -B "$build" -DGRIPSIM_BUILD_BENCH=ON >&2 || fail "configuring $build with the benchmarks failed"
 cmake --build "$build" --target bench_trial_rate -j2 >&2 ||
   fail "building bench_trial_rate in $build failed (configured with -DGRIPSIM_BUILD_BENCH=ON?)"
 
