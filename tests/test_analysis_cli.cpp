@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "temp_dir.hpp"
+#include "file_util.hpp"
 
 namespace fs = std::filesystem;
 
@@ -19,13 +20,6 @@ int run(const std::string& args, const fs::path& out, const fs::path& err) {
   const std::string cmd = std::string(GRIPSIM_EXE) + " " + args + " >" + out.string() + " 2>" + err.string();
   const int status = std::system(cmd.c_str());
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
 }
 
 fs::path scratch(const std::string& name) {

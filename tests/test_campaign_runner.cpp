@@ -14,6 +14,7 @@
 
 #include "campaign_fakes.hpp"
 #include "gripsim/error.hpp"
+#include "file_util.hpp"
 
 using namespace gripsim;
 
@@ -256,17 +257,6 @@ TEST(CampaignRunner, OtherExceptionsAreStoredAsErrorTrials) {
 // ---- The real command and physics, on a tiny campaign ----
 
 namespace {
-
-int run(const std::string& cmd) {
-  const int rc = std::system(cmd.c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 }  // namespace
 

@@ -22,6 +22,7 @@
 
 #include "process_util.hpp"
 #include "temp_dir.hpp"
+#include "file_util.hpp"
 
 namespace fs = std::filesystem;
 using gripsim::testing::runProcess;
@@ -29,13 +30,6 @@ using gripsim::testing::runProcess;
 namespace {
 
 const std::string kDir = std::string(GRIPSIM_TEST_DATA) + "/golden";
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 // 64-bit FNV-1a: tiny, no dependency, plenty for telling two CSVs apart.
 std::string fnv1a64(const std::string& bytes) {

@@ -11,6 +11,7 @@
 
 #include "gripsim/campaign/campaign_store.hpp"
 #include "temp_dir.hpp"
+#include "file_util.hpp"
 
 using namespace gripsim;
 using namespace gripsim::campaign;
@@ -20,18 +21,6 @@ using physics::TrialStatus;
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-int run(const std::string& cmd) {
-  const int rc = std::system(cmd.c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
 
 // Records its arguments (one line each call, tab-separated); `report` goes to the real gripsim;
 // `snapshot` writes an image and prints the outcome FAKE_OUTCOME_<shape>_<engine> says.

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "temp_dir.hpp"
+#include "file_util.hpp"
 
 namespace fs = std::filesystem;
 
@@ -20,13 +21,6 @@ void writeExport(const fs::path& p, const std::vector<std::tuple<std::string, in
     for (char o : outcomes)
       f << shape << "," << rank + 10 << "," << rank << "," << (o == 'u' ? "unstable" : o == '1' ? "success" : "failure")
         << "," << (o == '1' ? 1 : 0) << "\n";
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
 }
 
 }  // namespace

@@ -17,6 +17,7 @@
 #include "gripsim/io/weights_file.hpp"
 #include "gripsim/report/report.hpp"
 #include "temp_dir.hpp"
+#include "file_util.hpp"
 
 using namespace gripsim;
 using namespace gripsim::physics;
@@ -271,18 +272,6 @@ double pairCountAuc(const std::vector<double>& score, const std::vector<int>& la
         wins += score[i] > score[j] ? 1 : score[i] == score[j] ? 0.5 : 0;
       }
   return wins / pairs;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-int run(const std::string& cmd) {
-  const int rc = std::system(cmd.c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
 }
 
 std::vector<std::vector<std::string>> readCsv(const fs::path& p) {
