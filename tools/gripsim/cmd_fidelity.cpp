@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "commands.hpp"
+#include "options.hpp"
 #include "gripsim/analysis.hpp"
 #include "gripsim/campaign/fidelity.hpp"
 #include "gripsim/error.hpp"
@@ -27,7 +28,6 @@ struct Opts {
   int trials = 252;                          // every stratum of the sample
   std::vector<std::string> settings = {"2:20", "2:50", "2:100", "1:20", "1:50"};  // time step ms : iterations
   int jobs = std::max(1u, std::thread::hardware_concurrency());
-  std::string engine = "bullet";
   double perturbation = 1e-4;  // runSensitivity's relative change of the positioning error
   physics::PhysicsSettings base;
 };
@@ -72,8 +72,7 @@ void writePairs(std::ostringstream& csv, const physics::PhysicsSettings& s, cons
                           n(p.core_s, 4)});
 }
 
-void run(Opts o) {
-  o.base.engine = *physics::parseEngine(o.engine);  // checked by the option
+void run(const Opts& o) {
   std::vector<physics::PhysicsSettings> candidates;
   for (const auto& t : o.settings) candidates.push_back(parseSetting(t, o.base));
   const auto cases = campaign::fidelitySample(o.trials);
@@ -239,8 +238,7 @@ void addFidelityCommand(CLI::App& app) {
   cmd->add_option("--settings", o->settings, "candidate settings, TIME_STEP_MS:ITERATIONS each")
       ->delimiter(',')->capture_default_str();
   cmd->add_option("--jobs", o->jobs, "threads")->check(CLI::Range(1, 256))->capture_default_str();
-  cmd->add_option("--engine", o->engine, "physics engine")->check(CLI::IsMember({"bullet", "mujoco"}))
-      ->capture_default_str();
+  addEngineOption(*cmd, o->base);
   cmd->add_option("--perturbation", o->perturbation,
                   "relative change of the positioning error in the sensitivity run (noise floor)")
       ->check(CLI::Range(1e-9, 1.0))->capture_default_str();
