@@ -21,6 +21,8 @@
 
 #include "gripsim/error.hpp"
 #include "gripsim/physics/bullet/hand_instance.hpp"
+#include "gripsim/physics/engine.hpp"
+#include "gripsim/physics/object_model.hpp"
 #include "gripsim/physics/bullet/scene.hpp"
 #include "hand_description.hpp"
 
@@ -181,6 +183,33 @@ TEST(HandModel, FingerLinesFromAboveMatchTheCore) {
         EXPECT_NEAR(base.getOrigin().x() * 1e3, line.base_mm.x(), 0.1);
         EXPECT_NEAR(base.getOrigin().y() * 1e3, line.base_mm.y(), 0.1);
       }
+    }
+  }
+}
+
+// The protocol's own forward kinematics (it keeps pre-shaped fingers off the object before any
+// engine steps) puts every link where each engine's placePalm does.
+TEST(HandModel, LinkFramesInPalmAreWhereTheEnginesPutTheLinks) {
+  Contour c;
+  c.vertices = {{-60, -30}, {60, -30}, {60, 30}, {-60, 30}};
+  const physics::ObjectModel object = physics::makeObjectModel(c, 50, 0.3);
+  physics::EngineSetup setup;
+  setup.hand = &model();
+  setup.object = &object;
+  const btVector3 centre(0.12, -0.05, 0.3);
+  const double yaw = 0.7, spread = 50 * kDeg;
+  const std::array<double, 3> proximal = {0.3, 0.9, 1.4};
+  const std::vector<btTransform> frames = physics::linkFramesInPalm(model(), spread, proximal);
+  const btTransform palm(btQuaternion(btVector3(0, 0, 1), btScalar(yaw)), centre);
+  for (physics::EngineKind kind : {physics::EngineKind::Bullet, physics::EngineKind::Mujoco}) {
+    SCOPED_TRACE(physics::engineName(kind));
+    auto engine = physics::makeEngine(kind, setup);
+    engine->placePalm(centre, yaw, spread, proximal);
+    for (const auto& [name, t] : engine->linkTransforms()) {
+      SCOPED_TRACE(name);
+      const btTransform mine = palm * frames[model().linkIndex(name)];
+      EXPECT_LT((mine.getOrigin() - t.getOrigin()).length() * 1e3, 0.01);
+      EXPECT_LT(mine.getRotation().angleShortestPath(t.getRotation()), 1e-5);
     }
   }
 }

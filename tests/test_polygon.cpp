@@ -159,3 +159,28 @@ TEST(Polygon, DegenerateOutlineIsAnInputError) {
   EXPECT_THROW(convexPartition({{0, 0}, {10, 0}, {20, 0}}), gripsim::InputError);
   EXPECT_THROW(convexPartition({{0, 0}, {0, 10}, {10, 0}}), gripsim::InputError);  // clockwise
 }
+
+TEST(Polygon, ConvexHullDropsInteriorAndCollinearPointsCounterClockwise) {
+  const std::vector<Vec2> hull = gripsim::convexHull(
+      {{0, 0}, {2, 0}, {1, 0}, {2, 2}, {0, 2}, {1, 1}, {0.5, 1.5}, {2, 2}, {0, 1}});
+  ASSERT_EQ(hull.size(), 4u);
+  EXPECT_NEAR(polygonArea(hull), 4.0, 1e-12);
+  EXPECT_EQ(gripsim::convexHull({{1, 1}, {1, 1}}).size(), 1u);
+}
+
+TEST(Polygon, ConvexPolygonsWithinAClearance) {
+  const std::vector<Vec2> square = {{0, 0}, {10, 0}, {10, 10}, {0, 10}};
+  const std::vector<Vec2> right = {{13, 2}, {20, 2}, {20, 8}, {13, 8}};
+  EXPECT_FALSE(gripsim::convexPolygonsWithin(square, right, 2.0));  // 3 mm apart
+  EXPECT_TRUE(gripsim::convexPolygonsWithin(square, right, 4.0));
+  const std::vector<Vec2> inside = {{4, 4}, {6, 4}, {5, 6}};
+  EXPECT_TRUE(gripsim::convexPolygonsWithin(square, inside, 0.0));
+  EXPECT_TRUE(gripsim::convexPolygonsWithin(inside, square, 0.0));
+  // A diagonal gap only the triangle's own edge normal sees.
+  const std::vector<Vec2> corner = {{11, 30}, {30, 11}, {30, 30}};
+  EXPECT_FALSE(gripsim::convexPolygonsWithin(square, corner, 1.5));
+  EXPECT_FALSE(gripsim::convexPolygonsWithin(corner, square, 1.5));
+  const std::vector<Vec2> segment = {{5, 12}, {5, 20}};  // a degenerate hull: a segment
+  EXPECT_FALSE(gripsim::convexPolygonsWithin(square, segment, 1.0));
+  EXPECT_TRUE(gripsim::convexPolygonsWithin(square, segment, 3.0));
+}

@@ -225,6 +225,30 @@ TEST_P(EnginePhysics, BrickBestGripHoldsThroughLiftAndShake) {
   EXPECT_NEAR(z_lifted, PhysicsSettings{}.lift_mm, 10);
 }
 
+// Thin and fan-shaped outlines the project never drew (tests/data/mpeg7): a finger pre-shaped
+// short of its contact used to come down onto a tine or a lobe, pinning the object to the table
+// with 100-400 N before closing (Bullet) or throwing it off it (MuJoCo). Every pre-shaped
+// finger now comes down beside the object: nothing touches the hand before the fingers close.
+TEST_P(EnginePhysics, PreshapedFingersComeDownBesideThinOutlines) {
+  gripsim::io::ImageScale scale;
+  scale.size_mm = 110;
+  for (const auto& [file, config_id] : {std::pair<const char*, int>{"fork-1.png", 2}, {"device0-2.png", 19}}) {
+    SCOPED_TRACE(file);
+    Grip g;
+    g.contour = gripsim::io::loadShape(std::string(GRIPSIM_TEST_DATA) + "/mpeg7/" + file, scale, nullptr);
+    const gripsim::Ranking ranking = gripsim::rankContour(g.contour);
+    ASSERT_LT(config_id, static_cast<int>(ranking.configs.size()));
+    g.config = ranking.configs[static_cast<std::size_t>(config_id)].config;
+    std::vector<TrialMoment> moments;
+    const TrialResult r = runTrial(g.contour, g.config, TrialConditions{}, physics(),
+                                   [&](const TrialMoment& m) { moments.push_back(m); });
+    ASSERT_NE(r.status, TrialStatus::Unstable) << r.unstable_reason;
+    ASSERT_FALSE(moments.empty());
+    EXPECT_EQ(moments[0].name, "before_closing");
+    EXPECT_TRUE(moments[0].contacts.empty()) << moments[0].contacts.size() << " contacts before closing";
+  }
+}
+
 // Regressions of two closing bugs: a 60 deg tripod with the thumb at twice the fingers' torque
 // shoved the object towards F1/F2 and the disk off across the table before all fingers touched;
 // the balanced torques and paced closing give three equal forces and a still object.

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <numeric>
 #include <utility>
@@ -251,6 +252,43 @@ std::vector<std::vector<Vec2>> collisionPieces(const std::vector<Vec2>& ccw_poly
     }
   }
   return convexPartition(ccw_polygon_mm);
+}
+
+std::vector<Vec2> convexHull(std::vector<Vec2> points) {
+  std::sort(points.begin(), points.end(),
+            [](const Vec2& a, const Vec2& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
+  points.erase(std::unique(points.begin(), points.end()), points.end());
+  if (points.size() < 3) return points;
+  std::vector<Vec2> hull(2 * points.size());
+  std::size_t k = 0;
+  // The lower chain left to right, then the upper chain back; a point that does not turn left is dropped.
+  for (int pass = 0; pass < 2; ++pass) {
+    const std::size_t start = k;
+    for (std::size_t n = 0; n < points.size(); ++n) {
+      const Vec2& p = pass == 0 ? points[n] : points[points.size() - 1 - n];
+      while (k >= start + 2 && cross(hull[k - 1] - hull[k - 2], p - hull[k - 2]) <= 0) --k;
+      hull[k++] = p;
+    }
+    --k;  // each chain's last point starts the other
+  }
+  hull.resize(k);
+  return hull;
+}
+
+bool convexPolygonsWithin(const std::vector<Vec2>& a, const std::vector<Vec2>& b, double clearance_mm) {
+  auto separatedByAnEdgeOf = [clearance_mm](const std::vector<Vec2>& p, const std::vector<Vec2>& q) {
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const Vec2 edge = p[(i + 1) % p.size()] - p[i];
+      if (edge.norm() == 0) continue;
+      const Vec2 outward = Vec2(edge.y(), -edge.x()).normalized();  // p is counter-clockwise
+      double nearest = std::numeric_limits<double>::infinity();
+      for (const Vec2& v : q) nearest = std::min(nearest, (v - p[i]).dot(outward));
+      if (nearest > clearance_mm) return true;
+    }
+    return false;
+  };
+  if (a.empty() || b.empty()) return false;
+  return !separatedByAnEdgeOf(a, b) && !separatedByAnEdgeOf(b, a);
 }
 
 }  // namespace gripsim

@@ -29,6 +29,14 @@ std::vector<Vec2> simplifyOutline(const std::vector<Vec2>& polygon_mm, double to
 // the table), then partitioned exactly; the unsimplified outline if simplifying breaks it.
 std::vector<std::vector<Vec2>> collisionPieces(const std::vector<Vec2>& ccw_polygon_mm, double tolerance_mm);
 
+// Convex hull of a planar point set, counter-clockwise, without collinear points (Andrew's
+// monotone chain; written here because qhull's set-up costs more than the hull of the few
+// dozen points a trial asks for). Fewer than three distinct points come back as they are.
+std::vector<Vec2> convexHull(std::vector<Vec2> points);
+// Whether two convex counter-clockwise polygons come closer than clearance_mm: no axis
+// normal to an edge of either separates them by more than that (separating axis theorem).
+bool convexPolygonsWithin(const std::vector<Vec2>& a, const std::vector<Vec2>& b, double clearance_mm);
+
 // Mass properties of a polygon extruded from z = 0 to z = height_mm with uniform density.
 struct PrismMassProperties {
   double mass_kg = 0;

@@ -230,30 +230,12 @@ namespace {
 // The planner and the physics must see one hand: the description's knuckles, spread axes,
 // link length and distal coupling must be BarrettGeometry's (DESIGN 3). Empty when they are.
 std::string disagreement(const HandModel& model, const BarrettGeometry& g) {
-  auto jointTransform = [&](const std::string& name, double q) {
-    const HandModel::Joint& j = model.joints[model.jointIndex(name)];
-    const btTransform motion(j.type == HandModel::Joint::Type::Prismatic ? btQuaternion::getIdentity() : btQuaternion(j.axis, q),
-                             j.type == HandModel::Joint::Type::Prismatic ? j.axis * q : btVector3(0, 0, 0));
-    return j.type == HandModel::Joint::Type::Fixed ? j.origin : j.origin * motion;
-  };
-  // The chain from the palm to a finger's base link (fixed and spread joints).
-  auto palmToLink = [&](std::string link, double spread) {
-    btTransform t = btTransform::getIdentity();
-    while (link != model.links[0].name) {
-      const auto it = std::find_if(model.joints.begin(), model.joints.end(), [&](const auto& j) { return j.child == link; });
-      const auto& jt = *it;
-      const double q = jt.mimic_of.empty() ? spread : jt.mimic_multiplier * spread + jt.mimic_offset_rad;
-      t = jointTransform(jt.name, q) * t;
-      link = jt.parent;
-    }
-    return t;
-  };
   std::ostringstream why;
   for (double spread : {0.0, kPi / 3}) {
     for (int f = 0; f < 3; ++f) {
       const std::string prox = kProximalJointNames[f];
       const HandModel::Joint& pj = model.joints[model.jointIndex(prox)];
-      const btTransform knuckle = palmToLink(pj.parent, spread) * pj.origin;
+      const btTransform knuckle = linkFramesInPalm(model, spread, {})[model.linkIndex(pj.parent)] * pj.origin;
       const FingerLine line = fingerLine(g, f, spread);
       const double error_mm = std::hypot(knuckle.getOrigin().x() * 1e3 - line.knuckle_mm.x(),
                                          knuckle.getOrigin().y() * 1e3 - line.knuckle_mm.y());
@@ -274,6 +256,30 @@ std::string disagreement(const HandModel& model, const BarrettGeometry& g) {
 }
 
 }  // namespace
+
+std::vector<btTransform> linkFramesInPalm(const HandModel& model, double spread_rad,
+                                          const std::array<double, 3>& proximal_rad) {
+  std::vector<double> q(model.joints.size(), 0.0);
+  for (std::size_t j = 0; j < model.joints.size(); ++j) {
+    const std::string& name = model.joints[j].name;
+    if (name == kSpreadJointNames[0]) q[j] = spread_rad;
+    for (int f = 0; f < 3; ++f)
+      if (name == kProximalJointNames[f]) q[j] = proximal_rad[f];
+  }
+  for (std::size_t j = 0; j < model.joints.size(); ++j) {
+    const HandModel::Joint& jt = model.joints[j];
+    if (!jt.mimic_of.empty()) q[j] = jt.mimic_multiplier * q[model.jointIndex(jt.mimic_of)] + jt.mimic_offset_rad;
+  }
+  std::vector<btTransform> frames(model.links.size(), btTransform::getIdentity());
+  for (std::size_t j = 0; j < model.joints.size(); ++j) {  // tree order: a parent comes first
+    const HandModel::Joint& jt = model.joints[j];
+    btTransform motion = btTransform::getIdentity();
+    if (jt.type == HandModel::Joint::Type::Prismatic) motion.setOrigin(jt.axis * btScalar(q[j]));
+    else if (jt.type != HandModel::Joint::Type::Fixed) motion.setRotation(btQuaternion(jt.axis, btScalar(q[j])));
+    frames[j + 1] = frames[model.linkIndex(jt.parent)] * jt.origin * motion;
+  }
+  return frames;
+}
 
 // The hand's joints by name, checked against the planner's hand (DESIGN 3).
 BarrettJoints findBarrettJoints(const HandModel& model, const BarrettGeometry& geometry) {

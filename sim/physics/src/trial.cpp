@@ -98,6 +98,11 @@ constexpr double kGuideOvershootRad = 0.15;  // paced closing runs this far past
 // then takes a fraction of the time from fully open, and the pads still come down clear of
 // the object's sides (about 25 mm outside the contact for these link lengths).
 constexpr double kPreshapeRad = 0.2;
+// A thin or fan-shaped outline can lie under such a pre-shaped finger (MPEG-7 fork-1, device0-2),
+// which then comes down onto the object's top and pins it to the table. Such a finger opens on
+// by this step until its links at the grasp pose clear the object by the clearance.
+constexpr double kPreshapeStepRad = 0.05;
+constexpr double kPreshapeClearanceMm = 3;  // both collision margins (1 mm each) and 1 mm more
 constexpr double kMinPadHeightMm = 15;      // the deepest pad's middle above the table
 constexpr double kTopClearanceMm = 8;        // knuckles stay this far above the object's top
 
@@ -126,18 +131,11 @@ const std::vector<std::vector<Vec2>>& cachedPartition(const Contour& c) {
 // Palm-frame z (mm) of each finger's proximal axis: the URDF joint chain from the palm at
 // q = 0 (spread joints turn about the palm normal and leave it unchanged).
 std::array<double, 3> knuckleHeightsMm(const HandModel& model) {
+  const std::vector<btTransform> frames = linkFramesInPalm(model, 0, {});
   std::array<double, 3> out{};
   for (int f = 0; f < 3; ++f) {
-    int j = model.jointIndex(kProximalJointNames[f]);
-    btTransform t = btTransform::getIdentity();
-    while (j >= 0) {
-      t = model.joints[j].origin * t;
-      const std::string& parent = model.joints[j].parent;
-      j = -1;
-      for (std::size_t k = 0; k < model.joints.size(); ++k)
-        if (model.joints[k].child == parent) j = static_cast<int>(k);
-    }
-    out[f] = t.getOrigin().z() / kMmToM;
+    const HandModel::Joint& j = model.joints[model.jointIndex(kProximalJointNames[f])];
+    out[f] = (frames[model.linkIndex(j.parent)] * j.origin).getOrigin().z() / kMmToM;
   }
   return out;
 }
@@ -190,6 +188,7 @@ private:
   void checkInputs() const;
   void setUp();
   double graspHeightMm(double object_height_mm);
+  bool fingerOverObject(int finger, const std::array<double, 3>& proximal_rad) const;
   bool settle();
   bool approach();
   bool close();
@@ -511,8 +510,43 @@ void TrialRun::setUp() {
   above_m_ = grasp_m_ + btVector3(0, 0, btScalar(kApproachHeightMm * kMmToM));
 
   std::array<double, 3> preshape{};
-  for (int f = 0; f < 3; ++f) preshape[f] = std::max(0.0, planned_rad_[f] - kPreshapeRad);
+  for (int f = 0; f < 3; ++f) {
+    preshape[f] = std::max(0.0, planned_rad_[f] - kPreshapeRad);
+    while (preshape[f] > 0 && fingerOverObject(f, preshape)) preshape[f] = std::max(0.0, preshape[f] - kPreshapeStepRad);
+  }
   engine_->placePalm(above_m_, yaw_, config_.spread_rad, preshape);
+}
+
+// Whether finger f's links, at the grasp pose with these proximal angles, come within
+// kPreshapeClearanceMm of the object. The prism stands on the table and the hand comes straight
+// down, so a link meets it exactly when the part of the link's hull below the object's top,
+// seen from above, overlaps the outline: that shadow against each convex piece.
+bool TrialRun::fingerOverObject(int finger, const std::array<double, 3>& proximal_rad) const {
+  const std::vector<btTransform> frames = linkFramesInPalm(*model_, config_.spread_rad, proximal_rad);
+  const btTransform palm(btQuaternion(btVector3(0, 0, 1), btScalar(yaw_)), grasp_m_);
+  const double top_m = (object_model_.height_mm + kPreshapeClearanceMm) * kMmToM;
+  for (const char* joint : {kProximalJointNames[finger], kDistalJointNames[finger]}) {
+    const int link_index = model_->linkIndex(model_->joints[model_->jointIndex(joint)].child);
+    const HandModel::Link& link = model_->links[link_index];
+    if (!link.collision) continue;
+    const btTransform t = palm * frames[link_index] * link.collision_origin;
+    std::vector<btVector3> v;
+    for (const auto& p : link.collision->vertices_m) v.push_back(t * btVector3(p[0], p[1], p[2]));
+    std::vector<Vec2> shadow_mm;
+    auto add = [&](const btVector3& p) { shadow_mm.emplace_back(p.x() / kMmToM, p.y() / kMmToM); };
+    for (const btVector3& p : v)
+      if (p.z() <= top_m) add(p);
+    for (const auto& tri : link.collision->triangles)
+      for (int e = 0; e < 3; ++e) {
+        const btVector3 &a = v[tri[e]], &b = v[tri[(e + 1) % 3]];
+        if ((a.z() - top_m) * (b.z() - top_m) < 0) add(a + (b - a) * ((top_m - a.z()) / (b.z() - a.z())));
+      }
+    if (shadow_mm.empty()) continue;
+    const std::vector<Vec2> shadow = convexHull(shadow_mm);
+    for (const auto& piece : object_model_.pieces_mm)
+      if (convexPolygonsWithin(shadow, piece, kPreshapeClearanceMm)) return true;
+  }
+  return false;
 }
 
 // Grasp height, from each finger's closing angle at its planned contact (planned_rad_): the

@@ -66,6 +66,11 @@ struct BarrettJoints {
 // distal joints mimic their proximal ones and f2_spread mimics f1_spread, knuckles, link
 // lengths and distal coupling as `geometry`'s. Throws InputError(model.urdf_path, ...).
 BarrettJoints findBarrettJoints(const HandModel& model, const BarrettGeometry& geometry);
+// Every link's frame in the palm frame (links order), the joints where Engine::placePalm puts
+// them: f1_spread at spread_rad, the proximal joints at proximal_rad, every mimic joint (f2_spread,
+// the distal joints) by its URDF relation, any other joint at 0.
+std::vector<btTransform> linkFramesInPalm(const HandModel& model, double spread_rad,
+                                          const std::array<double, 3>& proximal_rad);
 // Finger (0..2) a link belongs to by its name's prefix f1_, f2_, f3_, or -1 (the palm).
 int fingerOfLinkName(const std::string& name);
 
