@@ -376,13 +376,13 @@ TEST(HandModel, ClosesToTheLimitInAnEmptyWorld) {
 }
 
 // The TorqueSwitch (issue 13): with the proximal joints held at 50 deg (as a contact on the
-// proximal link would), the distal links stop at their mimic angle; once F1's and F2's break
-// away they close on by themselves to their joint limit while the proximal joints stay put.
-// The thumb is left out: after its breakaway its proximal joint ran through the 50 deg limit
-// to 140 deg and its distal below its lower limit (not understood), so the trial never
-// breaks it away (trial.cpp breakAwayBlockedFingers).
+// proximal link would), the distal links stop at their mimic angle; once they break away they
+// close on by themselves to their joint limit while the proximal joints stay put. At the trial's
+// solver iterations: at Bullet's default 10 the thumb (twice the torque) ran through its 50 deg
+// block to 140 deg and its distal below its lower limit; from 20 on it behaves.
 TEST(HandModel, DistalLinksCloseOnAfterTheBreakaway) {
   World w;
+  w.world.getSolverInfo().m_numIterations = physics::PhysicsSettings{}.solver_iterations;
   const BarrettGeometry g;
   HandInstance hand(w.world, model(), g);
   hand.placePalm(btVector3(0, 0, 0.5), 0.0, 0.0);
@@ -407,7 +407,7 @@ TEST(HandModel, DistalLinksCloseOnAfterTheBreakaway) {
     EXPECT_NEAR(hand.distalAngle(f), mimic, 1 * kDeg) << kFinger[f];
     EXPECT_FALSE(hand.brokenAway(f));
   }
-  for (int f = 0; f < 2; ++f) {
+  for (int f = 0; f < 3; ++f) {
     hand.breakAway(f);
     EXPECT_TRUE(hand.brokenAway(f));
   }
@@ -415,7 +415,7 @@ TEST(HandModel, DistalLinksCloseOnAfterTheBreakaway) {
   const double distal_upper = g.distal_offset_rad + g.distal_coupling * g.proximal_max_rad;
   for (int f = 0; f < 3; ++f) {
     EXPECT_NEAR(hand.proximalAngle(f) / kDeg, 50, 2) << kFinger[f];
-    EXPECT_NEAR(hand.distalAngle(f) / kDeg, (f < 2 ? distal_upper : mimic) / kDeg, 1.0) << kFinger[f];
+    EXPECT_NEAR(hand.distalAngle(f) / kDeg, distal_upper / kDeg, 1.0) << kFinger[f];
   }
   for (auto& b : blocks) w.world.removeMultiBodyConstraint(b.get());
 }

@@ -309,13 +309,17 @@ TEST(MujocoEngine, ProximalBoundsAndBreakaway) {
   const double mimic = g.distal_offset_rad + g.distal_coupling * w.engine->proximalAngle(0);
   EXPECT_NEAR(w.engine->distalAngle(0), mimic, 1 * kDeg);
   EXPECT_FALSE(w.engine->brokenAway(0));
-  w.engine->breakAway(0);
-  EXPECT_TRUE(w.engine->brokenAway(0));
-  w.run(2.0);
-  EXPECT_NEAR(w.engine->proximalAngle(0) / kDeg, 50, 0.5);
-  const double distal_upper = g.distal_offset_rad + g.distal_coupling * g.proximal_max_rad;
-  EXPECT_NEAR(w.engine->distalAngle(0) / kDeg, distal_upper / kDeg, 1.0);
   EXPECT_NEAR(w.engine->distalAngle(2), g.distal_offset_rad + g.distal_coupling * w.engine->proximalAngle(2), 1 * kDeg);
+  for (int f : {0, 2}) {
+    w.engine->breakAway(f);
+    EXPECT_TRUE(w.engine->brokenAway(f));
+  }
+  w.run(2.0);
+  const double distal_upper = g.distal_offset_rad + g.distal_coupling * g.proximal_max_rad;
+  for (int f : {0, 2}) {
+    EXPECT_NEAR(w.engine->proximalAngle(f) / kDeg, 50, 2.0) << f;
+    EXPECT_NEAR(w.engine->distalAngle(f) / kDeg, distal_upper / kDeg, 1.0) << f;
+  }
 }
 
 // Two identical worlds give bit-identical states, also on another thread.

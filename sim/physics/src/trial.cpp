@@ -595,8 +595,7 @@ bool TrialRun::approach() {
 }
 
 // The TorqueSwitch: a finger whose proximal link touches the object and has stopped, while its
-// distal link touches nothing, breaks away (hand_model.hpp). F1 and F2 only: the thumb's
-// breakaway misbehaved in Bullet (test_hand_model DistalLinksCloseOnAfterTheBreakaway).
+// distal link touches nothing, breaks away (hand_model.hpp). Every finger, the thumb too.
 void TrialRun::breakAwayBlockedFingers(const std::vector<std::array<double, 6>>& history, long window) {
   std::array<bool, 3> proximal_on{}, distal_on{};
   for (const auto& c : last_contacts_) {
@@ -605,7 +604,7 @@ void TrialRun::breakAwayBlockedFingers(const std::vector<std::array<double, 6>>&
   }
   const auto& now = history.back();
   const auto& then = history[history.size() - 1 - static_cast<std::size_t>(window)];
-  for (int f = 0; f < 2; ++f)
+  for (int f = 0; f < 3; ++f)
     if (!engine_->brokenAway(f) && proximal_on[f] && !distal_on[f] && std::abs(now[f] - then[f]) < kStallRad)
       engine_->breakAway(f);
 }
