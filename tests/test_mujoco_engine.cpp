@@ -317,7 +317,7 @@ TEST(MujocoEngine, ProximalBoundsAndBreakaway) {
   w.run(2.0);
   const double distal_upper = g.distal_offset_rad + g.distal_coupling * g.proximal_max_rad;
   for (int f : {0, 2}) {
-    EXPECT_NEAR(w.engine->proximalAngle(f) / kDeg, 50, 2.0) << f;
+    EXPECT_NEAR(w.engine->proximalAngle(f) / kDeg, 50, f == 0 ? 0.5 : 2.0) << f;  // rigid, bounded at 3 N m
     EXPECT_NEAR(w.engine->distalAngle(f) / kDeg, distal_upper / kDeg, 1.0) << f;
   }
 }

@@ -232,10 +232,11 @@ namespace {
 std::string disagreement(const HandModel& model, const BarrettGeometry& g) {
   std::ostringstream why;
   for (double spread : {0.0, kPi / 3}) {
+    const std::vector<btTransform> frames = linkFramesInPalm(model, spread, {});
     for (int f = 0; f < 3; ++f) {
       const std::string prox = kProximalJointNames[f];
       const HandModel::Joint& pj = model.joints[model.jointIndex(prox)];
-      const btTransform knuckle = linkFramesInPalm(model, spread, {})[model.linkIndex(pj.parent)] * pj.origin;
+      const btTransform knuckle = frames[model.linkIndex(pj.parent)] * pj.origin;
       const FingerLine line = fingerLine(g, f, spread);
       const double error_mm = std::hypot(knuckle.getOrigin().x() * 1e3 - line.knuckle_mm.x(),
                                          knuckle.getOrigin().y() * 1e3 - line.knuckle_mm.y());
