@@ -3,6 +3,7 @@ add_library(gripsim_core
   src/contour.cpp
   src/polygon.cpp
   src/format.cpp
+  src/proportion.cpp
   src/regions.cpp
   src/grasp.cpp
   src/barrett.cpp

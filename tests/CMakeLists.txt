@@ -13,6 +13,7 @@ endfunction()
 # core: Eigen only
 gripsim_test(test_error gripsim_core)
 gripsim_test(test_format gripsim_core)
+gripsim_test(test_proportion gripsim_core)
 gripsim_test(test_contour gripsim_core)
 gripsim_test(test_polygon gripsim_core)
 gripsim_test(test_regions gripsim_core)
@@ -68,6 +69,8 @@ if(NOT GRIPSIM_CORE_ONLY)
   find_package(nlohmann_json REQUIRED)
   gripsim_test(test_trial gripsim_physics gripsim_io nlohmann_json::nlohmann_json)
   add_dependencies(test_trial gripsim)  # runs gripsim simulate
+  gripsim_test(test_trial_samples gripsim_physics gripsim_io nlohmann_json::nlohmann_json)
+  add_dependencies(test_trial_samples gripsim)  # runs gripsim simulate --samples
 endif()
 
 # Hardening (issue 8): malformed inputs, the determinism golden hash, store faults (through

@@ -49,6 +49,7 @@ struct World {
     s.hand = &hand();
     s.object = &object;
     s.mu = mu;
+    s.pad_torsion_m = padTorsionM(mu, PhysicsSettings{}.pad_patch_radius_mm * 1e-3);
     s.time_step_s = kDt;
     s.gravity_mps2 = gravity;
     engine = makeMujocoEngine(s);

@@ -22,7 +22,7 @@ namespace {
 const std::vector<std::string> kCampaignKeys = {
     "object_height_mm", "base_mass_kg", "time_step_s", "solver_iterations", "lift_mm", "hold_s",
     "shake_accel_mps2", "shake_frequency_hz", "finger_torque_nm", "thumb_torque_nm", "close_velocity_radps",
-    "clean_tilt_deg", "clean_shift_mm", "clean_shove_mm", "success_is_clean", "disturbance", "hand_urdf", "engine"};
+    "pad_patch_radius_mm", "clean_tilt_deg", "clean_shift_mm", "clean_shove_mm", "judge_window_s", "success_is_clean", "disturbance", "hand_urdf", "engine"};
 
 // Each key's member, read directly (not through the table).
 const std::map<std::string, std::function<std::string(const PhysicsSettings&)>> kDirect = {
@@ -40,6 +40,8 @@ const std::map<std::string, std::function<std::string(const PhysicsSettings&)>> 
     {"clean_tilt_deg", [](const PhysicsSettings& p) { return std::to_string(p.clean_tilt_deg); }},
     {"clean_shift_mm", [](const PhysicsSettings& p) { return std::to_string(p.clean_shift_mm); }},
     {"clean_shove_mm", [](const PhysicsSettings& p) { return std::to_string(p.clean_shove_mm); }},
+    {"pad_patch_radius_mm", [](const PhysicsSettings& p) { return std::to_string(p.pad_patch_radius_mm); }},
+    {"judge_window_s", [](const PhysicsSettings& p) { return std::to_string(p.judge_window_s); }},
     {"success_is_clean", [](const PhysicsSettings& p) { return std::string(p.success_is_clean ? "true" : "false"); }},
     {"disturbance", [](const PhysicsSettings& p) { return std::string(p.disturbance ? "true" : "false"); }},
     {"hand_urdf", [](const PhysicsSettings& p) { return p.hand_urdf; }},
@@ -62,6 +64,8 @@ const std::map<std::string, std::string> kProblems = {
     {"clean_tilt_deg", "clean_tilt_deg must be in [0, 180]"},
     {"clean_shift_mm", "clean_shift_mm must be in [0, 1000]"},
     {"clean_shove_mm", "clean_shove_mm must be in [0, 1000]"},
+    {"pad_patch_radius_mm", "pad_patch_radius_mm must be in [0, 50]"},
+    {"judge_window_s", "judge_window_s must be in [0, 5]"},
 };
 
 // The value of a field through the table, as text.

@@ -104,10 +104,10 @@ TEST(Scene, HandContactsTakeTheObjectsFrictionExactlyAndTheTableItsOwn) {
   setFixedFriction(table, kTableFriction);
   for (double mu : {0.05, 0.37, 1.0, 1.2, 2.0, 4.0}) {
     object.setFriction(btScalar(mu));
-    object.setSpinningFriction(btScalar(padTorsionM(mu)));
+    object.setSpinningFriction(btScalar(padTorsionM(mu, 0.006)));
     EXPECT_FLOAT_EQ(combinedFriction(hand, object), float(mu));
     EXPECT_FLOAT_EQ(combinedFriction(object, hand), float(mu));
-    EXPECT_FLOAT_EQ(combinedSpinningFriction(hand, object), float(padTorsionM(mu)));
+    EXPECT_FLOAT_EQ(combinedSpinningFriction(hand, object), float(padTorsionM(mu, 0.006)));
     EXPECT_FLOAT_EQ(combinedFriction(object, table), float(kTableFriction));
     EXPECT_FLOAT_EQ(combinedSpinningFriction(object, table), 0.0f);
   }
@@ -249,6 +249,35 @@ TEST_P(EnginePhysics, PreshapedFingersComeDownBesideThinOutlines) {
   }
 }
 
+// Torsional friction is solved (issue 23): a T-grip at the end of a bar, F1 and F2 facing each
+// other across it at spread 90 deg and the thumb on its end, holds the bar 35 mm off its centre
+// of mass. Gravity twists it about the F1-F2 line; only the pads' torsional friction (and the
+// thumb's short lever) resist that. Bullet 3.24 built the spinning-friction rows but solved them
+// only with its implicit friction cone on: with the cone off the twist was the same with and
+// without torsion.
+TEST_P(EnginePhysics, PadTorsionResistsTheTwistOfAnOffCentrePinch) {
+  Grip g;
+  g.contour = contourOf({{-10, -80}, {10, -80}, {10, 4}, {-10, 4}});
+  g.config.spread_rad = gripsim::kPi / 2;
+  g.config.contacts_mm = {Vec2(-10, 0), Vec2(10, 0), Vec2(0, 4)};
+  g.config.palm.centre_mm = Vec2(0, 0);
+  g.config.palm.yaw_rad = 0;
+  PhysicsSettings torsion = physics(), none = physics();
+  torsion.disturbance = none.disturbance = false;
+  none.pad_patch_radius_mm = 0;
+  // Weight 1 (0.3 kg): 0.11 N m of twist, about what the thumb's and the pads' friction hold together.
+  const TrialResult with = trial(g, torsion, 1.0, 1.0), without = trial(g, none, 1.0, 1.0);
+  std::printf("%s: tilt %.2f deg with the pads' torsion (%s), %.2f deg without (%s)\n", engineName(GetParam()),
+              with.rotation_out_of_plane_deg, outcomeName(with.outcome), without.rotation_out_of_plane_deg,
+              outcomeName(without.outcome));
+  ASSERT_TRUE(heldOrClean(with.outcome)) << with.failure_reason;
+  ASSERT_TRUE(heldOrClean(without.outcome)) << without.failure_reason;
+  // Measured: Bullet 1.4 against 3.9 deg, MuJoCo 1.0 against 3.3 deg (with the implicit cone
+  // off, Bullet gave the same twist for both).
+  EXPECT_LT(with.rotation_out_of_plane_deg, 0.6 * without.rotation_out_of_plane_deg);
+  EXPECT_GT(without.rotation_out_of_plane_deg - with.rotation_out_of_plane_deg, 1.5);
+}
+
 // Regressions of two closing bugs: a 60 deg tripod with the thumb at twice the fingers' torque
 // shoved the object towards F1/F2 and the disk off across the table before all fingers touched;
 // the balanced torques and paced closing give three equal forces and a still object.
@@ -284,9 +313,12 @@ TEST_P(EnginePhysics, SuccessIsMonotoneInFriction) {
   EXPECT_TRUE(outcome.back()) << "mu 2 should";
 }
 
-// Forces the hand can make (issue 13): over a 5 s hold of symmetric grips each finger's mean
-// pad force lies within 15 percent of its closing torque over its pad lever, and no pad
-// force peaks above three times that (a jam).
+// Forces the hand can make: over a 5 s hold of symmetric grips each finger's mean pad force lies
+// between its motor's push (its closing torque over its pad lever, less 15 percent) and what the
+// non-backdrivable drive holds (the motor and its ratchet: twice that, plus 15 percent), and no
+// contact loads a joint beyond its drive (no jam). A squeeze locked in by two ratchets is
+// allowed by the drive and happens: Bullet's square at mu 0.8 holds F2 at 1.8 and F3 at 1.4
+// times their motors' push (MuJoCo at 1.0). An unbounded ratchet gave hundreds of newtons.
 TEST_P(EnginePhysics, BoundedForcesFollowTheMotorTorques) {
   PhysicsSettings p = physics();
   p.hold_s = 5;
@@ -302,8 +334,10 @@ TEST_P(EnginePhysics, BoundedForcesFollowTheMotorTorques) {
     for (int f = 0; f < 3; ++f) {
       std::printf("%s F%d: mean %.2f N, torque / lever %.2f N\n", shape, f + 1, r.contact_force_n[f],
                   r.pad_force_estimate_n[f]);
-      EXPECT_NEAR(r.contact_force_n[f] / r.pad_force_estimate_n[f], 1.0, 0.15) << "finger " << f + 1;
+      EXPECT_GT(r.contact_force_n[f] / r.pad_force_estimate_n[f], 0.85) << "finger " << f + 1;
+      EXPECT_LT(r.contact_force_n[f] / r.pad_force_estimate_n[f], 2.3) << "finger " << f + 1;
     }
+    EXPECT_LE(r.drive_load_ratio, 1.0);
     EXPECT_FALSE(r.jam) << "peak " << r.peak_pad_force_n << " N";
   }
 }
@@ -379,8 +413,10 @@ TEST(Trial, OutcomeFollowsTheCleanLimits) {
 
 // The disturbance phase measures and never judges: with it off the outcome and every measure
 // of the hold are the same and the resisted loads are NaN; with it on they are positive and
-// the force no more than its cap. (The loads are not monotone in mu: each ramp starts from
-// the grip the previous ones left, see trial.cpp.)
+// the force no more than its cap. The grip must really give way in it (a resisted force below
+// the cap: the object moved 5 mm in the hand), or the comparison says nothing; judged after the
+// phase, the tilt and shift would be those of the moved object. (The loads are not monotone in
+// mu: each ramp starts from the grip the previous ones left, see trial.cpp.)
 TEST(Trial, DisturbancePhaseMeasuresWithoutChangingTheOutcome) {
   const Grip g = bestGrip("brick");
   PhysicsSettings on, off;
@@ -389,14 +425,57 @@ TEST(Trial, DisturbancePhaseMeasuresWithoutChangingTheOutcome) {
   c.mu = 0.3;
   const TrialResult a = runTrial(g.contour, g.config, c, on), b = runTrial(g.contour, g.config, c, off);
   EXPECT_EQ(a.outcome, b.outcome);
+  EXPECT_EQ(a.failure_reason, b.failure_reason);
   EXPECT_EQ(a.rotation_out_of_plane_deg, b.rotation_out_of_plane_deg);
+  EXPECT_EQ(a.in_hand_shift_mm, b.in_hand_shift_mm);
   EXPECT_EQ(a.contact_force_n, b.contact_force_n);
+  EXPECT_LT(a.resisted_force_n, 80) << "the disturbance never moved the object";
   EXPECT_TRUE(std::isnan(b.resisted_force_n) && std::isnan(b.resisted_torque_nmm));
   ASSERT_TRUE(std::isfinite(a.resisted_force_n) && std::isfinite(a.resisted_torque_nmm));
   EXPECT_GT(a.resisted_force_n, 0);
   EXPECT_GT(a.resisted_torque_nmm, 0);
   EXPECT_LE(a.resisted_force_n, 80);
   EXPECT_GT(a.steps, b.steps);
+}
+
+// The outcome is judged over a window (PhysicsSettings::judge_window_s): a finger whose contact
+// vanishes for the last step before the judgement is still on the object. Judged at that one
+// instant (a window of 0), the same grip is "held, F3 off" (rabbit config 3, mu 1.2, weight 2
+// was so, with F3 pressing 21 N on average).
+TEST(Trial, OneStepContactFlickerDoesNotChangeTheOutcome) {
+  const Grip g = bestGrip("brick");
+  TrialConditions c;
+  c.mu = 1.0;
+  PhysicsSettings p;
+  p.disturbance = false;
+  TrialFaults flicker;
+  flicker.flicker_finger = 2;
+  const TrialResult steady = runTrial(g.contour, g.config, c, p), flickered = runTrial(g.contour, g.config, c, p, {}, flicker);
+  ASSERT_EQ(steady.outcome, TrialOutcome::Clean) << steady.failure_reason;
+  EXPECT_EQ(flickered.outcome, TrialOutcome::Clean) << flickered.failure_reason;
+  PhysicsSettings instant = p;
+  instant.judge_window_s = 0;
+  const TrialResult at_once = runTrial(g.contour, g.config, c, instant, {}, flicker);
+  EXPECT_EQ(at_once.outcome, TrialOutcome::Held);
+  EXPECT_EQ(at_once.failure_reason, "finger F3 off the object at the end");
+}
+
+// The jam rule (TrialResult::drive_load_ratio): a grip whose contacts load a finger's joints
+// far beyond what its drive holds is a jam, an ordinary grip is not. Bullet wedges the duck in
+// configuration 13 against F2 (794 N peak, 134 N mean, its joints loaded 12 times their
+// drive's hold; MuJoCo: 11 N, 0.7): something rigid carries the force, not the drive.
+TEST(Trial, AGripLoadingAJointBeyondItsDriveIsAJam) {
+  Grip g;
+  g.contour = gripsim::io::builtinShape("duck");
+  g.config = gripsim::rankContour(g.contour).configs[13].config;
+  PhysicsSettings p;
+  p.disturbance = false;
+  const TrialResult wedged = trial(g, p, 0.5, 1.0);
+  EXPECT_GT(wedged.drive_load_ratio, 3);
+  EXPECT_TRUE(wedged.jam);
+  const TrialResult ordinary = trial(bestGrip("brick"), p, 0.8, 1.0);
+  EXPECT_LT(ordinary.drive_load_ratio, 1);
+  EXPECT_FALSE(ordinary.jam);
 }
 
 // Heavier objects never succeed more often than lighter ones (same seeds, same friction).
@@ -417,24 +496,29 @@ TEST_P(EnginePhysics, HeavierNeverSucceedsMoreOften) {
   EXPECT_LT(successes.back(), 3);
 }
 
-// The friction law through the hand (issue 13): in the brick's symmetric grip a downward load
-// ramped at the centre of mass slides the brick at mu times the fingers' total normal force,
-// within 15 percent, for a low, a middle and a high mu.
-TEST_P(EnginePhysics, CoulombRampThroughTheHand) {
+// The friction law through the hand: in the brick's symmetric grip a load ramped at the centre
+// of mass slides the brick when the friction it takes (with the weight) reaches mu times the
+// fingers' total normal force, within 15 percent, at a low to a very high mu, in four directions:
+// down, up, and both ways along the brick's gripped sides. One friction cone per contact: a
+// friction pyramid (Bullet's implicit cone off) carried up to sqrt(2) mu N along its diagonals,
+// and the implicit cone without warm starting 0.66 of it at mu 2.
+TEST_P(EnginePhysics, CoulombRampThroughTheHandInFourDirections) {
   const Grip g = bestGrip("brick");
   PhysicsSettings p = physics();
   p.shake_accel_mps2 = 0;
-  for (double mu : {0.3, 0.8, 1.5}) {
-    TrialConditions c;
-    c.mu = mu;
-    c.weight = 0.2;  // light, so that the grip holds before the ramp at mu 0.3
-    const SlipRampResult r = runSlipRamp(g.contour, g.config, c, p);
-    ASSERT_TRUE(r.held) << "mu " << mu << ": " << r.trial.failure_reason << r.trial.unstable_reason;
-    ASSERT_TRUE(std::isfinite(r.slip_load_n)) << "mu " << mu << ": never slid";
-    std::printf("coulomb ramp mu %.2f: slip load %.2f N, normal %.2f N, mu N %.2f N, ratio %.3f\n", mu,
-                r.slip_load_n, r.normal_force_n, r.coulomb_n, r.slip_load_n / r.coulomb_n);
-    EXPECT_NEAR(r.slip_load_n / r.coulomb_n, 1.0, 0.15) << "mu " << mu;
-  }
+  for (SlipDirection d : {SlipDirection::Down, SlipDirection::Up, SlipDirection::PalmPlusX, SlipDirection::PalmMinusX})
+    for (double mu : {0.3, 0.8, 1.5, 2.0}) {
+      SCOPED_TRACE(std::string(slipDirectionName(d)) + ", mu " + std::to_string(mu));
+      TrialConditions c;
+      c.mu = mu;
+      c.weight = 0.2;  // light, so that the grip holds before the ramp at mu 0.3
+      const SlipRampResult r = runSlipRamp(g.contour, g.config, c, p, d);
+      ASSERT_TRUE(r.held) << r.trial.failure_reason << r.trial.unstable_reason;
+      ASSERT_TRUE(std::isfinite(r.slip_load_n)) << "never slid";
+      std::printf("coulomb ramp %s mu %.2f: friction at slip %.2f N, normal %.2f N, mu N %.2f N, ratio %.3f\n",
+                  slipDirectionName(d), mu, r.slip_load_n, r.normal_force_n, r.coulomb_n, r.slip_load_n / r.coulomb_n);
+      EXPECT_NEAR(r.slip_load_n / r.coulomb_n, 1.0, 0.15);
+    }
 }
 
 TEST_P(EnginePhysics, SameSeedGivesBitIdenticalMeasures) {

@@ -8,6 +8,7 @@ add_library(gripsim_physics
   src/trial.cpp
   src/trial_fields.cpp
   src/trial_frontend.cpp
+  src/trial_samples.cpp
   bullet/src/bullet_engine.cpp
   bullet/src/hand_instance.cpp
   bullet/src/object_body.cpp

@@ -29,6 +29,12 @@ struct Opts {
   std::vector<std::string> settings = {"2:20", "2:50", "2:100", "1:20", "1:50"};  // time step ms : iterations
   int jobs = std::max(1u, std::thread::hardware_concurrency());
   double perturbation = 1e-4;  // runSensitivity's relative change of the positioning error
+  std::vector<std::string> studies = {"convergence", "sensitivity", "disturbance", "probability", "ramp"};
+  int samples = 8;                 // perturbed trials per grip in the probability study
+  int grips = 0;                   // 0: every grip of the probability sample
+  std::vector<std::string> shapes; // shape files beside the built-in shapes in the probability study
+  double size_mm = 110;            // their scale when they are images
+  std::vector<std::string> physics_items;  // --physics KEY=VALUE: the default setting studied
   physics::PhysicsSettings base;
 };
 
@@ -72,11 +78,10 @@ void writePairs(std::ostringstream& csv, const physics::PhysicsSettings& s, cons
                           n(p.core_s, 4)});
 }
 
-void run(const Opts& o) {
+// The convergence study: each candidate setting against its reference.
+void convergenceStudy(const Opts& o, const std::vector<campaign::FidelityCase>& cases, std::ostringstream& md) {
   std::vector<physics::PhysicsSettings> candidates;
   for (const auto& t : o.settings) candidates.push_back(parseSetting(t, o.base));
-  const auto cases = campaign::fidelitySample(o.trials);
-  std::filesystem::create_directories(o.out);
 
   std::vector<campaign::ConvergenceRow> rows;
   std::ostringstream trials_csv;
@@ -95,15 +100,11 @@ void run(const Opts& o) {
   for (const auto& r : rows)
     if (r.converged && (!chosen || r.core_s_per_trial < chosen->core_s_per_trial)) chosen = &r;
 
-  std::ostringstream csv, md;
+  std::ostringstream csv;
   io::writeCsvRow(csv, {"time_step_ms", "solver_iterations", "trials", "label_agreement", "kappa",
                         "outcome_agreement", "tilt_diff_deg", "slide_diff_mm", "shift_diff_mm", "core_s_per_trial",
                         "converged"});
-  const std::string engine = physics::engineName(o.base.engine);
-  md << "# Physics oracle fidelity: " << engine << "\n\n"
-     << "Regenerate: `build/gripsim fidelity --engine " << engine << " --out " << o.out
-     << "` (issue 13; about 10 minutes on 2 cores for Bullet).\n\n"
-     << "## Convergence study\n\n"
+  md << "## Convergence study\n\n"
      << cases.size() << " trials: every built-in shape, its two best configurations and its worst, at mu 0.3, 0.8 "
      << "and 1.5 and weight 1 and 3, palm positioning error 2 mm (one seed each), disturbance phase off. Each "
      << "setting is compared with its reference: half the time step and four times the solver iterations. "
@@ -128,7 +129,10 @@ void run(const Opts& o) {
                 : std::string("No candidate setting converged."))
      << "\n";
   io::writeFileAtomic(o.out + "/convergence.csv", csv.str());
+}
 
+// The noise floor of the labels: the default setting against itself, the palm moved 0.2 um.
+void sensitivityStudy(const Opts& o, const std::vector<campaign::FidelityCase>& cases, std::ostringstream& md) {
   // The noise floor: the default setting against itself, the palm offset moved by a fraction of a micrometre.
   std::fprintf(stderr, "fidelity: %zu trials at the default setting, palm error scaled by 1 + %g\n", cases.size(),
                o.perturbation);
@@ -157,7 +161,10 @@ void run(const Opts& o) {
                          n(floor.kappa), n(floor.outcome_agreement), n(floor.tilt_deg), n(floor.slide_mm),
                          n(floor.shift_mm)});
   io::writeFileAtomic(o.out + "/sensitivity.csv", fcsv.str());
+}
 
+// The disturbance phase against its reference.
+void disturbanceStudy(const Opts& o, const std::vector<campaign::FidelityCase>& cases, std::ostringstream& md) {
   // The disturbance phase at the default setting against its reference: each shape's best grip at weight 1.
   std::vector<campaign::FidelityCase> best;
   for (const auto& c : cases)
@@ -205,24 +212,125 @@ void run(const Opts& o) {
   };
   drow("resisted force N", force_at, force_ref);
   drow("resisted torque N mm", torque_at, torque_ref);
+}
 
+// The friction law through the hand.
+void frictionRampStudy(const Opts& o, std::ostringstream& md) {
   const auto ramp = campaign::frictionRamp({0.3, 0.8, 1.5, 2.0}, o.base);
   std::ostringstream rcsv;
-  io::writeCsvRow(rcsv, {"mu", "held", "slip_load_n", "normal_force_n", "coulomb_n", "ratio"});
+  io::writeCsvRow(rcsv, {"direction", "mu", "held", "load_n", "slip_load_n", "normal_force_n", "coulomb_n", "ratio"});
   md << "\n## Friction law through the hand\n\n"
      << "The brick's best grip (weight 0.2) at the default settings (" << formatShortest(o.base.time_step_s * 1e3)
      << " ms, " << o.base.solver_iterations << " iterations): after the hold a downward force at the centre of "
-     << "mass is ramped at 20 N/s until the brick has slid 2 mm against the fingers' distal links. Coulomb predicts a slip load (weight "
-     << "plus force) of mu times the fingers' total normal force (10 ms mean just before).\n\n"
-     << "| mu | slip load N | total normal N | mu N | ratio |\n|---|---|---|---|---|\n";
+     << "mass is ramped at 20 N/s until the brick has slid 2 mm against the fingers' distal links: down, up, and "
+     << "both ways along its gripped sides (the palm's x axis). Coulomb predicts that it slides when the friction "
+     << "the contacts carry, the weight and the load together, reaches mu times the fingers' total normal force "
+     << "(10 ms mean just before).\n\n"
+     << "| direction | mu | load N | friction at slip N | total normal N | mu N | ratio |\n|---|---|---|---|---|---|---|\n";
   for (const auto& r : ramp) {
     const double ratio = r.r.slip_load_n / r.r.coulomb_n;
-    io::writeCsvRow(rcsv, {formatShortest(r.mu), r.r.held ? "1" : "0", n(r.r.slip_load_n), n(r.r.normal_force_n),
-                           n(r.r.coulomb_n), n(ratio)});
-    md << "| " << formatShortest(r.mu) << " | " << n(r.r.slip_load_n, 2) << " | " << n(r.r.normal_force_n, 2)
+    io::writeCsvRow(rcsv, {physics::slipDirectionName(r.direction), formatShortest(r.mu), r.r.held ? "1" : "0",
+                           n(r.r.load_n), n(r.r.slip_load_n), n(r.r.normal_force_n), n(r.r.coulomb_n), n(ratio)});
+    md << "| " << physics::slipDirectionName(r.direction) << " | " << formatShortest(r.mu) << " | " << n(r.r.load_n, 2)
+       << " | " << n(r.r.slip_load_n, 2) << " | " << n(r.r.normal_force_n, 2)
        << " | " << n(r.r.coulomb_n, 2) << " | " << n(ratio) << " |\n";
   }
   io::writeFileAtomic(o.out + "/friction_ramp.csv", rcsv.str());
+}
+
+// One comparison of the probability study, as a table row and a CSV row.
+void probabilityRow(const std::string& name, const campaign::ProbabilityRow& r, std::ostringstream& csv,
+                    std::ostringstream& md) {
+  io::writeCsvRow(csv, {name, std::to_string(r.grips), std::to_string(r.samples), std::to_string(r.trials),
+                        n(r.agreement), n(r.kappa), n(r.p_mad), n(r.brier), n(r.p_at_mean), n(r.p_ref_mean),
+                        std::to_string(r.uncertain)});
+  md << "| " << name << " | " << r.grips << " | " << r.trials << " | " << n(r.agreement) << " | " << n(r.kappa)
+     << " | " << n(r.p_mad) << " | " << n(r.brier) << " | " << n(r.p_at_mean) << " | " << n(r.p_ref_mean) << " | "
+     << r.uncertain << " |\n";
+}
+
+void writeProbabilityGrips(std::ostringstream& csv, const std::string& name,
+                           const std::vector<campaign::ProbabilityPair>& pairs) {
+  for (const auto& p : pairs)
+    io::writeCsvRow(csv, {name, p.c.shape, std::to_string(p.c.config_id), std::to_string(p.c.rank),
+                          formatShortest(p.c.conditions.mu), formatShortest(p.c.conditions.weight),
+                          std::to_string(p.at.trials.size()), n(p.at.clean.p), n(p.ref.clean.p),
+                          n(p.at.held_or_clean.p), n(p.ref.held_or_clean.p), std::to_string(p.at.outcomes[3]),
+                          std::to_string(p.ref.outcomes[3])});
+}
+
+// The verdicts as probabilities: each grip's clean rate over K perturbed trials at the default
+// setting, against its reference on the same perturbations, against itself on other
+// perturbations (the sampling floor of K trials), and (Bullet's study) against MuJoCo.
+void probabilityStudy(const Opts& o, std::ostringstream& md) {
+  io::ImageScale scale;
+  scale.size_mm = o.size_mm;
+  std::vector<campaign::FidelityCase> grips = campaign::probabilitySample(o.shapes, scale);
+  if (o.grips > 0 && o.grips < static_cast<int>(grips.size())) {
+    std::vector<campaign::FidelityCase> every;
+    const double step = double(grips.size()) / o.grips;
+    for (int i = 0; i < o.grips; ++i) every.push_back(grips[static_cast<std::size_t>(i * step)]);
+    grips = every;
+  }
+  physics::PhysicsSettings at = o.base;
+  at.disturbance = false;  // it never changes the outcome
+  std::ostringstream csv, gcsv;
+  io::writeCsvRow(csv, {"comparison", "grips", "samples", "trials", "label_agreement", "kappa", "p_mad", "brier",
+                        "p_mean", "p_ref_mean", "uncertain_ref"});
+  io::writeCsvRow(gcsv, {"comparison", "shape", "config_id", "rank", "mu", "weight", "samples", "p_clean",
+                         "p_clean_ref", "p_held_or_clean", "p_held_or_clean_ref", "unstable", "unstable_ref"});
+  const physics::SamplePerturbation pert;
+  md << "\n## Verdicts as probabilities\n\n"
+     << grips.size() << " grips: every built-in shape";
+  if (!o.shapes.empty()) md << " and " << o.shapes.size() << " shape files (images at " << formatShortest(o.size_mm)
+                            << " mm)";
+  md << ", each shape's two best configurations and its worst, one condition each (mu 0.3, 0.8, 1.5 and weight 1, "
+     << "3 in turn, palm error 2 mm). Each grip's verdict is its clean rate over " << o.samples << " trials, each "
+     << "perturbed (palm " << formatShortest(pert.palm_mm) << " mm and yaw " << formatShortest(pert.yaw_deg)
+     << " deg added in quadrature to the palm error, mu and mass x (1 +- " << formatShortest(pert.mu_rel) << ")). "
+     << "Label agreement and kappa compare single trials on the same perturbed conditions; p MAD is the mean over "
+     << "grips of the absolute difference of the two clean rates; Brier is the mean square difference of each "
+     << "single label from the other side's rate. The sampling floor compares the default with itself on other "
+     << "perturbations: two estimates from " << o.samples << " trials differ by this much by chance alone. "
+     << "Uncertain: grips whose second rate lies strictly between 0.1 and 0.9.\n\n"
+     << "| comparison | grips | trials | label agreement | kappa | p MAD | Brier | mean p | mean p (second) | "
+        "uncertain |\n|---|---|---|---|---|---|---|---|---|---|\n";
+  auto compare = [&](const std::string& name, const physics::PhysicsSettings& ref, std::uint64_t seed_offset) {
+    std::fprintf(stderr, "fidelity: %zu grips x %d samples, %s\n", grips.size(), o.samples, name.c_str());
+    auto cases = grips;
+    const auto pairs = campaign::runProbability(cases, at, ref, o.samples, o.jobs, pert, seed_offset);
+    probabilityRow(name, campaign::summariseProbability(pairs), csv, md);
+    writeProbabilityGrips(gcsv, name, pairs);
+  };
+  compare("default vs reference", campaign::referenceOf(at), 0);
+  compare("default vs itself (sampling floor)", at, 0x5a3d1e);
+  if (o.base.engine == physics::EngineKind::Bullet) {
+    physics::PhysicsSettings mujoco = at;
+    mujoco.engine = physics::EngineKind::Mujoco;
+    compare("bullet vs mujoco", mujoco, 0);
+  }
+  io::writeFileAtomic(o.out + "/probability.csv", csv.str());
+  io::writeFileAtomic(o.out + "/probability_grips.csv", gcsv.str());
+}
+
+void run(Opts& o) {
+  applyPhysicsOptions(o.physics_items, o.base);
+  if (const std::string problem = o.base.validate(); !problem.empty()) throw InputError("physics", problem);
+  auto wants = [&](const std::string& study) {
+    return std::find(o.studies.begin(), o.studies.end(), study) != o.studies.end();
+  };
+  std::filesystem::create_directories(o.out);
+  const auto cases = campaign::fidelitySample(o.trials);
+  std::ostringstream md;
+  const std::string engine = physics::engineName(o.base.engine);
+  md << "# Physics oracle fidelity: " << engine << "\n\n"
+     << "Regenerate: `build/gripsim fidelity --engine " << engine << " --out " << o.out
+     << "` (`make fidelity` for both engines).\n\n";
+  if (wants("convergence")) convergenceStudy(o, cases, md);
+  if (wants("sensitivity")) sensitivityStudy(o, cases, md);
+  if (wants("disturbance")) disturbanceStudy(o, cases, md);
+  if (wants("probability")) probabilityStudy(o, md);
+  if (wants("ramp")) frictionRampStudy(o, md);
   io::writeFileAtomic(o.out + "/README.md", md.str());
   std::printf("%s", md.str().c_str());
 }
@@ -231,7 +339,9 @@ void run(const Opts& o) {
 
 void addFidelityCommand(CLI::App& app) {
   auto o = std::make_shared<Opts>();
-  auto* cmd = app.add_subcommand("fidelity", "the physics oracle's convergence study and friction-law ramp (issue 13)");
+  auto* cmd = app.add_subcommand(
+      "fidelity", "the physics oracle's convergence study, noise floor, disturbance check, verdicts as probabilities "
+                  "and friction-law ramp");
   cmd->add_option("--out", o->out, "output folder")->capture_default_str();
   cmd->add_option("--trials", o->trials, "trials in the sample (252: every stratum)")
       ->check(CLI::Range(1, 100000))->capture_default_str();
@@ -242,6 +352,19 @@ void addFidelityCommand(CLI::App& app) {
   cmd->add_option("--perturbation", o->perturbation,
                   "relative change of the positioning error in the sensitivity run (noise floor)")
       ->check(CLI::Range(1e-9, 1.0))->capture_default_str();
+  addPhysicsOption(*cmd, o->physics_items);
+  cmd->add_option("--studies", o->studies, "the studies to run, in page order")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"convergence", "sensitivity", "disturbance", "probability", "ramp"}))
+      ->capture_default_str();
+  cmd->add_option("--samples", o->samples, "perturbed trials per grip in the probability study")
+      ->check(CLI::Range(2, 1000))->capture_default_str();
+  cmd->add_option("--grips", o->grips, "grips of the probability study (0: every grip of its sample)")
+      ->check(CLI::Range(0, 100000))->capture_default_str();
+  cmd->add_option("--shape", o->shapes, "shape files (contours, images, meshes) beside the built-in shapes in the "
+                  "probability study; repeatable");
+  cmd->add_option("--size-mm", o->size_mm, "longest side of the --shape images, mm")
+      ->check(CLI::Range(1.0, 2000.0))->capture_default_str();
   cmd->callback([o] { run(*o); });
 }
 

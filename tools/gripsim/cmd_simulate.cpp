@@ -27,6 +27,8 @@ struct SimulateOptions {
   double yaw_error_deg = 0;
   std::uint64_t seed = 1;
   bool json = false;
+  int samples = 0;  // --samples K: the verdict over K perturbed trials; 0: one trial
+  int jobs = 0;
   physics::PhysicsSettings physics;
   std::vector<std::string> physics_items;  // --physics KEY=VALUE
 };
@@ -95,6 +97,23 @@ void printTable(const std::string& shape, const RankedConfiguration& rc, const p
   }
 }
 
+// The sampled verdict: outcomes, the two rates with their intervals, the perturbation.
+void printSampled(const std::string& shape, const RankedConfiguration& rc, const physics::TrialConditions& c,
+                  const physics::SamplePerturbation& pert, const physics::SampledVerdict& v) {
+  std::printf("%s, configuration %d (rank %d, quality %.3f, %s, spread %.1f deg)\n", shape.c_str(), rc.config.id,
+              rc.rank, rc.quality, rc.config.two_finger ? "two-finger" : "three-finger", rc.config.spread_rad * 180 / kPi);
+  std::printf("conditions: mu %.3g, weight %.3g, palm error spread %.3g mm / %.3g deg, seed %llu\n", c.mu, c.weight,
+              c.pos_error_mm, c.yaw_error_deg, static_cast<unsigned long long>(c.seed));
+  std::printf("%zu trials, each perturbed: palm %.3g mm and yaw %.3g deg (std dev, added), mu and mass x (1 +- %.3g / "
+              "%.3g)\n\n",
+              v.trials.size(), pert.palm_mm, pert.yaw_deg, pert.mu_rel, pert.mass_rel);
+  std::printf("outcomes: clean %d, held %d, dropped %d, unstable %d\n", v.outcomes[0], v.outcomes[1], v.outcomes[2],
+              v.outcomes[3]);
+  std::printf("%-16s %.3f  [%.3f, %.3f] (Wilson 95 %%)\n", "p_clean", v.clean.p, v.clean.lo, v.clean.hi);
+  std::printf("%-16s %.3f  [%.3f, %.3f]\n", "p_held_or_clean", v.held_or_clean.p, v.held_or_clean.lo,
+              v.held_or_clean.hi);
+}
+
 void run(SimulateOptions& o) {
   physics::TrialConditions cond = o.conditions;
   cond.yaw_error_deg = o.yaw_error_deg;
@@ -105,8 +124,15 @@ void run(SimulateOptions& o) {
 
   const Ranking ranking = loadAndRank(o.shape);
   const RankedConfiguration& rc = ranking.configs[configId(ranking, o.config)];
-  const physics::TrialResult r = physics::runTrial(ranking.contour, rc.config, cond, o.physics);
   const std::string name = ranking.contour.name.empty() ? o.shape.shape : ranking.contour.name;
+  if (o.samples > 0) {
+    const physics::SamplePerturbation pert;
+    const physics::SampledVerdict v = physics::runSampled(ranking.contour, rc.config, cond, o.physics, o.samples, pert, o.jobs);
+    if (o.json) std::cout << physics::sampledJson(name, rc, cond, o.physics, pert, v).dump() << "\n";
+    else printSampled(name, rc, cond, pert, v);
+    return;
+  }
+  const physics::TrialResult r = physics::runTrial(ranking.contour, rc.config, cond, o.physics);
   if (o.json) std::cout << physics::trialJson(name, rc, cond, o.physics, r).dump() << "\n";
   else printTable(name, rc, cond, r);
 }
@@ -135,6 +161,11 @@ void addSimulateCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--seed", o->seed, "seed of every random draw of the trial")->capture_default_str();
   cmd->add_flag("--json", o->json, "print one JSON object instead of the table");
+  cmd->add_option("--samples", o->samples,
+                  "the verdict as a probability: K trials, each with the palm, yaw, mu and mass slightly perturbed "
+                  "(0.5 mm, 0.5 deg, 5 %, 5 %); prints p_clean and p_held_or_clean with Wilson 95 % intervals")
+      ->check(CLI::Range(1, 100000));
+  cmd->add_option("--jobs", o->jobs, "threads for --samples (default: every core)")->check(CLI::Range(1, 256));
   auto& p = o->physics;
   cmd->add_option("--object-height-mm", p.object_height_mm, "extrusion height of the object")->capture_default_str();
   cmd->add_option("--base-mass-kg", p.base_mass_kg, "object mass at weight index 1")->capture_default_str();

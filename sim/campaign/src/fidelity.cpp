@@ -7,6 +7,7 @@
 #include <ctime>
 #include <map>
 #include <thread>
+#include <array>
 
 #include "gripsim/io/shape_source.hpp"
 #include "gripsim/ranking.hpp"
@@ -19,16 +20,22 @@ struct ShapeCase {
   Ranking ranking;
 };
 
+// Filled before any thread starts: built-in shapes on first use, files by probabilitySample.
+std::map<std::string, ShapeCase>& shapeCache() {
+  static std::map<std::string, ShapeCase> cache;
+  return cache;
+}
+
+const ShapeCase& addShape(const std::string& name, Contour contour) {
+  ShapeCase c;
+  c.contour = std::move(contour);
+  c.ranking = rankContour(c.contour);
+  return shapeCache().insert_or_assign(name, std::move(c)).first->second;
+}
+
 const ShapeCase& shapeCase(const std::string& name) {
-  static std::map<std::string, ShapeCase> cache;  // filled before any thread starts
-  auto it = cache.find(name);
-  if (it == cache.end()) {
-    ShapeCase c;
-    c.contour = io::builtinShape(name);
-    c.ranking = rankContour(c.contour);
-    it = cache.emplace(name, std::move(c)).first;
-  }
-  return it->second;
+  auto it = shapeCache().find(name);
+  return it != shapeCache().end() ? it->second : addShape(name, io::builtinShape(name));
 }
 
 double threadCpuS() {
@@ -176,17 +183,135 @@ ConvergenceRow summarise(const std::vector<FidelityPair>& pairs, const physics::
   return row;
 }
 
+std::vector<ProbabilityPair> runProbability(const std::vector<FidelityCase>& cases, const physics::PhysicsSettings& at,
+                                            const physics::PhysicsSettings& ref, int samples, int jobs,
+                                            const physics::SamplePerturbation& perturbation,
+                                            std::uint64_t ref_seed_offset) {
+  for (const auto& c : cases) shapeCase(c.shape);
+  std::vector<ProbabilityPair> out(cases.size());
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    out[i].c = cases[i];
+    physics::TrialConditions other = cases[i].conditions;
+    other.seed ^= ref_seed_offset;
+    for (auto* v : {&out[i].at, &out[i].ref}) {
+      v->trials.resize(static_cast<std::size_t>(samples));
+      for (int k = 0; k < samples; ++k)
+        v->trials[static_cast<std::size_t>(k)].conditions =
+            physics::sampleConditions(v == &out[i].ref ? other : cases[i].conditions, perturbation, k);
+    }
+  }
+  // One task per trial (the reference's are the costly ones), so every thread stays busy.
+  const std::size_t per_case = 2 * static_cast<std::size_t>(samples), tasks = cases.size() * per_case;
+  std::atomic<std::size_t> next{0};
+  auto work = [&] {
+    for (std::size_t t; (t = next++) < tasks;) {
+      ProbabilityPair& p = out[t / per_case];
+      const std::size_t k = t % per_case;
+      physics::SampledVerdict& v = k % 2 ? p.ref : p.at;
+      physics::SampledTrial& trial = v.trials[k / 2];
+      const ShapeCase& sc = shapeCase(p.c.shape);
+      const Configuration& cfg = sc.ranking.configs[static_cast<std::size_t>(p.c.config_id)].config;
+      trial.result = physics::runTrial(sc.contour, cfg, trial.conditions, k % 2 ? ref : at);
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int j = 0; j < std::max(1, jobs); ++j) pool.emplace_back(work);
+  for (auto& t : pool) t.join();
+  for (auto& p : out)
+    for (auto* v : {&p.at, &p.ref}) {
+      int clean = 0, held = 0;
+      for (const auto& t : v->trials) {
+        ++v->outcomes[static_cast<std::size_t>(t.result.outcome)];
+        clean += t.result.outcome == physics::TrialOutcome::Clean;
+        held += physics::heldOrClean(t.result.outcome);
+      }
+      v->clean = wilsonInterval(clean, samples);
+      v->held_or_clean = wilsonInterval(held, samples);
+    }
+  return out;
+}
+
+ProbabilityRow summariseProbability(const std::vector<ProbabilityPair>& pairs, bool success_is_clean) {
+  ProbabilityRow row;
+  long same = 0, n11 = 0, n10 = 0, n01 = 0, n00 = 0;
+  auto success = [&](const physics::TrialResult& r) {
+    return success_is_clean ? r.outcome == physics::TrialOutcome::Clean : physics::heldOrClean(r.outcome);
+  };
+  for (const auto& p : pairs) {
+    const std::size_t k = p.at.trials.size();
+    if (k == 0 || p.at.outcomes[3] > 0 || p.ref.outcomes[3] > 0) continue;  // an unstable sample
+    row.samples = static_cast<int>(k);
+    ++row.grips;
+    const double p_at = (success_is_clean ? p.at.clean : p.at.held_or_clean).p;
+    const double p_ref = (success_is_clean ? p.ref.clean : p.ref.held_or_clean).p;
+    row.p_mad += std::abs(p_at - p_ref);
+    row.p_at_mean += p_at;
+    row.p_ref_mean += p_ref;
+    row.uncertain += p_ref > 0.1 && p_ref < 0.9;
+    for (std::size_t i = 0; i < k; ++i) {
+      const bool a = success(p.at.trials[i].result), b = success(p.ref.trials[i].result);
+      ++row.trials;
+      same += a == b;
+      (a ? (b ? n11 : n10) : (b ? n01 : n00)) += 1;
+      row.brier += (double(a) - p_ref) * (double(a) - p_ref);
+    }
+  }
+  if (row.grips == 0) return row;
+  const double g = double(row.grips), n = double(row.trials);
+  row.p_mad /= g;
+  row.p_at_mean /= g;
+  row.p_ref_mean /= g;
+  row.brier /= n;
+  row.agreement = double(same) / n;
+  const double pe = (double(n11 + n10) * double(n11 + n01) + double(n00 + n01) * double(n00 + n10)) / (n * n);
+  row.kappa = pe < 1 ? (row.agreement - pe) / (1 - pe) : 1.0;
+  return row;
+}
+
+std::vector<FidelityCase> probabilitySample(const std::vector<std::string>& files, const io::ImageScale& scale) {
+  std::vector<std::string> shapes = io::builtinShapeNames();
+  for (const auto& f : files) {
+    io::LoadNotes notes;
+    addShape(f, io::loadShape(f, scale, &notes));
+    shapes.push_back(f);
+  }
+  std::vector<FidelityCase> out;
+  std::uint64_t seed = 1001;
+  int turn = 0;
+  for (const std::string& shape : shapes) {
+    const Ranking& rk = shapeCase(shape).ranking;
+    if (rk.config_order.empty()) continue;
+    std::vector<int> ranks = {1, 2, static_cast<int>(rk.config_order.size())};
+    ranks.erase(std::unique(ranks.begin(), ranks.end()), ranks.end());
+    for (int rank : ranks) {
+      FidelityCase c;
+      c.shape = shape;
+      c.rank = rank;
+      c.config_id = rk.config_order[static_cast<std::size_t>(rank - 1)];
+      c.conditions.mu = std::array<double, 3>{0.3, 0.8, 1.5}[static_cast<std::size_t>(turn % 3)];
+      c.conditions.weight = (turn / 3) % 2 ? 3.0 : 1.0;
+      c.conditions.pos_error_mm = 2.0;
+      c.conditions.seed = seed++;
+      ++turn;
+      out.push_back(c);
+    }
+  }
+  return out;
+}
+
 std::vector<FrictionRampRow> frictionRamp(const std::vector<double>& mus, const physics::PhysicsSettings& s) {
   const ShapeCase& sc = shapeCase("brick");
   physics::PhysicsSettings p = s;
   p.shake_accel_mps2 = 0;
   std::vector<FrictionRampRow> out;
-  for (double mu : mus) {
-    physics::TrialConditions c;
-    c.mu = mu;
-    c.weight = 0.2;  // light: the grip holds before the ramp even at a low mu
-    out.push_back({mu, physics::runSlipRamp(sc.contour, sc.ranking.best().config, c, p)});
-  }
+  for (auto d : {physics::SlipDirection::Down, physics::SlipDirection::Up, physics::SlipDirection::PalmPlusX,
+                 physics::SlipDirection::PalmMinusX})
+    for (double mu : mus) {
+      physics::TrialConditions c;
+      c.mu = mu;
+      c.weight = 0.2;  // light: the grip holds before the ramp even at a low mu
+      out.push_back({mu, d, physics::runSlipRamp(sc.contour, sc.ranking.best().config, c, p, d)});
+    }
   return out;
 }
 

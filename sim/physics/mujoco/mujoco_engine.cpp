@@ -83,7 +83,6 @@ constexpr double kMinServoSteps = 2;
 constexpr double kIntegralFactor = 4;
 constexpr double kCarriageMassKg = 0.05, kCarriageInertiaKgm2 = 1e-5;
 constexpr double kMountForceN = 400, kMountTorqueNm = 40;
-constexpr double kDistalHoldFactor = 2;  // a closing distal servo's torque, in closing torques
 
 // MuJoCo's default handlers print, append to MUJOCO_LOG.TXT in the working directory and exit.
 // Warnings are read from mjData instead (a diverged step is the watchdog's unstable trial);
@@ -478,19 +477,20 @@ std::string MujocoEngine::mjcf(const EngineSetup& s) const {
   x << "</body></body></body>\n</worldbody>\n<contact>\n";
 
   // Hand-object: the trial's mu exactly, with the soft pads' torsional friction (condim 4;
-  // frictionless at mu 0); object-table and hand-table: the table's friction, no torsion.
+  // condim 3 without torsion, frictionless at mu 0); object-table and hand-table: the table's friction, no torsion.
   auto pair = [&](const std::string& g1, const std::string& g2, int condim, double mu, double torsion,
                   double margin) {
     x << "<pair geom1='" << g1 << "' geom2='" << g2 << "' condim='" << condim << "' friction='" << mu << ' ' << mu
       << ' ' << torsion << " 0 0' margin='" << margin << "' solref='" << kSolrefTimeS << ' ' << kSolrefDampingRatio
       << "' solimp='" << kSolimpMin << ' ' << kSolimpMax << ' ' << kSolimpWidthM << "'/>\n";
   };
-  const double pad_torsion = padTorsionM(s.mu);
+  const double pad_torsion = s.pad_torsion_m;
   for (std::size_t i = 0; i < n_links; ++i) {
     if (!hand_.links[i].collision) continue;
     const std::string g = "link" + std::to_string(i);
     for (std::size_t k = 0; k < n_pieces; ++k)
-      pair(g, "piece" + std::to_string(k), s.mu > 0 ? 4 : 1, s.mu, pad_torsion, kHandMarginM + obj.margin_m);
+      pair(g, "piece" + std::to_string(k), s.mu > 0 ? (pad_torsion > 0 ? 4 : 3) : 1, s.mu, pad_torsion,
+           kHandMarginM + obj.margin_m);
     pair(g, "table", 3, kTableFriction, 0, kHandMarginM);
   }
   for (std::size_t k = 0; k < n_pieces; ++k)
@@ -705,7 +705,7 @@ void MujocoEngine::control() {
     }
     // The distal joint follows its proximal one through the URDF mimic relation; while closing
     // it holds at most twice the closing torque (the non-backdrivable drive, as Bullet's).
-    const double hold = closing_ ? std::min(kDistalHoldFactor * close_torque_[f], dj.effort) : dj.effort;
+    const double hold = closing_ ? std::min(kDistalHoldTorques * close_torque_[f], dj.effort) : dj.effort;
     d_->qfrc_applied[dj.dof] = servo(dj, dj.mimic_multiplier * q(p) + dj.mimic_offset, dj.mimic_multiplier * qd(p),
                                      hold, tau_joint, &distal_integral_[f]);
   }

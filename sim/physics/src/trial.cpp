@@ -75,8 +75,14 @@ constexpr double kRatchetBacklashRad = 0.005;  // the ratchet catches this far b
 // (test_trial BoundedForcesFollowTheMotorTorques), at 1 within 1 %; an unbounded one gave
 // hundreds of newtons.
 constexpr double kRatchetTorqueFactor = 1.0;
-constexpr double kJamFactor = 3;             // a pad force above this many times its estimate: a jam
 constexpr double kForceWindowS = 0.01;       // peak_pad_force_n is a mean over this window
+// The jam rule (TrialResult::drive_load_ratio): a finger's contacts load one of its joints beyond
+// what that joint's drive can hold, i.e. the force came from something rigid (a joint limit, the
+// palm, penetration correction). Loads are means over kDriveLoadWindowS, so that a one-step
+// impulse of the penetration correction is no jam; kJamRatio leaves room for the solver's
+// tolerance on a drive's bound.
+constexpr double kDriveLoadWindowS = 0.05;
+constexpr double kJamRatio = 1.25;
 // The disturbance phase: force and torque ramps at the centre of mass, each until the object
 // moved kDisturbMoveMm or kDisturbTurnDeg in the palm frame, or the ramp reached its cap;
 // between two ramps the grip rests kDisturbRestS unloaded, for the fingers to close again.
@@ -181,7 +187,7 @@ public:
       : contour_(contour), config_(config), cond_(cond), physics_(physics), observer_(observer), faults_(faults) {}
 
   TrialResult run();
-  SlipRampResult runSlipRamp();
+  SlipRampResult runSlipRamp(SlipDirection direction);
 
 private:
   // The protocol, phase by phase; a phase returns false when the trial stopped in it (unstable).
@@ -198,7 +204,7 @@ private:
   void measure();
   void measureForces();
   bool disturb();
-  void slipRamp(SlipRampResult* out);
+  void slipRamp(SlipDirection direction, SlipRampResult* out);
   // One ramp of the disturbance phase: force (N) along `direction`, or torque (N mm) about it.
   // Returns the load resisted; false in `ok` when the trial became unstable.
   double ramp(const btVector3& direction, bool torque, bool* ok);
@@ -235,6 +241,20 @@ private:
   double yaw_ = 0;                          // palm yaw, drawn error included
   btVector3 above_m_, grasp_m_, lifted_m_;  // palm targets: approach start, grasp, lifted
   std::vector<HandContact> last_contacts_;
+  // The outcome's window (PhysicsSettings::judge_window_s): the last samples before the judgement.
+  struct JudgeSample {
+    std::array<bool, 3> on{};
+    double tilt_deg = 0, shift_mm = 0;
+  };
+  std::vector<JudgeSample> judge_ring_;
+  long judge_next_ = 0;
+  void sampleJudgeWindow();
+  // The drive-load window: per finger, the contacts' torque about its proximal and distal axes.
+  std::vector<std::array<double, 6>> load_ring_;
+  std::array<double, 6> load_sum_{};
+  long load_next_ = 0;
+  std::array<int, 3> proximal_link_{}, distal_link_{};  // indices into Engine::linkTransforms()
+  void sampleDriveLoads();
   double last_touch_s_ = 0;
   btVector3 grasped_in_palm_;           // object centre in the palm frame at "closed"
   std::array<btVector3, 3> closed_contact_obj_{};  // per finger, object contour frame, m
@@ -394,8 +414,58 @@ void TrialRun::step(const btVector3& load_n, const btVector3& load_nm) {
         peak_force_n_[f] = std::max(peak_force_n_[f], force_window_sum_[f] / double(force_window_.size()));
     }
   }
+  if (held_) {
+    sampleJudgeWindow();
+    sampleDriveLoads();
+  }
   if (watch_shove_)
     r_.shove_mm = std::max(r_.shove_mm, double((engine_->objectTransform().getOrigin() - settled_m_).length()) / kMmToM);
+}
+
+// The outcome's inputs at this step, into the judge window's ring.
+void TrialRun::sampleJudgeWindow() {
+  JudgeSample& js = judge_ring_[static_cast<std::size_t>(judge_next_++ % long(judge_ring_.size()))];
+  js.on = fingersTouching();
+  const btVector3 obj_up = engine_->objectTransform().getBasis().getColumn(2);
+  const btVector3 palm_up = engine_->palmTransform().getBasis().getColumn(2);
+  js.tilt_deg = std::acos(std::clamp<double>(obj_up.dot(palm_up), -1, 1)) * 180 / kPi;
+  js.shift_mm = (objectInPalm() - grasped_in_palm_).length() / kMmToM;
+}
+
+// Each finger's contacts' torque on its proximal and distal joints at this step (the force on
+// the finger about the joint's axis: the transpose of the finger's Jacobian at each contact),
+// into the drive-load window's ring: {proximal F1..F3, distal F1..F3}, N m.
+void TrialRun::sampleDriveLoads() {
+  std::array<double, 6> load{};
+  if (!last_contacts_.empty()) {
+    const auto links = engine_->linkTransforms();
+    for (const auto& c : last_contacts_) {
+      // A URDF joint's frame is its child link's frame; the axis is in it.
+      for (int k = 0; k < 2; ++k) {
+        const int link = k == 0 ? proximal_link_[c.finger] : distal_link_[c.finger];
+        const btTransform& t = links[static_cast<std::size_t>(link)].second;
+        const btVector3 axis = t.getBasis() * model_->joints[static_cast<std::size_t>(link - 1)].axis;
+        load[static_cast<std::size_t>(3 * k + c.finger)] +=
+            (c.point_world - t.getOrigin()).cross(-c.normal_force).dot(axis);
+      }
+    }
+  }
+  auto& slot = load_ring_[static_cast<std::size_t>(load_next_++ % long(load_ring_.size()))];
+  for (std::size_t i = 0; i < 6; ++i) {
+    load_sum_[i] += load[i] - slot[i];
+    slot[i] = load[i];
+  }
+  if (load_next_ < long(load_ring_.size())) return;
+  for (int f = 0; f < 3; ++f) {
+    // What the joint's drive holds against opening: the proximal motor's torque and its
+    // ratchet's; the distal servo kDistalHoldTorques closing torques, once broken away one.
+    const double proximal_hold = (1 + kRatchetTorqueFactor) * torque_nm_[f];
+    const double distal_hold = (engine_->brokenAway(f) ? 1 : kDistalHoldTorques) * torque_nm_[f];
+    const double n = double(load_ring_.size());
+    const double ratio = std::max(std::abs(load_sum_[static_cast<std::size_t>(f)]) / n / proximal_hold,
+                                  std::abs(load_sum_[static_cast<std::size_t>(3 + f)]) / n / distal_hold);
+    r_.drive_load_ratio = std::max(r_.drive_load_ratio, ratio);
+  }
 }
 
 // After closing: the object has left the hand (too far from its grasped pose in the palm, or
@@ -454,12 +524,12 @@ TrialResult TrialRun::run() {
   return finish();
 }
 
-SlipRampResult TrialRun::runSlipRamp() {
+SlipRampResult TrialRun::runSlipRamp(SlipDirection direction) {
   SlipRampResult out;
   checkInputs();
   setUp();
   t_phase_ = Clock::now();
-  if (settle() && approach() && close() && lift() && hold()) slipRamp(&out);
+  if (settle() && approach() && close() && lift() && hold()) slipRamp(direction, &out);
   out.trial = finish();
   return out;
 }
@@ -489,10 +559,15 @@ void TrialRun::setUp() {
   setup.geometry = geometry_;
   setup.object = &om;
   setup.mu = cond_.mu;
+  setup.pad_torsion_m = padTorsionM(cond_.mu, physics_.pad_patch_radius_mm * kMmToM);
   setup.time_step_s = dt_;
   setup.solver_iterations = physics_.solver_iterations;
   setup.gravity_mps2 = kGravityMps2;
   engine_ = makeEngine(physics_.engine, setup);
+  for (int f = 0; f < 3; ++f) {  // hand_model.hpp: joints[i] has child links[i + 1]
+    proximal_link_[f] = model_->jointIndex(kProximalJointNames[f]) + 1;
+    distal_link_[f] = model_->jointIndex(kDistalJointNames[f]) + 1;
+  }
 
   // Positioning error: every draw comes from the trial's seed, always in the same order.
   std::mt19937_64 rng(cond_.seed);
@@ -654,6 +729,9 @@ bool TrialRun::lift() {
   last_touch_s_ = std::max(last_touch_s_, close_end_s_);
   held_ = true;
   force_window_.assign(static_cast<std::size_t>(steps(kForceWindowS)), {0.0, 0.0, 0.0});
+  judge_ring_.assign(static_cast<std::size_t>(physics_.judge_window_s > 0 ? steps(physics_.judge_window_s) : 1),
+                     JudgeSample{});
+  load_ring_.assign(static_cast<std::size_t>(steps(kDriveLoadWindowS)), {});
   const double lift_m = physics_.lift_mm * kMmToM, T = kLiftS;
   const long n = physics_.lift_mm > 0 ? steps(T) : 0;
   for (long i = 1; i <= n && !gone_; ++i) {
@@ -708,10 +786,24 @@ bool TrialRun::shake() {
 // Measures at the end of the shake (or at the drop), and the graded outcome (trial.hpp).
 void TrialRun::measure() {
   r_.com_displacement_transport_mm = (objectInPalm() - lifted_in_palm_).length() / kMmToM;
-  r_.in_hand_shift_mm = (objectInPalm() - grasped_in_palm_).length() / kMmToM;
-  const btVector3 obj_up = engine_->objectTransform().getBasis().getColumn(2);
-  const btVector3 palm_up = engine_->palmTransform().getBasis().getColumn(2);
-  r_.rotation_out_of_plane_deg = std::acos(std::clamp<double>(obj_up.dot(palm_up), -1, 1)) * 180 / kPi;
+  // Over the judge window: the mean tilt and shift, and a finger on the object when it touched
+  // it in at least half the window's steps (one step's contact flicker changes nothing).
+  if (faults_.flicker_finger >= 0 && judge_next_ > 0)
+    judge_ring_[static_cast<std::size_t>((judge_next_ - 1) % long(judge_ring_.size()))]
+        .on[static_cast<std::size_t>(faults_.flicker_finger)] = false;
+  const long samples = std::min<long>(judge_next_, long(judge_ring_.size()));
+  std::array<long, 3> touching{};
+  double tilt_sum = 0, shift_sum = 0;
+  for (long i = 0; i < samples; ++i) {
+    const JudgeSample& js = judge_ring_[static_cast<std::size_t>(i)];
+    for (int f = 0; f < 3; ++f) touching[f] += js.on[f];
+    tilt_sum += js.tilt_deg;
+    shift_sum += js.shift_mm;
+  }
+  std::array<bool, 3> on{};
+  for (int f = 0; f < 3; ++f) on[f] = samples > 0 && 2 * touching[f] >= samples;
+  r_.rotation_out_of_plane_deg = samples > 0 ? tilt_sum / double(samples) : 0;
+  r_.in_hand_shift_mm = samples > 0 ? shift_sum / double(samples) : 0;
   for (int f = 0; f < 3; ++f) {
     r_.finger_slide_mm[f] = touched_at_close_[f]
         ? (last_contact_obj_[f] - closed_contact_obj_[f]).length() / kMmToM : kNaN;
@@ -720,7 +812,6 @@ void TrialRun::measure() {
   measureForces();
   const double rise_mm =
       (engine_->objectTransform().getOrigin().z() / kMmToM) - object_model_.mass.centre_mm.z();
-  const std::array<bool, 3> on = fingersTouching();
   const int fingers_now = fingerCount(on);
   const bool held = !gone_ && fingers_now >= 2 && rise_mm > 0.5 * physics_.lift_mm;
   std::ostringstream why;  // the first reason it is not clean
@@ -747,24 +838,28 @@ void TrialRun::measure() {
 }
 
 // The torque-lever estimate of each finger's pad force (its closing torque over the pad's
-// depth below the knuckle at the landed angle, the lever of a horizontal push) against the
-// largest window mean seen from the lift on.
+// depth below the knuckle at the landed angle, the lever of a horizontal push), the peak pad
+// force, and the jam flag from the drive loads (sampleDriveLoads).
 void TrialRun::measureForces() {
   for (int f = 0; f < 3; ++f) {
     const double lever_m = std::max(kMinLeverMm, padDepthMm(geometry_, engine_->proximalAngle(f))) * kMmToM;
     r_.pad_force_estimate_n[f] = torque_nm_[f] / lever_m;
     r_.peak_pad_force_n = std::max(r_.peak_pad_force_n, peak_force_n_[f]);
-    r_.jam = r_.jam || peak_force_n_[f] > kJamFactor * r_.pad_force_estimate_n[f];
   }
+  r_.jam = r_.drive_load_ratio > kJamRatio;
 }
 
 // The Coulomb ramp of runSlipRamp (trial.hpp), at kSlipRampRateNps: slow enough that the
 // object's inertia adds well under 1 N to the load at which it slides 2 mm.
-void TrialRun::slipRamp(SlipRampResult* out) {
+void TrialRun::slipRamp(SlipDirection direction, SlipRampResult* out) {
   constexpr double kSlipRampRateNps = 20, kSlipRampMm = 2, kSlipRampMaxN = 400;
   out->held = !gone_ && fingerCount(fingersTouching()) >= 2;
   if (!out->held) return;
-  const double weight_n = object_model_.mass.mass_kg * kGravityMps2;
+  const btVector3 weight(0, 0, btScalar(-object_model_.mass.mass_kg * kGravityMps2));
+  const btVector3 palm_x = engine_->palmTransform().getBasis().getColumn(0);
+  const btVector3 along = direction == SlipDirection::Down ? btVector3(0, 0, -1)
+                          : direction == SlipDirection::Up ? btVector3(0, 0, 1)
+                          : direction == SlipDirection::PalmPlusX ? palm_x : -palm_x;
   // Sliding is the object's travel against the pads (the fingers' own give is not a slip):
   // the mean over the touching fingers of its centre's shift in each distal link's frame.
   const std::array<bool, 3> on = fingersTouching();
@@ -784,10 +879,11 @@ void TrialRun::slipRamp(SlipRampResult* out) {
   for (long i = 1; i <= n; ++i) {
     const double force_n = kSlipRampMaxN * double(i) / double(n);
     before_n = (force_window_sum_[0] + force_window_sum_[1] + force_window_sum_[2]) / double(force_window_.size());
-    step(btVector3(0, 0, btScalar(-force_n)));
+    step(along * btScalar(force_n));
     if (unstable()) return;
     if (slid_mm() > kSlipRampMm) {
-      out->slip_load_n = weight_n + kSlipRampMaxN * double(i - 1) / double(n);
+      out->load_n = kSlipRampMaxN * double(i - 1) / double(n);
+      out->slip_load_n = (weight + along * btScalar(out->load_n)).length();
       out->normal_force_n = before_n;
       out->coulomb_n = cond_.mu * before_n;
       return;
@@ -848,11 +944,21 @@ TrialResult runTrial(const Contour& contour, const Configuration& config, const 
 }
 
 SlipRampResult runSlipRamp(const Contour& contour, const Configuration& config, const TrialConditions& conditions,
-                           const PhysicsSettings& physics) {
+                           const PhysicsSettings& physics, SlipDirection direction) {
   const MomentObserver none;
   const TrialFaults no_faults;
   TrialRun run(contour, config, conditions, physics, none, no_faults);
-  return run.runSlipRamp();
+  return run.runSlipRamp(direction);
+}
+
+const char* slipDirectionName(SlipDirection d) {
+  switch (d) {
+    case SlipDirection::Down: return "down";
+    case SlipDirection::Up: return "up";
+    case SlipDirection::PalmPlusX: return "palm +x";
+    case SlipDirection::PalmMinusX: return "palm -x";
+  }
+  return "unknown";
 }
 
 }  // namespace gripsim::physics

@@ -128,7 +128,8 @@ const std::vector<Field<TrialResult>>& resultFields() {
     f.push_back(real("in_hand_shift_mm", "mm", &R::in_hand_shift_mm, "in-hand shift, closing-end"));
     f.push_back(real("shove_mm", "mm", &R::shove_mm, "shove, approach and closing"));
     f.push_back(real("peak_pad_force_n", "N", &R::peak_pad_force_n, "peak pad force (10 ms mean)"));
-    f.push_back(boolean("jam", &R::jam, "jam (peak over 3x estimate)"));
+    f.push_back(real("drive_load_ratio", "", &R::drive_load_ratio, "joint load over the drive's hold"));
+    f.push_back(boolean("jam", &R::jam, "jam (joint load over 1.25x the drive's)"));
     f.push_back(real("resisted_force_n", "N", &R::resisted_force_n, "in-plane force resisted"));
     f.push_back(real("resisted_torque_nmm", "Nmm", &R::resisted_torque_nmm, "torque resisted, vertical axis", 0));
     // Finger by finger (the store's column order), each a row of the printed table.

@@ -32,6 +32,21 @@ void addFields(nlohmann::json& j, const Fields& fields, const Record& record) {
   }
 }
 
+// Every physics setting, as the campaign file's `physics:` keys name them.
+nlohmann::json physicsJson(const PhysicsSettings& p) {
+  nlohmann::json settings;
+  for (const auto& f : physicsFields())
+    std::visit(
+        [&](auto member) {
+          if constexpr (std::is_same_v<decltype(member), EngineKind PhysicsSettings::*>)
+            settings[f.name] = engineName(p.*member);
+          else
+            settings[f.name] = p.*member;
+        },
+        f.member);
+  return settings;
+}
+
 }  // namespace
 
 ParamProblem conditionsProblem(const TrialConditions& c) {
@@ -52,17 +67,43 @@ nlohmann::json trialJson(const std::string& shape, const RankedConfiguration& rc
   j["engine"] = engineName(p.engine);  // beside the key, as the campaign store's engine column
   addFields(j, resultFields(), r);
   addFields(j["conditions"], conditionFields(), c);
-  // Every physics setting, as the campaign file's `physics:` keys name them.
-  nlohmann::json& settings = j["physics"];
-  for (const auto& f : physicsFields())
-    std::visit(
-        [&](auto member) {
-          if constexpr (std::is_same_v<decltype(member), EngineKind PhysicsSettings::*>)
-            settings[f.name] = engineName(p.*member);
-          else
-            settings[f.name] = p.*member;
-        },
-        f.member);
+  j["physics"] = physicsJson(p);
+  return j;
+}
+
+nlohmann::json sampledJson(const std::string& shape, const RankedConfiguration& rc, const TrialConditions& c,
+                           const PhysicsSettings& p, const SamplePerturbation& perturbation, const SampledVerdict& v) {
+  nlohmann::json j;
+  j["shape"] = shape;
+  j["config_id"] = rc.config.id;
+  j["rank"] = rc.rank;
+  j["quality"] = rc.quality;
+  j["engine"] = engineName(p.engine);
+  j["samples"] = v.trials.size();
+  j["perturbation"] = {{"palm_mm", perturbation.palm_mm},
+                       {"yaw_deg", perturbation.yaw_deg},
+                       {"mu_rel", perturbation.mu_rel},
+                       {"mass_rel", perturbation.mass_rel}};
+  for (const TrialOutcome o : {TrialOutcome::Clean, TrialOutcome::Held, TrialOutcome::Dropped, TrialOutcome::Unstable})
+    j["outcomes"][outcomeName(o)] = v.outcomes[static_cast<std::size_t>(o)];
+  auto rate = [&](const std::string& name, const Proportion& q) {
+    j[name] = q.p;
+    j[name + "_lo"] = q.lo;
+    j[name + "_hi"] = q.hi;
+  };
+  rate("p_clean", v.clean);
+  rate("p_held_or_clean", v.held_or_clean);
+  addFields(j["conditions"], conditionFields(), c);
+  j["physics"] = physicsJson(p);
+  nlohmann::json& trials = j["trials"];
+  trials = nlohmann::json::array();
+  for (const auto& t : v.trials) {
+    nlohmann::json one;
+    addFields(one, conditionFields(), t.conditions);
+    one["outcome"] = outcomeName(t.result.outcome);
+    one["failure_reason"] = t.result.failure_reason;
+    trials.push_back(std::move(one));
+  }
   return j;
 }
 

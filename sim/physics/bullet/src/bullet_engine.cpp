@@ -31,7 +31,7 @@ public:
         joints_(findBarrettJoints(model_, s.geometry)),  // throws before any body is in a world
         scene_(std::make_unique<Scene>(SceneSettings{s.time_step_s, s.solver_iterations, s.gravity_mps2})),
         object_(std::make_unique<ObjectBody>(*s.object, s.mu)) {
-    object_->body()->setSpinningFriction(btScalar(padTorsionM(s.mu)));
+    object_->body()->setSpinningFriction(btScalar(s.pad_torsion_m));
     scene_->addObject(*object_);
     hand_ = std::make_unique<HandInstance>(scene_->world(), model_, s.geometry);
   }

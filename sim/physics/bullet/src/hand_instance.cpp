@@ -27,7 +27,6 @@ constexpr double kMountForceN = 400;       // per translation axis: holds hand a
 constexpr double kMountTorqueNm = 40;      // yaw
 constexpr double kMountTimeConstantS = 0.01;    // mount position servo
 constexpr double kJointTimeConstantS = 0.005;   // spread and distal position servos
-constexpr double kDistalHoldFactor = 2;         // a closing distal servo's torque, in closing torques
 constexpr double kColliderMargin_m = 0.001;     // toolchain.md: the default 0.04 m wrecks small parts
 
 btQuaternion rotationOf(const btMatrix3x3& m) {
@@ -181,6 +180,7 @@ void HandInstance::Impl::addLinkColliders() {
     col->setCollisionShape(shape.get());
     setHandLink(*col);  // the scene's combine rules give its contacts the object's friction
     col->setRestitution(0.0);
+    col->setContactStiffnessAndDamping(btScalar(kPadContactStiffnessNpm), btScalar(kPadContactDampingNspm));
     col->setActivationState(DISABLE_DEACTIVATION);
     world.addCollisionObject(col.get(), btBroadphaseProxy::DefaultFilter, btBroadphaseProxy::AllFilter);
     mb.getLink(mb_link).m_collider = col.get();
@@ -352,13 +352,10 @@ void HandInstance::preStep(double dt_s) {
       d.distal_motor[f]->setMaxAppliedImpulse(std::min(d.close_torque[f], dist.effort_nm) * dt_s);
       continue;
     }
-    // Distal slaved to the proximal through its mimic relation, position plus feed-forward.
-    // While closing it is driven by the finger's one motor through the non-backdrivable
-    // drive, so it holds at most what the proximal joint holds, twice the closing torque
-    // (the trial's ratchets): a servo at the URDF effort squeezed objects caught between the
-    // two links with 170 N (the duck's best grip).
+    // Distal slaved to the proximal through its mimic relation, position plus feed-forward,
+    // holding at most kDistalHoldTorques closing torques while closing (engine.hpp).
     const double prox_vel = mb.getJointVel(Impl::mbLinkOfJoint(d.proximal_joint[f]));
-    const double hold_nm = d.closing ? std::min(kDistalHoldFactor * d.close_torque[f], dist.effort_nm) : dist.effort_nm;
+    const double hold_nm = d.closing ? std::min(kDistalHoldTorques * d.close_torque[f], dist.effort_nm) : dist.effort_nm;
     d.distal_motor[f]->setPositionTarget(d.mimicTarget(dj), kp_joint);
     d.distal_motor[f]->setVelocityTarget(dist.mimic_multiplier * prox_vel, 1.0);
     d.distal_motor[f]->setMaxAppliedImpulse(hold_nm * dt_s);

@@ -72,14 +72,18 @@ Scene::Scene(const SceneSettings& settings) : settings_(settings) {
                                                       config_.get());
   world_->setGravity(btVector3(0, 0, btScalar(-settings_.gravity_mps2)));
   world_->getSolverInfo().m_numIterations = settings_.solver_iterations;
-  // Two friction directions per contact, each limited to mu N on its own (a friction pyramid).
-  // Bullet's default "implicit cone" couples them and let a hand grip carry 25 % more than
-  // mu N at mu 0.3 in the Coulomb ramp (test_trial CoulombRampThroughTheHand); the pyramid
-  // is exact along its two directions, which at a vertical side are the vertical (the
-  // weight) and the horizontal tangent (an in-plane load), and up to sqrt(2) times mu N
-  // for a slip between them.
+  // The contact solve (measured in results/fidelity/, why in sim/README.md "Bullet's solver"):
+  // - SOLVER_USE_ARTICULATED_WARMSTARTING: the multibody solver starts each step's contact
+  //   and drive rows from the previous step's impulses (scaled by the factor); without it they
+  //   restart from zero every step, and 50 iterations leave the force sharing between the
+  //   fingers, which rigid contacts do not make unique, to chance.
+  // - The implicit friction cone (SOLVER_DISABLE_IMPLICIT_CONE_FRICTION clear): the two
+  //   friction directions are limited together, |f| <= mu N, and only in this mode does
+  //   Bullet 3.24's multibody solver solve the spinning-friction rows (the pad's torsion);
+  //   with the flag set they are built and ignored.
   world_->getSolverInfo().m_solverMode = SOLVER_USE_WARMSTARTING | SOLVER_SIMD | SOLVER_USE_2_FRICTION_DIRECTIONS |
-                                         SOLVER_DISABLE_IMPLICIT_CONE_FRICTION;
+                                         SOLVER_USE_ARTICULATED_WARMSTARTING;
+  world_->getSolverInfo().m_articulatedWarmstartingFactor = btScalar(kArticulatedWarmstartingFactor);
 
   // Table: a static 2 m x 2 m slab whose top face is z = 0 (a box's margin is inside it).
   table_shape_ = std::make_unique<btBoxShape>(btVector3(1, 1, 0.05f));

@@ -10,10 +10,13 @@
 
 #include "gripsim/physics/physics_settings.hpp"
 #include "gripsim/physics/trial.hpp"
+#include "gripsim/physics/trial_samples.hpp"
+#include "gripsim/io/shape_source.hpp"
 
 namespace gripsim::campaign {
 
-// One trial of the sample: a built-in shape, a configuration of its rank, conditions.
+// One trial of the sample: a shape (a built-in name or a file, loaded at FidelityShapes'
+// scale), a configuration of its rank, conditions.
 struct FidelityCase {
   std::string shape;
   int config_id = 0;
@@ -68,9 +71,46 @@ std::vector<FidelityPair> runDisturbanceConvergence(const std::vector<FidelityCa
                                                     const physics::PhysicsSettings& s, int jobs);
 ConvergenceRow summarise(const std::vector<FidelityPair>& pairs, const physics::PhysicsSettings& s);
 
-// The friction-law ramp (physics::runSlipRamp) in the brick's best grip, weight 0.2.
+// The probability study: the verdict of a grip as its success rate over `samples` perturbed
+// trials (physics::sampleConditions), at two settings or engines on the same perturbed
+// conditions. Each case's conditions are the grip's; its seed seeds the perturbations.
+struct ProbabilityPair {
+  FidelityCase c;
+  physics::SampledVerdict at, ref;
+};
+// Every case's samples at `at` and at `ref`, on `jobs` threads over all trials. With a
+// ref_seed_offset other than 0 the reference's perturbations are other draws (the case's seed
+// xor it): two independent estimates of each grip's rate.
+std::vector<ProbabilityPair> runProbability(const std::vector<FidelityCase>& cases, const physics::PhysicsSettings& at,
+                                            const physics::PhysicsSettings& ref, int samples, int jobs,
+                                            const physics::SamplePerturbation& perturbation = {},
+                                            std::uint64_t ref_seed_offset = 0);
+
+// How two runs of the probability study agree: single labels (every sample) and per-grip
+// probabilities of the success label.
+struct ProbabilityRow {
+  long grips = 0;            // both runs stable in every sample
+  int samples = 0;           // per grip
+  long trials = 0;           // labels compared
+  double agreement = 0, kappa = 0;  // of the single labels, sample by sample
+  double p_mad = 0;          // mean over grips of |p_at - p_ref|
+  double brier = 0;          // mean over every sample of (label_at - p_ref)^2
+  double p_at_mean = 0, p_ref_mean = 0;
+  long uncertain = 0;        // grips whose reference p is strictly between 0.1 and 0.9
+};
+ProbabilityRow summariseProbability(const std::vector<ProbabilityPair>& pairs, bool success_is_clean = true);
+
+// Grips for the probability study: every shape's two best configurations and its worst, one
+// condition each (mu 0.3, 0.8 or 1.5 and weight 1 or 3 in turn, palm error 2 mm), each case
+// its own seed. Shapes: the built-in ones and then `files` (contours, images at `scale`,
+// meshes); a shape with no feasible configuration is left out. Deterministic.
+std::vector<FidelityCase> probabilitySample(const std::vector<std::string>& files, const io::ImageScale& scale);
+
+// The friction-law ramp (physics::runSlipRamp) in the brick's best grip, weight 0.2, each mu
+// in each of the four directions.
 struct FrictionRampRow {
   double mu = 0;
+  physics::SlipDirection direction = physics::SlipDirection::Down;
   physics::SlipRampResult r;
 };
 std::vector<FrictionRampRow> frictionRamp(const std::vector<double>& mus, const physics::PhysicsSettings& s);

@@ -28,11 +28,24 @@ struct ObjectModel;
 // The scene's fixed physical facts, the same in every engine (DESIGN 5 "Friction is exactly the
 // trial's mu"): a hand contact takes the trial's mu exactly, at any mu; the table its own.
 // Torsional friction (about the contact normal) is what a soft pad's contact patch resists:
-// for a uniform pressure over a disk of radius a, the largest torque is (2/3) mu a N.
+// for a uniform pressure over a disk of radius a (PhysicsSettings::pad_patch_radius_mm), the
+// largest torque is (2/3) mu a N.
 constexpr double kTableFriction = 0.6;
-constexpr double kPadPatchRadiusM = 0.006;  // BH8 rubber pads, about 12 mm wide where they press
 // The torsional coefficient (m) of a soft pad at friction coefficient mu: torque <= it times N.
-constexpr double padTorsionM(double mu) { return 2.0 / 3.0 * mu * kPadPatchRadiusM; }
+constexpr double padTorsionM(double mu, double patch_radius_m) { return 2.0 / 3.0 * mu * patch_radius_m; }
+
+// The finger links' contact compliance: the BH8's pads are rubber, and a rigid contact leaves
+// the force sharing between three fingers on one object to the solver's penetration correction
+// (pad forces of hundreds of newtons where the drives push tens). As a spring and damper in
+// series with each finger contact: 12 N of grip sinks a pad about 0.4 mm, and the contact's
+// own time constant (damping / stiffness, 1.7 ms) is below a 2 ms step, so it does not ring.
+constexpr double kPadContactStiffnessNpm = 3e4;
+constexpr double kPadContactDampingNspm = 50;
+
+// While closing, a finger's distal joint follows its proximal one through the non-backdrivable
+// drive, so it holds at most this many closing torques, what the proximal joint and its ratchet
+// hold (a servo at the URDF effort squeezed objects caught between the two links with 170 N).
+constexpr double kDistalHoldTorques = 2;
 
 // Everything an engine needs to build one trial's world.
 struct EngineSetup {
@@ -40,6 +53,7 @@ struct EngineSetup {
   BarrettGeometry geometry;             // the planner's hand, checked against the URDF
   const ObjectModel* object = nullptr;  // convex pieces and exact mass properties
   double mu = 0.5;                      // finger-object friction, exactly (no combine rule)
+  double pad_torsion_m = 0;             // finger-object torsional friction coefficient (padTorsionM)
   double time_step_s = 0.002;
   int solver_iterations = 50;
   double gravity_mps2 = 9.81;

@@ -33,10 +33,12 @@ struct PhysicsSettings {
   double finger_torque_nm = 1.0;
   double thumb_torque_nm = 2.0;
   double close_velocity_radps = 2.5;
+  double pad_patch_radius_mm = 6.0;
   // The graded outcome (trial.hpp TrialOutcome): a held trial is clean within these.
   double clean_tilt_deg = 15.0;
   double clean_shift_mm = 10.0;
   double clean_shove_mm = 10.0;
+  double judge_window_s = 0.2;
   bool success_is_clean = true;  // success = clean; false: success = held or clean
   bool disturbance = true;       // the in-plane disturbance phase after the hold
   std::string hand_urdf;
@@ -96,12 +98,18 @@ inline const std::vector<PhysicsField>& physicsFields() {
        &P::thumb_torque_nm, R::positive(), kTorques},
       {"close_velocity_radps", "proximal closing speed before contact, BH8: about 1 s to close (rad/s)",
        &P::close_velocity_radps, R::leftOpen(0, 20)},
+      // BH8 rubber pads, about 12 mm wide where they press; 0: no torsional friction.
+      {"pad_patch_radius_mm", "radius of a finger pad's contact patch, for its torsional friction (mm)",
+       &P::pad_patch_radius_mm, R::closed(0, 50)},
       {"clean_tilt_deg", "largest tilt of the object in the hand at the end of a clean trial (deg)",
        &P::clean_tilt_deg, R::closed(0, 180)},
       {"clean_shift_mm", "largest in-hand shift of the object's centre, closed to end, of a clean trial (mm)",
        &P::clean_shift_mm, R::closed(0, 1000)},
       {"clean_shove_mm", "largest shove of the object by the hand during approach and closing of a clean trial (mm)",
        &P::clean_shove_mm, R::closed(0, 1000)},
+      {"judge_window_s",
+       "the outcome's window at the end of the shake: mean tilt and shift, a finger on when touching half of it (s)",
+       &P::judge_window_s, R::closed(0, 5)},
       {"success_is_clean", "success means the clean outcome (true) or held or clean (false)", &P::success_is_clean,
        std::nullopt},
       {"disturbance", "run the in-plane disturbance phase after the hold (resisted force and torque)",

@@ -33,7 +33,9 @@ const char* statusName(TrialStatus s);  // "success", "failure", "unstable"
 // shove within PhysicsSettings' clean_* limits and every finger on the object. Held: lifted
 // and still in the hand (two or more fingers on it) at the end, but not clean. Dropped: not
 // held. Unstable: the state became non-finite or exploded. Judged at the end of the shake,
-// before the disturbance phase, which measures but never changes it.
+// before the disturbance phase, which measures but never changes it, over the last
+// PhysicsSettings::judge_window_s: the window's mean tilt and shift, and a finger on the
+// object when it touched it in at least half the window's steps.
 enum class TrialOutcome { Clean, Held, Dropped, Unstable };
 const char* outcomeName(TrialOutcome o);  // "clean", "held", "dropped", "unstable"
 // Clean or held: the object was lifted and still in the hand at the end.
@@ -49,11 +51,15 @@ struct TrialResult {
   double drop_time_s = -1;             // time the object left the hand, or -1
   double com_displacement_grasp_mm = 0;     // object centre shift in the palm frame, closing -> lifted
   double com_displacement_transport_mm = 0; // ... lifted -> end of shake
-  double rotation_out_of_plane_deg = 0;     // tilt of the object's vertical axis at the end
-  double in_hand_shift_mm = 0;              // object centre shift in the palm frame, closing -> end
+  double rotation_out_of_plane_deg = 0;     // tilt of the object's vertical axis at the end (judge window's mean)
+  double in_hand_shift_mm = 0;              // object centre shift in the palm frame, closing -> end (window's mean)
   double shove_mm = 0;                      // largest object centre shift from its settled pose, approach and closing
   double peak_pad_force_n = 0;              // largest finger normal force (10 ms mean) from the lift on
-  bool jam = false;                         // a finger's peak force above three times its estimate
+  // The largest load of a finger's contacts on one of its joints (torque about the joint's
+  // axis, 50 ms mean, from the lift on) over what that joint's drive holds (the motor and its
+  // ratchet; the distal servo): above 1, something rigid carried the excess.
+  double drive_load_ratio = 0;
+  bool jam = false;                         // drive_load_ratio above 1.25
   // The disturbance phase (NaN when off, or the object was not held): the smallest over 8
   // in-plane directions of the largest force at the centre of mass resisted before the object
   // moved 5 mm or 5 deg in the hand, and the smaller of the two senses for a torque about the
@@ -94,24 +100,31 @@ using MomentObserver = std::function<void(const TrialMoment&)>;
 // catches them in every phase (tests/test_trial_watchdog.cpp). Campaigns never set them.
 struct TrialFaults {
   long nan_object_velocity_at_step = -1;  // after this step, the object's velocity becomes NaN
+  int flicker_finger = -1;  // this finger's contacts vanish in the last step before the judgement
 };
 
 TrialResult runTrial(const Contour& contour, const Configuration& config,
                      const TrialConditions& conditions, const PhysicsSettings& physics,
                      const MomentObserver& observer = {}, const TrialFaults& faults = {});
 
-// The friction law through the hand (issue 13): the trial's settle, approach, close, lift
-// and hold, then a downward force at the object's centre of mass ramped slowly until the
-// object has slid 2 mm against the fingers' distal links (their mean). Coulomb predicts a slip load (weight plus the force)
-// of mu times the fingers' total normal force.
+// The friction law through the hand: the trial's settle, approach, close, lift and hold, then
+// a force at the object's centre of mass ramped slowly along `direction` until the object has
+// slid 2 mm against the fingers' distal links (their mean). Down and up are the world's; the
+// in-plane directions are the palm's x axis, along which a grip whose contact normals lie along
+// the palm's y axis (two fingers against the thumb) can resist only by friction. Coulomb, with
+// one friction cone per contact, predicts that the friction the contacts carry (the weight
+// and the load together) slides at mu times the fingers' total normal force.
+enum class SlipDirection { Down, Up, PalmPlusX, PalmMinusX };
+const char* slipDirectionName(SlipDirection d);  // "down", "up", "palm +x", "palm -x"
 struct SlipRampResult {
   TrialResult trial;                  // the trial up to the ramp (outcome not judged)
   bool held = false;                  // the object was in the hand when the ramp began
-  double slip_load_n = std::numeric_limits<double>::quiet_NaN();     // weight + force when it slid
+  double load_n = std::numeric_limits<double>::quiet_NaN();          // the ramped force when it slid
+  double slip_load_n = std::numeric_limits<double>::quiet_NaN();     // the friction then carried: |weight + load|
   double normal_force_n = std::numeric_limits<double>::quiet_NaN();  // sum over fingers, 10 ms mean just before
   double coulomb_n = std::numeric_limits<double>::quiet_NaN();       // mu * normal_force_n
 };
 SlipRampResult runSlipRamp(const Contour& contour, const Configuration& config, const TrialConditions& conditions,
-                           const PhysicsSettings& physics);
+                           const PhysicsSettings& physics, SlipDirection direction = SlipDirection::Down);
 
 }  // namespace gripsim::physics

@@ -18,6 +18,10 @@ class btRigidBody;
 
 namespace gripsim::physics {
 
+// The share of the previous step's impulse a multibody contact or drive row starts from
+// (Bullet's default; 1 over-shoots on contacts that are closing).
+constexpr double kArticulatedWarmstartingFactor = 0.85;
+
 struct SceneSettings {
   double time_step_s = 0.002;
   int solver_iterations = 20;
