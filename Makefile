@@ -25,9 +25,11 @@ demo: build
 reference: build
 	tools/reference.sh $(BUILD_DIR)
 
+# The probability study's grips include the MPEG-7 silhouettes of tests/data/mpeg7 (110 mm).
+FIDELITY_SHAPES = $(addprefix --shape ,$(sort $(wildcard tests/data/mpeg7/*.png)))
 fidelity: build
-	$(BUILD_DIR)/gripsim fidelity --out results/fidelity
-	$(BUILD_DIR)/gripsim fidelity --engine mujoco --out results/fidelity/mujoco
+	$(BUILD_DIR)/gripsim fidelity --out results/fidelity $(FIDELITY_SHAPES)
+	$(BUILD_DIR)/gripsim fidelity --engine mujoco --out results/fidelity/mujoco $(FIDELITY_SHAPES)
 
 # The two-engine campaign (issue 14, tools/engines.sh): every trial in Bullet and in MuJoCo,
 # results/engines/ with the report's Two engines section and snapshots of the disagreements.
@@ -56,9 +58,10 @@ SANITIZER_ENV = ASAN_OPTIONS=detect_leaks=1:strict_string_checks=1 \
   UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 
 # Left out of the sanitizer run: tests of physics figures over dozens of whole trials (the
-# convergence checks, the golden export over job counts), whose code paths the sanitized
-# physics and campaign tests run too; they cost a minute and a half under ASan.
-ASAN_SKIP = ^(Fidelity\.(DefaultSettings|MujocoDefaults).*|DeterminismGolden\..*)$$
+# convergence checks, the golden export over job counts, the Coulomb ramps in four directions),
+# whose code paths the sanitized physics and campaign tests run too; they cost two minutes
+# under ASan.
+ASAN_SKIP = ^(Fidelity\.(DefaultSettings|MujocoDefaults).*|DeterminismGolden\..*|Engines/EnginePhysics\.CoulombRampThroughTheHandInFourDirections/.*)$$
 
 check-hardening: deps
 	cmake -S . -B $(ASAN_DIR) -DCMAKE_BUILD_TYPE=Release -DGRIPSIM_SANITIZE=ON -DGRIPSIM_BUILD_BENCH=OFF

@@ -76,6 +76,57 @@ TEST(Fidelity, SummaryAgreementAndKappaByHand) {
   EXPECT_FALSE(row.converged);
 }
 
+// The probability study's summary by hand: two grips of four samples each. Grip A: labels at
+// the setting 1 1 0 0, at the reference 1 1 1 0 (p 0.5 against 0.75); grip B: 0 0 0 0 against
+// 0 0 0 0. Single labels agree in 7 of 8; p MAD (0.25 + 0) / 2; Brier over the 8 samples
+// against the reference's rate: A (0.0625 * 2 + 0.5625 * 2) + B 0 = 1.25, / 8.
+TEST(Fidelity, ProbabilitySummaryByHand) {
+  auto verdict = [](std::vector<bool> clean) {
+    physics::SampledVerdict v;
+    int n = 0;
+    for (bool c : clean) {
+      physics::SampledTrial t;
+      t.result.outcome = c ? physics::TrialOutcome::Clean : physics::TrialOutcome::Dropped;
+      ++v.outcomes[static_cast<std::size_t>(t.result.outcome)];
+      n += c;
+      v.trials.push_back(t);
+    }
+    v.clean = wilsonInterval(n, static_cast<int>(clean.size()));
+    v.held_or_clean = v.clean;
+    return v;
+  };
+  campaign::ProbabilityPair a, b;
+  a.at = verdict({true, true, false, false});
+  a.ref = verdict({true, true, true, false});
+  b.at = verdict({false, false, false, false});
+  b.ref = verdict({false, false, false, false});
+  const auto row = campaign::summariseProbability({a, b});
+  EXPECT_EQ(row.grips, 2);
+  EXPECT_EQ(row.trials, 8);
+  EXPECT_DOUBLE_EQ(row.agreement, 7.0 / 8.0);
+  EXPECT_DOUBLE_EQ(row.p_mad, 0.125);
+  EXPECT_DOUBLE_EQ(row.brier, 1.25 / 8.0);
+  EXPECT_EQ(row.uncertain, 1);  // A's reference rate 0.75
+}
+
+// The probability study's grips: every built-in shape and every shape file given, three
+// configurations each (fewer where a shape has fewer), each its own seed.
+TEST(Fidelity, ProbabilitySampleTakesTheShapeFilesToo) {
+  io::ImageScale scale;
+  scale.size_mm = 110;
+  const std::string bone = std::string(GRIPSIM_TEST_DATA) + "/mpeg7/bone-1.png";
+  const auto grips = campaign::probabilitySample({bone}, scale);
+  std::set<std::string> shapes;
+  std::set<std::uint64_t> seeds;
+  for (const auto& g : grips) {
+    shapes.insert(g.shape);
+    seeds.insert(g.conditions.seed);
+  }
+  EXPECT_EQ(shapes.size(), io::builtinShapeNames().size() + 1);
+  EXPECT_TRUE(shapes.count(bone));
+  EXPECT_EQ(seeds.size(), grips.size());
+}
+
 // The small version of the study: 30 trials of the sample at the default settings and at
 // their reference. The bar (97 % label agreement, kappa 0.9, tilt, slide and shift
 // within 2 deg / 2 mm) is not met by any setting in the full study (results/fidelity/: 93 %,

@@ -104,8 +104,8 @@ void printSampled(const std::string& shape, const RankedConfiguration& rc, const
               rc.rank, rc.quality, rc.config.two_finger ? "two-finger" : "three-finger", rc.config.spread_rad * 180 / kPi);
   std::printf("conditions: mu %.3g, weight %.3g, palm error spread %.3g mm / %.3g deg, seed %llu\n", c.mu, c.weight,
               c.pos_error_mm, c.yaw_error_deg, static_cast<unsigned long long>(c.seed));
-  std::printf("%zu trials, each perturbed: palm %.3g mm and yaw %.3g deg (std dev, added), mu and mass x (1 +- %.3g / "
-              "%.3g)\n\n",
+  std::printf("%zu trials, each perturbed: palm %.3g mm and yaw %.3g deg (std dev, added), mu x (1 +- %.3g), "
+              "mass x (1 +- %.3g)\n\n",
               v.trials.size(), pert.palm_mm, pert.yaw_deg, pert.mu_rel, pert.mass_rel);
   std::printf("outcomes: clean %d, held %d, dropped %d, unstable %d\n", v.outcomes[0], v.outcomes[1], v.outcomes[2],
               v.outcomes[3]);
