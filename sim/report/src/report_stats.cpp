@@ -38,7 +38,7 @@ void forEachThreshold(const std::vector<double>& score, const std::vector<int>& 
 
 }  // namespace
 
-double rocAuc(const std::vector<double>& score, const std::vector<int>& label) {
+PairCount pairCount(const std::vector<double>& score, const std::vector<int>& label) {
   GRIPSIM_DEMAND(score.size() == label.size());
   const auto r = fractionalRanks(score);
   double rank_sum = 0;
@@ -49,9 +49,15 @@ double rocAuc(const std::vector<double>& score, const std::vector<int>& label) {
       ++n1;
     }
   const long n0 = static_cast<long>(r.size()) - n1;
-  if (n1 == 0 || n0 == 0) return kNaN;
-  const double u = rank_sum - 0.5 * static_cast<double>(n1) * static_cast<double>(n1 + 1);
-  return u / (static_cast<double>(n1) * static_cast<double>(n0));
+  if (n1 == 0 || n0 == 0) return {};
+  return {rank_sum - 0.5 * static_cast<double>(n1) * static_cast<double>(n1 + 1),
+          static_cast<double>(n1) * static_cast<double>(n0)};
+}
+
+double PairCount::auc() const { return pairs > 0 ? wins / pairs : kNaN; }
+
+double rocAuc(const std::vector<double>& score, const std::vector<int>& label) {
+  return pairCount(score, label).auc();
 }
 
 double averagePrecision(const std::vector<double>& score, const std::vector<int>& label) {
@@ -79,6 +85,21 @@ std::vector<RocPoint> rocCurve(const std::vector<double>& score, const std::vect
     tp += pos;
     fp += neg;
     pts.push_back({static_cast<double>(fp) / static_cast<double>(nneg), static_cast<double>(tp) / static_cast<double>(npos)});
+  });
+  return pts;
+}
+
+std::vector<PrPoint> prCurve(const std::vector<double>& score, const std::vector<int>& label) {
+  GRIPSIM_DEMAND(score.size() == label.size());
+  const long npos = std::count_if(label.begin(), label.end(), [](int l) { return l != 0; });
+  std::vector<PrPoint> pts;
+  if (npos == 0) return pts;
+  long tp = 0, fp = 0;
+  forEachThreshold(score, label, [&](long pos, long neg) {
+    tp += pos;
+    fp += neg;
+    pts.push_back({static_cast<double>(tp) / static_cast<double>(npos),
+                   static_cast<double>(tp) / static_cast<double>(tp + fp)});
   });
   return pts;
 }

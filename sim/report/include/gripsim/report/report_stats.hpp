@@ -18,6 +18,20 @@ namespace gripsim::report::stats {
 // a positive scores higher than a negative, ties counting one half. NaN without both classes.
 double rocAuc(const std::vector<double>& score, const std::vector<int>& label);
 
+// The Mann-Whitney count behind rocAuc: wins (a positive above a negative, ties one half) and
+// pairs (positives x negatives). Counts of several groups add up to the AUC over the pairs of
+// the same group only (the within-shape AUC: wins / pairs of the summed counts).
+struct PairCount {
+  double wins = 0, pairs = 0;
+  double auc() const;  // NaN without pairs
+  PairCount& operator+=(const PairCount& o) {
+    wins += o.wins;
+    pairs += o.pairs;
+    return *this;
+  }
+};
+PairCount pairCount(const std::vector<double>& score, const std::vector<int>& label);
+
 // Average precision: sum over distinct score thresholds (highest first) of the recall gained
 // times the precision there (tied scores enter together). NaN without positives.
 double averagePrecision(const std::vector<double>& score, const std::vector<int>& label);
@@ -27,6 +41,13 @@ struct RocPoint {
 };
 // The ROC curve from (0,0) to (1,1), one point per distinct score threshold.
 std::vector<RocPoint> rocCurve(const std::vector<double>& score, const std::vector<int>& label);
+
+struct PrPoint {
+  double recall = 0, precision = 0;
+};
+// The precision-recall curve, one point per distinct score threshold, best scores first (the
+// step function whose area averagePrecision is). Empty without positives.
+std::vector<PrPoint> prCurve(const std::vector<double>& score, const std::vector<int>& label);
 
 // Logistic regression P(y=1|x) = 1 / (1 + exp(-(b0 + b.x))) by iteratively reweighted least
 // squares on z-scored features, with a ridge penalty (ridge/2)|b|^2 on the standardised
