@@ -387,13 +387,19 @@ TEST(Report, WritesCriteriaCsvWithTheIssuesColumnsAndRows) {
   EXPECT_FALSE(plots.ok);
   const auto rows = readCsv(dir / "out" / "criteria.csv");
   ASSERT_EQ(rows.size(), 17u);
-  EXPECT_EQ(rows[0], (std::vector<std::string>{"criterion", "auc", "auc_lo", "auc_hi", "average_precision", "spearman"}));
+  // Within shapes first; the pooled figures labelled as such.
+  EXPECT_EQ(rows[0], (std::vector<std::string>{"criterion", "auc_within", "auc_within_lo", "auc_within_hi",
+                                               "spearman_within", "n_shapes_both", "auc_pooled", "auc_pooled_lo",
+                                               "auc_pooled_hi", "average_precision_pooled", "spearman_pooled",
+                                               "why_undefined"}));
   const std::vector<std::string> names{"c1", "c2", "c3", "c4", "c5", "c6", "s1", "s2", "s3", "s4", "g1", "g2",
                                        "quality", "grasp_quality", "epsilon", "learned"};
   for (std::size_t i = 0; i < names.size(); ++i) {
-    ASSERT_EQ(rows[i + 1].size(), 6u) << names[i];
+    ASSERT_EQ(rows[i + 1].size(), 12u) << names[i];
     EXPECT_EQ(rows[i + 1][0], names[i]);
-    EXPECT_NEAR(std::stod(rows[i + 1][1]), rep.predictor(names[i])->auc, 1e-5) << names[i];
+    EXPECT_NEAR(std::stod(rows[i + 1][1]), rep.predictor(names[i])->auc_within, 1e-5) << names[i];
+    EXPECT_NEAR(std::stod(rows[i + 1][6]), rep.predictor(names[i])->auc, 1e-5) << names[i];
+    EXPECT_EQ(rows[i + 1][11], "") << names[i];
   }
   for (const char* f : {"index.html", "summary.md", "outcomes.csv", "labels.csv", "resistance.csv", "baselines.csv",
                         "selection.csv", "selection_summary.csv",
@@ -621,7 +627,7 @@ TEST(ReportCommand, PrintsTheHeldOrCleanAucAndTheResistance) {
                 " --bootstrap 50 --no-plots >" + out),
             0);
   std::string text = slurp(out);
-  EXPECT_NE(text.find("quality AUC held-or-clean 1.000 [1.000, 1.000] (5 of 7 used trials clean or held)"),
+  EXPECT_NE(text.find("quality AUC held-or-clean 1.000 [1.000, 1.000] (pooled; 5 of 7 used trials clean or held)"),
             std::string::npos) << text;
   EXPECT_NE(text.find("quality spearman with resisted force -1.000 [-1.000, -1.000], torque 0.800"),
             std::string::npos) << text;
@@ -643,8 +649,8 @@ TEST(ReportCommand, WritesPlotsAndIsDeterministic) {
   for (const char* f : {"criteria.csv", "criteria_detail.csv", "baselines.csv", "selection.csv", "conditions.csv"})
     EXPECT_EQ(slurp(fs::path(a) / f), slurp(fs::path(b) / f)) << f;
   // Plots come from matplotlib under /usr/bin/python3 (Debian's python3-matplotlib).
-  for (const char* png : {"auc.png", "resistance.png", "roc.png", "selection.png", "reliability.png", "conditions.png",
-                          "learned_weights.png", "measures.png", "spearman.png"}) {
+  for (const char* png : {"auc.png", "forest.png", "resistance.png", "roc.png", "pr.png", "selection.png",
+                          "reliability.png", "conditions.png", "learned_weights.png", "measures.png", "spearman.png"}) {
     EXPECT_TRUE(fs::is_regular_file(fs::path(a) / png)) << png;
     EXPECT_FALSE(fs::exists(fs::path(b) / png)) << png;
   }
@@ -930,4 +936,186 @@ TEST(ReportCommand, TwoEnginesPrintTheAgreementAndDrawTheirPlots) {
     EXPECT_EQ(run(exe + " report " + args + " --out " + (dir / "x").string() + " --no-plots 2>" + err), 2) << args;
     EXPECT_EQ(slurp(err), expect);
   }
+}
+
+namespace {
+
+// Shape difficulty against grip ranking: 6 shapes x 6 configurations x 8 trials. Shape s's
+// configuration c has quality 10 s + c (lower is better) and 6 - s + c / 2 clean trials of 8:
+// across shapes the better qualities hold more (pooled AUC above 0.5), within every shape the
+// worse ones do (within-shape AUC below 0.5). Epsilon = -quality, the same ranking turned.
+std::vector<TrialRecord> difficultyRecords() {
+  std::vector<TrialRecord> out;
+  std::uint64_t seed = 0;
+  for (int s = 0; s < 6; ++s)
+    for (int c = 0; c < 6; ++c)
+      for (int t = 0; t < 8; ++t) {
+        TrialRecord r;
+        r.trial.key = {"shape" + std::to_string(s), c, t, 0};
+        r.trial.rank = c + 1;
+        r.trial.criteria[C1] = 10 * s + c;
+        r.trial.criteria[C3] = c % 2;  // a second criterion, so that a fit has something to weigh
+        r.trial.quality = 10 * s + c;
+        r.trial.grasp_quality = 10 * s + c;
+        r.trial.epsilon = -(10 * s + c);
+        r.trial.conditions.mu = 0.3 + 0.1 * (t % 4);
+        r.trial.conditions.weight = 1;
+        r.trial.conditions.seed = ++seed;
+        const bool ok = t < 6 - s + c / 2;
+        r.result.status = ok ? TrialStatus::Success : TrialStatus::Failure;
+        r.result.success = ok;
+        r.result.outcome = ok ? TrialOutcome::Clean : TrialOutcome::Dropped;
+        out.push_back(r);
+      }
+  return out;
+}
+
+std::string storeOf(const fs::path& dir, const std::string& name, const std::vector<TrialRecord>& records) {
+  const std::string db = (dir / (name + ".db")).string();
+  CampaignStore store(db, syntheticMeta());
+  store.insert(records);
+  return db;
+}
+
+// The within-shape AUC by brute force: every (clean, not clean) pair of trials of one shape.
+double bruteWithinAuc(const std::vector<TrialRecord>& trials, double (*score)(const TrialRecord&)) {
+  double wins = 0, pairs = 0;
+  for (const auto& a : trials)
+    for (const auto& b : trials)
+      if (a.trial.key.shape == b.trial.key.shape && a.result.status == TrialStatus::Success &&
+          b.result.status == TrialStatus::Failure && std::isfinite(score(a)) && std::isfinite(score(b))) {
+        pairs += 1;
+        wins += score(a) > score(b) ? 1 : score(a) == score(b) ? 0.5 : 0;
+      }
+  return wins / pairs;
+}
+
+double negQuality(const TrialRecord& r) { return -r.trial.quality; }
+double negC3(const TrialRecord& r) { return -r.trial.criteria[C3]; }
+double epsilonOf(const TrialRecord& r) { return r.trial.epsilon.value_or(NAN); }
+
+}  // namespace
+
+TEST(Report, WithinShapeAucAgreesWithABrutePairCountAndDiffersFromThePooled) {
+  const auto dir = tempDir("within");
+  for (const bool difficulty : {true, false}) {
+    const std::vector<TrialRecord> records = difficulty ? difficultyRecords() : syntheticRecords();
+    const Report rep = computeReport(loadReportData(storeOf(dir, difficulty ? "d" : "s", records)), fastOptions());
+    for (const auto& [name, score] : {std::pair<std::string, double (*)(const TrialRecord&)>{"quality", negQuality},
+                                      {"c3", negC3},
+                                      {"epsilon", epsilonOf}}) {
+      const PredictorStats& p = *rep.predictor(name);
+      EXPECT_NEAR(p.auc_within, bruteWithinAuc(records, score), 1e-12) << name << " " << difficulty;
+      EXPECT_LE(p.auc_within_lo, p.auc_within) << name;
+      EXPECT_GE(p.auc_within_hi, p.auc_within) << name;
+      EXPECT_EQ(p.within_replicates.size(), 200u) << name;
+    }
+    if (!difficulty) continue;
+    const PredictorStats& q = *rep.predictor("quality");
+    EXPECT_GT(q.auc, 0.7);         // pooled: the easy shapes have the good qualities
+    EXPECT_LT(q.auc_within, 0.4);  // within: every shape's worse grips hold more
+    EXPECT_LT(q.spearman_within, -0.9);
+    EXPECT_EQ(q.n_shapes_both, 6);
+    EXPECT_EQ(q.n_spearman_shapes, 6);
+    // The verdict says the within-shape figure first, and the pooled one as such.
+    ASSERT_FALSE(rep.verdict.empty());
+    EXPECT_EQ(rep.verdict[0].rfind("Within shapes (6 of 6 shapes", 0), 0u) << rep.verdict[0];
+    EXPECT_NE(rep.verdict[0].find("pooled over shapes"), std::string::npos) << rep.verdict[0];
+    // Per shape: each shape's AUC over its own pairs (shape0: 6 6 7 7 8 8 clean of 8, worse
+    // configurations holding more), and the table's rows.
+    const ReportTable& shapes = *rep.table("shapes");
+    ASSERT_EQ(shapes.rows.size(), 6u);
+    for (const auto& row : shapes.rows) {
+      EXPECT_EQ(cell(shapes, row, "n_trials"), 48);
+      EXPECT_EQ(row[5].text, "both");
+      std::vector<TrialRecord> own;
+      for (const auto& r : records)
+        if (r.trial.key.shape == row[0].text) own.push_back(r);
+      EXPECT_NEAR(cell(shapes, row, "auc_quality"), bruteWithinAuc(own, negQuality), 1e-12) << row[0].text;
+      EXPECT_LE(cell(shapes, row, "auc_quality_lo"), cell(shapes, row, "auc_quality")) << row[0].text;
+      EXPECT_GE(cell(shapes, row, "auc_quality_hi"), cell(shapes, row, "auc_quality")) << row[0].text;
+    }
+    // Selection: the oracle is the ceiling of every pick, and the intervals hold the means.
+    const ReportTable& sel = *rep.table("selection_summary");
+    for (const auto& row : sel.rows) {
+      if (!std::isfinite(cell(sel, row, "top1_rate"))) continue;
+      EXPECT_GE(cell(sel, row, "oracle_top1"), cell(sel, row, "top1_rate")) << row[0].text;
+      EXPECT_GE(cell(sel, row, "oracle_topk"), cell(sel, row, "topk_rate")) << row[0].text;
+      EXPECT_GE(cell(sel, row, "oracle_top1"), cell(sel, row, "random_rate")) << row[0].text;
+      EXPECT_LE(cell(sel, row, "top1_lo"), cell(sel, row, "top1_rate")) << row[0].text;
+      EXPECT_GE(cell(sel, row, "top1_hi"), cell(sel, row, "top1_rate")) << row[0].text;
+    }
+    // The learned-against-sum selection test pairs the same picks as the selection summary.
+    const ReportTable& test = *rep.table("learned_selection");
+    ASSERT_TRUE(rep.learned_fitted);
+    ASSERT_EQ(test.rows.size(), 2u);
+    EXPECT_DOUBLE_EQ(cell(test, test.rows[0], "sum_rate"), cell(sel, rowOf(sel, "quality"), "top1_rate"));
+    EXPECT_DOUBLE_EQ(cell(test, test.rows[0], "learned_rate"), cell(sel, rowOf(sel, "learned"), "top1_rate"));
+    EXPECT_DOUBLE_EQ(cell(test, test.rows[1], "learned_rate"), cell(sel, rowOf(sel, "learned"), "topk_rate"));
+    EXPECT_DOUBLE_EQ(cell(test, test.rows[0], "delta"),
+                     cell(test, test.rows[0], "learned_rate") - cell(test, test.rows[0], "sum_rate"));
+    // Shape s: its best configuration by the sum (c0) holds 6 - s of 8, its most successful (c4, c5) 8 - s.
+    EXPECT_DOUBLE_EQ(cell(sel, rowOf(sel, "quality"), "oracle_top1"), 33.0 / 48);
+    EXPECT_DOUBLE_EQ(cell(sel, rowOf(sel, "quality"), "top1_rate"), 21.0 / 48);
+  }
+}
+
+TEST(Report, ASmallAllCleanCampaignIsStatedNotBroken) {
+  const auto dir = tempDir("small");
+  // 16 trials, all clean: two shapes, two configurations each, four conditions.
+  std::vector<TrialRecord> records;
+  for (int i = 0; i < 16; ++i) {
+    TrialRecord r;
+    r.trial.key = {i < 8 ? "duck" : "star", i / 4 % 2, i % 4, 0};
+    r.trial.rank = 1 + i / 4 % 2;
+    for (int k = 0; k < kNumCriteria; ++k) r.trial.criteria[static_cast<std::size_t>(k)] = 0.1 * (k + 1) + i / 4;
+    r.trial.quality = 3 + i / 4;
+    r.trial.grasp_quality = 2 + i / 4;
+    r.trial.epsilon = 0.1;
+    r.trial.conditions.mu = 0.5;
+    r.trial.conditions.weight = 1;
+    r.trial.conditions.seed = static_cast<std::uint64_t>(i + 1);
+    r.result.status = TrialStatus::Success;
+    r.result.success = true;
+    r.result.outcome = TrialOutcome::Clean;
+    records.push_back(r);
+  }
+  const std::string db = storeOf(dir, "small", records);
+  const ReportOptions opt = fastOptions();
+  const Report rep = computeReport(loadReportData(db), opt);
+  EXPECT_FALSE(rep.learned_fitted);
+  EXPECT_NE(rep.learned_note.find("a fit needs at least 5 shapes and 20 trials of each outcome"), std::string::npos)
+      << rep.learned_note;
+  EXPECT_TRUE(rep.warnings.empty());
+  EXPECT_FALSE(rep.intervals_meaningful);
+  EXPECT_NE(rep.predictor("quality")->why_undefined.find("one outcome only"), std::string::npos);
+  EXPECT_NE(rep.predictor("learned")->why_undefined.find("no learned fit"), std::string::npos);
+  for (const char* name : {"calibration", "reliability", "learned_weights", "learned_folds", "learned_selection"})
+    EXPECT_NE(rep.table(name)->note.find("No learned fit"), std::string::npos) << name;
+  const fs::path out = dir / "out";
+  fs::create_directories(out);
+  std::ofstream(out / "weights.json") << "{}";  // a stale one: must not be left to read as this campaign's
+  writeReport(rep, out.string(), opt);
+  EXPECT_FALSE(fs::exists(out / "weights.json"));
+  const std::regex nan("\\bnan\\b", std::regex::icase);
+  for (const auto& entry : fs::directory_iterator(out)) {
+    const std::string text = slurp(entry.path());
+    EXPECT_FALSE(std::regex_search(text, nan)) << entry.path();
+  }
+  const std::string page = slurp(out / "index.html");
+  EXPECT_NE(page.find("not meaningful"), std::string::npos);
+  EXPECT_NE(page.find("one outcome only"), std::string::npos);
+  EXPECT_NE(page.find("No learned weights"), std::string::npos);
+  EXPECT_LT(page.find("Verdict"), page.find("Criteria against success"));
+
+  const std::string exe = GRIPSIM_EXE;
+  if (exe.empty()) GTEST_SKIP() << "gripsim executable not built";
+  const std::string stdout_file = (dir / "stdout.txt").string(), err = (dir / "stderr.txt").string();
+  ASSERT_EQ(run(exe + " report " + db + " --out " + (dir / "cli").string() + " --bootstrap 20 >" + stdout_file +
+                " 2>" + err),
+            0);
+  EXPECT_EQ(slurp(err), "");  // no warning, plots drawn
+  EXPECT_FALSE(std::regex_search(slurp(stdout_file), nan)) << slurp(stdout_file);
+  EXPECT_NE(slurp(stdout_file).find("learned weights: not fitted"), std::string::npos) << slurp(stdout_file);
+  EXPECT_FALSE(fs::exists(dir / "cli" / "weights.json"));
 }

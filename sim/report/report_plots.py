@@ -47,22 +47,18 @@ def errors(rows, value, lo, hi):
     return [0 if math.isnan(a) else a for a in v], [below, above]
 
 
-def bars_per_predictor(ax, rows, series, ylim, mark_higher=False):
-    """Two bars per predictor (one per (value, lo, hi, label) of series) with their intervals; a
-    predictor without a value gets "n/a" instead of a bar that would read as zero. mark_higher:
-    higher-is-better predictors on grey, where raw values make their sign read the other way."""
-    names = [r["predictor"] for r in rows]
+def bars_per_predictor(ax, rows, series, ylim, key="predictor"):
+    """Bars per predictor (one per (value, lo, hi, label) of series) with their intervals; a
+    predictor without a value gets "n/a" instead of a bar that would read as zero."""
+    names = [r[key] for r in rows]
     x = range(len(names))
-    w = 0.4
+    w = 0.8 / len(series)
     for k, (value, lo, hi, label) in enumerate(series):
         v, err = errors(rows, value, lo, hi)
-        ax.bar([i + (k - 0.5) * w for i in x], v, w, yerr=err, capsize=2, label=label)
+        ax.bar([i + (k - (len(series) - 1) / 2) * w for i in x], v, w, yerr=err, capsize=2, label=label)
     for i, r in enumerate(rows):
         if all(math.isnan(num(r[column])) for column, *_ in series):
             ax.text(i, max(ylim[0], 0) + 0.02 * (ylim[1] - ylim[0]), "n/a", ha="center", fontsize="small")
-    for i, r in enumerate(rows):
-        if mark_higher and r["better"] == "higher":
-            ax.axvspan(i - 0.5, i + 0.5, color="0.9", zorder=0)
     ax.set_xticks(list(x))
     ax.set_xticklabels(names, rotation=45, ha="right")
     ax.set_xlim(-0.6, len(names) - 0.4)
@@ -71,16 +67,44 @@ def bars_per_predictor(ax, rows, series, ylim, mark_higher=False):
 
 
 def plot_auc(d):
-    rows = read(d, "labels")
+    rows = read(d, "criteria")
     fig, ax = plt.subplots(figsize=WIDE)
-    bars_per_predictor(ax, rows, (("auc_clean", "clean_lo", "clean_hi", "clean (success)"),
-                                  ("auc_held_or_clean", "held_or_clean_lo", "held_or_clean_hi", "held or clean")),
-                       (0, 1))
+    bars_per_predictor(ax, rows, (("auc_within", "auc_within_lo", "auc_within_hi", "within shapes"),
+                                  ("auc_pooled", "auc_pooled_lo", "auc_pooled_hi", "pooled over shapes")),
+                       (0, 1), key="criterion")
     ax.axhline(0.5, color="k", lw=1, ls="--")
-    ax.set_ylabel("ROC-AUC (0.5: chance)")
-    ax.set_title("Predictors against the two labels (oriented: lower criterion values count as better; "
-                 "epsilon, learned: higher)", fontsize="medium")
+    ax.set_ylabel("ROC-AUC, clean label (0.5: chance)")
+    ax.set_title("Predictors of a clean grip, within shapes first (oriented: up is better)", fontsize="medium")
     save(fig, d, "auc.png")
+
+
+def plot_forest(d):
+    rows = read(d, "shapes")
+    both = sorted((r for r in rows if r["outcomes"] == "both"), key=lambda r: num(r["auc_quality"]))
+    one = [r for r in rows if r["outcomes"] != "both"]
+    overall = {r["criterion"]: num(r["auc_within"]) for r in read(d, "criteria")}
+    fig, ax = plt.subplots(figsize=(11, 1.2 + 0.32 * max(1, len(both))))
+    for k, (name, label) in enumerate((("quality", "merged quality"), ("epsilon", "epsilon"))):
+        y = [i + (0.15 if k else -0.15) for i in range(len(both))]
+        v = [num(r[f"auc_{name}"]) for r in both]
+        lo = [a - num(r[f"auc_{name}_lo"]) for a, r in zip(v, both)]
+        hi = [num(r[f"auc_{name}_hi"]) - a for a, r in zip(v, both)]
+        ax.errorbar(v, y, xerr=[lo, hi], fmt="o", ms=4, capsize=2, color=f"C{k}",
+                    label=f"{label} (dotted: over all shapes, {overall.get(name, math.nan):.3f})")
+        if not math.isnan(overall.get(name, math.nan)):
+            ax.axvline(overall[name], color=f"C{k}", lw=1, ls=":")
+    ax.axvline(0.5, color="k", lw=1, ls="--")
+    ax.set_yticks(range(len(both)))
+    ax.set_yticklabels([f"{r['shape']} ({r['n_success']}/{r['n_trials']} clean)" for r in both], fontsize="small")
+    ax.set_xlim(0, 1)
+    ax.set_ylim(-0.7, max(1, len(both)) - 0.3)
+    ax.set_xlabel("AUC over the pairs of the shape's own trials (right is better; 0.5: chance)")
+    title = "Per shape: does the predictor rank the shape's holding grips first?"
+    if one:
+        title += "\none outcome only, no AUC: " + ", ".join(f"{r['shape']} ({r['outcomes']})" for r in one)
+    ax.set_title(title, fontsize="medium")
+    ax.legend(loc="lower right", fontsize="small")
+    save(fig, d, "forest.png")
 
 
 def plot_resistance(d):
@@ -92,55 +116,105 @@ def plot_resistance(d):
                 ha="center", va="center")
         save(fig, d, "resistance.png")
         return
-    bars_per_predictor(ax, rows, (("spearman_force", "force_lo", "force_hi", "resisted force"),
-                                  ("spearman_torque", "torque_lo", "torque_hi", "resisted torque")), (-1, 1),
-                       mark_higher=True)
+    # One sign convention on every figure: the lower-is-better predictors' Spearman turned, so up is predictive.
+    oriented = []
+    for r in rows:
+        sign = -1 if r["better"] == "lower" else 1
+        o = dict(r)
+        for v, lo, hi in (("spearman_force", "force_lo", "force_hi"), ("spearman_torque", "torque_lo", "torque_hi")):
+            a, b = sign * num(r[lo]), sign * num(r[hi])
+            o[v], o[lo], o[hi] = sign * num(r[v]), min(a, b), max(a, b)
+        oriented.append(o)
+    bars_per_predictor(ax, oriented, (("spearman_force", "force_lo", "force_hi", "resisted force"),
+                                      ("spearman_torque", "torque_lo", "torque_hi", "resisted torque")), (-1, 1))
     ax.axhline(0, color="k", lw=0.5)
-    ax.set_ylabel("Spearman of the raw value")
-    ax.set_title("In-plane resistance of held grips: predictive when NEGATIVE (grey: higher values better, "
-                 "predictive when positive)", fontsize="medium")
+    ax.set_ylabel("Spearman, oriented (up: better grips resist more)")
+    ax.set_title("In-plane resistance of held grips (oriented: up is better; the CSV holds the raw values)",
+                 fontsize="medium")
     save(fig, d, "resistance.png")
+
+
+def auc_legend(d):
+    """Predictor -> "within w, pooled p" from the baselines table."""
+    out = {}
+    for r in read(d, "baselines"):
+        w, p = num(r["auc_within"]), num(r["auc_pooled"])
+        out[r["predictor"]] = ("within " + ("n/a" if math.isnan(w) else f"{w:.3f}") + ", pooled " +
+                               ("n/a" if math.isnan(p) else f"{p:.3f}"))
+    return out
 
 
 def plot_roc(d):
     rows = read(d, "roc")
+    legend = auc_legend(d)
     fig, ax = plt.subplots(figsize=HALF)
     for name in dict.fromkeys(r["predictor"] for r in rows):
         pts = [(num(r["fpr"]), num(r["tpr"])) for r in rows if r["predictor"] == name]
-        ax.plot([p[0] for p in pts], [p[1] for p in pts], label=name)
+        ax.plot([p[0] for p in pts], [p[1] for p in pts], label=f"{name}: AUC {legend.get(name, '')}")
     ax.plot([0, 1], [0, 1], "k--", lw=1)
     ax.set_xlabel("false positive rate")
     ax.set_ylabel("true positive rate")
-    ax.set_title("ROC curves")
+    ax.set_title("ROC curves (pooled over shapes)")
     ax.legend(loc="lower right", fontsize="small")
     save(fig, d, "roc.png")
 
 
+def plot_pr(d):
+    # The four main predictors only (every baseline's curves are in pr.csv): eight curves are readable, twelve not.
+    rows = [r for r in read(d, "pr") if r["predictor"] in ("quality", "grasp_quality", "epsilon", "learned")]
+    fig, ax = plt.subplots(figsize=HALF)
+    for k, name in enumerate(dict.fromkeys(r["predictor"] for r in rows)):
+        for curve, style in (("pooled", "-"), ("within shapes", "--")):
+            pts = [r for r in rows if r["predictor"] == name and r["curve"] == curve]
+            if pts:
+                ax.step([num(r["recall"]) for r in pts], [num(r["precision"]) for r in pts], where="post",
+                        color=f"C{k}", ls=style, lw=1.2,
+                        label=f"{name} {curve}: AP {num(pts[0]['average_precision']):.3f}")
+    pooled = [r for r in rows if r["curve"] == "pooled" and r["predictor"] == "quality"]
+    if pooled:  # at full recall every trial is picked: the precision there is the clean share
+        ax.axhline(num(pooled[-1]["precision"]), color="k", lw=1, ls=":", label="clean share (chance)")
+    ax.set_xlim(0, 1)
+    ax.set_ylim(0, 1.02)
+    ax.set_xlabel("recall (share of the clean trials picked)")
+    ax.set_ylabel("precision (share of the picks that are clean)")
+    ax.set_title("Precision-recall (solid: pooled; dashed: within shapes)")
+    ax.legend(loc="lower left", fontsize="xx-small", ncol=2)
+    save(fig, d, "pr.png")
+
+
 def plot_spearman(d):
     rows = read(d, "configurations")
-    fig, axes = plt.subplots(1, 2, figsize=WIDE, sharey=True)
-    sizes = [6 + 2 * num(r["n_trials"]) for r in rows]
-    rate = [num(r["success_rate"]) for r in rows]
-    # The sum is heavy-tailed (a singular criterion reaches the thousands): a log axis.
-    ax = axes[0]
-    ax.scatter([num(r["quality"]) for r in rows], rate, s=sizes, alpha=0.5)
-    ax.set_xscale("log")
-    ax.set_xlabel("overall quality (sum of ten criteria; log axis, lower is better)")
-    ax.set_ylabel("success rate of the configuration")
-    ax.set_ylim(-0.05, 1.05)
-    ax.set_title("Plain sum")
+    shapes = list(dict.fromkeys(r["shape"] for r in rows))
+    colour = {s: plt.get_cmap("tab20")(i % 20) for i, s in enumerate(shapes)}
+    # The sum's scale differs between shapes: its rank within the shape is what a selector uses.
+    rank = {}
+    for s in shapes:
+        cs = sorted((r for r in rows if r["shape"] == s), key=lambda r: num(r["quality"]))
+        for i, r in enumerate(cs):
+            rank[(s, r["config_id"])] = i + 1
+    fig, axes = plt.subplots(1, 2, figsize=(11, 5), sharey=True)
+    for ax, panel in zip(axes, ("rank", "learned")):
+        for s in shapes:
+            pts = [r for r in rows if r["shape"] == s]
+            xs = [rank[(s, r["config_id"])] if panel == "rank" else num(r["learned"]) for r in pts]
+            ax.scatter(xs, [num(r["success_rate"]) for r in pts], s=[6 + 2 * num(r["n_trials"]) for r in pts],
+                       alpha=0.6, color=colour[s], label=s)
+        ax.set_ylim(-0.05, 1.05)
+    axes[0].set_xlabel("quality rank within the shape (1: best tried grip by the sum)")
+    axes[0].set_ylabel("clean rate of the configuration")
+    axes[0].set_title("Plain sum, within each shape")
     ax = axes[1]
-    learned = [num(r["learned"]) for r in rows]
-    if all(math.isnan(v) for v in learned):
-        ax.text(0.5, 0.5, "no held-out learned probability\n(fewer than three shapes)", ha="center", va="center",
+    if all(math.isnan(num(r["learned"])) for r in rows):
+        ax.text(0.5, 0.5, "no learned fit\n(too few shapes or outcomes)", ha="center", va="center",
                 transform=ax.transAxes)
     else:
-        ax.scatter(learned, rate, s=sizes, alpha=0.5, color="C1")
         ax.plot([0, 1], [0, 1], "k--", lw=1)
     ax.set_xlim(-0.02, 1.02)
-    ax.set_xlabel("learned probability (nested leave-one-shape-out; higher is better)")
+    ax.set_xlabel("learned probability (nested leave-one-shape-out; right is better)")
     ax.set_title("Learned weights")
-    fig.suptitle("Configurations: predictor against success (marker area: trials)")
+    ncol = 1 if len(shapes) <= 16 else 2
+    axes[1].legend(loc="upper left", bbox_to_anchor=(1.0, 1.0), fontsize="x-small", ncol=ncol, markerscale=0.6)
+    fig.suptitle("Configurations: predictor against clean rate, coloured by shape (marker area: trials)")
     save(fig, d, "spearman.png")
 
 
@@ -148,18 +222,24 @@ def plot_selection(d):
     rows = read(d, "selection_summary")
     names = [r["predictor"] for r in rows]
     x = range(len(names))
-    w = 0.27
     k = rows[0]["k"] if rows else "k"
+    series = (("random_rate", "random_lo", "random_hi", "random tried grip"),
+              ("top1_rate", "top1_lo", "top1_hi", "top-1"),
+              ("topk_rate", "topk_lo", "topk_hi", f"top-{k}"))
+    w = 0.8 / len(series)
     fig, ax = plt.subplots(figsize=HALF)
-    ax.bar([i - w for i in x], [num(r["random_rate"]) for r in rows], w, label="random grip")
-    ax.bar(list(x), [num(r["top1_rate"]) for r in rows], w, label="top-1")
-    ax.bar([i + w for i in x], [num(r["topk_rate"]) for r in rows], w, label=f"top-{k}")
+    for j, (value, lo, hi, label) in enumerate(series):
+        v, err = errors(rows, value, lo, hi)
+        ax.bar([i + (j - 1) * w for i in x], v, w, yerr=err, capsize=2, label=label)
+    oracle = [num(r["oracle_top1"]) for r in rows]
+    ax.scatter(list(x), oracle, marker="_", s=400, color="k", zorder=3, label="best tried grip (oracle)")
     ax.set_xticks(list(x))
-    ax.set_xticklabels(names)
-    ax.set_ylim(0, 1)
-    ax.set_ylabel("success rate (mean over shapes)")
+    ax.set_xticklabels(names, rotation=30, ha="right")
+    ax.set_ylim(0, 1.25)  # room for the legend above the bars
+    ax.set_yticks([0, 0.2, 0.4, 0.6, 0.8, 1.0])
+    ax.set_ylabel("clean rate (mean over shapes; up is better)")
     ax.set_title("Selecting grips by each predictor")
-    ax.legend(fontsize="small", loc="lower center", ncol=3, framealpha=0.9)
+    ax.legend(fontsize="small", loc="upper center", ncol=2, framealpha=0.9)
     save(fig, d, "selection.png")
 
 
@@ -190,15 +270,20 @@ def plot_conditions(d):
     conds = list(dict.fromkeys(r["condition"] for r in rows))
     fig, axes = plt.subplots(1, max(1, len(conds)), figsize=WIDE, squeeze=False)
     for ax, c in zip(axes[0], conds):
-        for q in sorted({int(r["quality_quartile"]) for r in rows if r["condition"] == c}):
+        quartiles = sorted({int(r["quality_quartile"]) for r in rows if r["condition"] == c})
+        for j, q in enumerate(quartiles):
             pts = [r for r in rows if r["condition"] == c and int(r["quality_quartile"]) == q]
             xs = [(num(r["value_lo"]) + num(r["value_hi"])) / 2 for r in pts]
-            ax.plot(xs, [num(r["success_rate"]) for r in pts], "o-", label=f"quality quartile {q}")
+            span = (max(xs) - min(xs)) if len(xs) > 1 else 1
+            xs = [x + (j - 1.5) * 0.015 * span for x in xs]  # side by side, not on top of each other
+            v, err = errors(pts, "success_rate", "rate_lo", "rate_hi")
+            ax.errorbar(xs, v, yerr=err, fmt="o-", ms=3, capsize=2, label=f"quartile {q}")
         ax.set_xlabel(c)
-        ax.set_ylim(0, 1)
-        ax.set_ylabel("success rate")
-    axes[0][0].legend(fontsize="x-small", title="1 = best quality", title_fontsize="x-small", loc="best")
-    fig.suptitle("Success under the conditions, per quality quartile")
+        ax.set_ylim(0, 1.05)
+        ax.set_ylabel("clean rate (up is better)")
+    axes[0][-1].legend(fontsize="x-small", title="quality rank within shape\n(1 = best quarter)",
+                       title_fontsize="x-small", loc="upper left", bbox_to_anchor=(1.0, 1.0))
+    fig.suptitle("Clean rate under the conditions, per within-shape quality quartile (95% intervals over shapes)")
     save(fig, d, "conditions.png")
 
 
@@ -287,8 +372,8 @@ def main():
     if len(sys.argv) != 2:
         sys.exit("usage: report_plots.py DIR")
     d = sys.argv[1]
-    plots = [plot_auc, plot_resistance, plot_roc, plot_spearman, plot_selection, plot_reliability, plot_conditions,
-             plot_weights, plot_measures]
+    plots = [plot_auc, plot_forest, plot_resistance, plot_roc, plot_pr, plot_spearman, plot_selection,
+             plot_reliability, plot_conditions, plot_weights, plot_measures]
     if os.path.exists(os.path.join(d, "engines_pairs.csv")):  # the writer removes a stale one
         plots += [plot_engines_auc, plot_engines_bland_altman]
     for plot in plots:

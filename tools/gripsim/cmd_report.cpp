@@ -1,4 +1,6 @@
 // gripsim report DB --out DIR (issue 7): the criterion-versus-success report of a campaign.
+#include <cmath>
+#include <cstdio>
 #include <iostream>
 #include <memory>
 
@@ -52,13 +54,28 @@ void addReportCommand(CLI::App& app) {
     std::printf("report of campaign '%s': %ld %strials, %ld used (%ld successes), %ld unstable, %ld errors\n",
                 rep.campaign.c_str(), rep.trials, rep.engine_trials.size() > 1 ? (rep.engine + " ").c_str() : "",
                 rep.used, rep.successes, rep.unstable, rep.errors);
-    std::printf("quality AUC %.3f [%.3f, %.3f], spearman %.3f; epsilon AUC %.3f\n", q->auc, q->auc_lo, q->auc_hi,
-                q->spearman, e->auc);
-    const auto* l = rep.predictor("learned");
-    std::printf("learned weights AUC %.3f [%.3f, %.3f] (nested leave-one-shape-out) against the sum's %.3f\n", l->auc,
-                l->auc_lo, l->auc_hi, q->auc);
-    std::printf("quality AUC held-or-clean %.3f [%.3f, %.3f] (%ld of %ld used trials clean or held)\n", q->auc_held,
-                q->auc_held_lo, q->auc_held_hi, rep.held_or_clean, rep.used);
+    // An undefined figure is said in words, never printed as nan.
+    const auto figure = [](double v, double lo, double hi) {
+      char buf[96];
+      if (!std::isfinite(v)) return std::string("undefined");
+      if (std::isfinite(lo) && std::isfinite(hi)) std::snprintf(buf, sizeof buf, "%.3f [%.3f, %.3f]", v, lo, hi);
+      else std::snprintf(buf, sizeof buf, "%.3f", v);
+      return std::string(buf);
+    };
+    std::printf("quality AUC within shapes %s, pooled %s; epsilon within shapes %s, pooled %s%s\n",
+                figure(q->auc_within, q->auc_within_lo, q->auc_within_hi).c_str(),
+                figure(q->auc, q->auc_lo, q->auc_hi).c_str(), figure(e->auc_within, NAN, NAN).c_str(),
+                figure(e->auc, NAN, NAN).c_str(), q->why_undefined.empty() ? "" : (" (" + q->why_undefined + ")").c_str());
+    if (rep.learned_fitted) {
+      const auto* l = rep.predictor("learned");
+      std::printf("learned weights AUC within shapes %s, pooled %s (nested leave-one-shape-out)\n",
+                  figure(l->auc_within, l->auc_within_lo, l->auc_within_hi).c_str(),
+                  figure(l->auc, l->auc_lo, l->auc_hi).c_str());
+    } else {
+      std::printf("learned weights: not fitted (%s)\n", rep.learned_note.c_str());
+    }
+    std::printf("quality AUC held-or-clean %s (pooled; %ld of %ld used trials clean or held)\n",
+                figure(q->auc_held, q->auc_held_lo, q->auc_held_hi).c_str(), rep.held_or_clean, rep.used);
     if (rep.resisted == 0)
       std::printf("in-plane resistance: none stored (%s)\n",
                   rep.held_or_clean == 0 ? "no trial clean or held" : "disturbance phase off");

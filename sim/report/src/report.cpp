@@ -143,6 +143,48 @@ Discrimination discriminate(const Predictor& p, const std::vector<double>& confi
   return d;
 }
 
+// Per shape: the Mann-Whitney count of its trials with a value, and the Spearman of its
+// configurations' values against their success rates (NaN below three configurations: two
+// points give +-1 whatever they are).
+struct WithinShapes {
+  std::vector<stats::PairCount> pairs;
+  std::vector<double> spearman;
+  // Over the drawn shapes (a shape drawn twice counts twice): the pairs-weighted AUC.
+  double auc(const std::vector<int>& shapes) const {
+    stats::PairCount sum;
+    for (int s : shapes) sum += pairs[static_cast<std::size_t>(s)];
+    return sum.auc();
+  }
+  double meanSpearman(const std::vector<int>& shapes) const {
+    std::vector<double> v;
+    for (int s : shapes)
+      if (std::isfinite(spearman[static_cast<std::size_t>(s)])) v.push_back(spearman[static_cast<std::size_t>(s)]);
+    return mean(v);
+  }
+};
+
+WithinShapes withinShapes(const Predictor& p, const std::vector<double>& config_value, const Grouping& g,
+                          const std::vector<int>& y) {
+  WithinShapes w;
+  for (std::size_t s = 0; s < g.shape_names.size(); ++s) {
+    std::vector<double> score, cscore, crate;
+    std::vector<int> label;
+    for (int i : g.shape_trials[s])
+      if (std::isfinite(p.value[static_cast<std::size_t>(i)])) {
+        score.push_back(p.score(static_cast<std::size_t>(i)));
+        label.push_back(y[static_cast<std::size_t>(i)]);
+      }
+    for (int c : g.shape_configs[s])
+      if (const double v = config_value[static_cast<std::size_t>(c)]; std::isfinite(v)) {
+        cscore.push_back(p.higher_better ? v : -v);
+        crate.push_back(g.config_rate[static_cast<std::size_t>(c)]);
+      }
+    w.pairs.push_back(stats::pairCount(score, label));
+    w.spearman.push_back(cscore.size() >= 3 ? spearmanCorrelation(cscore, crate) : kNaN);
+  }
+  return w;
+}
+
 std::string fmt(double x, int digits = 3) { return std::isfinite(x) ? formatFixed(x, digits) : "-"; }
 
 // Bins of a condition's values: one per distinct value when there are few, else quintiles.
@@ -167,14 +209,27 @@ std::vector<std::pair<double, double>> conditionBins(std::vector<double> v) {
 // The learned weights (thesis 7.3.1): fitted on every used trial, evaluated by nested
 // leave-one-shape-out (learned_model.hpp).
 struct Models {
+  bool fitted = false;            // false below kMinLearnShapes or kMinLearnOutcome: `note` says why
+  std::string note;
   LearnedFit fit;
-  std::vector<double> learned_p;  // in-sample probability of the final model, per used trial
-  std::vector<double> learned_cv; // nested leave-one-shape-out probability (NaN with < 3 shapes)
+  std::vector<double> learned_p;  // in-sample probability of the final model, per used trial (NaN unfitted)
+  std::vector<double> learned_cv; // nested leave-one-shape-out probability (NaN unfitted)
 };
 
 Models fitModels(const std::vector<const TrialRecord*>& used, const Grouping& g, const std::vector<int>& y,
                  const ReportOptions& opt) {
   const std::size_t n = used.size();
+  const long clean = std::accumulate(y.begin(), y.end(), 0L), other = static_cast<long>(n) - clean;
+  const int shapes = static_cast<int>(g.shape_names.size());
+  if (shapes < kMinLearnShapes || clean < kMinLearnOutcome || other < kMinLearnOutcome) {
+    Models m;
+    m.note = std::to_string(shapes) + (shapes == 1 ? " shape, " : " shapes, ") + std::to_string(clean) + " clean and " +
+             std::to_string(other) + " not-clean trials; a fit needs at least " + std::to_string(kMinLearnShapes) +
+             " shapes and " + std::to_string(kMinLearnOutcome) + " trials of each outcome (no weights.json)";
+    m.learned_p.assign(n, kNaN);
+    m.learned_cv.assign(n, kNaN);
+    return m;
+  }
   Eigen::MatrixXd features(static_cast<Eigen::Index>(n), kNumQualityCriteria);
   for (std::size_t i = 0; i < n; ++i)
     for (int k = 0; k < kNumQualityCriteria; ++k)
@@ -182,7 +237,8 @@ Models fitModels(const std::vector<const TrialRecord*>& used, const Grouping& g,
   LearnedModelOptions lo;
   lo.nonneg = opt.nonneg_weights;
   Models m;
-  m.fit = fitLearnedWeights(features, y, g.shape_of, static_cast<int>(g.shape_names.size()), lo);
+  m.fitted = true;
+  m.fit = fitLearnedWeights(features, y, g.shape_of, shapes, lo);
   m.learned_cv = m.fit.nested_p;
   for (const auto* t : used) m.learned_p.push_back(learnedProbability(m.fit.weights, t->trial.criteria));
   return m;
@@ -280,6 +336,20 @@ Resistance resistance(const Predictor& p, const Prepared& prep, const std::vecto
   return {spearmanCorrelation(value, force), spearmanCorrelation(value, torque), static_cast<long>(value.size())};
 }
 
+// Why a predictor's pooled or within-shape AUC is undefined, in words ("" when both are defined).
+std::string whyUndefined(const PredictorStats& ps, const Prepared& prep) {
+  if (ps.n_trials == 0)
+    return ps.name == "learned" ? "no learned fit: " + prep.models.note
+           : ps.name == "epsilon" ? "no trial has an epsilon (not stored by this campaign)"
+                                  : "no trial has a value";
+  if (ps.n_success == 0) return "no AUC: none of its " + std::to_string(ps.n_trials) + " trials is clean (one outcome only)";
+  if (ps.n_success == ps.n_trials)
+    return "no AUC: all of its " + std::to_string(ps.n_trials) + " trials are clean (one outcome only)";
+  if (ps.n_shapes_both == 0)
+    return "no within-shape AUC: no shape has both clean and not-clean trials (the pooled AUC compares shapes only)";
+  return "";
+}
+
 // Discrimination of one predictor over every shape, with 95% bootstrap intervals over shapes.
 PredictorStats predictorStats(const Predictor& p, const Prepared& prep, const ReportOptions& opt) {
   const Grouping& g = prep.g;
@@ -302,10 +372,19 @@ PredictorStats predictorStats(const Predictor& p, const Prepared& prep, const Re
   ps.n_resisted = res.n;
   ps.spearman_force = res.force;
   ps.spearman_torque = res.torque;
+  const WithinShapes within = withinShapes(p, cv, g, prep.y);
+  ps.auc_within = within.auc(all_shapes);
+  ps.spearman_within = within.meanSpearman(all_shapes);
+  ps.n_shapes_both = static_cast<int>(
+      std::count_if(within.pairs.begin(), within.pairs.end(), [](const stats::PairCount& c) { return c.pairs > 0; }));
+  ps.n_spearman_shapes = static_cast<int>(
+      std::count_if(within.spearman.begin(), within.spearman.end(), [](double r) { return std::isfinite(r); }));
   // The same seed for every predictor: the replicates draw the same shapes (paired).
-  std::vector<double> aps, rhos, aucs_held, forces, torques;
+  std::vector<double> aps, rhos, aucs_held, forces, torques, rhos_within;
   const auto replicate = [&](const std::vector<int>& drawn) {
     const Discrimination b = discriminate(p, cv, g, prep.y, prep.y_held, drawn);
+    ps.within_replicates.push_back(within.auc(drawn));
+    rhos_within.push_back(within.meanSpearman(drawn));
     aps.push_back(b.ap);
     rhos.push_back(b.spearman);
     aucs_held.push_back(b.auc_held);
@@ -335,41 +414,95 @@ PredictorStats predictorStats(const Predictor& p, const Prepared& prep, const Re
   ps.force_hi = ci_force.hi;
   ps.torque_lo = ci_torque.lo;
   ps.torque_hi = ci_torque.hi;
+  const auto ci_within = stats::percentileInterval(ps.within_replicates);
+  const auto ci_rho_within = stats::percentileInterval(rhos_within);
+  ps.auc_within_lo = ci_within.lo;
+  ps.auc_within_hi = ci_within.hi;
+  ps.spearman_within_lo = ci_rho_within.lo;
+  ps.spearman_within_hi = ci_rho_within.hi;
+  ps.why_undefined = whyUndefined(ps, prep);
   return ps;
 }
 
 // ---- The tables, in the report's order ----
 
-std::string signNote(const ReportOptions& opt) {
-  return "Lower criterion values count as better (the thesis's convention), except epsilon and the learned "
-         "probability (higher is better): AUC > 0.5 and Spearman > 0 mean that better values go with success. "
-         "Spearman is over configurations (predictor against the configuration's success rate); AUC and average "
-         "precision over trials. Intervals: 95% percentile bootstrap over shapes (" +
-         std::to_string(opt.bootstrap) + " replicates, seed " + std::to_string(opt.seed) + ").";
+std::string signNote(const ReportOptions& opt, int shapes) {
+  return "Within shapes first: a selector chooses among the grips of one object, so auc_within counts only the "
+         "pairs of trials (one clean, one not) of the same shape, weighted by pairs, and spearman_within is the mean "
+         "over shapes of the Spearman of each shape's configurations against their success rates (shapes with at "
+         "least three configurations). The pooled figures mix how hard a shape is with how its grips rank. Lower "
+         "criterion values count as better (the thesis's convention), except epsilon and the learned probability "
+         "(higher is better): every AUC and Spearman is oriented so that above 0.5 (AUC) or 0 (Spearman) means "
+         "better values go with success. Intervals: 95% percentile bootstrap over shapes (" +
+         std::to_string(opt.bootstrap) + " replicates, seed " + std::to_string(opt.seed) + ")" +
+         (shapes < kMinBootstrapShapes ? "; with " + std::to_string(shapes) + " shapes (fewer than " +
+                                             std::to_string(kMinBootstrapShapes) + ") they are not meaningful"
+                                       : "") +
+         ".";
 }
 
-// criteria.csv: the headline discrimination of every criterion row (not c1_c3).
+// criteria.csv: the headline discrimination of every criterion row (not c1_c3), within shapes first.
 ReportTable criteriaTable(const Prepared& prep, const Report& rep, const ReportOptions& opt) {
-  ReportTable t{"criteria", "Criteria against success", signNote(opt),
-                {"criterion", "auc", "auc_lo", "auc_hi", "average_precision", "spearman"}, {}};
+  ReportTable t{"criteria", "Criteria against success", signNote(opt, prep.shapes()),
+                {"criterion", "auc_within", "auc_within_lo", "auc_within_hi", "spearman_within", "n_shapes_both",
+                 "auc_pooled", "auc_pooled_lo", "auc_pooled_hi", "average_precision_pooled", "spearman_pooled",
+                 "why_undefined"},
+                {}};
   for (std::size_t k = 0; k < prep.criteria_rows; ++k) {
     const auto& p = rep.predictors[k];
-    t.rows.push_back({p.name, p.auc, p.auc_lo, p.auc_hi, p.average_precision, p.spearman});
+    t.rows.push_back({p.name, p.auc_within, p.auc_within_lo, p.auc_within_hi, p.spearman_within, p.n_shapes_both,
+                      p.auc, p.auc_lo, p.auc_hi, p.average_precision, p.spearman, p.why_undefined});
   }
   return t;
 }
 
 ReportTable criteriaDetailTable(const Prepared& prep, const Report& rep, const ReportOptions& opt) {
-  ReportTable t{"criteria_detail", "Criteria against success, with counts and every interval", signNote(opt),
-                {"criterion", "better", "n_trials", "n_success", "n_configs", "auc", "auc_lo", "auc_hi",
-                 "average_precision", "ap_lo", "ap_hi", "spearman", "spearman_lo", "spearman_hi"},
+  ReportTable t{"criteria_detail", "Criteria against success, with counts and every interval",
+                signNote(opt, prep.shapes()),
+                {"criterion", "better", "n_trials", "n_success", "n_configs", "n_shapes_both", "auc_within",
+                 "auc_within_lo", "auc_within_hi", "n_spearman_shapes", "spearman_within", "spearman_within_lo",
+                 "spearman_within_hi", "auc_pooled", "auc_pooled_lo", "auc_pooled_hi", "ap_pooled", "ap_pooled_lo",
+                 "ap_pooled_hi", "spearman_pooled", "spearman_pooled_lo", "spearman_pooled_hi"},
                 {}};
+  t.page_rows = 0;
   for (std::size_t k = 0; k < prep.criteria_rows; ++k) {
     const auto& p = rep.predictors[k];
-    t.rows.push_back({p.name, p.higher_better ? "higher" : "lower", p.n_trials, p.n_success, p.n_configs, p.auc,
-                      p.auc_lo, p.auc_hi, p.average_precision, p.ap_lo, p.ap_hi, p.spearman, p.spearman_lo,
-                      p.spearman_hi});
+    t.rows.push_back({p.name, p.higher_better ? "higher" : "lower", p.n_trials, p.n_success, p.n_configs,
+                      p.n_shapes_both, p.auc_within, p.auc_within_lo, p.auc_within_hi, p.n_spearman_shapes,
+                      p.spearman_within, p.spearman_within_lo, p.spearman_within_hi, p.auc, p.auc_lo, p.auc_hi,
+                      p.average_precision, p.ap_lo, p.ap_hi, p.spearman, p.spearman_lo, p.spearman_hi});
   }
+  return t;
+}
+
+// The codes of the page, with the thesis's names (its table 4.1) and what each measures.
+ReportTable criteriaLegendTable() {
+  ReportTable t{"criteria_legend", "Criteria codes",
+                "The twelve criteria of the thesis (chapter 4, table 4.1; S: grasps and configurations, G: grasps "
+                "only, C: configurations only), every one normalised so that 0 is ideal and lower is better, and "
+                "the predictors built from them.",
+                {"code", "name", "measures"},
+                {}};
+  const std::array<std::array<const char*, 3>, 17> rows{{
+      {"s1", "point arrangement", "contact triangle against an equilateral one"},
+      {"s2", "triangle size", "A W / (4 area of the contact triangle)"},
+      {"s3", "grasping margin", "contacts closer than lambda to their region's ends"},
+      {"s4", "contact curvature", "1 - sum of the regions' curvatures (concave positive)"},
+      {"g1", "force arrangement", "the angles between the ideal forces against 120 degrees"},
+      {"g2", "focus centring", "force focus to the object's centroid"},
+      {"c1", "force line", "deviation of the real finger forces from the normals (friction cone)"},
+      {"c2", "real focus deviation", "grasp focus to the configuration's real focus"},
+      {"c3", "finger extension", "unequal finger extensions"},
+      {"c4", "finger spread", "spreads over 60 degrees"},
+      {"c5", "real focus centring", "real focus to the object's centroid"},
+      {"c6", "finger limit", "extensions beyond eta"},
+      {"quality", "configuration quality", "the thesis's plain sum of the ten: C1-C6 and S1-S4"},
+      {"grasp_quality", "grasp quality", "the thesis's plain sum of the six: S1-S4, G1, G2"},
+      {"epsilon", "Ferrari-Canny epsilon", "largest wrench ball inside the grasp's wrench space (higher is better)"},
+      {"learned", "learned weights", "logistic fit of the ten on other shapes (nested leave-one-shape-out)"},
+      {"c1_c3", "force line + finger extension", "the criteria of the system before the thesis"},
+  }};
+  for (const auto& r : rows) t.rows.push_back({r[0], r[1], r[2]});
   return t;
 }
 
@@ -473,6 +606,7 @@ constexpr std::array<const char*, 6> kBaselines{"quality", "epsilon", "c1", "c1_
 struct ShapeSelection {
   int shape = 0, n_configs = 0, k = 0;
   double random_rate = 0, top1_rate = 0, topk_rate = 0, precision_at_k = 0;
+  double oracle_top1 = 0, oracle_topk = 0;  // the best tried grip and the best k: the ceiling
 };
 struct Selection {
   std::string predictor;
@@ -481,6 +615,15 @@ struct Selection {
     std::vector<double> v;
     for (const auto& s : shapes) v.push_back(s.*rate);
     return mean(v);
+  }
+  // The 95% bootstrap interval of that mean, over the shapes of the selection.
+  stats::Interval interval(double ShapeSelection::*rate, const ReportOptions& opt) const {
+    return stats::percentileInterval(stats::bootstrapGroups(
+        static_cast<int>(shapes.size()), opt.bootstrap, opt.seed, [&](const std::vector<int>& drawn) {
+          std::vector<double> v;
+          for (int i : drawn) v.push_back(shapes[static_cast<std::size_t>(i)].*rate);
+          return mean(v);
+        }));
   }
 };
 
@@ -512,6 +655,9 @@ std::optional<ShapeSelection> selectOnShape(const Predictor& p, const std::vecto
   sel.precision_at_k = static_cast<double>(std::count_if(rates.begin(), rates.begin() + static_cast<long>(k),
                                                          [](double r) { return r >= 0.5; })) /
                        static_cast<double>(k);
+  std::sort(rates.begin(), rates.end(), std::greater<>());
+  sel.oracle_top1 = rates[0];
+  sel.oracle_topk = mean(std::vector<double>(rates.begin(), rates.begin() + static_cast<long>(k)));
   return sel;
 }
 
@@ -530,10 +676,11 @@ std::vector<Selection> selectPerShape(const Prepared& prep, const ReportOptions&
 }
 
 constexpr const char* kSelectionNote =
-    "For each shape, its configurations ordered by the predictor (best first): the success rate of "
-    "the best one (top1), the mean success rate of the best k (topk), the mean over all tried "
-    "configurations (what a random pick of them gets), and precision at k (the share of the best k "
-    "whose success rate is at least 0.5).";
+    "For each shape, its tried configurations ordered by the predictor (best first): the clean rate of "
+    "the best one (top1), the mean clean rate of the best k (topk), the mean over all tried "
+    "configurations (what a random pick of them gets), precision at k (the share of the best k "
+    "whose clean rate is at least 0.5), and the oracle ceiling: the clean rate of the shape's most "
+    "successful tried grip (oracle_top1) and the mean of its k most successful (oracle_topk).";
 
 ReportTable selectionTable(const Prepared& prep, const std::vector<Selection>& selections) {
   ReportTable t{"selection", "Selection per shape", kSelectionNote,
@@ -548,14 +695,89 @@ ReportTable selectionTable(const Prepared& prep, const std::vector<Selection>& s
 }
 
 ReportTable selectionSummaryTable(const std::vector<Selection>& selections, const ReportOptions& opt) {
-  ReportTable t{"selection_summary", "Selection, mean over shapes", kSelectionNote,
-                {"predictor", "n_shapes", "k", "random_rate", "top1_rate", "topk_rate", "precision_at_k"}, {}};
-  for (const auto& sel : selections)
+  ReportTable t{"selection_summary", "Selection, mean over shapes",
+                std::string(kSelectionNote) + " Intervals: 95% percentile bootstrap over shapes (" +
+                    std::to_string(opt.bootstrap) + " replicates, seed " + std::to_string(opt.seed) + ").",
+                {"predictor", "n_shapes", "k", "random_rate", "top1_rate", "topk_rate", "precision_at_k", "oracle_top1",
+                 "oracle_topk", "random_lo", "random_hi", "top1_lo", "top1_hi", "topk_lo", "topk_hi"},
+                {}};
+  for (const auto& sel : selections) {
+    const auto r = sel.interval(&ShapeSelection::random_rate, opt), t1 = sel.interval(&ShapeSelection::top1_rate, opt),
+               tk = sel.interval(&ShapeSelection::topk_rate, opt);
     t.rows.push_back({sel.predictor, static_cast<int>(sel.shapes.size()), opt.top_k,
                       sel.meanOverShapes(&ShapeSelection::random_rate),
                       sel.meanOverShapes(&ShapeSelection::top1_rate),
                       sel.meanOverShapes(&ShapeSelection::topk_rate),
-                      sel.meanOverShapes(&ShapeSelection::precision_at_k)});
+                      sel.meanOverShapes(&ShapeSelection::precision_at_k),
+                      sel.meanOverShapes(&ShapeSelection::oracle_top1),
+                      sel.meanOverShapes(&ShapeSelection::oracle_topk), r.lo, r.hi, t1.lo, t1.hi, tk.lo, tk.hi});
+  }
+  return t;
+}
+
+// The learned weights against the plain sum as selectors, on shapes their fit never saw: per shape
+// its tried grips ranked by the nested leave-one-shape-out probability and by the sum, the paired
+// difference of the picks' clean rates (learned minus sum), its mean over shapes and interval.
+struct SelectionTest {
+  int n_shapes = 0, k = 0;
+  std::array<double, 2> sum{kNaN, kNaN}, learned{kNaN, kNaN};  // [0] top-1, [1] top-k
+  std::array<double, 2> delta{kNaN, kNaN}, lo{kNaN, kNaN}, hi{kNaN, kNaN};
+  // The page recommends the learned weights only when both intervals are above zero.
+  bool recommend() const { return lo[0] > 0 && lo[1] > 0; }
+};
+
+SelectionTest learnedSelectionTest(const std::vector<Selection>& selections, const ReportOptions& opt) {
+  const auto find = [&](const char* name) -> const Selection& {
+    return *std::find_if(selections.begin(), selections.end(), [&](const Selection& s) { return s.predictor == name; });
+  };
+  std::map<int, const ShapeSelection*> learned_of;
+  for (const auto& s : find("learned").shapes) learned_of[s.shape] = &s;
+  std::vector<std::array<double, 4>> paired;  // sum top1, sum topk, learned top1, learned topk
+  for (const auto& s : find("quality").shapes)
+    if (const auto it = learned_of.find(s.shape); it != learned_of.end())
+      paired.push_back({s.top1_rate, s.topk_rate, it->second->top1_rate, it->second->topk_rate});
+  SelectionTest t;
+  t.n_shapes = static_cast<int>(paired.size());
+  t.k = opt.top_k;
+  if (paired.empty()) return t;
+  const auto meanOf = [&](const std::vector<int>& rows, std::size_t col) {
+    std::vector<double> v;
+    for (int r : rows) v.push_back(paired[static_cast<std::size_t>(r)][col]);
+    return mean(v);
+  };
+  std::vector<int> all(paired.size());
+  std::iota(all.begin(), all.end(), 0);
+  for (std::size_t j = 0; j < 2; ++j) {
+    t.sum[j] = meanOf(all, j);
+    t.learned[j] = meanOf(all, j + 2);
+    t.delta[j] = t.learned[j] - t.sum[j];
+    const auto ci = stats::percentileInterval(stats::bootstrapGroups(
+        t.n_shapes, opt.bootstrap, opt.seed,
+        [&](const std::vector<int>& drawn) { return meanOf(drawn, j + 2) - meanOf(drawn, j); }));
+    t.lo[j] = ci.lo;
+    t.hi[j] = ci.hi;
+  }
+  return t;
+}
+
+ReportTable learnedSelectionTable(const SelectionTest& test, const Prepared& prep, const ReportOptions& opt) {
+  ReportTable t{"learned_selection", "Learned weights against the sum as selectors, on held-out shapes",
+                "Leave-one-shape-out selection over every shape: each shape's tried configurations ranked by the "
+                "learned probability of a model that never saw the shape (nested leave-one-shape-out) and by the "
+                "plain sum of the ten criteria; the mean over shapes of the clean rate of the top-1 pick and of the "
+                "top " + std::to_string(opt.top_k) + ", and the paired difference learned - sum with its 95% "
+                "percentile bootstrap interval over shapes. The page recommends the learned weights only when both "
+                "intervals lie above zero. Only the tried configurations can be picked (a ranking of every "
+                "configuration needs new trials: make loop).",
+                {"pick", "n_shapes", "sum_rate", "learned_rate", "delta", "delta_lo", "delta_hi"},
+                {}};
+  if (!prep.models.fitted) {
+    t.note = "No learned fit: " + prep.models.note + ".";
+    return t;
+  }
+  for (std::size_t j = 0; j < 2; ++j)
+    t.rows.push_back({j == 0 ? "top1" : "top" + std::to_string(test.k), test.n_shapes, test.sum[j], test.learned[j],
+                      test.delta[j], test.lo[j], test.hi[j]});
   return t;
 }
 
@@ -593,24 +815,30 @@ ReportTable selectionShapesTable(const Prepared& prep, const std::vector<Selecti
   return t;
 }
 
-// The merged quality against epsilon, C1 alone and C1 with C3, with a paired bootstrap difference.
+// The merged quality against epsilon, C1 alone and C1 with C3, with paired bootstrap differences.
 ReportTable baselinesTable(const Report& rep, const std::vector<Selection>& selections) {
   const PredictorStats& q = *rep.predictor("quality");
   ReportTable t{"baselines", "Baselines",
-                "The thesis's merged ten-criteria quality against the Ferrari-Canny epsilon, C1 alone and C1 + C3 "
-                "(the criteria of the system before the thesis). delta_auc = AUC(quality) - AUC(predictor), with a "
-                "paired bootstrap interval over shapes; top1_rate from the selection summary.",
-                {"predictor", "n_trials", "auc", "auc_lo", "auc_hi", "average_precision", "spearman", "top1_rate",
-                 "delta_auc", "delta_lo", "delta_hi"},
+                "The thesis's merged ten-criteria quality against the Ferrari-Canny epsilon, C1 alone, C1 + C3 "
+                "(the criteria of the system before the thesis), the grasp quality and the learned weights. "
+                "delta = AUC(quality) - AUC(predictor), within shapes and pooled, each with a paired bootstrap "
+                "interval over shapes (the same shapes drawn for both); top1_rate from the selection summary.",
+                {"predictor", "n_trials", "auc_within", "auc_within_lo", "auc_within_hi", "delta_within",
+                 "delta_within_lo", "delta_within_hi", "auc_pooled", "auc_pooled_lo", "auc_pooled_hi", "delta_pooled",
+                 "delta_pooled_lo", "delta_pooled_hi", "top1_rate"},
                 {}};
+  const auto difference = [](const std::vector<double>& a, const std::vector<double>& b) {
+    std::vector<double> d;
+    for (std::size_t r = 0; r < a.size() && r < b.size(); ++r) d.push_back(a[r] - b[r]);
+    return stats::percentileInterval(d);
+  };
   for (const auto& sel : selections) {
     const PredictorStats& p = *rep.predictor(sel.predictor);
-    std::vector<double> diff;
-    for (std::size_t r = 0; r < p.auc_replicates.size() && r < q.auc_replicates.size(); ++r)
-      diff.push_back(q.auc_replicates[r] - p.auc_replicates[r]);
-    const auto ci = stats::percentileInterval(diff);
-    t.rows.push_back({sel.predictor, p.n_trials, p.auc, p.auc_lo, p.auc_hi, p.average_precision, p.spearman,
-                      sel.meanOverShapes(&ShapeSelection::top1_rate), q.auc - p.auc, ci.lo, ci.hi});
+    const auto cw = difference(q.within_replicates, p.within_replicates);
+    const auto cp = difference(q.auc_replicates, p.auc_replicates);
+    t.rows.push_back({sel.predictor, p.n_trials, p.auc_within, p.auc_within_lo, p.auc_within_hi,
+                      q.auc_within - p.auc_within, cw.lo, cw.hi, p.auc, p.auc_lo, p.auc_hi, q.auc - p.auc, cp.lo,
+                      cp.hi, sel.meanOverShapes(&ShapeSelection::top1_rate)});
   }
   return t;
 }
@@ -637,7 +865,11 @@ ReportTable calibrationTable(const Prepared& prep) {
   std::vector<double> sum_score;
   for (std::size_t i = 0; i < prep.n(); ++i) sum_score.push_back(prep.predictor("quality").score(i));
   t.rows.push_back({"quality (sum of ten)", "no fit", n, stats::rocAuc(sum_score, y), kNaN, kNaN});
-  if (m.fit.validated) {
+  if (!m.fitted) {
+    t.note = "No learned fit: " + m.note + ". " + t.note;
+    return t;
+  }
+  {
     std::vector<double> base_cv(prep.n());
     for (int s = 0; s < prep.shapes(); ++s) {
       long ok = 0, cnt = 0;
@@ -662,20 +894,28 @@ ReportTable calibrationTable(const Prepared& prep) {
 constexpr int kReliabilityBins = 10;
 
 ReportTable reliabilityTable(const Prepared& prep) {
-  const bool cv = prep.models.fit.validated;
   ReportTable t{"reliability", "Reliability diagram of the learned probability",
                 std::to_string(kReliabilityBins) + " bins of equal count of the trials ordered by the learned "
-                "probability (" + std::string(cv ? "nested leave-one-shape-out" : "in-sample: fewer than three shapes") +
-                "): the range and mean of the prediction against the observed clean rate (a calibrated model lies "
-                "on the diagonal).",
+                "probability (nested leave-one-shape-out): the range and mean of the prediction against the "
+                "observed clean rate (a calibrated model lies on the diagonal).",
                 {"model", "bin", "p_lo", "p_hi", "n_trials", "mean_predicted", "observed_rate"},
                 {}};
-  const auto bins = stats::reliability(cv ? prep.models.learned_cv : prep.models.learned_p, prep.y, kReliabilityBins);
-  const std::string model = cv ? "learned (nested leave-one-shape-out)" : "learned (in-sample)";
+  if (!prep.models.fitted) {
+    t.note = "No learned fit: " + prep.models.note + ".";
+    return t;
+  }
+  const auto bins = stats::reliability(prep.models.learned_cv, prep.y, kReliabilityBins);
+  const std::string model = "learned (nested leave-one-shape-out)";
   for (std::size_t b = 0; b < bins.size(); ++b)
     t.rows.push_back({model, static_cast<int>(b + 1), bins[b].p_lo, bins[b].p_hi, bins[b].n, bins[b].mean_predicted,
                       bins[b].observed_rate});
   return t;
+}
+
+// A learned weight per sd of its criterion below this prints as 0.000: no sign to warn about.
+constexpr double kWeightRounding = 5e-4;
+const char* weightDirection(double per_sd) {
+  return per_sd >= kWeightRounding ? "lower is better" : per_sd <= -kWeightRounding ? "WARNING: negative" : "about zero";
 }
 
 // The learned weights (thesis 7.3.1): what weights.json holds.
@@ -686,22 +926,25 @@ ReportTable learnedWeightsTable(const Prepared& prep) {
                 "logistic regression on every used trial. Each criterion is bounded first: clip = min(x, clip_at), "
                 "log1p_clip = log(1 + min(x, clip_at)), clip_at the criterion's percentile over the trials. "
                 "Transform, percentile and penalty: " + choiceText(fit.choice) +
-                (fit.validated ? ", chosen by the best leave-one-shape-out AUC (" + fmt(fit.choice_loso_auc) +
-                                     ") over a grid of both transforms, the 90th and 99th percentiles and penalties "
-                                     "0.1 to 10000"
-                               : " (fewer than three shapes: no validation, the default)") +
+                ", chosen by the best leave-one-shape-out AUC (" + fmt(fit.choice_loso_auc) +
+                ") over a grid of both transforms, the 90th and 99th percentiles and penalties 0.1 to 10000" +
                 ". weight: per unit of the transformed criterion; weight_per_sd: per standard deviation (sd) of it "
                 "over the trials, comparable between criteria. The thesis's plain sum is one weight per unit of "
                 "every raw criterion. Every criterion is lower-is-better, so a weight should be positive; a "
-                "negative one is marked (warning: the fit rewards a worse value). " +
+                "negative one is marked (warning: the fit rewards a worse value), one within rounding of zero "
+                "(|weight_per_sd| < 0.0005) is 'about zero'. " +
                 "Its honest performance is the nested leave-one-shape-out row of the calibration table.",
                 {"criterion", "transform", "clip_at", "sd", "weight", "weight_per_sd", "direction"},
                 {}};
+  if (!prep.models.fitted) {
+    t.note = "No learned fit: " + prep.models.note + ".";
+    return t;
+  }
   for (int k = 0; k < kNumQualityCriteria; ++k) {
     const CriterionWeight& c = fit.weights.criteria[static_cast<std::size_t>(k)];
-    const double sd = fit.feature_sd[static_cast<std::size_t>(k)];
-    t.rows.push_back({criterionName(k), transformName(c.transform), c.clip_at, sd, c.weight, c.weight * sd,
-                      c.weight > 0 ? "lower is better" : c.weight < 0 ? "WARNING: negative" : "unused"});
+    const double per_sd = c.weight * fit.feature_sd[static_cast<std::size_t>(k)];
+    t.rows.push_back({criterionName(k), transformName(c.transform), c.clip_at, fit.feature_sd[static_cast<std::size_t>(k)],
+                      c.weight, per_sd, weightDirection(per_sd)});
   }
   t.rows.push_back({"intercept", "-", kNaN, kNaN, fit.weights.intercept, kNaN, "-"});
   return t;
@@ -716,8 +959,8 @@ ReportTable learnedFoldsTable(const Prepared& prep) {
                 "('-': the shape's trials are all clean or all not).",
                 {"shape", "transform", "clip_level", "penalty", "n_trials", "n_success", "auc"},
                 {}};
-  if (!fit.validated) {
-    t.note = "Fewer than three shapes: no nested validation.";
+  if (!prep.models.fitted) {
+    t.note = "No learned fit: " + prep.models.note + ".";
     return t;
   }
   for (int s = 0; s < prep.shapes(); ++s) {
@@ -735,41 +978,36 @@ ReportTable learnedFoldsTable(const Prepared& prep) {
   return t;
 }
 
-// Quartiles of the overall quality over the used trials (quartile 0: the best, lowest values).
-struct QualityQuartiles {
-  std::vector<int> of;         // per used trial
-  std::vector<double> lo, hi;  // per quartile: its range of quality
-};
-
-QualityQuartiles qualityQuartiles(const Prepared& prep) {
-  std::vector<double> qs;
-  for (const auto* t : prep.used) qs.push_back(t->trial.quality);
-  std::vector<double> sorted = qs;
-  std::sort(sorted.begin(), sorted.end());
-  std::vector<double> cuts;
-  for (int q = 1; q < 4; ++q) cuts.push_back(sorted[(sorted.size() - 1) * static_cast<std::size_t>(q) / 4]);
-  QualityQuartiles out{std::vector<int>(prep.n()), std::vector<double>(4, kNaN), std::vector<double>(4, kNaN)};
-  for (std::size_t i = 0; i < prep.n(); ++i) {
-    int q = 0;
-    while (q < 3 && qs[i] > cuts[static_cast<std::size_t>(q)]) ++q;
-    out.of[i] = q;
-    auto& lo = out.lo[static_cast<std::size_t>(q)];
-    auto& hi = out.hi[static_cast<std::size_t>(q)];
-    lo = std::isnan(lo) ? qs[i] : std::min(lo, qs[i]);
-    hi = std::isnan(hi) ? qs[i] : std::max(hi, qs[i]);
+// Per used trial, the quartile of its configuration's quality rank within its shape (0: the
+// shape's best quarter by the sum): quartiles pooled over shapes would sort shapes, not grips.
+std::vector<int> withinShapeQuartiles(const Prepared& prep) {
+  const Grouping& g = prep.g;
+  const auto cq = configValues(prep.predictor("quality"), g);
+  std::vector<int> config_quartile(g.config_id.size(), 0);
+  for (const auto& configs : g.shape_configs) {
+    std::vector<int> order = configs;
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+      return cq[static_cast<std::size_t>(a)] < cq[static_cast<std::size_t>(b)];
+    });
+    for (std::size_t r = 0; r < order.size(); ++r)
+      config_quartile[static_cast<std::size_t>(order[r])] = static_cast<int>(4 * r / order.size());
   }
+  std::vector<int> out;
+  for (int c : g.config_of) out.push_back(config_quartile[static_cast<std::size_t>(c)]);
   return out;
 }
 
-// Success rate against friction, weight and positioning error, per quality quartile (thesis 5.4).
-ReportTable conditionsTable(const Prepared& prep) {
-  const QualityQuartiles quartile = qualityQuartiles(prep);
+// Success rate against friction, weight and positioning error, per within-shape quality quartile (thesis 5.4).
+ReportTable conditionsTable(const Prepared& prep, const ReportOptions& opt) {
+  const std::vector<int> quartile = withinShapeQuartiles(prep);
   ReportTable t{"conditions", "Conditions",
-                "Success rate against friction coefficient, weight index and palm positioning error, per quartile "
-                "of the overall quality over the trials (quartile 1 = best quality). The thesis (5.4) expects "
-                "better quality to hold up under worse conditions.",
-                {"condition", "value_lo", "value_hi", "quality_quartile", "quality_lo", "quality_hi", "n_trials",
-                 "n_success", "success_rate"},
+                "Clean rate against friction coefficient, weight index and palm positioning error, per quartile of "
+                "the configurations' quality rank within their shape (quartile 1: each shape's best quarter of "
+                "tried grips by the sum). The thesis (5.4) expects better quality to hold up under worse "
+                "conditions. Intervals: 95% percentile bootstrap over shapes (" +
+                    std::to_string(opt.bootstrap) + " replicates, seed " + std::to_string(opt.seed) + ").",
+                {"condition", "value_lo", "value_hi", "quality_quartile", "n_shapes", "n_trials", "n_success",
+                 "success_rate", "rate_lo", "rate_hi"},
                 {}};
   using Conditions = physics::TrialConditions;
   const std::pair<const char*, double Conditions::*> conds[] = {
@@ -780,19 +1018,36 @@ ReportTable conditionsTable(const Prepared& prep) {
     const auto bins = conditionBins(vals);
     for (std::size_t b = 0; b < bins.size(); ++b)
       for (int q = 0; q < 4; ++q) {
-        long cnt = 0, ok = 0;
+        std::vector<std::pair<long, long>> per_shape(static_cast<std::size_t>(prep.shapes()));  // clean, trials
         for (std::size_t i = 0; i < prep.n(); ++i) {
           const double v = prep.used[i]->trial.conditions.*member;
           const bool in = v >= bins[b].first && (v <= bins[b].second) && (b == 0 || v > bins[b - 1].second);
-          if (in && quartile.of[i] == q) {
+          if (in && quartile[i] == q) {
+            auto& [ok, cnt] = per_shape[static_cast<std::size_t>(prep.g.shape_of[i])];
             ++cnt;
             ok += prep.y[i];
           }
         }
+        const auto rateOf = [&](const std::vector<int>& shapes) {
+          long ok = 0, cnt = 0;
+          for (int s : shapes) {
+            ok += per_shape[static_cast<std::size_t>(s)].first;
+            cnt += per_shape[static_cast<std::size_t>(s)].second;
+          }
+          return cnt ? static_cast<double>(ok) / static_cast<double>(cnt) : kNaN;
+        };
+        std::vector<int> all(per_shape.size());
+        std::iota(all.begin(), all.end(), 0);
+        long ok = 0, cnt = 0;
+        int shapes = 0;
+        for (const auto& [o, c] : per_shape) {
+          ok += o;
+          cnt += c;
+          shapes += c > 0;
+        }
         if (cnt == 0) continue;
-        t.rows.push_back({cname, bins[b].first, bins[b].second, q + 1, quartile.lo[static_cast<std::size_t>(q)],
-                          quartile.hi[static_cast<std::size_t>(q)], cnt, ok,
-                          static_cast<double>(ok) / static_cast<double>(cnt)});
+        const auto ci = stats::percentileInterval(stats::bootstrapGroups(prep.shapes(), opt.bootstrap, opt.seed, rateOf));
+        t.rows.push_back({cname, bins[b].first, bins[b].second, q + 1, shapes, cnt, ok, rateOf(all), ci.lo, ci.hi});
       }
   }
   return t;
@@ -853,6 +1108,53 @@ ReportTable rocTable(const Prepared& prep) {
   return t;
 }
 
+// Each trial's score as its percentile among its shape's trials with a value: pooled over shapes,
+// these rank a shape's grips against each other only (the within-shape curves).
+std::vector<double> withinShapePercentiles(const Predictor& p, const Grouping& g) {
+  std::vector<double> out(p.value.size(), kNaN);
+  for (const auto& trials : g.shape_trials) {
+    std::vector<int> idx;
+    std::vector<double> score;
+    for (int i : trials)
+      if (std::isfinite(p.value[static_cast<std::size_t>(i)])) {
+        idx.push_back(i);
+        score.push_back(p.score(static_cast<std::size_t>(i)));
+      }
+    const auto r = fractionalRanks(score);
+    for (std::size_t k = 0; k < idx.size(); ++k)
+      out[static_cast<std::size_t>(idx[k])] = r[k] / static_cast<double>(idx.size());
+  }
+  return out;
+}
+
+// Precision-recall curves of the baselines, pooled and within shapes (percentile scores).
+ReportTable prTable(const Prepared& prep) {
+  ReportTable t{"pr", "Precision-recall curves",
+                "One point per distinct threshold, best values first; 'pooled': the predictor's own values over "
+                "every shape; 'within shapes': each trial scored by its predictor's percentile among its shape's "
+                "trials. average_precision: the area under that curve (the base rate is the clean share).",
+                {"predictor", "curve", "average_precision", "recall", "precision"},
+                {}};
+  t.page_rows = 0;
+  for (const char* name : kBaselines) {
+    const Predictor& p = prep.predictor(name);
+    const std::vector<double> within = withinShapePercentiles(p, prep.g);
+    for (const bool pooled : {true, false}) {
+      std::vector<double> s;
+      std::vector<int> l;
+      for (std::size_t i = 0; i < prep.n(); ++i)
+        if (std::isfinite(p.value[i])) {
+          s.push_back(pooled ? p.score(i) : within[i]);
+          l.push_back(prep.y[i]);
+        }
+      const double ap = stats::averagePrecision(s, l);
+      for (const auto& pt : stats::prCurve(s, l))
+        t.rows.push_back({name, pooled ? "pooled" : "within shapes", ap, pt.recall, pt.precision});
+    }
+  }
+  return t;
+}
+
 ReportTable configurationsTable(const Prepared& prep) {
   const Grouping& g = prep.g;
   ReportTable t{"configurations", "Configurations",
@@ -875,25 +1177,85 @@ ReportTable configurationsTable(const Prepared& prep) {
   return t;
 }
 
-ReportTable shapesTable(const Prepared& prep, const ReportData& data) {
+// The predictors of the per-shape table and the forest plot.
+constexpr std::array<const char*, 4> kShapePredictors{"quality", "grasp_quality", "epsilon", "learned"};
+
+// A shape's within-shape AUC of a predictor with a 95% bootstrap interval over its configurations
+// (the trials of one configuration share its predictor value and go together).
+stats::Interval shapeAucInterval(const std::vector<double>& config_value, const Predictor& p, const Prepared& prep,
+                                 int s, const ReportOptions& opt) {
+  struct Config {
+    double score;
+    long pos, neg;
+  };
+  std::vector<Config> cs;
+  for (int c : prep.g.shape_configs[static_cast<std::size_t>(s)]) {
+    const double v = config_value[static_cast<std::size_t>(c)];
+    if (!std::isfinite(v)) continue;
+    long pos = 0;
+    for (int i : prep.g.config_trials[static_cast<std::size_t>(c)]) pos += prep.y[static_cast<std::size_t>(i)];
+    cs.push_back({p.higher_better ? v : -v, pos,
+                  static_cast<long>(prep.g.config_trials[static_cast<std::size_t>(c)].size()) - pos});
+  }
+  return stats::percentileInterval(
+      stats::bootstrapGroups(static_cast<int>(cs.size()), opt.bootstrap, opt.seed, [&](const std::vector<int>& drawn) {
+        stats::PairCount n;
+        for (int a : drawn)
+          for (int b : drawn) {
+            const Config &x = cs[static_cast<std::size_t>(a)], &y = cs[static_cast<std::size_t>(b)];
+            const double pairs = static_cast<double>(x.pos) * static_cast<double>(y.neg);
+            n.pairs += pairs;
+            n.wins += pairs * (x.score > y.score ? 1 : x.score == y.score ? 0.5 : 0);
+          }
+        return n.auc();
+      }));
+}
+
+// Per shape: its trials, clean rate, whether it has both outcomes, and the main predictors'
+// within-shape AUC with intervals (the per-shape evidence behind auc_within, and the forest plot).
+ReportTable shapesTable(const Prepared& prep, const ReportData& data, const ReportOptions& opt) {
   const Grouping& g = prep.g;
-  ReportTable t{"shapes", "Shapes", "Trials per shape (unstable and failed-to-run trials counted apart).",
-                {"shape", "n_configs", "n_trials", "n_success", "success_rate", "n_unstable", "n_error"},
+  ReportTable t{"shapes", "Per shape",
+                "One row per shape: its tried configurations and used trials (unstable and failed-to-run trials "
+                "counted apart), its clean rate, whether its trials have both outcomes (a shape whose trials are "
+                "all clean or none clean has no within-shape AUC and adds only to the pooled one), and each main "
+                "predictor's AUC over the pairs of its own trials, with a 95% percentile bootstrap interval over "
+                "the shape's configurations (" + std::to_string(opt.bootstrap) + " replicates; the trials of one "
+                "configuration share its predictor value). Oriented as the criteria table: above 0.5 the "
+                "predictor ranks the shape's holding grips first.",
+                {"shape", "n_configs", "n_trials", "n_success", "success_rate", "outcomes", "n_unstable", "n_error"},
                 {}};
+  for (const char* name : kShapePredictors)
+    for (const char* suffix : {"", "_lo", "_hi"}) t.columns.push_back(std::string("auc_") + name + suffix);
   std::map<std::string, std::pair<long, long>> left_out;
   for (const auto& tr : data.trials) {
     const std::string status = campaign::storedStatus(tr);
     if (status == "unstable") left_out[tr.trial.key.shape].first += 1;
     else if (status != "success" && status != "failure") left_out[tr.trial.key.shape].second += 1;
   }
+  std::vector<WithinShapes> within;
+  std::vector<std::vector<double>> config_values;
+  for (const char* name : kShapePredictors) {
+    config_values.push_back(configValues(prep.predictor(name), g));
+    within.push_back(withinShapes(prep.predictor(name), config_values.back(), g, prep.y));
+  }
   for (int s = 0; s < prep.shapes(); ++s) {
     long ok = 0;
     for (int i : g.shape_trials[static_cast<std::size_t>(s)]) ok += prep.y[static_cast<std::size_t>(i)];
     const long cnt = static_cast<long>(g.shape_trials[static_cast<std::size_t>(s)].size());
     const auto& lo = left_out[g.shape_names[static_cast<std::size_t>(s)]];
-    t.rows.push_back({g.shape_names[static_cast<std::size_t>(s)],
-                      static_cast<int>(g.shape_configs[static_cast<std::size_t>(s)].size()), cnt, ok,
-                      static_cast<double>(ok) / static_cast<double>(cnt), lo.first, lo.second});
+    std::vector<ReportCell> row{g.shape_names[static_cast<std::size_t>(s)],
+                                static_cast<int>(g.shape_configs[static_cast<std::size_t>(s)].size()), cnt, ok,
+                                static_cast<double>(ok) / static_cast<double>(cnt),
+                                ok == 0 ? "none clean" : ok == cnt ? "all clean" : "both", lo.first, lo.second};
+    for (std::size_t k = 0; k < kShapePredictors.size(); ++k) {
+      const double auc = within[k].pairs[static_cast<std::size_t>(s)].auc();
+      const auto ci = std::isfinite(auc) ? shapeAucInterval(config_values[k], prep.predictor(kShapePredictors[k]),
+                                                            prep, s, opt)
+                                         : stats::Interval{kNaN, kNaN};
+      row.insert(row.end(), {auc, ci.lo, ci.hi});
+    }
+    t.rows.push_back(std::move(row));
   }
   return t;
 }
@@ -1386,6 +1748,127 @@ ReportTable enginePairsTable(const EnginePairs& ep) {
   return t;
 }
 
+// ---- The verdict: plain sentences from the figures above, the page's top ----
+
+std::string signedFmt(double x) { return std::isfinite(x) && x > 0 ? "+" + fmt(x) : fmt(x); }
+std::string withInterval(double v, double lo, double hi, bool sign = false) {
+  return (sign ? signedFmt(v) : fmt(v)) + " [" + (sign ? signedFmt(lo) : fmt(lo)) + ", " +
+         (sign ? signedFmt(hi) : fmt(hi)) + "]";
+}
+
+// A predictor's name in a sentence.
+std::string spoken(const std::string& name) {
+  if (name == "quality") return "the merged quality (sum of ten criteria)";
+  if (name == "grasp_quality") return "the grasp quality (sum of the six grasp criteria)";
+  if (name == "epsilon") return "the Ferrari-Canny epsilon";
+  if (name == "learned") return "the learned weights";
+  if (name == "c1_c3") return "C1 + C3 (the system before the thesis)";
+  std::string code = name;
+  for (char& c : code) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  return code + " alone";
+}
+
+// The paired bootstrap interval of a's within-shape AUC minus b's (the same shapes drawn).
+stats::Interval withinDifference(const PredictorStats& a, const PredictorStats& b) {
+  std::vector<double> d;
+  for (std::size_t r = 0; r < a.within_replicates.size() && r < b.within_replicates.size(); ++r)
+    d.push_back(a.within_replicates[r] - b.within_replicates[r]);
+  return stats::percentileInterval(d);
+}
+
+// "ahead of" / "behind" / "not distinguishable from", by the interval of a difference.
+std::string judged(const stats::Interval& ci, const char* ahead, const char* behind) {
+  return ci.lo > 0 ? ahead : ci.hi < 0 ? behind : "not distinguishable from";
+}
+
+std::vector<std::string> verdictSentences(const Report& rep, const SelectionTest& test, const Selection& by_sum) {
+  std::vector<std::string> v;
+  const PredictorStats& q = *rep.predictor("quality");
+  if (!std::isfinite(q.auc_within)) {
+    v.push_back("No within-shape verdict: " + (q.why_undefined.empty() ? "no pair of trials" : q.why_undefined) + ".");
+  } else {
+    v.push_back("Within shapes (" + std::to_string(q.n_shapes_both) + " of " + std::to_string(rep.shapes) +
+                " shapes have both clean and not-clean trials), " + spoken("quality") + " ranks a shape's holding "
+                "grip above its failing one with AUC " + withInterval(q.auc_within, q.auc_within_lo, q.auc_within_hi) +
+                " (0.5: chance) and Spearman " +
+                withInterval(q.spearman_within, q.spearman_within_lo, q.spearman_within_hi) +
+                " with the configurations' clean rates; pooled over shapes, which mixes how hard a shape is with "
+                "how its grips rank, its AUC is " + withInterval(q.auc, q.auc_lo, q.auc_hi) + ".");
+    const PredictorStats* best = &q;
+    for (const auto& p : rep.predictors)
+      if (std::isfinite(p.auc_within) && p.auc_within > best->auc_within) best = &p;
+    if (best == &q) {
+      const PredictorStats* second = nullptr;
+      for (const auto& p : rep.predictors)
+        if (&p != &q && std::isfinite(p.auc_within) && (!second || p.auc_within > second->auc_within)) second = &p;
+      if (second) {
+        const auto ci = withinDifference(q, *second);
+        v.push_back("It is the best predictor within shapes, " +
+                    withInterval(q.auc_within - second->auc_within, ci.lo, ci.hi, true) + " ahead of the next, " +
+                    spoken(second->name) + " (" + fmt(second->auc_within) + "; paired bootstrap over shapes): " +
+                    (ci.lo > 0 ? "clearly ahead." : "not distinguishable from it."));
+      }
+    } else {
+      const auto ci = withinDifference(*best, q);
+      v.push_back("The best predictor within shapes is " + spoken(best->name) + ", AUC " +
+                  withInterval(best->auc_within, best->auc_within_lo, best->auc_within_hi) + ", " +
+                  withInterval(best->auc_within - q.auc_within, ci.lo, ci.hi, true) +
+                  " against the merged quality (paired bootstrap over shapes): " +
+                  judged(ci, "ahead of", "behind") + " it.");
+    }
+    for (const char* other : {"grasp_quality", "epsilon"}) {
+      const PredictorStats& o = *rep.predictor(other);
+      if (!std::isfinite(o.auc_within)) continue;
+      const auto ci = withinDifference(q, o);
+      const bool grasp = std::string(other) == "grasp_quality";
+      v.push_back(std::string(grasp ? "The ten-criteria sum against the six grasp criteria alone: "
+                                    : "The ten-criteria sum against the Ferrari-Canny epsilon: ") +
+                  "within-shape AUC " + fmt(q.auc_within) + " against " + fmt(o.auc_within) + ", difference " +
+                  withInterval(q.auc_within - o.auc_within, ci.lo, ci.hi, true) + ": the sum is " +
+                  judged(ci, "better than", "worse than") + (grasp ? " the grasp criteria" : " epsilon") +
+                  (grasp && ci.hi < 0 ? " (adding the six configuration criteria makes the prediction worse)" : "") +
+                  ".");
+    }
+  }
+  if (!by_sum.shapes.empty())
+    v.push_back("Choosing each shape's rank-1 tried grip by the sum is clean in " +
+                fmt(by_sum.meanOverShapes(&ShapeSelection::top1_rate)) + " of trials (mean over " +
+                std::to_string(by_sum.shapes.size()) + " shapes), against " +
+                fmt(by_sum.meanOverShapes(&ShapeSelection::random_rate)) + " for a random tried grip and " +
+                fmt(by_sum.meanOverShapes(&ShapeSelection::oracle_top1)) +
+                " for the most successful tried grip (the ceiling; intervals in the selection table).");
+  if (!rep.learned_fitted) {
+    v.push_back("No learned weights: " + rep.learned_note + ".");
+  } else if (test.n_shapes > 0) {
+    v.push_back("Learned weights against the sum on held-out shapes (leave-one-shape-out selection over " +
+                std::to_string(test.n_shapes) + " shapes): top-1 clean rate " + fmt(test.learned[0]) + " against " +
+                fmt(test.sum[0]) + ", difference " + withInterval(test.delta[0], test.lo[0], test.hi[0], true) +
+                "; top-" + std::to_string(test.k) + " " + fmt(test.learned[1]) + " against " + fmt(test.sum[1]) +
+                ", " + withInterval(test.delta[1], test.lo[1], test.hi[1], true) + ". " +
+                (test.recommend() ? "Both intervals lie above zero: the learned weights (weights.json) are recommended "
+                                    "over the plain sum."
+                                  : "Not both intervals lie above zero: the learned weights are NOT recommended over "
+                                    "the plain sum (weights.json is written, for trying them)."));
+  }
+  if (rep.engines) {
+    const EngineComparison& c = *rep.engines;
+    v.push_back("The two engines, " + c.engines[0] + " and " + c.engines[1] + ", give " + fmt(1 - c.clean_agreement) +
+                " of " + std::to_string(c.pairs) + " paired trials different clean labels (kappa " +
+                withInterval(c.clean_kappa, c.clean_kappa_lo, c.clean_kappa_hi) +
+                "); the merged quality's pooled AUC differs by " +
+                withInterval(c.quality_delta, c.quality_delta_lo, c.quality_delta_hi, true) + " (" + c.engines[1] +
+                " - " + c.engines[0] + "). Every figure above is " + rep.engine + "'s.");
+  } else {
+    v.push_back("One engine, " + rep.engine + ", ran every trial of this store: no second engine to compare with.");
+  }
+  if (!rep.intervals_meaningful)
+    v.push_back("With " + std::to_string(rep.shapes) + (rep.shapes == 1 ? " shape" : " shapes") + " (fewer than " +
+                std::to_string(kMinBootstrapShapes) +
+                ") the bootstrap intervals over shapes are not meaningful: read the figures as a description of "
+                "these shapes, not as estimates.");
+  return v;
+}
+
 }  // namespace
 
 // ---------------------------------------------------------------------------------------
@@ -1449,29 +1932,37 @@ Report computeReport(const ReportData& all, const ReportOptions& opt) {
   for (const auto& p : prep.preds) rep.predictors.push_back(predictorStats(p, prep, opt));
 
   const LearnedFit& fit = prep.models.fit;
-  rep.learned = fit.weights;
-  rep.learned.campaign = data.campaign;
-  auto& v = rep.learned.validation;
-  v.emplace_back("n_trials", static_cast<double>(prep.n()));
-  v.emplace_back("n_shapes", static_cast<double>(prep.shapes()));
-  v.emplace_back("penalty", fit.choice.penalty);
-  v.emplace_back("sum_auc", rep.predictor("quality")->auc);
-  v.emplace_back("in_sample_auc", stats::rocAuc(prep.models.learned_p, prep.y));
-  if (fit.validated) {
+  rep.learned_fitted = prep.models.fitted;
+  rep.learned_note = prep.models.note;
+  rep.intervals_meaningful = prep.shapes() >= kMinBootstrapShapes;
+  if (rep.learned_fitted) {
+    rep.learned = fit.weights;
+    rep.learned.campaign = data.campaign;
+    auto& v = rep.learned.validation;
+    v.emplace_back("n_trials", static_cast<double>(prep.n()));
+    v.emplace_back("n_shapes", static_cast<double>(prep.shapes()));
+    v.emplace_back("penalty", fit.choice.penalty);
+    v.emplace_back("sum_auc", rep.predictor("quality")->auc);
+    v.emplace_back("in_sample_auc", stats::rocAuc(prep.models.learned_p, prep.y));
     v.emplace_back("choice_loso_auc", fit.choice_loso_auc);
     v.emplace_back("nested_loso_auc", stats::rocAuc(prep.models.learned_cv, prep.y));
     v.emplace_back("nested_loso_brier", stats::brierScore(prep.models.learned_cv, prep.y));
     v.emplace_back("nested_loso_log_loss", stats::logLoss(prep.models.learned_cv, prep.y));
+    for (int k = 0; k < kNumQualityCriteria; ++k) {
+      const double w = fit.weights.criteria[static_cast<std::size_t>(k)].weight;
+      if (w * fit.feature_sd[static_cast<std::size_t>(k)] <= -kWeightRounding)
+        rep.warnings.push_back(std::string("the learned weight of ") + criterionName(k) + " is negative (" +
+                               formatSignificant(w, 3) + "): the fit rewards a worse " + criterionName(k) +
+                               " (report --nonneg-weights constrains the weights to >= 0)");
+    }
   }
-  for (int k = 0; k < kNumQualityCriteria; ++k)
-    if (const double w = fit.weights.criteria[static_cast<std::size_t>(k)].weight; w < 0)
-      rep.warnings.push_back(std::string("the learned weight of ") + criterionName(k) + " is negative (" +
-                             formatSignificant(w, 3) + "): the fit rewards a worse " + criterionName(k) +
-                             " (report --nonneg-weights constrains the weights to >= 0)");
 
   // The tables in page order; the selection feeds the baselines and both selection tables.
   const std::vector<Selection> selections = selectPerShape(prep, opt);
+  const SelectionTest test = learnedSelectionTest(selections, opt);
   rep.tables.push_back(criteriaTable(prep, rep, opt));
+  rep.tables.push_back(criteriaLegendTable());
+  rep.tables.push_back(shapesTable(prep, data, opt));
   rep.tables.push_back(criteriaDetailTable(prep, rep, opt));
   rep.tables.push_back(outcomesTable(data));
   rep.tables.push_back(labelsTable(rep, opt));
@@ -1479,16 +1970,17 @@ Report computeReport(const ReportData& all, const ReportOptions& opt) {
   rep.tables.push_back(baselinesTable(rep, selections));
   rep.tables.push_back(selectionSummaryTable(selections, opt));
   rep.tables.push_back(selectionShapesTable(prep, selections, opt));
+  rep.tables.push_back(learnedSelectionTable(test, prep, opt));
   rep.tables.push_back(selectionTable(prep, selections));
   rep.tables.push_back(calibrationTable(prep));
   rep.tables.push_back(reliabilityTable(prep));
   rep.tables.push_back(learnedWeightsTable(prep));
   rep.tables.push_back(learnedFoldsTable(prep));
-  rep.tables.push_back(conditionsTable(prep));
+  rep.tables.push_back(conditionsTable(prep, opt));
   rep.tables.push_back(measuresTable(prep));
   rep.tables.push_back(rocTable(prep));
+  rep.tables.push_back(prTable(prep));
   rep.tables.push_back(configurationsTable(prep));
-  rep.tables.push_back(shapesTable(prep, data));
   rep.tables.push_back(statusTable(prep));
   if (two_engines) {
     // The other engine's predictors (its own learned fit), when it has used trials.
@@ -1511,6 +2003,8 @@ Report computeReport(const ReportData& all, const ReportOptions& opt) {
     rep.tables.push_back(enginePairsTable(ep));
     rep.engines = cmp;
   }
+  rep.verdict = verdictSentences(rep, test, *std::find_if(selections.begin(), selections.end(),
+                                                          [](const Selection& s) { return s.predictor == "quality"; }));
   return rep;
 }
 

@@ -37,20 +37,31 @@ struct Figure {
 };
 const Figure kFigures[] = {
     {"auc.png",
-     "ROC-AUC of every predictor under the clean and the held-or-clean label, with 95% bootstrap intervals over "
-     "shapes (0.5: chance).",
+     "ROC-AUC of every predictor for the clean label within shapes (pairs of trials of one shape) and pooled over "
+     "shapes, with 95% bootstrap intervals over shapes (0.5: chance; up is better).",
+     true},
+    {"forest.png",
+     "Per shape: the within-shape AUC of the merged quality and of epsilon with 95% bootstrap intervals over the "
+     "shape's configurations; shapes with one outcome only are listed without a point.",
      true},
     {"resistance.png",
      "Spearman of every predictor with the in-plane force and torque the grip resisted, with 95% bootstrap "
      "intervals over shapes (raw values: for the criteria and qualities, negative is predictive).",
      true},
-    {"roc.png", "ROC curves of the merged quality and the baselines."},
-    {"spearman.png", "Per-configuration success rate against the overall quality (log axis, lower is better) and against "
-                     "the learned probability on held-out shapes.", true},
-    {"selection.png", "Selection: mean over shapes of the top-1 and top-k success rate against a random grip."},
+    {"roc.png", "ROC curves (pooled over shapes) of the merged quality and the baselines; the legend gives each "
+                "one's within-shape and pooled AUC."},
+    {"pr.png", "Precision-recall curves of the same predictors, pooled and within shapes (each trial scored by its "
+               "predictor's percentile among its shape's trials); the legend gives the average precision."},
+    {"spearman.png", "Per-configuration clean rate against the configuration's quality rank within its shape (1: the "
+                     "shape's best tried grip by the sum) and against the learned probability on held-out shapes, "
+                     "coloured by shape; marker area: trials.", true},
+    {"selection.png", "Selection: mean over shapes of the clean rate of a random tried grip, the top-1 and top-k by "
+                      "each predictor, and the most successful tried grip (oracle), with 95% bootstrap intervals over "
+                      "shapes."},
     {"reliability.png", "Reliability diagram of the learned probability on held-out shapes (equal-count bins), with "
                         "the number of trials per bin."},
-    {"conditions.png", "Success rate against friction, weight and positioning error per quality quartile.", true},
+    {"conditions.png", "Clean rate against friction, weight and positioning error per quartile of the quality rank "
+                       "within each shape, with 95% bootstrap intervals over shapes.", true},
     {"learned_weights.png", "Learned weights of the ten criteria per standard deviation of the transformed criterion "
                             "(positive: lower values, more clean grips)."},
     {"measures.png", "Spearman correlation of each criterion with the thesis's experimental measures."},
@@ -188,7 +199,10 @@ std::string runPlotScript(const std::string& python, const std::string& script, 
   return python + " " + script + " failed" + (last.empty() ? "" : ": " + last) + " (see plots.log)";
 }
 
+// "v [lo, hi]"; "undefined" for no value, the value alone without an interval.
 std::string interval(double v, double lo, double hi) {
+  if (!std::isfinite(v)) return "undefined";
+  if (!std::isfinite(lo) || !std::isfinite(hi)) return pageText(v);
   return pageText(v) + " [" + pageText(lo) + ", " + pageText(hi) + "]";
 }
 
@@ -196,7 +210,7 @@ std::string interval(double v, double lo, double hi) {
 std::string oracleHeadline(const Report& rep) {
   const PredictorStats* q = rep.predictor("quality");
   std::string s = "Under the held-or-clean label (" + std::to_string(rep.held_or_clean) + " of " +
-                  std::to_string(rep.used) + " used trials clean or held) the merged quality has AUC " +
+                  std::to_string(rep.used) + " used trials clean or held) the merged quality has pooled AUC " +
                   interval(q->auc_held, q->auc_held_lo, q->auc_held_hi) + ". ";
   if (rep.resisted == 0)
     return s + "In-plane resistance: no trial has a resisted force or torque (" +
@@ -208,17 +222,30 @@ std::string oracleHeadline(const Report& rep) {
          " (lower quality values are better, so a negative Spearman means that better grips resist more).";
 }
 
-// The learned weights on held-out shapes against the plain sum, for both pages.
+// The learned weights on held-out shapes, for both pages (their verdict is the selection test's).
 std::string learnedHeadline(const Report& rep) {
-  const PredictorStats* q = rep.predictor("quality");
+  if (!rep.learned_fitted) return "Learned weights: not fitted (" + rep.learned_note + ").";
   const PredictorStats* l = rep.predictor("learned");
-  if (!std::isfinite(l->auc))
-    return "Learned weights (in weights.json): fewer than three shapes, no held-out evaluation.";
-  const bool at_least = l->auc >= q->auc;
-  return "Learned weights (nested leave-one-shape-out, every shape predicted by a model that never saw it): AUC " +
-         interval(l->auc, l->auc_lo, l->auc_hi) + (at_least ? ", at least" : ", BELOW") + " the plain sum's " +
-         interval(q->auc, q->auc_lo, q->auc_hi) +
-         ". The model is in weights.json (gripsim rank --weights weights.json ranks by it).";
+  return "Learned weights (nested leave-one-shape-out, every shape predicted by a model that never saw it): AUC "
+         "within shapes " + interval(l->auc_within, l->auc_within_lo, l->auc_within_hi) + ", pooled " +
+         interval(l->auc, l->auc_lo, l->auc_hi) +
+         "; as a selector see the verdict above and the learned_selection table. The model is in weights.json "
+         "(gripsim rank --weights weights.json ranks by it).";
+}
+
+// The headline figures, within shapes first, for both pages.
+std::string qualityHeadline(const Report& rep) {
+  const PredictorStats* q = rep.predictor("quality");
+  const PredictorStats* eps = rep.predictor("epsilon");
+  const auto auc = [](const PredictorStats* p, bool within) {
+    const double v = within ? p->auc_within : p->auc;
+    if (!std::isfinite(v)) return std::string("undefined (") + p->why_undefined + ")";
+    return within ? interval(v, p->auc_within_lo, p->auc_within_hi) : interval(v, p->auc_lo, p->auc_hi);
+  };
+  return "Merged quality, clean label: AUC within shapes " + auc(q, true) + ", Spearman within shapes " +
+         interval(q->spearman_within, q->spearman_within_lo, q->spearman_within_hi) + "; pooled over shapes AUC " +
+         auc(q, false) + ", Spearman " + interval(q->spearman, q->spearman_lo, q->spearman_hi) +
+         ". Epsilon: AUC within shapes " + auc(eps, true) + ", pooled " + auc(eps, false) + ".";
 }
 
 // Which trials the tables are over, for a store of both engines; "" for one engine.
@@ -279,7 +306,9 @@ PlotOutcome writeReport(const Report& rep, const std::string& out_dir, const Rep
   // A Two engines table of an earlier report in this folder would be plotted and read as this one's.
   for (const auto& name : twoEngineTableNames())
     if (!rep.table(name)) fs::remove(dir / (name + ".csv"), ec);
-  writeFile(dir / "weights.json", io::weightsJson(rep.learned));
+  // No fit, no file: a stale weights.json would read as this campaign's.
+  if (rep.learned_fitted) writeFile(dir / "weights.json", io::weightsJson(rep.learned));
+  else fs::remove(dir / "weights.json", ec);
 
   // Plots: stale ones first removed, so that a failed run cannot show old figures.
   PlotOutcome plots;
@@ -303,8 +332,6 @@ PlotOutcome writeReport(const Report& rep, const std::string& out_dir, const Rep
   }
 
   // ---- summary.md ----
-  const PredictorStats* q = rep.predictor("quality");
-  const PredictorStats* eps = rep.predictor("epsilon");
   std::ostringstream md;
   md << "# Criterion-versus-success report: campaign '" << rep.campaign << "'\n\n"
      << "Database `" << fs::path(rep.db_path).filename().string() << "`: " << rep.trials << " trials over "
@@ -312,17 +339,16 @@ PlotOutcome writeReport(const Report& rep, const std::string& out_dir, const Rep
      << rep.successes << " successes, " << pageText(static_cast<double>(rep.successes) / static_cast<double>(rep.used))
      << "), " << rep.unstable << " unstable and " << rep.errors << " failed to run, left out.\n\n";
   if (const std::string scope = engineScope(rep); !scope.empty()) md << scope << "\n\n";
-  md << "Headline: the thesis's merged quality has ROC-AUC " << interval(q->auc, q->auc_lo, q->auc_hi)
-     << " for success (clean) and Spearman " << interval(q->spearman, q->spearman_lo, q->spearman_hi)
-     << " with the per-configuration success rate; the Ferrari-Canny epsilon has AUC "
-     << interval(eps->auc, eps->auc_lo, eps->auc_hi) << ".\n\n"
-     << oracleHeadline(rep) << "\n\n" << learnedHeadline(rep) << "\n\n";
+  md << "## Verdict\n\n";
+  for (const auto& sentence : rep.verdict) md << "- " << sentence << "\n";
+  md << "\n" << qualityHeadline(rep) << "\n\n" << oracleHeadline(rep) << "\n\n" << learnedHeadline(rep) << "\n\n";
   if (rep.engines) md << enginesHeadline(rep) << "\n\n";
   for (const auto& w : rep.warnings) md << "**Warning:** " << w << ".\n\n";
   md << "Sign convention: " << rep.tables.front().note << "\n\n";
-  std::vector<std::string> md_tables{"criteria",         "outcomes",        "labels",      "resistance",
-                                     "baselines",        "selection_summary", "selection_shapes", "calibration",
-                                     "learned_weights",  "learned_folds"};
+  std::vector<std::string> md_tables{"criteria",          "criteria_legend",  "shapes",       "outcomes",
+                                     "labels",            "resistance",       "baselines",    "selection_summary",
+                                     "selection_shapes",  "learned_selection", "calibration", "learned_weights",
+                                     "learned_folds"};
   for (const auto& name : twoEngineTableNames())
     if (name != "engines_pairs" && rep.table(name)) md_tables.push_back(name);  // the pairs: CSV only
   for (const auto& name : md_tables) {
@@ -345,17 +371,17 @@ PlotOutcome writeReport(const Report& rep, const std::string& out_dir, const Rep
     << "td.n{text-align:right;font-variant-numeric:tabular-nums}figure{display:inline-block;margin:0.5em;"
     << "max-width:45%}figure.wide{display:block;max-width:100%}figure img{max-width:100%}.warn{color:#a00}"
     << "figure.pair{display:block;max-width:100%}figure.pair img{max-width:49%;margin-right:1%}"
+    << "ul.verdict li{margin:0.3em 0}"
     << "</style></head><body>\n"
-    << "<h1>Do the thesis's criteria predict which grips hold?</h1>\n<p>Campaign <b>" << html(rep.campaign)
-    << "</b> (" << html(fs::path(rep.db_path).filename().string()) << "): " << rep.trials << " trials, " << rep.shapes
+    << "<h1>Do the thesis's criteria predict which grips hold? Campaign " << html(rep.campaign) << "</h1>\n<p>"
+    << html(fs::path(rep.db_path).filename().string()) << ": " << rep.trials << " trials, " << rep.shapes
     << " shapes, " << rep.configs << " configurations; " << rep.used << " used (" << rep.successes
     << " successes), " << rep.unstable << " unstable and " << rep.errors << " failed to run, left out.</p>\n";
   if (const std::string scope = engineScope(rep); !scope.empty()) h << "<p>" << html(scope) << "</p>\n";
-  h << "<p>"
-    << html("Merged quality, clean label: AUC " + interval(q->auc, q->auc_lo, q->auc_hi) + ", Spearman " +
-            interval(q->spearman, q->spearman_lo, q->spearman_hi) + "; epsilon: AUC " +
-            interval(eps->auc, eps->auc_lo, eps->auc_hi) + ".")
-    << "</p>\n<p>" << html(oracleHeadline(rep)) << "</p>\n<p>" << html(learnedHeadline(rep)) << "</p>\n";
+  h << "<h2 id=\"verdict\">Verdict</h2>\n<ul class=\"verdict\">\n";
+  for (const auto& sentence : rep.verdict) h << "<li>" << html(sentence) << "</li>\n";
+  h << "</ul>\n<p>" << html(qualityHeadline(rep)) << "</p>\n<p>" << html(oracleHeadline(rep)) << "</p>\n<p>"
+    << html(learnedHeadline(rep)) << "</p>\n";
   if (rep.engines) h << "<p>" << html(enginesHeadline(rep)) << "</p>\n";
   for (const auto& w : rep.warnings) h << "<p class=\"warn\">Warning: " << html(w) << ".</p>\n";
   h << "<p>" << html(rep.tables.front().note) << "</p>\n<h2>Figures</h2>\n";

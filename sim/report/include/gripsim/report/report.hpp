@@ -31,6 +31,13 @@ struct ReportData {
 // database without trials.
 ReportData loadReportData(const std::string& db_path);
 
+// Below these the data are stated, not fitted: no learned weights with fewer shapes or fewer
+// trials of either outcome (a fit there is an artefact of one shape or of separability), and a
+// bootstrap over fewer shapes than kMinBootstrapShapes draws the same few shapes again and again.
+constexpr int kMinLearnShapes = 5;
+constexpr long kMinLearnOutcome = 20;  // clean trials and not-clean trials, each
+constexpr int kMinBootstrapShapes = 5;
+
 struct ReportOptions {
   // The engine whose trials every table but the Two engines section uses; none: Bullet when
   // the store holds Bullet trials, else its one engine. Engines are never pooled.
@@ -74,6 +81,17 @@ struct PredictorStats {
   bool higher_better = false;
   long n_trials = 0, n_success = 0;
   int n_configs = 0;
+  // Within shapes, the selector's question (which grip of one object holds?): the AUC over the
+  // pairs of trials of the same shape only, pairs weighted (the shapes' Mann-Whitney counts
+  // summed), and the mean over shapes of the Spearman of each shape's configurations (values
+  // against success rates; shapes with at least three configurations and a defined rho).
+  int n_shapes_both = 0;      // shapes whose trials with a value are both clean and not clean
+  int n_spearman_shapes = 0;  // shapes in spearman_within
+  double auc_within = kNaN, auc_within_lo = kNaN, auc_within_hi = kNaN;
+  double spearman_within = kNaN, spearman_within_lo = kNaN, spearman_within_hi = kNaN;  // oriented
+  std::vector<double> within_replicates;  // paired across predictors
+  std::string why_undefined;              // in words, when an AUC is undefined; "" otherwise
+  // Pooled over shapes (mixes how hard a shape is with how its grips rank).
   double auc = 0, auc_lo = 0, auc_hi = 0;
   double average_precision = 0, ap_lo = 0, ap_hi = 0;
   double spearman = 0, spearman_lo = 0, spearman_hi = 0;  // oriented: > 0 means predictive
@@ -119,7 +137,11 @@ struct Report {
   std::vector<PredictorStats> predictors;  // criteria.csv's rows, then c1_c3
   std::vector<ReportTable> tables;         // in page order; criteria.csv first
   LearnedWeights learned;                  // the fitted model of weights.json, validation figures included
+  bool learned_fitted = false;             // false: too few shapes or outcomes (learned_note), no weights.json
+  std::string learned_note;                // why there is no learned fit
   std::vector<std::string> warnings;       // one sentence each: negative learned weights
+  std::vector<std::string> verdict;        // plain sentences computed from the tables: the page's top
+  bool intervals_meaningful = true;        // false below kMinBootstrapShapes shapes
   const PredictorStats* predictor(const std::string& name) const;
   const ReportTable* table(const std::string& name) const;
 };
