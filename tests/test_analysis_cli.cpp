@@ -86,3 +86,18 @@ TEST(DrawCli, WritesOnePngPerGripAndTheSheets) {
   }
   EXPECT_FALSE(fs::exists(d / "fig" / "config_rank04.png"));
 }
+
+// --config: only the listed configurations (the report's gallery draws its grips by id).
+TEST(DrawCli, ConfigDrawsTheListedIdsOnlyAndRefusesAnUnknownOne) {
+  const fs::path d = scratch("draw_config");
+  ASSERT_EQ(run("draw duck --config 3 --config 7 --size-px 200 --out " + (d / "fig").string(), d / "out", d / "err"), 0)
+      << slurp(d / "err");
+  EXPECT_TRUE(fs::is_regular_file(d / "fig" / "config3.png"));
+  EXPECT_TRUE(fs::is_regular_file(d / "fig" / "config7.png"));
+  EXPECT_FALSE(fs::exists(d / "fig" / "config_rank01.png"));
+  EXPECT_FALSE(fs::exists(d / "fig" / "contact_sheet.png"));
+  EXPECT_EQ(run("draw duck --config 99999 --out " + (d / "bad").string(), d / "out", d / "err"), 2);
+  const std::string err = slurp(d / "err");
+  EXPECT_EQ(err.rfind("gripsim: error: --config: no configuration 99999 (ids 0..", 0), 0u) << err;
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1);
+}

@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <string>
+#include <vector>
 
 #include "commands.hpp"
 #include "gripsim/analysis.hpp"
@@ -21,6 +23,7 @@ struct DrawOptions {
   int top = 6;
   int size_px = 640;
   int columns = 3;
+  std::vector<int> configs;  // --config: only these configurations, as config<ID>.png
 };
 
 void run(const DrawOptions& o) {
@@ -34,11 +37,22 @@ void run(const DrawOptions& o) {
   if (ec || !std::filesystem::is_directory(o.out_dir))
     throw InputError(o.out_dir, "cannot create the output directory");
   const std::filesystem::path dir(o.out_dir);
+  io::DrawStyle style;
+  style.width_px = style.height_px = o.size_px;
+  if (!o.configs.empty()) {
+    for (const int id : o.configs) {
+      if (id < 0 || id >= static_cast<int>(r.configs.size()))
+        throw InputError("--config", "no configuration " + std::to_string(id) + " (ids 0.." +
+                                         std::to_string(r.configs.size() - 1) + ")");
+      const auto path = (dir / ("config" + std::to_string(id) + ".png")).string();
+      io::writePng(io::drawConfiguration(r, id, style), path);
+      std::cout << path << "\n";
+    }
+    return;
+  }
 
   const int n = std::min<int>(o.top, int(r.config_order.size()));
   std::vector<int> ids(r.config_order.begin(), r.config_order.begin() + n);
-  io::DrawStyle style;
-  style.width_px = style.height_px = o.size_px;
   for (int i = 0; i < n; ++i) {
     char name[32];
     std::snprintf(name, sizeof name, "config_rank%02d.png", i + 1);
@@ -75,6 +89,9 @@ void addDrawCommand(CLI::App& app) {
   cmd->add_option("--top", opts->top, "number of best configurations to draw")->capture_default_str();
   cmd->add_option("--size-px", opts->size_px, "width and height of each grip figure, px")->capture_default_str();
   cmd->add_option("--columns", opts->columns, "columns of the contact sheet")->capture_default_str();
+  cmd->add_option("--config", opts->configs,
+                  "configuration ids (config_id of configurations.csv) to draw instead of the top ones, as "
+                  "DIR/config<ID>.png; repeatable");
   cmd->callback([opts] { run(*opts); });
 }
 
