@@ -1054,6 +1054,20 @@ TEST(Report, WithinShapeAucAgreesWithABrutePairCountAndDiffersFromThePooled) {
     EXPECT_DOUBLE_EQ(cell(test, test.rows[1], "learned_rate"), cell(sel, rowOf(sel, "learned"), "topk_rate"));
     EXPECT_DOUBLE_EQ(cell(test, test.rows[0], "delta"),
                      cell(test, test.rows[0], "learned_rate") - cell(test, test.rows[0], "sum_rate"));
+    // The gallery: per shape its rank-1 grip (c0, the lowest quality) and its most successful
+    // (c4 and c5 hold 8 - s of 8; c4 ranks better), each with a trial of the majority label.
+    const ReportTable& gallery = *rep.table("gallery");
+    ASSERT_EQ(gallery.rows.size(), 12u);
+    ASSERT_EQ(rep.gallery.size(), 12u);
+    for (std::size_t i = 0; i < 12; i += 2) {
+      EXPECT_EQ(gallery.rows[i][1].text, "rank 1");
+      EXPECT_EQ(cell(gallery, gallery.rows[i], "config_id"), 0);
+      EXPECT_EQ(gallery.rows[i + 1][1].text, "most successful");
+      EXPECT_EQ(cell(gallery, gallery.rows[i + 1], "config_id"), 4);
+      EXPECT_EQ(cell(gallery, gallery.rows[i + 1], "n_clean"), 8 - static_cast<double>(i / 2));
+      EXPECT_EQ(gallery.rows[i + 1][15].text, i / 2 <= 4 ? "clean" : "dropped");  // shape5's c4: 3 of 8
+    }
+    EXPECT_EQ(rep.gallery[1].files[1], "gallery/shape0_config4_end.png");
     // Shape s: its best configuration by the sum (c0) holds 6 - s of 8, its most successful (c4, c5) 8 - s.
     EXPECT_DOUBLE_EQ(cell(sel, rowOf(sel, "quality"), "oracle_top1"), 33.0 / 48);
     EXPECT_DOUBLE_EQ(cell(sel, rowOf(sel, "quality"), "top1_rate"), 21.0 / 48);

@@ -178,7 +178,7 @@ def plot_pr(d):
     ax.set_xlabel("recall (share of the clean trials picked)")
     ax.set_ylabel("precision (share of the picks that are clean)")
     ax.set_title("Precision-recall (solid: pooled; dashed: within shapes)")
-    ax.legend(loc="lower left", fontsize="xx-small", ncol=2)
+    ax.legend(loc="lower left", fontsize="x-small", ncol=2)
     save(fig, d, "pr.png")
 
 

@@ -39,6 +39,14 @@ double median(std::vector<double> v) {
   return v.size() % 2 ? v[h] : (v[h - 1] + v[h]) / 2;
 }
 
+// A file-name-safe form of a shape's name (a built-in name, or a path as written).
+std::string fileStem(const std::string& shape) {
+  std::string s = shape;
+  for (char& c : s)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_') c = '_';
+  return s;
+}
+
 // A predictor of success: one value per used trial (NaN: not available for that trial).
 struct Predictor {
   std::string name;
@@ -715,6 +723,10 @@ ReportTable selectionSummaryTable(const std::vector<Selection>& selections, cons
   return t;
 }
 
+// A difference of means of rates closer to zero than this is rounding (two equal picks give
+// 2e-16), not a sign.
+constexpr double kRoundingTie = 1e-9;
+
 // The learned weights against the plain sum as selectors, on shapes their fit never saw: per shape
 // its tried grips ranked by the nested leave-one-shape-out probability and by the sum, the paired
 // difference of the picks' clean rates (learned minus sum), its mean over shapes and interval.
@@ -723,7 +735,7 @@ struct SelectionTest {
   std::array<double, 2> sum{kNaN, kNaN}, learned{kNaN, kNaN};  // [0] top-1, [1] top-k
   std::array<double, 2> delta{kNaN, kNaN}, lo{kNaN, kNaN}, hi{kNaN, kNaN};
   // The page recommends the learned weights only when both intervals are above zero.
-  bool recommend() const { return lo[0] > 0 && lo[1] > 0; }
+  bool recommend() const { return lo[0] > kRoundingTie && lo[1] > kRoundingTie; }
 };
 
 SelectionTest learnedSelectionTest(const std::vector<Selection>& selections, const ReportOptions& opt) {
@@ -1260,6 +1272,70 @@ ReportTable shapesTable(const Prepared& prep, const ReportData& data, const Repo
   return t;
 }
 
+// Per shape, its rank-1 tried grip by the sum beside its most successful tried grip (one row
+// when they are the same), each with one of its trials to render: the first in key order whose
+// label is the configuration's majority (clean when at least half its trials are).
+ReportTable galleryTable(const Prepared& prep, std::vector<GalleryGrip>* gallery) {
+  const Grouping& g = prep.g;
+  ReportTable t{"gallery", "Gallery: the rank-1 grip against the most successful tried grip",
+                "Per shape: its best tried configuration by the plain sum (rank 1 of those tried) and its most "
+                "successful tried configuration, with their clean rates over their trials. drawing: the 2D grip "
+                "figure (gripsim draw --config); snapshot: the end of the listed trial seen from the side, so "
+                "that a dropped object shows below the lifted height (gripsim snapshot --camera side). "
+                "tools/gallery.py DB DIR renders both into this folder and rewrites the pages with them.",
+                {"shape", "pick", "config_id", "rank", "quality", "n_trials", "n_clean", "clean_rate",
+                 "condition_index", "repeat_index", "mu", "weight", "pos_error_mm", "yaw_error_deg", "seed",
+                 "outcome", "engine", "drawing", "snapshot"},
+                {}};
+  t.page_rows = 0;  // the section below shows the pictures
+  const auto cq = configValues(prep.predictor("quality"), g);
+  for (int s = 0; s < prep.shapes(); ++s) {
+    const auto& cs = g.shape_configs[static_cast<std::size_t>(s)];
+    const auto better_rank = [&](int a, int b) {
+      return g.config_rank[static_cast<std::size_t>(a)] < g.config_rank[static_cast<std::size_t>(b)];
+    };
+    const int first = *std::min_element(cs.begin(), cs.end(), [&](int a, int b) {
+      const double qa = cq[static_cast<std::size_t>(a)], qb = cq[static_cast<std::size_t>(b)];
+      return qa != qb ? qa < qb : better_rank(a, b);
+    });
+    const int best = *std::min_element(cs.begin(), cs.end(), [&](int a, int b) {
+      const double ra = g.config_rate[static_cast<std::size_t>(a)], rb = g.config_rate[static_cast<std::size_t>(b)];
+      return ra != rb ? ra > rb : better_rank(a, b);
+    });
+    for (const int c : first == best ? std::vector<int>{first} : std::vector<int>{first, best}) {
+      const auto ci = static_cast<std::size_t>(c);
+      const double rate = g.config_rate[ci];
+      const int want = rate >= 0.5 ? 1 : 0;
+      int shown = g.config_trials[ci].front();
+      for (int i : g.config_trials[ci])
+        if (prep.y[static_cast<std::size_t>(i)] == want) {
+          shown = i;
+          break;
+        }
+      const TrialRecord& tr = *prep.used[static_cast<std::size_t>(shown)];
+      const auto& k = tr.trial.key;
+      const auto& cond = tr.trial.conditions;
+      const long n = static_cast<long>(g.config_trials[ci].size());
+      const long clean = std::lround(rate * static_cast<double>(n));
+      const std::string pick = first == best ? "rank 1 and most successful" : c == first ? "rank 1" : "most successful";
+      const std::string stem = "gallery/" + fileStem(k.shape) + "_config" + std::to_string(k.config_id);
+      const std::array<std::string, 2> files{stem + "_drawing.png", stem + "_end.png"};
+      const std::string outcome = physics::outcomeName(tr.result.outcome);
+      t.rows.push_back({k.shape, pick, k.config_id, tr.trial.rank, tr.trial.quality, n, clean, rate, k.condition,
+                        k.repeat, cond.mu, cond.weight, cond.pos_error_mm, cond.yaw_error_deg,
+                        std::to_string(cond.seed), outcome, physics::engineName(k.engine), files[0], files[1]});
+      gallery->push_back({k.shape,
+                          k.shape + ", " + pick + ": config " + std::to_string(k.config_id) + " (rank " +
+                              std::to_string(tr.trial.rank) + ", quality " + fmt(tr.trial.quality, 2) + "), clean in " +
+                              std::to_string(clean) + " of " + std::to_string(n) + " trials; shown: mu " +
+                              formatShortest(cond.mu) + ", weight " + formatShortest(cond.weight) + ", " + outcome +
+                              (tr.result.failure_reason.empty() ? "" : " (" + tr.result.failure_reason + ")"),
+                          files});
+    }
+  }
+  return t;
+}
+
 ReportTable statusTable(const Prepared& prep) {
   ReportTable t{"status", "Trial status", "Every stored trial by status; only success and failure are used.",
                 {"status", "n_trials", "used"}, {}};
@@ -1405,6 +1481,78 @@ ReportTable enginesTable(const std::array<const ReportData*, 2>& data, const std
 }
 
 const std::array<const char*, 5> kOutcomeNames{"clean", "held", "dropped", "unstable", "error"};
+
+// The headline figures under each engine, each over that engine's own used trials, with the
+// difference; its interval pairs the bootstrap draws when both engines graded the same shapes.
+ReportTable engineHeadlineTable(const std::array<const Prepared*, 2>& prep, const std::array<std::string, 2>& names,
+                                const ReportOptions& opt, EngineComparison* headline) {
+  const std::string& a = names[0];
+  const std::string& b = names[1];
+  ReportTable t{"engines_headline", "Two engines: the headline figures under each",
+                "Each figure of the page's headline computed over " + a + "'s and over " + b +
+                    "'s own used trials (the same campaign), and the difference " + b + " - " + a +
+                    " with a 95% percentile bootstrap interval over shapes (the same shapes drawn for both; none "
+                    "when the engines graded different shapes). AUCs oriented as the criteria table; top1_clean: "
+                    "the mean over shapes of the clean rate of each shape's rank-1 tried grip by the sum.",
+                {"figure", a, b, "delta", "delta_lo", "delta_hi"},
+                {}};
+  if (!prep[0] || !prep[1]) {
+    t.note = "One engine has no trial that succeeded or failed: no figures to compare.";
+    return t;
+  }
+  const bool paired = prep[0]->g.shape_names == prep[1]->g.shape_names;
+  const auto row = [&](const std::string& figure, double va, double vb, const std::vector<double>& ra,
+                       const std::vector<double>& rb) {
+    std::vector<double> d;
+    for (std::size_t r = 0; paired && r < ra.size() && r < rb.size(); ++r) d.push_back(rb[r] - ra[r]);
+    const auto ci = stats::percentileInterval(d);
+    t.rows.push_back({figure, va, vb, vb - va, ci.lo, ci.hi});
+    return ci;
+  };
+  for (const char* name : {"quality", "grasp_quality", "epsilon"}) {
+    const PredictorStats sa = predictorStats(prep[0]->predictor(name), *prep[0], opt);
+    const PredictorStats sb = predictorStats(prep[1]->predictor(name), *prep[1], opt);
+    const auto ci = row(std::string(name) + " auc_within", sa.auc_within, sb.auc_within, sa.within_replicates,
+                        sb.within_replicates);
+    row(std::string(name) + " auc_pooled", sa.auc, sb.auc, sa.auc_replicates, sb.auc_replicates);
+    if (std::string(name) == "quality") {
+      headline->quality_within = {sa.auc_within, sb.auc_within};
+      headline->within_delta = sb.auc_within - sa.auc_within;
+      headline->within_delta_lo = ci.lo;
+      headline->within_delta_hi = ci.hi;
+    }
+  }
+  // The sum's rank-1 pick per shape under each engine's labels.
+  std::array<std::vector<double>, 2> top1;
+  for (std::size_t e = 0; e < 2; ++e) {
+    const Predictor& q = prep[e]->predictor("quality");
+    const auto cv = configValues(q, prep[e]->g);
+    for (int s = 0; s < prep[e]->shapes(); ++s)
+      top1[e].push_back(selectOnShape(q, cv, prep[e]->g, s, 1).value_or(ShapeSelection{s, 0, 0, kNaN, kNaN}).top1_rate);
+  }
+  const auto meanOf = [](const std::vector<double>& v, const std::vector<int>& drawn) {
+    std::vector<double> x;
+    for (int i : drawn)
+      if (std::isfinite(v[static_cast<std::size_t>(i)])) x.push_back(v[static_cast<std::size_t>(i)]);
+    return mean(x);
+  };
+  const auto all = [](std::size_t n) {
+    std::vector<int> v(n);
+    std::iota(v.begin(), v.end(), 0);
+    return v;
+  };
+  std::array<std::vector<double>, 2> reps;
+  for (std::size_t e = 0; e < 2; ++e)
+    reps[e] = stats::bootstrapGroups(static_cast<int>(top1[e].size()), opt.bootstrap, opt.seed,
+                                     [&](const std::vector<int>& drawn) { return meanOf(top1[e], drawn); });
+  row("top1_clean by quality", meanOf(top1[0], all(top1[0].size())), meanOf(top1[1], all(top1[1].size())), reps[0],
+      reps[1]);
+  std::array<double, 2> clean{};
+  for (std::size_t e = 0; e < 2; ++e)
+    clean[e] = static_cast<double>(prep[e]->successes) / static_cast<double>(prep[e]->n());
+  t.rows.push_back({"clean_rate", clean[0], clean[1], clean[1] - clean[0], kNaN, kNaN});
+  return t;
+}
 
 // The outcomes of every pair, one engine's against the other's.
 ReportTable engineOutcomesTable(const EnginePairs& ep) {
@@ -1642,14 +1790,6 @@ ReportTable engineAucTable(const EnginePairs& ep, const std::array<const Prepare
   return t;
 }
 
-// A file-name-safe form of a shape's name (a built-in name, or a path as written).
-std::string fileStem(const std::string& shape) {
-  std::string s = shape;
-  for (char& c : s)
-    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_') c = '_';
-  return s;
-}
-
 // The trials on which the engines disagree most, with the files of their end-state snapshots.
 ReportTable engineDisagreementsTable(const EnginePairs& ep, const ReportOptions& opt,
                                      std::vector<EngineSnapshot>* snapshots) {
@@ -1750,7 +1890,11 @@ ReportTable enginePairsTable(const EnginePairs& ep) {
 
 // ---- The verdict: plain sentences from the figures above, the page's top ----
 
-std::string signedFmt(double x) { return std::isfinite(x) && x > 0 ? "+" + fmt(x) : fmt(x); }
+// Three decimals with the sign of a difference; one that rounds to zero gets none.
+std::string signedFmt(double x) {
+  if (std::isfinite(x) && std::abs(x) < 5e-4) return fmt(0.0);
+  return std::isfinite(x) && x > 0 ? "+" + fmt(x) : fmt(x);
+}
 std::string withInterval(double v, double lo, double hi, bool sign = false) {
   return (sign ? signedFmt(v) : fmt(v)) + " [" + (sign ? signedFmt(lo) : fmt(lo)) + ", " +
          (sign ? signedFmt(hi) : fmt(hi)) + "]";
@@ -1778,7 +1922,7 @@ stats::Interval withinDifference(const PredictorStats& a, const PredictorStats& 
 
 // "ahead of" / "behind" / "not distinguishable from", by the interval of a difference.
 std::string judged(const stats::Interval& ci, const char* ahead, const char* behind) {
-  return ci.lo > 0 ? ahead : ci.hi < 0 ? behind : "not distinguishable from";
+  return ci.lo > kRoundingTie ? ahead : ci.hi < -kRoundingTie ? behind : "not distinguishable from";
 }
 
 std::vector<std::string> verdictSentences(const Report& rep, const SelectionTest& test, const Selection& by_sum) {
@@ -1806,7 +1950,7 @@ std::vector<std::string> verdictSentences(const Report& rep, const SelectionTest
         v.push_back("It is the best predictor within shapes, " +
                     withInterval(q.auc_within - second->auc_within, ci.lo, ci.hi, true) + " ahead of the next, " +
                     spoken(second->name) + " (" + fmt(second->auc_within) + "; paired bootstrap over shapes): " +
-                    (ci.lo > 0 ? "clearly ahead." : "not distinguishable from it."));
+                    (ci.lo > kRoundingTie ? "clearly ahead." : "not distinguishable from it."));
       }
     } else {
       const auto ci = withinDifference(*best, q);
@@ -1852,12 +1996,14 @@ std::vector<std::string> verdictSentences(const Report& rep, const SelectionTest
   }
   if (rep.engines) {
     const EngineComparison& c = *rep.engines;
-    v.push_back("The two engines, " + c.engines[0] + " and " + c.engines[1] + ", give " + fmt(1 - c.clean_agreement) +
-                " of " + std::to_string(c.pairs) + " paired trials different clean labels (kappa " +
+    v.push_back("The two engines, " + c.engines[0] + " and " + c.engines[1] + ", give different clean labels to " +
+                fmt(100 * (1 - c.clean_agreement), 1) + " % of the " + std::to_string(c.pairs) + " paired trials (kappa " +
                 withInterval(c.clean_kappa, c.clean_kappa_lo, c.clean_kappa_hi) +
-                "); the merged quality's pooled AUC differs by " +
-                withInterval(c.quality_delta, c.quality_delta_lo, c.quality_delta_hi, true) + " (" + c.engines[1] +
-                " - " + c.engines[0] + "). Every figure above is " + rep.engine + "'s.");
+                "); the merged quality's within-shape AUC is " + fmt(c.quality_within[0]) + " under " +
+                c.engines[0] + " and " + fmt(c.quality_within[1]) + " under " + c.engines[1] + " (difference " +
+                withInterval(c.within_delta, c.within_delta_lo, c.within_delta_hi, true) + "; every headline "
+                "figure under each engine is in the engines_headline table). Every other figure here is " +
+                rep.engine + "'s.");
   } else {
     v.push_back("One engine, " + rep.engine + ", ran every trial of this store: no second engine to compare with.");
   }
@@ -1891,7 +2037,7 @@ const ReportTable* Report::table(const std::string& name) const {
 }
 
 const std::vector<std::string>& twoEngineTableNames() {
-  static const std::vector<std::string> names{"engines",     "engines_outcomes",      "engines_agreement",
+  static const std::vector<std::string> names{"engines",     "engines_headline", "engines_outcomes", "engines_agreement",
                                               "engines_bland_altman", "engines_auc", "engines_disagreements",
                                               "engines_pairs"};
   return names;
@@ -1963,6 +2109,7 @@ Report computeReport(const ReportData& all, const ReportOptions& opt) {
   rep.tables.push_back(criteriaTable(prep, rep, opt));
   rep.tables.push_back(criteriaLegendTable());
   rep.tables.push_back(shapesTable(prep, data, opt));
+  rep.tables.push_back(galleryTable(prep, &rep.gallery));
   rep.tables.push_back(criteriaDetailTable(prep, rep, opt));
   rep.tables.push_back(outcomesTable(data));
   rep.tables.push_back(labelsTable(rep, opt));
@@ -1995,6 +2142,7 @@ Report computeReport(const ReportData& all, const ReportOptions& opt) {
     EngineComparison cmp;
     cmp.engines = ep.names;
     rep.tables.push_back(enginesTable({&by_engine[0], &by_engine[1]}, rep.engine));
+    rep.tables.push_back(engineHeadlineTable(preps, ep.names, opt, &cmp));
     rep.tables.push_back(engineOutcomesTable(ep));
     rep.tables.push_back(engineAgreementTable(ep, opt, &cmp));
     rep.tables.push_back(engineBlandAltmanTable(ep));

@@ -46,7 +46,8 @@ const Figure kFigures[] = {
      true},
     {"resistance.png",
      "Spearman of every predictor with the in-plane force and torque the grip resisted, with 95% bootstrap "
-     "intervals over shapes (raw values: for the criteria and qualities, negative is predictive).",
+     "intervals over shapes, oriented so that up means better grips resist more (resistance.csv holds the raw "
+     "values: for the criteria and qualities, negative is predictive).",
      true},
     {"roc.png", "ROC curves (pooled over shapes) of the merged quality and the baselines; the legend gives each "
                 "one's within-shape and pooled AUC."},
@@ -293,6 +294,28 @@ std::string snapshotGallery(const Report& rep, const fs::path& dir) {
   return o.str();
 }
 
+// The gallery's drawings and snapshots that tools/gallery.py wrote, one row of grips per shape.
+std::string gripGallery(const Report& rep, const fs::path& dir) {
+  std::ostringstream o;
+  std::error_code ec;
+  int shown = 0;
+  std::string shape;
+  for (const auto& g : rep.gallery) {
+    if (!fs::is_regular_file(dir / g.files[0], ec) && !fs::is_regular_file(dir / g.files[1], ec)) continue;
+    if (g.shape != shape) o << (shape.empty() ? "" : "</div>\n") << "<div class=\"shape\">";
+    shape = g.shape;
+    ++shown;
+    o << "<figure class=\"grip\">";
+    for (const auto& f : g.files)
+      if (fs::is_regular_file(dir / f, ec)) o << "<img src=\"" << html(f) << "\" alt=\"" << html(g.caption) << "\">";
+    o << "<figcaption>" << html(g.caption) << "</figcaption></figure>";
+  }
+  if (shown > 0) return o.str() + "</div>\n";
+  return "<p>Pictures not drawn yet: <code>tools/gallery.py " + html(fs::path(rep.db_path).filename().string()) +
+         " DIR</code> draws each listed grip (gripsim draw --config) and renders the end of its listed trial "
+         "(gripsim snapshot --camera side) into this folder, and rewrites this page.</p>\n";
+}
+
 }  // namespace
 
 PlotOutcome writeReport(const Report& rep, const std::string& out_dir, const ReportOptions& opt) {
@@ -367,11 +390,12 @@ PlotOutcome writeReport(const Report& rep, const std::string& out_dir, const Rep
   std::ostringstream h;
   h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>gripsim report: "
     << html(rep.campaign) << "</title>\n<style>body{font-family:sans-serif;max-width:70em;margin:auto;padding:1em}"
-    << "table{border-collapse:collapse;margin:0.5em 0}td,th{border:1px solid #bbb;padding:2px 6px}"
+    << "table{border-collapse:collapse;margin:0.5em 0;font-size:0.9em}td,th{border:1px solid #bbb;padding:2px 5px}"
     << "td.n{text-align:right;font-variant-numeric:tabular-nums}figure{display:inline-block;margin:0.5em;"
     << "max-width:45%}figure.wide{display:block;max-width:100%}figure img{max-width:100%}.warn{color:#a00}"
     << "figure.pair{display:block;max-width:100%}figure.pair img{max-width:49%;margin-right:1%}"
-    << "ul.verdict li{margin:0.3em 0}"
+    << "ul.verdict li{margin:0.3em 0}div.shape{display:flex;gap:1%;margin:0.5em 0}"
+    << "figure.grip{margin:0;flex:1}figure.grip img{max-width:49%;margin-right:1%}"
     << "</style></head><body>\n"
     << "<h1>Do the thesis's criteria predict which grips hold? Campaign " << html(rep.campaign) << "</h1>\n<p>"
     << html(fs::path(rep.db_path).filename().string()) << ": " << rep.trials << " trials, " << rep.shapes
@@ -393,6 +417,7 @@ PlotOutcome writeReport(const Report& rep, const std::string& out_dir, const Rep
   for (const auto& t : rep.tables) {
     h << toHtml(t);
     if (t.name == "engines_disagreements") h << snapshotGallery(rep, dir);
+    if (t.name == "gallery") h << gripGallery(rep, dir);
   }
   h << "<p>Written by <code>gripsim report</code>; summary in <a href=\"summary.md\">summary.md</a>.</p>\n</body></html>\n";
   writeFile(dir / "index.html", h.str());

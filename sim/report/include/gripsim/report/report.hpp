@@ -116,6 +116,9 @@ struct EngineComparison {
   double held_agreement = kNaN, held_kappa = kNaN, held_kappa_lo = kNaN, held_kappa_hi = kNaN;
   std::array<double, 2> quality_auc{kNaN, kNaN};  // clean label, over those pairs
   double quality_delta = kNaN, quality_delta_lo = kNaN, quality_delta_hi = kNaN;
+  // The merged quality's within-shape AUC over each engine's own used trials (engines_headline).
+  std::array<double, 2> quality_within{kNaN, kNaN};
+  double within_delta = kNaN, within_delta_lo = kNaN, within_delta_hi = kNaN;
 };
 
 // A listed disagreement's end states, as tools/engine_snapshots.py renders them.
@@ -124,12 +127,20 @@ struct EngineSnapshot {
   std::array<std::string, 2> files;  // relative to the report's folder, Bullet's first
 };
 
+// A grip of the gallery: its 2D drawing and a rendered end of one of its trials, as
+// tools/gallery.py draws and renders them (the report runs neither).
+struct GalleryGrip {
+  std::string shape, caption;
+  std::array<std::string, 2> files;  // drawing, snapshot; relative to the report's folder
+};
+
 struct Report {
   std::string db_path, campaign;
   std::string engine;  // the engine of every table but the Two engines section
   std::vector<std::pair<std::string, long>> engine_trials;  // stored trials per engine, in enum order
   std::optional<EngineComparison> engines;  // a store whose trials both engines ran
   std::vector<EngineSnapshot> engine_snapshots;  // of engines_disagreements, in its order
+  std::vector<GalleryGrip> gallery;               // of the gallery table, in its order
   long trials = 0, used = 0, unstable = 0, errors = 0, successes = 0;
   long held_or_clean = 0;  // used trials whose outcome is clean or held
   long resisted = 0;       // of those, the ones with a finite resisted force and torque
