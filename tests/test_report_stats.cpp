@@ -44,6 +44,57 @@ TEST(ReportStats, AucEqualsAnIndependentPairCountWithTies) {
   EXPECT_TRUE(std::isnan(rocAuc({1, 2}, {1, 1})));
 }
 
+// Summed over groups, the counts give the AUC over the pairs within each group only.
+TEST(ReportStats, PairCountsOfGroupsAddUpToTheWithinGroupPairCount) {
+  std::mt19937_64 gen(7);
+  std::uniform_int_distribution<int> value(0, 6);
+  std::bernoulli_distribution coin(0.5);
+  PairCount sum;
+  double wins = 0, pairs = 0;
+  for (int g = 0; g < 4; ++g) {
+    std::vector<double> s;
+    std::vector<int> l;
+    for (int i = 0; i < 40; ++i) {
+      l.push_back(coin(gen) ? 1 : 0);
+      s.push_back(value(gen) + 10 * g - 3 * l.back());  // across groups the order is the other way
+    }
+    const PairCount c = pairCount(s, l);
+    EXPECT_NEAR(c.auc(), pairCountAuc(s, l), 1e-12);
+    for (std::size_t i = 0; i < s.size(); ++i)
+      for (std::size_t j = 0; j < s.size(); ++j)
+        if (l[i] && !l[j]) {
+          pairs += 1;
+          wins += s[i] > s[j] ? 1 : s[i] == s[j] ? 0.5 : 0;
+        }
+    sum += c;
+  }
+  EXPECT_DOUBLE_EQ(sum.pairs, pairs);
+  EXPECT_NEAR(sum.auc(), wins / pairs, 1e-12);
+  EXPECT_LT(sum.auc(), 0.4);
+  EXPECT_TRUE(std::isnan(pairCount({1, 2}, {0, 0}).auc()));
+}
+
+// The precision-recall steps by hand: scores 4 3 3 1, labels 1 1 0 1.
+TEST(ReportStats, PrCurveByHandAndItsAreaIsTheAveragePrecision) {
+  const std::vector<double> s{4, 3, 3, 1};
+  const std::vector<int> l{1, 1, 0, 1};
+  const auto pts = prCurve(s, l);
+  ASSERT_EQ(pts.size(), 3u);
+  EXPECT_DOUBLE_EQ(pts[0].recall, 1.0 / 3);
+  EXPECT_DOUBLE_EQ(pts[0].precision, 1.0);
+  EXPECT_DOUBLE_EQ(pts[1].recall, 2.0 / 3);
+  EXPECT_DOUBLE_EQ(pts[1].precision, 2.0 / 3);
+  EXPECT_DOUBLE_EQ(pts[2].recall, 1.0);
+  EXPECT_DOUBLE_EQ(pts[2].precision, 3.0 / 4);
+  double area = 0, recall = 0;
+  for (const auto& p : pts) {
+    area += (p.recall - recall) * p.precision;
+    recall = p.recall;
+  }
+  EXPECT_NEAR(area, averagePrecision(s, l), 1e-12);
+  EXPECT_TRUE(prCurve({1, 2}, {0, 0}).empty());
+}
+
 TEST(ReportStats, RocCurveAreaIsTheAuc) {
   std::mt19937_64 gen(5);
   std::uniform_int_distribution<int> value(0, 20);
