@@ -389,8 +389,8 @@ PlotOutcome writeReport(const Report& rep, const std::string& out_dir, const Rep
   // ---- index.html ----
   std::ostringstream h;
   h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>gripsim report: "
-    << html(rep.campaign) << "</title>\n<style>body{font-family:sans-serif;max-width:70em;margin:auto;padding:1em}"
-    << "table{border-collapse:collapse;margin:0.5em 0;font-size:0.9em}td,th{border:1px solid #bbb;padding:2px 5px}"
+    << html(rep.campaign) << "</title>\n<style>body{font-family:sans-serif;max-width:82em;margin:auto;padding:1em}"
+    << "table{border-collapse:collapse;margin:0.5em 0;font-size:0.85em}td,th{border:1px solid #bbb;padding:2px 5px}"
     << "td.n{text-align:right;font-variant-numeric:tabular-nums}figure{display:inline-block;margin:0.5em;"
     << "max-width:45%}figure.wide{display:block;max-width:100%}figure img{max-width:100%}.warn{color:#a00}"
     << "figure.pair{display:block;max-width:100%}figure.pair img{max-width:49%;margin-right:1%}"
