@@ -16,3 +16,4 @@ mkdir -p "$out"
 "$gripsim" export "$out/engines.db" --csv "$out/engines.csv"
 "$gripsim" report "$out/engines.db" --out "$out/report" -q
 /usr/bin/python3 tools/engine_snapshots.py "$out/engines.db" "$out/report" --gripsim "$gripsim" -- -q
+/usr/bin/python3 tools/gallery.py "$out/engines.db" "$out/report" --gripsim "$gripsim" -- -q
