@@ -49,7 +49,7 @@ rm -f results/campaigns/demo.db
 
 step "criterion-versus-success report of the demo campaign -> results/report-demo"
 "$gripsim" report results/campaigns/demo.db --out results/report-demo
-/usr/bin/python3 tools/gallery.py results/campaigns/demo.db results/report-demo --gripsim "$gripsim" -- -q
+/usr/bin/python3 tools/gallery.py results/campaigns/demo.db results/report-demo --gripsim "$gripsim" --shapes-dir scenes/campaigns -- -q
 
 step "rendered contact sheets of the top grips -> results/snapshots"
 for s in $shapes; do "$gripsim" snapshot "$s" --top 5 --mu 0.5 --out results/snapshots > /dev/null; done

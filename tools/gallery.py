@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """The pictures of the report's gallery (issue 25): each listed grip drawn, one of its trials rendered.
 
-Usage: tools/gallery.py DB REPORT_DIR [--gripsim PATH] [--size WxH] [-- REPORT_OPTION...]
+Usage: tools/gallery.py DB REPORT_DIR [--gripsim PATH] [--size WxH] [--shapes-dir DIR] [-- REPORT_OPTION...]
 
 `gripsim report DB --out REPORT_DIR` lists, per shape, its rank-1 tried grip and its most
 successful tried grip in REPORT_DIR/gallery.csv, with one trial of each and the files their
@@ -38,6 +38,9 @@ def main():
     parser.add_argument("report_dir")
     parser.add_argument("--gripsim", default=os.path.join(os.path.dirname(__file__), "..", "build", "gripsim"))
     parser.add_argument("--size", default="480x360", help="snapshot size WIDTHxHEIGHT")
+    parser.add_argument("--shapes-dir", default=".",
+                        help="the folder shape files are named relative to (the campaign file's: the store keeps the "
+                             "path as the campaign file wrote it)")
     argv = sys.argv[1:]
     split = argv.index("--") if "--" in argv else len(argv)
     args = parser.parse_args(argv[:split])
@@ -56,9 +59,11 @@ def main():
         for row in rows:
             grip = f"{row['shape']} config {row['config_id']}"
             own = shape_flags.get(row["shape"], [])
+            in_dir = os.path.join(args.shapes_dir, row["shape"])
+            shape = in_dir if os.path.exists(in_dir) else row["shape"]  # else a built-in name
             out = os.path.join(tmp, "draw")
             shutil.rmtree(out, ignore_errors=True)
-            done = subprocess.run([args.gripsim, "draw", row["shape"], "--config", row["config_id"], "--size-px", "480",
+            done = subprocess.run([args.gripsim, "draw", shape, "--config", row["config_id"], "--size-px", "480",
                                    "--out", out] + draw_flags + own, capture_output=True, text=True)
             image = os.path.join(out, f"config{row['config_id']}.png")
             if done.returncode != 0 or not os.path.isfile(image):
@@ -72,7 +77,7 @@ def main():
                 drawn += 1
             out = os.path.join(tmp, "snapshot")
             shutil.rmtree(out, ignore_errors=True)
-            done = subprocess.run([args.gripsim, "snapshot", row["shape"], "--config", row["config_id"], "--engine",
+            done = subprocess.run([args.gripsim, "snapshot", shape, "--config", row["config_id"], "--engine",
                                    row["engine"], "--mu", row["mu"], "--weight", row["weight"], "--pos-error-mm",
                                    row["pos_error_mm"], "--yaw-error-deg", row["yaw_error_deg"], "--seed", row["seed"],
                                    "--moments", "end", "--camera", "side", "--size", args.size, "--out", out]

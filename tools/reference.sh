@@ -14,4 +14,4 @@ rm -f results/campaigns/reference.db
 "$gripsim" export results/campaigns/reference.db --csv results/campaigns/reference.csv
 "$gripsim" report results/campaigns/reference.db --out results/report
 # The gallery's pictures (the report draws and simulates nothing itself); the report rewritten with them.
-/usr/bin/python3 tools/gallery.py results/campaigns/reference.db results/report --gripsim "$gripsim" -- -q
+/usr/bin/python3 tools/gallery.py results/campaigns/reference.db results/report --gripsim "$gripsim" --shapes-dir scenes/campaigns -- -q
