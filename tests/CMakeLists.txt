@@ -106,4 +106,7 @@ if(NOT GRIPSIM_CORE_ONLY)
   gripsim_test(test_engine_snapshots gripsim_campaign)  # tools/engine_snapshots.py
   target_compile_definitions(test_engine_snapshots PRIVATE GRIPSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(test_engine_snapshots gripsim)
+  gripsim_test(test_gallery gripsim_campaign)  # tools/gallery.py
+  target_compile_definitions(test_gallery PRIVATE GRIPSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(test_gallery gripsim)
 endif()
