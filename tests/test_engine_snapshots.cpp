@@ -103,7 +103,7 @@ TEST(EngineSnapshots, RendersEachEnginesEndStateWithTheStoredTrialsFlagsAndRewri
   const std::string& part_mujoco = calls[1];  // listed first: two labels apart
   for (const char* flag : {"\tsnapshot\tpart.png\t", "\t--config\t4\t", "\t--engine\tmujoco\t", "\t--mu\t0.3\t",
                            "\t--weight\t2\t", "\t--pos-error-mm\t2\t", "\t--yaw-error-deg\t1.5\t", "\t--seed\t77\t",
-                           "\t--moments\tend\t", "\t--select-mu\t0.5\t", "\t--select-pos-error-mm\t2\t",
+                           "\t--moments\tend\t", "\t--camera\tside\t", "\t--select-mu\t0.5\t", "\t--select-pos-error-mm\t2\t",
                            "\t--physics\thold_s=0.25\t", "\t--physics\tbase_mass_kg=0.2\t",
                            "\t--physics\tsolver_iterations=50\t", "\t--mm-per-px\t0.5\t", "\t--size\t64x48\t"})
     EXPECT_NE(part_mujoco.find(flag), std::string::npos) << flag << " in " << part_mujoco;

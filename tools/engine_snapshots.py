@@ -6,7 +6,8 @@ Usage: tools/engine_snapshots.py DB REPORT_DIR [--gripsim PATH] [--size WxH] [--
 `gripsim report DB --out REPORT_DIR` of a database whose trials both engines ran lists those
 trials in REPORT_DIR/engines_disagreements.csv, with the file each engine's snapshot goes to
 (snapshot_<engine> columns). The report never runs physics; this script does: for every listed
-trial and engine it runs `gripsim snapshot SHAPE --config ID --engine E --moments end` with the
+trial and engine it runs `gripsim snapshot SHAPE --config ID --engine E --moments end --camera side`
+(from the side: a dropped object shows below the hand) with the
 trial's conditions and seed, the campaign's selection parameters (so the configuration ids are
 the campaign's) and every physics setting of the campaign (`--physics KEY=VALUE`, read from
 the database's stored definition), moves the image to its file, checks that the rendered trial
@@ -107,7 +108,7 @@ def main():
                 cmd = [args.gripsim, "snapshot", row["shape"], "--config", row["config_id"], "--engine", engine,
                        "--mu", row["mu"], "--weight", row["weight"], "--pos-error-mm", row["pos_error_mm"],
                        "--yaw-error-deg", row["yaw_error_deg"], "--seed", row["seed"], "--moments", "end",
-                       "--size", args.size, "--out", out] + common + shape_flags.get(row["shape"], [])
+                       "--camera", "side", "--size", args.size, "--out", out] + common + shape_flags.get(row["shape"], [])
                 done = subprocess.run(cmd, capture_output=True, text=True)
                 trial = f"{row['shape']} config {row['config_id']} condition {row['condition_index']} " \
                         f"repeat {row['repeat_index']} on {engine}"
