@@ -23,7 +23,7 @@ namespace {
 // Records its arguments (one line each call, tab-separated); `report` goes to the real gripsim;
 // `draw` writes DIR/config<ID>.png; `snapshot` writes an image and prints the outcome
 // FAKE_OUTCOME_<config> says.
-const char* kFakeGripsim = R"(#!/usr/bin/python3
+const char* kFakeGripsim = R"py(#!/usr/bin/python3
 import os, sys
 args = sys.argv[1:]
 with open(os.environ["FAKE_LOG"], "a") as f:
@@ -40,7 +40,8 @@ if args[0] == "draw":
 with open(os.path.join(out, "stem_config" + config + "_end.png"), "w") as f:
     f.write("snapshot " + args[1])
 print("stem config " + config + " (rank 1): " + os.environ["FAKE_OUTCOME_" + config])
-)";
+print("wrote " + out + "/stem_config" + config + "_end.png (end at 1.00 s, object's lowest point " + config + "2 mm above the table)")
+)py";
 
 // duck: config 4 (rank 1 by the sum, clean in one of two trials) and config 7 (rank 3, clean in
 // both: the most successful); part.png: config 2 alone, dropped (rank 1 and most successful).
@@ -126,6 +127,12 @@ TEST(Gallery, DrawsAndRendersEachListedGripWithItsFlagsAndRewritesThePage) {
   EXPECT_NE(page.find("<img src=\"gallery/duck_config7_end.png\""), std::string::npos);
   EXPECT_NE(page.find("duck, most successful: config 7 (rank 3, quality 2.00), clean in 2 of 2 trials"),
             std::string::npos);
+  // The object's height snapshot printed, beside the image and in its caption.
+  EXPECT_EQ(slurp(fs::path(report) / "gallery" / "duck_config7_end.txt"),
+            "at the end the object's lowest point is 72 mm above the table\n");
+  EXPECT_NE(page.find(", dropped; at the end the object's lowest point is 22 mm above the table</figcaption>"),
+            std::string::npos)
+      << page;
   EXPECT_EQ(page.find("Pictures not drawn yet"), std::string::npos);
 
   // A rendered trial that ends otherwise than the stored one is named, and the exit says so.

@@ -130,6 +130,16 @@ TEST(Snapshot, WritesOnePngPerKeptMomentAndMarksFailures) {
   EXPECT_EQ(shots[0].path, (dir / "l_closed.png").string());
   EXPECT_TRUE(fs::exists(dir / "l_end.png"));
   EXPECT_FALSE(fs::exists(dir / "l_lifted.png"));
+  EXPECT_DOUBLE_EQ(shots[1].object_z_mm, 0);  // the object rests on the table
+
+  // The object's height at a moment: what the captions of a lifted or a dropped grip say.
+  TrialSnapshotter lifted(models, opts);
+  TrialMoment up = moment("end");
+  up.bodies[1].world_from_body_mm = translation(10, 0, 97);
+  lifted.observer()(up);
+  const auto high = lifted.render();
+  ASSERT_EQ(high.size(), 1u);
+  EXPECT_DOUBLE_EQ(high[0].object_z_mm, 97);
 
   // A size the renderer refuses: each snapshot is marked with the reason, nothing written.
   opts.width = 0;

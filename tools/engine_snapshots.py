@@ -10,7 +10,8 @@ trial and engine it runs `gripsim snapshot SHAPE --config ID --engine E --moment
 (from the side: a dropped object shows below the hand) with the
 trial's conditions and seed, the campaign's selection parameters (so the configuration ids are
 the campaign's) and every physics setting of the campaign (`--physics KEY=VALUE`, read from
-the database's stored definition), moves the image to its file, checks that the rendered trial
+the database's stored definition), moves the image to its file, writes the object's height above
+the table at the end beside it (IMAGE.txt, added to the caption), checks that the rendered trial
 ended as the stored one did, and then runs `gripsim report DB --out REPORT_DIR` again (with the
 REPORT_OPTIONs after `--`), whose page then shows the images.
 
@@ -79,6 +80,18 @@ def campaign_flags(meta):
     return flags, shapes
 
 
+def write_height_note(stdout, image):
+    """IMAGE.txt beside the image: the object's height snapshot printed ("object's lowest point N
+    mm above the table"), which the report adds to the picture's caption; none when it printed none."""
+    m = re.search(r"object's lowest point (-?\d+) mm above the table", stdout)
+    note = os.path.splitext(image)[0] + ".txt"
+    if m:
+        with open(note, "w") as f:
+            f.write(f"at the end the object's lowest point is {m.group(1)} mm above the table\n")
+    elif os.path.exists(note):
+        os.remove(note)
+
+
 def main():
     parser = argparse.ArgumentParser(description="Render each engine's end state of the report's listed disagreements.")
     parser.add_argument("db")
@@ -121,6 +134,7 @@ def main():
                 target = os.path.join(args.report_dir, row[f"snapshot_{engine}"])
                 os.makedirs(os.path.dirname(target), exist_ok=True)
                 shutil.move(os.path.join(out, images[0]), target)
+                write_height_note(done.stdout, target)
                 rendered += 1
                 # "STEM config ID (rank R): OUTCOME[: reason]": the same trial must end the same way.
                 m = re.search(r"\): (\w+)", done.stdout)

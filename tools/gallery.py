@@ -9,7 +9,9 @@ pictures go to (drawing, snapshot columns). The report runs neither drawing nor 
 script does: `gripsim draw SHAPE --config ID` with the campaign's selection parameters for the
 drawing, and `gripsim snapshot SHAPE --config ID --moments end --camera side` with the trial's
 conditions, seed, engine and the campaign's physics settings for the snapshot (as
-tools/engine_snapshots.py does), checks that the rendered trial ended as the stored one did,
+tools/engine_snapshots.py does), writes the object's height above the table at the end beside
+the snapshot (IMAGE.txt, added to the picture's caption), checks that the rendered trial ended
+as the stored one did,
 and runs `gripsim report DB --out REPORT_DIR` again (REPORT_OPTIONs after `--`), whose page then
 shows the pictures. Exit 0 when everything was drawn and rendered and every rendered trial
 ended as stored; 1 otherwise (each problem on its own line); 2 on bad arguments.
@@ -24,7 +26,7 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from engine_snapshots import campaign_flags, key_values, store_meta  # noqa: E402  the same campaign flags
+from engine_snapshots import campaign_flags, key_values, store_meta, write_height_note  # noqa: E402  the same flags
 
 
 def fail(message):
@@ -91,6 +93,7 @@ def main():
             target = os.path.join(args.report_dir, row["snapshot"])
             os.makedirs(os.path.dirname(target), exist_ok=True)
             shutil.move(os.path.join(out, images[0]), target)
+            write_height_note(done.stdout, target)
             rendered += 1
             m = re.search(r"\): (\w+)", done.stdout)  # "STEM config ID (rank R): OUTCOME[: reason]"
             if not m or m.group(1) != row["outcome"]:

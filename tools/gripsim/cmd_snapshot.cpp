@@ -197,7 +197,11 @@ void run(const SnapshotCliOptions& o) {
     const std::string prefix = stem + "_config" + std::to_string(id) + "_";
     for (const auto& s : snapshotter.render(o.out, prefix)) {
       if (s.ok) {
-        std::printf("wrote %s (%s at %.2f s)\n", s.path.c_str(), s.moment.c_str(), s.time_s);
+        if (std::isfinite(s.object_z_mm))
+          std::printf("wrote %s (%s at %.2f s, object's lowest point %.0f mm above the table)\n", s.path.c_str(),
+                      s.moment.c_str(), s.time_s, std::abs(s.object_z_mm) < 0.5 ? 0.0 : s.object_z_mm);  // no "-0"
+        else
+          std::printf("wrote %s (%s at %.2f s)\n", s.path.c_str(), s.moment.c_str(), s.time_s);
         ++written;
       } else {
         std::cerr << "gripsim: warning: snapshot " << s.moment << " not written: " << s.failure << "\n";

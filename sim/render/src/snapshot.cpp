@@ -195,6 +195,13 @@ std::vector<Snapshot> TrialSnapshotter::render(const std::string& out_dir, const
     Snapshot snap;
     snap.moment = moments_[i].name;
     snap.time_s = moments_[i].time_s;
+    // The object's lowest point, not its frame's origin: a tilted prism's origin can sit high.
+    for (const auto& body : moments_[i].bodies)
+      if (body.name == "object" && finitePose(body.world_from_body_mm) && models_.object)
+        for (const auto& v : models_.object->positions_mm) {
+          const double z = apply(body.world_from_body_mm, {v[0], v[1], v[2]})[2];
+          if (!(z >= snap.object_z_mm)) snap.object_z_mm = z;  // starts as NaN
+        }
     RenderResult r = renderer.render(scenes[i], camera);
     if (!r.ok) {
       snap.failure = r.failure;

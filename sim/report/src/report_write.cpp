@@ -271,6 +271,15 @@ std::string enginesHeadline(const Report& rep) {
          c.engines[1] + " (difference " + interval(c.quality_delta, c.quality_delta_lo, c.quality_delta_hi) + ").";
 }
 
+// The one-line note the rendering script wrote beside a picture (DIR/<name>.txt: the object's
+// height above the table at that moment), "" when there is none.
+std::string pictureNote(const fs::path& dir, const std::string& png) {
+  std::ifstream in(dir / fs::path(png).replace_extension(".txt"));
+  std::string line;
+  std::getline(in, line);
+  return line;
+}
+
 // The rendered end states of the listed disagreements that tools/engine_snapshots.py wrote.
 std::string snapshotGallery(const Report& rep, const fs::path& dir) {
   std::ostringstream o;
@@ -284,8 +293,11 @@ std::string snapshotGallery(const Report& rep, const fs::path& dir) {
     for (std::size_t k = 0; k < 2; ++k)
       if (fs::is_regular_file(dir / s.files[k], ec))
         o << "<img src=\"" << html(s.files[k]) << "\" alt=\"" << html(rep.engines->engines[k]) << " end state\">";
-    o << "<figcaption>" << html(s.caption) << " (left " << html(rep.engines->engines[0]) << ", right "
-      << html(rep.engines->engines[1]) << ")</figcaption></figure>\n";
+    o << "<figcaption>" << html(s.caption) << " (left " << html(rep.engines->engines[0]);
+    if (const std::string note = pictureNote(dir, s.files[0]); !note.empty()) o << ": " << html(note);
+    o << "; right " << html(rep.engines->engines[1]);
+    if (const std::string note = pictureNote(dir, s.files[1]); !note.empty()) o << ": " << html(note);
+    o << ")</figcaption></figure>\n";
   }
   if (shown == 0)
     o << "<p>Not rendered yet: <code>tools/engine_snapshots.py " << html(fs::path(rep.db_path).filename().string())
@@ -308,7 +320,8 @@ std::string gripGallery(const Report& rep, const fs::path& dir) {
     o << "<figure class=\"grip\">";
     for (const auto& f : g.files)
       if (fs::is_regular_file(dir / f, ec)) o << "<img src=\"" << html(f) << "\" alt=\"" << html(g.caption) << "\">";
-    o << "<figcaption>" << html(g.caption) << "</figcaption></figure>";
+    const std::string note = pictureNote(dir, g.files[1]);
+    o << "<figcaption>" << html(g.caption) << (note.empty() ? "" : "; " + html(note)) << "</figcaption></figure>";
   }
   if (shown > 0) return o.str() + "</div>\n";
   return "<p>Pictures not drawn yet: <code>tools/gallery.py " + html(fs::path(rep.db_path).filename().string()) +

@@ -2,6 +2,7 @@
 // and contact sheets of several grips, built on the generic renderer.
 #pragma once
 
+#include <limits>
 #include <map>
 #include <memory>
 #include <optional>
@@ -58,6 +59,9 @@ struct Snapshot {
   std::string failure;                    // why it could not be rendered or written
   std::string path;                       // the PNG written, when a directory was given
   io::Image image;
+  // The object's lowest point above the world's z = 0, the table top, at this moment (mm):
+  // about the lift for a held grip, about 0 for an object on the table.
+  double object_z_mm = std::numeric_limits<double>::quiet_NaN();
 };
 
 // Collects a trial's moments (pass observer() to runTrial), then renders them all with one
