@@ -6,10 +6,12 @@ Usage: tools/engine_snapshots.py DB REPORT_DIR [--gripsim PATH] [--size WxH] [--
 `gripsim report DB --out REPORT_DIR` of a database whose trials both engines ran lists those
 trials in REPORT_DIR/engines_disagreements.csv, with the file each engine's snapshot goes to
 (snapshot_<engine> columns). The report never runs physics; this script does: for every listed
-trial and engine it runs `gripsim snapshot SHAPE --config ID --engine E --moments end` with the
+trial and engine it runs `gripsim snapshot SHAPE --config ID --engine E --moments end --camera side`
+(from the side: a dropped object shows below the hand) with the
 trial's conditions and seed, the campaign's selection parameters (so the configuration ids are
 the campaign's) and every physics setting of the campaign (`--physics KEY=VALUE`, read from
-the database's stored definition), moves the image to its file, checks that the rendered trial
+the database's stored definition), moves the image to its file, writes the object's height above
+the table at the end beside it (IMAGE.txt, added to the caption), checks that the rendered trial
 ended as the stored one did, and then runs `gripsim report DB --out REPORT_DIR` again (with the
 REPORT_OPTIONs after `--`), whose page then shows the images.
 
@@ -78,6 +80,18 @@ def campaign_flags(meta):
     return flags, shapes
 
 
+def write_height_note(stdout, image):
+    """IMAGE.txt beside the image: the object's height snapshot printed ("object's lowest point N
+    mm above the table"), which the report adds to the picture's caption; none when it printed none."""
+    m = re.search(r"object's lowest point (-?\d+) mm above the table", stdout)
+    note = os.path.splitext(image)[0] + ".txt"
+    if m:
+        with open(note, "w") as f:
+            f.write(f"at the end the object's lowest point is {m.group(1)} mm above the table\n")
+    elif os.path.exists(note):
+        os.remove(note)
+
+
 def main():
     parser = argparse.ArgumentParser(description="Render each engine's end state of the report's listed disagreements.")
     parser.add_argument("db")
@@ -107,7 +121,7 @@ def main():
                 cmd = [args.gripsim, "snapshot", row["shape"], "--config", row["config_id"], "--engine", engine,
                        "--mu", row["mu"], "--weight", row["weight"], "--pos-error-mm", row["pos_error_mm"],
                        "--yaw-error-deg", row["yaw_error_deg"], "--seed", row["seed"], "--moments", "end",
-                       "--size", args.size, "--out", out] + common + shape_flags.get(row["shape"], [])
+                       "--camera", "side", "--size", args.size, "--out", out] + common + shape_flags.get(row["shape"], [])
                 done = subprocess.run(cmd, capture_output=True, text=True)
                 trial = f"{row['shape']} config {row['config_id']} condition {row['condition_index']} " \
                         f"repeat {row['repeat_index']} on {engine}"
@@ -120,6 +134,7 @@ def main():
                 target = os.path.join(args.report_dir, row[f"snapshot_{engine}"])
                 os.makedirs(os.path.dirname(target), exist_ok=True)
                 shutil.move(os.path.join(out, images[0]), target)
+                write_height_note(done.stdout, target)
                 rendered += 1
                 # "STEM config ID (rank R): OUTCOME[: reason]": the same trial must end the same way.
                 m = re.search(r"\): (\w+)", done.stdout)
