@@ -600,6 +600,7 @@ physics        {setting: value} overrides, keyed like a campaign file's physics:
 Returns a dict with the keys of simulate --json: outcome (clean, held, dropped, unstable),
 status, success (clean by default), failure_reason, slip_time_s, shove_mm, in_hand_shift_mm,
 peak_pad_force_n, jam, resisted_force_n, resisted_torque_nmm,
+wrench_force_n, wrench_torque_nmm, grip_force_n, wrench_force_ratio, wrench_note,
 drop_time_s, com displacements mm, rotation_out_of_plane_deg, finger_slide_mm,
 contact_force_n, contact_error_mm (three per finger, None where a finger never touched), ...,
 engine, conditions and physics. The GIL is released during the trial: threads run trials in parallel

@@ -66,6 +66,7 @@ if(NOT GRIPSIM_CORE_ONLY)
   gripsim_test(test_physics_settings gripsim_physics)
   gripsim_test(test_object_body gripsim_physics gripsim_io)
   gripsim_test(test_mujoco_engine gripsim_physics)
+  gripsim_test(test_grip_wrench gripsim_physics)
   find_package(nlohmann_json REQUIRED)
   gripsim_test(test_trial gripsim_physics gripsim_io nlohmann_json::nlohmann_json)
   add_dependencies(test_trial gripsim)  # runs gripsim simulate

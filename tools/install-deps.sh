@@ -15,6 +15,7 @@ packages=(
   libclang-rt-14-dev
   libcli11-dev
   libeigen3-dev
+  libglpk-dev  # the grip's wrench LPs (sim/physics/src/grip_wrench.cpp): GLPK, a small C API with exact infeasible/unbounded statuses; CLP's speed buys nothing on LPs of a few dozen columns
   libgtest-dev
   libmujoco-dev
   libopencv-core-dev

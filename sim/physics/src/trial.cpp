@@ -14,6 +14,7 @@
 
 #include "gripsim/error.hpp"
 #include "gripsim/physics/engine.hpp"
+#include "gripsim/physics/grip_wrench.hpp"
 #include "gripsim/physics/hand_model.hpp"
 #include "gripsim/physics/object_model.hpp"
 #include "gripsim/polygon.hpp"
@@ -83,6 +84,10 @@ constexpr double kForceWindowS = 0.01;       // peak_pad_force_n is a mean over 
 // tolerance on a drive's bound.
 constexpr double kDriveLoadWindowS = 0.05;
 constexpr double kJamRatio = 1.25;
+// The grip's wrench space (TrialResult::wrench_force_n) is taken over the hold's last
+// kWrenchWindowS: the grip force its mean, the contacts those of the latest step with the most
+// fingers on the object (one step's contact set can miss a finger that touches).
+constexpr double kWrenchWindowS = 0.1;
 // The disturbance phase: force and torque ramps at the centre of mass, each until the object
 // moved kDisturbMoveMm or kDisturbTurnDeg in the palm frame, or the ramp reached its cap;
 // between two ramps the grip rests kDisturbRestS unloaded, for the fingers to close again.
@@ -255,6 +260,15 @@ private:
   long load_next_ = 0;
   std::array<int, 3> proximal_link_{}, distal_link_{};  // indices into Engine::linkTransforms()
   void sampleDriveLoads();
+  // The wrench space's inputs over the hold's last kWrenchWindowS, and its LP at the hold's end.
+  double grip_force_sum_ = 0;
+  long grip_force_steps_ = 0;
+  int wrench_fingers_ = -1;
+  GripWrenchInput wrench_in_;
+  void sampleWrench();
+  void measureWrench();
+  double proximalHoldNm(int finger) const;
+  double distalHoldNm(int finger) const;
   double last_touch_s_ = 0;
   btVector3 grasped_in_palm_;           // object centre in the palm frame at "closed"
   std::array<btVector3, 3> closed_contact_obj_{};  // per finger, object contour frame, m
@@ -459,13 +473,81 @@ void TrialRun::sampleDriveLoads() {
   for (int f = 0; f < 3; ++f) {
     // What the joint's drive holds against opening: the proximal motor's torque and its
     // ratchet's; the distal servo kDistalHoldTorques closing torques, once broken away one.
-    const double proximal_hold = (1 + kRatchetTorqueFactor) * torque_nm_[f];
-    const double distal_hold = (engine_->brokenAway(f) ? 1 : kDistalHoldTorques) * torque_nm_[f];
+    const double proximal_hold = proximalHoldNm(f);
+    const double distal_hold = distalHoldNm(f);
     const double n = double(load_ring_.size());
     const double ratio = std::max(std::abs(load_sum_[static_cast<std::size_t>(f)]) / n / proximal_hold,
                                   std::abs(load_sum_[static_cast<std::size_t>(3 + f)]) / n / distal_hold);
     r_.drive_load_ratio = std::max(r_.drive_load_ratio, ratio);
   }
+}
+
+double TrialRun::proximalHoldNm(int f) const { return (1 + kRatchetTorqueFactor) * torque_nm_[f]; }
+double TrialRun::distalHoldNm(int f) const {
+  return (engine_->brokenAway(f) ? 1 : kDistalHoldTorques) * torque_nm_[f];
+}
+
+// One step of the hold's last kWrenchWindowS: its total normal force into the grip force's
+// mean; its contacts, the hand's joint axes and the object's pose when no later step of the
+// window has had fewer fingers on the object.
+void TrialRun::sampleWrench() {
+  double total = 0;
+  for (const auto& c : last_contacts_) total += c.normal_n;
+  grip_force_sum_ += total;
+  ++grip_force_steps_;
+  const int fingers = fingerCount(fingersTouching());
+  if (fingers < wrench_fingers_ || last_contacts_.empty()) return;
+  wrench_fingers_ = fingers;
+  GripWrenchInput& in = wrench_in_;
+  auto v3 = [](const btVector3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); };
+  in.contacts.clear();
+  for (const auto& c : last_contacts_) {
+    if (!(c.normal_n > 0)) continue;
+    WrenchContact w;
+    w.finger = c.finger;
+    w.segment = c.segment;
+    w.point_m = v3(c.point_world);
+    w.normal = v3(c.normal_force) / c.normal_n;
+    in.contacts.push_back(w);
+  }
+  const auto links = engine_->linkTransforms();
+  for (int f = 0; f < 3; ++f)
+    for (int k = 0; k < 2; ++k) {
+      // As sampleDriveLoads: a URDF joint's frame is its child link's frame; the axis is in it.
+      const int link = k == 0 ? proximal_link_[f] : distal_link_[f];
+      const btTransform& t = links[static_cast<std::size_t>(link)].second;
+      WrenchJoint& j = k == 0 ? in.proximal[static_cast<std::size_t>(f)] : in.distal[static_cast<std::size_t>(f)];
+      j.origin_m = v3(t.getOrigin());
+      j.axis = v3(t.getBasis() * model_->joints[static_cast<std::size_t>(link - 1)].axis);
+    }
+  in.com_m = v3(engine_->objectTransform().getOrigin());
+  const btMatrix3x3 palm = engine_->palmTransform().getBasis();
+  in.plane_x = v3(palm.getColumn(0));
+  in.plane_y = v3(palm.getColumn(1));
+}
+
+// The wrench space's LPs at the end of the hold (TrialResult::wrench_force_n).
+void TrialRun::measureWrench() {
+  if (gone_ || grip_force_steps_ == 0) {
+    r_.wrench_note = "the object was not in the hand at the end of the hold";
+    return;
+  }
+  r_.grip_force_n = grip_force_sum_ / double(grip_force_steps_);
+  GripWrenchInput& in = wrench_in_;
+  in.mass_kg = object_model_.mass.mass_kg;
+  in.gravity_mps2 = Eigen::Vector3d(0, 0, -kGravityMps2);
+  in.mu = cond_.mu;
+  for (int f = 0; f < 3; ++f) {
+    in.proximal[static_cast<std::size_t>(f)].hold_nm = proximalHoldNm(f);
+    in.distal[static_cast<std::size_t>(f)].hold_nm = distalHoldNm(f);
+  }
+  const GripWrench w = gripWrench(in);
+  r_.wrench_force_n = w.force_n;
+  r_.wrench_torque_nmm = w.torque_nmm;
+  r_.wrench_note = w.note;
+  const double friction_n = cond_.mu * r_.grip_force_n;
+  r_.wrench_force_ratio = friction_n > 0 ? w.force_n / friction_n : kNaN;
+  if (!(friction_n > 0) && r_.wrench_note.empty()) r_.wrench_note = "no friction force (mu or grip force 0)";
 }
 
 // After closing: the object has left the hand (too far from its grasped pose in the palm, or
@@ -554,6 +636,7 @@ void TrialRun::setUp() {
   om.height_mm = physics_.object_height_mm;
   om.mass = prismMassProperties(contour_.vertices, om.height_mm, physics_.base_mass_kg * cond_.weight);
   om.pieces_mm = cachedPartition(contour_);
+  r_.wrench_note = "the trial stopped before the end of the hold";
   EngineSetup setup;
   setup.hand = model_.get();
   setup.geometry = geometry_;
@@ -755,9 +838,13 @@ bool TrialRun::hold() {
   if (!gone_) {
     force_sum_ = {};
     force_steps_ = 0;
-    for (long i = 0; i < steps(physics_.hold_s) && !gone_; ++i)
+    const long n = steps(physics_.hold_s), window = std::min(n, steps(kWrenchWindowS));
+    for (long i = 0; i < n && !gone_; ++i) {
       if (stepOrStop()) return false;
+      if (i >= n - window && !gone_) sampleWrench();
+    }
   }
+  measureWrench();
   endPhase(5);
   return true;
 }

@@ -132,6 +132,11 @@ const std::vector<Field<TrialResult>>& resultFields() {
     f.push_back(boolean("jam", &R::jam, "jam (joint load over 1.25x the drive's)"));
     f.push_back(real("resisted_force_n", "N", &R::resisted_force_n, "in-plane force resisted"));
     f.push_back(real("resisted_torque_nmm", "Nmm", &R::resisted_torque_nmm, "torque resisted, vertical axis", 0));
+    f.push_back(real("wrench_force_n", "N", &R::wrench_force_n, "wrench space: in-plane force (LP)"));
+    f.push_back(real("wrench_torque_nmm", "Nmm", &R::wrench_torque_nmm, "wrench space: torque, palm normal (LP)", 0));
+    f.push_back(real("grip_force_n", "N", &R::grip_force_n, "grip force, end of hold"));
+    f.push_back(real("wrench_force_ratio", "", &R::wrench_force_ratio, "wrench force / (mu grip force)"));
+    f.push_back(text("wrench_note", &R::wrench_note, "wrench note"));
     // Finger by finger (the store's column order), each a row of the printed table.
     for (int k = 0; k < 3; ++k) {
       f.push_back(fingerField("finger_slide", "mm", "mm", &R::finger_slide_mm, "slide along the side", k));

@@ -66,6 +66,20 @@ struct TrialResult {
   // vertical axis. A value at the ramp's cap (kDisturb* in trial.cpp) means "at least".
   double resisted_force_n = std::numeric_limits<double>::quiet_NaN();
   double resisted_torque_nmm = std::numeric_limits<double>::quiet_NaN();
+  // The grip's wrench space at the end of the hold, before the shake (grip_wrench.hpp, issue
+  // 24): an LP over the contacts of the hold's last steps (those of the latest step with the
+  // most fingers on, within its last 0.1 s), each in an 8-facet friction cone at the trial's
+  // mu, each finger's proximal and distal joint loads within their drive's hold (the motor
+  // and its ratchet; the distal servo), the object's weight balanced in full 3D. NaN when it
+  // could not be computed, with the reason in wrench_note.
+  double wrench_force_n = std::numeric_limits<double>::quiet_NaN();     // smallest of 16 in-plane directions at the centre of mass
+  double wrench_torque_nmm = std::numeric_limits<double>::quiet_NaN();  // weaker sense, about the palm's normal
+  double grip_force_n = std::numeric_limits<double>::quiet_NaN();       // sum of the normal forces, the hold's last 0.1 s mean
+  // wrench_force_n / (mu grip_force_n). The LP lets a finger push up to its drive's hold (twice
+  // its closing torque), so a grip limited by friction alone on pads at their closing force
+  // scores up to about 2.
+  double wrench_force_ratio = std::numeric_limits<double>::quiet_NaN();
+  std::string wrench_note;                  // empty when the LPs were solved; else why NaN
   // Per finger [F1, F2, F3]. Slide and error are NaN for a finger not on the object after closing.
   std::array<double, 3> finger_slide_mm{};  // each contact's travel along the object's side
   std::array<double, 3> contact_force_n{};  // mean normal force per finger while held (hold and shake; the lift if it fell then)

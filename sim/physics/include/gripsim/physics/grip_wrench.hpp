@@ -1,0 +1,77 @@
+// The grip's wrench space (issue 24): from a set of finger contacts on the object and the
+// hand's joint axes, the largest in-plane load the grip can balance quasi-statically. Engine-
+// neutral (trial.cpp fills it from Engine::handContacts() and Engine::linkTransforms()).
+//
+// For each of `directions` in-plane force directions at the object's centre of mass (angles
+// 2 pi k / directions from plane_x towards plane_y), and for a torque about the plane's normal
+// (plane_x x plane_y) in each sense, one linear programme (GLPK's simplex):
+//   maximise s >= 0 subject to
+//   - each contact force inside its friction cone, linearised by `cone_facets` generators on
+//     the cone's surface, n + mu (cos phi t1 + sin phi t2) (an inscribed pyramid: conservative
+//     by at most 1 - cos(pi / facets), 7.6 % at 8);
+//   - full 3D force and torque balance of the object: the contact forces, its weight (mass
+//     times gravity, at the centre of mass) and the load s d (or the torque s z) sum to zero;
+//   - for each finger, the torque its contacts' forces put on its proximal joint (all of the
+//     finger's contacts) and on its distal joint (the distal link's contacts), about the joint's
+//     axis (the transpose of the finger's Jacobian), at most the joint's hold in either sense.
+//     A contact on another link of a finger (its knuckle) loads only the spread joint, which is
+//     taken as rigid.
+// A direction whose LP is unbounded (no drive bounds it: a contact on a rigid link) counts as
+// infinite; the grip's figure is the smallest over the directions.
+#pragma once
+
+#include <array>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "gripsim/physics/engine.hpp"
+
+namespace gripsim::physics {
+
+struct WrenchContact {
+  int finger = 0;                                   // 0 = F1, 1 = F2, 2 = F3
+  FingerSegment segment = FingerSegment::Distal;    // which link of the finger it is on
+  Eigen::Vector3d point_m = Eigen::Vector3d::Zero();  // world, m
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitX();  // unit, the finger's push on the object (into it)
+};
+
+// A finger joint: a point on its axis, the axis, and what its drive holds (N m, > 0).
+struct WrenchJoint {
+  Eigen::Vector3d origin_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
+  double hold_nm = 0;
+};
+
+struct GripWrenchInput {
+  std::vector<WrenchContact> contacts;
+  std::array<WrenchJoint, 3> proximal{}, distal{};  // per finger
+  double mass_kg = 0;
+  Eigen::Vector3d com_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d gravity_mps2{0, 0, -9.81};
+  double mu = 0.5;
+  // The grasp plane's axes (unit, orthogonal): the palm's x and y.
+  Eigen::Vector3d plane_x = Eigen::Vector3d::UnitX(), plane_y = Eigen::Vector3d::UnitY();
+  int directions = 16;
+  int cone_facets = 8;
+};
+
+struct GripWrench {
+  static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  // The smallest over the directions of the largest force at the centre of mass balanced (N);
+  // NaN when no LP could be solved (see note).
+  double force_n = kNaN;
+  int weakest_direction = -1;        // its index (angle 2 pi k / directions from plane_x)
+  double torque_nmm = kNaN;          // the weaker sense's largest torque about the plane's normal (N mm)
+  std::vector<double> direction_force_n;  // per direction; +inf unbounded, NaN failed
+  std::array<double, 2> torque_sense_nmm{kNaN, kNaN};  // +normal, -normal
+  // Empty when every LP had an optimum; otherwise why the figures are NaN or partial:
+  // "no contacts", "the contacts cannot balance the object's weight", "unbounded", a solver error.
+  std::string note;
+};
+
+GripWrench gripWrench(const GripWrenchInput& in);
+
+}  // namespace gripsim::physics
