@@ -521,6 +521,54 @@ TEST_P(EnginePhysics, CoulombRampThroughTheHandInFourDirections) {
     }
 }
 
+// The grip's wrench space (issue 24) of the brick's best grip: the LP's figures are there, the
+// grip force does not follow mu, the limit rises with it (the torque about in proportion; the
+// weakest force direction turns drive-limited at a high mu), and at half the finger torques the
+// force limit over the grip force stays put: it measures the grip, not the drive's settings.
+TEST_P(EnginePhysics, WrenchSpaceFollowsMuAndNotTheDriveTorques) {
+  const Grip g = bestGrip("brick");
+  PhysicsSettings p = physics();
+  p.disturbance = false;
+  p.shake_accel_mps2 = 0;
+  std::vector<TrialResult> at;
+  for (double mu : {0.3, 0.8, 1.5}) {
+    at.push_back(trial(g, p, mu, 1));
+    const TrialResult& r = at.back();
+    ASSERT_TRUE(heldOrClean(r.outcome)) << r.failure_reason;
+    ASSERT_TRUE(std::isfinite(r.wrench_force_n) && std::isfinite(r.wrench_torque_nmm)) << r.wrench_note;
+    EXPECT_TRUE(r.wrench_note.empty()) << r.wrench_note;
+    EXPECT_NEAR(r.wrench_force_ratio, r.wrench_force_n / (mu * r.grip_force_n), 1e-9);
+    std::printf("wrench %s mu %.1f: force %.2f N (%.1f deg), torque %.0f N mm, grip %.2f N, ratio %.3f\n",
+                engineName(GetParam()), mu, r.wrench_force_n, r.wrench_weakest_deg, r.wrench_torque_nmm,
+                r.grip_force_n, r.wrench_force_ratio);
+  }
+  for (std::size_t i = 1; i < at.size(); ++i) {
+    EXPECT_NEAR(at[i].grip_force_n, at[0].grip_force_n, 0.1 * at[0].grip_force_n);
+    EXPECT_GT(at[i].wrench_force_n, at[i - 1].wrench_force_n);
+  }
+  EXPECT_GT(at[2].wrench_torque_nmm, 3 * at[0].wrench_torque_nmm);  // mu 5 times
+  EXPECT_GT(at[0].wrench_force_ratio, 0.8);  // friction-limited at mu 0.3: near mu times the drives' pushes
+  PhysicsSettings half = p;
+  half.finger_torque_nm /= 2;
+  half.thumb_torque_nm /= 2;
+  const TrialResult weak = trial(g, half, 0.8, 1);
+  ASSERT_TRUE(std::isfinite(weak.wrench_force_n)) << weak.wrench_note;
+  EXPECT_LT(weak.grip_force_n, 0.7 * at[1].grip_force_n);
+  EXPECT_NEAR(weak.wrench_force_n / weak.grip_force_n, at[1].wrench_force_n / at[1].grip_force_n,
+              0.15 * at[1].wrench_force_n / at[1].grip_force_n);
+}
+
+// A trial that drops the object before the end of the hold has no wrench space, and says why.
+TEST(Trial, WrenchSpaceOfADroppedObjectIsNaNWithAReason) {
+  const Grip g = bestGrip("brick");
+  PhysicsSettings p;
+  p.disturbance = false;
+  const TrialResult r = trial(g, p, 0.03, 8);
+  ASSERT_EQ(r.outcome, TrialOutcome::Dropped);
+  EXPECT_TRUE(std::isnan(r.wrench_force_n) && std::isnan(r.wrench_torque_nmm) && std::isnan(r.wrench_force_ratio));
+  EXPECT_FALSE(r.wrench_note.empty());
+}
+
 TEST_P(EnginePhysics, SameSeedGivesBitIdenticalMeasures) {
   const Grip g = bestGrip("duck");
   const TrialResult a = trial(g, physics(), 0.5, 1.0, 7, 3.0), b = trial(g, physics(), 0.5, 1.0, 7, 3.0);
@@ -602,7 +650,8 @@ TEST(SimulateCommand, JsonHasStatusSuccessAndEveryMeasure) {
   EXPECT_EQ(j.at("status"), "success");
   EXPECT_EQ(j.at("success"), true);
   for (const char* key : {"slip_time_s", "drop_time_s", "com_displacement_grasp_mm", "com_displacement_transport_mm",
-                          "rotation_out_of_plane_deg", "applied_palm_offset_mm", "simulated_s", "steps"})
+                          "rotation_out_of_plane_deg", "applied_palm_offset_mm", "simulated_s", "steps",
+                          "wrench_force_n", "wrench_torque_nmm", "grip_force_n", "wrench_force_ratio"})
     EXPECT_TRUE(j.at(key).is_number()) << key;
   for (const char* key : {"finger_slide_mm", "contact_force_n", "contact_error_mm"}) EXPECT_EQ(j.at(key).size(), 3u);
   EXPECT_DOUBLE_EQ(j.at("conditions").at("mu").get<double>(), 0.6);

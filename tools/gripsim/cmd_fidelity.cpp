@@ -3,9 +3,11 @@
 // setting), convergence_trials.csv (every trial at the setting and at its reference),
 // disturbance_convergence.csv, friction_ramp.csv, sensitivity.csv and sensitivity_trials.csv (the noise floor), and README.md with the tables and the chosen setting.
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <map>
 #include <ctime>
 #include <filesystem>
 #include <memory>
@@ -19,6 +21,9 @@
 #include "gripsim/error.hpp"
 #include "gripsim/format.hpp"
 #include "gripsim/io/files.hpp"
+#include "gripsim/io/shape_source.hpp"
+#include "gripsim/physics/trial.hpp"
+#include "gripsim/ranking.hpp"
 
 namespace gripsim::cli {
 namespace {
@@ -29,6 +34,7 @@ struct Opts {
   std::vector<std::string> settings = {"2:20", "2:50", "2:100", "1:20", "1:50"};  // time step ms : iterations
   int jobs = std::max(1u, std::thread::hardware_concurrency());
   double perturbation = 1e-4;  // runSensitivity's relative change of the positioning error
+  // "wrench" (issue 24's LP against slow ramps) only when asked for: --studies wrench.
   std::vector<std::string> studies = {"convergence", "sensitivity", "disturbance", "probability", "ramp"};
   int samples = 8;                 // perturbed trials per grip in the probability study
   int grips = 0;                   // 0: every grip of the probability sample
@@ -238,6 +244,107 @@ void frictionRampStudy(const Opts& o, std::ostringstream& md) {
   io::writeFileAtomic(o.out + "/friction_ramp.csv", rcsv.str());
 }
 
+// The grip's wrench LP against motion (issue 24): per built-in shape's best grip, mu and LP
+// direction, a fresh trial to the end of the hold, then a force at the centre of mass ramped
+// at 20 N/s along that in-plane direction until the object has slid 2 mm against the distal
+// links (physics::runWrenchRamp); the load then against the LP's limit along it.
+void wrenchStudy(const Opts& o, std::ostringstream& md) {
+  struct Case {
+    std::string shape;
+    double mu = 0;
+    int direction = 0;
+    physics::SlipRampResult r;
+  };
+  const std::vector<std::string> shapes = {"brick", "duck", "lshape", "triangle", "calliper"};
+  const std::vector<double> mus = {0.3, 0.8, 1.5};
+  const std::vector<int> directions = {0, 4, 8, 12};  // of 16: the palm's +x, +y, -x, -y
+  std::vector<Case> cases;
+  std::map<std::string, std::pair<Contour, Configuration>> grips;
+  for (const auto& shape : shapes) {
+    Contour c = io::builtinShape(shape);
+    Configuration cfg = rankContour(c).best().config;
+    grips.emplace(shape, std::make_pair(std::move(c), std::move(cfg)));
+    for (double mu : mus)
+      for (int d : directions) cases.push_back({shape, mu, d, {}});
+  }
+  std::atomic<std::size_t> next{0};
+  std::vector<std::thread> pool;
+  for (int t = 0; t < std::min<int>(o.jobs, int(cases.size())); ++t)
+    pool.emplace_back([&] {
+      for (std::size_t i; (i = next++) < cases.size();) {
+        Case& k = cases[i];
+        physics::TrialConditions c;
+        c.mu = k.mu;
+        const auto& g = grips.at(k.shape);
+        k.r = physics::runWrenchRamp(g.first, g.second, c, o.base, k.direction);
+      }
+    });
+  for (auto& t : pool) t.join();
+
+  std::ostringstream csv;
+  io::writeCsvRow(csv, {"shape", "mu", "direction_deg", "held", "predicted_n", "slip_load_n", "ratio",
+                        "predicted_motor_n", "ratio_motor", "normal_force_n", "wrench_force_n", "grip_force_n",
+                        "wrench_note"});
+  std::vector<double> predicted, measured, ratios, predicted_motor, measured_motor, ratios_motor;
+  std::map<double, std::vector<double>> by_mu, by_mu_motor;
+  for (const auto& k : cases) {
+    const double ratio = k.r.load_n / k.r.predicted_n, ratio_motor = k.r.load_n / k.r.predicted_motor_n;
+    io::writeCsvRow(csv, {k.shape, formatShortest(k.mu), formatShortest(22.5 * k.direction), k.r.held ? "1" : "0",
+                          n(k.r.predicted_n), n(k.r.load_n), n(ratio), n(k.r.predicted_motor_n), n(ratio_motor),
+                          n(k.r.normal_force_n),
+                          n(k.r.trial.wrench_force_n), n(k.r.trial.grip_force_n), k.r.trial.wrench_note});
+    if (k.r.held && std::isfinite(k.r.predicted_n) && std::isfinite(k.r.load_n)) {
+      predicted.push_back(k.r.predicted_n);
+      measured.push_back(k.r.load_n);
+      ratios.push_back(ratio);
+      by_mu[k.mu].push_back(ratio);
+    }
+    if (k.r.held && std::isfinite(k.r.predicted_motor_n) && std::isfinite(k.r.load_n)) {
+      predicted_motor.push_back(k.r.predicted_motor_n);
+      measured_motor.push_back(k.r.load_n);
+      ratios_motor.push_back(ratio_motor);
+      by_mu_motor[k.mu].push_back(ratio_motor);
+    }
+  }
+  io::writeFileAtomic(o.out + "/wrench_validation.csv", csv.str());
+  auto medianOf = [](std::vector<double> v) {
+    if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
+    std::sort(v.begin(), v.end());
+    return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+  };
+  std::ostringstream w;
+  w << "# The grip's wrench LP against slow ramps: " << physics::engineName(o.base.engine) << "\n\n"
+    << "Regenerate: `build/gripsim fidelity --studies wrench --engine " << physics::engineName(o.base.engine)
+    << " --out " << o.out << "` (issue 24). The best grip of each of " << shapes.size()
+    << " built-in shapes (weight 1) at mu 0.3, 0.8 and 1.5: a fresh trial to the end of the hold (no shake), "
+    << "the LP of TrialResult::wrench_force_n over its contacts, then a force at the centre of mass ramped at "
+    << "20 N/s along one of the LP's in-plane directions (the palm's +x, +y, -x, -y) until the object has slid "
+    << "2 mm against the fingers' distal links (their mean). Slip load: the ramped force just before; ratio: slip "
+    << "load over the LP's limit along that direction. A ramp that reached 400 N, or a grip that dropped before "
+    << "it, has no ratio. Two LPs: the recorded one (TrialResult::wrench_force_n), each finger's joints bounded by "
+    << "its drive's hold (proximal: motor and ratchet, twice the closing torque; distal: the servo's two closing "
+    << "torques, one once broken away), and, for comparison, every joint bounded by the closing torque alone "
+    << "(the motor's push).\n\n"
+    << "| | pairs | median ratio, hold | Spearman, hold | pairs | median ratio, closing torque | Spearman, closing torque |\n"
+    << "|---|---|---|---|---|---|---|\n"
+    << "| all | " << ratios.size() << " | " << n(medianOf(ratios), 2) << " | "
+    << (ratios.size() > 2 ? n(spearmanCorrelation(predicted, measured), 2) : "-") << " | " << ratios_motor.size()
+    << " | " << n(medianOf(ratios_motor), 2) << " | "
+    << (ratios_motor.size() > 2 ? n(spearmanCorrelation(predicted_motor, measured_motor), 2) : "-") << " |\n";
+  for (const auto& [mu, r] : by_mu)
+    w << "| mu " << formatShortest(mu) << " | " << r.size() << " | " << n(medianOf(r), 2) << " | | "
+      << by_mu_motor[mu].size() << " | " << n(medianOf(by_mu_motor[mu]), 2) << " | |\n";
+  w << "\n| shape | mu | direction deg | LP N | slip load N | ratio | LP, closing torque N | ratio | total normal N |\n"
+    << "|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& k : cases)
+    w << "| " << k.shape << " | " << formatShortest(k.mu) << " | " << formatShortest(22.5 * k.direction) << " | "
+      << (k.r.held ? n(k.r.predicted_n, 2) : "dropped") << " | " << n(k.r.load_n, 2) << " | "
+      << n(k.r.load_n / k.r.predicted_n, 2) << " | " << n(k.r.predicted_motor_n, 2) << " | "
+      << n(k.r.load_n / k.r.predicted_motor_n, 2) << " | " << n(k.r.normal_force_n, 2) << " |\n";
+  io::writeFileAtomic(o.out + "/wrench_validation.md", w.str());
+  md << "\n" << w.str();
+}
+
 // One comparison of the probability study, as a table row and a CSV row.
 void probabilityRow(const std::string& name, const campaign::ProbabilityRow& r, std::ostringstream& csv,
                     std::ostringstream& md) {
@@ -331,7 +438,9 @@ void run(Opts& o) {
   if (wants("disturbance")) disturbanceStudy(o, cases, md);
   if (wants("probability")) probabilityStudy(o, md);
   if (wants("ramp")) frictionRampStudy(o, md);
-  io::writeFileAtomic(o.out + "/README.md", md.str());
+  if (wants("wrench")) wrenchStudy(o, md);
+  // The wrench study alone writes its own page (wrench_validation.md), not the README of the others.
+  if (!(o.studies.size() == 1 && o.studies[0] == "wrench")) io::writeFileAtomic(o.out + "/README.md", md.str());
   std::printf("%s", md.str().c_str());
 }
 
@@ -355,7 +464,7 @@ void addFidelityCommand(CLI::App& app) {
   addPhysicsOption(*cmd, o->physics_items);
   cmd->add_option("--studies", o->studies, "the studies to run, in page order")
       ->delimiter(',')
-      ->check(CLI::IsMember({"convergence", "sensitivity", "disturbance", "probability", "ramp"}))
+      ->check(CLI::IsMember({"convergence", "sensitivity", "disturbance", "probability", "ramp", "wrench"}))
       ->capture_default_str();
   cmd->add_option("--samples", o->samples, "perturbed trials per grip in the probability study")
       ->check(CLI::Range(2, 1000))->capture_default_str();

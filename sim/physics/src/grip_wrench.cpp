@@ -199,6 +199,9 @@ GripWrench gripWrench(const GripWrenchInput& in) {
     if (std::isnan(v)) out.force_n = GripWrench::kNaN;
   for (double v : out.torque_sense_nmm)
     if (std::isnan(v)) out.torque_nmm = GripWrench::kNaN;
+  // Every problem is deleted: the thread's GLPK environment goes too (a campaign's threads
+  // end without GLPK's help, and a leak checker would report it).
+  glp_free_env();
   out.note = notes.str();
   if (out.note.size() >= 2) out.note.resize(out.note.size() - 2);
   return out;

@@ -193,6 +193,7 @@ public:
 
   TrialResult run();
   SlipRampResult runSlipRamp(SlipDirection direction);
+  SlipRampResult runWrenchRamp(int direction);
 
 private:
   // The protocol, phase by phase; a phase returns false when the trial stopped in it (unstable).
@@ -209,7 +210,9 @@ private:
   void measure();
   void measureForces();
   bool disturb();
-  void slipRamp(SlipDirection direction, SlipRampResult* out);
+  // The slow ramp of runSlipRamp along `direction`, or, when wrench_direction >= 0
+  // (runWrenchRamp), along the wrench LP's in-plane direction of that index (palm frame).
+  void slipRamp(SlipDirection direction, int wrench_direction, SlipRampResult* out);
   // One ramp of the disturbance phase: force (N) along `direction`, or torque (N mm) about it.
   // Returns the load resisted; false in `ok` when the trial became unstable.
   double ramp(const btVector3& direction, bool torque, bool* ok);
@@ -265,6 +268,7 @@ private:
   long grip_force_steps_ = 0;
   int wrench_fingers_ = -1;
   GripWrenchInput wrench_in_;
+  GripWrench wrench_;
   void sampleWrench();
   void measureWrench();
   double proximalHoldNm(int finger) const;
@@ -541,7 +545,10 @@ void TrialRun::measureWrench() {
     in.proximal[static_cast<std::size_t>(f)].hold_nm = proximalHoldNm(f);
     in.distal[static_cast<std::size_t>(f)].hold_nm = distalHoldNm(f);
   }
-  const GripWrench w = gripWrench(in);
+  wrench_ = gripWrench(in);
+  const GripWrench& w = wrench_;
+  if (w.weakest_direction >= 0 && std::isfinite(w.force_n))
+    r_.wrench_weakest_deg = 360.0 * w.weakest_direction / double(in.directions);
   r_.wrench_force_n = w.force_n;
   r_.wrench_torque_nmm = w.torque_nmm;
   r_.wrench_note = w.note;
@@ -611,7 +618,19 @@ SlipRampResult TrialRun::runSlipRamp(SlipDirection direction) {
   checkInputs();
   setUp();
   t_phase_ = Clock::now();
-  if (settle() && approach() && close() && lift() && hold()) slipRamp(direction, &out);
+  if (settle() && approach() && close() && lift() && hold()) slipRamp(direction, -1, &out);
+  out.trial = finish();
+  return out;
+}
+
+SlipRampResult TrialRun::runWrenchRamp(int direction) {
+  SlipRampResult out;
+  checkInputs();
+  if (direction < 0 || direction >= GripWrenchInput{}.directions)
+    throw InputError("trial", "wrench direction must be in [0, " + std::to_string(GripWrenchInput{}.directions) + ")");
+  setUp();
+  t_phase_ = Clock::now();
+  if (settle() && approach() && close() && lift() && hold()) slipRamp(SlipDirection::PalmPlusX, direction, &out);
   out.trial = finish();
   return out;
 }
@@ -938,15 +957,29 @@ void TrialRun::measureForces() {
 
 // The Coulomb ramp of runSlipRamp (trial.hpp), at kSlipRampRateNps: slow enough that the
 // object's inertia adds well under 1 N to the load at which it slides 2 mm.
-void TrialRun::slipRamp(SlipDirection direction, SlipRampResult* out) {
+void TrialRun::slipRamp(SlipDirection direction, int wrench_direction, SlipRampResult* out) {
   constexpr double kSlipRampRateNps = 20, kSlipRampMm = 2, kSlipRampMaxN = 400;
   out->held = !gone_ && fingerCount(fingersTouching()) >= 2;
   if (!out->held) return;
   const btVector3 weight(0, 0, btScalar(-object_model_.mass.mass_kg * kGravityMps2));
   const btVector3 palm_x = engine_->palmTransform().getBasis().getColumn(0);
-  const btVector3 along = direction == SlipDirection::Down ? btVector3(0, 0, -1)
-                          : direction == SlipDirection::Up ? btVector3(0, 0, 1)
-                          : direction == SlipDirection::PalmPlusX ? palm_x : -palm_x;
+  btVector3 along = direction == SlipDirection::Down ? btVector3(0, 0, -1)
+                    : direction == SlipDirection::Up ? btVector3(0, 0, 1)
+                    : direction == SlipDirection::PalmPlusX ? palm_x : -palm_x;
+  if (wrench_direction >= 0) {
+    const double a = 2 * kPi * wrench_direction / double(wrench_in_.directions);
+    const btVector3 palm_y = engine_->palmTransform().getBasis().getColumn(1);
+    along = palm_x * btScalar(std::cos(a)) + palm_y * btScalar(std::sin(a));
+    if (static_cast<std::size_t>(wrench_direction) < wrench_.direction_force_n.size())
+      out->predicted_n = wrench_.direction_force_n[static_cast<std::size_t>(wrench_direction)];
+    GripWrenchInput motor = wrench_in_;
+    for (int f = 0; f < 3; ++f)
+      motor.proximal[static_cast<std::size_t>(f)].hold_nm = motor.distal[static_cast<std::size_t>(f)].hold_nm =
+          torque_nm_[f];
+    const GripWrench wm = gripWrench(motor);
+    if (static_cast<std::size_t>(wrench_direction) < wm.direction_force_n.size())
+      out->predicted_motor_n = wm.direction_force_n[static_cast<std::size_t>(wrench_direction)];
+  }
   // Sliding is the object's travel against the pads (the fingers' own give is not a slip):
   // the mean over the touching fingers of its centre's shift in each distal link's frame.
   const std::array<bool, 3> on = fingersTouching();
@@ -1036,6 +1069,14 @@ SlipRampResult runSlipRamp(const Contour& contour, const Configuration& config, 
   const TrialFaults no_faults;
   TrialRun run(contour, config, conditions, physics, none, no_faults);
   return run.runSlipRamp(direction);
+}
+
+SlipRampResult runWrenchRamp(const Contour& contour, const Configuration& config, const TrialConditions& conditions,
+                             const PhysicsSettings& physics, int direction) {
+  const MomentObserver none;
+  const TrialFaults no_faults;
+  TrialRun run(contour, config, conditions, physics, none, no_faults);
+  return run.runWrenchRamp(direction);
 }
 
 const char* slipDirectionName(SlipDirection d) {

@@ -134,6 +134,7 @@ const std::vector<Field<TrialResult>>& resultFields() {
     f.push_back(real("resisted_torque_nmm", "Nmm", &R::resisted_torque_nmm, "torque resisted, vertical axis", 0));
     f.push_back(real("wrench_force_n", "N", &R::wrench_force_n, "wrench space: in-plane force (LP)"));
     f.push_back(real("wrench_torque_nmm", "Nmm", &R::wrench_torque_nmm, "wrench space: torque, palm normal (LP)", 0));
+    f.push_back(real("wrench_weakest_deg", "deg", &R::wrench_weakest_deg, "wrench space: weakest direction, palm frame", 1));
     f.push_back(real("grip_force_n", "N", &R::grip_force_n, "grip force, end of hold"));
     f.push_back(real("wrench_force_ratio", "", &R::wrench_force_ratio, "wrench force / (mu grip force)"));
     f.push_back(text("wrench_note", &R::wrench_note, "wrench note"));

@@ -74,6 +74,7 @@ struct TrialResult {
   // could not be computed, with the reason in wrench_note.
   double wrench_force_n = std::numeric_limits<double>::quiet_NaN();     // smallest of 16 in-plane directions at the centre of mass
   double wrench_torque_nmm = std::numeric_limits<double>::quiet_NaN();  // weaker sense, about the palm's normal
+  double wrench_weakest_deg = std::numeric_limits<double>::quiet_NaN(); // wrench_force_n's direction, from the palm's x towards its y axis
   double grip_force_n = std::numeric_limits<double>::quiet_NaN();       // sum of the normal forces, the hold's last 0.1 s mean
   // wrench_force_n / (mu grip_force_n). The LP lets a finger push up to its drive's hold (twice
   // its closing torque), so a grip limited by friction alone on pads at their closing force
@@ -137,8 +138,20 @@ struct SlipRampResult {
   double slip_load_n = std::numeric_limits<double>::quiet_NaN();     // the friction then carried: |weight + load|
   double normal_force_n = std::numeric_limits<double>::quiet_NaN();  // sum over fingers, 10 ms mean just before
   double coulomb_n = std::numeric_limits<double>::quiet_NaN();       // mu * normal_force_n
+  // In-plane ramps (runWrenchRamp): the wrench LP's limit along the ramp's direction, from the
+  // same run's hold (TrialResult::wrench_force_n's LP for that one direction).
+  double predicted_n = std::numeric_limits<double>::quiet_NaN();
+  // The same LP with each joint bounded by the finger's closing torque alone (the motor's push,
+  // no ratchet, the distal servo at one closing torque): the alternative bound, for comparison.
+  double predicted_motor_n = std::numeric_limits<double>::quiet_NaN();
 };
 SlipRampResult runSlipRamp(const Contour& contour, const Configuration& config, const TrialConditions& conditions,
                            const PhysicsSettings& physics, SlipDirection direction = SlipDirection::Down);
+// The wrench LP's validation (issue 24): the same ramp (20 N/s at the centre of mass, from the
+// end of the hold, no shake, until the object has slid 2 mm against the distal links) along
+// the LP's in-plane direction `direction` of 16 (angle 2 pi direction / 16 from the palm's x
+// axis towards its y axis); load_n is the ramped force when it slid, predicted_n the LP's.
+SlipRampResult runWrenchRamp(const Contour& contour, const Configuration& config, const TrialConditions& conditions,
+                             const PhysicsSettings& physics, int direction);
 
 }  // namespace gripsim::physics
