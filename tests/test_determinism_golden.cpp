@@ -4,9 +4,11 @@
 // committed tests/data/golden/golden.fnv1a64.
 // After a deliberate change of the physics or the ranking:
 //   GRIPSIM_UPDATE_GOLDEN=1 <build>/tests/test_determinism_golden
-// rewrites the hash file (commit it, saying why). Last regenerated for issue 14: the export's
-// last column engine (bullet for every trial; every other cell as before). Before that for
-// issue 13: the rounded finger pads move the fingertip contacts (same configurations, new
+// rewrites the hash file (commit it, saying why). Last regenerated for issue 24: the export
+// gains the wrench space's columns (wrench_force_n ... wrench_note), and the committed file
+// still predated 4926af9's contact solve (no drive_load_ratio column; its other cells are
+// that commit's physics, which the wrench LP only reads). Before that for issue 14: the export's last column engine (bullet for every
+// trial). Before that for issue 13: the rounded finger pads move the fingertip contacts (same configurations, new
 // trial measures).
 #include <gtest/gtest.h>
 
