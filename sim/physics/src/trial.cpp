@@ -14,6 +14,7 @@
 
 #include "gripsim/error.hpp"
 #include "gripsim/physics/engine.hpp"
+#include "gripsim/physics/grip_wrench.hpp"
 #include "gripsim/physics/hand_model.hpp"
 #include "gripsim/physics/object_model.hpp"
 #include "gripsim/polygon.hpp"
@@ -83,6 +84,10 @@ constexpr double kForceWindowS = 0.01;       // peak_pad_force_n is a mean over 
 // tolerance on a drive's bound.
 constexpr double kDriveLoadWindowS = 0.05;
 constexpr double kJamRatio = 1.25;
+// The grip's wrench space (TrialResult::wrench_force_n) is taken over the hold's last
+// kWrenchWindowS: the grip force its mean, the contacts those of the latest step with the most
+// fingers on the object (one step's contact set can miss a finger that touches).
+constexpr double kWrenchWindowS = 0.1;
 // The disturbance phase: force and torque ramps at the centre of mass, each until the object
 // moved kDisturbMoveMm or kDisturbTurnDeg in the palm frame, or the ramp reached its cap;
 // between two ramps the grip rests kDisturbRestS unloaded, for the fingers to close again.
@@ -188,6 +193,7 @@ public:
 
   TrialResult run();
   SlipRampResult runSlipRamp(SlipDirection direction);
+  SlipRampResult runWrenchRamp(int direction);
 
 private:
   // The protocol, phase by phase; a phase returns false when the trial stopped in it (unstable).
@@ -204,7 +210,9 @@ private:
   void measure();
   void measureForces();
   bool disturb();
-  void slipRamp(SlipDirection direction, SlipRampResult* out);
+  // The slow ramp of runSlipRamp along `direction`, or, when wrench_direction >= 0
+  // (runWrenchRamp), along the wrench LP's in-plane direction of that index (palm frame).
+  void slipRamp(SlipDirection direction, int wrench_direction, SlipRampResult* out);
   // One ramp of the disturbance phase: force (N) along `direction`, or torque (N mm) about it.
   // Returns the load resisted; false in `ok` when the trial became unstable.
   double ramp(const btVector3& direction, bool torque, bool* ok);
@@ -255,6 +263,16 @@ private:
   long load_next_ = 0;
   std::array<int, 3> proximal_link_{}, distal_link_{};  // indices into Engine::linkTransforms()
   void sampleDriveLoads();
+  // The wrench space's inputs over the hold's last kWrenchWindowS, and its LP at the hold's end.
+  double grip_force_sum_ = 0;
+  long grip_force_steps_ = 0;
+  int wrench_fingers_ = -1;
+  GripWrenchInput wrench_in_;
+  GripWrench wrench_;
+  void sampleWrench();
+  void measureWrench();
+  double proximalHoldNm(int finger) const;
+  double distalHoldNm(int finger) const;
   double last_touch_s_ = 0;
   btVector3 grasped_in_palm_;           // object centre in the palm frame at "closed"
   std::array<btVector3, 3> closed_contact_obj_{};  // per finger, object contour frame, m
@@ -459,13 +477,84 @@ void TrialRun::sampleDriveLoads() {
   for (int f = 0; f < 3; ++f) {
     // What the joint's drive holds against opening: the proximal motor's torque and its
     // ratchet's; the distal servo kDistalHoldTorques closing torques, once broken away one.
-    const double proximal_hold = (1 + kRatchetTorqueFactor) * torque_nm_[f];
-    const double distal_hold = (engine_->brokenAway(f) ? 1 : kDistalHoldTorques) * torque_nm_[f];
+    const double proximal_hold = proximalHoldNm(f);
+    const double distal_hold = distalHoldNm(f);
     const double n = double(load_ring_.size());
     const double ratio = std::max(std::abs(load_sum_[static_cast<std::size_t>(f)]) / n / proximal_hold,
                                   std::abs(load_sum_[static_cast<std::size_t>(3 + f)]) / n / distal_hold);
     r_.drive_load_ratio = std::max(r_.drive_load_ratio, ratio);
   }
+}
+
+double TrialRun::proximalHoldNm(int f) const { return (1 + kRatchetTorqueFactor) * torque_nm_[f]; }
+double TrialRun::distalHoldNm(int f) const {
+  return (engine_->brokenAway(f) ? 1 : kDistalHoldTorques) * torque_nm_[f];
+}
+
+// One step of the hold's last kWrenchWindowS: its total normal force into the grip force's
+// mean; its contacts, the hand's joint axes and the object's pose when no later step of the
+// window has had fewer fingers on the object.
+void TrialRun::sampleWrench() {
+  double total = 0;
+  for (const auto& c : last_contacts_) total += c.normal_n;
+  grip_force_sum_ += total;
+  ++grip_force_steps_;
+  const int fingers = fingerCount(fingersTouching());
+  if (fingers < wrench_fingers_ || last_contacts_.empty()) return;
+  wrench_fingers_ = fingers;
+  GripWrenchInput& in = wrench_in_;
+  auto v3 = [](const btVector3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); };
+  in.contacts.clear();
+  for (const auto& c : last_contacts_) {
+    if (!(c.normal_n > 0)) continue;
+    WrenchContact w;
+    w.finger = c.finger;
+    w.segment = c.segment;
+    w.point_m = v3(c.point_world);
+    w.normal = v3(c.normal_force) / c.normal_n;
+    in.contacts.push_back(w);
+  }
+  const auto links = engine_->linkTransforms();
+  for (int f = 0; f < 3; ++f)
+    for (int k = 0; k < 2; ++k) {
+      // As sampleDriveLoads: a URDF joint's frame is its child link's frame; the axis is in it.
+      const int link = k == 0 ? proximal_link_[f] : distal_link_[f];
+      const btTransform& t = links[static_cast<std::size_t>(link)].second;
+      WrenchJoint& j = k == 0 ? in.proximal[static_cast<std::size_t>(f)] : in.distal[static_cast<std::size_t>(f)];
+      j.origin_m = v3(t.getOrigin());
+      j.axis = v3(t.getBasis() * model_->joints[static_cast<std::size_t>(link - 1)].axis);
+    }
+  in.com_m = v3(engine_->objectTransform().getOrigin());
+  const btMatrix3x3 palm = engine_->palmTransform().getBasis();
+  in.plane_x = v3(palm.getColumn(0));
+  in.plane_y = v3(palm.getColumn(1));
+}
+
+// The wrench space's LPs at the end of the hold (TrialResult::wrench_force_n).
+void TrialRun::measureWrench() {
+  if (gone_ || grip_force_steps_ == 0) {
+    r_.wrench_note = "the object was not in the hand at the end of the hold";
+    return;
+  }
+  r_.grip_force_n = grip_force_sum_ / double(grip_force_steps_);
+  GripWrenchInput& in = wrench_in_;
+  in.mass_kg = object_model_.mass.mass_kg;
+  in.gravity_mps2 = Eigen::Vector3d(0, 0, -kGravityMps2);
+  in.mu = cond_.mu;
+  for (int f = 0; f < 3; ++f) {
+    in.proximal[static_cast<std::size_t>(f)].hold_nm = proximalHoldNm(f);
+    in.distal[static_cast<std::size_t>(f)].hold_nm = distalHoldNm(f);
+  }
+  wrench_ = gripWrench(in);
+  const GripWrench& w = wrench_;
+  if (w.weakest_direction >= 0 && std::isfinite(w.force_n))
+    r_.wrench_weakest_deg = 360.0 * w.weakest_direction / double(in.directions);
+  r_.wrench_force_n = w.force_n;
+  r_.wrench_torque_nmm = w.torque_nmm;
+  r_.wrench_note = w.note;
+  const double friction_n = cond_.mu * r_.grip_force_n;
+  r_.wrench_force_ratio = friction_n > 0 ? w.force_n / friction_n : kNaN;
+  if (!(friction_n > 0) && r_.wrench_note.empty()) r_.wrench_note = "no friction force (mu or grip force 0)";
 }
 
 // After closing: the object has left the hand (too far from its grasped pose in the palm, or
@@ -529,7 +618,19 @@ SlipRampResult TrialRun::runSlipRamp(SlipDirection direction) {
   checkInputs();
   setUp();
   t_phase_ = Clock::now();
-  if (settle() && approach() && close() && lift() && hold()) slipRamp(direction, &out);
+  if (settle() && approach() && close() && lift() && hold()) slipRamp(direction, -1, &out);
+  out.trial = finish();
+  return out;
+}
+
+SlipRampResult TrialRun::runWrenchRamp(int direction) {
+  SlipRampResult out;
+  checkInputs();
+  if (direction < 0 || direction >= GripWrenchInput{}.directions)
+    throw InputError("trial", "wrench direction must be in [0, " + std::to_string(GripWrenchInput{}.directions) + ")");
+  setUp();
+  t_phase_ = Clock::now();
+  if (settle() && approach() && close() && lift() && hold()) slipRamp(SlipDirection::PalmPlusX, direction, &out);
   out.trial = finish();
   return out;
 }
@@ -554,6 +655,7 @@ void TrialRun::setUp() {
   om.height_mm = physics_.object_height_mm;
   om.mass = prismMassProperties(contour_.vertices, om.height_mm, physics_.base_mass_kg * cond_.weight);
   om.pieces_mm = cachedPartition(contour_);
+  r_.wrench_note = "the trial stopped before the end of the hold";
   EngineSetup setup;
   setup.hand = model_.get();
   setup.geometry = geometry_;
@@ -755,9 +857,13 @@ bool TrialRun::hold() {
   if (!gone_) {
     force_sum_ = {};
     force_steps_ = 0;
-    for (long i = 0; i < steps(physics_.hold_s) && !gone_; ++i)
+    const long n = steps(physics_.hold_s), window = std::min(n, steps(kWrenchWindowS));
+    for (long i = 0; i < n && !gone_; ++i) {
       if (stepOrStop()) return false;
+      if (i >= n - window && !gone_) sampleWrench();
+    }
   }
+  measureWrench();
   endPhase(5);
   return true;
 }
@@ -851,15 +957,29 @@ void TrialRun::measureForces() {
 
 // The Coulomb ramp of runSlipRamp (trial.hpp), at kSlipRampRateNps: slow enough that the
 // object's inertia adds well under 1 N to the load at which it slides 2 mm.
-void TrialRun::slipRamp(SlipDirection direction, SlipRampResult* out) {
+void TrialRun::slipRamp(SlipDirection direction, int wrench_direction, SlipRampResult* out) {
   constexpr double kSlipRampRateNps = 20, kSlipRampMm = 2, kSlipRampMaxN = 400;
   out->held = !gone_ && fingerCount(fingersTouching()) >= 2;
   if (!out->held) return;
   const btVector3 weight(0, 0, btScalar(-object_model_.mass.mass_kg * kGravityMps2));
   const btVector3 palm_x = engine_->palmTransform().getBasis().getColumn(0);
-  const btVector3 along = direction == SlipDirection::Down ? btVector3(0, 0, -1)
-                          : direction == SlipDirection::Up ? btVector3(0, 0, 1)
-                          : direction == SlipDirection::PalmPlusX ? palm_x : -palm_x;
+  btVector3 along = direction == SlipDirection::Down ? btVector3(0, 0, -1)
+                    : direction == SlipDirection::Up ? btVector3(0, 0, 1)
+                    : direction == SlipDirection::PalmPlusX ? palm_x : -palm_x;
+  if (wrench_direction >= 0) {
+    const double a = 2 * kPi * wrench_direction / double(wrench_in_.directions);
+    const btVector3 palm_y = engine_->palmTransform().getBasis().getColumn(1);
+    along = palm_x * btScalar(std::cos(a)) + palm_y * btScalar(std::sin(a));
+    if (static_cast<std::size_t>(wrench_direction) < wrench_.direction_force_n.size())
+      out->predicted_n = wrench_.direction_force_n[static_cast<std::size_t>(wrench_direction)];
+    GripWrenchInput motor = wrench_in_;
+    for (int f = 0; f < 3; ++f)
+      motor.proximal[static_cast<std::size_t>(f)].hold_nm = motor.distal[static_cast<std::size_t>(f)].hold_nm =
+          torque_nm_[f];
+    const GripWrench wm = gripWrench(motor);
+    if (static_cast<std::size_t>(wrench_direction) < wm.direction_force_n.size())
+      out->predicted_motor_n = wm.direction_force_n[static_cast<std::size_t>(wrench_direction)];
+  }
   // Sliding is the object's travel against the pads (the fingers' own give is not a slip):
   // the mean over the touching fingers of its centre's shift in each distal link's frame.
   const std::array<bool, 3> on = fingersTouching();
@@ -949,6 +1069,14 @@ SlipRampResult runSlipRamp(const Contour& contour, const Configuration& config, 
   const TrialFaults no_faults;
   TrialRun run(contour, config, conditions, physics, none, no_faults);
   return run.runSlipRamp(direction);
+}
+
+SlipRampResult runWrenchRamp(const Contour& contour, const Configuration& config, const TrialConditions& conditions,
+                             const PhysicsSettings& physics, int direction) {
+  const MomentObserver none;
+  const TrialFaults no_faults;
+  TrialRun run(contour, config, conditions, physics, none, no_faults);
+  return run.runWrenchRamp(direction);
 }
 
 const char* slipDirectionName(SlipDirection d) {
