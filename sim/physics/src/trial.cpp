@@ -458,8 +458,11 @@ void TrialRun::sampleDriveLoads() {
   if (!last_contacts_.empty()) {
     const auto links = engine_->linkTransforms();
     for (const auto& c : last_contacts_) {
-      // A URDF joint's frame is its child link's frame; the axis is in it.
-      for (int k = 0; k < 2; ++k) {
+      // A URDF joint's frame is its child link's frame; the axis is in it. A distal contact
+      // loads both joints, a proximal one the proximal joint only, any other link (a
+      // knuckle) neither.
+      if (c.segment == FingerSegment::Other) continue;
+      for (int k = 0; k < (c.segment == FingerSegment::Distal ? 2 : 1); ++k) {
         const int link = k == 0 ? proximal_link_[c.finger] : distal_link_[c.finger];
         const btTransform& t = links[static_cast<std::size_t>(link)].second;
         const btVector3 axis = t.getBasis() * model_->joints[static_cast<std::size_t>(link - 1)].axis;
