@@ -69,6 +69,30 @@ const std::vector<RankingColumn>& configurationColumns() {
                            [](const Ranking& r, Cfg rc) { return r.grasps[rc.config.grasp_id].grasp.focus_mm.y(); }));
     c.push_back(configReal("real_focus_x_mm", [](const Ranking&, Cfg rc) { return rc.config.real_focus_mm.x(); }));
     c.push_back(configReal("real_focus_y_mm", [](const Ranking&, Cfg rc) { return rc.config.real_focus_mm.y(); }));
+    // Enough of each finger's region to recompute S3, S4 and G1 from the file alone: the
+    // region's end points (a before b counter-clockwise), its curvature rho (concave > 0) and
+    // the world angle of its inward normal (the ideal force N_i).
+    for (int f = 0; f < 3; ++f) {
+      const std::string fin = kFingers[f];
+      const auto end = [f](bool b, bool y) {
+        return [f, b, y](const Ranking& r, Cfg rc) {
+          const Region& g = r.regions[rc.config.regions[f]];
+          const Vec2& p = b ? g.b_mm : g.a_mm;
+          return y ? p.y() : p.x();
+        };
+      };
+      c.push_back(configReal("region_" + fin + "_a_x_mm", end(false, false)));
+      c.push_back(configReal("region_" + fin + "_a_y_mm", end(false, true)));
+      c.push_back(configReal("region_" + fin + "_b_x_mm", end(true, false)));
+      c.push_back(configReal("region_" + fin + "_b_y_mm", end(true, true)));
+    }
+    for (int f = 0; f < 3; ++f)
+      c.push_back(configReal(std::string("curvature_") + kFingers[f],
+                             [f](const Ranking& r, Cfg rc) { return r.regions[rc.config.regions[f]].curvature; }));
+    for (int f = 0; f < 3; ++f)
+      c.push_back(configReal(std::string("normal_") + kFingers[f] + "_deg", [f](const Ranking&, Cfg rc) {
+        return std::atan2(rc.config.normals[f].y(), rc.config.normals[f].x()) * kDeg;
+      }));
     return c;
   }();
   return cols;

@@ -14,6 +14,7 @@ void addRankCommand(CLI::App& app) {
     std::string out_dir;
     int top = 10;
     int table = 15;
+    bool json = false;
   };
   auto args = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand("rank", "Rank every feasible Barrett configuration of a shape");
@@ -24,12 +25,19 @@ void addRankCommand(CLI::App& app) {
       ->check(CLI::Range(0, 1000000));
   cmd->add_option("--table", args->table, "configurations in the criterion table (by id)")
       ->capture_default_str()->check(CLI::Range(0, 1000000));
+  cmd->add_flag("--json", args->json,
+                 "print summary.json's object with every configuration and grasp (the CSV columns) "
+                 "instead of the tables");
   cmd->callback([args] {
     const Ranking r = loadAndRank(args->shape);
     if (!args->out_dir.empty()) {
       io::writeFileAtomic(args->out_dir + "/configurations.csv", configurationsCsv(r));
       io::writeFileAtomic(args->out_dir + "/grasps.csv", graspsCsv(r));
       io::writeFileAtomic(args->out_dir + "/summary.json", summaryJson(r));
+    }
+    if (args->json) {
+      std::cout << rankJson(r);
+      return;
     }
     if (!args->shape.weights.empty())
       std::cout << "ranked by the learned weights of " << args->shape.weights

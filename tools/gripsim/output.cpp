@@ -47,7 +47,25 @@ std::string configurationsCsv(const Ranking& r) {
 
 std::string graspsCsv(const Ranking& r) { return tableCsv(r, graspColumns(), r.grasp_order); }
 
-std::string summaryJson(const Ranking& r) {
+namespace {
+
+// The rows of a column table as JSON objects, one per id, keys the CSV headers (NaN: null).
+nlohmann::json tableJson(const Ranking& r, const std::vector<RankingColumn>& columns, const std::vector<int>& ids) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (int id : ids) {
+    nlohmann::json row = nlohmann::json::object();
+    for (const auto& c : columns) {
+      const CellValue v = c.get(r, id);
+      if (const auto* n = std::get_if<long long>(&v)) row[c.name] = *n;
+      else if (const auto* x = std::get_if<double>(&v)) row[c.name] = std::isfinite(*x) ? nlohmann::json(*x) : nlohmann::json();
+      else row[c.name] = std::get<std::string>(v);
+    }
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+nlohmann::json summaryObject(const Ranking& r) {
   using nlohmann::json;
   const Contour& c = r.contour;
   const SelectionParams& p = r.params;
@@ -112,6 +130,19 @@ std::string summaryJson(const Ranking& r) {
                  {"spread_deg", b.config.spread_rad * kDeg},
                  {"extension_mm", b.config.extension_mm}};
   }
+  return j;
+}
+
+}  // namespace
+
+std::string summaryJson(const Ranking& r) { return summaryObject(r).dump(2) + "\n"; }
+
+std::string rankJson(const Ranking& r) {
+  nlohmann::json j = summaryObject(r);
+  std::vector<RankingColumn> columns = configurationColumns();
+  if (rankedByLearnedWeights(r)) columns.push_back(learnedScoreColumn());
+  j["configurations"] = tableJson(r, columns, r.config_order);
+  j["grasps"] = tableJson(r, graspColumns(), r.grasp_order);
   return j.dump(2) + "\n";
 }
 
