@@ -250,8 +250,9 @@ TEST(Cli, SimulateTakesTheEngineAndAnyPhysicsKey) {
     expectBadInput(c + "--time-step-ms 0", "--time-step-ms: must be in (0, 10] ms, got 0");
     expectBadInput(c + "--solver-iterations 0", "--solver-iterations: must be in [1, 1000], got 0");
   }
-  expectBadInput("snapshot square --pos-error-mm -1", "--pos-error-mm: must be in [0, 100] mm");
-  expectBadInput("snapshot square --yaw-error-deg 91", "--yaw-error-deg: must be in [0, 90] deg");
+  expectBadInput("snapshot square --pos-error-mm -1", "--pos-error-mm: must be in [0, 100] mm, got -1");
+  expectBadInput("snapshot square --yaw-error-deg 91", "--yaw-error-deg: must be in [0, 90] deg, got 91");
+  expectBadInput("simulate square --mu 10", "--mu: must be in (0, 10), got 10");
 }
 
 TEST(Cli, MeshInMetresYUpRanksLikeTheMillimetreMesh) {

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <type_traits>
 
+#include "gripsim/format.hpp"
 #include "gripsim/physics/trial_fields.hpp"
 
 namespace gripsim::physics {
@@ -35,10 +36,14 @@ void addFields(nlohmann::json& j, const Fields& fields, const Record& record) {
 }  // namespace
 
 ParamProblem conditionsProblem(const TrialConditions& c) {
-  if (!(c.mu > 0 && c.mu < 10)) return {"mu", "must be in (0, 10)"};
-  if (!(c.weight > 0 && c.weight <= 100)) return {"weight", "must be in (0, 100]"};
-  if (!(c.pos_error_mm >= 0 && c.pos_error_mm <= 100)) return {"pos_error_mm", "must be in [0, 100] mm"};
-  if (!(c.yaw_error_deg >= 0 && c.yaw_error_deg <= 90)) return {"yaw_error_deg", "must be in [0, 90] deg"};
+  // The value refused is part of the message, as the selection parameters' are.
+  const auto got = [](const char* field, const char* range, double v) {
+    return ParamProblem{field, std::string("must be in ") + range + ", got " + formatSignificant(v, 6)};
+  };
+  if (!(c.mu > 0 && c.mu < 10)) return got("mu", "(0, 10)", c.mu);
+  if (!(c.weight > 0 && c.weight <= 100)) return got("weight", "(0, 100]", c.weight);
+  if (!(c.pos_error_mm >= 0 && c.pos_error_mm <= 100)) return got("pos_error_mm", "[0, 100] mm", c.pos_error_mm);
+  if (!(c.yaw_error_deg >= 0 && c.yaw_error_deg <= 90)) return got("yaw_error_deg", "[0, 90] deg", c.yaw_error_deg);
   return {};
 }
 
