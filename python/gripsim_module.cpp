@@ -6,6 +6,7 @@
 #include <pybind11/stl.h>
 
 #include <algorithm>
+#include <climits>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -19,6 +20,8 @@
 #include "gripsim/campaign/campaign_store.hpp"
 #include "gripsim/error.hpp"
 #include "gripsim/io/shape_source.hpp"
+#include "gripsim/io/weights_file.hpp"
+#include "gripsim/learned_weights.hpp"
 #include "gripsim/physics/hand_model.hpp"
 #include "gripsim/physics/physics_settings.hpp"
 #include "gripsim/physics/trial.hpp"
@@ -53,9 +56,11 @@ bool exists(const std::string& path) {
   return std::filesystem::exists(path, ec);
 }
 
+std::string pythonTerms(std::string message);
+
 // FileNotFoundError(ENOENT, "<path>: <problem>", path): the command line's message.
 [[noreturn]] void fileNotFound(const InputError& e, const std::string& path) {
-  PyErr_SetObject(PyExc_FileNotFoundError, py::make_tuple(ENOENT, std::string(e.what()), path).ptr());
+  PyErr_SetObject(PyExc_FileNotFoundError, py::make_tuple(ENOENT, pythonTerms(e.what()), path).ptr());
   throw py::error_already_set();
 }
 
@@ -64,6 +69,93 @@ std::optional<std::string> pathText(const py::handle& source) {
   if (py::isinstance<py::str>(source)) return source.cast<std::string>();
   if (py::hasattr(source, "__fspath__")) return py::str(source.attr("__fspath__")()).cast<std::string>();
   return std::nullopt;
+}
+
+// The Python type's name of an argument, for TypeError messages.
+std::string typeName(const py::handle& v) { return py::str(py::type::of(v).attr("__name__")); }
+
+[[noreturn]] void wrongType(const std::string& name, const std::string& expected, const py::handle& v) {
+  throw py::type_error(name + ": expected " + expected + ", got " + typeName(v));
+}
+
+bool isBool(const py::handle& v) {
+  if (py::isinstance<py::bool_>(v)) return true;
+  const std::string t = typeName(v);
+  return t == "bool_" || t == "bool";  // NumPy's numpy.bool_ (numpy.bool in NumPy 2)
+}
+
+// A real number from any Python real: int, float, a NumPy scalar, a 0-d array. Strings, bools,
+// None and complex numbers are a TypeError naming the keyword.
+double number(const py::handle& v, const std::string& name) {
+  if (v.is_none() || isBool(v) || py::isinstance<py::str>(v) || py::isinstance<py::bytes>(v) ||
+      PyComplex_Check(v.ptr()) || typeName(v).rfind("complex", 0) == 0)
+    wrongType(name, "a number", v);
+  PyObject* f = PyNumber_Float(v.ptr());
+  if (!f) {
+    PyErr_Clear();
+    wrongType(name, "a number", v);
+  }
+  const double x = PyFloat_AsDouble(f);
+  Py_DECREF(f);
+  return x;
+}
+
+std::optional<double> optionalNumber(const py::handle& v, const std::string& name) {
+  if (v.is_none()) return std::nullopt;
+  return number(v, name);
+}
+
+// An integer from int or a NumPy integer (anything with __index__); floats and bools are a TypeError.
+long long integer(const py::handle& v, const std::string& name) {
+  if (v.is_none() || isBool(v)) wrongType(name, "an integer", v);
+  PyObject* i = PyNumber_Index(v.ptr());
+  if (!i) {
+    PyErr_Clear();
+    wrongType(name, "an integer", v);
+  }
+  int overflow = 0;
+  const long long x = PyLong_AsLongLongAndOverflow(i, &overflow);
+  Py_DECREF(i);
+  if (overflow) throw InputError(name, "out of range");
+  return x;
+}
+
+bool flag(const py::handle& v, const std::string& name) {
+  if (!isBool(v)) wrongType(name, "True or False", v);
+  return PyObject_IsTrue(v.ptr()) == 1;
+}
+
+std::string text(const py::handle& v, const std::string& name) {
+  if (!py::isinstance<py::str>(v)) wrongType(name, "a string", v);
+  return v.cast<std::string>();
+}
+
+std::optional<std::string> optionalText(const py::handle& v, const std::string& name) {
+  if (v.is_none()) return std::nullopt;
+  return text(v, name);
+}
+
+// A file path: a str or an os.PathLike.
+std::string pathArg(const py::handle& v, const std::string& name) {
+  if (const auto t = pathText(v)) return *t;
+  wrongType(name, "a file path (str or os.PathLike)", v);
+}
+
+// The command line's flags in a message, in Python's terms: `--mesh-unit m` is mesh_unit="m".
+std::string pythonTerms(std::string m) {
+  static const std::vector<std::pair<std::string, std::string>> terms = {
+      {"pass --mesh-unit m", "pass mesh_unit=\"m\""},
+      {"--mesh-unit and --up", "mesh_unit and up"},
+      {"--mm-per-px and --size-mm", "mm_per_px and size_mm"},
+      {"--mm-per-px or --size-mm", "mm_per_px= or size_mm="},
+      {"--mm-per-px", "mm_per_px"},
+      {"--size-mm", "size_mm"},
+      {"--mesh-unit", "mesh_unit"},
+      {"--up", "up"}};
+  for (const auto& [cli, py] : terms)
+    for (std::size_t at = m.find(cli); at != std::string::npos; at = m.find(cli, at + py.size()))
+      m.replace(at, cli.size(), py);
+  return m;
 }
 
 double optionalPositive(const std::optional<double>& v) { return v ? *v : 0.0; }
@@ -83,7 +175,8 @@ io::MeshUnits meshUnits(const std::optional<std::string>& unit, const std::optio
 }
 
 Shape load(const py::handle& source, std::optional<double> mm_per_px, std::optional<double> size_mm,
-           std::optional<std::string> mesh_unit, std::optional<std::string> up) {
+           std::optional<std::string> mesh_unit, std::optional<std::string> up,
+           const std::string& source_name = "source") {
   if (const auto text = pathText(source)) {
     Shape s;
     io::LoadNotes notes;
@@ -94,16 +187,20 @@ Shape load(const py::handle& source, std::optional<double> mm_per_px, std::optio
       if (!io::isBuiltinShape(*text) && !exists(*text)) fileNotFound(e, *text);
       throw;
     }
-    s.notes = notes.lines;
+    for (const auto& line : notes.lines) s.notes.push_back(pythonTerms(line));
     return s;
   }
+  if (source.is_none() || isBool(source) || py::isinstance<py::int_>(source) || py::isinstance<py::float_>(source) ||
+      py::isinstance<py::dict>(source) || py::isinstance<py::bytes>(source) ||
+      (!py::isinstance<py::sequence>(source) && !py::hasattr(source, "__array__") &&
+       !py::hasattr(source, "__array_interface__")))
+    wrongType(source_name, "a Shape, a shape name, a file path or an (N, 2) array of vertices in mm", source);
   if (mm_per_px || size_mm || mesh_unit || up)
     throw InputError("array", "mm_per_px, size_mm, mesh_unit and up describe files; the vertices are in mm");
   auto array = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(source);
   if (!array) {
     PyErr_Clear();
-    throw py::type_error("gripsim.load: source must be a shape name, a file path or an (N, 2) array of vertices in mm, got " +
-                         std::string(py::str(py::type::of(source).attr("__name__"))));
+    wrongType(source_name, "a Shape, a shape name, a file path or an (N, 2) array of vertices in mm", source);
   }
   if (array.ndim() != 2 || array.shape(1) != 2)
     throw InputError("array", "expected an (N, 2) array of vertices in mm, got shape " +
@@ -215,7 +312,7 @@ Result rankShape(const Shape& shape, const SelectionParams& params) {
 // A Shape (not copied), or anything load() takes (loaded with the default scale), ranked.
 Result rankAny(const py::handle& shape, const SelectionParams& params) {
   if (py::isinstance<Shape>(shape)) return rankShape(shape.cast<const Shape&>(), params);
-  return rankShape(load(shape, std::nullopt, std::nullopt, std::nullopt, std::nullopt), params);
+  return rankShape(load(shape, std::nullopt, std::nullopt, std::nullopt, std::nullopt, "shape"), params);
 }
 
 // A ranking result, or a shape ranked with the thesis's selection parameters (as the command
@@ -227,10 +324,14 @@ Result asResult(const py::handle& shape) {
 
 int configId(const Ranking& ranking, const py::handle& config) {
   if (ranking.config_order.empty()) throw InputError(ranking.contour.name, "no feasible configuration to simulate");
-  if (py::isinstance<py::str>(config) && config.cast<std::string>() == "best") return ranking.config_order.front();
-  if (!py::isinstance<py::int_>(config) || py::isinstance<py::bool_>(config))
-    throw py::type_error("config must be \"best\" or a configuration id (int)");
-  const long long id = config.cast<long long>();
+  if (py::isinstance<py::str>(config)) {
+    const std::string name = config.cast<std::string>();
+    if (name == "best") return ranking.config_order.front();
+    throw InputError("config", "expected \"best\" or a configuration id, got '" + name + "'");
+  }
+  if (isBool(config) || !py::hasattr(config, "__index__"))
+    wrongType("config", "\"best\" or a configuration id (int)", config);
+  const long long id = integer(config, "config");
   if (id < 0 || id >= static_cast<long long>(ranking.configs.size()))
     throw InputError("config", "no configuration '" + std::to_string(id) + "' (ids 0.." +
                                    std::to_string(ranking.configs.size() - 1) + " or best)");
@@ -257,23 +358,38 @@ physics::TrialConditions conditions(double mu, double weight, double pos_error_m
 
 // Physics settings from a dict keyed like the campaign file's `physics:` (physicsFields), the
 // engine by its name; `engine` (the engine= keyword) when given, which must agree with the dict's.
-physics::PhysicsSettings physicsSettings(const std::optional<py::dict>& overrides,
-                                         const std::optional<std::string>& engine) {
+physics::PhysicsSettings physicsSettings(const py::handle& physics_arg, const std::optional<std::string>& engine) {
+  std::optional<py::dict> overrides;
+  if (!physics_arg.is_none()) {
+    if (!py::isinstance<py::dict>(physics_arg)) wrongType("physics", "a dict {setting: value}", physics_arg);
+    overrides = py::reinterpret_borrow<py::dict>(physics_arg);
+  }
   physics::PhysicsSettings p;
   bool engine_in_dict = false;
   if (overrides) {
     for (const auto& [key, value] : *overrides) {
+      if (!py::isinstance<py::str>(key)) wrongType("physics", "setting names (str) as keys", key);
       const std::string name = py::str(key);
+      const std::string where = "physics['" + name + "']";
       const physics::PhysicsField* f = physics::findPhysicsField(name);
       if (!f) throw InputError("physics", "unknown setting '" + name + "'");
       std::visit(
           [&](auto member) {
             using T = std::decay_t<decltype(p.*member)>;
             if constexpr (std::is_same_v<T, physics::EngineKind>) {
-              p.*member = engineArg("physics", value.cast<std::string>());
+              p.*member = engineArg("physics", text(value, where));
               engine_in_dict = true;
+            } else if constexpr (std::is_same_v<T, double>) {
+              p.*member = number(value, where);
+            } else if constexpr (std::is_same_v<T, bool>) {
+              p.*member = flag(value, where);
+            } else if constexpr (std::is_same_v<T, int>) {
+              const long long v = integer(value, where);
+              if (v < INT_MIN || v > INT_MAX) throw InputError(where, "out of range");
+              p.*member = static_cast<int>(v);
             } else {
-              p.*member = value.cast<T>();
+              static_assert(std::is_same_v<T, std::string>);
+              p.*member = pathArg(value, where);
             }
           },
           f->member);
@@ -313,9 +429,15 @@ py::object toPython(const nlohmann::json& j) {
   }
 }
 
+std::uint64_t seedArg(const py::handle& v) {
+  const long long n = integer(v, "seed");
+  if (n < 0) throw InputError("seed", "must be >= 0, got " + std::to_string(n));
+  return static_cast<std::uint64_t>(n);
+}
+
 py::dict simulate(const py::handle& shape, const py::handle& config, double mu, double weight, double pos_error_mm,
                   double yaw_error_deg, std::uint64_t seed, const std::optional<std::string>& engine,
-                  const std::optional<py::dict>& physics_overrides) {
+                  const py::handle& physics_overrides) {
   const physics::TrialConditions c = conditions(mu, weight, pos_error_mm, yaw_error_deg, seed);
   const physics::PhysicsSettings p = physicsSettings(physics_overrides, engine);
   const Result res = asResult(shape);
@@ -332,14 +454,14 @@ py::dict simulate(const py::handle& shape, const py::handle& config, double mu, 
 
 py::dict snapshot(const py::handle& shape, const py::handle& config, const std::optional<std::vector<std::string>>& moments,
                   const std::string& camera, int width, int height, int samples, bool overlay_contacts,
-                  bool overlay_planned, double mu, double weight, double pos_error_mm, std::uint64_t seed,
-                  const std::optional<std::string>& engine, const std::optional<py::dict>& physics_overrides) {
+                  bool overlay_planned, double mu, double weight, double pos_error_mm, double yaw_error_deg,
+                  std::uint64_t seed, const std::optional<std::string>& engine, const py::handle& physics_overrides) {
   render::SnapshotOptions snap;
-  if (width < 16 || height < 16 || width > 8192 || height > 8192)
-    throw InputError("size", "each side must be 16..8192 pixels");
+  if (width < 16 || width > 8192) throw InputError("width", "must be 16..8192 pixels, got " + std::to_string(width));
+  if (height < 16 || height > 8192) throw InputError("height", "must be 16..8192 pixels, got " + std::to_string(height));
   snap.width = width;
   snap.height = height;
-  if (samples < 1 || samples > 16) throw InputError("samples", "must be 1..16");
+  if (samples < 1 || samples > 16) throw InputError("samples", "must be 1..16, got " + std::to_string(samples));
   snap.samples = samples;
   if (!render::parseCameraPreset(camera, &snap.preset))
     throw InputError("camera", "unknown camera '" + camera + "' (top, oblique, side)");
@@ -351,7 +473,7 @@ py::dict snapshot(const py::handle& shape, const py::handle& config, const std::
       throw InputError("moments", "unknown moment '" + m + "' (before_closing, closed, lifted, end)");
     snap.moments.push_back(m);
   }
-  const physics::TrialConditions c = conditions(mu, weight, pos_error_mm, 0, seed);
+  const physics::TrialConditions c = conditions(mu, weight, pos_error_mm, yaw_error_deg, seed);
   const physics::PhysicsSettings p = physicsSettings(physics_overrides, engine);
   const Result res = asResult(shape);
   const Ranking& r = *res.ranking;
@@ -431,12 +553,25 @@ py::dict counts(const Ranking& r) {
                   "dropped_contacts_same_side"_a = cc.same_side, "dropped_parallel_finger_lines"_a = cc.parallel);
 }
 
-// The best configuration as one row of the configurations table, or None.
+// The configuration columns of a ranking: learned_score last when learned weights ranked it.
+std::vector<RankingColumn> configColumns(const Ranking& r) {
+  std::vector<RankingColumn> columns = configurationColumns();
+  if (rankedByLearnedWeights(r)) columns.push_back(learnedScoreColumn());
+  return columns;
+}
+
+// The best configuration as a dict {column: value} of the configurations table, or None.
 py::object best(const Result& res) {
   const Ranking& r = *res.ranking;
   if (r.config_order.empty()) return py::none();
-  py::array row = table(r, configurationColumns(), {r.config_order.front()});
-  return row[py::int_(0)];
+  py::dict row;
+  for (const RankingColumn& c : configColumns(r)) {
+    const CellValue v = c.get(r, r.config_order.front());
+    if (const auto* n = std::get_if<long long>(&v)) row[py::str(c.name)] = py::int_(*n);
+    else if (const auto* x = std::get_if<double>(&v)) row[py::str(c.name)] = py::float_(*x);
+    else row[py::str(c.name)] = py::str(std::get<std::string>(v));
+  }
+  return std::move(row);
 }
 
 py::array vertices(const Contour& c) {
@@ -473,21 +608,22 @@ void bindResult(py::module_& m) {
   py::class_<Result>(m, "RankResult",
                      "A ranking: every feasible Barrett configuration of a shape, scored by the thesis's criteria.")
       .def_property_readonly("configurations",
-                             [](const Result& r) { return table(*r.ranking, configurationColumns(), r.ranking->config_order); },
+                             [](const Result& r) { return table(*r.ranking, configColumns(*r.ranking), r.ranking->config_order); },
                              "structured array, one row per configuration, best first: the columns and units of "
                              "configurations.csv (config_id, rank, grasp_id, two_finger, thumb, quality, c1..g2, "
                              "grasp_rank, grasp_quality, regions, contacts mm, force/deviation deg, extensions mm, "
                              "spread_deg, palm_x_mm, palm_y_mm, palm_yaw_deg, focus mm)")
       .def_property_readonly("grasps", [](const Result& r) { return table(*r.ranking, graspColumns(), r.ranking->grasp_order); },
                              "structured array, one row per grasp, best first: the columns and units of grasps.csv")
-      .def_property_readonly("best", &best, "the best configuration as one configurations row, or None")
+      .def_property_readonly("best", &best, "the best configuration as a dict {column: value} (the columns of configurations), or None "
+                             "when no configuration is feasible")
       .def_property_readonly("counts", [](const Result& r) { return counts(*r.ranking); },
                              "regions, grasps, configurations and why placements were dropped (summary.json's counts)")
       .def_property_readonly("notes", [](const Result& r) { return r.notes; }, "the loader's remarks")
       .def_property_readonly("shape", [](const Result& r) { return Shape{r.ranking->contour, r.notes}; }, "the ranked Shape")
       .def("to_pandas",
            [](const Result& r, const std::string& which) {
-             if (which == "configurations") return toPandas(table(*r.ranking, configurationColumns(), r.ranking->config_order));
+             if (which == "configurations") return toPandas(table(*r.ranking, configColumns(*r.ranking), r.ranking->config_order));
              if (which == "grasps") return toPandas(table(*r.ranking, graspColumns(), r.ranking->grasp_order));
              throw InputError("table", "unknown table '" + which + "' (configurations, grasps)");
            },
@@ -503,7 +639,7 @@ void bindResult(py::module_& m) {
 }  // namespace
 }  // namespace gripsim::python
 
-PYBIND11_MODULE(gripsim, m) {
+PYBIND11_MODULE(_gripsim, m) {
   using namespace gripsim;
   using namespace gripsim::python;
   m.doc() = "gripsim: rank planar three-finger Barrett-hand grips of an object outline (thesis criteria) and "
@@ -515,7 +651,7 @@ PYBIND11_MODULE(gripsim, m) {
     try {
       if (p) std::rethrow_exception(p);
     } catch (const InputError& e) {
-      PyErr_SetString(PyExc_ValueError, e.what());
+      PyErr_SetString(PyExc_ValueError, pythonTerms(e.what()).c_str());
     }
   });
 
@@ -528,9 +664,12 @@ PYBIND11_MODULE(gripsim, m) {
     return d;
   }, "The built-in shapes: {name: description}, as `gripsim shapes` lists them.");
 
-  m.def("load", [](const py::object& source, std::optional<double> mm_per_px, std::optional<double> size_mm,
-                   std::optional<std::string> mesh_unit,
-                   std::optional<std::string> up) { return load(source, mm_per_px, size_mm, mesh_unit, up); },
+  m.def("load",
+        [](const py::object& source, const py::object& mm_per_px, const py::object& size_mm,
+           const py::object& mesh_unit, const py::object& up) {
+          return load(source, optionalNumber(mm_per_px, "mm_per_px"), optionalNumber(size_mm, "size_mm"),
+                      optionalText(mesh_unit, "mesh_unit"), optionalText(up, "up"));
+        },
         "source"_a, "mm_per_px"_a = py::none(), "size_mm"_a = py::none(), "mesh_unit"_a = py::none(),
         "up"_a = py::none(),
         R"(Load an outline.
@@ -549,14 +688,38 @@ command line's message, FileNotFoundError for a missing file, TypeError for a wr
 
   const SelectionParams d;
   m.def("rank",
-        [](const py::object& shape, double mu, double pos_error_mm, double weight, double eta_mm, double generation_mu,
-           double min_region_mm) {
-          const SelectionParams p = selectionParams(mu, pos_error_mm, weight, eta_mm, generation_mu, min_region_mm);
-          return rankAny(shape, p);
+        [](const py::object& shape, const py::object& mu, const py::object& pos_error_mm, const py::object& weight,
+           const py::object& eta_mm, const py::object& generation_mu, const py::object& min_region_mm,
+           const py::object& weights) {
+          const SelectionParams p = selectionParams(number(mu, "mu"), number(pos_error_mm, "pos_error_mm"),
+                                                    number(weight, "weight"), number(eta_mm, "eta_mm"),
+                                                    number(generation_mu, "generation_mu"),
+                                                    number(min_region_mm, "min_region_mm"));
+          // The weights first, as gripsim rank --weights: a bad file is reported before the shape's work.
+          std::optional<LearnedWeights> learned;
+          if (py::isinstance<py::dict>(weights)) {
+            const std::string json_text = py::module_::import("json").attr("dumps")(weights).cast<std::string>();
+            learned = io::parseWeights(json_text, "weights");
+          } else if (!weights.is_none()) {
+            const std::string path = pathArg(weights, "weights");
+            try {
+              learned = io::readWeightsFile(path);
+            } catch (const InputError& e) {
+              if (!exists(path)) fileNotFound(e, path);
+              throw;
+            }
+          }
+          Result res = rankAny(shape, p);
+          if (learned) {
+            auto ranked = std::make_shared<Ranking>(*res.ranking);
+            rankByLearnedWeights(*ranked, *learned);
+            res.ranking = std::move(ranked);
+          }
+          return res;
         },
         "shape"_a, "mu"_a = d.criteria.mu, "pos_error_mm"_a = d.criteria.pos_error_mm, "weight"_a = d.criteria.weight,
         "eta_mm"_a = d.criteria.eta_mm, "generation_mu"_a = d.grasps.generation_mu,
-        "min_region_mm"_a = d.regions.min_region_mm,
+        "min_region_mm"_a = d.regions.min_region_mm, "weights"_a = py::none(),
         R"(Rank every feasible Barrett configuration of a shape (gripsim rank).
 
 shape          a Shape, or anything gripsim.load() takes
@@ -566,16 +729,23 @@ weight         object weight index W: 0.5 light, 1 medium, 2 heavy
 eta_mm         optimal maximum finger extension, mm (thesis 101.5)
 generation_mu  friction of the grasp-generation cones
 min_region_mm  shortest grasping region, mm
+weights        learned weights (gripsim rank --weights): the path of a weights.json that
+               gripsim report wrote, or its content as a dict; the configurations are then
+               ranked by learned_score (rank 1 highest; quality stays the thesis's sum)
 
-Returns a RankResult: .configurations and .grasps (structured arrays with the columns and
-units of configurations.csv and grasps.csv, best first), .best, .counts, .notes,
-.to_pandas(). The GIL is released while ranking.)");
+Every number may be a Python or NumPy scalar. Returns a RankResult: .configurations and
+.grasps (structured arrays with the columns and units of configurations.csv and grasps.csv,
+best first), .best (a dict of the best configuration), .counts, .notes, .to_pandas().
+A wrong type is a TypeError, a bad value a ValueError, both naming the keyword. The GIL is
+released while ranking.)");
 
   m.def("simulate",
-        [](const py::object& shape, const py::object& config, double mu, double weight, double pos_error_mm,
-           double yaw_error_deg, std::uint64_t seed, std::optional<std::string> engine,
-           std::optional<py::dict> physics) {
-          return simulate(shape, config, mu, weight, pos_error_mm, yaw_error_deg, seed, engine, physics);
+        [](const py::object& shape, const py::object& config, const py::object& mu, const py::object& weight,
+           const py::object& pos_error_mm, const py::object& yaw_error_deg, const py::object& seed,
+           const py::object& engine, const py::object& physics) {
+          return simulate(shape, config, number(mu, "mu"), number(weight, "weight"),
+                          number(pos_error_mm, "pos_error_mm"), number(yaw_error_deg, "yaw_error_deg"),
+                          seedArg(seed), optionalText(engine, "engine"), physics);
         },
         "shape"_a, "config"_a = "best", "mu"_a = physics::TrialConditions{}.mu,
         "weight"_a = physics::TrialConditions{}.weight, "pos_error_mm"_a = physics::TrialConditions{}.pos_error_mm,
@@ -606,21 +776,37 @@ engine, conditions and physics. The GIL is released during the trial: threads ru
 with the same results as one thread.)");
 
   m.def("snapshot",
-        [](const py::object& shape, const py::object& config, std::optional<std::vector<std::string>> moments,
-           const std::string& camera, int width, int height, int samples, bool overlay_contacts, bool overlay_planned,
-           double mu, double weight, double pos_error_mm, std::uint64_t seed, std::optional<std::string> engine,
-           std::optional<py::dict> physics) {
-          return snapshot(shape, config, moments, camera, width, height, samples, overlay_contacts, overlay_planned, mu,
-                          weight, pos_error_mm, seed, engine, physics);
+        [](const py::object& shape, const py::object& config, const py::object& moments, const py::object& camera,
+           const py::object& width, const py::object& height, const py::object& samples,
+           const py::object& overlay_contacts, const py::object& overlay_planned, const py::object& mu,
+           const py::object& weight, const py::object& pos_error_mm, const py::object& yaw_error_deg,
+           const py::object& seed, const py::object& engine, const py::object& physics) {
+          std::optional<std::vector<std::string>> names;
+          if (!moments.is_none()) {
+            if (py::isinstance<py::str>(moments) || !py::isinstance<py::iterable>(moments))
+              wrongType("moments", "a list of moment names", moments);
+            names.emplace();
+            for (const auto& m : moments) names->push_back(text(m, "moments"));
+          }
+          const auto pixels = [](const py::object& v, const char* name) {
+            const long long n = integer(v, name);
+            return static_cast<int>(std::clamp<long long>(n, INT_MIN, INT_MAX));
+          };
+          return snapshot(shape, config, names, text(camera, "camera"), pixels(width, "width"),
+                          pixels(height, "height"), pixels(samples, "samples"),
+                          flag(overlay_contacts, "overlay_contacts"), flag(overlay_planned, "overlay_planned"),
+                          number(mu, "mu"), number(weight, "weight"), number(pos_error_mm, "pos_error_mm"),
+                          number(yaw_error_deg, "yaw_error_deg"), seedArg(seed), optionalText(engine, "engine"),
+                          physics);
         },
         "shape"_a, "config"_a = "best", "moments"_a = py::none(), "camera"_a = "oblique", "width"_a = 640,
         "height"_a = 480, "samples"_a = render::SnapshotOptions{}.samples, "overlay_contacts"_a = false,
         "overlay_planned"_a = false, "mu"_a = physics::TrialConditions{}.mu, "weight"_a = physics::TrialConditions{}.weight,
-        "pos_error_mm"_a = physics::TrialConditions{}.pos_error_mm, "seed"_a = 1, "engine"_a = py::none(),
-        "physics"_a = py::none(),
+        "pos_error_mm"_a = physics::TrialConditions{}.pos_error_mm, "yaw_error_deg"_a = 0.0, "seed"_a = 1,
+        "engine"_a = py::none(), "physics"_a = py::none(),
         R"(Rendered key moments of one trial (gripsim snapshot).
 
-shape, config, mu, weight, pos_error_mm, seed, engine, physics   as simulate()
+shape, config, mu, weight, pos_error_mm, yaw_error_deg, seed, engine, physics   as simulate()
 moments     a list of before_closing, closed, lifted, end (default: all)
 camera      "top", "oblique" or "side"
 width, height   pixels, 16..8192
@@ -628,7 +814,7 @@ samples     multisampling per pixel, 1..16
 
 Returns {moment: (height, width, 3) uint8 RGB array}, top row first.)");
 
-  m.def("read_campaign", &readCampaign, "db"_a,
+  m.def("read_campaign", [](const py::object& db) { return readCampaign(pathArg(db, "db")); }, "db"_a,
         R"(Every trial of a campaign database as a structured array, the rows and columns of
 gripsim export (ordered by shape, config_id, condition_index, repeat_index, engine; NaN where
 the export's field is empty). pandas.DataFrame(gripsim.read_campaign(db)) gives a DataFrame.

@@ -38,6 +38,9 @@ packages=(
   python3-pandas
   python3-pybind11
   python3-pytest
+  python3-setuptools
+  python3-venv
+  python3-wheel
 )
 
 missing=()

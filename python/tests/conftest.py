@@ -1,5 +1,5 @@
 # The module under test (PYTHONPATH=build/python) and the command line it is compared with
-# (GRIPSIM_EXE, set by ctest; build/gripsim beside the module otherwise).
+# (GRIPSIM_EXE, set by ctest; otherwise build/gripsim, beside build/python/gripsim/).
 import os
 import pathlib
 import subprocess
@@ -11,7 +11,7 @@ import gripsim
 
 @pytest.fixture(scope="session")
 def exe():
-    path = os.environ.get("GRIPSIM_EXE") or str(pathlib.Path(gripsim.__file__).resolve().parent.parent / "gripsim")
+    path = os.environ.get("GRIPSIM_EXE") or str(pathlib.Path(gripsim.__file__).resolve().parents[2] / "gripsim")
     assert os.access(path, os.X_OK), f"no gripsim executable at {path}"
     return path
 

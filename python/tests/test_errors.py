@@ -77,7 +77,7 @@ def test_parameters_out_of_range_name_the_keyword():
         gripsim.simulate("duck", pos_error_mm=math.nan)
     with pytest.raises(ValueError, match=r"^config: "):
         gripsim.simulate("duck", config=100000)
-    with pytest.raises(TypeError):
+    with pytest.raises(ValueError, match=r"^config: "):
         gripsim.simulate("duck", config="worst")
     with pytest.raises(ValueError, match=r"^physics: unknown setting 'gravity'"):
         gripsim.simulate("duck", physics={"gravity": 1})

@@ -22,5 +22,5 @@ def test_snapshot_bad_options_are_value_errors():
         gripsim.snapshot("duck", moments=["opened"])
     with pytest.raises(ValueError, match="^camera: "):
         gripsim.snapshot("duck", camera="fisheye")
-    with pytest.raises(ValueError, match="^size: "):
+    with pytest.raises(ValueError, match="^width: "):
         gripsim.snapshot("duck", width=8)
