@@ -23,6 +23,7 @@
 #include "gripsim/io/weights_file.hpp"
 #include "gripsim/learned_weights.hpp"
 #include "gripsim/physics/hand_model.hpp"
+#include "gripsim/physics/object_model.hpp"
 #include "gripsim/physics/physics_settings.hpp"
 #include "gripsim/physics/trial.hpp"
 #include "gripsim/physics/trial_fields.hpp"
@@ -435,14 +436,38 @@ std::uint64_t seedArg(const py::handle& v) {
   return static_cast<std::uint64_t>(n);
 }
 
+// The object size keywords (object_height_mm=, mass_kg=, density_kg_m3=; None: not given).
+physics::ObjectSize objectSize(const py::handle& height_mm, const py::handle& mass_kg, const py::handle& density_kg_m3) {
+  physics::ObjectSize o;
+  o.height_mm = optionalNumber(height_mm, "object_height_mm").value_or(0);
+  o.mass_kg = optionalNumber(mass_kg, "mass_kg").value_or(0);
+  o.density_kg_m3 = optionalNumber(density_kg_m3, "density_kg_m3").value_or(0);
+  // 0 would read as "not given": refused as any other value out of range.
+  if (!height_mm.is_none() && !(o.height_mm > 0)) throw InputError("object_height_mm", "must be positive");
+  if (!mass_kg.is_none() && !(o.mass_kg > 0)) throw InputError("mass_kg", "must be positive");
+  if (!density_kg_m3.is_none() && !(o.density_kg_m3 > 0)) throw InputError("density_kg_m3", "must be positive");
+  return o;
+}
+
+// The shape's own prism into the settings, errors named by the keywords.
+void applyObject(const Contour& contour, const physics::ObjectSize& size, physics::PhysicsSettings& p) {
+  try {
+    physics::applyObjectSize(contour, size, p);
+  } catch (const InputError& e) {
+    throw InputError(e.source() == "height_mm" ? "object_height_mm" : e.source(), e.problem());
+  }
+  if (const std::string problem = p.validate(); !problem.empty()) throw InputError("physics", problem);
+}
+
 py::dict simulate(const py::handle& shape, const py::handle& config, double mu, double weight, double pos_error_mm,
                   double yaw_error_deg, std::uint64_t seed, const std::optional<std::string>& engine,
-                  const py::handle& physics_overrides) {
+                  const py::handle& physics_overrides, const physics::ObjectSize& object) {
   const physics::TrialConditions c = conditions(mu, weight, pos_error_mm, yaw_error_deg, seed);
-  const physics::PhysicsSettings p = physicsSettings(physics_overrides, engine);
+  physics::PhysicsSettings p = physicsSettings(physics_overrides, engine);
   const Result res = asResult(shape);
   const Ranking& r = *res.ranking;
   const RankedConfiguration& rc = r.configs[configId(r, config)];
+  applyObject(r.contour, object, p);
   nlohmann::json j;
   {
     py::gil_scoped_release unlocked;
@@ -455,7 +480,8 @@ py::dict simulate(const py::handle& shape, const py::handle& config, double mu, 
 py::dict snapshot(const py::handle& shape, const py::handle& config, const std::optional<std::vector<std::string>>& moments,
                   const std::string& camera, int width, int height, int samples, bool overlay_contacts,
                   bool overlay_planned, double mu, double weight, double pos_error_mm, double yaw_error_deg,
-                  std::uint64_t seed, const std::optional<std::string>& engine, const py::handle& physics_overrides) {
+                  std::uint64_t seed, const std::optional<std::string>& engine, const py::handle& physics_overrides,
+                  const physics::ObjectSize& object) {
   render::SnapshotOptions snap;
   if (width < 16 || width > 8192) throw InputError("width", "must be 16..8192 pixels, got " + std::to_string(width));
   if (height < 16 || height > 8192) throw InputError("height", "must be 16..8192 pixels, got " + std::to_string(height));
@@ -474,10 +500,11 @@ py::dict snapshot(const py::handle& shape, const py::handle& config, const std::
     snap.moments.push_back(m);
   }
   const physics::TrialConditions c = conditions(mu, weight, pos_error_mm, yaw_error_deg, seed);
-  const physics::PhysicsSettings p = physicsSettings(physics_overrides, engine);
+  physics::PhysicsSettings p = physicsSettings(physics_overrides, engine);
   const Result res = asResult(shape);
   const Ranking& r = *res.ranking;
   const RankedConfiguration& rc = r.configs[configId(r, config)];
+  applyObject(r.contour, object, p);
   std::vector<render::Snapshot> shots;
   {
     py::gil_scoped_release unlocked;
@@ -598,6 +625,10 @@ void bindShape(py::module_& m) {
       .def_property_readonly("semi_axes_mm", [](const Shape& s) { return py::make_tuple(s.contour.semi_major_mm, s.contour.semi_minor_mm); },
                              "(major, minor) semi-axes of the ellipse with the same second moments, mm")
       .def_property_readonly("notes", [](const Shape& s) { return s.notes; }, "the loader's remarks (several objects, holes ...)")
+      .def_property_readonly("height_mm",
+                             [](const Shape& s) { return s.contour.height_mm > 0 ? py::object(py::float_(s.contour.height_mm)) : py::object(py::none()); },
+                             "the object's own height, mm: a mesh's extent along its up axis (the prism simulate() "
+                             "stands on the table); None for outlines, contour files and images")
       .def("__repr__", [](const Shape& s) {
         return "<gripsim.Shape '" + s.contour.name + "': " + std::to_string(s.contour.vertices.size()) + " vertices, area " +
                std::to_string(static_cast<long>(std::lround(s.contour.area_mm2))) + " mm2>";
@@ -742,14 +773,17 @@ released while ranking.)");
   m.def("simulate",
         [](const py::object& shape, const py::object& config, const py::object& mu, const py::object& weight,
            const py::object& pos_error_mm, const py::object& yaw_error_deg, const py::object& seed,
-           const py::object& engine, const py::object& physics) {
+           const py::object& engine, const py::object& physics, const py::object& object_height_mm,
+           const py::object& mass_kg, const py::object& density_kg_m3) {
           return simulate(shape, config, number(mu, "mu"), number(weight, "weight"),
                           number(pos_error_mm, "pos_error_mm"), number(yaw_error_deg, "yaw_error_deg"),
-                          seedArg(seed), optionalText(engine, "engine"), physics);
+                          seedArg(seed), optionalText(engine, "engine"), physics,
+                          objectSize(object_height_mm, mass_kg, density_kg_m3));
         },
         "shape"_a, "config"_a = "best", "mu"_a = physics::TrialConditions{}.mu,
         "weight"_a = physics::TrialConditions{}.weight, "pos_error_mm"_a = physics::TrialConditions{}.pos_error_mm,
         "yaw_error_deg"_a = 0.0, "seed"_a = 1, "engine"_a = py::none(), "physics"_a = py::none(),
+        "object_height_mm"_a = py::none(), "mass_kg"_a = py::none(), "density_kg_m3"_a = py::none(),
         R"(One physics trial of a ranked configuration (gripsim simulate --json): the Barrett hand
 closes on the extruded object, lifts, holds and shakes it, then loads it in the grasp plane.
 
@@ -765,7 +799,12 @@ engine         the physics engine, "bullet" (default) or "mujoco" (as --engine, 
                physics={"engine": ...}; given both ways, they must agree)
 physics        {setting: value} overrides, keyed like a campaign file's physics: block
                (object_height_mm, base_mass_kg, time_step_s, solver_iterations, hold_s,
-               clean_tilt_deg, disturbance, engine ...)
+               clean_tilt_deg, disturbance, engine ...); its object_height_mm and base_mass_kg
+               are the defaults of a shape without its own
+object_height_mm   the prism's height, mm (default: a mesh's own height, else 50)
+mass_kg        the object's mass at weight index 1, kg (default: density_kg_m3 x the prism's
+               volume, else base_mass_kg, 0.3); the trial's mass is it x weight
+density_kg_m3  the object's density, kg/m3
 
 Returns a dict with the keys of simulate --json: outcome (clean, held, dropped, unstable),
 status, success (clean by default), failure_reason, slip_time_s, shove_mm, in_hand_shift_mm,
@@ -780,7 +819,8 @@ with the same results as one thread.)");
            const py::object& width, const py::object& height, const py::object& samples,
            const py::object& overlay_contacts, const py::object& overlay_planned, const py::object& mu,
            const py::object& weight, const py::object& pos_error_mm, const py::object& yaw_error_deg,
-           const py::object& seed, const py::object& engine, const py::object& physics) {
+           const py::object& seed, const py::object& engine, const py::object& physics,
+           const py::object& object_height_mm, const py::object& mass_kg, const py::object& density_kg_m3) {
           std::optional<std::vector<std::string>> names;
           if (!moments.is_none()) {
             if (py::isinstance<py::str>(moments) || !py::isinstance<py::iterable>(moments))
@@ -797,16 +837,18 @@ with the same results as one thread.)");
                           flag(overlay_contacts, "overlay_contacts"), flag(overlay_planned, "overlay_planned"),
                           number(mu, "mu"), number(weight, "weight"), number(pos_error_mm, "pos_error_mm"),
                           number(yaw_error_deg, "yaw_error_deg"), seedArg(seed), optionalText(engine, "engine"),
-                          physics);
+                          physics, objectSize(object_height_mm, mass_kg, density_kg_m3));
         },
         "shape"_a, "config"_a = "best", "moments"_a = py::none(), "camera"_a = "oblique", "width"_a = 640,
         "height"_a = 480, "samples"_a = render::SnapshotOptions{}.samples, "overlay_contacts"_a = false,
         "overlay_planned"_a = false, "mu"_a = physics::TrialConditions{}.mu, "weight"_a = physics::TrialConditions{}.weight,
         "pos_error_mm"_a = physics::TrialConditions{}.pos_error_mm, "yaw_error_deg"_a = 0.0, "seed"_a = 1,
-        "engine"_a = py::none(), "physics"_a = py::none(),
+        "engine"_a = py::none(), "physics"_a = py::none(), "object_height_mm"_a = py::none(),
+        "mass_kg"_a = py::none(), "density_kg_m3"_a = py::none(),
         R"(Rendered key moments of one trial (gripsim snapshot).
 
-shape, config, mu, weight, pos_error_mm, yaw_error_deg, seed, engine, physics   as simulate()
+shape, config, mu, weight, pos_error_mm, yaw_error_deg, seed, engine, physics,
+object_height_mm, mass_kg, density_kg_m3   as simulate()
 moments     a list of before_closing, closed, lifted, end (default: all)
 camera      "top", "oblique" or "side"
 width, height   pixels, 16..8192

@@ -73,6 +73,8 @@ inline physics::TrialResult fakeTrialResult(const Configuration& cfg, const phys
   r.com_displacement_grasp_mm = c.mu * static_cast<double>((h >> 8) & 0xffff) / 1000.0;
   r.com_displacement_transport_mm = c.weight * static_cast<double>((h >> 24) & 0xffff) / 3000.0;
   r.rotation_out_of_plane_deg = c.pos_error_mm / 3.0;
+  r.object_height_mm = 50;
+  r.object_mass_kg = 0.3 * c.weight;
   for (std::size_t f = 0; f < 3; ++f) {
     r.finger_slide_mm[f] = static_cast<double>((h >> (f * 7)) & 0x7f) / 10.0;
     r.contact_force_n[f] = 1.0 / (1.0 + static_cast<double>(f) + c.mu);

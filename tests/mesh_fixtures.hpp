@@ -22,4 +22,14 @@ inline void writePrismInMmAndMetres(const std::filesystem::path& dir) {
   }
 }
 
+// A box of size_mm, written in metres, Z-up, standing on z = base_mm (issue 26: a mesh's prism
+// takes the mesh's own height, 191 mm for a YCB mustard bottle's size).
+inline void writeBoxInMetres(const std::filesystem::path& file, std::array<double, 3> size_mm, double base_mm = 0) {
+  std::ofstream o(file);
+  for (int i = 0; i < 8; ++i)
+    o << "v " << (i & 1) * size_mm[0] / 1000 << " " << ((i >> 1) & 1) * size_mm[1] / 1000 << " "
+      << (base_mm + ((i >> 2) & 1) * size_mm[2]) / 1000 << "\n";
+  o << "f 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\nf 2 4 8 6\n";
+}
+
 }  // namespace gripsim::testing

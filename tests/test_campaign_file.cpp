@@ -205,6 +205,30 @@ TEST(CampaignFile, MeshUnitAndUpAxis) {
   fs::remove_all(d);
 }
 
+TEST(CampaignFile, ShapeHeightAndMass) {
+  const fs::path d = tempDir("object");
+  gripsim::testing::writePrismInMmAndMetres(d);
+  const Campaign c = parse("shapes:\n  - {file: m.obj, mesh_unit: m, up: y, mass_kg: 0.066}\n"
+                           "  - {builtin: disk, height_mm: 80, density_kg_m3: 700}\n  - duck\n",
+                           d.string());
+  ASSERT_EQ(c.shapes.size(), 3u);
+  EXPECT_EQ(c.shapes[0].object.mass_kg, 0.066);
+  EXPECT_EQ(c.shapes[0].object.height_mm, 0) << "the mesh's own height when not given";
+  EXPECT_EQ(c.shapes[1].object.height_mm, 80);
+  EXPECT_EQ(c.shapes[1].object.density_kg_m3, 700);
+  EXPECT_NE(c.canonical().find("up=y mass_kg=0.066 configurations="), std::string::npos) << c.canonical();
+  EXPECT_NE(c.canonical().find("disk mm_per_px=0 size_mm=0 height_mm=80 density_kg_m3=700 configurations="),
+            std::string::npos);
+  EXPECT_NE(c.canonical().find("duck mm_per_px=0 size_mm=0 configurations="), std::string::npos)
+      << "without them a shape keeps older campaigns' identity";
+  EXPECT_EQ(errorOf("shapes:\n  - {builtin: disk, mass_kg: -1}\n", d.string()), "t.yaml:2: key 'mass_kg': must be positive");
+  EXPECT_EQ(errorOf("shapes:\n  - {builtin: disk, height_mm: 2000}\n", d.string()),
+            "t.yaml:2: key 'height_mm': must be in (0, 1000] mm, got 2000");
+  EXPECT_EQ(errorOf("shapes:\n  - {builtin: disk, mass_kg: 1, density_kg_m3: 500}\n", d.string()),
+            "t.yaml:2: key 'density_kg_m3': give either mass_kg or density_kg_m3, not both");
+  fs::remove_all(d);
+}
+
 TEST(CampaignFile, DistributionsAreSeededAndBounded) {
   const std::string text = "shapes: [disk]\nseed: 7\nconditions:\n  mu: {uniform: [0.3, 0.9]}\n"
                            "  weight: {choice: [0.5, 2]}\n  pos_error_mm: {normal: [2, 1], min: 0}\n"

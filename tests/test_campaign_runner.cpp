@@ -9,12 +9,16 @@
 #include <unistd.h>
 
 #include <cstdlib>
+#include <filesystem>
+#include <set>
+#include <map>
 #include <fstream>
 #include <sstream>
 
 #include "campaign_fakes.hpp"
 #include "gripsim/error.hpp"
 #include "file_util.hpp"
+#include "mesh_fixtures.hpp"
 
 using namespace gripsim;
 
@@ -294,6 +298,43 @@ TEST(CampaignCommand, RealTrialsAreIndependentOfJobsAndShards) {
   ASSERT_EQ(run(exe + " campaign " + yaml + " --db " + db("j1") + quiet), 0);
   EXPECT_EQ(one, exportOf("j1"));
   EXPECT_EQ(integrityCheck(db("j1")), "ok");
+}
+
+// Issue 26: each shape's prism as the campaign file gives it, stored and exported per trial.
+TEST(CampaignCommand, EachShapeIsSimulatedAtItsOwnHeightAndMass) {
+  const std::string exe = GRIPSIM_EXE;
+  if (exe.empty()) GTEST_SKIP() << "gripsim executable not built";
+  const auto dir = tempPath("e2e_object");
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  gripsim::testing::writeBoxInMetres(dir / "bottle.obj", {70, 55, 191});
+  const std::string yaml = (dir / "object.yaml").string();
+  std::ofstream(yaml) << "shapes:\n  - {file: bottle.obj, mesh_unit: m, mass_kg: 0.066}\n"
+                         "  - {builtin: disk, height_mm: 80}\n  - square\n"
+                         "configurations: {top: 1}\nconditions: {weight: [1, 2]}\n"
+                         "physics: {hold_s: 0.1, shake_accel_mps2: 0, disturbance: false}\n";
+  const std::string db = (dir / "object.db").string(), csv = (dir / "object.csv").string();
+  ASSERT_EQ(run(exe + " campaign " + yaml + " -q --db " + db + " 2>/dev/null"), 0);
+  ASSERT_EQ(run(exe + " export " + db + " --csv " + csv), 0);
+  std::istringstream in(slurp(csv));
+  std::string line;
+  std::getline(in, line);
+  ASSERT_EQ(line.substr(line.size() - 39), ",engine,object_height_mm,object_mass_kg");
+  std::map<std::string, std::string> seen;  // shape and weight -> "height mass"
+  while (std::getline(in, line)) {
+    std::string mass = line.substr(line.rfind(',') + 1), rest = line.substr(0, line.rfind(','));
+    const std::string height = rest.substr(rest.rfind(',') + 1);
+    const std::string shape = line.substr(0, line.find(','));
+    char h[32];
+    std::snprintf(h, sizeof h, "%.1f", std::stod(height));  // a float mesh: 190.99999964 mm
+    seen[shape + " " + std::to_string(seen.size())] = std::string(h) + " " + mass;
+  }
+  ASSERT_EQ(seen.size(), 6u);
+  std::multiset<std::string> values;
+  for (const auto& [k, v] : seen) values.insert(k.substr(0, k.find(' ')) + " " + v);
+  const std::multiset<std::string> want = {"bottle.obj 191.0 0.066", "bottle.obj 191.0 0.132", "disk 80.0 0.3",
+                                           "disk 80.0 0.6",            "square 50.0 0.3",          "square 50.0 0.6"};
+  EXPECT_EQ(values, want);
 }
 
 TEST(CampaignCommand, BadInputIsOneLocatedLineAndExitTwo) {

@@ -329,15 +329,21 @@ TEST(CampaignStore, ExportHasOneRowPerTrialAndEngineWithTheEngineLast) {
   const auto rows = lines(exportText(db));
   ASSERT_EQ(rows.size(), 481u);
   const auto one_rows = lines(exportText(single));
-  // The columns of before, in their places, then the engine.
+  // The columns of before, in their places, then the engine, then the prism simulated.
   EXPECT_EQ(rows[0], one_rows[0]);
-  EXPECT_EQ(rows[0].substr(rows[0].rfind(',') + 1), "engine");
+  const auto withoutObject = [](const std::string& row) {  // the row up to the engine
+    std::string r = row.substr(0, row.rfind(','));
+    return r.substr(0, r.rfind(','));
+  };
+  const auto last = [](const std::string& row) { return row.substr(row.rfind(',') + 1); };
+  EXPECT_EQ(rows[0].substr(withoutObject(rows[0]).size()), ",object_height_mm,object_mass_kg");
+  EXPECT_EQ(last(withoutObject(rows[0])), "engine");
   for (std::size_t i = 0; i < 240; ++i) {
-    const std::string& b = rows[1 + 2 * i];
-    const std::string& m = rows[2 + 2 * i];
-    EXPECT_EQ(b.substr(b.rfind(',') + 1), "bullet") << b;
-    EXPECT_EQ(m.substr(m.rfind(',') + 1), "mujoco") << m;
-    EXPECT_EQ(b, one_rows[1 + i]);  // the fake ignores the engine: the bullet rows are the single run's
+    const std::string b = withoutObject(rows[1 + 2 * i]);
+    const std::string m = withoutObject(rows[2 + 2 * i]);
+    EXPECT_EQ(last(b), "bullet") << b;
+    EXPECT_EQ(last(m), "mujoco") << m;
+    EXPECT_EQ(rows[1 + 2 * i], one_rows[1 + i]);  // the fake ignores the engine: the bullet rows are the single run's
     EXPECT_EQ(b.substr(0, b.rfind(',')), m.substr(0, m.rfind(',')));
   }
   CampaignStore s(db, makeStoreMeta(c, "v", 1, 1));
@@ -405,6 +411,50 @@ TEST(CampaignStore, AStoreWrittenBeforeEnginesReadsAsBulletAndResumes) {
   EXPECT_NE(errorOf([&] { CampaignStore s(merged, makeStoreMeta(twoEngineCampaign(), "v", 1, 1)); })
                 .find("with a different definition"),
             std::string::npos);
+}
+
+// A store written before the prism's columns (object_height_mm, object_mass_kg) reads them as
+// not known (NaN, empty in the export) and gains them, last, when resumed.
+TEST(CampaignStore, AStoreWrittenBeforeTheObjectColumnsReadsThemAsUnknownAndResumes) {
+  const Campaign c = fakeCampaign();
+  const Plan plan = fakePlan(c);
+  const auto old_db = tempPath("before_object.db").string();
+  StoreMeta meta = makeStoreMeta(c, "v", 1, 1);
+  meta.plan = planFingerprint(plan);
+  {
+    CampaignStore s(old_db, meta);
+    s.insert(records(plan, 0, 100));
+  }
+  {
+    sqlite3* h = nullptr;
+    ASSERT_EQ(sqlite3_open(old_db.c_str(), &h), SQLITE_OK);
+    exec(h, "ALTER TABLE trials DROP COLUMN object_height_mm; ALTER TABLE trials DROP COLUMN object_mass_kg;");
+    sqlite3_close(h);
+  }
+  ASSERT_FALSE(hasColumn(old_db, "object_height_mm"));
+  const StoredTrials read = readTrials(old_db);
+  ASSERT_EQ(read.trials.size(), 100u);
+  for (const auto& t : read.trials) {
+    EXPECT_TRUE(std::isnan(t.result.object_height_mm));
+    EXPECT_TRUE(std::isnan(t.result.object_mass_kg));
+  }
+  const auto rows = lines(exportText(old_db));
+  ASSERT_EQ(rows.size(), 101u);
+  EXPECT_EQ(rows[0].substr(rows[0].size() - 32), ",object_height_mm,object_mass_kg");
+  EXPECT_EQ(rows[1].substr(rows[1].size() - 9), ",bullet,,");
+  EXPECT_FALSE(hasColumn(old_db, "object_height_mm"));  // reading did not change it
+  {
+    CampaignStore s(old_db, meta);
+    EXPECT_EQ(s.finishedKeys().size(), 100u);
+    s.insert(records(plan, 100, 240));
+  }
+  EXPECT_EQ(columnsOf(old_db).back(), "object_mass_kg");
+  const StoredTrials all = readTrials(old_db);
+  ASSERT_EQ(all.trials.size(), 240u);
+  int known = 0;
+  for (const auto& t : all.trials) known += t.result.object_height_mm == 50;
+  EXPECT_EQ(known, 140);
+  EXPECT_EQ(integrityCheck(old_db), "ok");
 }
 
 TEST(CampaignStore, AnUnknownEngineInTheStoreIsNamed) {

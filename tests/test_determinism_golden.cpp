@@ -4,8 +4,10 @@
 // committed tests/data/golden/golden.fnv1a64.
 // After a deliberate change of the physics or the ranking:
 //   GRIPSIM_UPDATE_GOLDEN=1 <build>/tests/test_determinism_golden
-// rewrites the hash file (commit it, saying why). Last regenerated for issue 14: the export's
-// last column engine (bullet for every trial; every other cell as before). Before that for
+// rewrites the hash file (commit it, saying why). Last regenerated for issue 26: the export's
+// last two columns object_height_mm and object_mass_kg, the prism simulated (50 and 0.3 x weight
+// for these built-in shapes; every other cell as before). Before that for issue 14: the
+// column engine (bullet for every trial; every other cell as before). Before that for
 // issue 13: the rounded finger pads move the fingertip contacts (same configurations, new
 // trial measures).
 #include <gtest/gtest.h>

@@ -192,6 +192,12 @@ TEST_F(Mesh, UnitsAndUpAxis) {
                                         &metres_notes);
   const Contour ym = readMeshSilhouette(write("yup_m.obj", rewritten(mm, 0.001, true)), MeshUnits{1000, 'y'}, nullptr);
   EXPECT_TRUE(metres_notes.lines.empty());
+  // The object's own height (issue 26): the extent along the up axis, in mm, whatever the unit.
+  EXPECT_NEAR(ref.contour.height_mm, 20, 1e-9);
+  EXPECT_NEAR(zm.height_mm, 20, 1e-6);
+  EXPECT_NEAR(ym.height_mm, 20, 1e-6);
+  EXPECT_NEAR(readMeshSilhouette(write("yup_as_z.obj", rewritten(mm, 1, true)), nullptr).height_mm, 70, 1e-6)
+      << "a Y-up mesh read Z-up stands on its side: 70 mm tall";
   for (const Contour* c : {&zm, &ym}) {
     const gripsim::Ranking r = gripsim::rankContour(*c);
     ASSERT_EQ(r.configs.size(), ref.configs.size());

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <string>
 #include <thread>
 #include <memory>
@@ -22,6 +23,8 @@
 #include <nlohmann/json.hpp>
 
 #include "gripsim/error.hpp"
+#include "mesh_fixtures.hpp"
+#include "temp_dir.hpp"
 #include "gripsim/io/shape_source.hpp"
 #include "gripsim/physics/trial_fields.hpp"
 #include "gripsim/ranking.hpp"
@@ -528,6 +531,35 @@ TEST(SimulateCommand, JsonHasStatusSuccessAndEveryMeasure) {
   for (const auto& f : resultFields()) EXPECT_TRUE(j.contains(f.group.empty() ? f.name : f.group)) << f.name;
   for (const auto& f : physicsFields()) EXPECT_TRUE(j.at("physics").contains(f.name)) << f.name;
   EXPECT_EQ(j.at("physics").at("solver_iterations"), PhysicsSettings{}.solver_iterations);
+}
+
+// Issue 26: a mesh's prism is as tall as the mesh and weighs --mass-kg; outlines keep 50 mm, 0.3 kg.
+TEST(SimulateCommand, AMeshInMetresIsSimulatedAtItsOwnHeightAndTheGivenMass) {
+  const std::filesystem::path dir = gripsim::testing::processTempDir() / "simulate_mesh";
+  std::filesystem::create_directories(dir);
+  const std::string bottle = (dir / "bottle.obj").string();
+  gripsim::testing::writeBoxInMetres(bottle, {70, 55, 191}, 12);  // its base 12 mm up: the height is the extent
+  const CommandRun m = runGripsim("simulate " + bottle + " --mesh-unit m --mass-kg 0.066 --no-disturbance --json");
+  ASSERT_EQ(m.exit_code, 0) << m.out;
+  const auto jm = nlohmann::json::parse(m.out);
+  EXPECT_NEAR(jm.at("object_height_mm").get<double>(), 191, 2);
+  EXPECT_NEAR(jm.at("physics").at("object_height_mm").get<double>(), 191, 2);
+  EXPECT_DOUBLE_EQ(jm.at("object_mass_kg").get<double>(), 0.066);
+  // By density: 70 x 55 x 191 mm at 500 kg/m3 and weight index 2.
+  const CommandRun d = runGripsim("simulate " + bottle + " --mesh-unit m --density-kg-m3 500 --weight 2 "
+                                  "--object-height-mm 100 --no-disturbance --json");
+  ASSERT_EQ(d.exit_code, 0) << d.out;
+  const auto jd = nlohmann::json::parse(d.out);
+  EXPECT_DOUBLE_EQ(jd.at("object_height_mm").get<double>(), 100) << "a given height wins over the mesh's";
+  EXPECT_NEAR(jd.at("object_mass_kg").get<double>(), 2 * 500 * 0.070 * 0.055 * 0.100, 1e-3);
+  const CommandRun b = runGripsim("simulate brick --no-disturbance --json");
+  ASSERT_EQ(b.exit_code, 0) << b.out;
+  const auto jb = nlohmann::json::parse(b.out);
+  EXPECT_DOUBLE_EQ(jb.at("object_height_mm").get<double>(), 50);
+  EXPECT_DOUBLE_EQ(jb.at("object_mass_kg").get<double>(), 0.3);
+  const CommandRun bad = runGripsim("simulate brick --mass-kg 1 --density-kg-m3 500");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_EQ(bad.out, "gripsim: error: --mass-kg: give either a mass or a density, not both\n");
 }
 
 TEST(SimulateCommand, TrialConditionsDoNotRenameTheConfigurations) {

@@ -183,7 +183,7 @@ def test_an_interpreter_without_numpy_fails_at_import_saying_what_to_do(tmp_path
     subprocess.run([sys.executable, "-m", "venv", "--without-pip", str(venv)], check=True)
     env = dict(os.environ, PYTHONPATH=package_parent())
     done = subprocess.run([str(venv / "bin" / "python"), "-c", "import gripsim"], capture_output=True, text=True,
-                          env=env)
+                          env=env, cwd=tmp_path)
     assert done.returncode != 0
     last = done.stderr.strip().splitlines()[-1]
     assert last.startswith("ImportError: gripsim was built for "), done.stderr
@@ -197,8 +197,30 @@ def test_a_module_for_another_python_fails_at_import_saying_what_to_do(tmp_path)
     (package / "__init__.py").write_text(pathlib.Path(gripsim.__file__).read_text())
     (package / "_gripsim.cpython-20-x86_64-linux-gnu.so").write_text("")
     env = dict(os.environ, PYTHONPATH=str(tmp_path))
-    done = subprocess.run([sys.executable, "-c", "import gripsim"], capture_output=True, text=True, env=env)
+    done = subprocess.run([sys.executable, "-c", "import gripsim"], capture_output=True, text=True, env=env,
+                          cwd=tmp_path)  # not the build tree's folder, whose gripsim/ would come first
     assert done.returncode != 0
     last = done.stderr.strip().splitlines()[-1]
     assert last.startswith("ImportError: gripsim was built for "), done.stderr
     assert "-DPython_EXECUTABLE=" + sys.executable in last
+
+
+def test_a_mesh_is_simulated_at_its_own_height_and_the_given_mass(tmp_path):
+    bottle = tmp_path / "bottle.stl"
+    ascii_stl(bottle, (0.07, 0.055, 0.191))  # metres
+    shape = gripsim.load(bottle, mesh_unit="m")
+    assert shape.height_mm == pytest.approx(191, abs=1e-3)
+    assert gripsim.load("duck").height_mm is None
+    fast = {"hold_s": 0.1, "disturbance": False}
+    trial = gripsim.simulate(shape, mass_kg=np.float64(0.066), physics=fast)
+    assert trial["object_height_mm"] == pytest.approx(191, abs=2)
+    assert trial["object_mass_kg"] == pytest.approx(0.066)
+    trial = gripsim.simulate(shape, density_kg_m3=500, object_height_mm=100, weight=2, physics=fast)
+    assert trial["object_height_mm"] == 100
+    assert trial["object_mass_kg"] == pytest.approx(2 * 500 * 0.07 * 0.055 * 0.1, rel=1e-3)
+    duck = gripsim.simulate("duck", physics=fast)
+    assert (duck["object_height_mm"], duck["object_mass_kg"]) == (50, 0.3)
+    with pytest.raises(ValueError, match=r"^mass_kg: "):
+        gripsim.simulate(shape, mass_kg=0)
+    with pytest.raises(TypeError, match=r"^density_kg_m3: expected a number"):
+        gripsim.simulate(shape, density_kg_m3="light")

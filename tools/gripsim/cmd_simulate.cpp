@@ -28,6 +28,7 @@ struct SimulateOptions {
   std::uint64_t seed = 1;
   bool json = false;
   physics::PhysicsSettings physics;
+  physics::ObjectSize object;              // --object-height-mm, --mass-kg, --density-kg-m3
   std::vector<std::string> physics_items;  // --physics KEY=VALUE
 };
 
@@ -105,6 +106,7 @@ void run(SimulateOptions& o) {
 
   const Ranking ranking = loadAndRank(o.shape);
   const RankedConfiguration& rc = ranking.configs[configId(ranking, o.config)];
+  applyObjectSizeOptions(ranking.contour, o.object, o.physics);
   const physics::TrialResult r = physics::runTrial(ranking.contour, rc.config, cond, o.physics);
   const std::string name = ranking.contour.name.empty() ? o.shape.shape : ranking.contour.name;
   if (o.json) std::cout << physics::trialJson(name, rc, cond, o.physics, r).dump() << "\n";
@@ -136,8 +138,10 @@ void addSimulateCommand(CLI::App& app) {
   cmd->add_option("--seed", o->seed, "seed of every random draw of the trial")->capture_default_str();
   cmd->add_flag("--json", o->json, "print one JSON object instead of the table");
   auto& p = o->physics;
-  cmd->add_option("--object-height-mm", p.object_height_mm, "extrusion height of the object")->capture_default_str();
-  cmd->add_option("--base-mass-kg", p.base_mass_kg, "object mass at weight index 1")->capture_default_str();
+  addObjectSizeOptions(*cmd, o->object);
+  cmd->add_option("--base-mass-kg", p.base_mass_kg,
+                  "object mass at weight index 1 of a shape without --mass-kg or --density-kg-m3")
+      ->capture_default_str();
   cmd->add_option("--lift-mm", p.lift_mm, "lift height")->capture_default_str();
   cmd->add_option("--hold-s", p.hold_s, "hold time after the lift")->capture_default_str();
   cmd->add_option("--shake-accel-mps2", p.shake_accel_mps2, "peak acceleration of the shake (0: none)")

@@ -37,7 +37,7 @@ struct SnapshotCliOptions {
   std::string sheet_moment = "lifted";
   std::uint64_t seed = 1;
   physics::TrialConditions trial;          // --mu, --weight, --pos-error-mm, --yaw-error-deg (as gripsim simulate)
-  double object_height_mm = physics::PhysicsSettings{}.object_height_mm;
+  physics::ObjectSize object;              // --object-height-mm, --mass-kg, --density-kg-m3
   physics::PhysicsSettings physics;        // --time-step-ms, --solver-iterations, --engine
   std::string hand_urdf;
   std::vector<std::string> physics_items;  // --physics KEY=VALUE
@@ -117,7 +117,6 @@ void run(const SnapshotCliOptions& o) {
   if (!(o.fov_deg > 1 && o.fov_deg < 170)) throw InputError("--fov-deg", "must be between 1 and 170 degrees");
 
   physics::PhysicsSettings physics = o.physics;
-  physics.object_height_mm = o.object_height_mm;
   physics.hand_urdf = o.hand_urdf;
   applyPhysicsOptions(o.physics_items, physics);
   physics.disturbance = false;  // every moment is taken before it
@@ -125,6 +124,7 @@ void run(const SnapshotCliOptions& o) {
 
   const Ranking ranking = loadAndRank(o.shape);
   if (ranking.config_order.empty()) throw InputError(o.shape.shape, "no feasible configuration to simulate");
+  applyObjectSizeOptions(ranking.contour, o.object, physics);
 
   if (!o.eye.empty()) {
     render::Camera cam;
@@ -252,7 +252,7 @@ void addSnapshotCommand(CLI::App& app) {
   cmd->add_option("--top", o->top, "contact sheet of the N best configurations instead (DIR/<shape>_sheet.png)");
   cmd->add_option("--sheet-moment", o->sheet_moment, "moment shown in the contact sheet")->capture_default_str();
   cmd->add_option("--seed", o->seed, "trial seed")->capture_default_str();
-  cmd->add_option("--object-height-mm", o->object_height_mm, "extrusion height of the object")->capture_default_str();
+  addObjectSizeOptions(*cmd, o->object);
   cmd->add_option("--hand", o->hand_urdf, "hand URDF (default models/barrett/barrett.urdf)");
   addSolverOptions(*cmd, o->physics);
   addEngineOption(*cmd, o->physics);

@@ -103,6 +103,25 @@ void applyPhysicsOptions(const std::vector<std::string>& items, physics::Physics
   }
 }
 
+void addObjectSizeOptions(CLI::App& cmd, physics::ObjectSize& size) {
+  cmd.add_option("--object-height-mm", size.height_mm,
+                 "height of the object's prism, mm (default: a mesh's own height along --up, else 50)");
+  cmd.add_option("--mass-kg", size.mass_kg,
+                 "the object's mass at weight index 1, kg (default: --density-kg-m3 x the prism's volume, else 0.3)");
+  cmd.add_option("--density-kg-m3", size.density_kg_m3,
+                 "the object's density: mass at weight index 1 = density x the prism's volume");
+}
+
+void applyObjectSizeOptions(const Contour& contour, const physics::ObjectSize& size, physics::PhysicsSettings& physics) {
+  try {
+    physics::applyObjectSize(contour, size, physics);
+  } catch (const InputError& e) {
+    const std::string field = e.source() == "height_mm" ? "object_height_mm" : e.source();
+    throw InputError(flagOf("", field), e.problem());
+  }
+  if (const std::string problem = physics.validate(); !problem.empty()) throw InputError(contour.name, problem);
+}
+
 Contour loadShapeContour(const ShapeOptions& o) {
   io::LoadNotes notes;
   const io::MeshUnits mesh{o.mesh_unit.empty() ? 0.0 : io::meshUnitMm(o.mesh_unit), o.up.at(0)};

@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 
 #include "gripsim/io/shape_source.hpp"
+#include "gripsim/physics/object_model.hpp"
 #include "gripsim/physics/physics_settings.hpp"
 #include "gripsim/ranking.hpp"
 
@@ -46,6 +47,12 @@ void addEngineOption(CLI::App& cmd, physics::PhysicsSettings& physics);
 void addPhysicsOption(CLI::App& cmd, std::vector<std::string>& items);
 // Throws InputError("--physics", ...) for an item that is not KEY=VALUE of a known key.
 void applyPhysicsOptions(const std::vector<std::string>& items, physics::PhysicsSettings& physics);
+
+// Adds --object-height-mm, --mass-kg and --density-kg-m3 (simulate, snapshot): the shape's own
+// prism, 0 when not given (physics::applyObjectSize).
+void addObjectSizeOptions(CLI::App& cmd, physics::ObjectSize& size);
+// physics::applyObjectSize with the flags' names in its errors, then the settings' validation.
+void applyObjectSizeOptions(const Contour& contour, const physics::ObjectSize& size, physics::PhysicsSettings& physics);
 
 // Loads the contour (printing the loader's notes on stderr) and validates the parameters;
 // throws InputError on either.

@@ -18,6 +18,9 @@ struct Contour {
   double major_axis_rad = 0;     // direction of the major principal inertia axis
   double semi_major_mm = 0;      // semi-axes of the ellipse with the same second moments
   double semi_minor_mm = 0;      // (the thesis's l_axis, s_axis)
+  // The object's own height when its source has one (a mesh: its extent along the up axis),
+  // mm; 0 when it has none (outlines, contour files, images). Not part of the selection.
+  double height_mm = 0;
 };
 
 // Builds a contour from raw vertices: drops exact consecutive duplicates, orients it

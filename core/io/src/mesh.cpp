@@ -1,5 +1,6 @@
 // Meshes seen from above (issue 2 "Input"): every triangle projected on the xy plane and
 // rasterised at about 1/1000 of the object's extent, then the outer contour as for images.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <sstream>
@@ -33,9 +34,16 @@ Vec2 topView(const aiVector3D& p, const MeshUnits& units) {
   return mm * Vec2(p.x, p.y);
 }
 
-// Collects the triangles of node and its children, seen from above.
+// A scene point's height along the up axis, in mm.
+double upHeight(const aiVector3D& p, const MeshUnits& units) {
+  const double mm = units.mm_per_unit > 0 ? units.mm_per_unit : 1.0;
+  return mm * (units.up == 'y' ? p.y : units.up == 'x' ? p.x : p.z);
+}
+
+// Collects the triangles of node and its children, seen from above, and the range of their
+// vertices' heights along the up axis.
 void collect(const aiScene* scene, const aiNode* node, const aiMatrix4x4& parent, const MeshUnits& units,
-             std::vector<Triangle>* out) {
+             std::vector<Triangle>* out, double* low_mm, double* high_mm) {
   const aiMatrix4x4 transform = parent * node->mTransformation;
   for (unsigned m = 0; m < node->mNumMeshes; ++m) {
     const aiMesh* mesh = scene->mMeshes[node->mMeshes[m]];
@@ -44,12 +52,16 @@ void collect(const aiScene* scene, const aiNode* node, const aiMatrix4x4& parent
       if (face.mNumIndices != 3) continue;  // points and lines have no area
       Triangle t;
       for (int k = 0; k < 3; ++k) {
-        t[k] = topView(transform * mesh->mVertices[face.mIndices[k]], units);
+        const aiVector3D p = transform * mesh->mVertices[face.mIndices[k]];
+        t[k] = topView(p, units);
+        const double h = upHeight(p, units);
+        *low_mm = std::min(*low_mm, h), *high_mm = std::max(*high_mm, h);
       }
       out->push_back(t);
     }
   }
-  for (unsigned c = 0; c < node->mNumChildren; ++c) collect(scene, node->mChildren[c], transform, units, out);
+  for (unsigned c = 0; c < node->mNumChildren; ++c)
+    collect(scene, node->mChildren[c], transform, units, out, low_mm, high_mm);
 }
 
 std::string oneLine(std::string s) {
@@ -76,7 +88,8 @@ Contour readMeshSilhouette(const std::string& path, const MeshUnits& units, Load
   if (!scene || !scene->mRootNode)
     throw InputError(path, "cannot read the mesh: " + oneLine(importer.GetErrorString()));
   std::vector<Triangle> tris;
-  collect(scene, scene->mRootNode, aiMatrix4x4(), units, &tris);
+  double low_mm = INFINITY, high_mm = -INFINITY;
+  collect(scene, scene->mRootNode, aiMatrix4x4(), units, &tris, &low_mm, &high_mm);
   if (tris.empty()) throw InputError(path, "the mesh contains no triangles");
 
   double min_x = INFINITY, max_x = -INFINITY, min_y = INFINITY, max_y = -INFINITY;
@@ -120,12 +133,15 @@ Contour readMeshSilhouette(const std::string& path, const MeshUnits& units, Load
   }
 
   const detail::Outline outline = detail::largestOutline(mask, path, notes);
-  return detail::contourFromOutline(
+  Contour c = detail::contourFromOutline(
       outline,
       [&](const cv::Point& p) {
         return Vec2(min_x + (p.x - kMarginPx) * mm_per_px, max_y - (p.y - kMarginPx) * mm_per_px);
       },
       path);
+  // The object stands on the table with its lowest point: its prism is as tall as the mesh.
+  c.height_mm = std::isfinite(high_mm - low_mm) && high_mm > low_mm ? high_mm - low_mm : 0.0;
+  return c;
 }
 
 }  // namespace gripsim::io

@@ -375,14 +375,16 @@ void readSelectionParams(const Reader& r, const YAML::Node& key, const YAML::Nod
 }
 
 // A mapping entry of 'shapes': {builtin|file: ..., mm_per_px|size_mm: ..., mesh_unit: ..., up: ...,
-// configurations: ...}.
+// height_mm: ..., mass_kg: ... | density_kg_m3: ..., configurations: ...}.
 void readShapeEntry(const Reader& r, const YAML::Node& e, const ConfigSelection& default_sel,
                     const std::string& base_dir, std::vector<CampaignShape>* out) {
   CampaignShape proto;
   proto.configs = default_sel;
   std::string spec, spec_key;
   YAML::Node spec_at;
-  r.forEach(e, "shapes", {"builtin", "file", "mm_per_px", "size_mm", "mesh_unit", "up", "configurations"},
+  r.forEach(e, "shapes",
+            {"builtin", "file", "mm_per_px", "size_mm", "mesh_unit", "up", "height_mm", "mass_kg", "density_kg_m3",
+             "configurations"},
             [&](const std::string& k, const YAML::Node& key, const YAML::Node& v) {
               if (k == "builtin" || k == "file") {
                 if (!spec_key.empty()) r.fail(key, k, "give either 'builtin' or 'file', not both");
@@ -402,8 +404,19 @@ void readShapeEntry(const Reader& r, const YAML::Node& e, const ConfigSelection&
                 if (axis != "x" && axis != "y" && axis != "z") r.fail(key, k, "expected x, y or z");
                 proto.mesh.up = axis[0];
               }
+              if (k == "height_mm" || k == "mass_kg" || k == "density_kg_m3") {
+                const double x = r.number(key, k, v);
+                if (!(x > 0)) r.fail(key, k, "must be positive");
+                (k == "height_mm" ? proto.object.height_mm : k == "mass_kg" ? proto.object.mass_kg
+                                                                         : proto.object.density_kg_m3) = x;
+                physics::ObjectSize alone;  // its own range; the pair's conflict below
+                (k == "height_mm" ? alone.height_mm : k == "mass_kg" ? alone.mass_kg : alone.density_kg_m3) = x;
+                if (const ParamProblem p = alone.validate(); !p.empty()) r.fail(key, k, p.problem);
+              }
               if (k == "configurations") proto.configs = readSelection(r, key, v, default_sel);
             });
+  if (proto.object.mass_kg > 0 && proto.object.density_kg_m3 > 0)
+    r.fail(e, "density_kg_m3", "give either mass_kg or density_kg_m3, not both");
   if (spec_key.empty()) r.fail(e, "shapes", "an entry needs 'builtin' or 'file'");
   if (proto.scale.mm_per_px > 0 && proto.scale.size_mm > 0)
     r.fail(e, "size_mm", "give either mm_per_px or size_mm, not both");
@@ -590,6 +603,9 @@ std::string Campaign::canonical() const {
     // Only when given, so that campaigns written before these keys keep their identity.
     if (s.mesh.mm_per_unit > 0) o << " mm_per_mesh_unit=" << n(s.mesh.mm_per_unit);
     if (s.mesh.up != 'z') o << " up=" << s.mesh.up;
+    if (s.object.height_mm > 0) o << " height_mm=" << n(s.object.height_mm);
+    if (s.object.mass_kg > 0) o << " mass_kg=" << n(s.object.mass_kg);
+    if (s.object.density_kg_m3 > 0) o << " density_kg_m3=" << n(s.object.density_kg_m3);
     o << " configurations=";
     if (s.configs.all) o << "all";
     else o << "top:" << s.configs.top << ",sample:" << s.configs.sample;

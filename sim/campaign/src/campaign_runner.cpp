@@ -100,6 +100,9 @@ private:
       physics.engine = t.key.engine;
       const auto start = Clock::now();
       try {
+        // The shape's own prism: a mesh's height, the shape's height_mm, mass_kg or density_kg_m3.
+        physics::applyObjectSize(r.contour, campaign_.shapes.at(static_cast<std::size_t>(t.shape_index)).object,
+                                 physics);
         rec.result = trial_(r.contour, r.configs.at(static_cast<std::size_t>(t.key.config_id)).config, t.conditions,
                             physics);
       } catch (const InputError&) {

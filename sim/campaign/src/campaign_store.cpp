@@ -104,11 +104,16 @@ void addPlannedTrialColumns(std::vector<Column>& c) {
       })});
 }
 
+// The prism a trial simulated: measures added after the engine, last in the table and the
+// export; a store written before them reads them as NULL (not known) and gains them on resume.
+bool isObjectColumn(const std::string& name) { return name == "object_height_mm" || name == "object_mass_kg"; }
+
 // The outcome and measures. A trial that threw has none: it is stored with status "error",
 // success 0 and its message as the failure reason, and read back the same way (status is
 // read before failure_reason).
 void addResultColumns(std::vector<Column>& c) {
   for (const auto& f : physics::resultFields()) {
+    if (isObjectColumn(f.name)) continue;  // after the engine (columns())
     Field<TrialRecord> g = partField(f, [](auto& r) -> auto& { return r.result; });
     if (f.name == "status") {
       g.get = [get = g.get](const TrialRecord& r) { return r.error.empty() ? get(r) : FieldValue(std::string(kErrorStatus)); };
@@ -158,6 +163,8 @@ const std::vector<Column>& columns() {
       r.trial.key.engine = engineOf(std::get<std::string>(v));
     };
     c.push_back({recordField("engine", FieldType::Text, engine_of, set_engine), true, "'bullet'"});
+    for (const auto& f : physics::resultFields())
+      if (isObjectColumn(f.name)) c.push_back({partField(f, [](auto& r) -> auto& { return r.result; }), true, "NULL"});
     return c;
   }();
   return cols;

@@ -483,6 +483,8 @@ void TrialRun::setUp() {
   ObjectModel& om = object_model_;
   om.height_mm = physics_.object_height_mm;
   om.mass = prismMassProperties(contour_.vertices, om.height_mm, physics_.base_mass_kg * cond_.weight);
+  r_.object_height_mm = om.height_mm;
+  r_.object_mass_kg = om.mass.mass_kg;
   om.pieces_mm = cachedPartition(contour_);
   EngineSetup setup;
   setup.hand = model_.get();

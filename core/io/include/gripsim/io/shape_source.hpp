@@ -41,7 +41,8 @@ Contour readSilhouetteImage(const std::string& path, const ImageScale& scale, Lo
 // Top-view silhouette of a mesh (STL, OBJ, PLY, glTF): the outer boundary of the union of its
 // triangles projected along the up axis (z: on xy; y: on (x, -z); x: on (y, z), right-handed
 // seen from above), scaled to mm by units.mm_per_unit (mm when not given). An extent that is
-// absurd in mm but sensible in metres says "pass --mesh-unit m".
+// absurd in mm but sensible in metres says "pass --mesh-unit m". height_mm is the mesh's extent
+// along the up axis (the prism the physics stands on the table).
 Contour readMeshSilhouette(const std::string& path, LoadNotes* notes);
 Contour readMeshSilhouette(const std::string& path, const MeshUnits& units, LoadNotes* notes);
 

@@ -12,6 +12,7 @@
 #include "gripsim/io/shape_source.hpp"
 #include "gripsim/learned_weights.hpp"
 #include "gripsim/ranking.hpp"
+#include "gripsim/physics/object_model.hpp"
 #include "gripsim/physics/trial.hpp"
 
 namespace gripsim::campaign {
@@ -28,6 +29,7 @@ struct CampaignShape {
   std::string source;   // what io::loadShape receives: built-in name or resolved path
   io::ImageScale scale; // for silhouette images
   io::MeshUnits mesh;   // for meshes: unit and up axis
+  physics::ObjectSize object;  // height_mm, mass_kg, density_kg_m3 (physics::applyObjectSize)
   ConfigSelection configs;
 };
 

@@ -2,9 +2,12 @@
 // described once per contour for every engine.
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include "gripsim/contour.hpp"
+#include "gripsim/error.hpp"
+#include "gripsim/physics/physics_settings.hpp"
 #include "gripsim/polygon.hpp"
 
 namespace gripsim::physics {
@@ -20,5 +23,24 @@ struct ObjectModel {
   double margin_m = 0.001;                  // collision margin of every piece (Bullet; the outline keeps it outside)
 };
 ObjectModel makeObjectModel(const Contour& contour, double height_mm, double mass_kg);
+
+// The object's own size and mass as given for one shape (--object-height-mm, --mass-kg,
+// --density-kg-m3; a campaign file's height_mm, mass_kg, density_kg_m3; 0: not given).
+struct ObjectSize {
+  double height_mm = 0;      // prism height, mm
+  double mass_kg = 0;        // mass at weight index 1, kg
+  double density_kg_m3 = 0;  // mass at weight index 1 = density x the prism's volume
+  // The first field out of range ("height_mm", "must be in (0, 1000] mm, got 2000"); empty when valid.
+  ParamProblem validate() const;
+};
+
+// Sets the prism of one shape into `physics` (issue 26): its height object_height_mm is the
+// given height, else the shape's own (Contour::height_mm, a mesh's extent along its up axis),
+// else physics.object_height_mm as it was (50 mm by default; a campaign's physics: default);
+// its mass at weight index 1, base_mass_kg, is the given mass, else the density times the
+// area times that height, else base_mass_kg as it was (0.3 kg). A trial's mass is then
+// base_mass_kg x its weight index. Throws InputError("density_kg_m3", ...) when the mass it
+// gives is outside base_mass_kg's range.
+void applyObjectSize(const Contour& contour, const ObjectSize& size, PhysicsSettings& physics);
 
 }  // namespace gripsim::physics

@@ -70,6 +70,8 @@ struct TrialResult {
   long steps = 0;                           // simulated steps
   double simulated_s = 0;
   std::string unstable_reason;              // non-finite state, energy blow-up ... with its step
+  double object_height_mm = 0;              // the prism simulated: its height (mm) and mass (kg, at the
+  double object_mass_kg = 0;                // trial's weight index); 0 in a trial that never started
   // Wall time of each phase (s): set-up (world, hand, object), settle, approach, close, lift,
   // hold, shake, disturb. Not part of the measures: it differs from run to run.
   std::array<double, 8> phase_wall_s{};
