@@ -191,6 +191,28 @@ TEST(Cli, EveryMpeg7SilhouetteRanksOrSaysNoGripExists) {
   EXPECT_GE(ranked, 28) << "most real silhouettes have grips";
 }
 
+// One rule for an outline the hand cannot grasp (a 400 mm square: every placement out of
+// reach): the commands that report on its grips answer "none" and exit 0, the commands that
+// need a grip to act on exit 2 with one line.
+TEST(Cli, NoFeasibleGripIsAnAnswerForRankAnalyseDrawAndAnErrorForSimulateSnapshot) {
+  const fs::path dir = tempDir("no_grip");
+  const std::string big = (dir / "big.txt").string();
+  std::ofstream(big) << "0 0\n400 0\n400 400\n0 400\n";
+  const std::string line = "no feasible configuration: the Barrett hand cannot grasp this outline with these parameters";
+  for (const std::string args : {"rank " + big, "rank " + big + " --out " + (dir / "r").string(), "analyse " + big,
+                                 "analyse " + big + " --format json", "draw " + big + " --out " + (dir / "d").string()}) {
+    const CliResult r = runGripsim(args);
+    EXPECT_EQ(r.code, 0) << args << "\n" << r.err;
+    EXPECT_NE(r.out.find(line), std::string::npos) << args << "\n" << r.out;
+    EXPECT_EQ(r.err, "") << args;
+  }
+  std::stringstream summary;
+  summary << std::ifstream(dir / "r" / "summary.json").rdbuf();
+  EXPECT_NE(summary.str().find("\"best\": null"), std::string::npos) << summary.str();
+  expectBadInput("simulate " + big, big + ": no feasible configuration to simulate");
+  expectBadInput("snapshot " + big, big + ": no feasible configuration to simulate");
+}
+
 TEST(Cli, BadInputIsOneLineAndExitCodeTwo) {
   const fs::path dir = tempDir("bad");
   auto write = [&](const std::string& name, const std::string& text) {

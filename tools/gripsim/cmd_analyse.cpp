@@ -17,6 +17,7 @@
 #include "gripsim/format.hpp"
 #include "gripsim/io/files.hpp"
 #include "options.hpp"
+#include "output.hpp"
 
 namespace gripsim::cli {
 
@@ -480,8 +481,24 @@ void run(const AnalyseOptions& o) {
   if (const std::string problem = sp.validate(); !problem.empty()) throw InputError("--trials", problem);
   if (o.all_builtin) return runAllBuiltin(o);
   if (o.shape.shape.empty()) throw InputError("command line", "analyse needs a SHAPE or --all-builtin");
-  const ShapeAnalysis a = analyse(loadAndRank(o.shape), o, true);
-  if (a.ranking.configs.empty()) throw InputError(o.shape.shape, "no valid configuration to analyse");
+  Ranking ranking = loadAndRank(o.shape);
+  if (ranking.configs.empty()) {  // an answer, not bad input (output.hpp): the counts and why, exit 0
+    const Contour& c = ranking.contour;
+    if (o.format == "json") {
+      const json j = {{"shape", c.name},          {"vertices", c.vertices.size()},
+                      {"area_mm2", c.area_mm2},   {"regions", ranking.regions.size()},
+                      {"grasps", ranking.grasps.size()}, {"configurations", 0},
+                      {"note", kNoFeasibleConfiguration}};
+      std::cout << j.dump(2) << "\n";
+    } else {
+      std::cout << "Shape " << c.name << ": " << c.vertices.size() << " vertices, area " << fixed(c.area_mm2, 0)
+                << " mm2; " << ranking.regions.size() << " regions, " << ranking.grasps.size()
+                << " grasps, 0 configurations\n"
+                << kNoFeasibleConfiguration << "\n";
+    }
+    return;
+  }
+  const ShapeAnalysis a = analyse(std::move(ranking), o, true);
   const std::string text = fullText(a, o);
   const json j = fullJson(a, o);
   if (o.format == "json") std::cout << j.dump(2) << "\n";

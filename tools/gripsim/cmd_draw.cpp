@@ -10,6 +10,7 @@
 #include "gripsim/error.hpp"
 #include "gripsim/io/draw.hpp"
 #include "options.hpp"
+#include "output.hpp"
 
 namespace gripsim::cli {
 
@@ -28,7 +29,10 @@ void run(const DrawOptions& o) {
   if (o.size_px < 160 || o.size_px > 4000) throw InputError("--size-px", "must be in [160, 4000]");
   if (o.columns < 1 || o.columns > 20) throw InputError("--columns", "must be in [1, 20]");
   const Ranking r = loadAndRank(o.shape);
-  if (r.configs.empty()) throw InputError(o.shape.shape, "no valid configuration to draw");
+  if (r.configs.empty()) {  // an answer, not bad input (output.hpp): nothing to draw, exit 0
+    std::cout << r.contour.name << ": " << kNoFeasibleConfiguration << "\n";
+    return;
+  }
   std::error_code ec;
   std::filesystem::create_directories(o.out_dir, ec);
   if (ec || !std::filesystem::is_directory(o.out_dir))

@@ -39,6 +39,9 @@ std::string tableCsv(const Ranking& r, const std::vector<RankingColumn>& columns
 
 }  // namespace
 
+const char* const kNoFeasibleConfiguration =
+    "no feasible configuration: the Barrett hand cannot grasp this outline with these parameters";
+
 std::string configurationsCsv(const Ranking& r) {
   std::vector<RankingColumn> columns = configurationColumns();
   if (rankedByLearnedWeights(r)) columns.push_back(learnedScoreColumn());
@@ -166,7 +169,7 @@ void printRankTables(std::ostream& out, const Ranking& r, int top, int table_row
     out << line;
   }
   if (r.configs.empty()) {
-    out << "no feasible configuration: the Barrett hand cannot grasp this outline with these parameters\n";
+    out << kNoFeasibleConfiguration << "\n";
     return;
   }
   const bool learned = rankedByLearnedWeights(r);

@@ -9,6 +9,12 @@
 
 namespace gripsim::cli {
 
+// One rule for an outline the hand cannot grasp: it is an answer, not bad input. The commands
+// that report on a shape's grips (rank, analyse, draw) print their counts and this line and exit
+// 0; the commands that need a grip to act on (simulate, snapshot) exit 2 ("no feasible
+// configuration to simulate").
+extern const char* const kNoFeasibleConfiguration;
+
 std::string configurationsCsv(const Ranking& r);
 std::string graspsCsv(const Ranking& r);
 std::string summaryJson(const Ranking& r);
