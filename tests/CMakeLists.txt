@@ -42,6 +42,9 @@ if(NOT GRIPSIM_CORE_ONLY)
   find_package(nlohmann_json REQUIRED)
   gripsim_test(test_ranking_tables nlohmann_json::nlohmann_json)  # configurations.csv checked from its columns
   add_dependencies(test_ranking_tables gripsim)
+  gripsim_test(test_readme gripsim_core)  # the README's examples and options against the program
+  target_compile_definitions(test_readme PRIVATE GRIPSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(test_readme gripsim)
   target_compile_definitions(test_cli PRIVATE GRIPSIM_PROJECT_VERSION="${PROJECT_VERSION}")
   gripsim_test(test_hand_model gripsim_physics gripsim_hand_description)
   gripsim_test(test_renderer gripsim_render)

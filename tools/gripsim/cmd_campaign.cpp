@@ -141,7 +141,7 @@ int runMpi(const campaign::Campaign& c, const CampaignCliOptions& o) {
 
 void addCampaignCommand(CLI::App& app) {
   auto o = std::make_shared<CampaignCliOptions>();
-  auto* cmd = app.add_subcommand("campaign", "Batch physics trials from a campaign file, resumable (issue 5)");
+  auto* cmd = app.add_subcommand("campaign", "Batch physics trials from a campaign file, resumable");
   cmd->add_option("FILE", o->file, "campaign file (YAML; see scenes/campaigns/README.md)")->required();
   cmd->add_option("--jobs,-j", o->jobs, "worker threads (default: every core)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--db", o->db, "database file (default: results/campaigns/<name>.db)");

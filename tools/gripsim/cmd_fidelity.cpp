@@ -231,7 +231,7 @@ void run(const Opts& o) {
 
 void addFidelityCommand(CLI::App& app) {
   auto o = std::make_shared<Opts>();
-  auto* cmd = app.add_subcommand("fidelity", "the physics oracle's convergence study and friction-law ramp (issue 13)");
+  auto* cmd = app.add_subcommand("fidelity", "the physics oracle's convergence study and friction-law ramp");
   cmd->add_option("--out", o->out, "output folder")->capture_default_str();
   cmd->add_option("--trials", o->trials, "trials in the sample (252: every stratum)")
       ->check(CLI::Range(1, 100000))->capture_default_str();

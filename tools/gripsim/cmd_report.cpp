@@ -16,7 +16,7 @@ void addReportCommand(CLI::App& app) {
     bool quiet = false;
   };
   auto o = std::make_shared<Opts>();
-  auto* cmd = app.add_subcommand("report", "The criterion-versus-success report of a campaign database (issue 7)");
+  auto* cmd = app.add_subcommand("report", "The criterion-versus-success report of a campaign database");
   cmd->add_option("DB", o->db, "campaign database (from gripsim campaign)")->required();
   cmd->add_option("--out", o->out, "output folder: index.html, summary.md, one CSV per table, PNG plots")->required();
   cmd->add_option("--bootstrap", o->report.bootstrap, "bootstrap replicates over shapes")
