@@ -130,10 +130,13 @@ TEST(TrialWatchdog, TheCampaignGoesOnAfterAnUnstableTrial) {
   const auto rows = rowsOf(db);
   ASSERT_EQ(rows.size(), plan.trials.size() + 1);
   const int shape = column(rows[0], "shape"), cfg = column(rows[0], "config_id"), status = column(rows[0], "status");
-  // Read from the end (quoted commas before it): unstable_reason, then the engine, last.
-  ASSERT_GE(rows[0].size(), 2u);
-  EXPECT_EQ(rows[0].back(), "engine");
-  EXPECT_EQ(rows[0][rows[0].size() - 2], "unstable_reason");
+  // Read from the end (quoted commas before it): unstable_reason, the engine, then the prism
+  // simulated, last.
+  ASSERT_GE(rows[0].size(), 4u);
+  const std::size_t reason = rows[0].size() - 4;
+  EXPECT_EQ(rows[0].back(), "object_mass_kg");
+  EXPECT_EQ(rows[0][rows[0].size() - 3], "engine");
+  EXPECT_EQ(rows[0][reason], "unstable_reason");
   int unstable_rows = 0;
   for (size_t i = 1; i < rows.size(); ++i) {
     const bool is_poisoned = rows[i][static_cast<size_t>(shape)] == poisoned.shape &&
@@ -141,7 +144,7 @@ TEST(TrialWatchdog, TheCampaignGoesOnAfterAnUnstableTrial) {
     if (rows[i][static_cast<size_t>(status)] == "unstable") {
       ++unstable_rows;
       EXPECT_TRUE(is_poisoned);
-      EXPECT_NE(rows[i][rows[i].size() - 2].find("at step 300"), std::string::npos) << rows[i][rows[i].size() - 2];
+      EXPECT_NE(rows[i][reason].find("at step 300"), std::string::npos) << rows[i][reason];
     } else {
       EXPECT_FALSE(is_poisoned);
     }
