@@ -62,9 +62,10 @@ def campaign_flags(meta):
             for key, value in key_values(line[len("physics "):]):
                 if value:  # an empty hand_urdf: the default hand
                     flags += ["--physics", f"{key}={value}"]
-        m = re.match(r"shape (.*) mm_per_px=(\S+) size_mm=(\S+)(?: mm_per_mesh_unit=(\S+))?(?: up=(\S))? configurations=", line)
+        m = re.match(r"shape (.*) mm_per_px=(\S+) size_mm=(\S+)(?: mm_per_mesh_unit=(\S+))?(?: up=(\S))?"
+                     r"(?: height_mm=(\S+))?(?: mass_kg=(\S+))?(?: density_kg_m3=(\S+))? configurations=", line)
         if m:
-            name, mm_per_px, size_mm, mesh_unit, up = m.groups()
+            name, mm_per_px, size_mm, mesh_unit, up, height_mm, mass_kg, density = m.groups()
             own = []
             if float(mm_per_px) > 0:
                 own += ["--mm-per-px", mm_per_px]
@@ -74,6 +75,10 @@ def campaign_flags(meta):
                 own += ["--mesh-unit", MESH_UNITS.get(float(mesh_unit), "mm")]
             if up:
                 own += ["--up", up]
+            # The shape's own prism, as the campaign ran it.
+            for flag, value in (("--object-height-mm", height_mm), ("--mass-kg", mass_kg), ("--density-kg-m3", density)):
+                if value:
+                    own += [flag, value]
             shapes[name] = own
     return flags, shapes
 
