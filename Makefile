@@ -57,8 +57,10 @@ SANITIZER_ENV = ASAN_OPTIONS=detect_leaks=1:strict_string_checks=1 \
 
 # Left out of the sanitizer run: tests of physics figures over dozens of whole trials (the
 # convergence checks, the golden export over job counts), whose code paths the sanitized
-# physics and campaign tests run too; they cost a minute and a half under ASan.
-ASAN_SKIP = ^(Fidelity\.(DefaultSettings|MujocoDefaults).*|DeterminismGolden\..*)$$
+# physics and campaign tests run too; they cost a minute and a half under ASan. The README's
+# printed examples too: they compare a trial's digits with the Release build's, which the
+# plain run checks; their commands run sanitized in the command-line tests.
+ASAN_SKIP = ^(Fidelity\.(DefaultSettings|MujocoDefaults).*|DeterminismGolden\..*|Readme\.EveryCommandExample.*)$$
 
 check-hardening: deps
 	cmake -S . -B $(ASAN_DIR) -DCMAKE_BUILD_TYPE=Release -DGRIPSIM_SANITIZE=ON -DGRIPSIM_BUILD_BENCH=OFF
