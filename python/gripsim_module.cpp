@@ -643,7 +643,9 @@ void bindResult(py::module_& m) {
                              "structured array, one row per configuration, best first: the columns and units of "
                              "configurations.csv (config_id, rank, grasp_id, two_finger, thumb, quality, c1..g2, "
                              "grasp_rank, grasp_quality, regions, contacts mm, force/deviation deg, extensions mm, "
-                             "spread_deg, palm_x_mm, palm_y_mm, palm_yaw_deg, focus mm)")
+                             "spread_deg, palm_x_mm, palm_y_mm, palm_yaw_deg, focus mm, then by finger the region's end "
+                             "points region_f1_a_x_mm ..., curvature_f1 ... and normal_f1_deg ..., enough to "
+                             "recompute s3, s4 and g1; learned_score last when ranked by weights=)")
       .def_property_readonly("grasps", [](const Result& r) { return table(*r.ranking, graspColumns(), r.ranking->grasp_order); },
                              "structured array, one row per grasp, best first: the columns and units of grasps.csv")
       .def_property_readonly("best", &best, "the best configuration as a dict {column: value} (the columns of configurations), or None "
