@@ -30,6 +30,7 @@ struct SimulateOptions {
   int samples = 0;  // --samples K: the verdict over K perturbed trials; 0: one trial
   int jobs = 0;
   physics::PhysicsSettings physics;
+  physics::ObjectSize object;              // --object-height-mm, --mass-kg, --density-kg-m3
   std::vector<std::string> physics_items;  // --physics KEY=VALUE
 };
 
@@ -124,6 +125,7 @@ void run(SimulateOptions& o) {
 
   const Ranking ranking = loadAndRank(o.shape);
   const RankedConfiguration& rc = ranking.configs[configId(ranking, o.config)];
+  applyObjectSizeOptions(ranking.contour, o.object, o.physics);
   const std::string name = ranking.contour.name.empty() ? o.shape.shape : ranking.contour.name;
   if (o.samples > 0) {
     const physics::SamplePerturbation pert;
@@ -167,8 +169,10 @@ void addSimulateCommand(CLI::App& app) {
       ->check(CLI::Range(1, 100000));
   cmd->add_option("--jobs", o->jobs, "threads for --samples (default: every core)")->check(CLI::Range(1, 256));
   auto& p = o->physics;
-  cmd->add_option("--object-height-mm", p.object_height_mm, "extrusion height of the object")->capture_default_str();
-  cmd->add_option("--base-mass-kg", p.base_mass_kg, "object mass at weight index 1")->capture_default_str();
+  addObjectSizeOptions(*cmd, o->object);
+  cmd->add_option("--base-mass-kg", p.base_mass_kg,
+                  "object mass at weight index 1 of a shape without --mass-kg or --density-kg-m3")
+      ->capture_default_str();
   cmd->add_option("--lift-mm", p.lift_mm, "lift height")->capture_default_str();
   cmd->add_option("--hold-s", p.hold_s, "hold time after the lift")->capture_default_str();
   cmd->add_option("--shake-accel-mps2", p.shake_accel_mps2, "peak acceleration of the shake (0: none)")
