@@ -258,8 +258,7 @@ std::string disagreement(const HandModel& model, const BarrettGeometry& g) {
 
 }  // namespace
 
-std::vector<btTransform> linkFramesInPalm(const HandModel& model, double spread_rad,
-                                          const std::array<double, 3>& proximal_rad) {
+std::vector<double> jointAngles(const HandModel& model, double spread_rad, const std::array<double, 3>& proximal_rad) {
   std::vector<double> q(model.joints.size(), 0.0);
   for (std::size_t j = 0; j < model.joints.size(); ++j) {
     const std::string& name = model.joints[j].name;
@@ -271,6 +270,12 @@ std::vector<btTransform> linkFramesInPalm(const HandModel& model, double spread_
     const HandModel::Joint& jt = model.joints[j];
     if (!jt.mimic_of.empty()) q[j] = jt.mimic_multiplier * q[model.jointIndex(jt.mimic_of)] + jt.mimic_offset_rad;
   }
+  return q;
+}
+
+std::vector<btTransform> linkFramesInPalm(const HandModel& model, double spread_rad,
+                                          const std::array<double, 3>& proximal_rad) {
+  const std::vector<double> q = jointAngles(model, spread_rad, proximal_rad);
   std::vector<btTransform> frames(model.links.size(), btTransform::getIdentity());
   for (std::size_t j = 0; j < model.joints.size(); ++j) {  // tree order: a parent comes first
     const HandModel::Joint& jt = model.joints[j];

@@ -178,6 +178,71 @@ std::array<double, 16> columnMajorMm(const btTransform& t) {
   return m;
 }
 
+// Whether finger f's links, at the grasp pose with these proximal angles, come within
+// kPreshapeClearanceMm of the object. The prism stands on the table and the hand comes straight
+// down, so a link meets it exactly when the part of the link's hull below the object's top,
+// seen from above, overlaps the outline: that shadow against each convex piece.
+bool fingerOverObject(const HandModel& model, double spread_rad, int finger, const std::array<double, 3>& proximal_rad,
+                      const btTransform& palm, double height_mm, const std::vector<std::vector<Vec2>>& pieces_mm) {
+  const std::vector<btTransform> frames = linkFramesInPalm(model, spread_rad, proximal_rad);
+  const double top_m = (height_mm + kPreshapeClearanceMm) * kMmToM;
+  for (const char* joint : {kProximalJointNames[finger], kDistalJointNames[finger]}) {
+    const int link_index = model.linkIndex(model.joints[model.jointIndex(joint)].child);
+    const HandModel::Link& link = model.links[link_index];
+    if (!link.collision) continue;
+    const btTransform t = palm * frames[link_index] * link.collision_origin;
+    std::vector<btVector3> v;
+    for (const auto& p : link.collision->vertices_m) v.push_back(t * btVector3(p[0], p[1], p[2]));
+    std::vector<Vec2> shadow_mm;
+    auto add = [&](const btVector3& p) { shadow_mm.emplace_back(p.x() / kMmToM, p.y() / kMmToM); };
+    for (const btVector3& p : v)
+      if (p.z() <= top_m) add(p);
+    for (const auto& tri : link.collision->triangles)
+      for (int e = 0; e < 3; ++e) {
+        const btVector3 &a = v[tri[e]], &b = v[tri[(e + 1) % 3]];
+        if ((a.z() - top_m) * (b.z() - top_m) < 0) add(a + (b - a) * ((top_m - a.z()) / (b.z() - a.z())));
+      }
+    if (shadow_mm.empty()) continue;
+    const std::vector<Vec2> shadow = convexHull(shadow_mm);
+    for (const auto& piece : pieces_mm)
+      if (convexPolygonsWithin(shadow, piece, kPreshapeClearanceMm)) return true;
+  }
+  return false;
+}
+
+// Grasp height (palm frame's origin above the table, mm), from each finger's closing angle at
+// its planned contact (*planned_rad): the pads' middles centred on the prism's mid-height, but
+// the deepest pad no lower than kMinPadHeightMm (the fingertip reaches beyond it) and the
+// knuckles clear of the object's top.
+double graspHeightFor(const HandModel& model, const BarrettGeometry& geometry, const Configuration& config,
+                      double object_height_mm, std::array<double, 3>* planned_rad) {
+  const auto knuckle_z = knuckleHeightsMm(model);
+  double lowest_mm = std::numeric_limits<double>::infinity(), highest_mm = -lowest_mm, z_min_mm = 0;
+  for (int f = 0; f < 3; ++f) {
+    (*planned_rad)[f] = contactProximalAngle(geometry, config, f);
+    const double pad_below_palm_mm = padDepthMm(geometry, (*planned_rad)[f]) - knuckle_z[f];
+    lowest_mm = std::min(lowest_mm, -pad_below_palm_mm);
+    highest_mm = std::max(highest_mm, -pad_below_palm_mm);
+    z_min_mm = std::max({z_min_mm, object_height_mm + kTopClearanceMm - knuckle_z[f],
+                         kMinPadHeightMm + pad_below_palm_mm});
+  }
+  return std::max(object_height_mm / 2 - (lowest_mm + highest_mm) / 2, z_min_mm);
+}
+
+// The pre-shape: each finger kPreshapeRad short of its planned angle, opened on while its links
+// at the grasp pose `palm` (world from palm) would come down onto the object.
+std::array<double, 3> preshapeFor(const HandModel& model, double spread_rad, const std::array<double, 3>& planned_rad,
+                                  const btTransform& palm, double height_mm,
+                                  const std::vector<std::vector<Vec2>>& pieces_mm) {
+  std::array<double, 3> preshape{};
+  for (int f = 0; f < 3; ++f) {
+    preshape[f] = std::max(0.0, planned_rad[f] - kPreshapeRad);
+    while (preshape[f] > 0 && fingerOverObject(model, spread_rad, f, preshape, palm, height_mm, pieces_mm))
+      preshape[f] = std::max(0.0, preshape[f] - kPreshapeStepRad);
+  }
+  return preshape;
+}
+
 int fingerCount(const std::array<bool, 3>& on) { return int(on[0]) + int(on[1]) + int(on[2]); }
 
 class TrialRun {
@@ -193,8 +258,6 @@ private:
   // The protocol, phase by phase; a phase returns false when the trial stopped in it (unstable).
   void checkInputs() const;
   void setUp();
-  double graspHeightMm(double object_height_mm);
-  bool fingerOverObject(int finger, const std::array<double, 3>& proximal_rad) const;
   bool settle();
   bool approach();
   bool close();
@@ -577,68 +640,17 @@ void TrialRun::setUp() {
   r_.applied_palm_offset_mm = std::hypot(ex, ey);
   r_.applied_yaw_offset_deg = eyaw * 180 / kPi;
 
-  const double z_palm_mm = graspHeightMm(om.height_mm);
+  const double z_palm_mm = graspHeightFor(*model_, geometry_, config_, om.height_mm, &planned_rad_);
   const Vec2 centre_mm = config_.palm.centre_mm + Vec2(ex, ey);
   yaw_ = config_.palm.yaw_rad + eyaw;
   grasp_m_ = btVector3(btScalar(centre_mm.x() * kMmToM), btScalar(centre_mm.y() * kMmToM),
                        btScalar(z_palm_mm * kMmToM));
   above_m_ = grasp_m_ + btVector3(0, 0, btScalar(kApproachHeightMm * kMmToM));
 
-  std::array<double, 3> preshape{};
-  for (int f = 0; f < 3; ++f) {
-    preshape[f] = std::max(0.0, planned_rad_[f] - kPreshapeRad);
-    while (preshape[f] > 0 && fingerOverObject(f, preshape)) preshape[f] = std::max(0.0, preshape[f] - kPreshapeStepRad);
-  }
-  engine_->placePalm(above_m_, yaw_, config_.spread_rad, preshape);
-}
-
-// Whether finger f's links, at the grasp pose with these proximal angles, come within
-// kPreshapeClearanceMm of the object. The prism stands on the table and the hand comes straight
-// down, so a link meets it exactly when the part of the link's hull below the object's top,
-// seen from above, overlaps the outline: that shadow against each convex piece.
-bool TrialRun::fingerOverObject(int finger, const std::array<double, 3>& proximal_rad) const {
-  const std::vector<btTransform> frames = linkFramesInPalm(*model_, config_.spread_rad, proximal_rad);
   const btTransform palm(btQuaternion(btVector3(0, 0, 1), btScalar(yaw_)), grasp_m_);
-  const double top_m = (object_model_.height_mm + kPreshapeClearanceMm) * kMmToM;
-  for (const char* joint : {kProximalJointNames[finger], kDistalJointNames[finger]}) {
-    const int link_index = model_->linkIndex(model_->joints[model_->jointIndex(joint)].child);
-    const HandModel::Link& link = model_->links[link_index];
-    if (!link.collision) continue;
-    const btTransform t = palm * frames[link_index] * link.collision_origin;
-    std::vector<btVector3> v;
-    for (const auto& p : link.collision->vertices_m) v.push_back(t * btVector3(p[0], p[1], p[2]));
-    std::vector<Vec2> shadow_mm;
-    auto add = [&](const btVector3& p) { shadow_mm.emplace_back(p.x() / kMmToM, p.y() / kMmToM); };
-    for (const btVector3& p : v)
-      if (p.z() <= top_m) add(p);
-    for (const auto& tri : link.collision->triangles)
-      for (int e = 0; e < 3; ++e) {
-        const btVector3 &a = v[tri[e]], &b = v[tri[(e + 1) % 3]];
-        if ((a.z() - top_m) * (b.z() - top_m) < 0) add(a + (b - a) * ((top_m - a.z()) / (b.z() - a.z())));
-      }
-    if (shadow_mm.empty()) continue;
-    const std::vector<Vec2> shadow = convexHull(shadow_mm);
-    for (const auto& piece : object_model_.pieces_mm)
-      if (convexPolygonsWithin(shadow, piece, kPreshapeClearanceMm)) return true;
-  }
-  return false;
-}
-
-// Grasp height, from each finger's closing angle at its planned contact (planned_rad_): the
-// pads' middles centred on the prism's mid-height, but the deepest pad no lower than
-// kMinPadHeightMm (the fingertip reaches beyond it) and the knuckles clear of the object's top.
-double TrialRun::graspHeightMm(double object_height_mm) {
-  const auto knuckle_z = knuckleHeightsMm(*model_);
-  double lowest_mm = std::numeric_limits<double>::infinity(), highest_mm = -lowest_mm, z_min_mm = 0;
-  for (int f = 0; f < 3; ++f) {
-    planned_rad_[f] = contactProximalAngle(geometry_, config_, f);
-    const double pad_below_palm_mm = padDepthMm(geometry_, planned_rad_[f]) - knuckle_z[f];
-    lowest_mm = std::min(lowest_mm, -pad_below_palm_mm);
-    highest_mm = std::max(highest_mm, -pad_below_palm_mm);
-    z_min_mm = std::max({z_min_mm, object_height_mm + kTopClearanceMm - knuckle_z[f],
-                         kMinPadHeightMm + pad_below_palm_mm});
-  }
-  return std::max(object_height_mm / 2 - (lowest_mm + highest_mm) / 2, z_min_mm);
+  const std::array<double, 3> preshape =
+      preshapeFor(*model_, config_.spread_rad, planned_rad_, palm, om.height_mm, om.pieces_mm);
+  engine_->placePalm(above_m_, yaw_, config_.spread_rad, preshape);
 }
 
 // Settle the object on the table, hand waiting above. Until the fingers close nothing
@@ -936,6 +948,75 @@ double TrialRun::ramp(const btVector3& direction, bool torque, bool* ok) {
 }
 
 }  // namespace
+
+namespace {
+
+// The proximal angle at which finger f's distal link, its collision mesh (the URDF's rounded
+// pad), reaches the planned contact along the finger's push: the planar model's angle
+// (contactProximalAngle) takes the pad for a flat face pad_thickness_mm ahead of the link axis,
+// which the 30 mm pad arc overshoots by up to 2 mm when the distal link leans past vertical.
+double padContactAngle(const HandModel& model, const BarrettGeometry& g, const Configuration& cfg, int f,
+                       const std::array<double, 3>& planned_rad) {
+  const FingerLine line = fingerLine(g, f, cfg.spread_rad);
+  const Vec2 c = cfg.palm.toPalm(cfg.contacts_mm[f]);
+  const double target_mm = c.dot(line.push);
+  const int link_index = model.linkIndex(model.joints[model.jointIndex(kDistalJointNames[f])].child);
+  const HandModel::Link& link = model.links[link_index];
+  if (!link.collision) return planned_rad[f];
+  auto reach = [&](double q) {  // the mesh's farthest point along the push, palm frame, mm
+    std::array<double, 3> angles = planned_rad;
+    angles[f] = q;
+    const btTransform t = linkFramesInPalm(model, cfg.spread_rad, angles)[link_index] * link.collision_origin;
+    double best = -std::numeric_limits<double>::infinity();
+    for (const auto& p : link.collision->vertices_m) {
+      const btVector3 v = t * btVector3(p[0], p[1], p[2]);
+      best = std::max(best, (v.x() * line.push.x() + v.y() * line.push.y()) / kMmToM);
+    }
+    return best;
+  };
+  double lo = 0, hi = g.proximal_max_rad;  // the reach along the push grows as the finger closes
+  if (reach(lo) >= target_mm) return lo;
+  if (reach(hi) <= target_mm) return hi;
+  for (int i = 0; i < 40; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (reach(mid) < target_mm ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+}  // namespace
+
+GraspPose graspPose(const Contour& contour, const Configuration& config, const PhysicsSettings& physics) {
+  const std::shared_ptr<const HandModel> model =
+      cachedHand(physics.hand_urdf.empty() ? defaultHandUrdf() : physics.hand_urdf);
+  const BarrettGeometry geometry;
+  GraspPose pose;
+  std::array<double, 3> planned{};
+  const double z_mm = graspHeightFor(*model, geometry, config, physics.object_height_mm, &planned);
+  const btVector3 centre_m(btScalar(config.palm.centre_mm.x() * kMmToM), btScalar(config.palm.centre_mm.y() * kMmToM),
+                           btScalar(z_mm * kMmToM));
+  const btTransform palm(btQuaternion(btVector3(0, 0, 1), btScalar(config.palm.yaw_rad)), centre_m);
+  pose.preshape_rad = preshapeFor(*model, config.spread_rad, planned, palm, physics.object_height_mm,
+                                  cachedPartition(contour));
+  pose.planned_rad = planned;
+  for (int f = 0; f < 3; ++f) pose.closing_rad[f] = padContactAngle(*model, geometry, config, f, planned);
+  pose.palm_x_mm = config.palm.centre_mm.x();
+  pose.palm_y_mm = config.palm.centre_mm.y();
+  pose.palm_z_mm = z_mm;
+  pose.yaw_rad = config.palm.yaw_rad;
+  pose.spread_rad = config.spread_rad;
+  // In double precision (the btTransform above is the trial's own, in Bullet's scalar).
+  const double c = std::cos(pose.yaw_rad), s = std::sin(pose.yaw_rad);
+  pose.object_from_palm_m = {c, s, 0, 0, -s, c, 0, 0, 0, 0, 1, 0,
+                             pose.palm_x_mm * kMmToM, pose.palm_y_mm * kMmToM, z_mm * kMmToM, 1};
+  const std::vector<double> pre = jointAngles(*model, config.spread_rad, pose.preshape_rad);
+  const std::vector<double> closing = jointAngles(*model, config.spread_rad, pose.closing_rad);
+  for (std::size_t j = 0; j < model->joints.size(); ++j) {
+    pose.preshape_joints.emplace_back(model->joints[j].name, pre[j]);
+    pose.closing_joints.emplace_back(model->joints[j].name, closing[j]);
+  }
+  return pose;
+}
 
 TrialResult runTrial(const Contour& contour, const Configuration& config, const TrialConditions& conditions,
                      const PhysicsSettings& physics, const MomentObserver& observer, const TrialFaults& faults) {

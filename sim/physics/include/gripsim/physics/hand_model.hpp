@@ -71,6 +71,8 @@ BarrettJoints findBarrettJoints(const HandModel& model, const BarrettGeometry& g
 // the distal joints) by its URDF relation, any other joint at 0.
 std::vector<btTransform> linkFramesInPalm(const HandModel& model, double spread_rad,
                                           const std::array<double, 3>& proximal_rad);
+// Every joint's angle in that placement (joints order; rad, m if prismatic).
+std::vector<double> jointAngles(const HandModel& model, double spread_rad, const std::array<double, 3>& proximal_rad);
 // Finger (0..2) a link belongs to by its name's prefix f1_, f2_, f3_, or -1 (the palm).
 int fingerOfLinkName(const std::string& name);
 

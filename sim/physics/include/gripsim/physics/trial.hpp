@@ -103,6 +103,32 @@ struct TrialFaults {
   int flicker_finger = -1;  // this finger's contacts vanish in the last step before the judgement
 };
 
+// Where the trial puts the hand for a configuration, without a positioning error: a pose a
+// robot can execute. The object frame is the contour's: x and y the input outline's axes (mm in
+// the contour, m here), z up from the face the prism stands on (the table top), the prism
+// between z = 0 and physics.object_height_mm. The palm frame is the URDF's `palm` link (origin at
+// the palm centre on the palm face, +y towards the thumb, z out of the back of the hand): the
+// hand approaches from above with the palm's z axis vertical, its face (-z) down onto the
+// object's top, turned by the configuration's yaw about the vertical.
+struct GraspPose {
+  std::array<double, 16> object_from_palm_m{};  // column-major 4x4 homogeneous transform, metres
+  double palm_x_mm = 0, palm_y_mm = 0;           // the palm centre in the object frame
+  double palm_z_mm = 0;                          // the grasp height: palm face above the table
+  double yaw_rad = 0;                            // the palm's x axis from the object's x axis
+  double spread_rad = 0;                         // f1_spread (f2_spread mimics it)
+  std::array<double, 3> preshape_rad{};          // proximal joints F1, F2, F3 as the hand comes down
+  // Proximal joints with the pads (the URDF's collision meshes) on the planned contacts.
+  std::array<double, 3> closing_rad{};
+  // The trial's planar model of the same (its closing guides' target): it takes the pad for a
+  // flat face, which the rounded pad overshoots by up to 2 mm: about 0.03 rad more closed.
+  std::array<double, 3> planned_rad{};
+  // Every joint of the URDF by name (mimic joints by their relation, fixed joints 0), rad.
+  std::vector<std::pair<std::string, double>> preshape_joints, closing_joints;
+};
+// The hand of physics.hand_urdf (default models/barrett/barrett.urdf) over the prism of
+// physics.object_height_mm; runTrial shares the computation (the trial adds its drawn error).
+GraspPose graspPose(const Contour& contour, const Configuration& config, const PhysicsSettings& physics);
+
 TrialResult runTrial(const Contour& contour, const Configuration& config,
                      const TrialConditions& conditions, const PhysicsSettings& physics,
                      const MomentObserver& observer = {}, const TrialFaults& faults = {});
