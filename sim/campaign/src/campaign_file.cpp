@@ -127,11 +127,7 @@ private:
 };
 
 // A condition axis: a number, a list of numbers, or a seeded distribution.
-struct Axis {
-  std::vector<double> values{};  // list (or the single number)
-  enum Kind { List, Uniform, Normal, Choice } kind = List;
-  double a = 0, b = 0;           // uniform bounds or normal mean and sd
-  double lo = -INFINITY, hi = INFINITY;  // clamp of normal draws
+struct Axis : ConditionDistribution {
   YAML::Node key;
   std::string name;
 };
@@ -191,22 +187,6 @@ Axis readAxis(const Reader& r, const std::string& k, const YAML::Node& key, cons
     r.fail(key, k, expected);
   }
   return ax;
-}
-
-double draw(const Axis& ax, std::uint64_t seed, std::uint64_t condition, int axis_index) {
-  std::uint64_t s = splitmix64(seed ^ splitmix64(condition * 16 + static_cast<std::uint64_t>(axis_index) + 0x5eed));
-  auto u = [&s] { return (static_cast<double>(splitmix64(s++) >> 11) + 0.5) * 0x1.0p-53; };  // (0, 1)
-  switch (ax.kind) {
-    case Axis::Uniform: return ax.a + (ax.b - ax.a) * u();
-    case Axis::Choice: return ax.values[splitmix64(s) % ax.values.size()];
-    case Axis::Normal: {
-      const double u1 = u(), u2 = u();
-      const double z = std::sqrt(-2 * std::log(u1)) * std::cos(2 * kPi * u2);  // Box-Muller
-      return std::clamp(ax.a + ax.b * z, ax.lo, ax.hi);
-    }
-    case Axis::List: break;
-  }
-  return ax.values.front();
 }
 
 ConfigSelection readSelection(const Reader& r, const YAML::Node& key, const YAML::Node& v,
@@ -485,7 +465,7 @@ std::vector<ConditionSet> expandConditions(const std::vector<Axis>& axes, long s
             const std::size_t at[kAxes] = {i0, i1, i2, i3};
             double v[kAxes];
             for (int a = 0; a < kAxes; ++a)
-              v[a] = axes[a].kind == Axis::List ? axes[a].values[at[a]] : draw(axes[a], seed, index, a);
+              v[a] = axes[a].kind == Axis::List ? axes[a].values[at[a]] : axes[a].draw(seed, index, a);
             out.push_back({v[0], v[1], v[2], v[3]});
           }
   return out;
@@ -515,6 +495,84 @@ void readConditions(const Reader& r, const Section& s, Campaign* c) {
 }
 
 }  // namespace
+
+double ConditionDistribution::draw(std::uint64_t seed, std::uint64_t condition, int axis_index) const {
+  const ConditionDistribution& ax = *this;
+  std::uint64_t s = splitmix64(seed ^ splitmix64(condition * 16 + static_cast<std::uint64_t>(axis_index) + 0x5eed));
+  auto u = [&s] { return (static_cast<double>(splitmix64(s++) >> 11) + 0.5) * 0x1.0p-53; };  // (0, 1)
+  switch (ax.kind) {
+    case ConditionDistribution::Uniform: return ax.a + (ax.b - ax.a) * u();
+    case ConditionDistribution::Choice: return ax.values[splitmix64(s) % ax.values.size()];
+    case ConditionDistribution::Normal: {
+      const double u1 = u(), u2 = u();
+      const double z = std::sqrt(-2 * std::log(u1)) * std::cos(2 * kPi * u2);  // Box-Muller
+      return std::clamp(ax.a + ax.b * z, ax.lo, ax.hi);
+    }
+    case ConditionDistribution::List: break;
+  }
+  return ax.values.front();
+}
+
+
+std::string ConditionDistribution::text() const {
+  auto n = [](double x) { return formatShortest(x); };
+  switch (kind) {
+    case Uniform: return "uniform " + n(a) + ".." + n(b);
+    case Normal: {
+      std::string t = "normal mean " + n(a) + " sd " + n(b);
+      if (std::isfinite(lo) || std::isfinite(hi)) t += " in [" + n(lo) + ", " + n(hi) + "]";
+      return t;
+    }
+    case Choice: {
+      std::string t = "choice of";
+      for (double v : values) t += " " + n(v);
+      return t;
+    }
+    case List: break;
+  }
+  return n(values.empty() ? 0.0 : values.front());
+}
+
+ConditionDistribution parseConditionDistribution(const std::string& text, const std::string& what) {
+  auto number = [&](const std::string& t) {
+    char* end = nullptr;
+    const double x = std::strtod(t.c_str(), &end);
+    if (t.empty() || end != t.c_str() + t.size() || !std::isfinite(x))
+      throw InputError(what, "expected VALUE, LO:HI, normal:MEAN,SD[,MIN,MAX] or choice:V1,V2,..., got '" + text + "'");
+    return x;
+  };
+  auto list = [&](const std::string& t) {
+    std::vector<double> out;
+    std::size_t start = 0;
+    for (;;) {
+      const std::size_t comma = t.find(',', start);
+      out.push_back(number(t.substr(start, comma == std::string::npos ? std::string::npos : comma - start)));
+      if (comma == std::string::npos) return out;
+      start = comma + 1;
+    }
+  };
+  ConditionDistribution d;
+  if (text.rfind("normal:", 0) == 0) {
+    const std::vector<double> p = list(text.substr(7));
+    if (p.size() != 2 && p.size() != 4) throw InputError(what, "normal:MEAN,SD or normal:MEAN,SD,MIN,MAX, got '" + text + "'");
+    if (!(p[1] >= 0)) throw InputError(what, "the sd must not be negative");
+    d.kind = ConditionDistribution::Normal;
+    d.a = p[0], d.b = p[1];
+    if (p.size() == 4) d.lo = p[2], d.hi = p[3];
+    if (!(d.lo <= d.hi)) throw InputError(what, "MIN must not exceed MAX");
+  } else if (text.rfind("choice:", 0) == 0) {
+    d.kind = ConditionDistribution::Choice;
+    d.values = list(text.substr(7));
+  } else if (const std::size_t colon = text.find(':'); colon != std::string::npos) {
+    d.kind = ConditionDistribution::Uniform;
+    d.a = number(text.substr(0, colon));
+    d.b = number(text.substr(colon + 1));
+    if (!(d.a <= d.b)) throw InputError(what, "LO must not exceed HI, got '" + text + "'");
+  } else {
+    d.values = {number(text)};
+  }
+  return d;
+}
 
 Campaign parseCampaign(const std::string& yaml_text, const std::string& file, const std::string& base_dir) {
   Reader r(file);

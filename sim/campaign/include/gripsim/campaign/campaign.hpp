@@ -4,6 +4,7 @@
 // so that results do not depend on the thread count, the shard or the order trials run in.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -30,6 +31,25 @@ struct CampaignShape {
   io::MeshUnits mesh;   // for meshes: unit and up axis
   ConfigSelection configs;
 };
+
+// A condition axis of a campaign file (conditions: mu, weight, pos_error_mm, yaw_error_deg):
+// a number, a list (a grid axis), or a seeded distribution, uniform [a, b], normal (mean a,
+// sd b, clamped to [lo, hi]) or a choice among `values`. gripsim select takes the same as its
+// variation model.
+struct ConditionDistribution {
+  std::vector<double> values{};  // list (or the single number); a choice's values
+  enum Kind { List, Uniform, Normal, Choice } kind = List;
+  double a = 0, b = 0;           // uniform bounds or normal mean and sd
+  double lo = -INFINITY, hi = INFINITY;  // clamp of normal draws
+  // Draw number `index` of axis `axis_index` (0..3) under `seed`: a function of these alone.
+  // A list draws its first value.
+  double draw(std::uint64_t seed, std::uint64_t index, int axis_index) const;
+  // "0.5", "0.5 (uniform 0.3..0.8)" ...
+  std::string text() const;
+};
+// The command-line form: VALUE, LO:HI (uniform), normal:MEAN,SD[,MIN,MAX] or choice:V1,V2,...;
+// throws InputError(what, ...) on anything else.
+ConditionDistribution parseConditionDistribution(const std::string& text, const std::string& what);
 
 // One point of the condition list (the seed is per trial, see trialSeed).
 struct ConditionSet {
