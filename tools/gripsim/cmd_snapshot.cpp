@@ -17,8 +17,51 @@
 #include "gripsim/physics/trial.hpp"
 #include "gripsim/physics/trial_frontend.hpp"
 #include "options.hpp"
+#include "snapshot_cli.hpp"
 
 namespace gripsim::cli {
+
+// A file-name-safe stem of the shape: its name, or a file's name without directory or extension.
+std::string shapeStem(const std::string& shape) {
+  std::string stem = std::filesystem::path(shape).stem().string();
+  for (char& c : stem)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_') c = '_';
+  return stem.empty() ? "shape" : stem;
+}
+
+void writeRenderedMoments(render::TrialSnapshotter& snapshotter, const std::string& out_dir, const std::string& prefix,
+                          int* written, int* failed, std::FILE* log) {
+  for (const auto& s : snapshotter.render(out_dir, prefix)) {
+    if (s.ok) {
+      std::fprintf(log, "wrote %s (%s at %.2f s)\n", s.path.c_str(), s.moment.c_str(), s.time_s);
+      ++*written;
+    } else {
+      std::cerr << "gripsim: warning: snapshot " << s.moment << " not written: " << s.failure << "\n";
+      ++*failed;
+    }
+  }
+}
+
+physics::TrialResult writeTrialSnapshots(const Ranking& ranking, int config_id, const physics::TrialConditions& conditions,
+                                         physics::PhysicsSettings physics, const std::string& shape,
+                                         const std::string& out_dir, std::FILE* log) {
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir, ec);
+  if (!std::filesystem::is_directory(out_dir)) throw InputError(out_dir, "cannot create the output directory");
+  physics.disturbance = false;  // every moment is taken before it
+  const physics::HandModel hand =
+      physics::loadHandModel(physics.hand_urdf.empty() ? physics::defaultHandUrdf() : physics.hand_urdf);
+  const render::SnapshotModels models = render::makeSnapshotModels(hand, ranking.contour, physics.object_height_mm);
+  const auto& rc = ranking.configs.at(static_cast<std::size_t>(config_id));
+  render::TrialSnapshotter snapshotter(models, render::SnapshotOptions{}, rc.config);
+  const physics::TrialResult result =
+      physics::runTrial(ranking.contour, rc.config, conditions, physics, snapshotter.observer());
+  int written = 0, failed = 0;
+  writeRenderedMoments(snapshotter, out_dir, shapeStem(shape) + "_config" + std::to_string(config_id) + "_", &written,
+                       &failed, log);
+  if (failed > 0) std::cerr << "gripsim: " << written << " written, " << failed << " failed\n";
+  return result;
+}
 
 namespace {
 
@@ -72,14 +115,6 @@ void checkMoment(const std::string& m, const std::string& option) {
   const auto& names = render::trialMomentNames();
   if (std::find(names.begin(), names.end(), m) == names.end())
     throw InputError(option, "unknown moment '" + m + "' (before_closing, closed, lifted, end)");
-}
-
-// A file-name-safe stem of the shape: its name, or a file's name without directory or extension.
-std::string shapeStem(const std::string& shape) {
-  std::string stem = std::filesystem::path(shape).stem().string();
-  for (char& c : stem)
-    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_') c = '_';
-  return stem.empty() ? "shape" : stem;
 }
 
 // The graded outcome and why it is not clean: "held: tilted 23 deg".
@@ -194,16 +229,7 @@ void run(const SnapshotCliOptions& o) {
       cells.push_back(std::move(cell));
       continue;
     }
-    const std::string prefix = stem + "_config" + std::to_string(id) + "_";
-    for (const auto& s : snapshotter.render(o.out, prefix)) {
-      if (s.ok) {
-        std::printf("wrote %s (%s at %.2f s)\n", s.path.c_str(), s.moment.c_str(), s.time_s);
-        ++written;
-      } else {
-        std::cerr << "gripsim: warning: snapshot " << s.moment << " not written: " << s.failure << "\n";
-        ++failed;
-      }
-    }
+    writeRenderedMoments(snapshotter, o.out, stem + "_config" + std::to_string(id) + "_", &written, &failed);
   }
   if (o.top > 0) {
     char heading[256];
