@@ -71,6 +71,8 @@ if(NOT GRIPSIM_CORE_ONLY)
   add_dependencies(test_trial gripsim)  # runs gripsim simulate
   gripsim_test(test_trial_samples gripsim_physics gripsim_io nlohmann_json::nlohmann_json)
   add_dependencies(test_trial_samples gripsim)  # runs gripsim simulate --samples
+  gripsim_test(test_select gripsim_campaign gripsim_io nlohmann_json::nlohmann_json)
+  add_dependencies(test_select gripsim)  # runs gripsim select
 endif()
 
 # Hardening (issue 8): malformed inputs, the determinism golden hash, store faults (through

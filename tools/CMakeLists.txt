@@ -61,6 +61,8 @@ endif()
 # gripsim snapshot (issue 6): trials rendered off-screen; the renderer's frame-rate benchmark.
 target_sources(gripsim PRIVATE gripsim/cmd_snapshot.cpp)
 target_link_libraries(gripsim PRIVATE gripsim_render)
+# gripsim select (issue 27): the ranking's best candidates tried in physics, the one that holds.
+target_sources(gripsim PRIVATE gripsim/cmd_select.cpp)
 if(GRIPSIM_BUILD_BENCH)
   add_executable(bench_render bench/bench_render.cpp)
   target_link_libraries(bench_render PRIVATE gripsim_render gripsim_io benchmark::benchmark)

@@ -6,6 +6,7 @@ add_library(gripsim_campaign
   src/campaign_runner.cpp
   src/campaign_store.cpp
   src/fidelity.cpp
+  src/select.cpp
 )
 target_include_directories(gripsim_campaign PUBLIC include)
 target_link_libraries(gripsim_campaign PUBLIC gripsim_physics gripsim_io gripsim_core Threads::Threads

@@ -15,6 +15,7 @@ void addCampaignCommand(CLI::App& app);  // also export and merge (cmd_campaign.
 void addExportCommand(CLI::App& app);
 void addMergeCommand(CLI::App& app);
 void addSnapshotCommand(CLI::App& app);
+void addSelectCommand(CLI::App& app);    // cmd_select.cpp
 void addReportCommand(CLI::App& app);
 void addFidelityCommand(CLI::App& app);  // cmd_fidelity.cpp
 

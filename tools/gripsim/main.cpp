@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   gripsim::cli::addExportCommand(app);
   gripsim::cli::addMergeCommand(app);
   gripsim::cli::addSnapshotCommand(app);
+  gripsim::cli::addSelectCommand(app);
   gripsim::cli::addReportCommand(app);
   gripsim::cli::addFidelityCommand(app);
 
