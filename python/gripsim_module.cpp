@@ -27,7 +27,11 @@
 #include "gripsim/physics/physics_settings.hpp"
 #include "gripsim/physics/trial.hpp"
 #include "gripsim/physics/trial_fields.hpp"
+#include "gripsim/campaign/select.hpp"
+#include "gripsim/campaign/campaign.hpp"
+#include "gripsim/format.hpp"
 #include "gripsim/physics/trial_frontend.hpp"
+#include "gripsim/physics/trial_samples.hpp"
 #include "gripsim/ranking.hpp"
 #include "gripsim/ranking_tables.hpp"
 #include "gripsim/render/snapshot.hpp"
@@ -461,7 +465,10 @@ void applyObject(const Contour& contour, const physics::ObjectSize& size, physic
 
 py::dict simulate(const py::handle& shape, const py::handle& config, double mu, double weight, double pos_error_mm,
                   double yaw_error_deg, std::uint64_t seed, const std::optional<std::string>& engine,
-                  const py::handle& physics_overrides, const physics::ObjectSize& object) {
+                  const py::handle& physics_overrides, const physics::ObjectSize& object,
+                  std::optional<long long> samples) {
+  if (samples && (*samples < 1 || *samples > 100000))
+    throw InputError("samples", "must be 1..100000, got " + std::to_string(*samples));
   const physics::TrialConditions c = conditions(mu, weight, pos_error_mm, yaw_error_deg, seed);
   physics::PhysicsSettings p = physicsSettings(physics_overrides, engine);
   const Result res = asResult(shape);
@@ -471,8 +478,63 @@ py::dict simulate(const py::handle& shape, const py::handle& config, double mu, 
   nlohmann::json j;
   {
     py::gil_scoped_release unlocked;
-    const physics::TrialResult result = physics::runTrial(r.contour, rc.config, c, p);
-    j = physics::trialJson(r.contour.name, rc, c, p, result);
+    if (samples) {  // the verdict as a probability (simulate --samples)
+      const physics::SamplePerturbation pert;
+      const physics::SampledVerdict v = physics::runSampled(r.contour, rc.config, c, p, static_cast<int>(*samples), pert);
+      j = physics::sampledJson(r.contour.name, rc, c, p, pert, v);
+    } else {
+      j = physics::trialJson(r.contour.name, rc, c, p, physics::runTrial(r.contour, rc.config, c, p));
+    }
+  }
+  return toPython(j);
+}
+
+// A condition of the variation model as select's command line writes it: a number, a (lo, hi)
+// pair (uniform), or the text of a distribution ("normal:0.8,0.1", "choice:0.3,0.8").
+campaign::ConditionDistribution distributionArg(const py::handle& v, const std::string& name) {
+  std::string text;
+  if (py::isinstance<py::str>(v)) {
+    text = v.cast<std::string>();
+  } else if (py::isinstance<py::tuple>(v) || py::isinstance<py::list>(v)) {
+    const py::sequence seq = v.cast<py::sequence>();
+    if (seq.size() != 2) throw InputError(name, "expected (lo, hi), got " + std::to_string(seq.size()) + " values");
+    text = formatShortest(number(seq[0], name)) + ":" + formatShortest(number(seq[1], name));
+  } else {
+    text = formatShortest(number(v, name));
+  }
+  return campaign::parseConditionDistribution(text, name);
+}
+
+py::dict select(const py::handle& shape, const py::handle& mu, const py::handle& weight, const py::handle& pos_error_mm,
+                const py::handle& yaw_error_deg, const py::handle& candidates, const py::handle& budget,
+                const py::handle& seed, const py::handle& jobs, const std::optional<std::string>& engine,
+                const py::handle& physics_overrides) {
+  campaign::VariationModel model;
+  model.mu = distributionArg(mu, "mu");
+  model.weight = distributionArg(weight, "weight");
+  model.pos_error_mm = distributionArg(pos_error_mm, "pos_error_mm");
+  model.yaw_error_deg = distributionArg(yaw_error_deg, "yaw_error_deg");
+  campaign::SelectOptions options;
+  options.candidates = static_cast<int>(integer(candidates, "candidates"));
+  options.budget = static_cast<int>(integer(budget, "budget"));
+  options.seed = seedArg(seed);
+  options.jobs = jobs.is_none() ? 0 : static_cast<int>(integer(jobs, "jobs"));
+  if (options.jobs < 0) throw InputError("jobs", "must be >= 1, got " + std::to_string(options.jobs));
+  if (const std::string p = campaign::variationProblem(model, options.seed, options.budget); !p.empty())
+    throw InputError(p.substr(0, p.find(':')), p.substr(p.find(':') + 2));
+  physics::PhysicsSettings p = physicsSettings(physics_overrides, engine);
+  p.disturbance = false;  // it never changes the outcome
+  const Result res = asResult(shape);
+  const Ranking& r = *res.ranking;
+  if (r.config_order.empty()) throw InputError(r.contour.name, "no feasible configuration to select from");
+  nlohmann::json j;
+  {
+    py::gil_scoped_release unlocked;
+    const campaign::SelectResult sr = campaign::selectGrip(r, model, p, options);
+    const auto& chosen = sr.candidates[static_cast<std::size_t>(sr.chosen)];
+    const physics::GraspPose pose =
+        physics::graspPose(r.contour, r.configs[static_cast<std::size_t>(chosen.config_id)].config, p);
+    j = campaign::selectJson(r.contour.name, r, sr, model, options, p, pose);
   }
   return toPython(j);
 }
@@ -776,16 +838,18 @@ released while ranking.)");
         [](const py::object& shape, const py::object& config, const py::object& mu, const py::object& weight,
            const py::object& pos_error_mm, const py::object& yaw_error_deg, const py::object& seed,
            const py::object& engine, const py::object& physics, const py::object& object_height_mm,
-           const py::object& mass_kg, const py::object& density_kg_m3) {
+           const py::object& mass_kg, const py::object& density_kg_m3, const py::object& samples) {
           return simulate(shape, config, number(mu, "mu"), number(weight, "weight"),
                           number(pos_error_mm, "pos_error_mm"), number(yaw_error_deg, "yaw_error_deg"),
                           seedArg(seed), optionalText(engine, "engine"), physics,
-                          objectSize(object_height_mm, mass_kg, density_kg_m3));
+                          objectSize(object_height_mm, mass_kg, density_kg_m3),
+                          samples.is_none() ? std::optional<long long>() : integer(samples, "samples"));
         },
         "shape"_a, "config"_a = "best", "mu"_a = physics::TrialConditions{}.mu,
         "weight"_a = physics::TrialConditions{}.weight, "pos_error_mm"_a = physics::TrialConditions{}.pos_error_mm,
         "yaw_error_deg"_a = 0.0, "seed"_a = 1, "engine"_a = py::none(), "physics"_a = py::none(),
         "object_height_mm"_a = py::none(), "mass_kg"_a = py::none(), "density_kg_m3"_a = py::none(),
+        "samples"_a = py::none(),
         R"(One physics trial of a ranked configuration (gripsim simulate --json): the Barrett hand
 closes on the extruded object, lifts, holds and shakes it, then loads it in the grasp plane.
 
@@ -807,6 +871,10 @@ object_height_mm   the prism's height, mm (default: a mesh's own height, else 50
 mass_kg        the object's mass at weight index 1, kg (default: density_kg_m3 x the prism's
                volume, else base_mass_kg, 0.3); the trial's mass is it x weight
 density_kg_m3  the object's density, kg/m3
+samples        K: the verdict as a probability instead, K trials each slightly perturbed (palm
+               0.5 mm and yaw 0.5 deg added, mu and mass x (1 +- 5 %)), returning the dict of
+               simulate --samples K --json: outcomes, p_clean, p_clean_lo, p_clean_hi,
+               p_held_or_clean (with _lo, _hi, Wilson 95 %), perturbation, trials
 
 Returns a dict with the keys of simulate --json: outcome (clean, held, dropped, unstable),
 status, success (clean by default), failure_reason, slip_time_s, shove_mm, in_hand_shift_mm,
@@ -816,6 +884,36 @@ drop_time_s, com displacements mm, rotation_out_of_plane_deg, finger_slide_mm,
 contact_force_n, contact_error_mm (three per finger, None where a finger never touched), ...,
 engine, conditions and physics. The GIL is released during the trial: threads run trials in parallel
 with the same results as one thread.)");
+
+  m.def("select",
+        [](const py::object& shape, const py::object& mu, const py::object& weight, const py::object& pos_error_mm,
+           const py::object& yaw_error_deg, const py::object& candidates, const py::object& budget,
+           const py::object& seed, const py::object& jobs, const py::object& engine, const py::object& physics) {
+          return select(shape, mu, weight, pos_error_mm, yaw_error_deg, candidates, budget, seed, jobs,
+                        optionalText(engine, "engine"), physics);
+        },
+        "shape"_a, "mu"_a = physics::TrialConditions{}.mu, "weight"_a = physics::TrialConditions{}.weight,
+        "pos_error_mm"_a = 0.0, "yaw_error_deg"_a = 0.0, "candidates"_a = campaign::SelectOptions{}.candidates,
+        "budget"_a = campaign::SelectOptions{}.budget, "seed"_a = 1, "jobs"_a = py::none(), "engine"_a = py::none(),
+        "physics"_a = py::none(),
+        R"(The grip that holds, chosen in physics (gripsim select --json): the ranking's best
+`candidates` configurations tried under the variation model by successive halving, up to
+`budget` trials, and the one with the highest estimated probability of a clean grip.
+
+shape          as simulate() takes it
+mu, weight, pos_error_mm, yaw_error_deg
+               each a number, a (lo, hi) pair (uniform) or a distribution's text as a campaign
+               file writes it ("normal:0.8,0.1", "choice:0.3,0.8")
+candidates     the best N of the ranking (default 10)
+budget         trials at most (default 100)
+seed           every draw; the same seed gives the same choice on any number of threads
+jobs           threads (default: every core)
+engine, physics  as simulate()
+
+Returns the dict of select --json: status ("selected" or "no_candidate_holds"), config_id,
+rank, quality, p_clean with p_clean_lo and p_clean_hi, trials, runner_up, candidates,
+rounds, the variation model, and the chosen grip's pose (object_from_palm, 4x4 in m) and
+joints (pre-shape and closing angles by URDF joint name). The GIL is released.)");
 
   m.def("snapshot",
         [](const py::object& shape, const py::object& config, const py::object& moments, const py::object& camera,

@@ -114,7 +114,7 @@ TEST(TrialWatchdog, TheCampaignGoesOnAfterAnUnstableTrial) {
   auto trial = [poisoned_seed](const Contour& contour, const Configuration& config, const TrialConditions& cond,
                                const PhysicsSettings& physics) {
     TrialFaults faults;
-    if (cond.seed == poisoned_seed) faults.nan_object_velocity_at_step = 300;
+    if (cond.seed == poisoned_seed) faults.nan_object_velocity_at_step = 150;  // while closing: every trial gets there
     return runTrial(contour, config, cond, physics, {}, faults);
   };
   const auto db = gripsim::campaign::testing::tempPath("watchdog.db").string();
@@ -144,7 +144,7 @@ TEST(TrialWatchdog, TheCampaignGoesOnAfterAnUnstableTrial) {
     if (rows[i][static_cast<size_t>(status)] == "unstable") {
       ++unstable_rows;
       EXPECT_TRUE(is_poisoned);
-      EXPECT_NE(rows[i][reason].find("at step 300"), std::string::npos) << rows[i][reason];
+      EXPECT_NE(rows[i][reason].find("at step 150"), std::string::npos) << rows[i][reason];
     } else {
       EXPECT_FALSE(is_poisoned);
     }

@@ -144,3 +144,28 @@ def test_rank_of_a_mesh_equals_the_cli_and_mesh_unit_scales(tmp_path, run):
         gripsim.load(tmp_path / "box_mm.obj", mesh_unit="inch")
     with pytest.raises(ValueError, match="^up: "):
         gripsim.load(tmp_path / "box_mm.obj", up="w")
+
+
+def test_simulate_samples_equals_json(run):
+    expected = json.loads(run("simulate", "square", "--json", "--mu", "0.3", "--weight", "3", "--samples", "4",
+                              "--physics", "disturbance=false"))
+    got = gripsim.simulate("square", mu=0.3, weight=3, samples=4, physics={"disturbance": False})
+    assert got == expected
+    assert got["samples"] == 4 and len(got["trials"]) == 4
+    assert 0 <= got["p_clean_lo"] <= got["p_clean"] <= got["p_clean_hi"] <= 1
+    with pytest.raises(ValueError, match="samples"):
+        gripsim.simulate("square", samples=0)
+    with pytest.raises(TypeError, match="samples"):
+        gripsim.simulate("square", samples="four")
+
+
+def test_select_equals_json(run):
+    expected = json.loads(run("select", "calliper", "--json", "--mu", "0.3:0.8", "--pos-error-mm", "1",
+                              "--candidates", "3", "--budget", "12", "--seed", "5"))
+    got = gripsim.select("calliper", mu=(0.3, 0.8), pos_error_mm=1, candidates=3, budget=12, seed=5, jobs=1)
+    for d in (expected, got):
+        d.pop("wall_s")
+    assert got == expected
+    assert len(got["pose"]["object_from_palm"]) == 4
+    with pytest.raises(ValueError, match="mu"):
+        gripsim.select("calliper", mu="abc")

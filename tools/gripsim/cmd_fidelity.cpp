@@ -315,7 +315,7 @@ void wrenchStudy(const Opts& o, std::ostringstream& md) {
   std::ostringstream w;
   w << "# The grip's wrench LP against slow ramps: " << physics::engineName(o.base.engine) << "\n\n"
     << "Regenerate: `build/gripsim fidelity --studies wrench --engine " << physics::engineName(o.base.engine)
-    << " --out " << o.out << "` (issue 24). The best grip of each of " << shapes.size()
+    << " --out " << o.out << "`. The best grip of each of " << shapes.size()
     << " built-in shapes (weight 1) at mu 0.3, 0.8 and 1.5: a fresh trial to the end of the hold (no shake), "
     << "the LP of TrialResult::wrench_force_n over its contacts, then a force at the centre of mass ramped at "
     << "20 N/s along one of the LP's in-plane directions (the palm's +x, +y, -x, -y) until the object has slid "
@@ -431,8 +431,8 @@ void run(Opts& o) {
   std::ostringstream md;
   const std::string engine = physics::engineName(o.base.engine);
   md << "# Physics oracle fidelity: " << engine << "\n\n"
-     << "Regenerate: `build/gripsim fidelity --engine " << engine << " --out " << o.out
-     << "` (`make fidelity` for both engines).\n\n";
+     << "Regenerate: `make fidelity` (both engines; `build/gripsim fidelity --engine " << engine << " --out "
+     << o.out << "` with each MPEG-7 silhouette of tests/data/mpeg7 as a `--shape`).\n\n";
   if (wants("convergence")) convergenceStudy(o, cases, md);
   if (wants("sensitivity")) sensitivityStudy(o, cases, md);
   if (wants("disturbance")) disturbanceStudy(o, cases, md);
