@@ -62,8 +62,10 @@ SANITIZER_ENV = ASAN_OPTIONS=detect_leaks=1:strict_string_checks=1 \
 # whose code paths the sanitized physics and campaign tests run too; they cost two minutes
 # under ASan. The README's printed examples too: they compare a trial's digits with the
 # Release build's, which the plain run checks; their commands run sanitized in the
-# command-line tests.
-ASAN_SKIP = ^(Fidelity\.(DefaultSettings|MujocoDefaults).*|DeterminismGolden\..*|Engines/EnginePhysics\.CoulombRampThroughTheHandInFourDirections/.*|Readme\.EveryCommandExample.*)$$
+# command-line tests. And two checks of text and arithmetic over every built-in shape (the
+# README's options, S3, S4 and G1 recomputed from configurations.csv), whose code the
+# sanitized ranking and command-line tests run.
+ASAN_SKIP = ^(Fidelity\.(DefaultSettings|MujocoDefaults).*|DeterminismGolden\..*|Engines/EnginePhysics\.CoulombRampThroughTheHandInFourDirections/.*|Readme\.(EveryCommandExample|EveryOptionOfEveryCommand).*|RankingTables\.S3S4G1Recomputed.*)$$
 
 check-hardening: deps
 	cmake -S . -B $(ASAN_DIR) -DCMAKE_BUILD_TYPE=Release -DGRIPSIM_SANITIZE=ON -DGRIPSIM_BUILD_BENCH=OFF
