@@ -252,7 +252,7 @@ TEST_P(EnginePhysics, PreshapedFingersComeDownBesideThinOutlines) {
   }
 }
 
-// Torsional friction is solved (issue 23): a T-grip at the end of a bar, F1 and F2 facing each
+// Torsional friction is solved: a T-grip at the end of a bar, F1 and F2 facing each
 // other across it at spread 90 deg and the thumb on its end, holds the bar 35 mm off its centre
 // of mass. Gravity twists it about the F1-F2 line; only the pads' torsional friction (and the
 // thumb's short lever) resist that. Bullet 3.24 built the spinning-friction rows but solved them
@@ -524,7 +524,7 @@ TEST_P(EnginePhysics, CoulombRampThroughTheHandInFourDirections) {
     }
 }
 
-// The grip's wrench space (issue 24) of the brick's best grip: the LP's figures are there, the
+// The grip's wrench space of the brick's best grip: the LP's figures are there, the
 // grip force does not follow mu, the limit rises with it (the torque about in proportion; the
 // weakest force direction turns drive-limited at a high mu), and at half the finger torques the
 // force limit over the grip force stays put: it measures the grip, not the drive's settings.

@@ -15,5 +15,5 @@ mkdir -p "$out"
 "$gripsim" campaign scenes/campaigns/engines.yaml --db "$out/engines.db" --jobs "$jobs" -q
 "$gripsim" export "$out/engines.db" --csv "$out/engines.csv"
 "$gripsim" report "$out/engines.db" --out "$out/report" -q
-/usr/bin/python3 tools/engine_snapshots.py "$out/engines.db" "$out/report" --gripsim "$gripsim" --shapes-dir scenes/campaigns -- -q
+/usr/bin/python3 tools/engine_snapshots.py "$out/engines.db" "$out/report" --gripsim "$gripsim" -- -q
 /usr/bin/python3 tools/gallery.py "$out/engines.db" "$out/report" --gripsim "$gripsim" --shapes-dir scenes/campaigns -- -q
