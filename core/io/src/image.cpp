@@ -297,6 +297,13 @@ Contour readSilhouetteImage(const std::string& path, const ImageScale& scale, Lo
   const cv::Mat gray = toGray8(raw);
   if (gray.empty()) throw InputError(path, "cannot decode the image (truncated or corrupt)");
   if (gray.rows < 3 || gray.cols < 3) throw InputError(path, "image is smaller than 3 x 3 pixels");
+  // A silhouette needs no more; beyond it cleaning and tracing the mask take tens of seconds (a
+  // 952-byte JPEG declaring 12056 x 14895 pixels took 26 s, found by the image fuzzer; its
+  // decoding alone still takes 7 s, which OpenCV 4.6 offers no header read to avoid).
+  constexpr double kMaxMegapixels = 40;
+  if (double(gray.rows) * gray.cols > kMaxMegapixels * 1e6)
+    throw InputError(path, "image is " + std::to_string(gray.cols) + " x " + std::to_string(gray.rows) +
+                               " pixels; at most 40 megapixels are read: downscale it");
 
   cv::Mat bin;
   cv::threshold(gray, bin, 0, 255, cv::THRESH_BINARY | cv::THRESH_OTSU);
