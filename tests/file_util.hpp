@@ -1,6 +1,7 @@
 // Small file and shell helpers shared by the tests that read what a command wrote.
 #pragma once
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -20,4 +21,20 @@ inline std::string slurp(const std::filesystem::path& p) {
 inline int run(const std::string& cmd) {
   const int rc = std::system(cmd.c_str());
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+// A shell command's exit status and what it wrote to stdout (add " 2>&1" for stderr too).
+struct CommandOutput {
+  int exit_code = -1;
+  std::string out;
+};
+inline CommandOutput capture(const std::string& cmd) {
+  CommandOutput r;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
+  char buf[4096];
+  while (std::fgets(buf, sizeof buf, p)) r.out += buf;
+  const int status = pclose(p);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
 }

@@ -14,6 +14,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "file_util.hpp"
+
 #include "gripsim/campaign/select.hpp"
 #include "gripsim/error.hpp"
 #include "gripsim/io/shape_source.hpp"
@@ -31,15 +33,9 @@ using physics::TrialOutcome;
 namespace {
 
 std::string runGripsim(const std::string& args, int* exit_code, bool with_stderr = true) {
-  const std::string cmd = std::string(GRIPSIM_EXE) + " " + args + (with_stderr ? " 2>&1" : " 2>/dev/null");
-  std::string out;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return out;
-  char buf[4096];
-  while (std::fgets(buf, sizeof buf, p)) out += buf;
-  const int status = pclose(p);
-  *exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return out;
+  const CommandOutput r = capture(std::string(GRIPSIM_EXE) + " " + args + (with_stderr ? " 2>&1" : " 2>/dev/null"));
+  *exit_code = r.exit_code;
+  return r.out;
 }
 
 const Ranking& duck() {

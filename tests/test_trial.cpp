@@ -22,6 +22,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "file_util.hpp"
+
 #include "gripsim/error.hpp"
 #include "mesh_fixtures.hpp"
 #include "temp_dir.hpp"
@@ -627,22 +629,9 @@ TEST(Trial, BadSettingsAreInputErrors) {
 
 namespace {
 
-struct CommandRun {
-  int exit_code;
-  std::string out;
-};
+using CommandRun = CommandOutput;
 
-CommandRun runGripsim(const std::string& args) {
-  const std::string cmd = std::string(GRIPSIM_EXE) + " " + args + " 2>&1";
-  CommandRun r{-1, ""};
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  while (std::fgets(buf, sizeof buf, p)) r.out += buf;
-  const int status = pclose(p);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+CommandRun runGripsim(const std::string& args) { return capture(std::string(GRIPSIM_EXE) + " " + args + " 2>&1"); }
 
 }  // namespace
 

@@ -1,14 +1,14 @@
 // Verdicts as probabilities (trial_samples.hpp; gripsim simulate --samples).
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
-
 #include <cmath>
 #include <cstdio>
 #include <set>
 #include <string>
 
 #include <nlohmann/json.hpp>
+
+#include "file_util.hpp"
 
 #include "gripsim/io/shape_source.hpp"
 #include "gripsim/physics/trial_samples.hpp"
@@ -19,15 +19,9 @@ using namespace gripsim::physics;
 namespace {
 
 std::string runGripsim(const std::string& args, int* exit_code) {
-  const std::string cmd = std::string(GRIPSIM_EXE) + " " + args + " 2>&1";
-  std::string out;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return out;
-  char buf[4096];
-  while (std::fgets(buf, sizeof buf, p)) out += buf;
-  const int status = pclose(p);
-  *exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return out;
+  const CommandOutput r = capture(std::string(GRIPSIM_EXE) + " " + args + " 2>&1");
+  *exit_code = r.exit_code;
+  return r.out;
 }
 
 }  // namespace
