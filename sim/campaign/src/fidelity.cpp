@@ -38,6 +38,14 @@ const ShapeCase& shapeCase(const std::string& name) {
   return it != shapeCache().end() ? it->second : addShape(name, io::builtinShape(name));
 }
 
+// Cohen's kappa of two binary labels from their agreement and the 2 x 2 counts (1 when chance
+// agreement is already perfect).
+double cohenKappa(double agreement, long n11, long n10, long n01, long n00) {
+  const double n = double(n11 + n10 + n01 + n00);
+  const double pe = (double(n11 + n10) * double(n11 + n01) + double(n00 + n01) * double(n00 + n10)) / (n * n);
+  return pe < 1 ? (agreement - pe) / (1 - pe) : 1.0;
+}
+
 double threadCpuS() {
   timespec t{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
@@ -170,8 +178,7 @@ ConvergenceRow summarise(const std::vector<FidelityPair>& pairs, const physics::
   const double n = double(row.trials);
   row.agreement = double(same) / n;
   row.outcome_agreement = double(same_outcome) / n;
-  const double pe = (double(n11 + n10) * double(n11 + n01) + double(n00 + n01) * double(n00 + n10)) / (n * n);
-  row.kappa = pe < 1 ? (row.agreement - pe) / (1 - pe) : 1.0;
+  row.kappa = cohenKappa(row.agreement, n11, n10, n01, n00);
   if (both_held > 0) {
     row.tilt_deg /= double(both_held);
     row.slide_mm /= double(both_held);
@@ -218,16 +225,7 @@ std::vector<ProbabilityPair> runProbability(const std::vector<FidelityCase>& cas
   for (int j = 0; j < std::max(1, jobs); ++j) pool.emplace_back(work);
   for (auto& t : pool) t.join();
   for (auto& p : out)
-    for (auto* v : {&p.at, &p.ref}) {
-      int clean = 0, held = 0;
-      for (const auto& t : v->trials) {
-        ++v->outcomes[static_cast<std::size_t>(t.result.outcome)];
-        clean += t.result.outcome == physics::TrialOutcome::Clean;
-        held += physics::heldOrClean(t.result.outcome);
-      }
-      v->clean = wilsonInterval(clean, samples);
-      v->held_or_clean = wilsonInterval(held, samples);
-    }
+    for (auto* v : {&p.at, &p.ref}) physics::tallyVerdict(*v);
   return out;
 }
 
@@ -263,8 +261,7 @@ ProbabilityRow summariseProbability(const std::vector<ProbabilityPair>& pairs, b
   row.p_ref_mean /= g;
   row.brier /= n;
   row.agreement = double(same) / n;
-  const double pe = (double(n11 + n10) * double(n11 + n01) + double(n00 + n01) * double(n00 + n10)) / (n * n);
-  row.kappa = pe < 1 ? (row.agreement - pe) / (1 - pe) : 1.0;
+  row.kappa = cohenKappa(row.agreement, n11, n10, n01, n00);
   return row;
 }
 

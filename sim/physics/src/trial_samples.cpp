@@ -51,15 +51,21 @@ SampledVerdict runSampled(const Contour& contour, const Configuration& config, c
   for (int t = 0; t < threads; ++t) pool.emplace_back(work);
   for (auto& t : pool) t.join();
   if (error) std::rethrow_exception(error);
+  tallyVerdict(v);
+  return v;
+}
+
+void tallyVerdict(SampledVerdict& v) {
+  v.outcomes = {};
   int clean = 0, held_or_clean = 0;
   for (const auto& t : v.trials) {
     ++v.outcomes[static_cast<std::size_t>(t.result.outcome)];
     clean += t.result.outcome == TrialOutcome::Clean;
     held_or_clean += heldOrClean(t.result.outcome);
   }
-  v.clean = wilsonInterval(clean, samples);
-  v.held_or_clean = wilsonInterval(held_or_clean, samples);
-  return v;
+  const int n = static_cast<int>(v.trials.size());
+  v.clean = wilsonInterval(clean, n);
+  v.held_or_clean = wilsonInterval(held_or_clean, n);
 }
 
 }  // namespace gripsim::physics

@@ -39,6 +39,9 @@ struct SampledVerdict {
 // conditions.seed and k alone, so a verdict is the same whatever the thread count.
 TrialConditions sampleConditions(const TrialConditions& conditions, const SamplePerturbation& perturbation, int k);
 
+// Fills outcomes, clean and held_or_clean from the trials' results.
+void tallyVerdict(SampledVerdict& verdict);
+
 // `samples` trials on up to `jobs` threads (0: every core). Throws as runTrial does.
 SampledVerdict runSampled(const Contour& contour, const Configuration& config, const TrialConditions& conditions,
                           const PhysicsSettings& physics, int samples,
