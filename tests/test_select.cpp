@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "file_util.hpp"
+#include "mesh_fixtures.hpp"
 
 #include "gripsim/campaign/select.hpp"
 #include "gripsim/error.hpp"
@@ -318,6 +319,39 @@ TEST(Select, CommandPrintsTheChoiceItsIntervalAndItsPose) {
   const std::string bad = runGripsim("select brick --mu 0.9:0.3", &code);
   EXPECT_EQ(code, 2);
   EXPECT_EQ(bad.rfind("gripsim: error: --mu: ", 0), 0u) << bad;
+}
+
+// A mesh's prism is its own height in select as in simulate (and --object-height-mm overrides
+// it); rank --json gives every configuration the pose select gives the chosen one.
+TEST(Select, TakesTheMeshsHeightAndRankJsonHasTheSamePoses) {
+  int code = -1;
+  const std::string box = ::testing::TempDir() + "/select_box_m.obj";
+  gripsim::testing::writeBoxInMetres(box, {60, 40, 120});
+  const std::string opts = " --candidates 1 --budget 1 --jobs 1 --json";
+  const auto own = nlohmann::json::parse(runGripsim("select " + box + " --mesh-unit m" + opts, &code, false));
+  ASSERT_EQ(code, 0);
+  EXPECT_NE(own.at("pose").at("object_frame").get<std::string>().find("to 120 mm"), std::string::npos)
+      << own.at("pose").at("object_frame");
+  const auto given =
+      nlohmann::json::parse(runGripsim("select " + box + " --mesh-unit m --object-height-mm 70" + opts, &code, false));
+  ASSERT_EQ(code, 0);
+  EXPECT_NE(given.at("pose").at("object_frame").get<std::string>().find("to 70 mm"), std::string::npos);
+  // The grasp height rises with the prism's top.
+  EXPECT_GT(own.at("pose").at("palm_mm")[2].get<double>(), given.at("pose").at("palm_mm")[2].get<double>() + 10);
+
+  const auto ranked = nlohmann::json::parse(runGripsim("rank " + box + " --mesh-unit m --json", &code, false));
+  ASSERT_EQ(code, 0);
+  EXPECT_NE(ranked.at("pose_frames").at("object_frame").get<std::string>().find("to 120 mm"), std::string::npos);
+  const auto& configs = ranked.at("configurations");
+  ASSERT_FALSE(configs.empty());
+  for (const auto& c : configs) ASSERT_TRUE(c.contains("pose")) << c;
+  const auto it = std::find_if(configs.begin(), configs.end(),
+                               [&](const nlohmann::json& c) { return c.at("config_id") == own.at("config_id"); });
+  ASSERT_NE(it, configs.end());
+  auto select_pose = own.at("pose");
+  select_pose.erase("object_frame");
+  select_pose.erase("palm_frame");
+  EXPECT_EQ(it->at("pose"), select_pose);
 }
 
 TEST(Select, NoFeasibleGripIsExitTwoWithOneLine) {

@@ -3,6 +3,8 @@
 
 #include "commands.hpp"
 #include "gripsim/io/files.hpp"
+#include "gripsim/physics/object_model.hpp"
+#include "gripsim/physics/physics_settings.hpp"
 #include "options.hpp"
 #include "output.hpp"
 
@@ -15,6 +17,8 @@ void addRankCommand(CLI::App& app) {
     int top = 10;
     int table = 15;
     bool json = false;
+    physics::ObjectSize object;  // the prism of the poses: --object-height-mm
+    physics::PhysicsSettings physics;
   };
   auto args = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand("rank", "Rank every feasible Barrett configuration of a shape");
@@ -27,7 +31,11 @@ void addRankCommand(CLI::App& app) {
       ->capture_default_str()->check(CLI::Range(0, 1000000));
   cmd->add_flag("--json", args->json,
                  "print summary.json's object with every configuration and grasp (the CSV columns) "
-                 "instead of the tables");
+                 "instead of the tables, each configuration with its palm pose and joint angles (select's pose)");
+  cmd->add_option("--object-height-mm", args->object.height_mm,
+                  "height of the object's prism for the poses of --json, mm (default: a mesh's own height along --up, "
+                  "else 50)");
+  cmd->add_option("--hand", args->physics.hand_urdf, "hand URDF of the poses (default models/barrett/barrett.urdf)");
   cmd->callback([args] {
     const Ranking r = loadAndRank(args->shape);
     if (!args->out_dir.empty()) {
@@ -36,7 +44,8 @@ void addRankCommand(CLI::App& app) {
       io::writeFileAtomic(args->out_dir + "/summary.json", summaryJson(r));
     }
     if (args->json) {
-      std::cout << rankJson(r);
+      applyObjectSizeOptions(r.contour, args->object, args->physics);
+      std::cout << rankJson(r, args->physics);
       return;
     }
     if (!args->shape.weights.empty())

@@ -27,6 +27,7 @@ struct SelectCliOptions {
   campaign::SelectOptions select;
   bool json = false;
   std::string snapshot;  // --snapshot DIR
+  physics::ObjectSize object;  // --object-height-mm, --mass-kg, --density-kg-m3
   physics::PhysicsSettings physics;
   std::vector<std::string> physics_items;
 };
@@ -104,6 +105,7 @@ void run(SelectCliOptions& o) {
   const Ranking ranking = loadAndRank(o.shape);
   if (ranking.config_order.empty()) throw InputError(o.shape.shape, "no feasible configuration to select from");
   const std::string name = ranking.contour.name.empty() ? o.shape.shape : ranking.contour.name;
+  applyObjectSizeOptions(ranking.contour, o.object, o.physics);
 
   const bool tty = ::isatty(STDERR_FILENO) == 1;
   auto progress = [tty](const campaign::SelectProgress& p) {
@@ -164,7 +166,7 @@ void addSelectCommand(CLI::App& app) {
   cmd->add_flag("--json", o->json, "print one JSON object instead of the tables");
   cmd->add_option("--snapshot", o->snapshot, "render the chosen grip's first trial into this directory");
   auto& p = o->physics;
-  cmd->add_option("--object-height-mm", p.object_height_mm, "extrusion height of the object")->capture_default_str();
+  addObjectSizeOptions(*cmd, o->object);
   cmd->add_option("--hand", p.hand_urdf, "hand URDF (default models/barrett/barrett.urdf)");
   addSolverOptions(*cmd, p);
   addEngineOption(*cmd, p);

@@ -5,9 +5,11 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "gripsim/campaign/select.hpp"
 #include "gripsim/format.hpp"
 #include "gripsim/io/files.hpp"
 #include "gripsim/learned_weights.hpp"
+#include "gripsim/physics/trial.hpp"
 #include "gripsim/ranking_tables.hpp"
 
 namespace gripsim::cli {
@@ -140,11 +142,15 @@ nlohmann::json summaryObject(const Ranking& r) {
 
 std::string summaryJson(const Ranking& r) { return summaryObject(r).dump(2) + "\n"; }
 
-std::string rankJson(const Ranking& r) {
+std::string rankJson(const Ranking& r, const physics::PhysicsSettings& physics) {
   nlohmann::json j = summaryObject(r);
   std::vector<RankingColumn> columns = configurationColumns();
   if (rankedByLearnedWeights(r)) columns.push_back(learnedScoreColumn());
   j["configurations"] = tableJson(r, columns, r.config_order);
+  for (std::size_t k = 0; k < r.config_order.size(); ++k)
+    j["configurations"][k]["pose"] = campaign::graspPoseJson(
+        physics::graspPose(r.contour, r.configs[static_cast<std::size_t>(r.config_order[k])].config, physics));
+  j["pose_frames"] = campaign::graspPoseFramesJson(physics);
   j["grasps"] = tableJson(r, graspColumns(), r.grasp_order);
   return j.dump(2) + "\n";
 }

@@ -5,6 +5,7 @@
 #include <ostream>
 #include <string>
 
+#include "gripsim/physics/physics_settings.hpp"
 #include "gripsim/ranking.hpp"
 
 namespace gripsim::cli {
@@ -19,8 +20,10 @@ std::string configurationsCsv(const Ranking& r);
 std::string graspsCsv(const Ranking& r);
 std::string summaryJson(const Ranking& r);
 // rank --json: summary.json's object with "configurations" and "grasps", the rows of
-// configurations.csv and grasps.csv (best first) as objects keyed by the CSV headers.
-std::string rankJson(const Ranking& r);
+// configurations.csv and grasps.csv (best first) as objects keyed by the CSV headers; each
+// configuration with its "pose" for the hand and prism of `physics` (select's), the frames once
+// in "pose_frames".
+std::string rankJson(const Ranking& r, const physics::PhysicsSettings& physics);
 
 // Thesis 5.1 and 5.2: the top configurations, the per-configuration criterion table and the
 // grasp table with the configurations each grasp produced.

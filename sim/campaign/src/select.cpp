@@ -243,15 +243,20 @@ SelectResult selectGrip(const Ranking& ranking, const VariationModel& model, con
   return res;
 }
 
-nlohmann::json graspPoseJson(const physics::GraspPose& pose, const physics::PhysicsSettings& physics) {
+nlohmann::json graspPoseFramesJson(const physics::PhysicsSettings& physics) {
   nlohmann::json j;
   j["object_frame"] =
       "the contour's frame: x and y the input outline's axes, z up from the face the object stands on (the "
       "table top), the prism from z = 0 to " +
-      formatShortest(physics.object_height_mm) + " mm; metres";
+      formatSignificant(physics.object_height_mm, 6) + " mm; metres";
   j["palm_frame"] =
       "the URDF's palm link: origin at the palm centre on the palm face, +y towards the thumb, z out of the back "
       "of the hand; the palm faces -z, down onto the object's top; the hand approaches straight down";
+  return j;
+}
+
+nlohmann::json graspPoseJson(const physics::GraspPose& pose) {
+  nlohmann::json j;
   nlohmann::json rows = nlohmann::json::array();
   for (int r = 0; r < 4; ++r) {
     nlohmann::json row = nlohmann::json::array();
@@ -341,7 +346,8 @@ nlohmann::json selectJson(const std::string& shape, const Ranking& ranking, cons
                       {"yaw_deg", model.perturbation.yaw_deg},
                       {"mu_rel", model.perturbation.mu_rel},
                       {"mass_rel", model.perturbation.mass_rel}}}};
-  j["pose"] = graspPoseJson(pose, physics);
+  j["pose"] = graspPoseFramesJson(physics);
+  j["pose"].update(graspPoseJson(pose));
   j["joints"] = j["pose"]["joints"];  // DESIGN 6: `pose` and `joints` of the chosen grip
   return j;
 }

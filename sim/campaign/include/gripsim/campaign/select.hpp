@@ -116,8 +116,10 @@ nlohmann::json selectJson(const std::string& shape, const Ranking& ranking, cons
                           const VariationModel& model, const SelectOptions& options,
                           const physics::PhysicsSettings& physics, const physics::GraspPose& pose);
 
-// The pose as JSON: object frame definition, object_from_palm (4x4 rows, m), palm position (mm),
-// yaw and spread, and joints {preshape: {name: rad}, closing: {name: rad}}.
-nlohmann::json graspPoseJson(const physics::GraspPose& pose, const physics::PhysicsSettings& physics);
+// The frames a pose is given in: object_frame (with the prism's height) and palm_frame, as text.
+nlohmann::json graspPoseFramesJson(const physics::PhysicsSettings& physics);
+// The pose as JSON: object_from_palm (4x4 rows, m), palm position (mm), yaw and spread, and
+// joints {preshape: {name: rad}, closing: {name: rad}}; select's `pose` adds the frames to it.
+nlohmann::json graspPoseJson(const physics::GraspPose& pose);
 
 }  // namespace gripsim::campaign
