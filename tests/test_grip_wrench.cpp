@@ -126,3 +126,16 @@ TEST(GripWrench, RigidLinkContactsAreUnboundedAndSaySo) {
   EXPECT_TRUE(std::isnan(w.force_n));
   EXPECT_NE(w.note.find("unbounded"), std::string::npos) << w.note;
 }
+
+// An LP that needs more simplex iterations than the limit is a NaN with its reason, never an
+// endless solve (GLPK's primal simplex can cycle on a near-degenerate problem).
+TEST(GripWrench, AnLpStoppedAtItsIterationLimitIsNaNWithAReason) {
+  GripWrenchInput in = opposed();
+  in.iteration_limit = 1;
+  const GripWrench w = gripWrench(in);
+  EXPECT_TRUE(std::isnan(w.force_n));
+  EXPECT_TRUE(std::isnan(w.torque_nmm));
+  EXPECT_NE(w.note.find("iteration limit 1"), std::string::npos) << w.note;
+  in.iteration_limit = GripWrenchInput{}.iteration_limit;
+  EXPECT_TRUE(gripWrench(in).note.empty());
+}

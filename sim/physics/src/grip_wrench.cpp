@@ -152,6 +152,7 @@ GripWrench gripWrench(const GripWrenchInput& in) {
       glp_smcp parm;
       glp_init_smcp(&parm);
       parm.msg_lev = GLP_MSG_OFF;
+      parm.it_lim = in.iteration_limit;
       if (attempt == 0) {
         glp_adv_basis(P, 0);
         parm.meth = GLP_PRIMAL;
@@ -170,6 +171,7 @@ GripWrench gripWrench(const GripWrenchInput& in) {
     }
     if (!std::isnan(best)) return best;
     if (status == GLP_NOFEAS) infeasible = true;
+    else if (rc == GLP_EITLIM) notes << "GLPK simplex stopped at its iteration limit " << in.iteration_limit << "; ";
     else if (rc != 0) notes << "GLPK simplex error " << rc << "; ";
     else notes << "GLPK status " << status << "; ";
     return GripWrench::kNaN;

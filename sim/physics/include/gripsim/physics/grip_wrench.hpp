@@ -56,6 +56,11 @@ struct GripWrenchInput {
   Eigen::Vector3d plane_x = Eigen::Vector3d::UnitX(), plane_y = Eigen::Vector3d::UnitY();
   int directions = 16;
   int cone_facets = 8;
+  // Simplex iterations per LP at most. These LPs take about 20; GLPK's primal simplex was seen
+  // to cycle for minutes on a near-degenerate one (the built-in bridge, in a select
+  // evaluation), so a bound keeps every trial finite. An LP that reaches it gives a NaN with
+  // its note, as any failed LP does (deterministic, unlike a time limit).
+  int iteration_limit = 1000;
 };
 
 struct GripWrench {
