@@ -78,6 +78,7 @@ if(NOT GRIPSIM_CORE_ONLY)
   gripsim_test(test_trial gripsim_physics gripsim_io nlohmann_json::nlohmann_json)
   add_dependencies(test_trial gripsim)  # runs gripsim simulate
   gripsim_test(test_trial_samples gripsim_physics gripsim_io nlohmann_json::nlohmann_json)
+  gripsim_test(test_step_profile gripsim_physics gripsim_io)
   add_dependencies(test_trial_samples gripsim)  # runs gripsim simulate --samples
   gripsim_test(test_select gripsim_campaign gripsim_io nlohmann_json::nlohmann_json)
   add_dependencies(test_select gripsim)  # runs gripsim select

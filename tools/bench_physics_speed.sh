@@ -51,6 +51,12 @@ for a in $(seq "$alternations"); do
     "$build/tools/bench_trial_rate" "$rounds" "$e" > "$tmp/$e$a.md" || fail "bench_trial_rate $rounds $e failed"
   done
 done
+# The profile: one more run per engine with the step timers on (untimed above: the timers
+# cost a little), where each phase's time goes.
+for e in $engines; do
+  "$build/tools/bench_trial_rate" "$rounds" "$e" --profile > "$tmp/${e}_profile.md" ||
+    fail "bench_trial_rate $rounds $e --profile failed"
+done
 load_after=$(uptime)
 
 # The median column of the anchor's MuJoCo row, found by the header's names.
@@ -151,6 +157,15 @@ $alternation_rows
 Phase breakdown of gripsim's trial: each phase's share of a round's wall time and its ms per
 trial (median over rounds, then over alternations):
 $phase_sections
+Profile: where a trial's time goes, per phase, in ms per trial (one more run of
+\`bench_trial_rate $rounds ENGINE --profile\` per engine, the engines' own timers on: Bullet's
+profile zones, MuJoCo's \`mjData::timer\`). "engine step" is the time inside the engine's step;
+within it, collision detection, building the constraint rows from contacts and joints, the
+solver (MuJoCo's noslip pass included), and the rest (dynamics, integration, the adapter's
+controllers); "protocol" is the phase's time outside the engine's step (set-up, the wrench LPs
+at the end of the hold, the judgement). Contacts and constraint rows per step are means.
+$(for e in $engines; do printf '\n'; cat "$tmp/${e}_profile.md"; done)
+
 gripsim's settings and trial conditions (the first engine's run):
 
 $settings

@@ -6,6 +6,7 @@ find_path(GLPK_INCLUDE_DIR glpk.h REQUIRED)
 find_library(GLPK_LIBRARY glpk REQUIRED)
 add_library(gripsim_physics
   src/engine.cpp
+  src/step_profile.cpp
   src/grip_wrench.cpp
   src/hand_model.cpp
   src/object_model.cpp

@@ -3,7 +3,10 @@
 // TrialConditions and PhysicsSettings, ROUNDS rounds on one thread. Prints Markdown: trials per
 // core-second (process CPU time; median, min, max over rounds), the median share of each
 // phase in a round's wall time, steps and simulated seconds per trial, and the settings.
-// Usage: bench_trial_rate [ROUNDS=5] [ENGINE=bullet|mujoco]
+// With --profile it prints instead where the steps spend their time, phase by phase
+// (step_profile.hpp): the engine's collision detection, constraint building and solver, the
+// rest of its step, and the protocol's own code, with contacts and constraint rows per step.
+// Usage: bench_trial_rate [ROUNDS=5] [ENGINE=bullet|mujoco] [--profile]
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -15,6 +18,7 @@
 #include <vector>
 
 #include "gripsim/io/shape_source.hpp"
+#include "gripsim/physics/step_profile.hpp"
 #include "gripsim/physics/trial.hpp"
 #include "gripsim/physics/trial_fields.hpp"
 #include "gripsim/ranking.hpp"
@@ -54,6 +58,7 @@ double median(std::vector<double> v) {
 struct Round {
   double cpu_s = 0, wall_s = 0;
   std::vector<double> phase_s;  // summed over the round's trials, one per trialPhaseNames()
+  std::vector<StepProfile> phase_profile;  // likewise
   long steps = 0, successes = 0;
   double simulated_s = 0;
 };
@@ -61,10 +66,14 @@ struct Round {
 Round runRound(const std::vector<Case>& cases, const TrialConditions& cond, const PhysicsSettings& physics) {
   Round r;
   r.phase_s.assign(trialPhaseNames().size(), 0.0);
+  r.phase_profile.assign(trialPhaseNames().size(), StepProfile{});
   const double cpu0 = clockSeconds(CLOCK_PROCESS_CPUTIME_ID), wall0 = clockSeconds(CLOCK_MONOTONIC);
   for (const auto& c : cases) {
     const TrialResult t = runTrial(c.contour, c.config, cond, physics);
-    for (std::size_t i = 0; i < r.phase_s.size(); ++i) r.phase_s[i] += t.phase_wall_s[i];
+    for (std::size_t i = 0; i < r.phase_s.size(); ++i) {
+      r.phase_s[i] += t.phase_wall_s[i];
+      r.phase_profile[i] += t.phase_profile[i];
+    }
     r.steps += t.steps;
     r.simulated_s += t.simulated_s;
     r.successes += t.success ? 1 : 0;
@@ -82,15 +91,51 @@ std::string text(const FieldValue& v) {
   return o.str();
 }
 
+// The profile over every round's trials: per phase, ms per trial in the engine's stages and
+// in the protocol's own code (the phase's wall time outside the engine's step), and contacts
+// and rows per step.
+void printProfile(const std::vector<Round>& rs, std::size_t trials, EngineKind engine) {
+  const double n = static_cast<double>(trials * rs.size());
+  std::printf("Profile (%s, %zu trials): ms per trial\n\n", engineName(engine), trials * rs.size());
+  std::printf("| phase | wall | engine step | collision | constraint rows | solver | rest of step | protocol | "
+              "steps | contacts per step | rows per step |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
+  StepProfile all;
+  double all_wall = 0;
+  const auto line = [n](const char* name, double wall_s, const StepProfile& p) {
+    const double per_step = p.steps > 0 ? 1.0 / static_cast<double>(p.steps) : 0;
+    std::printf("| %s | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.0f | %.1f | %.1f |\n", name, 1e3 * wall_s / n,
+                1e3 * p.step_s / n, 1e3 * p.collision_s / n, 1e3 * p.constraints_s / n, 1e3 * p.solver_s / n,
+                1e3 * (p.step_s - p.collision_s - p.constraints_s - p.solver_s) / n, 1e3 * (wall_s - p.step_s) / n,
+                static_cast<double>(p.steps) / n, static_cast<double>(p.contacts) * per_step,
+                static_cast<double>(p.rows) * per_step);
+  };
+  for (std::size_t i = 0; i < trialPhaseNames().size(); ++i) {
+    StepProfile p;
+    double wall = 0;
+    for (const auto& r : rs) {
+      p += r.phase_profile[i];
+      wall += r.phase_s[i];
+    }
+    all += p;
+    all_wall += wall;
+    line(trialPhaseNames()[i], wall, p);
+  }
+  line("**trial**", all_wall, all);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  const int rounds = argc > 1 ? std::atoi(argv[1]) : 5;
-  const auto engine = parseEngine(argc > 2 ? argv[2] : "bullet");
-  if (argc > 3 || rounds < 1 || !engine) {
-    std::fprintf(stderr, "usage: %s [ROUNDS >= 1] [ENGINE = bullet | mujoco]\n", argv[0]);
+  std::vector<std::string> args(argv + 1, argv + argc);
+  const bool profile = !args.empty() && args.back() == "--profile";
+  if (profile) args.pop_back();
+  const int rounds = !args.empty() ? std::atoi(args[0].c_str()) : 5;
+  const auto engine = parseEngine(args.size() > 1 ? args[1] : "bullet");
+  if (args.size() > 2 || rounds < 1 || !engine) {
+    std::fprintf(stderr, "usage: %s [ROUNDS >= 1] [ENGINE = bullet | mujoco] [--profile]\n", argv[0]);
     return 2;
   }
+  if (profile) enableStepProfiling();
   const TrialConditions cond;
   const PhysicsSettings physics = benchSettings(*engine);
   std::vector<Case> cases;
@@ -103,6 +148,10 @@ int main(int argc, char** argv) {
   runTrial(cases[0].contour, cases[0].config, cond, physics);
   std::vector<Round> rs;
   for (int i = 0; i < rounds; ++i) rs.push_back(runRound(cases, cond, physics));
+  if (profile) {
+    printProfile(rs, cases.size(), *engine);
+    return 0;
+  }
 
   const double n = static_cast<double>(cases.size());
   std::vector<double> cpu_rate, wall_rate;

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <array>
 #include <cctype>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -183,6 +184,12 @@ std::unique_ptr<mjModel, ModelDeleter> compile(const std::string& xml, const Han
   return std::unique_ptr<mjModel, ModelDeleter>(m);
 }
 
+// MuJoCo times its stages (mjData::timer) only through this process-wide callback, in the
+// callback's unit: seconds here.
+mjtNum profileClockS() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
 btTransform transformOf(const mjtNum* pos, const mjtNum* mat) {
   return btTransform(btMatrix3x3(btScalar(mat[0]), btScalar(mat[1]), btScalar(mat[2]), btScalar(mat[3]),
                                  btScalar(mat[4]), btScalar(mat[5]), btScalar(mat[6]), btScalar(mat[7]),
@@ -197,6 +204,7 @@ public:
   void setSolverIterations(int iterations) override { m_->opt.iterations = iterations; }
   void step(const btVector3& load_n, const btVector3& load_nm) override;
   long steps() const override { return steps_; }
+  StepProfile stepProfile() const override { return profile_; }
   double timeStepS() const override { return m_->opt.timestep; }
   btTransform tableTransform() const override;
 
@@ -256,6 +264,7 @@ private:
   double bound(const Joint& j, const Bounds& b) const;
 
   const HandModel& hand_;
+  StepProfile profile_;  // while step profiling is on
   BarrettJoints joints_;
   std::unique_ptr<mjModel, ModelDeleter> m_;
   std::unique_ptr<mjData, DataDeleter> d_;
@@ -626,6 +635,12 @@ bool MujocoEngine::diverged() const {
 void MujocoEngine::step(const btVector3& load_n, const btVector3& load_nm) {
   ++steps_;
   if (diverged_) return;  // the data were reset: nothing left to simulate
+  const bool profiling = stepProfilingEnabled();
+  const double t0 = profiling ? profileClockS() : 0;
+  const mjTimerStat* timer = d_->timer;
+  const double collision0 = timer[mjTIMER_POS_COLLISION].duration,
+               make0 = timer[mjTIMER_POS_MAKE].duration + timer[mjTIMER_POS_PROJECT].duration,
+               solve0 = timer[mjTIMER_CONSTRAINT].duration;
   mj_step1(m_.get(), d_.get());
   control();
   mjtNum* xfrc = d_->xfrc_applied + 6 * object_body_;
@@ -636,6 +651,16 @@ void MujocoEngine::step(const btVector3& load_n, const btVector3& load_nm) {
   mj_step2(m_.get(), d_.get());
   diverged_ = diverged();
   mj_kinematics(m_.get(), d_.get());  // link poses of the new state for the accessors
+  if (profiling) {
+    profile_.step_s += profileClockS() - t0;
+    profile_.collision_s += timer[mjTIMER_POS_COLLISION].duration - collision0;
+    profile_.constraints_s +=
+        timer[mjTIMER_POS_MAKE].duration + timer[mjTIMER_POS_PROJECT].duration - make0;
+    profile_.solver_s += timer[mjTIMER_CONSTRAINT].duration - solve0;
+    ++profile_.steps;
+    profile_.contacts += d_->ncon;
+    profile_.rows += d_->nefc;
+  }
 }
 
 // Effective inertia of a joint: 1 / (M^-1)_ii, the inertia it shows when every other joint is
@@ -714,5 +739,7 @@ void MujocoEngine::control() {
 }  // namespace
 
 std::unique_ptr<Engine> makeMujocoEngine(const EngineSetup& setup) { return std::make_unique<MujocoEngine>(setup); }
+
+void enableMujocoProfiling() { mjcb_time = &profileClockS; }
 
 }  // namespace gripsim::physics

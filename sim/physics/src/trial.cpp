@@ -302,6 +302,7 @@ private:
   TrialResult r_;
   int phase_ = 1;  // index into trialPhaseNames() of the phase being stepped (set-up steps nothing)
   Clock::time_point t_phase_;  // start of the phase being stepped
+  StepProfile profile_mark_;   // the engine's step profile at that start
 
   std::unique_ptr<Engine> engine_;
   ObjectModel object_model_;
@@ -651,6 +652,9 @@ void TrialRun::endPhase(int index) {
   const auto now = Clock::now();
   r_.phase_wall_s[index] = std::chrono::duration<double>(now - t_phase_).count();
   t_phase_ = now;
+  const StepProfile profile = engine_->stepProfile();
+  r_.phase_profile[index] = profile - profile_mark_;
+  profile_mark_ = profile;
   phase_ = std::min(index + 1, 7);
 }
 

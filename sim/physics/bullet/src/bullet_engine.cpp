@@ -55,6 +55,7 @@ public:
     scene_->step();
   }
   long steps() const override { return scene_->steps(); }
+  StepProfile stepProfile() const override { return scene_->profile(); }
   double timeStepS() const override { return scene_->settings().time_step_s; }
   btTransform tableTransform() const override { return scene_->table().getWorldTransform(); }
 

@@ -2,7 +2,10 @@
 #include "gripsim/physics/bullet/scene.hpp"
 
 #include <algorithm>
+#include <chrono>
+#include <cstring>
 #include <mutex>
+#include <vector>
 
 #include <BulletCollision/BroadphaseCollision/btDbvtBroadphase.h>
 #include <BulletCollision/CollisionDispatch/btCollisionDispatcher.h>
@@ -13,7 +16,11 @@
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
+#include <BulletDynamics/Featherstone/btMultiBodyConstraint.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
+#include <LinearMath/btQuickprof.h>
+
+#include "gripsim/physics/step_profile.hpp"
 
 namespace gripsim::physics {
 namespace {
@@ -30,7 +37,56 @@ btScalar spinningRule(const btCollisionObject* a, const btCollisionObject* b) {
   return btScalar(combinedSpinningFriction(*a, *b));
 }
 
+// The step profile (step_profile.hpp) from Bullet's own profile zones (BT_PROFILE, compiled
+// into Debian's libBullet): each step's zones are timed on the stepping thread, and the
+// outermost zone of each kind counts (zones nest, and a kind's inner zones are part of it).
+enum class Kind { None, Collision, Constraints, Solver };
+Kind zoneKind(const char* name) {
+  if (std::strcmp(name, "performDiscreteCollisionDetection") == 0) return Kind::Collision;
+  if (std::strstr(name, "solveGroupCacheFriendlySetup") || std::strstr(name, "convertContacts") ||
+      std::strstr(name, "convertMultiBodyContact"))
+    return Kind::Constraints;
+  if (std::strstr(name, "solveGroupCacheFriendlyIterations") || std::strstr(name, "solveGroupCacheFriendlyFinish"))
+    return Kind::Solver;
+  return Kind::None;
+}
+
+struct ZoneClock {
+  using Clock = std::chrono::steady_clock;
+  struct Open {
+    Kind kind;
+    bool counted;  // the outermost open zone of its kind
+    Clock::time_point t0;
+  };
+  std::vector<Open> open;
+  std::array<int, 4> depth{};  // open zones per kind
+  std::array<double, 4> seconds{};
+};
+thread_local ZoneClock t_zones;
+
+void enterZone(const char* name) {
+  const Kind k = zoneKind(name);
+  const bool counted = k != Kind::None && t_zones.depth[static_cast<int>(k)]++ == 0;
+  t_zones.open.push_back({k, counted, ZoneClock::Clock::now()});
+}
+
+void leaveZone() {
+  if (t_zones.open.empty()) return;
+  const ZoneClock::Open z = t_zones.open.back();
+  t_zones.open.pop_back();
+  if (z.kind == Kind::None) return;
+  --t_zones.depth[static_cast<int>(z.kind)];
+  if (z.counted)
+    t_zones.seconds[static_cast<int>(z.kind)] +=
+        std::chrono::duration<double>(ZoneClock::Clock::now() - z.t0).count();
+}
+
 }  // namespace
+
+void enableBulletProfiling() {
+  btSetCustomEnterProfileZoneFunc(&enterZone);
+  btSetCustomLeaveProfileZoneFunc(&leaveZone);
+}
 
 double combinedFriction(const btCollisionObject& a, const btCollisionObject& b) {
   if (a.getUserIndex3() == kFixedFrictionTag) return a.getFriction();
@@ -115,8 +171,32 @@ void Scene::setSolverIterations(int iterations) { world_->getSolverInfo().m_numI
 
 void Scene::step() {
   // maxSubSteps = 0: exactly one step of time_step_s, no interpolation (deterministic).
+  if (!stepProfilingEnabled()) {
+    world_->stepSimulation(btScalar(settings_.time_step_s), 0);
+    ++steps_;
+    return;
+  }
+  t_zones.seconds = {};
+  const auto t0 = std::chrono::steady_clock::now();
   world_->stepSimulation(btScalar(settings_.time_step_s), 0);
+  profile_.step_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   ++steps_;
+  profile_.collision_s += t_zones.seconds[static_cast<int>(Kind::Collision)];
+  profile_.constraints_s += t_zones.seconds[static_cast<int>(Kind::Constraints)];
+  profile_.solver_s += t_zones.seconds[static_cast<int>(Kind::Solver)];
+  ++profile_.steps;
+  // The rows the solver was given: per contact point a normal row, two friction rows
+  // (SOLVER_USE_2_FRICTION_DIRECTIONS) and a spinning row where that friction is on; the
+  // multibody constraints' own rows (drives, ratchets, guides).
+  for (int i = 0; i < dispatcher_->getNumManifolds(); ++i) {
+    const btPersistentManifold* m = dispatcher_->getManifoldByIndexInternal(i);
+    for (int c = 0; c < m->getNumContacts(); ++c) {
+      ++profile_.contacts;
+      profile_.rows += 3 + (m->getContactPoint(c).m_combinedSpinningFriction > 0 ? 1 : 0);
+    }
+  }
+  for (int i = 0; i < world_->getNumMultiBodyConstraints(); ++i)
+    profile_.rows += world_->getMultiBodyConstraint(i)->getNumRows();
 }
 
 }  // namespace gripsim::physics

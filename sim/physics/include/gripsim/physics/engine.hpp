@@ -19,6 +19,7 @@
 
 #include "gripsim/barrett.hpp"
 #include "gripsim/physics/physics_settings.hpp"
+#include "gripsim/physics/step_profile.hpp"
 
 namespace gripsim::physics {
 
@@ -86,6 +87,8 @@ public:
   double timeS() const { return double(steps()) * timeStepS(); }
   virtual double timeStepS() const = 0;
   virtual btTransform tableTransform() const = 0;  // the table's box frame (top at z = 0)
+  // The steps' profile since the world was built (zero unless enableStepProfiling()).
+  virtual StepProfile stepProfile() const = 0;
 
   // --- The object
   virtual btTransform objectTransform() const = 0;     // body frame (centre of mass, principal axes) in the world

@@ -14,6 +14,7 @@
 #include "gripsim/configuration.hpp"
 #include "gripsim/contour.hpp"
 #include "gripsim/physics/physics_settings.hpp"
+#include "gripsim/physics/step_profile.hpp"
 
 namespace gripsim::physics {
 
@@ -96,6 +97,8 @@ struct TrialResult {
   // Wall time of each phase (s): set-up (world, hand, object), settle, approach, close, lift,
   // hold, shake, disturb. Not part of the measures: it differs from run to run.
   std::array<double, 8> phase_wall_s{};
+  // The engine's step profile of each phase (zero unless enableStepProfiling(); step_profile.hpp).
+  std::array<StepProfile, 8> phase_profile{};
 };
 // Names of the phases of TrialResult::phase_wall_s, in order.
 const std::array<const char*, 8>& trialPhaseNames();

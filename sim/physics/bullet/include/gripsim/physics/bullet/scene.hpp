@@ -64,6 +64,8 @@ public:
   // One fixed time step.
   void step();
   long steps() const { return steps_; }
+  // Accumulated while step profiling is on (step_profile.hpp); zero otherwise.
+  const StepProfile& profile() const { return profile_; }
   double timeS() const { return steps_ * settings_.time_step_s; }
   const btRigidBody& table() const { return *table_; }
 
@@ -77,6 +79,7 @@ private:
   std::unique_ptr<btCollisionShape> table_shape_;
   std::unique_ptr<btRigidBody> table_;
   long steps_ = 0;
+  StepProfile profile_;
 };
 
 }  // namespace gripsim::physics
