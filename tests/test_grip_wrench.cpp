@@ -126,3 +126,46 @@ TEST(GripWrench, RigidLinkContactsAreUnboundedAndSaySo) {
   EXPECT_TRUE(std::isnan(w.force_n));
   EXPECT_NE(w.note.find("unbounded"), std::string::npos) << w.note;
 }
+
+// A ratchet finger pushes its drive's torque and holds up to its hold only under a load that
+// pushes the object into it. Two opposed proximal contacts, each finger's motor pushing P (N
+// at the contact, lever kH) with a hold of 2 P, no weight: along +x the object moves into the
+// finger at +x, which holds 2 P, while the one at -x still pushes P: the load is 2 P - P = P
+// (the symmetric LP of the same holds, where a finger may push anything up to its hold: 2 P).
+// Along y neither finger is pushed open: both push P, friction carries 2 mu P. A finger already
+// on its catch (ratchet off) holds under any load.
+TEST(GripWrench, ARatchetHoldsOnlyWhenTheLoadPushesIntoItsFinger) {
+  constexpr double kP = 6;  // N
+  GripWrenchInput in = opposed();
+  in.mass_kg = 0;
+  in.proximal[2].axis = -Eigen::Vector3d::UnitY();  // the finger at -x closes the other way
+  const GripWrench symmetric = [&] {
+    GripWrenchInput s = in;
+    for (int f : {0, 2}) s.proximal[static_cast<std::size_t>(f)].hold_nm = 2 * kP * kH;
+    return gripWrench(s);
+  }();
+  EXPECT_NEAR(symmetric.direction_force_n[0], 2 * kP, 1e-6);
+  for (int f : {0, 2}) {
+    WrenchJoint& j = in.proximal[static_cast<std::size_t>(f)];
+    j.push_nm = kP * kH;
+    j.hold_nm = 2 * kP * kH;
+    j.ratchet = true;
+  }
+  GripWrench w = gripWrench(in);
+  ASSERT_TRUE(w.note.empty()) << w.note;
+  EXPECT_NEAR(w.direction_force_n[0], kP, 1e-6);
+  EXPECT_NEAR(w.direction_force_n[8], kP, 1e-6);
+  EXPECT_NEAR(w.direction_force_n[4], 2 * kMu * kP, 1e-6);
+  // The push's tolerance: the trailing finger may push as little as P / 1.25, the others as
+  // much as 1.25 P along the tangent.
+  for (int f : {0, 2}) in.proximal[static_cast<std::size_t>(f)].push_tolerance = 1.25;
+  w = gripWrench(in);
+  EXPECT_NEAR(w.direction_force_n[0], 2 * kP - kP / 1.25, 1e-6);
+  EXPECT_NEAR(w.direction_force_n[4], 2 * kMu * 1.25 * kP, 1e-6);
+  // The finger at -x on its catch: a load along -x now meets its full hold.
+  in.proximal[2].ratchet = false;
+  w = gripWrench(in);
+  EXPECT_NEAR(w.direction_force_n[8], 2 * kP - kP / 1.25, 1e-6);
+  EXPECT_NEAR(w.direction_force_n[0], 2 * kP - kP / 1.25, 1e-6);
+  EXPECT_NEAR(w.direction_force_n[4], 2 * kMu * 1.25 * kP, 1e-6);  // the x balance: both at most 1.25 P
+}

@@ -547,12 +547,18 @@ TEST_P(EnginePhysics, WrenchSpaceFollowsMuAndNotTheDriveTorques) {
                 engineName(GetParam()), mu, r.wrench_force_n, r.wrench_weakest_deg, r.wrench_torque_nmm,
                 r.grip_force_n, r.wrench_force_ratio);
   }
-  for (std::size_t i = 1; i < at.size(); ++i) {
+  for (std::size_t i = 1; i < at.size(); ++i)
     EXPECT_NEAR(at[i].grip_force_n, at[0].grip_force_n, 0.1 * at[0].grip_force_n);
-    EXPECT_GT(at[i].wrench_force_n, at[i - 1].wrench_force_n);
-  }
+  // At mu 0.3 friction limits the weakest direction (along the brick's sides: near mu times the
+  // drives' pushes); from mu 0.8 the drives do: a push towards the thumb is held by the thumb's
+  // motor and ratchet against the pushes of F1 and F2, whatever the friction (the slow ramps
+  // of `gripsim fidelity --studies wrench` slip there at 19-20 N at every mu).
+  EXPECT_GT(at[0].wrench_force_ratio, 0.8);
+  EXPECT_GT(at[1].wrench_force_n, 1.5 * at[0].wrench_force_n);
+  EXPECT_NEAR(at[2].wrench_force_n, at[1].wrench_force_n, 0.1 * at[1].wrench_force_n);
+  for (std::size_t i = 1; i < at.size(); ++i)
+    EXPECT_NEAR(std::abs(at[i].wrench_weakest_deg - 180), 90, 1e-9) << "mu " << i;  // palm +y or -y
   EXPECT_GT(at[2].wrench_torque_nmm, 3 * at[0].wrench_torque_nmm);  // mu 5 times
-  EXPECT_GT(at[0].wrench_force_ratio, 0.8);  // friction-limited at mu 0.3: near mu times the drives' pushes
   PhysicsSettings half = p;
   half.finger_torque_nm /= 2;
   half.thumb_torque_nm /= 2;

@@ -18,6 +18,10 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kMToMm = 1e3;
+// A load moves the object into a finger when its motion there has more than sin 5 deg of it
+// against the finger's push (WrenchJoint::ratchet): a motion along the pad's face does not
+// backdrive the finger.
+constexpr double kPushedIntoCos = 0.0871557427;
 
 struct ProbDeleter {
   void operator()(glp_prob* p) const { glp_delete_prob(p); }
@@ -74,16 +78,42 @@ GripWrench gripWrench(const GripWrenchInput& in) {
       if (c.segment == FingerSegment::Proximal || c.segment == FingerSegment::Distal) joint_row[c.finger] = -1;
       if (c.segment == FingerSegment::Distal) joint_row[3 + c.finger] = -1;
     }
+    // Whether the load moves the object into finger f (its ratchets then hold): the object's
+    // motion under the load at each of the finger's contacts (the load's direction, or the
+    // rotation's velocity about the centre of mass) against the contact's normal, their mean.
+    auto pushedInto = [&](int f) {
+      double sum = 0;
+      int count = 0;
+      for (const auto& c : in.contacts) {
+        if (c.finger != f) continue;
+        Eigen::Vector3d v = force;
+        if (torque.norm() > 0) v = torque.cross(c.point_m - in.com_m);
+        if (v.norm() < 1e-12) continue;
+        sum += v.normalized().dot(c.normal.normalized());
+        ++count;
+      }
+      return count > 0 && sum / count < -kPushedIntoCos;
+    };
     for (int j = 0; j < 6; ++j) {
       if (joint_row[j] == 0) continue;
       const WrenchJoint& jt = j < 3 ? in.proximal[j] : in.distal[j - 3];
       joint_row[j] = glp_add_rows(P, 1);
-      const double hold_nmm = jt.hold_nm * kMToMm;
-      if (std::isfinite(hold_nmm))
-        glp_set_row_bnds(P, joint_row[j], hold_nmm > 0 ? GLP_DB : GLP_FX, -std::max(0.0, hold_nmm),
-                         std::max(0.0, hold_nmm));
+      // The drive's closing torque is minus the row (the contacts' torque on the finger):
+      // the row lies in [-most, -least].
+      const double hold_nmm = std::max(0.0, jt.hold_nm) * kMToMm;
+      const double tol = std::max(1.0, jt.push_tolerance);
+      double least_nmm = -hold_nmm, most_nmm = hold_nmm;
+      if (!std::isnan(jt.push_nm)) {
+        least_nmm = jt.push_nm * kMToMm / tol;
+        most_nmm = jt.ratchet && !pushedInto(j % 3) ? jt.push_nm * kMToMm * tol
+                                                     : std::max(hold_nmm, jt.push_nm * kMToMm * tol);
+      }
+      if (!std::isfinite(hold_nmm))
+        glp_set_row_bnds(P, joint_row[j], std::isfinite(least_nmm) ? GLP_UP : GLP_FR, 0, -least_nmm);
+      else if (most_nmm > least_nmm)
+        glp_set_row_bnds(P, joint_row[j], GLP_DB, -most_nmm, -least_nmm);
       else
-        glp_set_row_bnds(P, joint_row[j], GLP_FR, 0, 0);
+        glp_set_row_bnds(P, joint_row[j], GLP_FX, -most_nmm, -most_nmm);
     }
 
     // Columns: each contact's cone generators (their weight is a share of its normal force, N).

@@ -76,6 +76,11 @@ constexpr double kRatchetBacklashRad = 0.005;  // the ratchet catches this far b
 // (test_trial BoundedForcesFollowTheMotorTorques), at 1 within 1 %; an unbounded one gave
 // hundreds of newtons.
 constexpr double kRatchetTorqueFactor = 1.0;
+// A finger within this of its ratchet's angle is on the catch (the wrench LP's drives): a tenth
+// of the backlash. At the end of a hold a finger is either there (Bullet: within 1e-5 rad;
+// MuJoCo's catch, a stiff servo, lets it sink up to about 1e-3 rad) or clear of it by 2e-3 rad
+// or more (it closed further after the catch was set).
+constexpr double kOnCatchRad = 0.1 * kRatchetBacklashRad;
 constexpr double kForceWindowS = 0.01;       // peak_pad_force_n is a mean over this window
 // The jam rule (TrialResult::drive_load_ratio): a finger's contacts load one of its joints beyond
 // what that joint's drive can hold, i.e. the force came from something rigid (a joint limit, the
@@ -334,6 +339,8 @@ private:
   GripWrench wrench_;
   void sampleWrench();
   void measureWrench();
+  enum class WrenchDrives { Mechanism, MechanismExact, Hold, Closing };
+  void setWrenchDrives(WrenchDrives drives, GripWrenchInput* in) const;
   double proximalHoldNm(int finger) const;
   double distalHoldNm(int finger) const;
   double last_touch_s_ = 0;
@@ -362,6 +369,7 @@ private:
   // so a stalled finger can still close under its torque but not open; without it the thumb
   // yields to F1 + F2 and the object is rolled out of the grasp.
   std::array<double, 3> guide_rate_radps_{}, guide_start_rad_{}, joint_lower_rad_{}, joint_upper_rad_{}, torque_nm_{};
+  std::array<double, 3> ratchet_catch_rad_{};  // each proximal ratchet's angle (engageRatchets)
   bool guides_ = false, ratchet_ = false;
   double close_start_s_ = 0;
   void startGuides(const std::array<double, 3>& planned_rad, double velocity_radps);
@@ -408,9 +416,10 @@ void TrialRun::startGuides(const std::array<double, 3>& planned_rad, double velo
 // motors' in a 5 s hold, test_trial BoundedForcesFollowTheMotorTorques).
 void TrialRun::engageRatchets() {
   ratchet_ = true;
-  for (int f = 0; f < 3; ++f)
-    engine_->setProximalBounds(f, engine_->proximalAngle(f) - kRatchetBacklashRad, joint_upper_rad_[f],
-                               kRatchetTorqueFactor * torque_nm_[f]);
+  for (int f = 0; f < 3; ++f) {
+    ratchet_catch_rad_[f] = engine_->proximalAngle(f) - kRatchetBacklashRad;
+    engine_->setProximalBounds(f, ratchet_catch_rad_[f], joint_upper_rad_[f], kRatchetTorqueFactor * torque_nm_[f]);
+  }
 }
 
 void TrialRun::advanceGuides(double closing_s) {
@@ -596,6 +605,49 @@ void TrialRun::sampleWrench() {
   in.plane_y = v3(palm.getColumn(1));
 }
 
+// The drives' bounds in the wrench LP (grip_wrench.hpp's WrenchJoint). Mechanism, the default:
+// each proximal joint is a stalled torque-limited motor pushing its closing torque T, with the
+// ratchet behind it (kRatchetBacklashRad below the stall angle, strength kRatchetTorqueFactor T):
+// it pushes T, and holds up to (1 + kRatchetTorqueFactor) T only when it is on its catch at the
+// end of the hold (within kOnCatchRad), or when the load moves the object into the finger and
+// backdrives it onto the catch. The distal joint is a position servo on the mimic relation
+// holding kDistalHoldTorques T in either sense; once broken away a torque-limited motor pushing
+// T. A push is T within the factor kJamRatio either way, the allowance the jam rule makes for
+// the solver's tolerance on a drive's bound (and the links' own weight loads the joints too);
+// MechanismExact, for comparison, the pushes exactly T. Hold (the first version): every joint's load within
+// its hold in either sense, as if every finger could push with what its ratchet holds. Closing:
+// every joint within T in either sense.
+void TrialRun::setWrenchDrives(WrenchDrives drives, GripWrenchInput* in) const {
+  for (int f = 0; f < 3; ++f) {
+    WrenchJoint& p = in->proximal[static_cast<std::size_t>(f)];
+    WrenchJoint& d = in->distal[static_cast<std::size_t>(f)];
+    p.push_nm = d.push_nm = kNaN;
+    p.ratchet = d.ratchet = false;
+    switch (drives) {
+      case WrenchDrives::Mechanism:
+      case WrenchDrives::MechanismExact:
+        p.push_nm = torque_nm_[f];
+        p.hold_nm = proximalHoldNm(f);
+        p.push_tolerance = drives == WrenchDrives::Mechanism ? kJamRatio : 1.0;
+        // A finger already on its catch at the end of the hold holds under any load.
+        p.ratchet = engine_->proximalAngle(f) > ratchet_catch_rad_[f] + kOnCatchRad;
+        d.hold_nm = distalHoldNm(f);
+        if (engine_->brokenAway(f)) {
+          d.push_nm = torque_nm_[f];
+          d.push_tolerance = p.push_tolerance;
+        }
+        break;
+      case WrenchDrives::Hold:
+        p.hold_nm = proximalHoldNm(f);
+        d.hold_nm = distalHoldNm(f);
+        break;
+      case WrenchDrives::Closing:
+        p.hold_nm = d.hold_nm = torque_nm_[f];
+        break;
+    }
+  }
+}
+
 // The wrench space's LPs at the end of the hold (TrialResult::wrench_force_n).
 void TrialRun::measureWrench() {
   if (gone_ || grip_force_steps_ == 0) {
@@ -607,10 +659,7 @@ void TrialRun::measureWrench() {
   in.mass_kg = object_model_.mass.mass_kg;
   in.gravity_mps2 = Eigen::Vector3d(0, 0, -kGravityMps2);
   in.mu = cond_.mu;
-  for (int f = 0; f < 3; ++f) {
-    in.proximal[static_cast<std::size_t>(f)].hold_nm = proximalHoldNm(f);
-    in.distal[static_cast<std::size_t>(f)].hold_nm = distalHoldNm(f);
-  }
+  setWrenchDrives(WrenchDrives::Mechanism, &in);
   wrench_ = gripWrench(in);
   const GripWrench& w = wrench_;
   if (w.weakest_direction >= 0 && std::isfinite(w.force_n))
@@ -989,13 +1038,17 @@ void TrialRun::slipRamp(SlipDirection direction, int wrench_direction, SlipRampR
     along = palm_x * btScalar(std::cos(a)) + palm_y * btScalar(std::sin(a));
     if (static_cast<std::size_t>(wrench_direction) < wrench_.direction_force_n.size())
       out->predicted_n = wrench_.direction_force_n[static_cast<std::size_t>(wrench_direction)];
-    GripWrenchInput motor = wrench_in_;
-    for (int f = 0; f < 3; ++f)
-      motor.proximal[static_cast<std::size_t>(f)].hold_nm = motor.distal[static_cast<std::size_t>(f)].hold_nm =
-          torque_nm_[f];
-    const GripWrench wm = gripWrench(motor);
-    if (static_cast<std::size_t>(wrench_direction) < wm.direction_force_n.size())
-      out->predicted_motor_n = wm.direction_force_n[static_cast<std::size_t>(wrench_direction)];
+    auto alternative = [&](WrenchDrives drives) {
+      GripWrenchInput in = wrench_in_;
+      setWrenchDrives(drives, &in);
+      const GripWrench w = gripWrench(in);
+      return static_cast<std::size_t>(wrench_direction) < w.direction_force_n.size()
+                 ? w.direction_force_n[static_cast<std::size_t>(wrench_direction)]
+                 : kNaN;
+    };
+    out->predicted_exact_n = alternative(WrenchDrives::MechanismExact);
+    out->predicted_hold_n = alternative(WrenchDrives::Hold);
+    out->predicted_motor_n = alternative(WrenchDrives::Closing);
   }
   // Sliding is the object's travel against the pads (the fingers' own give is not a slip):
   // the mean over the touching fingers of its centre's shift in each distal link's frame.

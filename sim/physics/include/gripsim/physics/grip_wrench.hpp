@@ -13,8 +13,11 @@
 //     times gravity, at the centre of mass) and the load s d (or the torque s z) sum to zero;
 //   - for each finger, the torque its contacts' forces put on its proximal joint (all of the
 //     finger's contacts) and on its distal joint (the distal link's contacts), about the joint's
-//     axis (the transpose of the finger's Jacobian), at most the joint's hold in either sense.
-//     A contact on another link of a finger (its knuckle) loads only the spread joint, which is
+//     axis (the transpose of the finger's Jacobian), balanced by the joint's drive: a closing
+//     torque from its push to its hold (WrenchJoint). A ratchet joint (a stalled motor with a
+//     one-sided catch behind it) holds more than its push only when the load moves the object
+//     into the finger, backdriving it onto the catch; under every other load it pushes. A
+//     contact on another link of a finger (its knuckle) loads only the spread joint, which is
 //     taken as rigid.
 // A direction whose LP is unbounded (no drive bounds it: a contact on a rigid link) counts as
 // infinite; the grip's figure is the smallest over the directions.
@@ -38,11 +41,22 @@ struct WrenchContact {
   Eigen::Vector3d normal = Eigen::Vector3d::UnitX();  // unit, the finger's push on the object (into it)
 };
 
-// A finger joint: a point on its axis, the axis, and what its drive holds (N m, > 0).
+// A finger joint: a point on its axis, the axis (positive rotation closes the finger), and its
+// drive's closing torque (N m). push_nm is what the drive applies of itself (a stalled
+// torque-limited motor pushes its torque), within a factor push_tolerance either way (the
+// engine's solver, the links' own weight); NaN: a position servo, which holds in either sense,
+// its torque anywhere in [-hold_nm, hold_nm]. hold_nm (> 0) is the most it holds once
+// backdriven. With ratchet set (a motor with a one-sided catch kept behind it, not yet on the
+// catch), it holds more than its push only under a load that moves the object into the finger
+// (the object's motion under the load against the finger's contacts' normals, their mean, more
+// than sin 5 deg), which backdrives it onto the catch; under any other load it pushes.
 struct WrenchJoint {
   Eigen::Vector3d origin_m = Eigen::Vector3d::Zero();
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
   double hold_nm = 0;
+  double push_nm = std::numeric_limits<double>::quiet_NaN();
+  double push_tolerance = 1;
+  bool ratchet = false;
 };
 
 struct GripWrenchInput {

@@ -69,16 +69,17 @@ struct TrialResult {
   // The grip's wrench space at the end of the hold, before the shake (grip_wrench.hpp, issue
   // 24): an LP over the contacts of the hold's last steps (those of the latest step with the
   // most fingers on, within its last 0.1 s), each in an 8-facet friction cone at the trial's
-  // mu, each finger's proximal and distal joint loads within their drive's hold (the motor
-  // and its ratchet; the distal servo), the object's weight balanced in full 3D. NaN when it
-  // could not be computed, with the reason in wrench_note.
+  // mu, each finger's joints balanced by its drives as they act (each proximal motor pushing
+  // its closing torque, its ratchet holding up to as much again only under a load that pushes
+  // the object into that finger; the distal servo within its hold either way), the object's
+  // weight balanced in full 3D. NaN when it could not be computed, with the reason in
+  // wrench_note.
   double wrench_force_n = std::numeric_limits<double>::quiet_NaN();     // smallest of 16 in-plane directions at the centre of mass
   double wrench_torque_nmm = std::numeric_limits<double>::quiet_NaN();  // weaker sense, about the palm's normal
   double wrench_weakest_deg = std::numeric_limits<double>::quiet_NaN(); // wrench_force_n's direction, from the palm's x towards its y axis
   double grip_force_n = std::numeric_limits<double>::quiet_NaN();       // sum of the normal forces, the hold's last 0.1 s mean
-  // wrench_force_n / (mu grip_force_n). The LP lets a finger push up to its drive's hold (twice
-  // its closing torque), so a grip limited by friction alone on pads at their closing force
-  // scores up to about 2.
+  // wrench_force_n / (mu grip_force_n): about 1 for a grip limited by friction on pads at their
+  // closing force; below 1 where a drive gives way first.
   double wrench_force_ratio = std::numeric_limits<double>::quiet_NaN();
   std::string wrench_note;                  // empty when the LPs were solved; else why NaN
   // Per finger [F1, F2, F3]. Slide and error are NaN for a finger not on the object after closing.
@@ -167,10 +168,15 @@ struct SlipRampResult {
   double normal_force_n = std::numeric_limits<double>::quiet_NaN();  // sum over fingers, 10 ms mean just before
   double coulomb_n = std::numeric_limits<double>::quiet_NaN();       // mu * normal_force_n
   // In-plane ramps (runWrenchRamp): the wrench LP's limit along the ramp's direction, from the
-  // same run's hold (TrialResult::wrench_force_n's LP for that one direction).
+  // same run's hold (TrialResult::wrench_force_n's LP for that one direction: each motor pushing
+  // its closing torque, a ratchet holding more only when the load pushes into its finger).
   double predicted_n = std::numeric_limits<double>::quiet_NaN();
-  // The same LP with each joint bounded by the finger's closing torque alone (the motor's push,
-  // no ratchet, the distal servo at one closing torque): the alternative bound, for comparison.
+  // Three alternative bounds, for comparison: the same drives with each push exactly its closing
+  // torque (no tolerance), every joint's load within its drive's hold in either sense (the LP's
+  // first version: any finger may push with what its ratchet holds), and every joint within the
+  // finger's closing torque alone in either sense.
+  double predicted_exact_n = std::numeric_limits<double>::quiet_NaN();
+  double predicted_hold_n = std::numeric_limits<double>::quiet_NaN();
   double predicted_motor_n = std::numeric_limits<double>::quiet_NaN();
 };
 SlipRampResult runSlipRamp(const Contour& contour, const Configuration& config, const TrialConditions& conditions,
