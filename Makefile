@@ -25,11 +25,13 @@ demo: build
 reference: build
 	tools/reference.sh $(BUILD_DIR)
 
-# The probability study's grips include the MPEG-7 silhouettes of tests/data/mpeg7 (110 mm).
+# The probability and wrench studies' grips include the MPEG-7 silhouettes of tests/data/mpeg7 (110 mm).
 FIDELITY_SHAPES = $(addprefix --shape ,$(sort $(wildcard tests/data/mpeg7/*.png)))
 fidelity: build
 	$(BUILD_DIR)/gripsim fidelity --out results/fidelity $(FIDELITY_SHAPES)
 	$(BUILD_DIR)/gripsim fidelity --engine mujoco --out results/fidelity/mujoco $(FIDELITY_SHAPES)
+	$(BUILD_DIR)/gripsim fidelity --studies wrench --out results/fidelity $(FIDELITY_SHAPES)
+	$(BUILD_DIR)/gripsim fidelity --studies wrench --engine mujoco --out results/fidelity/mujoco $(FIDELITY_SHAPES)
 
 # The two-engine campaign (issue 14, tools/engines.sh): every trial in Bullet and in MuJoCo,
 # results/engines/ with the report's Two engines section and snapshots of the disagreements.

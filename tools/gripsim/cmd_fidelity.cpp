@@ -3,6 +3,7 @@
 // setting), convergence_trials.csv (every trial at the setting and at its reference),
 // disturbance_convergence.csv, friction_ramp.csv, sensitivity.csv and sensitivity_trials.csv (the noise floor), and README.md with the tables and the chosen setting.
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
@@ -251,22 +252,39 @@ void frictionRampStudy(const Opts& o, std::ostringstream& md) {
 void wrenchStudy(const Opts& o, std::ostringstream& md) {
   struct Case {
     std::string shape;
+    bool file = false;  // a --shape file (else a built-in shape)
     double mu = 0;
     int direction = 0;
     physics::SlipRampResult r;
   };
-  const std::vector<std::string> shapes = {"brick", "duck", "lshape", "triangle", "calliper"};
+  const std::vector<std::string> builtins = {"brick", "duck", "lshape", "triangle", "calliper"};
   const std::vector<double> mus = {0.3, 0.8, 1.5};
   const std::vector<int> directions = {0, 4, 8, 12};  // of 16: the palm's +x, +y, -x, -y
   std::vector<Case> cases;
   std::map<std::string, std::pair<Contour, Configuration>> grips;
-  for (const auto& shape : shapes) {
+  for (const auto& shape : builtins) {
     Contour c = io::builtinShape(shape);
     Configuration cfg = rankContour(c).best().config;
     grips.emplace(shape, std::make_pair(std::move(c), std::move(cfg)));
     for (double mu : mus)
-      for (int d : directions) cases.push_back({shape, mu, d, {}});
+      for (int d : directions) cases.push_back({shape, false, mu, d, {}});
   }
+  // Each shape file's best grip at one mu, in turn 0.3, 0.8, 1.5 over the files (those with a
+  // feasible grip), in the same four directions.
+  io::ImageScale scale;
+  scale.size_mm = o.size_mm;
+  int turn = 0;
+  for (const auto& file : o.shapes) {
+    io::LoadNotes notes;
+    Contour c = io::loadShape(file, scale, &notes);
+    const Ranking rk = rankContour(c);
+    if (rk.config_order.empty()) continue;
+    const std::string name = std::filesystem::path(file).stem().string();
+    grips.emplace(name, std::make_pair(std::move(c), rk.best().config));
+    const double mu = mus[static_cast<std::size_t>(turn++ % 3)];
+    for (int d : directions) cases.push_back({name, true, mu, d, {}});
+  }
+  std::fprintf(stderr, "fidelity: wrench ramps, %zu grips x 4 directions (%zu ramps)\n", grips.size(), cases.size());
   std::atomic<std::size_t> next{0};
   std::vector<std::thread> pool;
   for (int t = 0; t < std::min<int>(o.jobs, int(cases.size())); ++t)
@@ -282,28 +300,37 @@ void wrenchStudy(const Opts& o, std::ostringstream& md) {
   for (auto& t : pool) t.join();
 
   std::ostringstream csv;
-  io::writeCsvRow(csv, {"shape", "mu", "direction_deg", "held", "predicted_n", "slip_load_n", "ratio",
-                        "predicted_motor_n", "ratio_motor", "normal_force_n", "wrench_force_n", "grip_force_n",
-                        "wrench_note"});
-  std::vector<double> predicted, measured, ratios, predicted_motor, measured_motor, ratios_motor;
-  std::map<double, std::vector<double>> by_mu, by_mu_motor;
+  io::writeCsvRow(csv, {"shape", "shape_set", "mu", "direction_deg", "held", "slip_load_n", "predicted_n", "ratio",
+                        "predicted_exact_n", "ratio_exact", "predicted_hold_n", "ratio_hold", "predicted_motor_n",
+                        "ratio_motor", "normal_force_n", "wrench_force_n", "grip_force_n", "wrench_note"});
+  // Per LP (0 the recorded one, 1 its pushes exact, 2 the drives' holds either way, 3 the closing
+  // torques either way) and per subset: the pairs' predictions, slip loads and ratios.
+  struct Pairs {
+    std::vector<double> predicted, measured, ratios;
+  };
+  using Subsets = std::map<std::string, std::array<Pairs, 4>>;
+  Subsets subsets;
+  std::vector<std::string> order = {"all", "built-in shapes"};
+  if (!o.shapes.empty()) order.push_back("shape files");
+  for (double mu : mus) order.push_back("mu " + formatShortest(mu));
   for (const auto& k : cases) {
-    const double ratio = k.r.load_n / k.r.predicted_n, ratio_motor = k.r.load_n / k.r.predicted_motor_n;
-    io::writeCsvRow(csv, {k.shape, formatShortest(k.mu), formatShortest(22.5 * k.direction), k.r.held ? "1" : "0",
-                          n(k.r.predicted_n), n(k.r.load_n), n(ratio), n(k.r.predicted_motor_n), n(ratio_motor),
-                          n(k.r.normal_force_n),
-                          n(k.r.trial.wrench_force_n), n(k.r.trial.grip_force_n), k.r.trial.wrench_note});
-    if (k.r.held && std::isfinite(k.r.predicted_n) && std::isfinite(k.r.load_n)) {
-      predicted.push_back(k.r.predicted_n);
-      measured.push_back(k.r.load_n);
-      ratios.push_back(ratio);
-      by_mu[k.mu].push_back(ratio);
-    }
-    if (k.r.held && std::isfinite(k.r.predicted_motor_n) && std::isfinite(k.r.load_n)) {
-      predicted_motor.push_back(k.r.predicted_motor_n);
-      measured_motor.push_back(k.r.load_n);
-      ratios_motor.push_back(ratio_motor);
-      by_mu_motor[k.mu].push_back(ratio_motor);
+    const std::array<double, 4> lp = {k.r.predicted_n, k.r.predicted_exact_n, k.r.predicted_hold_n,
+                                      k.r.predicted_motor_n};
+    io::writeCsvRow(csv, {k.shape, k.file ? "file" : "builtin", formatShortest(k.mu),
+                          formatShortest(22.5 * k.direction), k.r.held ? "1" : "0", n(k.r.load_n), n(lp[0]),
+                          n(k.r.load_n / lp[0]), n(lp[1]), n(k.r.load_n / lp[1]), n(lp[2]), n(k.r.load_n / lp[2]),
+                          n(lp[3]), n(k.r.load_n / lp[3]),
+                          n(k.r.normal_force_n), n(k.r.trial.wrench_force_n), n(k.r.trial.grip_force_n),
+                          k.r.trial.wrench_note});
+    for (std::size_t m = 0; m < 4; ++m) {
+      if (!(k.r.held && std::isfinite(lp[m]) && lp[m] > 0 && std::isfinite(k.r.load_n))) continue;
+      for (const std::string& set :
+           {std::string("all"), std::string(k.file ? "shape files" : "built-in shapes"), "mu " + formatShortest(k.mu)}) {
+        Pairs& p = subsets[set][m];
+        p.predicted.push_back(lp[m]);
+        p.measured.push_back(k.r.load_n);
+        p.ratios.push_back(k.r.load_n / lp[m]);
+      }
     }
   }
   io::writeFileAtomic(o.out + "/wrench_validation.csv", csv.str());
@@ -315,32 +342,49 @@ void wrenchStudy(const Opts& o, std::ostringstream& md) {
   std::ostringstream w;
   w << "# The grip's wrench LP against slow ramps: " << physics::engineName(o.base.engine) << "\n\n"
     << "Regenerate: `build/gripsim fidelity --studies wrench --engine " << physics::engineName(o.base.engine)
-    << " --out " << o.out << "`. The best grip of each of " << shapes.size()
-    << " built-in shapes (weight 1) at mu 0.3, 0.8 and 1.5: a fresh trial to the end of the hold (no shake), "
+    << " --out " << o.out << "`" << (o.shapes.empty() ? "" : " with each MPEG-7 silhouette of tests/data/mpeg7 as a `--shape` (`--size-mm " + formatShortest(o.size_mm) + "`)")
+    << ". The best grip of each of " << builtins.size()
+    << " built-in shapes (weight 1) at mu 0.3, 0.8 and 1.5";
+  if (!o.shapes.empty())
+    w << ", and of each of the " << (grips.size() - builtins.size()) << " shape files with a feasible grip (of "
+      << o.shapes.size() << ") at one mu, 0.3, 0.8 and 1.5 in turn";
+  w << ": a fresh trial to the end of the hold (no shake), "
     << "the LP of TrialResult::wrench_force_n over its contacts, then a force at the centre of mass ramped at "
     << "20 N/s along one of the LP's in-plane directions (the palm's +x, +y, -x, -y) until the object has slid "
     << "2 mm against the fingers' distal links (their mean). Slip load: the ramped force just before; ratio: slip "
     << "load over the LP's limit along that direction. A ramp that reached 400 N, or a grip that dropped before "
-    << "it, has no ratio. Two LPs: the recorded one (TrialResult::wrench_force_n), each finger's joints bounded by "
-    << "its drive's hold (proximal: motor and ratchet, twice the closing torque; distal: the servo's two closing "
-    << "torques, one once broken away), and, for comparison, every joint bounded by the closing torque alone "
-    << "(the motor's push).\n\n"
-    << "| | pairs | median ratio, hold | Spearman, hold | pairs | median ratio, closing torque | Spearman, closing torque |\n"
-    << "|---|---|---|---|---|---|---|\n"
-    << "| all | " << ratios.size() << " | " << n(medianOf(ratios), 2) << " | "
-    << (ratios.size() > 2 ? n(spearmanCorrelation(predicted, measured), 2) : "-") << " | " << ratios_motor.size()
-    << " | " << n(medianOf(ratios_motor), 2) << " | "
-    << (ratios_motor.size() > 2 ? n(spearmanCorrelation(predicted_motor, measured_motor), 2) : "-") << " |\n";
-  for (const auto& [mu, r] : by_mu)
-    w << "| mu " << formatShortest(mu) << " | " << r.size() << " | " << n(medianOf(r), 2) << " | | "
-      << by_mu_motor[mu].size() << " | " << n(medianOf(by_mu_motor[mu]), 2) << " | |\n";
-  w << "\n| shape | mu | direction deg | LP N | slip load N | ratio | LP, closing torque N | ratio | total normal N |\n"
-    << "|---|---|---|---|---|---|---|---|---|\n";
-  for (const auto& k : cases)
+    << "it, has no ratio. Four LPs over the same contacts: the recorded one (TrialResult::wrench_force_n, the "
+    << "drives as they act: each proximal motor pushes its closing torque T, within a factor 1.25 either way; "
+    << "its ratchet holds up to 2 T only when the finger is on its catch at the end of the hold or the load moves "
+    << "the object into that finger; the distal servo holds 2 T either way, a broken-away distal motor pushes T), "
+    << "the same with each push exactly T (exact), the first version's (every joint within its drive's hold, "
+    << "2 T, either way: any finger may push with what its ratchet holds; holds), and every joint within T "
+    << "either way (closing torque). Spearman: of the LP's limit with the slip load over the pairs.\n\n"
+    << "| | pairs | median ratio | Spearman | median ratio, exact | Spearman, exact | median ratio, holds | "
+       "Spearman, holds | median ratio, closing torque | Spearman, closing torque |\n"
+    << "|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& set : order) {
+    auto it = subsets.find(set);
+    if (it == subsets.end()) continue;
+    const std::size_t pairs = it->second[0].ratios.size();
+    w << "| " << set << " | " << pairs;
+    // Another LP's median over fewer pairs (an LP with no figure for some) says over how many.
+    for (const Pairs& p : it->second)
+      w << " | " << n(medianOf(p.ratios), 2)
+        << (p.ratios.size() != pairs ? " (" + std::to_string(p.ratios.size()) + " pairs)" : "") << " | "
+        << (p.ratios.size() > 2 ? n(spearmanCorrelation(p.predicted, p.measured), 2) : "-");
+    w << " |\n";
+  }
+  w << "\n| shape | mu | direction deg | slip load N | LP N | ratio | LP, exact N | ratio | LP, holds N | ratio | "
+       "LP, closing torque N | ratio | total normal N |\n"
+    << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& k : cases) {
     w << "| " << k.shape << " | " << formatShortest(k.mu) << " | " << formatShortest(22.5 * k.direction) << " | "
-      << (k.r.held ? n(k.r.predicted_n, 2) : "dropped") << " | " << n(k.r.load_n, 2) << " | "
-      << n(k.r.load_n / k.r.predicted_n, 2) << " | " << n(k.r.predicted_motor_n, 2) << " | "
-      << n(k.r.load_n / k.r.predicted_motor_n, 2) << " | " << n(k.r.normal_force_n, 2) << " |\n";
+      << (k.r.held ? n(k.r.load_n, 2) : "dropped");
+    for (double lp : {k.r.predicted_n, k.r.predicted_exact_n, k.r.predicted_hold_n, k.r.predicted_motor_n})
+      w << " | " << n(lp, 2) << " | " << n(k.r.load_n / lp, 2);
+    w << " | " << n(k.r.normal_force_n, 2) << " |\n";
+  }
   io::writeFileAtomic(o.out + "/wrench_validation.md", w.str());
   md << "\n" << w.str();
 }
@@ -471,7 +515,7 @@ void addFidelityCommand(CLI::App& app) {
   cmd->add_option("--grips", o->grips, "grips of the probability study (0: every grip of its sample)")
       ->check(CLI::Range(0, 100000))->capture_default_str();
   cmd->add_option("--shape", o->shapes, "shape files (contours, images, meshes) beside the built-in shapes in the "
-                  "probability study; repeatable");
+                  "probability and wrench studies; repeatable");
   cmd->add_option("--size-mm", o->size_mm, "longest side of the --shape images, mm")
       ->check(CLI::Range(1.0, 2000.0))->capture_default_str();
   cmd->callback([o] { run(*o); });
