@@ -8,10 +8,13 @@
 
 #include <filesystem>
 #include <fstream>
+#include <limits>
+#include <map>
 #include <random>
 #include <regex>
 #include <sstream>
 
+#include "gripsim/analysis.hpp"
 #include "gripsim/error.hpp"
 #include "gripsim/campaign/campaign_store.hpp"
 #include "gripsim/io/weights_file.hpp"
@@ -1132,4 +1135,138 @@ TEST(Report, ASmallAllCleanCampaignIsStatedNotBroken) {
   EXPECT_FALSE(std::regex_search(slurp(stdout_file), nan)) << slurp(stdout_file);
   EXPECT_NE(slurp(stdout_file).find("learned weights: not fitted"), std::string::npos) << slurp(stdout_file);
   EXPECT_FALSE(fs::exists(dir / "cli" / "weights.json"));
+}
+
+namespace {
+
+// Three shapes of held or clean trials with wrench figures, c1 = quality = 1 - epsilon:
+//   shape a: c1 0.1 ... 0.6, force 60 50 40 30 20 10 (better grips stronger: oriented +1),
+//            torque 1 ... 6 (-1), ratio NaN for the first trial, then 0.5 0.4 0.3 0.2 0.1 (+1);
+//   shape b: c1 0.1 ... 0.5, force 10 30 20 40 50 (oriented -0.9), torque 5 4 3 2 1 (+1),
+//            ratio 1 ... 5 (-1);
+//   shape c: four trials (below the five a shape's Spearman needs), force rising with c1.
+// Besides, a dropped trial of each shape with a force of 999 (not held: left out), and a
+// held trial of shape a without any wrench figure (the LP had none).
+std::vector<TrialRecord> wrenchRecords() {
+  struct Row {
+    const char* shape;
+    double c1;
+    TrialOutcome outcome;
+    double force, torque, ratio;
+  };
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  std::vector<Row> rows;
+  const double fa[] = {60, 50, 40, 30, 20, 10}, ra[] = {nan, 0.5, 0.4, 0.3, 0.2, 0.1};
+  for (int i = 0; i < 6; ++i)
+    rows.push_back({"a", 0.1 * (i + 1), i % 2 ? TrialOutcome::Held : TrialOutcome::Clean, fa[i], double(i + 1), ra[i]});
+  const double fb[] = {10, 30, 20, 40, 50};
+  for (int i = 0; i < 5; ++i)
+    rows.push_back({"b", 0.1 * (i + 1), TrialOutcome::Clean, fb[i], double(5 - i), double(i + 1)});
+  for (int i = 0; i < 4; ++i) rows.push_back({"c", 0.1 * (i + 1), TrialOutcome::Clean, 10.0 * (i + 1), 1.0 * i, 1});
+  for (const char* s : {"a", "b", "c"}) rows.push_back({s, 0.05, TrialOutcome::Dropped, 999, 999, 999});
+  rows.push_back({"a", 0.65, TrialOutcome::Held, nan, nan, nan});
+  std::vector<TrialRecord> out;
+  int seed = 0;
+  for (const Row& row : rows) {
+    TrialRecord r;
+    r.trial.key = {row.shape, seed, 0, 0};  // one configuration per trial
+    r.trial.rank = 1;
+    r.trial.criteria[C1] = row.c1;
+    r.trial.quality = row.c1;
+    r.trial.epsilon = 1 - row.c1;
+    r.trial.conditions.seed = static_cast<std::uint64_t>(++seed);
+    r.result.outcome = row.outcome;
+    r.result.status = row.outcome == TrialOutcome::Clean ? TrialStatus::Success : TrialStatus::Failure;
+    r.result.success = row.outcome == TrialOutcome::Clean;
+    r.result.wrench_force_n = row.force;
+    r.result.wrench_torque_nmm = row.torque;
+    r.result.wrench_force_ratio = row.ratio;
+    if (std::isnan(row.force)) r.result.wrench_note = "no contacts";
+    out.push_back(r);
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST(Report, WrenchSpaceSpearmanIsWithinShapesOrientedAndOverHeldTrialsWithAFigure) {
+  const auto dir = tempDir("wrench");
+  const std::vector<TrialRecord> records = wrenchRecords();
+  const Report rep = computeReport(loadReportData(storeOf(dir, "wrench", records)), fastOptions());
+  const ReportTable& t = *rep.table("wrench");
+  // Every criterion row of the criteria table, in its order.
+  ASSERT_EQ(t.rows.size(), rep.table("criteria")->rows.size());
+  for (const std::string name : {"quality", "c1", "epsilon"}) {
+    const auto& row = rowOf(t, name);
+    EXPECT_EQ(cell(t, row, "n_trials"), 6 + 5 + 4) << name;  // held or clean, with a force
+    EXPECT_EQ(cell(t, row, "n_shapes"), 2) << name;          // shape c has four
+    EXPECT_NEAR(cell(t, row, "force_within"), (1 - 0.9) / 2, 1e-12) << name;
+    EXPECT_NEAR(cell(t, row, "torque_within"), 0, 1e-12) << name;
+    EXPECT_NEAR(cell(t, row, "ratio_within"), 0, 1e-12) << name;
+    EXPECT_LE(cell(t, row, "force_within_lo"), cell(t, row, "force_within"));
+    EXPECT_GE(cell(t, row, "force_within_hi"), cell(t, row, "force_within"));
+    // Pooled: every held trial with a force at once, oriented (better first).
+    std::vector<double> score, force;
+    for (const auto& r : records)
+      if (physics::heldOrClean(r.result.outcome) && std::isfinite(r.result.wrench_force_n)) {
+        score.push_back(-r.trial.criteria[C1]);
+        force.push_back(r.result.wrench_force_n);
+      }
+    EXPECT_NEAR(cell(t, row, "force_pooled"), spearmanCorrelation(score, force), 1e-12) << name;
+  }
+  EXPECT_EQ(rowOf(t, "quality")[1].text, "lower");
+  EXPECT_EQ(rowOf(t, "epsilon")[1].text, "higher");
+  // A criterion constant within every shape has no Spearman.
+  EXPECT_TRUE(std::isnan(cell(t, rowOf(t, "c5"), "force_within")));
+
+  // Without any wrench figure the table says so and has no rows.
+  std::vector<TrialRecord> none = records;
+  for (auto& r : none) r.result.wrench_force_n = r.result.wrench_torque_nmm = r.result.wrench_force_ratio = NAN;
+  const Report bare = computeReport(loadReportData(storeOf(dir, "bare", none)), fastOptions());
+  EXPECT_TRUE(bare.table("wrench")->rows.empty());
+  EXPECT_NE(bare.table("wrench")->note.find("No clean or held trial"), std::string::npos);
+}
+
+// The two engines' wrench figures of twoEngineRecords's trials: the pairs both held are s0, s1,
+// s2 and s7; Bullet 10 20 30 40 N, MuJoCo 11 30 27 and none for s7; s3 (Bullet dropped) 5 and 50.
+TEST(ReportEngines, WrenchSpaceMedianRatioAndLimitsOfAgreementMatchTheHandComputedFigures) {
+  const auto dir = tempDir("engines_wrench");
+  std::vector<TrialRecord> records = twoEngineRecords();
+  const std::map<std::string, std::pair<double, double>> force{
+      {"s0", {10, 11}}, {"s1", {20, 30}}, {"s2", {30, 27}}, {"s7", {40, NAN}}, {"s3", {5, 50}}};
+  for (auto& r : records) {
+    const auto it = force.find(r.trial.key.shape);
+    if (it == force.end()) continue;
+    const bool bullet = r.trial.key.engine == EngineKind::Bullet;
+    r.result.wrench_force_n = bullet ? it->second.first : it->second.second;
+    r.result.grip_force_n = 30;
+  }
+  const Report rep = computeReport(loadReportData(storeOf(dir, "engines", records)), fastOptions());
+  const ReportTable& t = *rep.table("engines_wrench");
+  const auto& f = rowOf(t, "wrench_force_n");
+  EXPECT_EQ(cell(t, f, "n_pairs"), 3);
+  EXPECT_EQ(cell(t, f, "only_bullet"), 1);
+  EXPECT_EQ(cell(t, f, "only_mujoco"), 0);
+  EXPECT_DOUBLE_EQ(cell(t, f, "mean_bullet"), 20);
+  EXPECT_DOUBLE_EQ(cell(t, f, "mean_mujoco"), 68.0 / 3);
+  EXPECT_NEAR(cell(t, f, "median_ratio"), 1.1, 1e-12);  // 1.1, 1.5, 0.9
+  EXPECT_NEAR(cell(t, f, "within_20pct"), 2.0 / 3, 1e-12);
+  EXPECT_NEAR(cell(t, f, "bias"), 8.0 / 3, 1e-12);  // differences 1, 10, -3
+  const double sd = std::sqrt((std::pow(1 - 8.0 / 3, 2) + std::pow(10 - 8.0 / 3, 2) + std::pow(-3 - 8.0 / 3, 2)) / 2);
+  EXPECT_NEAR(cell(t, f, "sd"), sd, 1e-12);
+  EXPECT_NEAR(cell(t, f, "loa_lo"), 8.0 / 3 - 1.96 * sd, 1e-12);
+  EXPECT_LE(cell(t, f, "ratio_lo"), cell(t, f, "ratio_hi"));
+  // On the ratio: the logarithms of 1.1, 1.5 and 0.9.
+  const double l[] = {std::log(1.1), std::log(1.5), std::log(0.9)}, lm = (l[0] + l[1] + l[2]) / 3;
+  const double lsd = std::sqrt((std::pow(l[0] - lm, 2) + std::pow(l[1] - lm, 2) + std::pow(l[2] - lm, 2)) / 2);
+  EXPECT_NEAR(cell(t, f, "ratio_loa_lo"), std::exp(lm - 1.96 * lsd), 1e-12);
+  EXPECT_NEAR(cell(t, f, "ratio_loa_hi"), std::exp(lm + 1.96 * lsd), 1e-12);
+  const auto& g = rowOf(t, "grip_force_n");
+  EXPECT_EQ(cell(t, g, "n_pairs"), 4);
+  EXPECT_DOUBLE_EQ(cell(t, g, "median_ratio"), 1);
+  EXPECT_DOUBLE_EQ(cell(t, g, "within_20pct"), 1);
+  EXPECT_EQ(cell(t, rowOf(t, "wrench_torque_nmm"), "n_pairs"), 0);
+  // The pairs table carries both engines' figures for the plot.
+  const ReportTable& pairs = *rep.table("engines_pairs");
+  EXPECT_DOUBLE_EQ(cell(pairs, rowOf(pairs, "s1"), "wrench_force_n_mujoco"), 30);
 }

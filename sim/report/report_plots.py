@@ -10,6 +10,7 @@ import csv
 import math
 import os
 import sys
+import textwrap
 
 import matplotlib
 
@@ -101,7 +102,9 @@ def plot_forest(d):
     ax.set_xlabel("AUC over the pairs of the shape's own trials (right is better; 0.5: chance)")
     title = "Per shape: does the predictor rank the shape's holding grips first?"
     if one:
-        title += "\none outcome only, no AUC: " + ", ".join(f"{r['shape']} ({r['outcomes']})" for r in one)
+        # Wrapped: a few long shape paths run past the figure's edge on one line.
+        title += "\n" + "\n".join(textwrap.wrap("one outcome only, no AUC: " + ", ".join(
+            f"{r['shape']} ({r['outcomes']})" for r in one), 95))
     ax.set_title(title, fontsize="medium")
     ax.legend(loc="lower right", fontsize="small")
     save(fig, d, "forest.png")
@@ -132,6 +135,25 @@ def plot_resistance(d):
     ax.set_title("In-plane resistance of held grips (oriented: up is better; the CSV holds the raw values)",
                  fontsize="medium")
     save(fig, d, "resistance.png")
+
+
+def plot_wrench(d):
+    rows = read(d, "wrench")
+    fig, ax = plt.subplots(figsize=WIDE)
+    if not rows:
+        ax.axis("off")
+        ax.text(0.5, 0.5, "No clean or held trial has a wrench figure", ha="center", va="center")
+        save(fig, d, "wrench.png")
+        return
+    bars_per_predictor(ax, rows, (("force_within", "force_within_lo", "force_within_hi", "wrench force"),
+                                  ("torque_within", "torque_within_lo", "torque_within_hi", "wrench torque"),
+                                  ("ratio_within", "ratio_within_lo", "ratio_within_hi", "force / (mu grip force)")),
+                       (-1, 1))
+    ax.axhline(0, color="k", lw=0.5)
+    ax.set_ylabel("Spearman within shapes, oriented")
+    ax.set_title("The grip's wrench space at the end of the hold, within shapes (oriented: up, better grips are "
+                 "stronger)", fontsize="medium")
+    save(fig, d, "wrench.png")
 
 
 def auc_legend(d):
@@ -200,7 +222,8 @@ def plot_spearman(d):
             ax.scatter(xs, [num(r["success_rate"]) for r in pts], s=[6 + 2 * num(r["n_trials"]) for r in pts],
                        alpha=0.6, color=colour[s], label=s)
         ax.set_ylim(-0.05, 1.05)
-    axes[0].set_xlabel("quality rank within the shape (1: best tried grip by the sum)")
+    # Two lines each: with the legend's two columns the panels are narrow and one-line labels overlap.
+    axes[0].set_xlabel("quality rank within the shape\n(1: best tried grip by the sum)")
     axes[0].set_ylabel("clean rate of the configuration")
     axes[0].set_title("Plain sum, within each shape")
     ax = axes[1]
@@ -210,7 +233,7 @@ def plot_spearman(d):
     else:
         ax.plot([0, 1], [0, 1], "k--", lw=1)
     ax.set_xlim(-0.02, 1.02)
-    ax.set_xlabel("learned probability (nested leave-one-shape-out; right is better)")
+    ax.set_xlabel("learned probability\n(nested leave-one-shape-out; right is better)")
     ax.set_title("Learned weights")
     ncol = 1 if len(shapes) <= 16 else 2
     axes[1].legend(loc="upper left", bbox_to_anchor=(1.0, 1.0), fontsize="x-small", ncol=ncol, markerscale=0.6)
@@ -368,14 +391,71 @@ def plot_engines_bland_altman(d):
     save(fig, d, "engines_bland_altman.png")
 
 
+def plot_engines_wrench(d):
+    pairs = read(d, "engines_pairs")
+    a, b = engine_names(d)
+    limits = {r["measure"]: r for r in read(d, "engines_wrench")}.get("wrench_force_n")
+    held = [r for r in pairs if r[f"outcome_{a}"] in ("clean", "held") and r[f"outcome_{b}"] in ("clean", "held")]
+    xy = [(num(r[f"wrench_force_n_{a}"]), num(r[f"wrench_force_n_{b}"])) for r in held]
+    xy = [(x, y) for x, y in xy if x > 0 and y > 0]  # NaN compares false
+    fig, (left, right) = plt.subplots(1, 2, figsize=WIDE)
+    if not xy:
+        for ax in (left, right):
+            ax.axis("off")
+        left.text(0.5, 0.5, "No pair both engines held has two wrench figures", ha="center", va="center")
+        save(fig, d, "engines_wrench.png")
+        return
+    # Bland-Altman on the ratio (log axes): a few wedged grips of hundreds of newtons in one engine
+    # would flatten a plot of differences.
+    left.scatter([math.sqrt(x * y) for x, y in xy], [y / x for x, y in xy], s=8, alpha=0.4)
+    left.set_xscale("log")
+    left.set_yscale("log")
+    left.axhline(1, color="k", lw=0.5)
+    left.axhspan(0.8, 1.25, color="0.85", zorder=0, label="within 20%")
+    text = []
+    if limits:
+        for column, style, label in (("median_ratio", "-", "median ratio"), ("ratio_loa_lo", "--", "limits of agreement"),
+                                     ("ratio_loa_hi", "--", None)):
+            if num(limits[column]) > 0:
+                left.axhline(num(limits[column]), color="C3", lw=1, ls=style, label=label)
+        text.append(f"median ratio {b}/{a} {num(limits['median_ratio']):.3f} "
+                    f"[{num(limits['ratio_lo']):.3f}, {num(limits['ratio_hi']):.3f}]")
+        text.append(f"ratio limits of agreement {num(limits['ratio_loa_lo']):.2f} to {num(limits['ratio_loa_hi']):.2f}")
+        text.append(f"{100 * num(limits['within_20pct']):.0f}% of pairs within 20%")
+        text.append(f"differences: bias {num(limits['bias']):+.1f} N, limits {num(limits['loa_lo']):+.0f} to "
+                    f"{num(limits['loa_hi']):+.0f} N")
+    left.set_xlabel("geometric mean of the two engines' wrench force (N)")
+    left.set_ylabel(f"{b} / {a}, wrench force")
+    left.set_title(f"wrench_force_n: {len(xy)} pairs both held", fontsize="medium")
+    left.text(0.02, 0.98, "\n".join(text), transform=left.transAxes, va="top", fontsize="small",
+              bbox={"facecolor": "white", "alpha": 0.85, "edgecolor": "none"})
+    left.legend(loc="lower right", fontsize="small")
+    lo = min(min(x, y) for x, y in xy) / 1.2
+    hi = max(max(x, y) for x, y in xy) * 1.2
+    right.scatter([x for x, _ in xy], [y for _, y in xy], s=8, alpha=0.4)
+    right.plot([lo, hi], [lo, hi], color="k", lw=1, label="equal")
+    right.plot([lo, hi], [1.25 * lo, 1.25 * hi], color="k", lw=0.7, ls=":", label="x 1.25 and / 1.25")
+    right.plot([lo, hi], [lo / 1.25, hi / 1.25], color="k", lw=0.7, ls=":")
+    right.set_xscale("log")
+    right.set_yscale("log")
+    right.set_xlim(lo, hi)
+    right.set_ylim(lo, hi)
+    right.set_xlabel(f"{a} wrench force (N)")
+    right.set_ylabel(f"{b} wrench force (N)")
+    right.set_title("the same trials, one engine against the other", fontsize="medium")
+    right.legend(loc="lower right", fontsize="small")
+    fig.suptitle("Two engines: the grip's wrench space (weakest in-plane force at the end of the hold)")
+    save(fig, d, "engines_wrench.png")
+
+
 def main():
     if len(sys.argv) != 2:
         sys.exit("usage: report_plots.py DIR")
     d = sys.argv[1]
-    plots = [plot_auc, plot_forest, plot_resistance, plot_roc, plot_pr, plot_spearman, plot_selection,
+    plots = [plot_auc, plot_forest, plot_resistance, plot_wrench, plot_roc, plot_pr, plot_spearman, plot_selection,
              plot_reliability, plot_conditions, plot_weights, plot_measures]
     if os.path.exists(os.path.join(d, "engines_pairs.csv")):  # the writer removes a stale one
-        plots += [plot_engines_auc, plot_engines_bland_altman]
+        plots += [plot_engines_auc, plot_engines_bland_altman, plot_engines_wrench]
     for plot in plots:
         plot(d)
 

@@ -607,6 +607,113 @@ ReportTable resistanceTable(const Report& rep, const ReportOptions& opt) {
   return t;
 }
 
+// The grip's wrench space at the end of the hold (TrialResult::wrench_force_n ...), the grip's
+// strength from its simulated contacts: its measures against every predictor.
+struct WrenchMeasure {
+  const char* name;     // the stored column
+  const char* column;   // the table's column prefix
+  double (*of)(const TrialRecord&);
+};
+const std::array<WrenchMeasure, 3> kWrenchMeasures{{
+    {"wrench_force_n", "force", [](const TrialRecord& r) { return r.result.wrench_force_n; }},
+    {"wrench_torque_nmm", "torque", [](const TrialRecord& r) { return r.result.wrench_torque_nmm; }},
+    {"wrench_force_ratio", "ratio", [](const TrialRecord& r) { return r.result.wrench_force_ratio; }},
+}};
+// A shape's Spearman needs this many of its clean or held trials with both values.
+constexpr std::size_t kMinWrenchTrials = 5;
+
+// Per shape, the Spearman of a predictor (oriented: better values first, so positive means
+// better grips are stronger) with a wrench measure over the shape's clean or held trials that
+// have both (NaN below kMinWrenchTrials, or where either is constant); and the pooled one.
+struct WrenchSpearman {
+  std::vector<double> per_shape;
+  std::vector<long> per_shape_n;
+  double pooled = kNaN;
+  long n = 0;
+  double mean(const std::vector<int>& shapes) const {
+    std::vector<double> v;
+    for (int s : shapes)
+      if (std::isfinite(per_shape[static_cast<std::size_t>(s)])) v.push_back(per_shape[static_cast<std::size_t>(s)]);
+    return report::mean(v);
+  }
+};
+WrenchSpearman wrenchSpearman(const Predictor& p, const Prepared& prep, const WrenchMeasure& m) {
+  WrenchSpearman w;
+  std::vector<double> all_x, all_y;
+  for (std::size_t s = 0; s < prep.g.shape_names.size(); ++s) {
+    std::vector<double> x, y;
+    for (int i : prep.g.shape_trials[s]) {
+      const auto k = static_cast<std::size_t>(i);
+      const double v = p.value[k], measure = m.of(*prep.used[k]);
+      if (!prep.y_held[k] || !std::isfinite(v) || !std::isfinite(measure)) continue;
+      x.push_back(p.score(k));
+      y.push_back(measure);
+    }
+    all_x.insert(all_x.end(), x.begin(), x.end());
+    all_y.insert(all_y.end(), y.begin(), y.end());
+    w.per_shape.push_back(x.size() >= kMinWrenchTrials ? spearmanCorrelation(x, y) : kNaN);
+    w.per_shape_n.push_back(static_cast<long>(x.size()));
+  }
+  w.pooled = spearmanCorrelation(all_x, all_y);
+  w.n = static_cast<long>(all_x.size());
+  return w;
+}
+
+// Every predictor against the wrench space's measures, within shapes first.
+ReportTable wrenchTable(const Prepared& prep, const ReportOptions& opt) {
+  ReportTable t{"wrench", "The grip's wrench space against the criteria, within shapes", "",
+                {"predictor", "better", "n_trials", "n_shapes"}, {}};
+  for (const auto& m : kWrenchMeasures)
+    for (const char* suffix : {"_within", "_within_lo", "_within_hi", "_pooled"})
+      t.columns.push_back(std::string(m.column) + suffix);
+  std::vector<int> all_shapes(static_cast<std::size_t>(prep.shapes()));
+  std::iota(all_shapes.begin(), all_shapes.end(), 0);
+  long with_figure = 0;
+  for (std::size_t k = 0; k < prep.n(); ++k)
+    with_figure += prep.y_held[k] && std::isfinite(prep.used[k]->result.wrench_force_n);
+  t.note = "Does a better grip by the criteria have a stronger wrench space? The wrench space is the largest "
+           "in-plane load the grip balances at the end of the hold, an LP over its simulated contacts "
+           "(wrench_force_n, N: the weakest of 16 directions at the centre of mass; wrench_torque_nmm, N mm: the "
+           "weaker sense about the palm's normal; wrench_force_ratio: the force over mu times the grip force). "
+           "Spearman of each predictor with each measure over the clean or held trials of one shape where the LP "
+           "has a figure (" + std::to_string(with_figure) + " of the " + std::to_string(prep.held_or_clean) +
+           " clean or held trials), averaged over the shapes with at least " + std::to_string(kMinWrenchTrials) +
+           " such trials (n_shapes, for the force); the pooled figure, over every shape's trials at once, mixes "
+           "how strong a shape's grips are with how they rank. Oriented as the criteria table: positive means "
+           "better values (lower criteria and qualities, higher epsilon and learned probability) go with a "
+           "stronger grip. A shape's trials span the campaign's friction and weight, which move the force and "
+           "torque for every grip alike; the ratio divides friction out. The figures are those the campaign "
+           "stored, from the LP of the gripsim that ran it: the report recomputes nothing. Intervals: 95% percentile bootstrap over "
+           "shapes (" + std::to_string(opt.bootstrap) + " replicates, seed " + std::to_string(opt.seed) + ").";
+  if (with_figure == 0) {
+    t.note += " No clean or held trial of this database has a wrench figure: nothing to correlate.";
+    return t;
+  }
+  for (std::size_t pi = 0; pi < prep.criteria_rows; ++pi) {
+    const Predictor& p = prep.preds[pi];
+    std::vector<ReportCell> row{p.name, p.higher_better ? "higher" : "lower"};
+    std::vector<ReportCell> cells;
+    long n = 0;
+    int shapes = 0;
+    for (std::size_t mi = 0; mi < kWrenchMeasures.size(); ++mi) {
+      const WrenchSpearman w = wrenchSpearman(p, prep, kWrenchMeasures[mi]);
+      const auto ci = stats::percentileInterval(stats::bootstrapGroups(
+          prep.shapes(), opt.bootstrap, opt.seed, [&](const std::vector<int>& drawn) { return w.mean(drawn); }));
+      if (mi == 0) {
+        n = w.n;
+        shapes = static_cast<int>(std::count_if(w.per_shape.begin(), w.per_shape.end(),
+                                                [](double r) { return std::isfinite(r); }));
+      }
+      for (double v : {w.mean(all_shapes), ci.lo, ci.hi, w.pooled}) cells.emplace_back(v);
+    }
+    row.emplace_back(n);
+    row.emplace_back(shapes);
+    row.insert(row.end(), cells.begin(), cells.end());
+    t.rows.push_back(std::move(row));
+  }
+  return t;
+}
+
 // The predictors of the baselines, selection and ROC tables, in their rows' order.
 constexpr std::array<const char*, 6> kBaselines{"quality", "epsilon", "c1", "c1_c3", "grasp_quality", "learned"};
 
@@ -1685,6 +1792,83 @@ ReportTable engineBlandAltmanTable(const EnginePairs& ep) {
   return t;
 }
 
+// The wrench space's measures of the same trials under both engines (not among kEngineMeasures,
+// which also order the disagreements).
+const std::array<EngineMeasure, 4> kEngineWrenchMeasures{{
+    {"wrench_force_n", [](const TrialRecord& r) { return r.result.wrench_force_n; }},
+    {"wrench_torque_nmm", [](const TrialRecord& r) { return r.result.wrench_torque_nmm; }},
+    {"grip_force_n", [](const TrialRecord& r) { return r.result.grip_force_n; }},
+    {"wrench_force_ratio", [](const TrialRecord& r) { return r.result.wrench_force_ratio; }},
+}};
+
+double medianRatio(const std::array<std::vector<double>, 2>& v) {
+  std::vector<double> r;
+  for (std::size_t i = 0; i < v[0].size(); ++i)
+    if (v[0][i] > 0 && v[1][i] > 0) r.push_back(v[1][i] / v[0][i]);
+  return median(r);
+}
+
+// The wrench space under both engines: median ratio and Bland-Altman over the pairs both held.
+ReportTable engineWrenchTable(const EnginePairs& ep, const ReportOptions& opt) {
+  const std::string& a = ep.names[0];
+  const std::string& b = ep.names[1];
+  ReportTable t{"engines_wrench", "Two engines: the grip's wrench space",
+                "The wrench space's measures of the same trials, over the pairs both engines held (clean or held) "
+                "where both have a figure: wrench_force_n (N), the weakest in-plane force the grip balances at the "
+                "end of the hold, wrench_torque_nmm (N mm), grip_force_n (N, the sum of the normal forces) and "
+                "wrench_force_ratio. median_ratio is the median of " + b + " / " + a + " (pairs with both "
+                "positive), with a 95% percentile bootstrap interval over shapes (" + std::to_string(opt.bootstrap) +
+                " replicates); within_20pct the share of pairs whose ratio lies in [0.8, 1.25]; bias, sd and the "
+                "95% limits of agreement (bias -+ 1.96 sd) are Bland-Altman's on the differences " + b + " - " + a +
+                ", and on the ratio (Bland-Altman on the logarithms, pairs with both positive: a few wedged grips "
+                "of hundreds of newtons in one engine dominate the differences): ratio_loa_lo and ratio_loa_hi, the "
+                "ratio's 95% limits of agreement, exp(mean -+ 1.96 sd of log(" + b + " / " + a + ")). only_" + a +
+                " and only_" + b + ": held pairs where one engine alone has a figure (the other's LP had none: its "
+                "note says why). The figures are those the campaign stored.",
+                {"measure", "n_pairs", "only_" + a, "only_" + b, "mean_" + a, "mean_" + b, "median_ratio", "ratio_lo",
+                 "ratio_hi", "within_20pct", "ratio_loa_lo", "ratio_loa_hi", "bias", "sd", "loa_lo", "loa_hi"},
+                {}};
+  for (const auto& m : kEngineWrenchMeasures) {
+    const auto v = measurePairs(ep, m, true);
+    long only_a = 0, only_b = 0;
+    for (const auto& p : ep.pairs) {
+      if (!p.bothUsed() || !(heldLabel(*p.trial[0]) && heldLabel(*p.trial[1]))) continue;
+      const bool fa = std::isfinite(m.of(*p.trial[0])), fb = std::isfinite(m.of(*p.trial[1]));
+      only_a += fa && !fb;
+      only_b += fb && !fa;
+    }
+    long within = 0, ratios = 0;
+    std::array<std::vector<double>, 2> logs;
+    for (std::size_t i = 0; i < v[0].size(); ++i)
+      if (v[0][i] > 0 && v[1][i] > 0) {
+        const double r = v[1][i] / v[0][i];
+        ++ratios;
+        within += r >= 0.8 && r <= 1.25;
+        logs[0].push_back(std::log(v[0][i]));
+        logs[1].push_back(std::log(v[1][i]));
+      }
+    const stats::BlandAltman log_ba = stats::blandAltman(logs[0], logs[1]);
+    const auto ci = stats::percentileInterval(stats::bootstrapGroups(
+        static_cast<int>(ep.shape_names.size()), opt.bootstrap, opt.seed, [&](const std::vector<int>& drawn) {
+          std::array<std::vector<double>, 2> d;
+          for (int i : ep.usedOf(drawn)) {
+            const EnginePair& p = ep.pairs[static_cast<std::size_t>(i)];
+            if (!(heldLabel(*p.trial[0]) && heldLabel(*p.trial[1]))) continue;
+            const double x = m.of(*p.trial[0]), y = m.of(*p.trial[1]);
+            if (!std::isfinite(x) || !std::isfinite(y)) continue;
+            d[0].push_back(x);
+            d[1].push_back(y);
+          }
+          return medianRatio(d);
+        }));
+    const stats::BlandAltman ba = stats::blandAltman(v[0], v[1]);
+    t.rows.push_back({m.name, ba.n, only_a, only_b, mean(v[0]), mean(v[1]), medianRatio(v), ci.lo, ci.hi,
+                      ratios > 0 ? double(within) / double(ratios) : kNaN, std::exp(log_ba.lo), std::exp(log_ba.hi),
+                      ba.bias, ba.sd, ba.lo, ba.hi});
+  }
+  return t;
+}
+
 // Every predictor's AUC under each engine's labels and the difference, over the used pairs.
 ReportTable engineAucTable(const EnginePairs& ep, const std::array<const Prepared*, 2>& prep, const ReportOptions& opt,
                            EngineComparison* headline) {
@@ -1874,12 +2058,20 @@ ReportTable enginePairsTable(const EnginePairs& ep) {
     t.columns.push_back(std::string(m.name) + "_" + a);
     t.columns.push_back(std::string(m.name) + "_" + b);
   }
+  for (const auto& m : kEngineWrenchMeasures) {
+    t.columns.push_back(std::string(m.name) + "_" + a);
+    t.columns.push_back(std::string(m.name) + "_" + b);
+  }
   for (const auto& p : ep.pairs) {
     if (!p.bothUsed()) continue;
     const auto& k = p.trial[0]->trial.key;
     std::vector<ReportCell> row{k.shape, k.config_id, k.condition, k.repeat, outcomeText(*p.trial[0]),
                                 outcomeText(*p.trial[1])};
     for (const auto& m : kEngineMeasures) {
+      row.emplace_back(m.of(*p.trial[0]));
+      row.emplace_back(m.of(*p.trial[1]));
+    }
+    for (const auto& m : kEngineWrenchMeasures) {
       row.emplace_back(m.of(*p.trial[0]));
       row.emplace_back(m.of(*p.trial[1]));
     }
@@ -2038,7 +2230,7 @@ const ReportTable* Report::table(const std::string& name) const {
 
 const std::vector<std::string>& twoEngineTableNames() {
   static const std::vector<std::string> names{"engines",     "engines_headline", "engines_outcomes", "engines_agreement",
-                                              "engines_bland_altman", "engines_auc", "engines_disagreements",
+                                              "engines_bland_altman", "engines_wrench", "engines_auc", "engines_disagreements",
                                               "engines_pairs"};
   return names;
 }
@@ -2114,6 +2306,7 @@ Report computeReport(const ReportData& all, const ReportOptions& opt) {
   rep.tables.push_back(outcomesTable(data));
   rep.tables.push_back(labelsTable(rep, opt));
   rep.tables.push_back(resistanceTable(rep, opt));
+  rep.tables.push_back(wrenchTable(prep, opt));
   rep.tables.push_back(baselinesTable(rep, selections));
   rep.tables.push_back(selectionSummaryTable(selections, opt));
   rep.tables.push_back(selectionShapesTable(prep, selections, opt));
@@ -2146,6 +2339,7 @@ Report computeReport(const ReportData& all, const ReportOptions& opt) {
     rep.tables.push_back(engineOutcomesTable(ep));
     rep.tables.push_back(engineAgreementTable(ep, opt, &cmp));
     rep.tables.push_back(engineBlandAltmanTable(ep));
+    rep.tables.push_back(engineWrenchTable(ep, opt));
     rep.tables.push_back(engineAucTable(ep, preps, opt, &cmp));
     rep.tables.push_back(engineDisagreementsTable(ep, opt, &rep.engine_snapshots));
     rep.tables.push_back(enginePairsTable(ep));

@@ -49,6 +49,11 @@ const Figure kFigures[] = {
      "intervals over shapes, oriented so that up means better grips resist more (resistance.csv holds the raw "
      "values: for the criteria and qualities, negative is predictive).",
      true},
+    {"wrench.png",
+     "Within shapes: Spearman of every predictor with the grip's wrench space at the end of the hold (the weakest "
+     "in-plane force, the weaker torque and the force over mu times the grip force), averaged over shapes, with 95% "
+     "bootstrap intervals over shapes; oriented so that up means better grips are stronger (wrench.csv).",
+     true},
     {"roc.png", "ROC curves (pooled over shapes) of the merged quality and the baselines; the legend gives each "
                 "one's within-shape and pooled AUC."},
     {"pr.png", "Precision-recall curves of the same predictors, pooled and within shapes (each trial scored by its "
@@ -73,6 +78,11 @@ const Figure kFigures[] = {
     {"engines_bland_altman.png",
      "Two engines: Bland-Altman plots of the tilt and the in-hand shift over the pairs both engines held (difference "
      "against mean; bias and 95% limits of agreement dashed).",
+     true, true},
+    {"engines_wrench.png",
+     "Two engines: Bland-Altman plot of the wrench space's weakest in-plane force (wrench_force_n) of the same "
+     "trials over the pairs both engines held, with the median ratio, bias and 95% limits of agreement; beside it "
+     "the two engines' figures against each other, with the line of equality and +-20%.",
      true, true},
 };
 
@@ -382,7 +392,7 @@ PlotOutcome writeReport(const Report& rep, const std::string& out_dir, const Rep
   for (const auto& w : rep.warnings) md << "**Warning:** " << w << ".\n\n";
   md << "Sign convention: " << rep.tables.front().note << "\n\n";
   std::vector<std::string> md_tables{"criteria",          "criteria_legend",  "shapes",       "outcomes",
-                                     "labels",            "resistance",       "baselines",    "selection_summary",
+                                     "labels",            "resistance",       "wrench",           "baselines",    "selection_summary",
                                      "selection_shapes",  "learned_selection", "calibration", "learned_weights",
                                      "learned_folds"};
   for (const auto& name : twoEngineTableNames())
