@@ -142,7 +142,8 @@ TEST(Readme, NoUserFacingTextPointsOutsideTheRepositoryOrToAnIssue) {
   const std::regex outside(R"((\.\./shared|[Ii]ssues? #?[0-9]+))");
   std::vector<std::pair<std::string, std::string>> texts;  // (where, text)
   for (const char* doc : {"README.md", "scenes/campaigns/README.md", "models/objects/README.md",
-                          "models/barrett/README.md", "sim/README.md"})
+                          "models/barrett/README.md", "sim/README.md", "docs/design.md",
+                          "docs/toolchain.md"})
     if (fs::exists(kSource / doc)) texts.emplace_back(doc, slurp(kSource / doc));
   ASSERT_GE(texts.size(), 3u);
   int code = 0;
