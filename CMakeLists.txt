@@ -1,7 +1,7 @@
 cmake_minimum_required(VERSION 3.22)
 project(gripsim VERSION 0.1.0 LANGUAGES C CXX)
 
-# Layers, one way only (DESIGN 1): core (Eigen) <- core/io (OpenCV, assimp, files)
+# Layers, one way only (docs/design.md §Layers): core (Eigen) <- core/io (OpenCV, assimp, files)
 # <- sim (Bullet, OSMesa, campaigns) <- tools (the gripsim command line).
 option(GRIPSIM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(GRIPSIM_BUILD_BENCH "Build the Google Benchmark programs" ON)
@@ -16,7 +16,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 add_compile_options(-Wall -Wextra -Wpedantic)
 
-# Hardening (issue 8). GRIPSIM_SANITIZE: everything under AddressSanitizer and
+# Hardening. GRIPSIM_SANITIZE: everything under AddressSanitizer and
 # UndefinedBehaviorSanitizer (UB aborts, so a test sees it). GRIPSIM_FUZZ (clang only): the
 # libraries get libFuzzer's coverage hooks and tests/fuzz builds one harness per input reader.
 option(GRIPSIM_SANITIZE "Build everything with -fsanitize=address,undefined" OFF)
@@ -46,7 +46,7 @@ if(NOT GRIPSIM_CORE_ONLY)
   add_subdirectory(core/io)
   add_subdirectory(sim)
   add_subdirectory(tools)
-  # The Python module (issue 17) when pybind11 is installed. Not under the sanitizers: a
+  # The Python module when pybind11 is installed. Not under the sanitizers: a
   # sanitized extension loads into python3 only with libasan preloaded, and LeakSanitizer then
   # reports the interpreter's own allocations kept at exit; the C++ behind the module is the
   # library the sanitized suite already runs.

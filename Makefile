@@ -31,12 +31,12 @@ fidelity: build
 	$(BUILD_DIR)/gripsim fidelity --out results/fidelity $(FIDELITY_SHAPES)
 	$(BUILD_DIR)/gripsim fidelity --engine mujoco --out results/fidelity/mujoco $(FIDELITY_SHAPES)
 
-# The two-engine campaign (issue 14, tools/engines.sh): every trial in Bullet and in MuJoCo,
+# The two-engine campaign (tools/engines.sh): every trial in Bullet and in MuJoCo,
 # results/engines/ with the report's Two engines section and snapshots of the disagreements.
 engines: build
 	tools/engines.sh $(BUILD_DIR)
 
-# Closing the loop (issue 16, tools/loop.sh): weights learned on seven shapes, the other seven
+# Closing the loop (tools/loop.sh): weights learned on seven shapes, the other seven
 # ranked by the sum and by them; results/loop/summary.md.
 loop: build
 	tools/loop.sh $(BUILD_DIR)
@@ -46,7 +46,7 @@ bench: deps
 	cmake --build $(BUILD_DIR) -j$(JOBS)
 	tools/bench.sh $(BUILD_DIR)
 
-# Hardening (issue 8): the whole test suite built with AddressSanitizer (leaks included) and
+# Hardening: the whole test suite built with AddressSanitizer (leaks included) and
 # UBSan, then each libFuzzer harness for FUZZ_SECONDS (tools/fuzz.sh; clang). .ci/run calls it
 # after `make test`.
 ASAN_DIR ?= build-asan

@@ -1,4 +1,4 @@
-# `import gripsim` (issue 17): the pybind11 module at build/python/gripsim*.so, and its pytest
+# `import gripsim`: the pybind11 module at build/python/gripsim*.so, and its pytest
 # suite in ctest (it compares the module with build/gripsim, so it depends on it).
 # The package build/python/gripsim/: __init__.py (which refuses, at import, an interpreter the
 # module was not built for, naming the one to use) and the compiled _gripsim*.so.

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""gripsim.rank from Python against the same rankings in C++ (build/tools/bench_rank), issue 17.
+"""gripsim.rank from Python against the same rankings in C++ (build/tools/bench_rank).
 
 Usage: PYTHONPATH=build/python /usr/bin/python3 python/bench_rank.py [BUILD_DIR] > results/bench/bench_python.md
 

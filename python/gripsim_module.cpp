@@ -1,6 +1,7 @@
-// `import gripsim` (issue 17): the selection, the trials and the campaign data from Python, thin
-// over the C++ API. Tables come from the same column descriptions as the command line's files
-// (ranking_tables.hpp, trial_fields.hpp, campaign_store.hpp); errors are Python exceptions.
+// `import gripsim` (README "Python"): the selection, the trials and the campaign data from
+// Python, thin over the C++ API. Tables come from the same column descriptions as the command
+// line's files (ranking_tables.hpp, trial_fields.hpp, campaign_store.hpp); errors are Python
+// exceptions.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>

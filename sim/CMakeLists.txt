@@ -2,8 +2,8 @@
 # way between them (sim/README.md): physics <- render, physics <- campaign <- report.
 # Sources are listed one by one (no glob).
 
-# Single-precision Bullet (bullet.pc), not bullet-float64: toolchain.md measured it about
-# 1.5-2 times faster per step on this hand-and-object scene, trials are short and everything
+# Single-precision Bullet (bullet.pc), not bullet-float64: faster per step on a hand-and-object
+# scene (docs/toolchain.md §Bullet precision), trials are short and everything
 # is metre-sized, so float's 1e-7 relative resolution is sub-micron. Every user of the physics
 # headers gets the matching BT_USE_DOUBLE_PRECISION setting (none) from the imported target.
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet)

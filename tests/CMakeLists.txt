@@ -1,5 +1,5 @@
-# One test file per source file (style note 7). Test data lives in tests/data, copied into
-# the repository (nothing here reads ../shared).
+# One test file per source file (docs/design.md §Tests). Test data lives in tests/data, inside
+# the repository (nothing here reads a file outside it).
 set(GRIPSIM_TEST_DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)
 
 function(gripsim_test name)
@@ -33,7 +33,7 @@ if(NOT GRIPSIM_CORE_ONLY)
   gripsim_test(test_image gripsim_io opencv::imgcodecs opencv::imgproc opencv::core)
   gripsim_test(test_mesh gripsim_io)
   gripsim_test(test_shape_source gripsim_io)
-  gripsim_test(test_pose_invariance gripsim_io)  # issue 15: rigid motions and mirror images
+  gripsim_test(test_pose_invariance gripsim_io)  # rigid motions and mirror images
   gripsim_test(test_cli gripsim_io)
   gripsim_test(test_draw gripsim_io)
   gripsim_test(test_raster gripsim_io opencv::imgcodecs opencv::core)
@@ -53,7 +53,7 @@ if(NOT GRIPSIM_CORE_ONLY)
   add_dependencies(test_snapshot gripsim)
 endif()
 
-# Campaigns (issue 5): file, store and runner with a fake trial; one end-to-end run of gripsim.
+# Campaigns: file, store and runner with a fake trial; one end-to-end run of gripsim.
 if(NOT GRIPSIM_CORE_ONLY)
   find_package(SQLite3 REQUIRED)
   gripsim_test(test_campaign_file gripsim_campaign)
@@ -66,7 +66,7 @@ if(NOT GRIPSIM_CORE_ONLY)
   endif()
 endif()
 
-# Physics trials (issue 4): the settings' table of keys, the extruded object, the scene, the
+# Physics trials: the settings' table of keys, the extruded object, the scene, the
 # friction law, whole trials.
 if(NOT GRIPSIM_CORE_ONLY)
   gripsim_test(test_physics_settings gripsim_physics)
@@ -83,7 +83,7 @@ if(NOT GRIPSIM_CORE_ONLY)
   add_dependencies(test_select gripsim)  # runs gripsim select
 endif()
 
-# Hardening (issue 8): malformed inputs, the determinism golden hash, store faults (through
+# Hardening: malformed inputs, the determinism golden hash, store faults (through
 # the real executable); libFuzzer harnesses in tests/fuzz (clang, -DGRIPSIM_FUZZ=ON).
 if(NOT GRIPSIM_CORE_ONLY)
   # One process, not one per test: it prints the total count of inputs tried.
@@ -105,7 +105,7 @@ if(GRIPSIM_FUZZ)
   add_subdirectory(fuzz)
 endif()
 
-# The criterion-versus-success report (issue 7): statistics against independent references,
+# The criterion-versus-success report: statistics against independent references,
 # a synthetic campaign database written through the store, the command's errors.
 if(NOT GRIPSIM_CORE_ONLY)
   gripsim_test(test_report_stats gripsim_report)

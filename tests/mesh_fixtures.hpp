@@ -22,7 +22,7 @@ inline void writePrismInMmAndMetres(const std::filesystem::path& dir) {
   }
 }
 
-// A box of size_mm, written in metres, Z-up, standing on z = base_mm (issue 26: a mesh's prism
+// A box of size_mm, written in metres, Z-up, standing on z = base_mm (a mesh's prism
 // takes the mesh's own height, 191 mm for a YCB mustard bottle's size).
 inline void writeBoxInMetres(const std::filesystem::path& file, std::array<double, 3> size_mm, double base_mm = 0) {
   std::ofstream o(file);

@@ -1,4 +1,4 @@
-// Running the gripsim executable from hardening tests (issue 8): fork/exec with a deadline,
+// Running the gripsim executable from hardening tests: fork/exec with a deadline,
 // stderr captured, so that a crash, a hang and an exit code are told apart.
 #pragma once
 

@@ -126,7 +126,7 @@ TEST(ParameterChanges, OriginalColumnReproducesTheRanking) {
   for (int i = 0; i < rows; ++i) {
     EXPECT_EQ(t.rank[0][i], i + 1);
     // The original ranking runs in the canonical frame, the re-ranking on its mapped-back
-    // grasps in the input frame (issue 15): equal up to rounding.
+    // grasps in the input frame: equal up to rounding.
     EXPECT_NEAR(t.quality[0][i], r.configs[r.config_order[i]].quality, 1e-12 * t.quality[0][i]);
     for (std::size_t v = 1; v < t.rank.size(); ++v) {
       EXPECT_GE(t.rank[v][i], 0);
@@ -152,7 +152,7 @@ TEST(Stability, ZeroDisplacementReproducesTheOriginalRanks) {
     EXPECT_EQ(row.trials_present, 3);
     EXPECT_EQ(row.average_rank, row.original_rank);
     EXPECT_EQ(row.worst_rank, row.original_rank);
-    // Equal up to rounding: the original ranking runs in the canonical frame (issue 15).
+    // Equal up to rounding: the original ranking runs in the canonical frame.
     EXPECT_NEAR(row.average_quality, row.original_quality, 1e-12 * row.original_quality);
     EXPECT_NEAR(row.worst_change, 0.0, 1e-12 * row.original_quality);
     EXPECT_NEAR(row.average_abs_percent_change, 0.0, 1e-10);

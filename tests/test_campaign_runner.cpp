@@ -300,7 +300,7 @@ TEST(CampaignCommand, RealTrialsAreIndependentOfJobsAndShards) {
   EXPECT_EQ(integrityCheck(db("j1")), "ok");
 }
 
-// Issue 26: each shape's prism as the campaign file gives it, stored and exported per trial.
+// Each shape's prism as the campaign file gives it, stored and exported per trial.
 TEST(CampaignCommand, EachShapeIsSimulatedAtItsOwnHeightAndMass) {
   const std::string exe = GRIPSIM_EXE;
   if (exe.empty()) GTEST_SKIP() << "gripsim executable not built";

@@ -284,7 +284,8 @@ TEST(CampaignStore, ExportIsOrderedByKeyWithTheIssueColumns) {
   const auto rows = lines(exportText(db));
   ASSERT_EQ(rows.size(), 241u);
   const std::string header = rows[0];
-  // The columns issue 5 asks for, in its order, among the others.
+  // The export's leading columns, in their documented order (scenes/campaigns/README.md), among
+  // the others.
   std::size_t at = 0;
   for (const char* col : {"shape", "config_id", "rank", "quality", "grasp_quality", "c1", "c2", "c3", "c4", "c5", "c6",
                           "s1", "s2", "s3", "s4", "g1", "g2", "mu", "weight", "pos_error_mm", "seed", "status",

@@ -1,4 +1,5 @@
-// End-to-end checks of the gripsim command line: the DESIGN 6 contract as scripts see it.
+// End-to-end checks of the gripsim command line: the contract of docs/design.md §Contract as
+// scripts see it.
 #include <gtest/gtest.h>
 
 #include <array>
@@ -243,8 +244,8 @@ TEST(Cli, BadInputIsOneLineAndExitCodeTwo) {
   expectBadInput("rank duck --out /proc/gripsim_nope", "/proc/gripsim_nope");
 }
 
-// --engine and --physics KEY=VALUE (DESIGN 6's shared physics options): the engine is in the
-// JSON beside the key and among the settings; a key set by --physics overrides its flag.
+// --engine and --physics KEY=VALUE (the shared physics options of docs/design.md §Contract): the
+// engine is in the JSON beside the key and among the settings; a key set by --physics overrides its flag.
 TEST(Cli, SimulateTakesTheEngineAndAnyPhysicsKey) {
   const CliResult plain = runGripsim("simulate square --json --physics hold_s=0.1 --physics disturbance=false");
   ASSERT_EQ(plain.code, 0) << plain.err;

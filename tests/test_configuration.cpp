@@ -7,7 +7,8 @@
 using namespace gripsim;
 
 namespace {
-// The worked check of DESIGN 3: a disk of radius 40, thumb at (0, -40), fingers at (+-34.64, 20).
+// The worked check of docs/design.md §Configurations: a disk of radius 40, thumb at (0, -40),
+// fingers at (+-34.64, 20).
 Grasp diskGrasp() {
   Grasp g;
   g.contacts_mm = {Vec2(0, -40), Vec2(40 * std::cos(kPi / 6), 20), Vec2(-40 * std::cos(kPi / 6), 20)};

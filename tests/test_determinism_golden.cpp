@@ -1,4 +1,4 @@
-// Determinism golden hash (issue 8; style note 8): a fixed small campaign of real physics
+// Determinism golden hash (docs/design.md §Determinism): a fixed small campaign of real physics
 // trials, run with --jobs 1, 2, 3 and 5 (fewer and more threads than trials per shape, and
 // than cores) by the gripsim executable; every export must be byte-identical and hash to the
 // committed tests/data/golden/golden.fnv1a64.

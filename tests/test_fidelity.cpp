@@ -1,6 +1,6 @@
-// The physics oracle's convergence study (issue 13): the sample's strata, the agreement
-// statistics on pairs worked out by hand, and a small study of the default settings against
-// their reference (half the time step, four times the iterations): the full one, over 252
+// The physics oracle's convergence study (docs/design.md §Fidelity): the sample's strata, the
+// agreement statistics on pairs worked out by hand, and a small study of the default settings
+// against their reference (half the time step, four times the iterations): the full one, over 252
 // trials, is `gripsim fidelity` (results/fidelity/).
 #include "gripsim/campaign/fidelity.hpp"
 
@@ -161,7 +161,7 @@ TEST(Fidelity, SensitivityRunScalesOnlyThePositioningError) {
     EXPECT_NEAR(p.ref.applied_palm_offset_mm, 1.5 * p.at.applied_palm_offset_mm, 1e-9);
 }
 
-// MuJoCo (issue 14) at its defaults meets the issue's bar on the same 30 trials: at least 29
+// MuJoCo at its defaults meets the convergence bar on the same 30 trials: at least 29
 // labels agree, kappa 0.9, and tilt, slide and shift within 2 deg / 2 mm
 // (results/fidelity/mujoco/: 99 % over the 252 of the full study).
 TEST(Fidelity, MujocoDefaultsMeetTheConvergenceBarOnThirtyTrials) {

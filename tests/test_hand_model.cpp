@@ -375,11 +375,11 @@ TEST(HandModel, ClosesToTheLimitInAnEmptyWorld) {
   for (int f = 0; f < 3; ++f) EXPECT_NEAR(hand.proximalAngle(f) / kDeg, 0.0, 1.0);
 }
 
-// The TorqueSwitch (issue 13): with the proximal joints held at 50 deg (as a contact on the
-// proximal link would), the distal links stop at their mimic angle; once they break away they
-// close on by themselves to their joint limit while the proximal joints stay put. At the trial's
-// solver iterations: at Bullet's default 10 the thumb (twice the torque) ran through its 50 deg
-// block to 140 deg and its distal below its lower limit; from 20 on it behaves.
+// The TorqueSwitch (docs/design.md §Hand): with the proximal joints held at 50 deg (as a contact
+// on the proximal link would), the distal links stop at their mimic angle; once they break away
+// they close on by themselves to their joint limit while the proximal joints stay put. At the
+// trial's solver iterations: at Bullet's default 10 the thumb (twice the torque) ran through its
+// 50 deg block to 140 deg and its distal below its lower limit; from 20 on it behaves.
 TEST(HandModel, DistalLinksCloseOnAfterTheBreakaway) {
   World w;
   w.world.getSolverInfo().m_numIterations = physics::PhysicsSettings{}.solver_iterations;

@@ -1,4 +1,4 @@
-// tools/loop_compare.py (closing the loop, issue 16) on two tiny exports worked out by hand.
+// tools/loop_compare.py (closing the loop) on two tiny exports worked out by hand.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 

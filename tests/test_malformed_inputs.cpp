@@ -1,4 +1,4 @@
-// Malformed inputs (issue 8): well over a thousand generated bad contour files, images and
+// Malformed inputs: well over a thousand generated bad contour files, images and
 // campaign files through the loaders (and the ranking, when a loader accepts one), and a few
 // hundred of them through the real gripsim executable. The contract: never a crash, never a
 // hang, every rejection one line; through the executable, "gripsim: error: ..." and exit 2.
@@ -347,7 +347,7 @@ TEST(MalformedInputs, FilesThatAreNotFiles) {
   fs::remove_all(dir);
 }
 
-// Regression (issue 8): loadCampaignFile("/dev/zero") used to read for ever, so
+// Regression: loadCampaignFile("/dev/zero") used to read for ever, so
 // `gripsim campaign /dev/zero` hung; campaign files must now be regular files.
 TEST(MalformedInputs, CampaignFileFromAnEndlessDevice) {
   Watchdog dog(30);

@@ -192,7 +192,7 @@ TEST_F(Mesh, UnitsAndUpAxis) {
                                         &metres_notes);
   const Contour ym = readMeshSilhouette(write("yup_m.obj", rewritten(mm, 0.001, true)), MeshUnits{1000, 'y'}, nullptr);
   EXPECT_TRUE(metres_notes.lines.empty());
-  // The object's own height (issue 26): the extent along the up axis, in mm, whatever the unit.
+  // The object's own height: the extent along the up axis, in mm, whatever the unit.
   EXPECT_NEAR(ref.contour.height_mm, 20, 1e-9);
   EXPECT_NEAR(zm.height_mm, 20, 1e-6);
   EXPECT_NEAR(ym.height_mm, 20, 1e-6);

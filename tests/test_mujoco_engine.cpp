@@ -1,4 +1,4 @@
-// The MuJoCo engine (issue 14) through the Engine interface: the scene is the Bullet one (the
+// The MuJoCo engine through the Engine interface: the scene is the Bullet one (the
 // object's mass properties and frames, the hand's kinematics), the object rests, friction is the
 // trial's mu exactly, the drives close, stall and hold as specified, and runs are bit-identical.
 #include <gtest/gtest.h>

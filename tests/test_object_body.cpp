@@ -1,5 +1,5 @@
 // The extruded object: the Bullet body carries the exact mass properties, and every built-in
-// shape gives exact collision pieces (issue 4 "Scene"; the polygon code itself is tested in
+// shape gives exact collision pieces (docs/design.md §Object; the polygon code itself is tested in
 // test_polygon.cpp, which links the core only).
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// The object's own size and mass (object_model.cpp, issue 26): which height and mass a shape's
+// The object's own size and mass (object_model.cpp): which height and mass a shape's
 // prism takes, against hand-computed volumes.
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 // Planar polygons: area, convex partition, outline simplification and exact prism mass
-// properties against hand-computed and analytic references (issue 4 "Scene").
+// properties against hand-computed and analytic references (docs/design.md §Object).
 #include "gripsim/polygon.hpp"
 
 #include <gtest/gtest.h>

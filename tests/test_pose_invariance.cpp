@@ -1,7 +1,8 @@
-// Pose invariance (issue 15): every built-in shape, every MPEG-7 silhouette, noisy and exactly
-// symmetric outlines rank the same after random rigid motions (angles, offsets up to a metre)
-// and in their mirror image, from any starting vertex: counts, the top-5 qualities and, without a symmetry, the top-5
-// configurations themselves (contacts mapped through the motion).
+// Pose invariance (docs/design.md §Pose invariance): every built-in shape, every MPEG-7
+// silhouette, noisy and exactly symmetric outlines rank the same after random rigid motions
+// (angles, offsets up to a metre) and in their mirror image, from any starting vertex: counts,
+// the top-5 qualities and, without a symmetry, the top-5 configurations themselves (contacts
+// mapped through the motion).
 #include <gtest/gtest.h>
 
 #include <algorithm>

@@ -1,8 +1,8 @@
 // The columns of configurations.csv (ranking_tables.cpp) are enough to check the file: S3, S4
 // and G1 of every configuration of every built-in shape are recomputed here from the CSV
 // alone (each finger's region end points, region curvature and inward normal, its contact),
-// with the thesis's formulas written out again (table 4.2; S3 with DESIGN's 0.001 mm floor),
-// not through the library. `rank --json` carries the same rows.
+// with the thesis's formulas written out again (table 4.2; S3 with docs/design.md's 0.001 mm
+// floor), not through the library. `rank --json` carries the same rows.
 #include <gtest/gtest.h>
 
 #include <algorithm>

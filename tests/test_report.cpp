@@ -548,7 +548,7 @@ TEST(Report, SelectionPerShapeHasTheBaselinesAndTheirMean) {
   }
 }
 
-// Issue 16's complaint: a model column that prints only zeros (the old thesis-weight column).
+// No model column that prints only zeros (as the old thesis-weight column did).
 // (Counts and medians of the measures may be zero in the synthetic data: not checked.)
 TEST(Report, NoModelTableHasANumericColumnOfOnlyZeros) {
   const auto dir = tempDir("zeros");

@@ -1,4 +1,4 @@
-// Campaign store faults (issue 8): SIGKILL at many random points of a real campaign (and,
+// Campaign store faults: SIGKILL at many random points of a real campaign (and,
 // with a fake trial and one commit per trial, at random points of the commits themselves),
 // resumed each time until done; a full disk (RLIMIT_FSIZE in the child, at many sizes) and an
 // unwritable place give a one-line error and leave the database intact and resumable.

@@ -1,6 +1,6 @@
-// Physics checks of issue 4: an object at rest stays put, a two-pad pinch obeys the friction
+// Physics checks: an object at rest stays put, a two-pad pinch obeys the friction
 // law, and (with the hand) whole trials behave monotonically and deterministically, on both
-// engines (issue 14: the EnginePhysics tests run once on Bullet and once on MuJoCo).
+// engines (the EnginePhysics tests run once on Bullet and once on MuJoCo).
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
@@ -59,7 +59,7 @@ struct PinchOutcome {
 };
 
 // Two pads that can only move along x, each pushed towards the brick with a constant force,
-// hold a brick against gravity for hold_s: friction alone carries it (issue 4 "Physics checks").
+// hold a brick against gravity for hold_s: friction alone carries it.
 PinchOutcome pinch(double mu, double force_n, double mass_kg, double hold_s) {
   Scene scene(SceneSettings{});
   const double w = 60, d = 40, h = 40, lift = 200;  // mm
@@ -189,7 +189,7 @@ TrialResult trial(const Grip& g, const PhysicsSettings& p, double mu, double wei
 
 }  // namespace
 
-// The physics checks hold on every engine (issue 14): one protocol, the same bars.
+// The physics checks hold on every engine: one protocol, the same bars.
 class EnginePhysics : public ::testing::TestWithParam<EngineKind> {
 protected:
   PhysicsSettings physics() const {
@@ -594,8 +594,8 @@ TEST_P(EnginePhysics, SameSeedGivesBitIdenticalMeasures) {
   EXPECT_NE(trial(g, physics(), 0.5, 1.0, 8, 3.0).applied_palm_offset_mm, a.applied_palm_offset_mm);
 }
 
-// DESIGN 2: the same seed gives the same measures whatever the thread count (each trial owns
-// its world; the shared hand model and friction rule are read-only).
+// docs/design.md §Determinism: the same seed gives the same measures whatever the thread count
+// (each trial owns its world; the shared hand model and friction rule are read-only).
 TEST_P(EnginePhysics, ConcurrentTrialsMatchASequentialOne) {
   const Grip g = bestGrip("lshape");
   const TrialResult alone = trial(g, physics(), 0.4, 1.0, 5, 2.0);
@@ -625,7 +625,8 @@ TEST(Trial, BadSettingsAreInputErrors) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// gripsim simulate (DESIGN 6): one JSON object with units in the key names; bad input exits 2.
+// gripsim simulate (docs/design.md §Contract): one JSON object with units in the key names; bad
+// input exits 2.
 
 namespace {
 
@@ -655,7 +656,7 @@ TEST(SimulateCommand, JsonHasStatusSuccessAndEveryMeasure) {
   EXPECT_EQ(j.at("physics").at("solver_iterations"), PhysicsSettings{}.solver_iterations);
 }
 
-// Issue 26: a mesh's prism is as tall as the mesh and weighs --mass-kg; outlines keep 50 mm, 0.3 kg.
+// A mesh's prism is as tall as the mesh and weighs --mass-kg; outlines keep 50 mm, 0.3 kg.
 TEST(SimulateCommand, AMeshInMetresIsSimulatedAtItsOwnHeightAndTheGivenMass) {
   const std::filesystem::path dir = gripsim::testing::processTempDir() / "simulate_mesh";
   std::filesystem::create_directories(dir);

@@ -1,6 +1,6 @@
-// Non-finite watchdog (issue 8; DESIGN 5): a NaN injected into a trial's state ends that trial
-// as `unstable` with the phase and step it was caught at, never as a success, a failure or a
-// crash, and the campaign goes on with the other trials. The NaN enters mid-trial through
+// Non-finite watchdog (docs/design.md §Outcome): a NaN injected into a trial's state ends that
+// trial as `unstable` with the phase and step it was caught at, never as a success, a failure or
+// a crash, and the campaign goes on with the other trials. The NaN enters mid-trial through
 // TrialFaults (the object's velocity after a chosen step, in every phase) and at the start
 // through the configuration's palm pose and spread, which become the hand's initial state.
 #include <gtest/gtest.h>

@@ -1,16 +1,22 @@
 #!/usr/bin/env bash
-# Issue 13 point 6 and issue 14: gripsim's whole-trial rate in each engine beside the physics
-# anchor's MuJoCo trial (its "elliptic + impratio 10, dt 2 ms" row), measured in one run on the
+# gripsim's whole-trial rate in each engine beside the physics anchor's MuJoCo trial
+# (its "elliptic + impratio 10, dt 2 ms" row), measured in one run on the
 # same machine. Builds the anchor in /tmp/build-physics-speed and gripsim's bench_trial_rate (so
 # the figure is of the current physics), alternates the anchor's `bench 5` and
 # `bench_trial_rate 5 ENGINE` for every engine ($ENGINES, default "bullet mujoco") three times
 # and writes results/bench/physics_speed.md. Not part of make build/test/demo/bench: it reads
 # the anchor outside the repository.
-# Usage: tools/bench_physics_speed.sh [ANCHOR_DIR] [BUILD_DIR]   (paths from the repository root)
+# Usage: tools/bench_physics_speed.sh ANCHOR_DIR [BUILD_DIR]   (paths from the repository root)
+# ANCHOR_DIR: the physics anchor's folder (its CMakeLists.txt, bench.cpp and RESULTS.md), outside
+# this repository; BUILD_DIR: gripsim's build folder (default build).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 command="tools/bench_physics_speed.sh${*:+ $*}"
-anchor=${1:-../shared/anchors/physics-speed}
+if [ $# -lt 1 ]; then
+  echo "usage: tools/bench_physics_speed.sh ANCHOR_DIR [BUILD_DIR] (ANCHOR_DIR: the physics anchor's folder)" >&2
+  exit 2
+fi
+anchor=$1
 build=${2:-build}
 anchor_build=/tmp/build-physics-speed
 alternations=3
@@ -107,7 +113,7 @@ for e in $engines; do
 done
 engine_ratio=""
 if [ -f "$tmp/bullet_rate" ] && [ -f "$tmp/mujoco_rate" ]; then
-  engine_ratio="MuJoCo / Bullet, trials per core-second on the same trials: **$(ratioOf "$(cat "$tmp/mujoco_rate")" "$(cat "$tmp/bullet_rate")")** (issue 14's goal: 2.5 at equal convergence; results/fidelity/ has each engine's convergence)."
+  engine_ratio="MuJoCo / Bullet, trials per core-second on the same trials: **$(ratioOf "$(cat "$tmp/mujoco_rate")" "$(cat "$tmp/bullet_rate")")** (results/fidelity/ has each engine's convergence)."
 fi
 first_engine=${engines%% *}
 settings=$(awk '/^\| setting \|/ { on = 1 } on' "$tmp/$first_engine$alternations.md")
@@ -116,7 +122,7 @@ commit=$(git rev-parse --short HEAD)
 
 mkdir -p results/bench
 cat > "$out.tmp" <<EOF
-# Physics speed: gripsim's trial in each engine beside the physics anchor (issue 13 point 6, issue 14)
+# Physics speed: gripsim's trial in each engine beside the physics anchor
 
 Written by \`$command\` (from the repository root), $date, gripsim at $commit.
 Machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ //').

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Each engine's end state of the trials on which the engines disagree most (issue 14).
+"""Each engine's end state of the trials on which the engines disagree most.
 
 Usage: tools/engine_snapshots.py DB REPORT_DIR [--gripsim PATH] [--size WxH] [-- REPORT_OPTION...]
 

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# make engines: the two-engine campaign (issue 14) from scratch, scenes/campaigns/engines.yaml:
+# make engines: the two-engine campaign from scratch, scenes/campaigns/engines.yaml:
 # every trial in Bullet and in MuJoCo. Writes results/engines/ (engines.db, engines.csv with one
 # row per trial and engine, report/ with its "Two engines" section and each engine's end-state
 # snapshot of the trials they disagree on most). JOBS=N limits the cores used.

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer harnesses (clang, tests/fuzz) and runs each for a fixed time
-# (issue 8). CI: `tools/fuzz.sh 20`. A longer run: `tools/fuzz.sh 3600 [name...]`.
+# (docs/design.md §Errors: never a crash). CI: `tools/fuzz.sh 20`.
+# A longer run: `tools/fuzz.sh 3600 [name...]`.
 # New inputs go to build-fuzz/corpus/<name> (not the committed corpus); a crash leaves its
 # input in build-fuzz/artifacts/ and fails the script: copy it to tests/fuzz/corpus/<name>/
 # as a regression input once fixed.

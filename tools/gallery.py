@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""The pictures of the report's gallery (issue 25): each listed grip drawn, one of its trials rendered.
+"""The pictures of the report's gallery: each listed grip drawn, one of its trials rendered.
 
 Usage: tools/gallery.py DB REPORT_DIR [--gripsim PATH] [--size WxH] [--shapes-dir DIR] [-- REPORT_OPTION...]
 

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
-# make loop: closing the loop (issue 16). Learns weights on seven built-in shapes
-# (scenes/campaigns/loop_learn.yaml), then runs the other seven ranked by the plain sum
-# (loop_test_sum.yaml) and by the learned weights (loop_test_learned.yaml), and reports top-1
-# and top-3 clean success of both with bootstrap intervals over shapes (tools/loop_compare.py).
+# make loop: closing the loop (thesis 7.3.1's learned weights). Learns weights on seven built-in
+# shapes (scenes/campaigns/loop_learn.yaml), then runs the other seven ranked by the plain sum
+# (loop_test_sum.yaml) and by the learned weights (loop_test_learned.yaml), and reports top-1 and
+# top-3 clean success of both with bootstrap intervals over shapes (tools/loop_compare.py).
 # About 590 trials; writes results/loop/ from scratch. JOBS=N limits the cores used.
 set -euo pipefail
 build=${1:-build}

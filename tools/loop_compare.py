@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Closing the loop (issue 16), last step of `make loop` (tools/loop.sh): top-1 and top-3 clean
+"""Closing the loop, last step of `make loop` (tools/loop.sh): top-1 and top-3 clean
 success on held-out shapes of the plain sum's ranking against the learned weights' ranking.
 
 Usage: tools/loop_compare.py SUM.csv LEARNED.csv WEIGHTS.json OUT_DIR

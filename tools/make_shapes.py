@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Draws gripsim's built-in shapes into models/objects/<name>.txt (DESIGN.md section 6).
+"""Draws gripsim's built-in shapes into models/objects/<name>.txt (contour files, docs/design.md
+§Contract).
 
 The outlines are drawn for gripsim and only resemble the objects of the thesis (chapter 5
 and appendix A). Every file is checked after writing (counter-clockwise, simple, no

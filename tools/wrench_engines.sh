@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
-# Issue 24's two-engine check of the grip's wrench space: the best grip of ten built-in shapes
-# at mu 0.5 and 1.0 (disturbance phase off), one trial each on Bullet and on MuJoCo, their
-# wrench_force_n, wrench_torque_nmm and grip_force_n side by side, and the median of MuJoCo over
-# Bullet over the pairs both held. Writes results/fidelity/wrench_engines.md (or $2).
+# The two-engine check of the grip's wrench space (docs/design.md §Wrench space): the best grip of
+# ten built-in shapes at mu 0.5 and 1.0 (disturbance phase off), one trial each on Bullet and on
+# MuJoCo, their wrench_force_n, wrench_torque_nmm and grip_force_n side by side, and the median of
+# MuJoCo over Bullet over the pairs both held. Writes results/fidelity/wrench_engines.md (or $2).
 #   tools/wrench_engines.sh [build/gripsim] [results/fidelity/wrench_engines.md]
 set -euo pipefail
 exe=${1:-build/gripsim}
@@ -39,7 +39,7 @@ for s in shapes:
             grip.append(m['grip_force_n'] / b['grip_force_n'])
 with open(out, "w") as o:
     o.write("# The grip's wrench space on both engines\n\n"
-            "Regenerate: `tools/wrench_engines.sh build/gripsim` (issue 24). The best grip of each of "
+            "Regenerate: `tools/wrench_engines.sh build/gripsim`. The best grip of each of "
             f"{len(shapes)} built-in shapes at mu 0.5 and 1.0, weight 1, seed 1, disturbance phase off; one "
             "trial per engine. MuJoCo over Bullet, median over the pairs where both have a figure: "
             f"wrench_force_n {statistics.median(force):.3f} ({len(force)} pairs), wrench_torque_nmm "

@@ -38,5 +38,5 @@ find_package(nlohmann_json REQUIRED)  # weights.json (weights_file)
 target_link_libraries(gripsim_io PUBLIC gripsim_core
   PRIVATE nlohmann_json::nlohmann_json opencv::core opencv::imgproc opencv::imgcodecs PkgConfig::ASSIMP)
 
-# Grip figures (issue 3), OpenCV drawing.
+# Grip figures (gripsim draw), OpenCV drawing.
 target_sources(gripsim_io PRIVATE src/draw.cpp)

@@ -1,7 +1,7 @@
-// Barrett configurations (thesis 2.3; DESIGN 3): fix the thumb line through the thumb's
-// contact; mirroring the second finger's contact across it puts it on the first finger's line,
-// which fixes the spread and the palm centre. The thumb line's direction is searched in one
-// dimension for the best force line criterion C1.
+// Barrett configurations (thesis 2.3; docs/design.md §Configurations): fix the thumb line through
+// the thumb's contact; mirroring the second finger's contact across it puts it on the first
+// finger's line, which fixes the spread and the palm centre. The thumb line's direction is
+// searched in one dimension for the best force line criterion C1.
 #include "gripsim/configuration.hpp"
 
 #include <algorithm>

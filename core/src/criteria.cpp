@@ -1,4 +1,5 @@
-// The twelve criteria (thesis 4.2, table 4.2; contradictions resolved as in DESIGN 4).
+// The twelve criteria (thesis 4.2, table 4.2; contradictions resolved as in docs/design.md
+// §Thesis contradictions).
 #include "gripsim/criteria.hpp"
 #include "gripsim/error.hpp"
 
@@ -51,7 +52,8 @@ double s1PointArrangement(const std::array<Vec2, 3>& p, bool two_finger, const C
   return par.s1_text_two_finger ? (diff + alpha) / (kPi / 2) : (alpha + 3 * diff) / (kPi / 2);
 }
 
-// S2, triangle size: (1 / area) / N with N = 4 / (A W), i.e. A W / (4 area) (DESIGN 4).
+// S2, triangle size: (1 / area) / N with N = 4 / (A W), i.e. A W / (4 area) (docs/design.md
+// §Thesis contradictions).
 double s2TriangleSize(const std::array<Vec2, 3>& p, const ObjectFeatures& obj, const CriteriaParams& par) {
   const double tri = 0.5 * std::abs(cross(p[1] - p[0], p[2] - p[0]));
   return tri > 0 ? obj.area_mm2 * par.weight / (4.0 * tri) : kInf;

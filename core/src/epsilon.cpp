@@ -1,5 +1,5 @@
-// Ferrari-Canny epsilon of planar grips in the (fx, fy, torque / L) wrench space (issue 3;
-// Ferrari and Canny 1992), convex hulls by qhull.
+// Ferrari-Canny epsilon of planar grips in the (fx, fy, torque / L) wrench space (Ferrari
+// and Canny 1992), convex hulls by qhull.
 #include "gripsim/epsilon.hpp"
 
 #include <algorithm>

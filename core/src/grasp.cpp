@@ -1,4 +1,4 @@
-// Grasp generation (thesis 2.2 and 2.4; DESIGN 3).
+// Grasp generation (thesis 2.2 and 2.4; docs/design.md §Grasps).
 #include "gripsim/grasp.hpp"
 #include "gripsim/error.hpp"
 
@@ -184,7 +184,7 @@ std::vector<Grasp> generateGrasps(const Contour& contour, const std::vector<Regi
   const int n = static_cast<int>(regions.size());
   const double cone_angle = std::atan(params.generation_mu);
 
-  // Unbounded cones are clipped to a box around the object (DESIGN 3).
+  // Unbounded cones are clipped to a box around the object (docs/design.md §Grasps).
   double min_x = contour.vertices[0].x(), max_x = min_x, min_y = contour.vertices[0].y(), max_y = min_y;
   for (const Vec2& p : contour.vertices) {
     min_x = std::min(min_x, p.x()), max_x = std::max(max_x, p.x());

@@ -1,5 +1,5 @@
-// Polygons of the object (DESIGN 5): area, exact convex partition, outline simplification and
-// the exact mass properties of the extruded prism.
+// Polygons of the object (docs/design.md §Object): area, exact convex partition, outline
+// simplification and the exact mass properties of the extruded prism.
 #include "gripsim/polygon.hpp"
 
 #include <algorithm>
@@ -170,8 +170,8 @@ std::vector<std::vector<Vec2>> convexPartition(const std::vector<Vec2>& ccw_poly
   return out;
 }
 
-// Exact moments of a uniform prism from the polygon's area moments (toolchain.md "Inertia
-// trap": Bullet's AABB estimate is far off for off-centre hulls).
+// Exact moments of a uniform prism from the polygon's area moments (docs/toolchain.md
+// §Bullet inertia: Bullet's AABB estimate is far off for off-centre hulls).
 PrismMassProperties prismMassProperties(const std::vector<Vec2>& polygon_mm, double height_mm,
                                         double mass_kg) {
   // Moments about a nearby origin (the vertex mean) for accuracy, shifted to the centroid.

@@ -133,8 +133,9 @@ Ranking rankGrasps(const Contour& contour, const std::vector<Region>& regions,
 
 Ranking rankContour(const Contour& contour, const SelectionParams& params) {
   if (const ParamProblem p = params.validate(); !p.empty()) throw InputError("parameters", p.text());
-  // Issue 15: the selection runs in the outline's canonical frame, so that its pose and
-  // vertex order change nothing but the frame the results are reported in.
+  // Pose invariance (docs/design.md §Pose invariance): the selection runs in the outline's
+  // canonical frame, so that its pose and vertex order change nothing but the frame the results
+  // are reported in.
   const CanonicalFrame frame = canonicalFrame(contour);
   const Contour canonical = canonicalContour(contour, frame);
   std::vector<Region> regions = extractRegions(canonical, params.regions);

@@ -1,6 +1,6 @@
-// Grasping regions (thesis 2.1; DESIGN 3): runs of contour samples whose curvature changes
-// slowly, split where their accumulated turning would exceed the bound, fitted by a straight
-// segment (total least squares).
+// Grasping regions (thesis 2.1; docs/design.md §Regions): runs of contour samples whose curvature
+// changes slowly, split where their accumulated turning would exceed the bound, fitted by a
+// straight segment (total least squares).
 #include "gripsim/regions.hpp"
 #include "gripsim/error.hpp"
 

@@ -1,4 +1,4 @@
-# The two-engine campaign (issue 14, `make engines`): every trial run once in Bullet and once
+# The two-engine campaign (`make engines`): every trial run once in Bullet and once
 # in MuJoCo, from the same hand description and object pieces, with the same conditions and
 # seed. Every built-in shape, its three best configurations and one from each of three strata
 # of the rest of its rank, at three frictions and two weights with a 2 mm positioning error.

@@ -1,4 +1,4 @@
-# Closing the loop (issue 16), step 1 of `make loop` (tools/loop.sh): the campaign the weights
+# Closing the loop, step 1 of `make loop` (tools/loop.sh): the campaign the weights
 # are learned from. Seven built-in shapes, every other one in alphabetical order (the other
 # seven are the test set of loop_test_sum.yaml and loop_test_learned.yaml, never seen here);
 # their four best configurations by the plain sum and one from each of four strata of the

@@ -1,4 +1,4 @@
-# Closing the loop (issue 16), step 4 of `make loop`: the seven held-out shapes (the ones
+# Closing the loop, step 4 of `make loop`: the seven held-out shapes (the ones
 # loop_learn.yaml does not have), their three best configurations by the weights learned from
 # loop_learn.yaml (results/loop/weights.json, written by step 2), under the
 # conditions of the learning campaign. The same file as loop_test_sum.yaml but for the

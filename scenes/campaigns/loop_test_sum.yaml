@@ -1,4 +1,4 @@
-# Closing the loop (issue 16), step 3 of `make loop`: the seven held-out shapes (the ones
+# Closing the loop, step 3 of `make loop`: the seven held-out shapes (the ones
 # loop_learn.yaml does not have), their three best configurations by the plain sum, under the
 # conditions of the learning campaign. The same file as loop_test_learned.yaml but for the
 # ranking; the same seed, so a configuration both pick gets the same trials. 126 trials.

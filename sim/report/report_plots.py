@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Plots of the criterion-versus-success report (issue 7), drawn with matplotlib.
+"""Plots of the criterion-versus-success report, drawn with matplotlib.
 
 Usage: /usr/bin/python3 tools/report_plots.py DIR
 Reads the CSV tables `gripsim report` wrote into DIR and writes the PNG figures beside them;

@@ -1,4 +1,4 @@
-# libFuzzer harnesses (issue 8), one per input reader, built only with clang and
+# libFuzzer harnesses, one per input reader, built only with clang and
 # -DGRIPSIM_FUZZ=ON (which also instruments the libraries, see the top CMakeLists.txt).
 # Each corpus under corpus/<name> is also a regression test: `fuzz_<name> -runs=0 DIR`
 # executes every committed input once. tools/fuzz.sh runs them for a fixed time.

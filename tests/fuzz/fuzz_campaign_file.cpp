@@ -1,4 +1,4 @@
-// libFuzzer harness (issue 8): the campaign-file reader (yaml-cpp, then every key's type,
+// libFuzzer harness: the campaign-file reader (yaml-cpp, then every key's type,
 // range and file checks) and the canonical text of an accepted campaign. Relative paths
 // resolve in an empty folder, so shape files never exist there.
 #include <unistd.h>

@@ -1,4 +1,4 @@
-// libFuzzer harness (issue 8): the contour-file reader, and the whole ranking of any outline
+// libFuzzer harness: the contour-file reader, and the whole ranking of any outline
 // it accepts. The contract: InputError or a valid contour that ranks; anything else (a
 // sanitizer report, another exception, a broken invariant) is a finding.
 #include <cmath>

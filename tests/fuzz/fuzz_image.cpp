@@ -1,4 +1,4 @@
-// libFuzzer harness (issue 8): the silhouette-image loader (OpenCV decoding, Otsu, the
+// libFuzzer harness: the silhouette-image loader (OpenCV decoding, Otsu, the
 // largest object, cleaning, the outline). The first byte picks the container's extension and
 // the scale; the rest is written to a file, since the loader reads paths. InputError is the
 // only acceptable failure.

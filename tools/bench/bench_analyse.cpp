@@ -1,5 +1,5 @@
-// The full `gripsim analyse` computation of one built-in shape (issue 3: "well under a second
-// on one core"): ranking, correlation, grasp-vs-configuration summary, parameter changes,
+// The full `gripsim analyse` computation of one built-in shape (the goal: well under a second
+// on one core): ranking, correlation, grasp-vs-configuration summary, parameter changes,
 // twenty stability trials, clustering and the epsilon of every configuration.
 // Results: results/bench/bench_analyse.csv (see tools/bench.sh or the README).
 #include <benchmark/benchmark.h>

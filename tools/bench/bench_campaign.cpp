@@ -1,4 +1,4 @@
-// Campaign throughput (issue 5): trials per second with 1 and 2 jobs on real physics trials
+// Campaign throughput: trials per second with 1 and 2 jobs on real physics trials
 // (the parallel speed-up is the ratio of the two), the store's share of wall time, a store
 // stress run with a 2 ms busy fake trial, and the store's own cost per trial.
 // Run by tools/bench.sh (results/bench/bench_campaign.csv); one iteration is a whole campaign.

@@ -1,4 +1,4 @@
-// Whole physics trials on the built-in shapes (issue 4 "Speed"): trials per core-second,
+// Whole physics trials on the built-in shapes: trials per core-second (the goal: at least 10),
 // simulated steps per second and the phase breakdown of a trial's wall time. Each shape's
 // best-ranked configuration at mu 0.5, weight 1, no positioning error.
 // Results: results/bench/bench_trial.json (median of repetitions), see results/bench/README.md.

@@ -1,5 +1,5 @@
-// Whole-trial rate for the side-by-side run with the physics anchor (issue 13 point 6,
-// tools/bench_physics_speed.sh): each built-in shape's rank-1 configuration under the default
+// Whole-trial rate for the side-by-side run with the physics anchor
+// (tools/bench_physics_speed.sh): each built-in shape's rank-1 configuration under the default
 // TrialConditions and PhysicsSettings, ROUNDS rounds on one thread. Prints Markdown: trials per
 // core-second (process CPU time; median, min, max over rounds), the median share of each
 // phase in a round's wall time, steps and simulated seconds per trial, and the settings.

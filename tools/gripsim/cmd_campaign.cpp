@@ -1,5 +1,5 @@
-// gripsim campaign / export / merge (issue 5): batch physics trials from a campaign file into
-// a resumable SQLite store, its CSV export, and the merge of shard databases.
+// gripsim campaign / export / merge (docs/design.md §Campaigns): batch physics trials from a
+// campaign file into a resumable SQLite store, its CSV export, and the merge of shard databases.
 #include <signal.h>
 #include <unistd.h>
 

@@ -1,7 +1,8 @@
-// gripsim fidelity (issue 13): the physics oracle's convergence study and friction-law ramp,
-// written under --out (results/fidelity/ by default): convergence.csv (one row per candidate
-// setting), convergence_trials.csv (every trial at the setting and at its reference),
-// disturbance_convergence.csv, friction_ramp.csv, sensitivity.csv and sensitivity_trials.csv (the noise floor), and README.md with the tables and the chosen setting.
+// gripsim fidelity (docs/design.md §Fidelity): the physics oracle's convergence study and
+// friction-law ramp, written under --out (results/fidelity/ by default): convergence.csv (one row
+// per candidate setting), convergence_trials.csv (every trial at the setting and at its
+// reference), disturbance_convergence.csv, friction_ramp.csv, sensitivity.csv and
+// sensitivity_trials.csv (the noise floor), and README.md with the tables and the chosen setting.
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -34,7 +35,7 @@ struct Opts {
   std::vector<std::string> settings = {"2:20", "2:50", "2:100", "1:20", "1:50"};  // time step ms : iterations
   int jobs = std::max(1u, std::thread::hardware_concurrency());
   double perturbation = 1e-4;  // runSensitivity's relative change of the positioning error
-  // "wrench" (issue 24's LP against slow ramps) only when asked for: --studies wrench.
+  // "wrench" (the wrench LP against slow ramps) only when asked for: --studies wrench.
   std::vector<std::string> studies = {"convergence", "sensitivity", "disturbance", "probability", "ramp"};
   int samples = 8;                 // perturbed trials per grip in the probability study
   int grips = 0;                   // 0: every grip of the probability sample
@@ -244,10 +245,10 @@ void frictionRampStudy(const Opts& o, std::ostringstream& md) {
   io::writeFileAtomic(o.out + "/friction_ramp.csv", rcsv.str());
 }
 
-// The grip's wrench LP against motion (issue 24): per built-in shape's best grip, mu and LP
-// direction, a fresh trial to the end of the hold, then a force at the centre of mass ramped
-// at 20 N/s along that in-plane direction until the object has slid 2 mm against the distal
-// links (physics::runWrenchRamp); the load then against the LP's limit along it.
+// The grip's wrench LP against motion (docs/design.md §Wrench space): per built-in shape's best
+// grip, mu and LP direction, a fresh trial to the end of the hold, then a force at the centre of
+// mass ramped at 20 N/s along that in-plane direction until the object has slid 2 mm against the
+// distal links (physics::runWrenchRamp); the load then against the LP's limit along it.
 void wrenchStudy(const Opts& o, std::ostringstream& md) {
   struct Case {
     std::string shape;

@@ -1,4 +1,5 @@
-// gripsim report DB --out DIR (issue 7): the criterion-versus-success report of a campaign.
+// gripsim report DB --out DIR (docs/design.md §Report): the criterion-versus-success report of a
+// campaign.
 #include <cmath>
 #include <cstdio>
 #include <iostream>

@@ -1,4 +1,4 @@
-// gripsim shapes: the built-in shapes, one name first on each line (DESIGN 6).
+// gripsim shapes: the built-in shapes, one name first on each line (docs/design.md §Contract).
 #include <cstdio>
 
 #include "commands.hpp"

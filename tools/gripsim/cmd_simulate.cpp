@@ -1,5 +1,5 @@
-// gripsim simulate: one physics trial of one ranked configuration (DESIGN 6, issue 4), printed
-// as a table or, with --json, as one JSON object with units in the key names.
+// gripsim simulate: one physics trial of one ranked configuration (docs/design.md §Contract),
+// printed as a table or, with --json, as one JSON object with units in the key names.
 #include <array>
 #include <cmath>
 #include <cstdio>

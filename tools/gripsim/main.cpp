@@ -33,7 +33,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    // Usage errors are bad input too: one line, exit 2 (DESIGN 6).
+    // Usage errors are bad input too: one line, exit 2 (docs/design.md §Contract).
     std::cerr << "gripsim: error: command line: " << e.what() << " (see gripsim --help)\n";
     return 2;
   } catch (const gripsim::InputError& e) {

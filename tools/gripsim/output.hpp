@@ -1,5 +1,5 @@
-// The rank command's outputs: the thesis-style tables on stdout and the files of DESIGN 6
-// (configurations.csv, grasps.csv, summary.json).
+// The rank command's outputs: the thesis-style tables on stdout and the files of
+// docs/design.md §Contract (configurations.csv, grasps.csv, summary.json).
 #pragma once
 
 #include <ostream>

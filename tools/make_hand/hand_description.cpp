@@ -1,4 +1,4 @@
-// Generates models/barrett (issue 4 "Hand model", DESIGN 3): a URDF of the BH8 with its
+// Generates models/barrett (docs/design.md §Hand, §Barrett geometry): a URDF of the BH8 with its
 // spread, proximal and distal joints where BarrettGeometry puts them, and one convex mesh per
 // link whose uniform-density mass properties become the URDF inertials.
 #include "hand_description.hpp"

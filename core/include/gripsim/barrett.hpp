@@ -1,5 +1,6 @@
-// Barrett BH8 planar kinematics seen from above (thesis 2.3, DESIGN 3). The single source
-// of the hand's dimensions: the URDF and meshes in models/barrett are generated from it.
+// Barrett BH8 planar kinematics seen from above (thesis 2.3, docs/design.md §Barrett geometry).
+// The single source of the hand's dimensions: the URDF and meshes in models/barrett are generated
+// from it.
 #pragma once
 
 #include <array>

@@ -1,5 +1,5 @@
-// Barrett configurations of a grasp (thesis 2.3, DESIGN 3): for each thumb choice, the
-// thumb line's direction is searched in one dimension for the best force line (C1).
+// Barrett configurations of a grasp (thesis 2.3, docs/design.md §Configurations): for each thumb
+// choice, the thumb line's direction is searched in one dimension for the best force line (C1).
 #pragma once
 
 #include <array>

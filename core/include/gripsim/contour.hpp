@@ -34,10 +34,11 @@ Contour makeContour(std::vector<Vec2> vertices, const std::string& source);
 Contour transformContour(const Contour& c, double angle_rad, const Vec2& translation_mm,
                          bool mirror = false);
 
-// The outline's own frame (issue 15): origin at the area centroid, orientation and handedness
-// fixed by the complex area moments c_n = integral of z^n dA (z about the centroid), so that
-// any rotation, translation or mirror image of an outline has the same canonical outline up to
-// rounding. toCanonical(p) = R(angle) M (p - origin), M flipping y when mirror.
+// The outline's own frame (docs/design.md §Pose invariance): origin at the area centroid,
+// orientation and handedness fixed by the complex area moments c_n = integral of z^n dA (z about
+// the centroid), so that any rotation, translation or mirror image of an outline has the same
+// canonical outline up to rounding. toCanonical(p) = R(angle) M (p - origin), M flipping y when
+// mirror.
 struct CanonicalFrame {
   Vec2 origin_mm{0, 0};
   double angle_rad = 0;

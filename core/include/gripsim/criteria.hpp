@@ -1,5 +1,6 @@
 // The twelve quality criteria of thesis chapter 4, normalised (table 4.2 with the
-// resolutions of DESIGN 4). Lower is better; 0 is the ideal for all but S2 and S4.
+// resolutions of docs/design.md §Thesis contradictions). Lower is better; 0 is the ideal for all
+// but S2 and S4.
 #pragma once
 
 #include <array>

@@ -1,6 +1,6 @@
 // The Ferrari-Canny epsilon quality (Ferrari and Canny 1992; GraspIt!, Dex-Net) of planar
 // grips: the radius of the largest ball around the origin inside the grasp wrench space,
-// a baseline to compare the thesis's twelve criteria with (issue 3).
+// a baseline to compare the thesis's twelve criteria with.
 //
 // Planar wrenches are (fx, fy, torque / L) with the torque about the object's centroid and
 // L a characteristic length (characteristicLengthMm: the mean equivalent-ellipse semi-axis,

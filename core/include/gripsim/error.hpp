@@ -1,4 +1,4 @@
-// Two error channels (style note 6): InputError for bad user input, reported as
+// Two error channels (docs/design.md §Errors): InputError for bad user input, reported as
 // "gripsim: error: <file>: <problem>" with exit code 2; GRIPSIM_DEMAND for our own invariants,
 // always armed (never compiled out by NDEBUG, unlike assert), reported as an internal error.
 #pragma once

@@ -1,7 +1,7 @@
 // The number formats of every output file, in one place. Each output keeps the format it
-// documents (DESIGN 6); the functions here only turn a number into text. All are independent
-// of the C locale, spell a NaN "nan" and infinities "inf" / "-inf", and keep the sign of -0
-// (add 0.0 to a value to drop it); an output that shows missing values as "" or "-" says so
+// documents (docs/design.md §Contract); the functions here only turn a number into text. All are
+// independent of the C locale, spell a NaN "nan" and infinities "inf" / "-inf", and keep the sign
+// of -0 (add 0.0 to a value to drop it); an output that shows missing values as "" or "-" says so
 // where it writes them.
 #pragma once
 

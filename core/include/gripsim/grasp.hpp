@@ -14,7 +14,8 @@
 namespace gripsim {
 
 struct GraspParams {
-  double generation_mu = 0.2;        // friction of the generation cones (DESIGN 3), not the criterion's
+  // The friction of the generation cones (docs/design.md §Grasps), not the criterion's.
+  double generation_mu = 0.2;
   double finger_gap_mm = 50.0;       // F1-F2 distance side by side (two spread axes 2 x 25 mm)
   // The first parameter out of its range; empty() when all are valid.
   ParamProblem validate() const;

@@ -1,6 +1,6 @@
 // Planar polygons (mm): signed area, exact convex partition, outline simplification and the
-// mass properties of the prism a contour is extruded to (DESIGN 5). Eigen only: the physics
-// builds its collision pieces from these, the renderer its caps.
+// mass properties of the prism a contour is extruded to (docs/design.md §Object). Eigen only: the
+// physics builds its collision pieces from these, the renderer its caps.
 #pragma once
 
 #include <vector>

@@ -1,5 +1,6 @@
-// The columns of configurations.csv and grasps.csv (DESIGN 6), each described once: the CSV
-// writer of `gripsim rank` and the Python module's arrays are both generated from these tables.
+// The columns of configurations.csv and grasps.csv (docs/design.md §Contract), each described
+// once: the CSV writer of `gripsim rank` and the Python module's arrays are both generated from
+// these tables.
 #pragma once
 
 #include <functional>

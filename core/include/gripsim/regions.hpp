@@ -1,5 +1,5 @@
-// Grasping regions (thesis 2.1, DESIGN 3): straight segments fitted to runs of contour
-// samples whose curvature changes slowly, with a minimum length and bounded turning.
+// Grasping regions (thesis 2.1, docs/design.md §Regions): straight segments fitted to runs of
+// contour samples whose curvature changes slowly, with a minimum length and bounded turning.
 #pragma once
 
 #include <string>

@@ -1,4 +1,4 @@
-// Contour files (DESIGN 6 "Files"): one vertex per line, "x y" or "x,y" in mm; blank lines
+// Contour files (docs/design.md §Contract): one vertex per line, "x y" or "x,y" in mm; blank lines
 // and '#' comments ignored; closed implicitly. Errors name the file and the line.
 #include <charconv>
 #include <cmath>

@@ -1,4 +1,4 @@
-// Silhouette images (issue 2 "Input"): Otsu binarisation, background = the class covering
+// Silhouette images (README "Shapes"): Otsu binarisation, background = the class covering
 // most of the border, outer contour of the largest object, y flipped to counter-clockwise.
 #include <algorithm>
 #include <cmath>

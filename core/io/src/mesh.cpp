@@ -1,4 +1,4 @@
-// Meshes seen from above (issue 2 "Input"): every triangle projected on the xy plane and
+// Meshes seen from above (README "Shapes"): every triangle projected on the xy plane and
 // rasterised at about 1/1000 of the object's extent, then the outer contour as for images.
 #include <algorithm>
 #include <array>

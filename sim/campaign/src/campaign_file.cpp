@@ -1,5 +1,5 @@
-// The campaign file (issue 5): YAML read with yaml-cpp, every problem reported as
-// "<file>:<line>: key '<key>': <problem>" through InputError.
+// The campaign file (scenes/campaigns/README.md): YAML read with yaml-cpp, every problem reported
+// as "<file>:<line>: key '<key>': <problem>" through InputError.
 #include <glob.h>
 #include <sys/stat.h>
 

@@ -342,7 +342,7 @@ nlohmann::json selectJson(const std::string& shape, const Ranking& ranking, cons
                       {"mu_rel", model.perturbation.mu_rel},
                       {"mass_rel", model.perturbation.mass_rel}}}};
   j["pose"] = graspPoseJson(pose, physics);
-  j["joints"] = j["pose"]["joints"];  // DESIGN 6: `pose` and `joints` of the chosen grip
+  j["joints"] = j["pose"]["joints"];  // docs/design.md §Contract: `pose` and `joints`
   return j;
 }
 

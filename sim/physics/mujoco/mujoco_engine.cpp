@@ -1,6 +1,6 @@
-// The MuJoCo adapter behind physics::Engine (DESIGN 5, issue 14): the trial's table, object and
-// Barrett hand as one MJCF model written in memory from the shared descriptions (HandModel from
-// the URDF, ObjectModel from the contour's convex pieces), compiled by MuJoCo 2.2, and the
+// The MuJoCo adapter behind physics::Engine (docs/design.md §Engines): the trial's table, object
+// and Barrett hand as one MJCF model written in memory from the shared descriptions (HandModel
+// from the URDF, ObjectModel from the contour's convex pieces), compiled by MuJoCo 2.2, and the
 // hand's drives as controllers evaluated inside step(). SI inside, like the interface.
 #include <mujoco/mujoco.h>
 
@@ -32,12 +32,11 @@ constexpr double kMmToM = 1e-3;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // ---- MuJoCo's contact model, fixed once from physical reasoning (not tuned to agree with
-// Bullet; the physics-speed anchor, ../shared/anchors/physics-speed/RESULTS.md, measured the
-// first two on a grasp-and-lift trial):
+// Bullet; the first two were measured on a grasp-and-lift trial: docs/toolchain.md §MuJoCo):
 // * The friction cone is elliptic: the Coulomb cone itself. MuJoCo's default pyramid is soft,
-//   and under a steady tangential load the anchor's grasp crept 12 mm in 2 s.
+//   and under a steady tangential load that trial's grasp crept 12 mm in 2 s.
 // * impratio 10: the friction rows of a contact ten times stiffer than its normal row, so
-//   that static friction holds (the anchor: 0.8 mm) instead of creeping like a viscous film.
+//   that static friction holds (that trial: 0.8 mm) instead of creeping like a viscous film.
 constexpr double kImpRatio = 10;
 // * The noslip post-solver on the friction rows: Coulomb friction sticks below mu N, but
 //   MuJoCo's regularised friction still slides at a speed proportional to the load with
@@ -62,7 +61,7 @@ constexpr double kSolimpMin = 0.95, kSolimpMax = 0.99, kSolimpWidthM = 0.001;
 // * Armature: the BH8 drives every finger joint through a worm gear, whose rotor inertia,
 //   reflected through the reduction, is of the order of a finger's own (0.65e-3 kg m^2 about
 //   its knuckle). It also keeps the contact effective masses of the gram-scale distal links
-//   from making their contacts soft (above); the anchor found no grasp held without it.
+//   from making their contacts soft (above); that trial found no grasp held without it.
 constexpr double kFingerArmatureKgm2 = 5e-4;
 // * Collision margins as the Bullet scene's: every hull there carries a 1 mm margin outside it
 //   (the hand links', bullet/src/hand_instance.cpp, and the object pieces' sides, whose top and

@@ -1,4 +1,4 @@
-// The Barrett hand's description (DESIGN 5, issue 4 "Hand model"): models/barrett/barrett.urdf
+// The Barrett hand's description (docs/design.md §Hand): models/barrett/barrett.urdf
 // parsed with urdfdom, its meshes loaded with assimp, its joints checked against the planner's
 // hand. Engine-neutral: each engine builds its own hand from it (bullet/, mujoco/).
 #include "gripsim/physics/hand_model.hpp"
@@ -35,7 +35,7 @@ std::string directoryOf(const std::string& path) {
 
 // Loads every mesh of a file (OBJ, STL, ... through assimp) as one triangle soup, scaled by the
 // URDF's scale (the committed meshes are in mm with scale 0.001). No GenNormals: it splits
-// shared vertices (toolchain.md).
+// shared vertices (docs/toolchain.md §assimp).
 class MeshCache {
 public:
   MeshCache(std::string urdf_path) : urdf_path_(std::move(urdf_path)) {}
@@ -228,7 +228,8 @@ HandModel loadHandModel(const std::string& urdf_path) {
 namespace {
 
 // The planner and the physics must see one hand: the description's knuckles, spread axes,
-// link length and distal coupling must be BarrettGeometry's (DESIGN 3). Empty when they are.
+// link length and distal coupling must be BarrettGeometry's (docs/design.md §Barrett geometry).
+// Empty when they are.
 std::string disagreement(const HandModel& model, const BarrettGeometry& g) {
   std::ostringstream why;
   for (double spread : {0.0, kPi / 3}) {
@@ -287,7 +288,8 @@ std::vector<btTransform> linkFramesInPalm(const HandModel& model, double spread_
   return frames;
 }
 
-// The hand's joints by name, checked against the planner's hand (DESIGN 3).
+// The hand's joints by name, checked against the planner's hand (docs/design.md §Barrett
+// geometry).
 BarrettJoints findBarrettJoints(const HandModel& model, const BarrettGeometry& geometry) {
   auto need = [&](const char* name) {
     const int j = model.jointIndex(name);

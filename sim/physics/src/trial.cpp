@@ -1,4 +1,4 @@
-// One physics trial (DESIGN 5, issue 4 "Trial protocol"): settle, approach, close under
+// One physics trial (docs/design.md §Trial protocol): settle, approach, close under
 // torque control, lift, hold, shake; every measure of thesis 7.3.1 recorded on the way. The
 // protocol is engine-neutral: it runs on any Engine (engine.hpp; PhysicsSettings::engine).
 #include "gripsim/physics/trial.hpp"
@@ -152,7 +152,7 @@ std::array<double, 3> knuckleHeightsMm(const HandModel& model) {
 }
 
 // Proximal angle at which finger f's pad meets its planned contact, from the planar finger
-// kinematics (DESIGN 3); clamped to the joint range.
+// kinematics (docs/design.md §Barrett geometry); clamped to the joint range.
 double contactProximalAngle(const BarrettGeometry& g, const Configuration& cfg, int f) {
   const FingerLine line = fingerLine(g, f, cfg.spread_rad);
   const Vec2 c = cfg.palm.toPalm(cfg.contacts_mm[f]);
@@ -373,8 +373,8 @@ private:
 // Torques whose pad forces balance in the plan (thesis 2.3's force directions): F1 and F2 push
 // equally at the spread angle to the thumb line, so the thumb must push 2 cos(spread) times
 // as hard; each force is its torque over the pad's depth below the knuckle (the lever of a
-// horizontal push). At spread 0 this is thumb_torque = 2 finger_torque (toolchain.md);
-// unbalanced torques shove a light object across the table before the ratchets engage.
+// horizontal push). At spread 0 this is thumb_torque = 2 finger_torque (docs/toolchain.md §Bullet
+// drives); unbalanced torques shove a light object across the table before the ratchets engage.
 std::array<double, 3> TrialRun::closingTorques(const std::array<double, 3>& planned_rad) const {
   std::array<double, 3> lever_mm{};
   for (int f = 0; f < 3; ++f) lever_mm[f] = std::max(kMinLeverMm, padDepthMm(geometry_, planned_rad[f]));

@@ -156,8 +156,8 @@ const std::vector<Field<TrialResult>>& resultFields() {
     f.push_back(std::move(steps));
     f.push_back(real("simulated_s", "s", &R::simulated_s, "simulated", 3));
     f.push_back(text("unstable_reason", &R::unstable_reason, "unstable"));
-    // The prism simulated (issue 26): a mesh's own height, a given mass; last, so that the
-    // store can add them to a database written before them.
+    // The prism simulated (docs/design.md §Object): a mesh's own height, a given mass; last, so
+    // that the store can add them to a database written before them.
     f.push_back(real("object_height_mm", "mm", &R::object_height_mm, "object height", 1));
     f.push_back(real("object_mass_kg", "kg", &R::object_mass_kg, "object mass", 3));
     return f;

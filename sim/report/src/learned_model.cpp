@@ -1,5 +1,5 @@
 // Fitting learned weights of the ten configuration criteria with nested leave-one-shape-out
-// validation (issue 16).
+// validation (thesis 7.3.1; docs/design.md §Report).
 #include "gripsim/report/learned_model.hpp"
 
 #include <algorithm>

@@ -1,5 +1,5 @@
-// The criterion-versus-success report (issue 7): tables from a campaign database. The
-// question is the thesis's open one (section 7.2): do its criteria predict which grips hold?
+// The criterion-versus-success report (docs/design.md §Report): tables from a campaign database.
+// The question is the thesis's open one (section 7.2): do its criteria predict which grips hold?
 #include "gripsim/report/report.hpp"
 
 #include <algorithm>
@@ -1344,7 +1344,7 @@ ReportTable statusTable(const Prepared& prep) {
   return t;
 }
 
-// ---- Two engines (issue 14): every trial run by Bullet and by MuJoCo ----
+// ---- Two engines: every trial run by Bullet and by MuJoCo ----
 
 // The store's trials of one engine, as report data of their own.
 ReportData engineData(const ReportData& data, physics::EngineKind e) {

@@ -1,4 +1,4 @@
-// Statistics of the criterion-versus-success report (issue 7).
+// Statistics of the criterion-versus-success report (docs/design.md §Report).
 #include "gripsim/report/report_stats.hpp"
 
 #include <algorithm>

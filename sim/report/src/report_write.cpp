@@ -1,4 +1,4 @@
-// Writing the criterion-versus-success report (issue 7): CSV tables, the plots (matplotlib,
+// Writing the criterion-versus-success report: CSV tables, the plots (matplotlib,
 // through sim/report/report_plots.py), summary.md and index.html.
 #include <fcntl.h>
 #include <sys/wait.h>

@@ -101,7 +101,8 @@ public:
   std::vector<std::pair<std::string, btTransform>> linkTransforms() const override { return hand_->linkTransforms(); }
 
   // Bullet's manifold points with a positive impulse; impulse / dt is the force (split impulse
-  // is off on the multibody path, so it includes the penetration push-out: toolchain.md).
+  // is off on the multibody path, so it includes the penetration push-out: docs/toolchain.md
+  // §Bullet contact forces).
   std::vector<HandContact> handContacts() const override {
     std::vector<HandContact> out;
     auto* disp = static_cast<btCollisionDispatcher*>(scene_->world().getDispatcher());

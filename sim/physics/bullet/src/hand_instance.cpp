@@ -1,4 +1,4 @@
-// The Barrett hand as a Bullet multibody (DESIGN 5, issue 4 "Hand model"): the parsed URDF
+// The Barrett hand as a Bullet multibody (docs/design.md §Hand): the parsed URDF
 // (hand_model.hpp) built into a fixed-base btMultiBody behind a motorised x, y, z, yaw mount.
 #include "gripsim/physics/bullet/hand_instance.hpp"
 
@@ -27,7 +27,7 @@ constexpr double kMountForceN = 400;       // per translation axis: holds hand a
 constexpr double kMountTorqueNm = 40;      // yaw
 constexpr double kMountTimeConstantS = 0.01;    // mount position servo
 constexpr double kJointTimeConstantS = 0.005;   // spread and distal position servos
-constexpr double kColliderMargin_m = 0.001;     // toolchain.md: the default 0.04 m wrecks small parts
+constexpr double kColliderMargin_m = 0.001;     // the default 0.04 m wrecks small parts (docs/toolchain.md)
 
 btQuaternion rotationOf(const btMatrix3x3& m) {
   btQuaternion q;
@@ -174,7 +174,7 @@ void HandInstance::Impl::addLinkColliders() {
     for (const auto& v : link.collision->vertices_m)
       shape->addPoint(com_from_mesh * btVector3(v[0], v[1], v[2]), false);
     shape->setMargin(kColliderMargin_m);
-    shape->recalcLocalAabb();  // after setMargin (toolchain.md inertia trap)
+    shape->recalcLocalAabb();  // after setMargin (docs/toolchain.md §Bullet inertia)
     const int mb_link = mbLinkOfModelLink(static_cast<int>(i));
     auto col = std::make_unique<btMultiBodyLinkCollider>(&mb, mb_link);
     col->setCollisionShape(shape.get());
@@ -327,9 +327,10 @@ void HandInstance::preStep(double dt_s) {
     const auto& prox = d.joint(d.proximal_joint[f]);
     btMultiBodyJointMotor* motor = d.proximal_motor[f];
     if (d.closing) {
-      // Torque-limited velocity motor: stalls at contact like the real hand's (toolchain.md).
-      // The commanded speed tapers to zero at the upper limit (the real hand's motor stops
-      // there) instead of pressing the soft limit constraint, which then gives about 1 deg.
+      // Torque-limited velocity motor: stalls at contact like the real hand's (docs/toolchain.md
+      // §Bullet drives). The commanded speed tapers to zero at the upper limit (the real hand's
+      // motor stops there) instead of pressing the soft limit constraint, which then gives about
+      // 1 deg.
       const double q = mb.getJointPos(Impl::mbLinkOfJoint(d.proximal_joint[f]));
       const double speed = std::min(d.close_velocity, std::max(0.0, prox.upper_rad - q) / kJointTimeConstantS);
       motor->setPositionTarget(0.0, 0.0);

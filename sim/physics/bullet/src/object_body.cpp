@@ -1,4 +1,4 @@
-// The extruded object (DESIGN 5, issue 4 "Scene") in Bullet: the compound built from the
+// The extruded object (docs/design.md §Object) in Bullet: the compound built from the
 // contour's convex pieces and exact mass properties (object_model.hpp).
 #include "gripsim/physics/bullet/object_body.hpp"
 

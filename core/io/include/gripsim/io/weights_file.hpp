@@ -1,4 +1,4 @@
-// weights.json: the learned weights of the ten configuration criteria (issue 16), written by
+// weights.json: the learned weights of the ten configuration criteria (thesis 7.3.1), written by
 // `gripsim report` and read by `--weights FILE` and campaign files (selection: {weights: FILE}).
 //
 //   {

@@ -1,7 +1,8 @@
-// A batch campaign (issue 5): which shapes, which of their ranked configurations, under
-// which conditions, with which selection and physics settings, from one seed. Read from a
-// YAML file; expanded into a deterministic list of trials, each with its own key and seed,
-// so that results do not depend on the thread count, the shard or the order trials run in.
+// A batch campaign (docs/design.md §Campaigns): which shapes, which of their ranked
+// configurations, under which conditions, with which selection and physics settings, from one
+// seed. Read from a YAML file; expanded into a deterministic list of trials, each with its own
+// key and seed, so that results do not depend on the thread count, the shard or the order trials
+// run in.
 #pragma once
 
 #include <cmath>

@@ -1,6 +1,6 @@
-// Runs a campaign's trials (issue 5): worker threads take trials from the plan, one fresh
-// world each (the trial function's business), a single writer thread stores finished trials
-// in batched transactions, a progress line goes to stderr, and a stop request (SIGINT)
+// Runs a campaign's trials (docs/design.md §Campaigns): worker threads take trials from the plan,
+// one fresh world each (the trial function's business), a single writer thread stores finished
+// trials in batched transactions, a progress line goes to stderr, and a stop request (SIGINT)
 // ends the run after the trials in flight, keeping everything finished.
 #pragma once
 

@@ -1,6 +1,6 @@
-// The campaign store (issue 5): one SQLite database per campaign, WAL mode, with the
-// campaign's definition, the program version and the selection parameters in a meta table
-// and one row per trial (every input, every measure, the status) under a unique trial key.
+// The campaign store (docs/design.md §Campaigns): one SQLite database per campaign, WAL mode,
+// with the campaign's definition, the program version and the selection parameters in a meta
+// table and one row per trial (every input, every measure, the status) under a unique trial key.
 #pragma once
 
 #include <iosfwd>

@@ -1,5 +1,5 @@
-// The physics oracle's own checks (issue 13, DESIGN 5 "The verdict must be physics, not
-// solver artefact"): the convergence study, which runs a stratified sample of trials at
+// The physics oracle's own checks (docs/design.md §Fidelity: the verdict must be physics,
+// not solver artefact): the convergence study, which runs a stratified sample of trials at
 // candidate solver settings and at a reference with half the time step and four times the
 // solver iterations, and the friction-law ramp through the hand. `gripsim fidelity`
 // writes both under results/fidelity/; a 30-trial study is a test.

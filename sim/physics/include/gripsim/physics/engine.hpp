@@ -1,4 +1,4 @@
-// The physics engine behind the trial protocol (DESIGN 1 and 5, issue 14): one world holding
+// The physics engine behind the trial protocol (docs/design.md §Engines): one world holding
 // the table (top at z = 0), the extruded object and the Barrett hand on its x, y, z, yaw
 // mount, built from the shared descriptions (HandModel from the URDF, ObjectModel from the
 // contour's convex pieces). The protocol (trial.cpp) owns the phases, the schedule, the
@@ -25,8 +25,8 @@ namespace gripsim::physics {
 struct HandModel;
 struct ObjectModel;
 
-// The scene's fixed physical facts, the same in every engine (DESIGN 5 "Friction is exactly the
-// trial's mu"): a hand contact takes the trial's mu exactly, at any mu; the table its own.
+// The scene's fixed physical facts, the same in every engine (docs/design.md
+// §Friction): a hand contact takes the trial's mu exactly, at any mu; the table its own.
 // Torsional friction (about the contact normal) is what a soft pad's contact patch resists:
 // for a uniform pressure over a disk of radius a (PhysicsSettings::pad_patch_radius_mm), the
 // largest torque is (2/3) mu a N.

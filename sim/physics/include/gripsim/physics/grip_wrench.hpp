@@ -1,6 +1,7 @@
-// The grip's wrench space (issue 24): from a set of finger contacts on the object and the
-// hand's joint axes, the largest in-plane load the grip can balance quasi-statically. Engine-
-// neutral (trial.cpp fills it from Engine::handContacts() and Engine::linkTransforms()).
+// The grip's wrench space (docs/design.md §Wrench space): from a set of finger contacts on the
+// object and the hand's joint axes, the largest in-plane load the grip can balance
+// quasi-statically. Engine- neutral (trial.cpp fills it from Engine::handContacts() and
+// Engine::linkTransforms()).
 //
 // For each of `directions` in-plane force directions at the object's centre of mass (angles
 // 2 pi k / directions from plane_x towards plane_y), and for a torque about the plane's normal

@@ -20,7 +20,8 @@ struct TriangleMesh {
   std::vector<std::array<unsigned, 3>> triangles;
 };
 
-// The parsed, immutable hand description (style note 3): shared by every trial.
+// The parsed, immutable hand description (docs/design.md §Models and trial state): shared by
+// every trial.
 struct HandModel {
   struct Link {
     std::string name;
@@ -62,9 +63,10 @@ struct BarrettJoints {
   std::array<int, 2> spread{};
   std::array<int, 3> proximal{}, distal{};
 };
-// Finds them and checks the description against the planner's hand (DESIGN 3): revolute, the
-// distal joints mimic their proximal ones and f2_spread mimics f1_spread, knuckles, link
-// lengths and distal coupling as `geometry`'s. Throws InputError(model.urdf_path, ...).
+// Finds them and checks the description against the planner's hand (docs/design.md §Barrett
+// geometry): revolute, the distal joints mimic their proximal ones and f2_spread mimics
+// f1_spread, knuckles, link lengths and distal coupling as `geometry`'s. Throws
+// InputError(model.urdf_path, ...).
 BarrettJoints findBarrettJoints(const HandModel& model, const BarrettGeometry& geometry);
 // Every link's frame in the palm frame (links order), the joints where Engine::placePalm puts
 // them: f1_spread at spread_rad, the proximal joints at proximal_rad, every mimic joint (f2_spread,

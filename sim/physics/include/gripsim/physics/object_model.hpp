@@ -1,5 +1,5 @@
-// The object of a trial: the contour extruded to a prism standing on the table (DESIGN 5),
-// described once per contour for every engine.
+// The object of a trial: the contour extruded to a prism standing on the table (docs/design.md
+// §Object), described once per contour for every engine.
 #pragma once
 
 #include <string>
@@ -12,9 +12,9 @@
 
 namespace gripsim::physics {
 
-// Immutable description of the object built once per contour (style note 3). The mass
-// properties are those of the exact contour; the collision pieces follow it within
-// outline_tolerance_mm.
+// Immutable description of the object built once per contour (docs/design.md §Models and trial
+// state). The mass properties are those of the exact contour; the collision pieces follow it
+// within outline_tolerance_mm.
 struct ObjectModel {
   double height_mm = 0;
   PrismMassProperties mass;                 // at the mass it was built with
@@ -34,7 +34,7 @@ struct ObjectSize {
   ParamProblem validate() const;
 };
 
-// Sets the prism of one shape into `physics` (issue 26): its height object_height_mm is the
+// Sets the prism of one shape into `physics`: its height object_height_mm is the
 // given height, else the shape's own (Contour::height_mm, a mesh's extent along its up axis),
 // else physics.object_height_mm as it was (50 mm by default; a campaign's physics: default);
 // its mass at weight index 1, base_mass_kg, is the given mass, else the density times the

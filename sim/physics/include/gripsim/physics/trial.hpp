@@ -1,6 +1,6 @@
-// One physics trial of one configuration under one set of conditions (DESIGN 5): the
-// contour extruded to a prism on a table, the articulated Barrett hand brought down over
-// the configuration's palm pose, closed under torque control, lifted, held, shaken.
+// One physics trial of one configuration under one set of conditions (docs/design.md §Trial
+// protocol): the contour extruded to a prism on a table, the articulated Barrett hand brought
+// down over the configuration's palm pose, closed under torque control, lifted, held, shaken.
 #pragma once
 
 #include <array>
@@ -29,13 +29,13 @@ struct TrialConditions {
 enum class TrialStatus { Success, Failure, Unstable };
 const char* statusName(TrialStatus s);  // "success", "failure", "unstable"
 
-// The graded outcome (DESIGN 5). Clean: held to the end with the tilt, in-hand shift and
-// shove within PhysicsSettings' clean_* limits and every finger on the object. Held: lifted
-// and still in the hand (two or more fingers on it) at the end, but not clean. Dropped: not
-// held. Unstable: the state became non-finite or exploded. Judged at the end of the shake,
+// The graded outcome (docs/design.md §Outcome). Clean: held to the end with the tilt, in-hand
+// shift and shove within PhysicsSettings' clean_* limits and every finger on the object. Held:
+// lifted and still in the hand (two or more fingers on it) at the end, but not clean. Dropped:
+// not held. Unstable: the state became non-finite or exploded. Judged at the end of the shake,
 // before the disturbance phase, which measures but never changes it, over the last
-// PhysicsSettings::judge_window_s: the window's mean tilt and shift, and a finger on the
-// object when it touched it in at least half the window's steps.
+// PhysicsSettings::judge_window_s: the window's mean tilt and shift, and a finger on the object
+// when it touched it in at least half the window's steps.
 enum class TrialOutcome { Clean, Held, Dropped, Unstable };
 const char* outcomeName(TrialOutcome o);  // "clean", "held", "dropped", "unstable"
 // Clean or held: the object was lifted and still in the hand at the end.
@@ -66,12 +66,12 @@ struct TrialResult {
   // vertical axis. A value at the ramp's cap (kDisturb* in trial.cpp) means "at least".
   double resisted_force_n = std::numeric_limits<double>::quiet_NaN();
   double resisted_torque_nmm = std::numeric_limits<double>::quiet_NaN();
-  // The grip's wrench space at the end of the hold, before the shake (grip_wrench.hpp, issue
-  // 24): an LP over the contacts of the hold's last steps (those of the latest step with the
-  // most fingers on, within its last 0.1 s), each in an 8-facet friction cone at the trial's
-  // mu, each finger's proximal and distal joint loads within their drive's hold (the motor
-  // and its ratchet; the distal servo), the object's weight balanced in full 3D. NaN when it
-  // could not be computed, with the reason in wrench_note.
+  // The grip's wrench space at the end of the hold, before the shake (grip_wrench.hpp): an LP
+  // over the contacts of the hold's last steps (those of the latest step with the most fingers
+  // on, within its last 0.1 s), each in an 8-facet friction cone at the trial's mu, each finger's
+  // proximal and distal joint loads within their drive's hold (the motor and its ratchet; the
+  // distal servo), the object's weight balanced in full 3D. NaN when it could not be computed,
+  // with the reason in wrench_note.
   double wrench_force_n = std::numeric_limits<double>::quiet_NaN();     // smallest of 16 in-plane directions at the centre of mass
   double wrench_torque_nmm = std::numeric_limits<double>::quiet_NaN();  // weaker sense, about the palm's normal
   double wrench_weakest_deg = std::numeric_limits<double>::quiet_NaN(); // wrench_force_n's direction, from the palm's x towards its y axis
@@ -175,10 +175,11 @@ struct SlipRampResult {
 };
 SlipRampResult runSlipRamp(const Contour& contour, const Configuration& config, const TrialConditions& conditions,
                            const PhysicsSettings& physics, SlipDirection direction = SlipDirection::Down);
-// The wrench LP's validation (issue 24): the same ramp (20 N/s at the centre of mass, from the
-// end of the hold, no shake, until the object has slid 2 mm against the distal links) along
-// the LP's in-plane direction `direction` of 16 (angle 2 pi direction / 16 from the palm's x
-// axis towards its y axis); load_n is the ramped force when it slid, predicted_n the LP's.
+// The wrench LP's validation (docs/design.md §Wrench space): the same ramp (20 N/s at the centre
+// of mass, from the end of the hold, no shake, until the object has slid 2 mm against the distal
+// links) along the LP's in-plane direction `direction` of 16 (angle 2 pi direction / 16 from the
+// palm's x axis towards its y axis); load_n is the ramped force when it slid, predicted_n the
+// LP's.
 SlipRampResult runWrenchRamp(const Contour& contour, const Configuration& config, const TrialConditions& conditions,
                              const PhysicsSettings& physics, int direction);
 

@@ -1,7 +1,8 @@
-// A trial's conditions and measures, each described once (issue 12): its name (unit in the
-// name), unit, type, the printed table's label, and how to read and write it. The campaign
-// store's columns, the export, `simulate --json`, simulate's printed table and the store's
-// reader are all generated from these tables: a new measure is added here and nowhere else.
+// A trial's conditions and measures, each described once (docs/design.md §Records described
+// once): its name (unit in the name), unit, type, the printed table's label, and how to read and
+// write it. The campaign store's columns, the export, `simulate --json`, simulate's printed table
+// and the store's reader are all generated from these tables: a new measure is added here and
+// nowhere else.
 #pragma once
 
 #include <cstdint>

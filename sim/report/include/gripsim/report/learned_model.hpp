@@ -1,4 +1,4 @@
-// Fitting learned weights of the ten configuration criteria (issue 16, thesis 7.3.1):
+// Fitting learned weights of the ten configuration criteria (thesis 7.3.1):
 // L2-regularised logistic regression of the clean label on bounded transforms of the criteria,
 // the transform, its clipping quantile and the penalty chosen by leave-one-shape-out (LOSO)
 // validation, and evaluated by nested LOSO: each shape is predicted by a model whose fit and

@@ -1,11 +1,11 @@
-// The criterion-versus-success report (issue 7): does the thesis's ranking predict which
-// grips really hold? Reads a campaign database, computes the tables (discrimination of every
-// criterion under the clean and the held-or-clean label, in-plane resistance, outcomes,
-// baselines, selection, calibration, conditions, learned weights, measures) over the trials
-// of one engine, and, for a store whose trials both engines ran, the Two engines section
-// (issue 14: label agreement, Bland-Altman limits of the measures, every predictor's AUC under
-// each engine, the largest disagreements); writes them as CSV, a Markdown summary and an HTML
-// page with matplotlib plots beside it.
+// The criterion-versus-success report (docs/design.md §Report): does the thesis's ranking predict
+// which grips really hold? Reads a campaign database, computes the tables (discrimination of
+// every criterion under the clean and the held-or-clean label, in-plane resistance, outcomes,
+// baselines, selection, calibration, conditions, learned weights, measures) over the trials of
+// one engine, and, for a store whose trials both engines ran, the Two engines section (label
+// agreement, Bland-Altman limits of the measures, every predictor's AUC under each engine, the
+// largest disagreements); writes them as CSV, a Markdown summary and an HTML page with matplotlib
+// plots beside it.
 #pragma once
 
 #include <array>

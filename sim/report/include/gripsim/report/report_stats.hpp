@@ -1,4 +1,4 @@
-// Statistics of the criterion-versus-success report (issue 7): rank correlation, ROC-AUC,
+// Statistics of the criterion-versus-success report: rank correlation, ROC-AUC,
 // average precision, logistic regression, calibration and a bootstrap over groups. Plain
 // functions on vectors; every random draw comes from the caller's seed.
 #pragma once

@@ -1,5 +1,5 @@
-// The Bullet world of one trial (DESIGN 5): gravity, a table whose top is z = 0, the object
-// on it, SI units inside (millimetres are converted once, at this boundary).
+// The Bullet world of one trial (docs/design.md §Friction): gravity, a table whose top is z = 0,
+// the object on it, SI units inside (millimetres are converted once, at this boundary).
 #pragma once
 
 #include <memory>
