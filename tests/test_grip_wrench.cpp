@@ -9,7 +9,7 @@ using namespace gripsim::physics;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using gripsim::kPi;
 constexpr double kA = 0.03;       // contacts at x = +-30 mm
 constexpr double kH = 0.05;       // joint axes 50 mm above them
 constexpr double kMaxN = 10;      // each joint's hold over its lever: the largest normal force

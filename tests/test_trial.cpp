@@ -41,6 +41,10 @@ using namespace gripsim::physics;
 
 namespace {
 
+// The scene-level checks (the pinch, the object at rest) were set at 20 solver iterations, below
+// the trial's default: they keep them.
+const SceneSettings kSceneChecks{kDefaultTimeStepS, 20, kGravityMps2};
+
 gripsim::Contour contourOf(std::vector<Vec2> v) {
   gripsim::Contour c;
   c.vertices = std::move(v);
@@ -61,7 +65,7 @@ struct PinchOutcome {
 // Two pads that can only move along x, each pushed towards the brick with a constant force,
 // hold a brick against gravity for hold_s: friction alone carries it.
 PinchOutcome pinch(double mu, double force_n, double mass_kg, double hold_s) {
-  Scene scene(SceneSettings{});
+  Scene scene(kSceneChecks);
   const double w = 60, d = 40, h = 40, lift = 200;  // mm
   ObjectModel model = makeObjectModel(brick(w, d), h, mass_kg);
   ObjectBody obj(model, mu);
@@ -123,7 +127,7 @@ TEST(Scene, HandContactsTakeTheObjectsFrictionExactlyAndTheTableItsOwn) {
 }
 
 TEST(Scene, ObjectOnTheTableNeitherDriftsNorSinksOverFiveSeconds) {
-  Scene scene(SceneSettings{});
+  Scene scene(kSceneChecks);
   ObjectBody obj(makeObjectModel(lShape(), 50, 0.3), 0.5);
   scene.addObject(obj);
   const btVector3 p0 = obj.body()->getCenterOfMassPosition();

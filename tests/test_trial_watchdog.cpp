@@ -23,8 +23,6 @@ using namespace gripsim::campaign;
 
 namespace {
 
-const double kNaN = std::numeric_limits<double>::quiet_NaN();
-
 // The CSV rows of an export, split into fields (no quoted commas in the columns read here).
 std::vector<std::vector<std::string>> rowsOf(const std::string& db) {
   std::ostringstream out;

@@ -6,11 +6,11 @@
 #include <numeric>
 
 #include "gripsim/analysis.hpp"
+#include "gripsim/units.hpp"
 
 namespace gripsim {
 
 namespace {
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 }
 
 double pearsonCorrelation(const std::vector<double>& x, const std::vector<double>& y) {

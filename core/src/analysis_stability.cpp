@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "gripsim/analysis.hpp"
+#include "gripsim/units.hpp"
 
 namespace gripsim {
 
@@ -29,7 +30,6 @@ double unit(std::mt19937_64& rng) { return double(rng() >> 11) * 0x1.0p-53; }
 }  // namespace
 
 StabilityResult stabilityAnalysis(const Ranking& original, const StabilityParams& p) {
-  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   StabilityResult out;
   out.trials = p.trials;
   out.max_displacement_mm =

@@ -2,6 +2,7 @@
 // §Thesis contradictions).
 #include "gripsim/criteria.hpp"
 #include "gripsim/error.hpp"
+#include "gripsim/units.hpp"
 
 #include <algorithm>
 #include <limits>
@@ -36,7 +37,6 @@ ObjectFeatures objectFeatures(const Contour& c) {
 
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Interior angle of triangle (p, q, r) at p.

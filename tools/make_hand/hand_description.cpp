@@ -12,11 +12,11 @@
 
 #include "gripsim/format.hpp"
 #include "gripsim/io/files.hpp"
+#include "gripsim/units.hpp"
 
 namespace gripsim::hand {
 namespace {
 
-constexpr double kMmToM = 1e-3;
 
 // Ten significant digits (the files are the source, so they need not round-trip); no "-0",
 // round-off below 1e-15 shown as 0.

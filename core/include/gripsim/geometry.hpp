@@ -5,11 +5,11 @@
 #include <algorithm>
 #include <cmath>
 
+#include "gripsim/units.hpp"
+
 namespace gripsim {
 
 using Vec2 = Eigen::Vector2d;
-
-constexpr double kPi = 3.14159265358979323846;
 
 // Lengths, counts and moments equal within this fraction are ties, decided the same way in
 // every pose: above the rounding of a moved outline and of coordinates written to six digits.

@@ -24,12 +24,11 @@
 #include "gripsim/physics/engine.hpp"
 #include "gripsim/physics/hand_model.hpp"
 #include "gripsim/physics/object_model.hpp"
+#include "gripsim/units.hpp"
 
 namespace gripsim::physics {
 namespace {
 
-constexpr double kMmToM = 1e-3;
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // ---- MuJoCo's contact model, fixed once from physical reasoning (not tuned to agree with
 // Bullet; the first two were measured on a grasp-and-lift trial: docs/toolchain.md §MuJoCo):
@@ -63,11 +62,10 @@ constexpr double kSolimpMin = 0.95, kSolimpMax = 0.99, kSolimpWidthM = 0.001;
 //   its knuckle). It also keeps the contact effective masses of the gram-scale distal links
 //   from making their contacts soft (above); that trial found no grasp held without it.
 constexpr double kFingerArmatureKgm2 = 5e-4;
-// * Collision margins as the Bullet scene's: every hull there carries a 1 mm margin outside it
-//   (the hand links', bullet/src/hand_instance.cpp, and the object pieces' sides, whose top and
-//   bottom are pulled in by it, ObjectModel::margin_m); a MuJoCo pair margin of the two
-//   margins' sum makes the same surfaces touch. The table's box has its margin inside.
-constexpr double kHandMarginM = 0.001;
+// * Collision margins as the Bullet scene's: every hull there carries kCollisionMarginM outside
+//   it (engine.hpp: the hand links', and the object pieces' sides, whose top and bottom are
+//   pulled in by it, ObjectModel::margin_m); a MuJoCo pair margin of the two margins' sum makes
+//   the same surfaces touch. The table's box has its margin inside.
 
 // ---- The drives. MuJoCo has no velocity-constraint motor like Bullet's; each drive is an
 // explicit controller whose gains follow the joint's effective inertia (1 / (M^-1)_ii, armature
@@ -489,8 +487,8 @@ std::string MujocoEngine::mjcf(const EngineSetup& s) const {
     const std::string g = "link" + std::to_string(i);
     for (std::size_t k = 0; k < n_pieces; ++k)
       pair(g, "piece" + std::to_string(k), s.mu > 0 ? (pad_torsion > 0 ? 4 : 3) : 1, s.mu, pad_torsion,
-           kHandMarginM + obj.margin_m);
-    pair(g, "table", 3, kTableFriction, 0, kHandMarginM);
+           kCollisionMarginM + obj.margin_m);
+    pair(g, "table", 3, kTableFriction, 0, kCollisionMarginM);
   }
   for (std::size_t k = 0; k < n_pieces; ++k)
     pair("piece" + std::to_string(k), "table", 3, kTableFriction, 0, obj.margin_m);

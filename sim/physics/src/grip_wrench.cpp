@@ -13,11 +13,10 @@
 #include <Eigen/Geometry>
 #include <glpk.h>
 
+#include "gripsim/units.hpp"
+
 namespace gripsim::physics {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kMToMm = 1e3;
 
 struct ProbDeleter {
   void operator()(glp_prob* p) const { glp_delete_prob(p); }
@@ -38,7 +37,7 @@ Eigen::Vector3d perpendicular(const Eigen::Vector3d& n, const Eigen::Vector3d& p
 GripWrench gripWrench(const GripWrenchInput& in) {
   GripWrench out;
   const int dirs = std::max(1, in.directions);
-  out.direction_force_n.assign(static_cast<std::size_t>(dirs), GripWrench::kNaN);
+  out.direction_force_n.assign(static_cast<std::size_t>(dirs), kNaN);
   if (in.contacts.empty()) {
     out.note = "no contacts";
     return out;
@@ -143,7 +142,7 @@ GripWrench gripWrench(const GripWrenchInput& in) {
   // near-degenerate problem that the other start solved. Every optimum it reports is a
   // feasible load, so the larger of the two is kept (and an unbounded answer from either).
   auto solve = [&](const Eigen::Vector3d& force, const Eigen::Vector3d& torque) {
-    double best = GripWrench::kNaN;
+    double best = kNaN;
     int status = 0, rc = 0;
     for (int attempt = 0; attempt < 2; ++attempt) {
       auto lp = build(force, torque);
@@ -172,7 +171,7 @@ GripWrench gripWrench(const GripWrenchInput& in) {
     if (status == GLP_NOFEAS) infeasible = true;
     else if (rc != 0) notes << "GLPK simplex error " << rc << "; ";
     else notes << "GLPK status " << status << "; ";
-    return GripWrench::kNaN;
+    return kNaN;
   };
   const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
   for (int k = 0; k < dirs; ++k) {
@@ -192,13 +191,13 @@ GripWrench gripWrench(const GripWrenchInput& in) {
   if (infeasible) notes << "the contacts cannot balance the object's weight; ";
   if (std::isinf(out.force_n) || std::isinf(out.torque_nmm)) notes << "unbounded (a contact on a rigid link); ";
   else if (unbounded) notes << "some directions unbounded; ";
-  if (std::isinf(out.force_n)) out.force_n = GripWrench::kNaN;
-  if (std::isinf(out.torque_nmm)) out.torque_nmm = GripWrench::kNaN;
+  if (std::isinf(out.force_n)) out.force_n = kNaN;
+  if (std::isinf(out.torque_nmm)) out.torque_nmm = kNaN;
   // A partial answer is no answer: a direction whose LP failed makes the smallest unknown.
   for (double v : out.direction_force_n)
-    if (std::isnan(v)) out.force_n = GripWrench::kNaN;
+    if (std::isnan(v)) out.force_n = kNaN;
   for (double v : out.torque_sense_nmm)
-    if (std::isnan(v)) out.torque_nmm = GripWrench::kNaN;
+    if (std::isnan(v)) out.torque_nmm = kNaN;
   // Every problem is deleted: the thread's GLPK environment goes too (a campaign's threads
   // end without GLPK's help, and a leak checker would report it).
   glp_free_env();

@@ -18,6 +18,7 @@
 #include "gripsim/physics/hand_model.hpp"
 #include "gripsim/physics/object_model.hpp"
 #include "gripsim/polygon.hpp"
+#include "gripsim/units.hpp"
 
 namespace gripsim::physics {
 
@@ -49,10 +50,7 @@ const std::array<const char*, 8>& trialPhaseNames() {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-constexpr double kMmToM = 1e-3;
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kRigid = std::numeric_limits<double>::infinity();  // Engine::setProximalBounds
-constexpr double kGravityMps2 = 9.81;
 const btVector3 kAtRest(0, 0, 0);  // a palm target's feed-forward velocity
 
 // Protocol constants (s, mm, rad/s): short phases keep a trial near 1.7 simulated seconds

@@ -13,12 +13,11 @@
 #include <cmath>
 
 #include "gripsim/error.hpp"
+#include "gripsim/units.hpp"
 
 namespace gripsim::render {
 
 namespace {
-
-constexpr double kPiD = 3.14159265358979323846;
 
 Vec3d sub(const Vec3d& a, const Vec3d& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
 Vec3d add(const Vec3d& a, const Vec3d& b) { return {a[0] + b[0], a[1] + b[1], a[2] + b[2]}; }
@@ -46,7 +45,7 @@ std::shared_ptr<const RenderMesh> unitCylinder(bool cone) {
   std::vector<Vec3f> v;
   std::vector<std::array<unsigned, 3>> t;
   for (int i = 0; i < n; ++i) {
-    const double a = 2 * kPiD * i / n;
+    const double a = 2 * kPi * i / n;
     v.push_back({float(std::cos(a)), float(std::sin(a)), 0.f});
     v.push_back(cone ? Vec3f{0.f, 0.f, 1.f} : Vec3f{float(std::cos(a)), float(std::sin(a)), 1.f});
   }
@@ -118,7 +117,7 @@ std::shared_ptr<const RenderMesh> makeRenderMesh(const std::vector<Vec3f>& verti
   for (unsigned f = 0; f < tris.size(); ++f)
     for (unsigned k = 0; k < 3; ++k) faces_of[tris[f][k]].push_back(f);
 
-  const double cos_crease = std::cos(crease_deg * kPiD / 180.0);
+  const double cos_crease = std::cos(crease_deg * kPi / 180.0);
   out->positions_mm.reserve(tris.size() * 3);
   out->normals.reserve(tris.size() * 3);
   bool first = true;
@@ -162,9 +161,9 @@ std::shared_ptr<const RenderMesh> makeSphereMesh(double radius_mm, int segments)
   std::vector<Vec3f> v;
   std::vector<std::array<unsigned, 3>> t;
   for (int r = 0; r <= rings; ++r) {
-    const double phi = kPiD * r / rings;
+    const double phi = kPi * r / rings;
     for (int s = 0; s < segments; ++s) {
-      const double th = 2 * kPiD * s / segments;
+      const double th = 2 * kPi * s / segments;
       v.push_back({float(radius_mm * std::sin(phi) * std::cos(th)),
                    float(radius_mm * std::sin(phi) * std::sin(th)), float(radius_mm * std::cos(phi))});
     }
@@ -233,7 +232,7 @@ Camera Camera::framing(CameraPreset preset, const std::vector<Vec3d>& points_mm,
   const Vec3d fwd = scale(dir, -1);
   const Vec3d right = normalized(cross3(fwd, cam.up));
   const Vec3d up = cross3(right, fwd);
-  const double ty = std::tan(cam.fov_y_deg * kPiD / 360.0) / 1.06;  // 6 % margin
+  const double ty = std::tan(cam.fov_y_deg * kPi / 360.0) / 1.06;  // 6 % margin
   const double tx = ty * (aspect > 0 ? aspect : 1.0);
   // In camera axes (r, u, w = depth) a point is inside the frustum of an eye at (er, eu, ew)
   // when |r - er| <= tx (w - ew) and |u - eu| <= ty (w - ew): linear in the eye, so the
@@ -312,7 +311,7 @@ Mat4d loadCamera(const Camera& camera, const Extent& e, double aspect) {
   }
   const double zfar = std::max(dmax * 1.05, 10.0);
   const double znear = std::max(dmin * 0.9, zfar / 2000.0);
-  const double fy = std::tan(camera.fov_y_deg * kPiD / 360.0) * znear, fx = fy * aspect;
+  const double fy = std::tan(camera.fov_y_deg * kPi / 360.0) * znear, fx = fy * aspect;
   glMatrixMode(GL_PROJECTION);
   glLoadIdentity();
   glFrustum(-fx, fx, -fy, fy, znear, zfar);

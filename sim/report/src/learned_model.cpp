@@ -10,11 +10,11 @@
 
 #include "gripsim/error.hpp"
 #include "gripsim/report/report_stats.hpp"
+#include "gripsim/units.hpp"
 
 namespace gripsim::report {
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // The `level` quantile (linear interpolation) of column j's finite values over `rows`; 0 when none.
 double columnQuantile(const Eigen::MatrixXd& x, const std::vector<int>& rows, Eigen::Index j, double level) {

@@ -13,7 +13,6 @@
 namespace gripsim::report::stats {
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // Indices sorted by score, highest first; ties in index order (only groups matter).
 std::vector<std::size_t> orderDescending(const std::vector<double>& score) {

@@ -27,7 +27,6 @@ constexpr double kMountForceN = 400;       // per translation axis: holds hand a
 constexpr double kMountTorqueNm = 40;      // yaw
 constexpr double kMountTimeConstantS = 0.01;    // mount position servo
 constexpr double kJointTimeConstantS = 0.005;   // spread and distal position servos
-constexpr double kColliderMargin_m = 0.001;     // the default 0.04 m wrecks small parts (docs/toolchain.md)
 
 btQuaternion rotationOf(const btMatrix3x3& m) {
   btQuaternion q;
@@ -173,7 +172,7 @@ void HandInstance::Impl::addLinkColliders() {
     auto shape = std::make_unique<btConvexHullShape>();
     for (const auto& v : link.collision->vertices_m)
       shape->addPoint(com_from_mesh * btVector3(v[0], v[1], v[2]), false);
-    shape->setMargin(kColliderMargin_m);
+    shape->setMargin(kCollisionMarginM);
     shape->recalcLocalAabb();  // after setMargin (docs/toolchain.md §Bullet inertia)
     const int mb_link = mbLinkOfModelLink(static_cast<int>(i));
     auto col = std::make_unique<btMultiBodyLinkCollider>(&mb, mb_link);
@@ -194,7 +193,7 @@ void HandInstance::Impl::addLinkColliders() {
 // the motors of a link that has none.
 void HandInstance::Impl::addCarriageColliders() {
   btMultiBody& mb = *body;
-  auto dot = std::make_unique<btSphereShape>(kColliderMargin_m);
+  auto dot = std::make_unique<btSphereShape>(kCollisionMarginM);
   for (int k = 0; k < kMountLinks; ++k) {
     auto col = std::make_unique<btMultiBodyLinkCollider>(&mb, k);
     col->setCollisionShape(dot.get());

@@ -10,13 +10,9 @@
 #include <LinearMath/btDefaultMotionState.h>
 
 #include "gripsim/polygon.hpp"
+#include "gripsim/units.hpp"
 
 namespace gripsim::physics {
-namespace {
-
-constexpr double kMmToM = 1e-3;
-
-}  // namespace
 
 ObjectBody::ObjectBody(const ObjectModel& model, double friction) : model_(model) {
   const auto& mp = model_.mass;

@@ -31,6 +31,11 @@ struct ObjectModel;
 // for a uniform pressure over a disk of radius a (PhysicsSettings::pad_patch_radius_mm), the
 // largest torque is (2/3) mu a N.
 constexpr double kTableFriction = 0.6;
+constexpr double kGravityMps2 = 9.81;  // along -z
+// The collision margin of every hull, the hand's links and the object's pieces, in every engine
+// (Bullet adds it outside each hull; MuJoCo's contact pairs take the same): Bullet's default
+// 0.04 m wrecks small parts (docs/toolchain.md §Bullet collision margin).
+constexpr double kCollisionMarginM = 0.001;
 // The torsional coefficient (m) of a soft pad at friction coefficient mu: torque <= it times N.
 constexpr double padTorsionM(double mu, double patch_radius_m) { return 2.0 / 3.0 * mu * patch_radius_m; }
 
@@ -54,9 +59,9 @@ struct EngineSetup {
   const ObjectModel* object = nullptr;  // convex pieces and exact mass properties
   double mu = 0.5;                      // finger-object friction, exactly (no combine rule)
   double pad_torsion_m = 0;             // finger-object torsional friction coefficient (padTorsionM)
-  double time_step_s = 0.002;
-  int solver_iterations = 50;
-  double gravity_mps2 = 9.81;
+  double time_step_s = kDefaultTimeStepS;
+  int solver_iterations = kDefaultSolverIterations;
+  double gravity_mps2 = kGravityMps2;
 };
 
 // Which part of its finger a hand link is.

@@ -29,6 +29,7 @@
 #include <Eigen/Core>
 
 #include "gripsim/physics/engine.hpp"
+#include "gripsim/units.hpp"
 
 namespace gripsim::physics {
 
@@ -60,7 +61,6 @@ struct GripWrenchInput {
 };
 
 struct GripWrench {
-  static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   // The smallest over the directions of the largest force at the centre of mass balanced (N);
   // NaN when no LP could be solved (see note).
   double force_n = kNaN;

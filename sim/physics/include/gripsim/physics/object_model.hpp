@@ -7,6 +7,7 @@
 
 #include "gripsim/contour.hpp"
 #include "gripsim/error.hpp"
+#include "gripsim/physics/engine.hpp"
 #include "gripsim/physics/physics_settings.hpp"
 #include "gripsim/polygon.hpp"
 
@@ -20,7 +21,7 @@ struct ObjectModel {
   PrismMassProperties mass;                 // at the mass it was built with
   std::vector<std::vector<Vec2>> pieces_mm; // convex pieces (collisionPieces), contour frame
   double outline_tolerance_mm = 0.25;       // collision outline vs contour; a quarter of the margin
-  double margin_m = 0.001;                  // collision margin of every piece (Bullet; the outline keeps it outside)
+  double margin_m = kCollisionMarginM;      // collision margin of every piece (Bullet; the outline keeps it outside)
 };
 ObjectModel makeObjectModel(const Contour& contour, double height_mm, double mass_kg);
 

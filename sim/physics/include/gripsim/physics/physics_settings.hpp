@@ -20,12 +20,18 @@ const char* engineName(EngineKind e);                   // "bullet", "mujoco"
 std::optional<EngineKind> parseEngine(std::string_view name);  // nullopt for another name
 std::string engineChoices();                            // "bullet or mujoco", for messages
 
+// The solver's defaults, from the convergence study (docs/design.md §Fidelity): every default of
+// a time step or an iteration count (PhysicsSettings, EngineSetup, the Bullet SceneSettings) is
+// these.
+inline constexpr double kDefaultTimeStepS = 0.002;
+inline constexpr int kDefaultSolverIterations = 50;
+
 // Each member's meaning, unit and valid range: its row in physicsFields() below.
 struct PhysicsSettings {
   double object_height_mm = 50.0;
   double base_mass_kg = 0.3;
-  double time_step_s = 0.002;
-  int solver_iterations = 50;
+  double time_step_s = kDefaultTimeStepS;
+  int solver_iterations = kDefaultSolverIterations;
   double lift_mm = 100.0;
   double hold_s = 0.5;
   double shake_accel_mps2 = 5.0;

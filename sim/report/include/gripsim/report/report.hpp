@@ -18,6 +18,7 @@
 #include "gripsim/campaign/campaign_store.hpp"
 #include "gripsim/criteria.hpp"
 #include "gripsim/learned_weights.hpp"
+#include "gripsim/units.hpp"
 
 namespace gripsim::report {
 
@@ -76,7 +77,6 @@ struct ReportTable {
 // What one predictor predicts: success (the clean label, stored as success), held-or-clean,
 // and the in-plane resistance. Every interval comes from the same bootstrap draws of shapes.
 struct PredictorStats {
-  static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   std::string name;          // "c1" ... "g2", "quality", "grasp_quality", "epsilon", "learned", "c1_c3"
   bool higher_better = false;
   long n_trials = 0, n_success = 0;
@@ -109,7 +109,6 @@ struct PredictorStats {
 
 // The Two engines section's headline (Bullet first, differences MuJoCo minus Bullet).
 struct EngineComparison {
-  static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   std::array<std::string, 2> engines;  // "bullet", "mujoco"
   long pairs = 0;                      // trials both engines ran, both used (not unstable, not errors)
   double clean_agreement = kNaN, clean_kappa = kNaN, clean_kappa_lo = kNaN, clean_kappa_hi = kNaN;

@@ -23,9 +23,9 @@ namespace gripsim::physics {
 constexpr double kArticulatedWarmstartingFactor = 0.85;
 
 struct SceneSettings {
-  double time_step_s = 0.002;
-  int solver_iterations = 20;
-  double gravity_mps2 = 9.81;
+  double time_step_s = kDefaultTimeStepS;
+  int solver_iterations = kDefaultSolverIterations;
+  double gravity_mps2 = kGravityMps2;
 };
 
 // Friction law of every scene (engine.hpp). Bullet multiplies the two bodies' coefficients by
