@@ -1,7 +1,10 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "gripsim/proportion.hpp"
 
+using gripsim::cohenKappa;
 using gripsim::wilsonInterval;
 
 // Values of Wilson's score interval from its closed form, computed by hand (z = 1.96).
@@ -30,4 +33,17 @@ TEST(Proportion, WilsonIntervalIsNeverEmptyAtTheEnds) {
 
 TEST(Proportion, WilsonIntervalNarrowsWithTrials) {
   EXPECT_LT(wilsonInterval(80, 100).hi - wilsonInterval(80, 100).lo, wilsonInterval(8, 10).hi - wilsonInterval(8, 10).lo);
+}
+
+// Cohen's kappa from the 2 x 2 counts (both, first only, second only, neither), by hand.
+TEST(Proportion, CohenKappaByHand) {
+  // 8 of 10 alike, each labelling half positive: p_e 0.5, kappa (0.8 - 0.5) / 0.5.
+  EXPECT_NEAR(cohenKappa(4, 1, 1, 4), 0.6, 1e-12);
+  // 7 of 10 alike, positive shares 0.7 and 0.6: p_e 0.7 0.6 + 0.3 0.4 = 0.54.
+  EXPECT_NEAR(cohenKappa(5, 2, 1, 2), (0.7 - 0.54) / 0.46, 1e-12);
+  EXPECT_DOUBLE_EQ(cohenKappa(2, 0, 0, 2), 1.0);
+  EXPECT_DOUBLE_EQ(cohenKappa(0, 1, 1, 0), -1.0);
+  EXPECT_NEAR(cohenKappa(1, 1, 1, 1), 0.0, 1e-12);  // agreement by chance alone
+  EXPECT_TRUE(std::isnan(cohenKappa(3, 0, 0, 0)));  // p_e 1: every label alike
+  EXPECT_TRUE(std::isnan(cohenKappa(0, 0, 0, 0)));  // no items
 }

@@ -1,6 +1,7 @@
 // The OSMesa renderer: a fixed scene against a committed reference image, failures that are
 // reported rather than thrown, PNG output of the asked size, all with no DISPLAY set.
 #include "gripsim/render/renderer.hpp"
+#include "gripsim/error.hpp"
 #include "temp_dir.hpp"
 
 #include <gtest/gtest.h>
@@ -78,8 +79,7 @@ TEST_F(RendererTest, FixedSceneMatchesCommittedReference) {
 
   // Regenerate with GRIPSIM_UPDATE_REFERENCE=1 after a deliberate change of the look.
   if (std::getenv("GRIPSIM_UPDATE_REFERENCE")) {
-    std::string why;
-    ASSERT_TRUE(writePngAtomic(kReference, r.image, &why)) << why;
+    gripsim::io::writePng(r.image, kReference, gripsim::io::PngCompression::FastRle);
   }
   const Image ref = gripsim::io::readImage(kReference);
   ASSERT_EQ(ref.width, 320);
@@ -167,8 +167,7 @@ TEST_F(RendererTest, PngIsWrittenAtomicallyAndDecodesAtTheAskedSize) {
   const RenderResult r = renderer.render(boxScene(), fixedCamera());
   ASSERT_TRUE(r.ok) << r.failure;
   const std::string path = (dir_ / "box.png").string();
-  std::string why;
-  ASSERT_TRUE(writePngAtomic(path, r.image, &why)) << why;
+  gripsim::io::writePng(r.image, path, gripsim::io::PngCompression::FastRle);  // the renders' compression
   const Image back = gripsim::io::readImage(path);
   EXPECT_EQ(back.width, 200);
   EXPECT_EQ(back.height, 150);
@@ -181,11 +180,18 @@ TEST_F(RendererTest, PngIsWrittenAtomicallyAndDecodesAtTheAskedSize) {
   }
   EXPECT_EQ(files, 1);
 
-  // An unwritable destination is reported, not thrown (a folder under /proc: even for root).
-  EXPECT_FALSE(writePngAtomic("/proc/gripsim_missing/x.png", r.image, &why));
-  EXPECT_NE(why.find("gripsim_missing"), std::string::npos) << why;
-  EXPECT_FALSE(writePngAtomic(path, Image{}, &why));
-  EXPECT_NE(why.find("no image to write"), std::string::npos) << why;
+  // An unwritable destination, or no image, is an InputError naming the file (a folder under
+  // /proc: even for root).
+  const auto why = [&](const std::string& p, const Image& im) -> std::string {
+    try {
+      gripsim::io::writePng(im, p, gripsim::io::PngCompression::FastRle);
+    } catch (const gripsim::InputError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_NE(why("/proc/gripsim_missing/x.png", r.image).find("gripsim_missing"), std::string::npos);
+  EXPECT_NE(why(path, Image{}).find("no image to write"), std::string::npos);
 }
 
 TEST(RenderMesh, NormalsAreSharpOnABoxAndSmoothOnASphere) {

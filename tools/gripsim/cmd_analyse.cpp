@@ -77,7 +77,7 @@ ShapeAnalysis analyse(Ranking ranking, const AnalyseOptions& o, bool full) {
 
 // Tables: fixed decimals, "-" where undefined. CSV: ten significant digits, empty where undefined.
 std::string fixed(double v, int decimals) { return std::isnan(v) ? "-" : formatFixed(v, decimals); }
-std::string csvNumber(double v) { return std::isfinite(v) ? formatSignificant(v, 10) : ""; }
+std::string analysisCsv(double v) { return std::isfinite(v) ? formatSignificant(v, 10) : ""; }
 // The parameters in the text: six significant digits.
 std::string param(double v) { return formatSignificant(v, 6); }
 json jsonNumber(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
@@ -339,7 +339,7 @@ void writeCorrelationCsv(const std::filesystem::path& path, const CorrelationTab
   Rows rows;
   for (int i = 0; i < m.rows(); ++i) {
     std::vector<std::string> row{t.names[i]};
-    for (int j = 0; j < m.cols(); ++j) row.push_back(csvNumber(m(i, j)));
+    for (int j = 0; j < m.cols(); ++j) row.push_back(analysisCsv(m(i, j)));
     rows.push_back(row);
   }
   writeCsv(path, header, rows);
@@ -355,21 +355,21 @@ void writeCsvs(const std::filesystem::path& dir, const ShapeAnalysis& a) {
             "rank_vs_average_config", "rank_vs_config_count", "grasp_chain_clusters", "grasp_minima",
             "grasp_minima_percent", "config_chain_clusters", "config_minima", "config_minima_percent"},
            {{r.contour.name, str(s.grasps), str(s.grasps_without_configs), str(s.configs),
-             csvNumber(s.configs_per_grasp), csvNumber(s.rank_vs_best_config), csvNumber(s.rank_vs_average_config),
-             csvNumber(s.rank_vs_config_count), str(a.grasp_clusters.num_clusters), str(a.grasp_clusters.num_minima),
-             csvNumber(a.grasp_clusters.minima_percent), str(a.config_clusters.num_clusters),
-             str(a.config_clusters.num_minima), csvNumber(a.config_clusters.minima_percent)}});
+             analysisCsv(s.configs_per_grasp), analysisCsv(s.rank_vs_best_config), analysisCsv(s.rank_vs_average_config),
+             analysisCsv(s.rank_vs_config_count), str(a.grasp_clusters.num_clusters), str(a.grasp_clusters.num_minima),
+             analysisCsv(a.grasp_clusters.minima_percent), str(a.config_clusters.num_clusters),
+             str(a.config_clusters.num_minima), analysisCsv(a.config_clusters.minima_percent)}});
   Rows rows;
   const auto& t = a.parameters;
   for (std::size_t v = 0; v < t.labels.size(); ++v)
     for (std::size_t i = 0; i < t.config_ids.size(); ++i)
-      rows.push_back({t.labels[v], str(t.config_ids[i]), str(long(i + 1)), str(t.rank[v][i]), csvNumber(t.quality[v][i])});
+      rows.push_back({t.labels[v], str(t.config_ids[i]), str(long(i + 1)), str(t.rank[v][i]), analysisCsv(t.quality[v][i])});
   writeCsv(dir / "parameters.csv", {"variant", "config_id", "original_rank", "rank", "quality"}, rows);
   rows.clear();
   for (const auto& w : a.stability.rows)
-    rows.push_back({str(w.config_id), str(w.original_rank), csvNumber(w.original_quality), str(w.average_rank),
-                    csvNumber(w.average_quality), csvNumber(w.worst_change), csvNumber(w.worst_percent_change),
-                    str(w.worst_rank), csvNumber(w.average_abs_percent_change), str(w.trials_present)});
+    rows.push_back({str(w.config_id), str(w.original_rank), analysisCsv(w.original_quality), str(w.average_rank),
+                    analysisCsv(w.average_quality), analysisCsv(w.worst_change), analysisCsv(w.worst_percent_change),
+                    str(w.worst_rank), analysisCsv(w.average_abs_percent_change), str(w.trials_present)});
   writeCsv(dir / "stability.csv",
            {"config_id", "original_rank", "original_quality", "average_rank", "average_quality", "worst_change",
             "worst_percent_change", "worst_rank", "average_abs_percent_change", "trials_present"},
@@ -378,7 +378,7 @@ void writeCsvs(const std::filesystem::path& dir, const ShapeAnalysis& a) {
   for (std::size_t i = 0; i < a.config_clusters.ids.size(); ++i) {
     const auto& c = r.configs[a.config_clusters.ids[i]];
     rows.push_back({str(c.config.id), str(c.rank), str(c.config.regions[0]), str(c.config.regions[1]),
-                    str(c.config.regions[2]), csvNumber(c.quality), str(a.config_clusters.cluster[i]),
+                    str(c.config.regions[2]), analysisCsv(c.quality), str(a.config_clusters.cluster[i]),
                     str(a.config_clusters.local_minimum[i])});
   }
   writeCsv(dir / "clusters_configurations.csv",
@@ -388,18 +388,18 @@ void writeCsvs(const std::filesystem::path& dir, const ShapeAnalysis& a) {
   for (std::size_t i = 0; i < a.grasp_clusters.ids.size(); ++i) {
     const auto& g = r.grasps[a.grasp_clusters.ids[i]];
     rows.push_back({str(g.grasp.id), str(g.rank), str(g.grasp.regions[0]), str(g.grasp.regions[1]),
-                    str(g.grasp.regions[2]), csvNumber(g.quality), str(a.grasp_clusters.cluster[i]),
+                    str(g.grasp.regions[2]), analysisCsv(g.quality), str(a.grasp_clusters.cluster[i]),
                     str(a.grasp_clusters.local_minimum[i])});
   }
   writeCsv(dir / "clusters_grasps.csv",
            {"grasp_id", "rank", "region_a", "region_b", "region_c", "quality", "chain_cluster", "local_minimum"}, rows);
   rows.clear();
   for (int id : r.config_order)
-    rows.push_back({"configuration", str(id), str(r.configs[id].rank), csvNumber(r.configs[id].quality),
-                    csvNumber(a.config_epsilon[id].l1), csvNumber(a.config_epsilon[id].linf)});
+    rows.push_back({"configuration", str(id), str(r.configs[id].rank), analysisCsv(r.configs[id].quality),
+                    analysisCsv(a.config_epsilon[id].l1), analysisCsv(a.config_epsilon[id].linf)});
   for (int id : r.grasp_order)
-    rows.push_back({"grasp", str(id), str(r.grasps[id].rank), csvNumber(r.grasps[id].quality),
-                    csvNumber(a.grasp_epsilon[id].l1), csvNumber(a.grasp_epsilon[id].linf)});
+    rows.push_back({"grasp", str(id), str(r.grasps[id].rank), analysisCsv(r.grasps[id].quality),
+                    analysisCsv(a.grasp_epsilon[id].l1), analysisCsv(a.grasp_epsilon[id].linf)});
   writeCsv(dir / "epsilon.csv", {"kind", "id", "rank", "quality", "epsilon_l1", "epsilon_linf"}, rows);
 }
 
@@ -452,12 +452,12 @@ void runAllBuiltin(const AnalyseOptions& o) {
     for (const auto& a : all) {
       const double v = m.get(a);
       row.push_back(fixed(v, m.decimals));
-      csv_row.push_back(csvNumber(v));
+      csv_row.push_back(analysisCsv(v));
       if (std::isfinite(v)) sum += v, ++defined;
     }
     const double average = defined > 0 ? sum / defined : std::nan("");
     row.push_back(fixed(average, m.decimals));
-    csv_row.push_back(csvNumber(average));
+    csv_row.push_back(analysisCsv(average));
     rows.push_back(row);
     csv.push_back(csv_row);
   }

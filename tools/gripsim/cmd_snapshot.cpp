@@ -12,6 +12,7 @@
 
 #include "commands.hpp"
 #include "gripsim/error.hpp"
+#include "gripsim/io/raster.hpp"
 #include "gripsim/physics/hand_model.hpp"
 #include "gripsim/render/snapshot.hpp"
 #include "gripsim/physics/trial.hpp"
@@ -240,12 +241,12 @@ void run(const SnapshotCliOptions& o) {
     std::snprintf(heading, sizeof heading, "%s: top %zu grips at mu %.2f, weight %.2g (%s)", stem.c_str(),
                   cells.size(), conditions.mu, conditions.weight, o.sheet_moment.c_str());
     const std::string path = o.out + "/" + stem + "_sheet.png";
-    std::string why;
-    if (render::writePngAtomic(path, render::composeContactSheet(cells, heading), &why)) {
+    try {
+      io::writePng(render::composeContactSheet(cells, heading), path, io::PngCompression::FastRle);
       std::printf("wrote %s\n", path.c_str());
       ++written;
-    } else {
-      std::cerr << "gripsim: warning: contact sheet not written: " << why << "\n";
+    } catch (const InputError& e) {
+      std::cerr << "gripsim: warning: contact sheet not written: " << e.what() << "\n";
       ++failed;
     }
   }

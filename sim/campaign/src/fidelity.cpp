@@ -10,6 +10,7 @@
 #include <array>
 
 #include "gripsim/io/shape_source.hpp"
+#include "gripsim/proportion.hpp"
 #include "gripsim/ranking.hpp"
 
 namespace gripsim::campaign {
@@ -38,12 +39,11 @@ const ShapeCase& shapeCase(const std::string& name) {
   return it != shapeCache().end() ? it->second : addShape(name, io::builtinShape(name));
 }
 
-// Cohen's kappa of two binary labels from their agreement and the 2 x 2 counts (1 when chance
-// agreement is already perfect).
-double cohenKappa(double agreement, long n11, long n10, long n01, long n00) {
-  const double n = double(n11 + n10 + n01 + n00);
-  const double pe = (double(n11 + n10) * double(n11 + n01) + double(n00 + n01) * double(n00 + n10)) / (n * n);
-  return pe < 1 ? (agreement - pe) / (1 - pe) : 1.0;
+// Cohen's kappa of the 2 x 2 counts (gripsim::cohenKappa), 1 where it is undefined: chance
+// agreement already perfect (every label alike on both sides), or no trials.
+double kappaOrOne(long n11, long n10, long n01, long n00) {
+  const double k = cohenKappa(n11, n10, n01, n00);
+  return std::isnan(k) ? 1.0 : k;
 }
 
 double threadCpuS() {
@@ -178,7 +178,7 @@ ConvergenceRow summarise(const std::vector<FidelityPair>& pairs, const physics::
   const double n = double(row.trials);
   row.agreement = double(same) / n;
   row.outcome_agreement = double(same_outcome) / n;
-  row.kappa = cohenKappa(row.agreement, n11, n10, n01, n00);
+  row.kappa = kappaOrOne(n11, n10, n01, n00);
   if (both_held > 0) {
     row.tilt_deg /= double(both_held);
     row.slide_mm /= double(both_held);
@@ -261,7 +261,7 @@ ProbabilityRow summariseProbability(const std::vector<ProbabilityPair>& pairs, b
   row.p_ref_mean /= g;
   row.brier /= n;
   row.agreement = double(same) / n;
-  row.kappa = cohenKappa(row.agreement, n11, n10, n01, n00);
+  row.kappa = kappaOrOne(n11, n10, n01, n00);
   return row;
 }
 

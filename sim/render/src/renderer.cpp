@@ -627,16 +627,4 @@ RenderResult Renderer::render(const RenderScene& scene, const Camera& camera) {
   return res;
 }
 
-// --- PNG ---------------------------------------------------------------------------------
-
-bool writePngAtomic(const std::string& path, const io::Image& image, std::string* reason) {
-  try {
-    io::writePng(image, path, io::PngCompression::FastRle);
-    return true;
-  } catch (const InputError& e) {
-    if (reason) *reason = e.what();
-    return false;
-  }
-}
-
 }  // namespace gripsim::render

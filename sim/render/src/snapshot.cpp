@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "gripsim/error.hpp"
+#include "gripsim/io/raster.hpp"
 #include "gripsim/polygon.hpp"
 
 namespace gripsim::render {
@@ -210,10 +212,12 @@ std::vector<Snapshot> TrialSnapshotter::render(const std::string& out_dir, const
       snap.ok = true;
       if (!out_dir.empty()) {
         snap.path = out_dir + "/" + prefix + snap.moment + ".png";
-        std::string why;
-        if (!writePngAtomic(snap.path, snap.image, &why)) {
+        // A snapshot that cannot be written is marked; the others go on.
+        try {
+          io::writePng(snap.image, snap.path, io::PngCompression::FastRle);
+        } catch (const InputError& e) {
           snap.ok = false;
-          snap.failure = why;
+          snap.failure = e.what();
           snap.path.clear();
         }
       }

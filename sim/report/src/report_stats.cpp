@@ -9,6 +9,8 @@
 
 #include "gripsim/analysis.hpp"
 #include "gripsim/error.hpp"
+#include "gripsim/proportion.hpp"
+#include "gripsim/units.hpp"
 
 namespace gripsim::report::stats {
 namespace {
@@ -207,19 +209,10 @@ std::vector<ReliabilityBin> reliability(const std::vector<double>& p, const std:
 
 double cohenKappa(const std::vector<int>& a, const std::vector<int>& b) {
   GRIPSIM_DEMAND(a.size() == b.size());
-  if (a.empty()) return kNaN;
-  const double n = static_cast<double>(a.size());
-  double alike = 0, pa = 0, pb = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    alike += (a[i] != 0) == (b[i] != 0);
-    pa += a[i] != 0;
-    pb += b[i] != 0;
-  }
-  const double po = alike / n;
-  pa /= n;
-  pb /= n;
-  const double pe = pa * pb + (1 - pa) * (1 - pb);
-  return pe >= 1 ? kNaN : (po - pe) / (1 - pe);
+  long both = 0, first_only = 0, second_only = 0, neither = 0;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    ((a[i] != 0) ? (b[i] != 0 ? both : first_only) : (b[i] != 0 ? second_only : neither)) += 1;
+  return gripsim::cohenKappa(both, first_only, second_only, neither);
 }
 
 BlandAltman blandAltman(const std::vector<double>& a, const std::vector<double>& b) {

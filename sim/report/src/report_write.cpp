@@ -79,7 +79,7 @@ const Figure kFigures[] = {
 bool drawn(const Figure& f, const Report& rep) { return !f.two_engines || rep.engines.has_value(); }
 
 // CSV: six significant digits, empty where undefined. Pages: three decimals, "-" where undefined.
-std::string csvNumber(const ReportCell& c) {
+std::string reportCsvCell(const ReportCell& c) {
   if (!std::isfinite(c.number)) return "";
   if (c.integer) return std::to_string(static_cast<long long>(c.number));
   return formatSignificant(c.number + 0.0, 6);  // + 0.0: no "-0"
@@ -87,7 +87,7 @@ std::string csvNumber(const ReportCell& c) {
 std::string pageText(const ReportCell& c) {
   if (!c.numeric) return c.text;
   if (!std::isfinite(c.number)) return "-";
-  if (c.integer) return csvNumber(c);
+  if (c.integer) return reportCsvCell(c);
   return formatFixed(std::abs(c.number) < 5e-4 ? 0.0 : c.number, 3);  // no "-0.000"
 }
 std::string html(const std::string& t) {
@@ -123,7 +123,7 @@ std::string toCsv(const ReportTable& t) {
   std::vector<std::string> cells;
   for (const auto& row : t.rows) {
     cells.clear();
-    for (const auto& c : row) cells.push_back(c.numeric ? csvNumber(c) : c.text);
+    for (const auto& c : row) cells.push_back(c.numeric ? reportCsvCell(c) : c.text);
     io::writeCsvRow(o, cells);
   }
   return o.str();

@@ -115,8 +115,4 @@ private:
   std::string failure_;
 };
 
-// io::writePng with the renders' fast compression, reporting instead of throwing (a snapshot
-// that cannot be written is marked, the program goes on): false with *reason.
-bool writePngAtomic(const std::string& path, const io::Image& image, std::string* reason);
-
 }  // namespace gripsim::render

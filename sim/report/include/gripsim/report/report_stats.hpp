@@ -79,9 +79,9 @@ struct ReliabilityBin {
 // Fewer bins when there are fewer trials than bins.
 std::vector<ReliabilityBin> reliability(const std::vector<double>& p, const std::vector<int>& y, int bins);
 
-// Cohen's kappa of two binary labellings of the same items: (p_o - p_e) / (1 - p_e), p_o the
-// share of items labelled alike, p_e = p_a p_b + (1 - p_a)(1 - p_b) from each labelling's own
-// positive share. NaN without items, or when p_e is 1 (both label every item alike).
+// Cohen's kappa of two binary labellings of the same items (nonzero: positive), through the
+// core's gripsim::cohenKappa of their 2 x 2 counts (proportion.hpp): NaN without items, or when
+// both label every item alike.
 double cohenKappa(const std::vector<int>& a, const std::vector<int>& b);
 
 // Bland-Altman agreement of two measurements of the same items: the differences b - a, their
