@@ -848,7 +848,8 @@ released while ranking.)");
         },
         "shape"_a, "config"_a = "best", "mu"_a = physics::TrialConditions{}.mu,
         "weight"_a = physics::TrialConditions{}.weight, "pos_error_mm"_a = physics::TrialConditions{}.pos_error_mm,
-        "yaw_error_deg"_a = 0.0, "seed"_a = 1, "engine"_a = py::none(), "physics"_a = py::none(),
+        "yaw_error_deg"_a = physics::TrialConditions{}.yaw_error_deg, "seed"_a = 1, "engine"_a = py::none(),
+        "physics"_a = py::none(),
         "object_height_mm"_a = py::none(), "mass_kg"_a = py::none(), "density_kg_m3"_a = py::none(),
         "samples"_a = py::none(),
         R"(One physics trial of a ranked configuration (gripsim simulate --json): the Barrett hand
@@ -894,7 +895,8 @@ with the same results as one thread.)");
                         optionalText(engine, "engine"), physics);
         },
         "shape"_a, "mu"_a = physics::TrialConditions{}.mu, "weight"_a = physics::TrialConditions{}.weight,
-        "pos_error_mm"_a = 0.0, "yaw_error_deg"_a = 0.0, "candidates"_a = campaign::SelectOptions{}.candidates,
+        "pos_error_mm"_a = physics::TrialConditions{}.pos_error_mm,
+        "yaw_error_deg"_a = physics::TrialConditions{}.yaw_error_deg, "candidates"_a = campaign::SelectOptions{}.candidates,
         "budget"_a = campaign::SelectOptions{}.budget, "seed"_a = 1, "jobs"_a = py::none(), "engine"_a = py::none(),
         "physics"_a = py::none(),
         R"(The grip that holds, chosen in physics (gripsim select --json): the ranking's best
@@ -944,7 +946,8 @@ joints (pre-shape and closing angles by URDF joint name). The GIL is released.)"
         "shape"_a, "config"_a = "best", "moments"_a = py::none(), "camera"_a = "oblique", "width"_a = 640,
         "height"_a = 480, "samples"_a = render::SnapshotOptions{}.samples, "overlay_contacts"_a = false,
         "overlay_planned"_a = false, "mu"_a = physics::TrialConditions{}.mu, "weight"_a = physics::TrialConditions{}.weight,
-        "pos_error_mm"_a = physics::TrialConditions{}.pos_error_mm, "yaw_error_deg"_a = 0.0, "seed"_a = 1,
+        "pos_error_mm"_a = physics::TrialConditions{}.pos_error_mm,
+        "yaw_error_deg"_a = physics::TrialConditions{}.yaw_error_deg, "seed"_a = 1,
         "engine"_a = py::none(), "physics"_a = py::none(), "object_height_mm"_a = py::none(),
         "mass_kg"_a = py::none(), "density_kg_m3"_a = py::none(),
         R"(Rendered key moments of one trial (gripsim snapshot).

@@ -127,7 +127,12 @@ TEST(CampaignFile, ErrorsNameFileLineAndKey) {
                     "  yaw_error_deg: [0, 1, 2, 3]\n"),
             "t.yaml:2: key 'conditions': more than a million condition sets");
   EXPECT_EQ(errorOf("shapes: [disk]\nconditions:\n  weight: [1, -1]\n"),
-            "t.yaml:3: key 'weight': value -1, which is not > 0");
+            "t.yaml:3: key 'weight': value -1, which is not in (0, 100]");
+  // The trial's own ranges (conditionTable), when the file is read rather than trial by trial.
+  EXPECT_EQ(errorOf("shapes: [disk]\nconditions:\n  mu: [0.5, 12]\n"),
+            "t.yaml:3: key 'mu': value 12, which is not in (0, 10)");
+  EXPECT_EQ(errorOf("shapes: [disk]\nconditions:\n  yaw_error_deg: [95]\n"),
+            "t.yaml:3: key 'yaw_error_deg': value 95, which is not in [0, 90] deg");
   EXPECT_EQ(errorOf("seed: 1\n"), "t.yaml: key 'shapes': missing (a list of built-in names, files or globs)");
   EXPECT_EQ(errorOf("shapes: [disk]\nseed: 1\nseed: 2\n"), "t.yaml:3: key 'seed': given twice");
   EXPECT_EQ(errorOf("shapes: [disk, disk]\n"), "t.yaml:1: key 'shapes': shape 'disk' is listed twice");

@@ -105,3 +105,35 @@ TEST(TrialFields, StatusTextParsesBack) {
   EXPECT_FALSE(parseStatus("error", &untouched));
   EXPECT_EQ(untouched, TrialStatus::Success);
 }
+
+// The condition table: one row per condition, its flag the name's, its default inside its range,
+// and the one range check refusing each end as the commands report it.
+TEST(TrialFields, ConditionTableIsTheOneRangeCheck) {
+  const auto& table = conditionTable();
+  ASSERT_EQ(table.size(), 4u);
+  const TrialConditions defaults;
+  for (const auto& f : table) {
+    std::string flag = std::string("--") + f.name;
+    for (char& ch : flag) ch = ch == '_' ? '-' : ch;
+    EXPECT_EQ(flag, f.flag);
+    EXPECT_TRUE(f.range.contains(defaults.*f.member)) << f.name;
+  }
+  // The store's columns are the table's rows, then the seed.
+  const auto& fields = conditionFields();
+  ASSERT_EQ(fields.size(), table.size() + 1);
+  for (std::size_t i = 0; i < table.size(); ++i) EXPECT_EQ(fields[i].name, table[i].name);
+  EXPECT_EQ(fields.back().name, "seed");
+
+  EXPECT_TRUE(conditionsProblem(defaults).empty());
+  const auto problem = [](double TrialConditions::*m, double v) {
+    TrialConditions c;
+    c.*m = v;
+    return conditionsProblem(c).text();
+  };
+  EXPECT_EQ(problem(&TrialConditions::mu, 0), "mu must be in (0, 10), got 0");
+  EXPECT_EQ(problem(&TrialConditions::mu, 10), "mu must be in (0, 10), got 10");
+  EXPECT_EQ(problem(&TrialConditions::weight, 101), "weight must be in (0, 100], got 101");
+  EXPECT_EQ(problem(&TrialConditions::pos_error_mm, -1), "pos_error_mm must be in [0, 100] mm, got -1");
+  EXPECT_EQ(problem(&TrialConditions::yaw_error_deg, 91), "yaw_error_deg must be in [0, 90] deg, got 91");
+  EXPECT_EQ(problem(&TrialConditions::mu, std::nan("")), "mu must be in (0, 10), got nan");
+}

@@ -22,9 +22,8 @@ namespace {
 
 struct SimulateOptions {
   ShapeOptions shape;
-  physics::TrialConditions conditions;  // --mu, --weight, --pos-error-mm (mu 0.5, weight 1, no error)
+  physics::TrialConditions conditions;  // --mu, --weight, --pos-error-mm, --yaw-error-deg (conditionTable)
   std::string config = "best";
-  double yaw_error_deg = 0;
   std::uint64_t seed = 1;
   bool json = false;
   int samples = 0;  // --samples K: the verdict over K perturbed trials; 0: one trial
@@ -117,7 +116,6 @@ void printSampled(const std::string& shape, const RankedConfiguration& rc, const
 
 void run(SimulateOptions& o) {
   physics::TrialConditions cond = o.conditions;
-  cond.yaw_error_deg = o.yaw_error_deg;
   cond.seed = o.seed;
   if (const ParamProblem p = physics::conditionsProblem(cond); !p.empty()) throw InputError(flagOf("", p.field), p.problem);
   applyPhysicsOptions(o.physics_items, o.physics);
@@ -151,15 +149,8 @@ void addSimulateCommand(CLI::App& app) {
   auto o = std::make_shared<SimulateOptions>();
   addShapeOptions(*cmd, o->shape, "select-");
   addWeightsOption(*cmd, o->shape);
-  cmd->add_option("--mu", o->conditions.mu, "friction coefficient of the trial's finger contacts")
-      ->capture_default_str();
-  cmd->add_option("--weight", o->conditions.weight, "weight index of the object (mass = base mass x weight)")
-      ->capture_default_str();
-  cmd->add_option("--pos-error-mm", o->conditions.pos_error_mm,
-                  "spread (std dev) of the palm's xy positioning error, mm")->capture_default_str();
+  addConditionOptions(*cmd, o->conditions);
   cmd->add_option("--config", o->config, "configuration id (config_id of configurations.csv) or best")
-      ->capture_default_str();
-  cmd->add_option("--yaw-error-deg", o->yaw_error_deg, "spread (std dev) of the palm's yaw error, degrees")
       ->capture_default_str();
   cmd->add_option("--seed", o->seed, "seed of every random draw of the trial")->capture_default_str();
   cmd->add_flag("--json", o->json, "print one JSON object instead of the table");

@@ -261,12 +261,7 @@ void addSnapshotCommand(CLI::App& app) {
   // As in gripsim simulate: --mu and --weight are the trial's, the ranking's are --select-*.
   addShapeOptions(*cmd, o->shape, "select-");
   addWeightsOption(*cmd, o->shape);
-  cmd->add_option("--mu", o->trial.mu, "friction coefficient of the trial's finger contacts")->capture_default_str();
-  cmd->add_option("--weight", o->trial.weight, "weight index of the object in the trial")->capture_default_str();
-  cmd->add_option("--pos-error-mm", o->trial.pos_error_mm, "spread (std dev) of the palm's xy positioning error, mm")
-      ->capture_default_str();
-  cmd->add_option("--yaw-error-deg", o->trial.yaw_error_deg, "spread (std dev) of the palm's yaw error, degrees")
-      ->capture_default_str();
+  addConditionOptions(*cmd, o->trial);
   cmd->add_option("--config", o->config, "configuration id (config_id of configurations.csv) or best")
       ->capture_default_str();
   cmd->add_option("--moments", o->moments, "comma-separated: before_closing,closed,lifted,end (default all)");

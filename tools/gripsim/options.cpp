@@ -103,6 +103,11 @@ void applyPhysicsOptions(const std::vector<std::string>& items, physics::Physics
   }
 }
 
+void addConditionOptions(CLI::App& cmd, physics::TrialConditions& conditions) {
+  for (const physics::ConditionField& f : physics::conditionTable())
+    cmd.add_option(f.flag, conditions.*f.member, f.help)->capture_default_str();
+}
+
 void addObjectSizeOptions(CLI::App& cmd, physics::ObjectSize& size) {
   cmd.add_option("--object-height-mm", size.height_mm,
                  "height of the object's prism, mm (default: a mesh's own height along --up, else 50)");

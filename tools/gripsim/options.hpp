@@ -10,6 +10,7 @@
 #include "gripsim/io/shape_source.hpp"
 #include "gripsim/physics/object_model.hpp"
 #include "gripsim/physics/physics_settings.hpp"
+#include "gripsim/physics/trial_fields.hpp"
 #include "gripsim/ranking.hpp"
 
 namespace gripsim::cli {
@@ -47,6 +48,10 @@ void addEngineOption(CLI::App& cmd, physics::PhysicsSettings& physics);
 void addPhysicsOption(CLI::App& cmd, std::vector<std::string>& items);
 // Throws InputError("--physics", ...) for an item that is not KEY=VALUE of a known key.
 void applyPhysicsOptions(const std::vector<std::string>& items, physics::PhysicsSettings& physics);
+
+// Adds a flag per row of the trial's condition table (physics::conditionTable: --mu, --weight,
+// --pos-error-mm, --yaw-error-deg), each with its help and its default (simulate, snapshot).
+void addConditionOptions(CLI::App& cmd, physics::TrialConditions& conditions);
 
 // Adds --object-height-mm, --mass-kg and --density-kg-m3 (simulate, snapshot): the shape's own
 // prism, 0 when not given (physics::applyObjectSize).

@@ -26,6 +26,7 @@
 #include "gripsim/io/weights_file.hpp"
 #include "gripsim/campaign/campaign.hpp"
 #include "gripsim/physics/physics_settings.hpp"
+#include "gripsim/physics/trial_fields.hpp"
 
 namespace gripsim::campaign {
 namespace {
@@ -418,9 +419,14 @@ void readShapes(const Reader& r, const Section& s, const ConfigSelection& defaul
   }
 }
 
-// The condition axes, in grid order (mu outermost).
+// The condition axes, in grid order (mu outermost): the rows of the trial's condition table
+// (physics::conditionTable: name, range), whose order ConditionSet's members follow.
 constexpr int kAxes = 4;
-const char* const kAxisNames[kAxes] = {"mu", "weight", "pos_error_mm", "yaw_error_deg"};
+const physics::ConditionField& axisField(int a) {
+  const auto& table = physics::conditionTable();
+  GRIPSIM_DEMAND(table.size() == std::size_t(kAxes));
+  return table[static_cast<std::size_t>(a)];
+}
 
 // The conditions section as written.
 struct ConditionSpec {
@@ -434,15 +440,17 @@ ConditionSpec readConditionSpec(const Reader& r, const Section& s, int* repeats)
   const ConditionSet defaults;
   const double def[kAxes] = {defaults.mu, defaults.weight, defaults.pos_error_mm, defaults.yaw_error_deg};
   spec.axes.resize(kAxes);
-  for (int i = 0; i < kAxes; ++i) spec.axes[i].values = {def[i]}, spec.axes[i].name = kAxisNames[i];
+  std::set<std::string> keys = {"samples", "repeats"};
+  for (int i = 0; i < kAxes; ++i) spec.axes[i].values = {def[i]}, spec.axes[i].name = axisField(i).name;
+  for (int i = 0; i < kAxes; ++i) keys.insert(axisField(i).name);
   if (!s.given) return spec;
-  r.forEach(s.value, "conditions", {"mu", "weight", "pos_error_mm", "yaw_error_deg", "samples", "repeats"},
+  r.forEach(s.value, "conditions", keys,
             [&](const std::string& k, const YAML::Node& key, const YAML::Node& v) {
               if (k == "repeats") *repeats = static_cast<int>(r.integer(key, k, v, 1));
               else if (k == "samples") spec.samples = r.integer(key, k, v, 1), spec.samples_key = key;
               else
                 for (int i = 0; i < kAxes; ++i)
-                  if (k == kAxisNames[i]) spec.axes[i] = readAxis(r, k, key, v, def[i]);
+                  if (k == axisField(i).name) spec.axes[i] = readAxis(r, k, key, v, def[i]);
             });
   return spec;
 }
@@ -484,17 +492,19 @@ std::vector<ConditionSet> expandConditions(const std::vector<Axis>& axes, long s
   return out;
 }
 
-// Ranges, checked on the values the trials will get (drawn ones included).
+// The trial's ranges (physics::conditionTable), checked on the values the trials will get (drawn
+// ones included), so that a campaign is refused when it is read, not trial by trial.
 void checkConditionValues(const Reader& r, const std::vector<Axis>& axes, const std::vector<ConditionSet>& sets) {
   for (const auto& cs : sets) {
     const double v[kAxes] = {cs.mu, cs.weight, cs.pos_error_mm, cs.yaw_error_deg};
     for (int a = 0; a < kAxes; ++a) {
-      const bool ok = a < 2 ? v[a] > 0 : v[a] >= 0;
-      if (ok) continue;
+      const physics::ConditionField& f = axisField(a);
+      if (f.range.contains(v[a])) continue;
       std::ostringstream m;
-      m << (axes[a].kind == Axis::List ? "value " : "drew ") << v[a] << ", which is not "
-        << (a < 2 ? "> 0" : ">= 0") << (axes[a].kind == Axis::Normal ? " (clamp with 'min')" : "");
-      r.fail(axes[a].key, kAxisNames[a], m.str());
+      m << (axes[a].kind == Axis::List ? "value " : "drew ") << v[a] << ", which is not in " << f.range.text()
+        << (*f.unit ? " " : "") << f.unit;
+      if (axes[a].kind == Axis::Normal) m << (v[a] < f.range.lo ? " (clamp with 'min')" : " (clamp with 'max')");
+      r.fail(axes[a].key, f.name, m.str());
     }
   }
 }

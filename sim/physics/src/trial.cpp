@@ -17,6 +17,7 @@
 #include "gripsim/physics/grip_wrench.hpp"
 #include "gripsim/physics/hand_model.hpp"
 #include "gripsim/physics/object_model.hpp"
+#include "gripsim/physics/trial_fields.hpp"
 #include "gripsim/polygon.hpp"
 #include "gripsim/units.hpp"
 
@@ -701,13 +702,7 @@ SlipRampResult TrialRun::runWrenchRamp(int direction) {
 
 void TrialRun::checkInputs() const {
   if (const std::string p = physics_.validate(); !p.empty()) throw InputError("physics settings", p);
-  if (!(std::isfinite(cond_.mu) && cond_.mu >= 0 && cond_.mu <= 10)) throw InputError("trial", "mu must be in [0, 10]");
-  if (!(std::isfinite(cond_.weight) && cond_.weight > 0 && cond_.weight <= 100))
-    throw InputError("trial", "weight must be in (0, 100]");
-  if (!(std::isfinite(cond_.pos_error_mm) && cond_.pos_error_mm >= 0 && cond_.pos_error_mm <= 100))
-    throw InputError("trial", "pos_error_mm must be in [0, 100]");
-  if (!(std::isfinite(cond_.yaw_error_deg) && cond_.yaw_error_deg >= 0 && cond_.yaw_error_deg <= 90))
-    throw InputError("trial", "yaw_error_deg must be in [0, 90]");
+  if (const ParamProblem p = conditionsProblem(cond_); !p.empty()) throw InputError("trial", p.text());  // trial_fields
 }
 
 // The world, the object on the table, the drawn positioning error, and the open hand above

@@ -3,6 +3,8 @@
 
 #include <array>
 
+#include "gripsim/format.hpp"
+
 namespace gripsim::physics {
 namespace {
 
@@ -90,14 +92,37 @@ bool parseOutcome(const std::string& text, TrialOutcome* outcome) {
   return false;
 }
 
+const std::vector<ConditionField>& conditionTable() {
+  using C = TrialConditions;
+  static const std::vector<ConditionField> table = {
+      {"mu", "", &C::mu, {0, 10, true, true}, "--mu", "friction coefficient of the trial's finger contacts"},
+      {"weight", "", &C::weight, ValueRange::leftOpen(0, 100), "--weight",
+       "weight index of the object (mass = base mass x weight)"},
+      {"pos_error_mm", "mm", &C::pos_error_mm, ValueRange::closed(0, 100), "--pos-error-mm",
+       "spread (std dev) of the palm's xy positioning error, mm"},
+      {"yaw_error_deg", "deg", &C::yaw_error_deg, ValueRange::closed(0, 90), "--yaw-error-deg",
+       "spread (std dev) of the palm's yaw error, degrees"},
+  };
+  return table;
+}
+
+ParamProblem conditionsProblem(const TrialConditions& c) {
+  for (const ConditionField& f : conditionTable()) {
+    const double v = c.*f.member;
+    if (f.range.contains(v)) continue;
+    // The value refused is part of the message, as the selection parameters' are.
+    std::string range = f.range.text();
+    if (*f.unit) range += std::string(" ") + f.unit;
+    return ParamProblem{f.name, "must be in " + range + ", got " + formatSignificant(v, 6)};
+  }
+  return {};
+}
+
 const std::vector<Field<TrialConditions>>& conditionFields() {
   using C = TrialConditions;
   static const std::vector<Field<C>> fields = [] {
     std::vector<Field<C>> f;
-    f.push_back(real("mu", "", &C::mu));
-    f.push_back(real("weight", "", &C::weight));
-    f.push_back(real("pos_error_mm", "mm", &C::pos_error_mm));
-    f.push_back(real("yaw_error_deg", "deg", &C::yaw_error_deg));
+    for (const ConditionField& c : conditionTable()) f.push_back(real(c.name, c.unit, c.member));
     Field<C> seed;
     seed.name = "seed";
     seed.type = FieldType::Unsigned;

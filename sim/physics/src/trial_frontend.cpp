@@ -50,18 +50,6 @@ nlohmann::json physicsJson(const PhysicsSettings& p) {
 
 }  // namespace
 
-ParamProblem conditionsProblem(const TrialConditions& c) {
-  // The value refused is part of the message, as the selection parameters' are.
-  const auto got = [](const char* field, const char* range, double v) {
-    return ParamProblem{field, std::string("must be in ") + range + ", got " + formatSignificant(v, 6)};
-  };
-  if (!(c.mu > 0 && c.mu < 10)) return got("mu", "(0, 10)", c.mu);
-  if (!(c.weight > 0 && c.weight <= 100)) return got("weight", "(0, 100]", c.weight);
-  if (!(c.pos_error_mm >= 0 && c.pos_error_mm <= 100)) return got("pos_error_mm", "[0, 100] mm", c.pos_error_mm);
-  if (!(c.yaw_error_deg >= 0 && c.yaw_error_deg <= 90)) return got("yaw_error_deg", "[0, 90] deg", c.yaw_error_deg);
-  return {};
-}
-
 nlohmann::json trialJson(const std::string& shape, const RankedConfiguration& rc, const TrialConditions& c,
                          const PhysicsSettings& p, const TrialResult& r) {
   nlohmann::json j;

@@ -54,12 +54,13 @@ struct ConditionDistribution {
 // throws InputError(what, ...) on anything else.
 ConditionDistribution parseConditionDistribution(const std::string& text, const std::string& what);
 
-// One point of the condition list (the seed is per trial, see trialSeed).
+// One point of the condition list (the seed is per trial, see trialSeed): the conditions in
+// physics::conditionTable()'s order, with TrialConditions' defaults.
 struct ConditionSet {
-  double mu = 0.5;
-  double weight = 1.0;
-  double pos_error_mm = 0.0;
-  double yaw_error_deg = 0.0;
+  double mu = physics::TrialConditions{}.mu;
+  double weight = physics::TrialConditions{}.weight;
+  double pos_error_mm = physics::TrialConditions{}.pos_error_mm;
+  double yaw_error_deg = physics::TrialConditions{}.yaw_error_deg;
 };
 
 struct Campaign {

@@ -11,6 +11,7 @@
 #include <variant>
 #include <vector>
 
+#include "gripsim/error.hpp"
 #include "gripsim/physics/trial.hpp"
 
 namespace gripsim::physics {
@@ -45,7 +46,28 @@ struct Field : FieldInfo {
   std::function<void(Record&, const FieldValue&)> set;
 };
 
-// mu, weight, pos_error_mm, yaw_error_deg, seed.
+// A condition a trial varies, described once: the TrialConditions member, its name (the campaign
+// file's key and the store's column, unit last), unit, valid range, command-line flag and help.
+// Its default is TrialConditions' initialiser. The range check (conditionsProblem: the trial
+// itself, simulate, snapshot, select, the Python module, campaign files), the store's columns
+// (conditionFields), and the flags of simulate and snapshot all follow from the row: a new
+// condition is a member of TrialConditions, one row of conditionTable(), and its use in trial.cpp.
+struct ConditionField {
+  const char* name;                  // "pos_error_mm"
+  const char* unit;                  // "mm", "deg", "" (dimensionless)
+  double TrialConditions::*member;
+  ValueRange range;
+  const char* flag;                  // "--pos-error-mm"
+  const char* help;                  // one line for --help, with the unit
+};
+// mu, weight, pos_error_mm, yaw_error_deg: the campaign file's condition axes, in their order.
+const std::vector<ConditionField>& conditionTable();
+
+// The first condition out of its range, named as TrialConditions names it ("mu", "must be in
+// (0, 10), got 12"; the unit after the range); empty() when valid.
+ParamProblem conditionsProblem(const TrialConditions& c);
+
+// The conditionTable() rows' columns, then seed.
 const std::vector<Field<TrialConditions>>& conditionFields();
 // Every measure of TrialResult, in the store's column order: outcome, status, success,
 // failure_reason, slip_time_s ... unstable_reason. Wall times per phase are not measures and not listed.

@@ -9,14 +9,11 @@
 
 #include "gripsim/error.hpp"
 #include "gripsim/physics/trial.hpp"
+#include "gripsim/physics/trial_fields.hpp"  // conditionsProblem
 #include "gripsim/physics/trial_samples.hpp"
 #include "gripsim/ranking.hpp"
 
 namespace gripsim::physics {
-
-// The first condition out of its range (mu in (0, 10), weight in (0, 100], pos_error_mm in
-// [0, 100], yaw_error_deg in [0, 90]), named as TrialConditions names it; empty() when valid.
-ParamProblem conditionsProblem(const TrialConditions& c);
 
 // shape, config_id, rank, quality, every measure (a finger group as one array of three,
 // NaN as null), "conditions" and "physics" objects.
