@@ -348,7 +348,7 @@ nlohmann::json selectJson(const std::string& shape, const Ranking& ranking, cons
                       {"mass_rel", model.perturbation.mass_rel}}}};
   j["pose"] = graspPoseFramesJson(physics);
   j["pose"].update(graspPoseJson(pose));
-  j["joints"] = j["pose"]["joints"];  // DESIGN 6: `pose` and `joints` of the chosen grip
+  j["joints"] = j["pose"]["joints"];  // docs/design.md §Contract: `pose` and `joints`
   return j;
 }
 

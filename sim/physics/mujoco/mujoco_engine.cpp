@@ -1,6 +1,6 @@
-// The MuJoCo adapter behind physics::Engine (DESIGN 5, issue 14): the trial's table, object and
-// Barrett hand as one MJCF model written in memory from the shared descriptions (HandModel from
-// the URDF, ObjectModel from the contour's convex pieces), compiled by MuJoCo 2.2, and the
+// The MuJoCo adapter behind physics::Engine (docs/design.md §Engines): the trial's table, object
+// and Barrett hand as one MJCF model written in memory from the shared descriptions (HandModel
+// from the URDF, ObjectModel from the contour's convex pieces), compiled by MuJoCo 2.2, and the
 // hand's drives as controllers evaluated inside step(). SI inside, like the interface.
 #include <mujoco/mujoco.h>
 
@@ -25,20 +25,18 @@
 #include "gripsim/physics/engine.hpp"
 #include "gripsim/physics/hand_model.hpp"
 #include "gripsim/physics/object_model.hpp"
+#include "gripsim/units.hpp"
 
 namespace gripsim::physics {
 namespace {
 
-constexpr double kMmToM = 1e-3;
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // ---- MuJoCo's contact model, fixed once from physical reasoning (not tuned to agree with
-// Bullet; the physics-speed anchor, ../shared/anchors/physics-speed/RESULTS.md, measured the
-// first two on a grasp-and-lift trial):
+// Bullet; the first two were measured on a grasp-and-lift trial: docs/toolchain.md §MuJoCo):
 // * The friction cone is elliptic: the Coulomb cone itself. MuJoCo's default pyramid is soft,
-//   and under a steady tangential load the anchor's grasp crept 12 mm in 2 s.
+//   and under a steady tangential load that trial's grasp crept 12 mm in 2 s.
 // * impratio 10: the friction rows of a contact ten times stiffer than its normal row, so
-//   that static friction holds (the anchor: 0.8 mm) instead of creeping like a viscous film.
+//   that static friction holds (that trial: 0.8 mm) instead of creeping like a viscous film.
 constexpr double kImpRatio = 10;
 // * The noslip post-solver on the friction rows: Coulomb friction sticks below mu N, but
 //   MuJoCo's regularised friction still slides at a speed proportional to the load with
@@ -63,13 +61,12 @@ constexpr double kSolimpMin = 0.95, kSolimpMax = 0.99, kSolimpWidthM = 0.001;
 // * Armature: the BH8 drives every finger joint through a worm gear, whose rotor inertia,
 //   reflected through the reduction, is of the order of a finger's own (0.65e-3 kg m^2 about
 //   its knuckle). It also keeps the contact effective masses of the gram-scale distal links
-//   from making their contacts soft (above); the anchor found no grasp held without it.
+//   from making their contacts soft (above); that trial found no grasp held without it.
 constexpr double kFingerArmatureKgm2 = 5e-4;
-// * Collision margins as the Bullet scene's: every hull there carries a 1 mm margin outside it
-//   (the hand links', bullet/src/hand_instance.cpp, and the object pieces' sides, whose top and
-//   bottom are pulled in by it, ObjectModel::margin_m); a MuJoCo pair margin of the two
-//   margins' sum makes the same surfaces touch. The table's box has its margin inside.
-constexpr double kHandMarginM = 0.001;
+// * Collision margins as the Bullet scene's: every hull there carries kCollisionMarginM outside
+//   it (engine.hpp: the hand links', and the object pieces' sides, whose top and bottom are
+//   pulled in by it, ObjectModel::margin_m); a MuJoCo pair margin of the two margins' sum makes
+//   the same surfaces touch. The table's box has its margin inside.
 
 // ---- The drives. MuJoCo has no velocity-constraint motor like Bullet's; each drive is an
 // explicit controller whose gains follow the joint's effective inertia (1 / (M^-1)_ii, armature
@@ -499,8 +496,8 @@ std::string MujocoEngine::mjcf(const EngineSetup& s) const {
     const std::string g = "link" + std::to_string(i);
     for (std::size_t k = 0; k < n_pieces; ++k)
       pair(g, "piece" + std::to_string(k), s.mu > 0 ? (pad_torsion > 0 ? 4 : 3) : 1, s.mu, pad_torsion,
-           kHandMarginM + obj.margin_m);
-    pair(g, "table", 3, kTableFriction, 0, kHandMarginM);
+           kCollisionMarginM + obj.margin_m);
+    pair(g, "table", 3, kTableFriction, 0, kCollisionMarginM);
   }
   for (std::size_t k = 0; k < n_pieces; ++k)
     pair("piece" + std::to_string(k), "table", 3, kTableFriction, 0, obj.margin_m);

@@ -13,11 +13,11 @@
 #include <Eigen/Geometry>
 #include <glpk.h>
 
+#include "gripsim/units.hpp"
+
 namespace gripsim::physics {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kMToMm = 1e3;
 // A load moves the object into a finger when its motion there has more than sin 5 deg of it
 // against the finger's push (WrenchJoint::ratchet): a motion along the pad's face does not
 // backdrive the finger.
@@ -42,7 +42,7 @@ Eigen::Vector3d perpendicular(const Eigen::Vector3d& n, const Eigen::Vector3d& p
 GripWrench gripWrench(const GripWrenchInput& in) {
   GripWrench out;
   const int dirs = std::max(1, in.directions);
-  out.direction_force_n.assign(static_cast<std::size_t>(dirs), GripWrench::kNaN);
+  out.direction_force_n.assign(static_cast<std::size_t>(dirs), kNaN);
   if (in.contacts.empty()) {
     out.note = "no contacts";
     return out;
@@ -173,7 +173,7 @@ GripWrench gripWrench(const GripWrenchInput& in) {
   // near-degenerate problem that the other start solved. Every optimum it reports is a
   // feasible load, so the larger of the two is kept (and an unbounded answer from either).
   auto solve = [&](const Eigen::Vector3d& force, const Eigen::Vector3d& torque) {
-    double best = GripWrench::kNaN;
+    double best = kNaN;
     int status = 0, rc = 0;
     for (int attempt = 0; attempt < 2; ++attempt) {
       auto lp = build(force, torque);
@@ -204,7 +204,7 @@ GripWrench gripWrench(const GripWrenchInput& in) {
     else if (rc == GLP_EITLIM) notes << "GLPK simplex stopped at its iteration limit " << in.iteration_limit << "; ";
     else if (rc != 0) notes << "GLPK simplex error " << rc << "; ";
     else notes << "GLPK status " << status << "; ";
-    return GripWrench::kNaN;
+    return kNaN;
   };
   const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
   for (int k = 0; k < dirs; ++k) {
@@ -224,13 +224,13 @@ GripWrench gripWrench(const GripWrenchInput& in) {
   if (infeasible) notes << "the contacts cannot balance the object's weight; ";
   if (std::isinf(out.force_n) || std::isinf(out.torque_nmm)) notes << "unbounded (a contact on a rigid link); ";
   else if (unbounded) notes << "some directions unbounded; ";
-  if (std::isinf(out.force_n)) out.force_n = GripWrench::kNaN;
-  if (std::isinf(out.torque_nmm)) out.torque_nmm = GripWrench::kNaN;
+  if (std::isinf(out.force_n)) out.force_n = kNaN;
+  if (std::isinf(out.torque_nmm)) out.torque_nmm = kNaN;
   // A partial answer is no answer: a direction whose LP failed makes the smallest unknown.
   for (double v : out.direction_force_n)
-    if (std::isnan(v)) out.force_n = GripWrench::kNaN;
+    if (std::isnan(v)) out.force_n = kNaN;
   for (double v : out.torque_sense_nmm)
-    if (std::isnan(v)) out.torque_nmm = GripWrench::kNaN;
+    if (std::isnan(v)) out.torque_nmm = kNaN;
   // Every problem is deleted: the thread's GLPK environment goes too (a campaign's threads
   // end without GLPK's help, and a leak checker would report it).
   glp_free_env();

@@ -1,4 +1,4 @@
-// One physics trial (DESIGN 5, issue 4 "Trial protocol"): settle, approach, close under
+// One physics trial (docs/design.md §Trial protocol): settle, approach, close under
 // torque control, lift, hold, shake; every measure of thesis 7.3.1 recorded on the way. The
 // protocol is engine-neutral: it runs on any Engine (engine.hpp; PhysicsSettings::engine).
 #include "gripsim/physics/trial.hpp"
@@ -17,7 +17,9 @@
 #include "gripsim/physics/grip_wrench.hpp"
 #include "gripsim/physics/hand_model.hpp"
 #include "gripsim/physics/object_model.hpp"
+#include "gripsim/physics/trial_fields.hpp"
 #include "gripsim/polygon.hpp"
+#include "gripsim/units.hpp"
 
 namespace gripsim::physics {
 
@@ -49,10 +51,7 @@ const std::array<const char*, 8>& trialPhaseNames() {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-constexpr double kMmToM = 1e-3;
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kRigid = std::numeric_limits<double>::infinity();  // Engine::setProximalBounds
-constexpr double kGravityMps2 = 9.81;
 const btVector3 kAtRest(0, 0, 0);  // a palm target's feed-forward velocity
 
 // Protocol constants (s, mm, rad/s): short phases keep a trial near 1.7 simulated seconds
@@ -157,7 +156,7 @@ std::array<double, 3> knuckleHeightsMm(const HandModel& model) {
 }
 
 // Proximal angle at which finger f's pad meets its planned contact, from the planar finger
-// kinematics (DESIGN 3); clamped to the joint range.
+// kinematics (docs/design.md §Barrett geometry); clamped to the joint range.
 double contactProximalAngle(const BarrettGeometry& g, const Configuration& cfg, int f) {
   const FingerLine line = fingerLine(g, f, cfg.spread_rad);
   const Vec2 c = cfg.palm.toPalm(cfg.contacts_mm[f]);
@@ -382,8 +381,8 @@ private:
 // Torques whose pad forces balance in the plan (thesis 2.3's force directions): F1 and F2 push
 // equally at the spread angle to the thumb line, so the thumb must push 2 cos(spread) times
 // as hard; each force is its torque over the pad's depth below the knuckle (the lever of a
-// horizontal push). At spread 0 this is thumb_torque = 2 finger_torque (toolchain.md);
-// unbalanced torques shove a light object across the table before the ratchets engage.
+// horizontal push). At spread 0 this is thumb_torque = 2 finger_torque (docs/toolchain.md §Bullet
+// drives); unbalanced torques shove a light object across the table before the ratchets engage.
 std::array<double, 3> TrialRun::closingTorques(const std::array<double, 3>& planned_rad) const {
   std::array<double, 3> lever_mm{};
   for (int f = 0; f < 3; ++f) lever_mm[f] = std::max(kMinLeverMm, padDepthMm(geometry_, planned_rad[f]));
@@ -756,13 +755,7 @@ SlipRampResult TrialRun::runWrenchRamp(int direction) {
 
 void TrialRun::checkInputs() const {
   if (const std::string p = physics_.validate(); !p.empty()) throw InputError("physics settings", p);
-  if (!(std::isfinite(cond_.mu) && cond_.mu >= 0 && cond_.mu <= 10)) throw InputError("trial", "mu must be in [0, 10]");
-  if (!(std::isfinite(cond_.weight) && cond_.weight > 0 && cond_.weight <= 100))
-    throw InputError("trial", "weight must be in (0, 100]");
-  if (!(std::isfinite(cond_.pos_error_mm) && cond_.pos_error_mm >= 0 && cond_.pos_error_mm <= 100))
-    throw InputError("trial", "pos_error_mm must be in [0, 100]");
-  if (!(std::isfinite(cond_.yaw_error_deg) && cond_.yaw_error_deg >= 0 && cond_.yaw_error_deg <= 90))
-    throw InputError("trial", "yaw_error_deg must be in [0, 90]");
+  if (const ParamProblem p = conditionsProblem(cond_); !p.empty()) throw InputError("trial", p.text());  // trial_fields
 }
 
 // The world, the object on the table, the drawn positioning error, and the open hand above

@@ -1,4 +1,4 @@
-// The extruded object (DESIGN 5, issue 4 "Scene") in Bullet: the compound built from the
+// The extruded object (docs/design.md §Object) in Bullet: the compound built from the
 // contour's convex pieces and exact mass properties (object_model.hpp).
 #include "gripsim/physics/bullet/object_body.hpp"
 
@@ -10,13 +10,9 @@
 #include <LinearMath/btDefaultMotionState.h>
 
 #include "gripsim/polygon.hpp"
+#include "gripsim/units.hpp"
 
 namespace gripsim::physics {
-namespace {
-
-constexpr double kMmToM = 1e-3;
-
-}  // namespace
 
 ObjectBody::ObjectBody(const ObjectModel& model, double friction) : model_(model) {
   const auto& mp = model_.mass;

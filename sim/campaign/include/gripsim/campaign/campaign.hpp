@@ -1,7 +1,8 @@
-// A batch campaign (issue 5): which shapes, which of their ranked configurations, under
-// which conditions, with which selection and physics settings, from one seed. Read from a
-// YAML file; expanded into a deterministic list of trials, each with its own key and seed,
-// so that results do not depend on the thread count, the shard or the order trials run in.
+// A batch campaign (docs/design.md §Campaigns): which shapes, which of their ranked
+// configurations, under which conditions, with which selection and physics settings, from one
+// seed. Read from a YAML file; expanded into a deterministic list of trials, each with its own
+// key and seed, so that results do not depend on the thread count, the shard or the order trials
+// run in.
 #pragma once
 
 #include <cmath>
@@ -53,12 +54,13 @@ struct ConditionDistribution {
 // throws InputError(what, ...) on anything else.
 ConditionDistribution parseConditionDistribution(const std::string& text, const std::string& what);
 
-// One point of the condition list (the seed is per trial, see trialSeed).
+// One point of the condition list (the seed is per trial, see trialSeed): the conditions in
+// physics::conditionTable()'s order, with TrialConditions' defaults.
 struct ConditionSet {
-  double mu = 0.5;
-  double weight = 1.0;
-  double pos_error_mm = 0.0;
-  double yaw_error_deg = 0.0;
+  double mu = physics::TrialConditions{}.mu;
+  double weight = physics::TrialConditions{}.weight;
+  double pos_error_mm = physics::TrialConditions{}.pos_error_mm;
+  double yaw_error_deg = physics::TrialConditions{}.yaw_error_deg;
 };
 
 struct Campaign {

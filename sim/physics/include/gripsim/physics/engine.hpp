@@ -1,4 +1,4 @@
-// The physics engine behind the trial protocol (DESIGN 1 and 5, issue 14): one world holding
+// The physics engine behind the trial protocol (docs/design.md §Engines): one world holding
 // the table (top at z = 0), the extruded object and the Barrett hand on its x, y, z, yaw
 // mount, built from the shared descriptions (HandModel from the URDF, ObjectModel from the
 // contour's convex pieces). The protocol (trial.cpp) owns the phases, the schedule, the
@@ -26,12 +26,17 @@ namespace gripsim::physics {
 struct HandModel;
 struct ObjectModel;
 
-// The scene's fixed physical facts, the same in every engine (DESIGN 5 "Friction is exactly the
-// trial's mu"): a hand contact takes the trial's mu exactly, at any mu; the table its own.
+// The scene's fixed physical facts, the same in every engine (docs/design.md
+// §Friction): a hand contact takes the trial's mu exactly, at any mu; the table its own.
 // Torsional friction (about the contact normal) is what a soft pad's contact patch resists:
 // for a uniform pressure over a disk of radius a (PhysicsSettings::pad_patch_radius_mm), the
 // largest torque is (2/3) mu a N.
 constexpr double kTableFriction = 0.6;
+constexpr double kGravityMps2 = 9.81;  // along -z
+// The collision margin of every hull, the hand's links and the object's pieces, in every engine
+// (Bullet adds it outside each hull; MuJoCo's contact pairs take the same): Bullet's default
+// 0.04 m wrecks small parts (docs/toolchain.md §Bullet collision margin).
+constexpr double kCollisionMarginM = 0.001;
 // The torsional coefficient (m) of a soft pad at friction coefficient mu: torque <= it times N.
 constexpr double padTorsionM(double mu, double patch_radius_m) { return 2.0 / 3.0 * mu * patch_radius_m; }
 
@@ -55,9 +60,9 @@ struct EngineSetup {
   const ObjectModel* object = nullptr;  // convex pieces and exact mass properties
   double mu = 0.5;                      // finger-object friction, exactly (no combine rule)
   double pad_torsion_m = 0;             // finger-object torsional friction coefficient (padTorsionM)
-  double time_step_s = 0.002;
-  int solver_iterations = 50;
-  double gravity_mps2 = 9.81;
+  double time_step_s = kDefaultTimeStepS;
+  int solver_iterations = kDefaultSolverIterations;
+  double gravity_mps2 = kGravityMps2;
 };
 
 // Which part of its finger a hand link is.

@@ -1,6 +1,7 @@
-// The grip's wrench space (issue 24): from a set of finger contacts on the object and the
-// hand's joint axes, the largest in-plane load the grip can balance quasi-statically. Engine-
-// neutral (trial.cpp fills it from Engine::handContacts() and Engine::linkTransforms()).
+// The grip's wrench space (docs/design.md §Wrench space): from a set of finger contacts on the
+// object and the hand's joint axes, the largest in-plane load the grip can balance
+// quasi-statically. Engine- neutral (trial.cpp fills it from Engine::handContacts() and
+// Engine::linkTransforms()).
 //
 // For each of `directions` in-plane force directions at the object's centre of mass (angles
 // 2 pi k / directions from plane_x towards plane_y), and for a torque about the plane's normal
@@ -31,6 +32,7 @@
 #include <Eigen/Core>
 
 #include "gripsim/physics/engine.hpp"
+#include "gripsim/units.hpp"
 
 namespace gripsim::physics {
 
@@ -78,7 +80,6 @@ struct GripWrenchInput {
 };
 
 struct GripWrench {
-  static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   // The smallest over the directions of the largest force at the centre of mass balanced (N);
   // NaN when no LP could be solved (see note).
   double force_n = kNaN;
