@@ -17,12 +17,12 @@
 #include "gripsim/format.hpp"
 #include "gripsim/report/learned_model.hpp"
 #include "gripsim/report/report_stats.hpp"
+#include "gripsim/units.hpp"
 
 namespace gripsim::report {
 namespace {
 
 using campaign::TrialRecord;
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // ---- Small helpers ----
 
