@@ -3,6 +3,12 @@
 # report_plots.py (matplotlib) beside this file, run by the report.
 add_library(gripsim_report
   src/report.cpp
+  src/report_prepare.cpp
+  src/report_criteria.cpp
+  src/report_selection.cpp
+  src/report_shapes.cpp
+  src/report_engines.cpp
+  src/report_verdict.cpp
   src/report_stats.cpp
   src/learned_model.cpp
   src/report_write.cpp
