@@ -339,24 +339,12 @@ std::string gripGallery(const Report& rep, const fs::path& dir) {
          "(gripsim snapshot --camera side) into this folder, and rewrites this page.</p>\n";
 }
 
-}  // namespace
-
-PlotOutcome writeReport(const Report& rep, const std::string& out_dir, const ReportOptions& opt) {
-  const fs::path dir(out_dir);
+// The plots through the plotting script: stale ones first removed, so that a failed run cannot show
+// old figures; what was written, or why not.
+PlotOutcome writePlots(const Report& rep, const fs::path& dir, const ReportOptions& opt) {
   std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (!fs::is_directory(dir, ec)) throw InputError(out_dir, "cannot create the output folder");
   const auto expected_figures = static_cast<std::size_t>(
       std::count_if(std::begin(kFigures), std::end(kFigures), [&](const Figure& f) { return drawn(f, rep); }));
-  for (const auto& t : rep.tables) writeFile(dir / (t.name + ".csv"), toCsv(t));
-  // A Two engines table of an earlier report in this folder would be plotted and read as this one's.
-  for (const auto& name : twoEngineTableNames())
-    if (!rep.table(name)) fs::remove(dir / (name + ".csv"), ec);
-  // No fit, no file: a stale weights.json would read as this campaign's.
-  if (rep.learned_fitted) writeFile(dir / "weights.json", io::weightsJson(rep.learned));
-  else fs::remove(dir / "weights.json", ec);
-
-  // Plots: stale ones first removed, so that a failed run cannot show old figures.
   PlotOutcome plots;
   for (const auto& f : kFigures) fs::remove(dir / f.file, ec);
   if (!opt.plots) {
@@ -376,8 +364,11 @@ PlotOutcome writeReport(const Report& rep, const std::string& out_dir, const Rep
     plots.problem = "the plotting script wrote " + std::to_string(plots.written.size()) + " of " +
                     std::to_string(expected_figures) + " figures";
   }
+  return plots;
+}
 
-  // ---- summary.md ----
+// summary.md: the verdict, the headlines and the main tables.
+std::string summaryMarkdown(const Report& rep, const PlotOutcome& plots) {
   std::ostringstream md;
   md << "# Criterion-versus-success report: campaign '" << rep.campaign << "'\n\n"
      << "Database `" << fs::path(rep.db_path).filename().string() << "`: " << rep.trials << " trials over "
@@ -407,9 +398,11 @@ PlotOutcome writeReport(const Report& rep, const std::string& out_dir, const Rep
   md << "Every table is in a CSV file beside this summary";
   if (plots.ok) md << "; the plots are PNG files beside it and in index.html.\n";
   else md << ". Plots are missing: " << plots.problem << ".\n";
-  writeFile(dir / "summary.md", md.str());
+  return md.str();
+}
 
-  // ---- index.html ----
+// index.html: the verdict, the headlines, the figures and every table.
+std::string indexHtml(const Report& rep, const PlotOutcome& plots, const fs::path& dir) {
   std::ostringstream h;
   h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>gripsim report: "
     << html(rep.campaign) << "</title>\n<style>body{font-family:sans-serif;max-width:82em;margin:auto;padding:1em}"
@@ -443,7 +436,27 @@ PlotOutcome writeReport(const Report& rep, const std::string& out_dir, const Rep
     if (t.name == "gallery") h << gripGallery(rep, dir);
   }
   h << "<p>Written by <code>gripsim report</code>; summary in <a href=\"summary.md\">summary.md</a>.</p>\n</body></html>\n";
-  writeFile(dir / "index.html", h.str());
+  return h.str();
+}
+
+}  // namespace
+
+PlotOutcome writeReport(const Report& rep, const std::string& out_dir, const ReportOptions& opt) {
+  const fs::path dir(out_dir);
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (!fs::is_directory(dir, ec)) throw InputError(out_dir, "cannot create the output folder");
+  for (const auto& t : rep.tables) writeFile(dir / (t.name + ".csv"), toCsv(t));
+  // A Two engines table of an earlier report in this folder would be plotted and read as this one's.
+  for (const auto& name : twoEngineTableNames())
+    if (!rep.table(name)) fs::remove(dir / (name + ".csv"), ec);
+  // No fit, no file: a stale weights.json would read as this campaign's.
+  if (rep.learned_fitted) writeFile(dir / "weights.json", io::weightsJson(rep.learned));
+  else fs::remove(dir / "weights.json", ec);
+
+  const PlotOutcome plots = writePlots(rep, dir, opt);
+  writeFile(dir / "summary.md", summaryMarkdown(rep, plots));
+  writeFile(dir / "index.html", indexHtml(rep, plots, dir));
   return plots;
 }
 
