@@ -129,7 +129,9 @@ std::string outcome(const physics::TrialResult& r) {
   return r.failure_reason.empty() ? s : s + ": " + r.failure_reason;
 }
 
-void run(const SnapshotCliOptions& o) {
+// The snapshot options from the flags, every flag checked (the trial's conditions and the
+// camera's field of view included) before anything is ranked or simulated.
+render::SnapshotOptions snapshotOptions(const SnapshotCliOptions& o) {
   render::SnapshotOptions snap;
   {
     static const std::regex size_re(R"((\d{1,5})x(\d{1,5}))");
@@ -155,32 +157,26 @@ void run(const SnapshotCliOptions& o) {
   if (const ParamProblem p = physics::conditionsProblem(o.trial); !p.empty())
     throw InputError(flagOf("", p.field), p.problem);
   if (!(o.fov_deg > 1 && o.fov_deg < 170)) throw InputError("--fov-deg", "must be between 1 and 170 degrees");
+  return snap;
+}
 
+// The physics settings of the flags, without the disturbance phase (every moment is taken before it).
+physics::PhysicsSettings snapshotPhysics(const SnapshotCliOptions& o) {
   physics::PhysicsSettings physics = o.physics;
   physics.hand_urdf = o.hand_urdf;
   applyPhysicsOptions(o.physics_items, physics);
   physics.disturbance = false;  // every moment is taken before it
   if (const std::string problem = physics.validate(); !problem.empty()) throw InputError("physics", problem);
+  return physics;
+}
 
-  const Ranking ranking = loadAndRank(o.shape);
-  if (ranking.config_order.empty()) throw InputError(o.shape.shape, "no feasible configuration to simulate");
-  applyObjectSizeOptions(ranking.contour, o.object, physics);
-
-  if (!o.eye.empty()) {
-    render::Camera cam;
-    cam.eye_mm = parseVec3(o.eye, "--eye");
-    const Vec2& c = ranking.contour.centroid_mm;
-    cam.target_mm = o.target.empty() ? render::Vec3d{c.x(), c.y(), 0.5 * physics.object_height_mm}
-                                     : parseVec3(o.target, "--target");
-    cam.fov_y_deg = o.fov_deg;
-    snap.camera = cam;
-  }
-
-  // The configurations to run: one (an id or the best), or the top N by rank.
+// The configurations to run: one (an id or the best), or the top N by rank (then every moment
+// is kept: the sheet picks one).
+std::vector<int> configIds(const SnapshotCliOptions& o, const Ranking& ranking, render::SnapshotOptions* snap) {
   std::vector<int> ids;
   if (o.top > 0) {
     for (int i = 0; i < o.top && i < int(ranking.config_order.size()); ++i) ids.push_back(ranking.config_order[i]);
-    snap.moments.clear();  // all kept; the sheet picks one
+    snap->moments.clear();  // all kept; the sheet picks one
   } else if (o.config == "best") {
     ids.push_back(ranking.config_order.front());
   } else {
@@ -197,6 +193,62 @@ void run(const SnapshotCliOptions& o) {
                                        std::to_string(ranking.configs.size() - 1) + " or best)");
     ids.push_back(id);
   }
+  return ids;
+}
+
+// A contact sheet's cell: the sheet moment, or the last one the trial reached when it ended early.
+render::SheetCell sheetCell(const render::TrialSnapshotter& snapshotter, const physics::TrialResult& result,
+                            const std::string& sheet_moment, int id, const char* title) {
+  const std::vector<render::Snapshot> shots = snapshotter.render();
+  const render::Snapshot* shown = shots.empty() ? nullptr : &shots.back();
+  for (const auto& s : shots)
+    if (s.moment == sheet_moment) shown = &s;
+  render::SheetCell cell;
+  cell.title = title;
+  cell.caption = outcome(result);
+  cell.good = result.status == physics::TrialStatus::Success;
+  if (shown && shown->moment != sheet_moment) cell.caption += " (" + shown->moment + ")";
+  if (shown && shown->ok) cell.image = shown->image;
+  else std::cerr << "gripsim: warning: config " << id << " not rendered: "
+                 << (shown ? shown->failure : "the trial reported no moment") << "\n";
+  return cell;
+}
+
+// DIR/<stem>_sheet.png of the cells; a failure to write it is a warning, counted.
+void writeSheet(const std::vector<render::SheetCell>& cells, const std::string& stem,
+                const physics::TrialConditions& conditions, const SnapshotCliOptions& o, int* written, int* failed) {
+  char heading[256];
+  std::snprintf(heading, sizeof heading, "%s: top %zu grips at mu %.2f, weight %.2g (%s)", stem.c_str(),
+                cells.size(), conditions.mu, conditions.weight, o.sheet_moment.c_str());
+  const std::string path = o.out + "/" + stem + "_sheet.png";
+  try {
+    io::writePng(render::composeContactSheet(cells, heading), path, io::PngCompression::FastRle);
+    std::printf("wrote %s\n", path.c_str());
+    ++*written;
+  } catch (const InputError& e) {
+    std::cerr << "gripsim: warning: contact sheet not written: " << e.what() << "\n";
+    ++*failed;
+  }
+}
+
+void run(const SnapshotCliOptions& o) {
+  render::SnapshotOptions snap = snapshotOptions(o);
+  physics::PhysicsSettings physics = snapshotPhysics(o);
+
+  const Ranking ranking = loadAndRank(o.shape);
+  if (ranking.config_order.empty()) throw InputError(o.shape.shape, "no feasible configuration to simulate");
+  applyObjectSizeOptions(ranking.contour, o.object, physics);
+
+  if (!o.eye.empty()) {
+    render::Camera cam;
+    cam.eye_mm = parseVec3(o.eye, "--eye");
+    const Vec2& c = ranking.contour.centroid_mm;
+    cam.target_mm = o.target.empty() ? render::Vec3d{c.x(), c.y(), 0.5 * physics.object_height_mm}
+                                     : parseVec3(o.target, "--target");
+    cam.fov_y_deg = o.fov_deg;
+    snap.camera = cam;
+  }
+  const std::vector<int> ids = configIds(o, ranking, &snap);
 
   std::error_code ec;
   std::filesystem::create_directories(o.out, ec);
@@ -218,38 +270,12 @@ void run(const SnapshotCliOptions& o) {
     std::snprintf(title, sizeof title, "rank %d  config %d  Q %.2f", rc.rank, id, rc.quality);
     std::cout << stem << " config " << id << " (rank " << rc.rank << "): " << outcome(result) << "\n";
     if (o.top > 0) {
-      // The sheet moment, or the last one the trial reached when it ended early.
-      const std::vector<render::Snapshot> shots = snapshotter.render();
-      const render::Snapshot* shown = shots.empty() ? nullptr : &shots.back();
-      for (const auto& s : shots)
-        if (s.moment == o.sheet_moment) shown = &s;
-      render::SheetCell cell;
-      cell.title = title;
-      cell.caption = outcome(result);
-      cell.good = result.status == physics::TrialStatus::Success;
-      if (shown && shown->moment != o.sheet_moment) cell.caption += " (" + shown->moment + ")";
-      if (shown && shown->ok) cell.image = shown->image;
-      else std::cerr << "gripsim: warning: config " << id << " not rendered: "
-                     << (shown ? shown->failure : "the trial reported no moment") << "\n";
-      cells.push_back(std::move(cell));
+      cells.push_back(sheetCell(snapshotter, result, o.sheet_moment, id, title));
       continue;
     }
     writeRenderedMoments(snapshotter, o.out, stem + "_config" + std::to_string(id) + "_", &written, &failed);
   }
-  if (o.top > 0) {
-    char heading[256];
-    std::snprintf(heading, sizeof heading, "%s: top %zu grips at mu %.2f, weight %.2g (%s)", stem.c_str(),
-                  cells.size(), conditions.mu, conditions.weight, o.sheet_moment.c_str());
-    const std::string path = o.out + "/" + stem + "_sheet.png";
-    try {
-      io::writePng(render::composeContactSheet(cells, heading), path, io::PngCompression::FastRle);
-      std::printf("wrote %s\n", path.c_str());
-      ++written;
-    } catch (const InputError& e) {
-      std::cerr << "gripsim: warning: contact sheet not written: " << e.what() << "\n";
-      ++failed;
-    }
-  }
+  if (o.top > 0) writeSheet(cells, stem, conditions, o, &written, &failed);
   if (failed > 0) std::cerr << "gripsim: " << written << " written, " << failed << " failed\n";
 }
 
