@@ -250,28 +250,32 @@ void frictionRampStudy(const Opts& o, std::ostringstream& md) {
 // grip, mu and LP direction, a fresh trial to the end of the hold, then a force at the centre of
 // mass ramped at 20 N/s along that in-plane direction until the object has slid 2 mm against the
 // distal links (physics::runWrenchRamp); the load then against the LP's limit along it.
-void wrenchStudy(const Opts& o, std::ostringstream& md) {
-  struct Case {
-    std::string shape;
-    bool file = false;  // a --shape file (else a built-in shape)
-    double mu = 0;
-    int direction = 0;
-    physics::SlipRampResult r;
-  };
-  const std::vector<std::string> builtins = {"brick", "duck", "lshape", "triangle", "calliper"};
-  const std::vector<double> mus = {0.3, 0.8, 1.5};
-  const std::vector<int> directions = {0, 4, 8, 12};  // of 16: the palm's +x, +y, -x, -y
-  std::vector<Case> cases;
-  std::map<std::string, std::pair<Contour, Configuration>> grips;
-  for (const auto& shape : builtins) {
+const std::vector<std::string> kWrenchBuiltins = {"brick", "duck", "lshape", "triangle", "calliper"};
+const std::vector<double> kWrenchMus = {0.3, 0.8, 1.5};
+const std::vector<int> kWrenchDirections = {0, 4, 8, 12};  // of 16: the palm's +x, +y, -x, -y
+
+// One ramp of the wrench study.
+struct WrenchCase {
+  std::string shape;
+  bool file = false;  // a --shape file (else a built-in shape)
+  double mu = 0;
+  int direction = 0;
+  physics::SlipRampResult r;
+};
+using WrenchGrips = std::map<std::string, std::pair<Contour, Configuration>>;
+
+// The study's ramps and each shape's best grip: every built-in shape of kWrenchBuiltins at every
+// mu of kWrenchMus, and each shape file's best grip at one mu, in turn 0.3, 0.8, 1.5 over the
+// files (those with a feasible grip), in the same four directions.
+std::vector<WrenchCase> wrenchCases(const Opts& o, WrenchGrips* grips) {
+  std::vector<WrenchCase> cases;
+  for (const auto& shape : kWrenchBuiltins) {
     Contour c = io::builtinShape(shape);
     Configuration cfg = rankContour(c).best().config;
-    grips.emplace(shape, std::make_pair(std::move(c), std::move(cfg)));
-    for (double mu : mus)
-      for (int d : directions) cases.push_back({shape, false, mu, d, {}});
+    grips->emplace(shape, std::make_pair(std::move(c), std::move(cfg)));
+    for (double mu : kWrenchMus)
+      for (int d : kWrenchDirections) cases.push_back({shape, false, mu, d, {}});
   }
-  // Each shape file's best grip at one mu, in turn 0.3, 0.8, 1.5 over the files (those with a
-  // feasible grip), in the same four directions.
   io::ImageScale scale;
   scale.size_mm = o.size_mm;
   int turn = 0;
@@ -281,17 +285,21 @@ void wrenchStudy(const Opts& o, std::ostringstream& md) {
     const Ranking rk = rankContour(c);
     if (rk.config_order.empty()) continue;
     const std::string name = std::filesystem::path(file).stem().string();
-    grips.emplace(name, std::make_pair(std::move(c), rk.best().config));
-    const double mu = mus[static_cast<std::size_t>(turn++ % 3)];
-    for (int d : directions) cases.push_back({name, true, mu, d, {}});
+    grips->emplace(name, std::make_pair(std::move(c), rk.best().config));
+    const double mu = kWrenchMus[static_cast<std::size_t>(turn++ % 3)];
+    for (int d : kWrenchDirections) cases.push_back({name, true, mu, d, {}});
   }
-  std::fprintf(stderr, "fidelity: wrench ramps, %zu grips x 4 directions (%zu ramps)\n", grips.size(), cases.size());
+  return cases;
+}
+
+// Every ramp, on o.jobs threads.
+void runWrenchCases(const Opts& o, const WrenchGrips& grips, std::vector<WrenchCase>& cases) {
   std::atomic<std::size_t> next{0};
   std::vector<std::thread> pool;
   for (int t = 0; t < std::min<int>(o.jobs, int(cases.size())); ++t)
     pool.emplace_back([&] {
       for (std::size_t i; (i = next++) < cases.size();) {
-        Case& k = cases[i];
+        WrenchCase& k = cases[i];
         physics::TrialConditions c;
         c.mu = k.mu;
         const auto& g = grips.at(k.shape);
@@ -299,21 +307,22 @@ void wrenchStudy(const Opts& o, std::ostringstream& md) {
       }
     });
   for (auto& t : pool) t.join();
+}
 
+// Per LP (0 the recorded one, 1 its pushes exact, 2 the drives' holds either way, 3 the closing
+// torques either way) and per subset: the pairs' predictions, slip loads and ratios.
+struct WrenchPairs {
+  std::vector<double> predicted, measured, ratios;
+};
+using WrenchSubsets = std::map<std::string, std::array<WrenchPairs, 4>>;
+
+// wrench_validation.csv, one row per ramp; returns the held ramps' pairs by subset.
+WrenchSubsets writeWrenchCsv(const Opts& o, const std::vector<WrenchCase>& cases) {
   std::ostringstream csv;
   io::writeCsvRow(csv, {"shape", "shape_set", "mu", "direction_deg", "held", "slip_load_n", "predicted_n", "ratio",
                         "predicted_exact_n", "ratio_exact", "predicted_hold_n", "ratio_hold", "predicted_motor_n",
                         "ratio_motor", "normal_force_n", "wrench_force_n", "grip_force_n", "wrench_note"});
-  // Per LP (0 the recorded one, 1 its pushes exact, 2 the drives' holds either way, 3 the closing
-  // torques either way) and per subset: the pairs' predictions, slip loads and ratios.
-  struct Pairs {
-    std::vector<double> predicted, measured, ratios;
-  };
-  using Subsets = std::map<std::string, std::array<Pairs, 4>>;
-  Subsets subsets;
-  std::vector<std::string> order = {"all", "built-in shapes"};
-  if (!o.shapes.empty()) order.push_back("shape files");
-  for (double mu : mus) order.push_back("mu " + formatShortest(mu));
+  WrenchSubsets subsets;
   for (const auto& k : cases) {
     const std::array<double, 4> lp = {k.r.predicted_n, k.r.predicted_exact_n, k.r.predicted_hold_n,
                                       k.r.predicted_motor_n};
@@ -327,7 +336,7 @@ void wrenchStudy(const Opts& o, std::ostringstream& md) {
       if (!(k.r.held && std::isfinite(lp[m]) && lp[m] > 0 && std::isfinite(k.r.load_n))) continue;
       for (const std::string& set :
            {std::string("all"), std::string(k.file ? "shape files" : "built-in shapes"), "mu " + formatShortest(k.mu)}) {
-        Pairs& p = subsets[set][m];
+        WrenchPairs& p = subsets[set][m];
         p.predicted.push_back(lp[m]);
         p.measured.push_back(k.r.load_n);
         p.ratios.push_back(k.r.load_n / lp[m]);
@@ -335,6 +344,15 @@ void wrenchStudy(const Opts& o, std::ostringstream& md) {
     }
   }
   io::writeFileAtomic(o.out + "/wrench_validation.csv", csv.str());
+  return subsets;
+}
+
+// wrench_validation.md: what was run, the medians and Spearman per subset, every ramp.
+std::string wrenchMarkdown(const Opts& o, const std::vector<WrenchCase>& cases, const WrenchSubsets& subsets,
+                           std::size_t n_grips) {
+  std::vector<std::string> order = {"all", "built-in shapes"};
+  if (!o.shapes.empty()) order.push_back("shape files");
+  for (double mu : kWrenchMus) order.push_back("mu " + formatShortest(mu));
   auto medianOf = [](std::vector<double> v) {
     if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
     std::sort(v.begin(), v.end());
@@ -344,10 +362,10 @@ void wrenchStudy(const Opts& o, std::ostringstream& md) {
   w << "# The grip's wrench LP against slow ramps: " << physics::engineName(o.base.engine) << "\n\n"
     << "Regenerate: `build/gripsim fidelity --studies wrench --engine " << physics::engineName(o.base.engine)
     << " --out " << o.out << "`" << (o.shapes.empty() ? "" : " with each MPEG-7 silhouette of tests/data/mpeg7 as a `--shape` (`--size-mm " + formatShortest(o.size_mm) + "`)")
-    << ". The best grip of each of " << builtins.size()
+    << ". The best grip of each of " << kWrenchBuiltins.size()
     << " built-in shapes (weight 1) at mu 0.3, 0.8 and 1.5";
   if (!o.shapes.empty())
-    w << ", and of each of the " << (grips.size() - builtins.size()) << " shape files with a feasible grip (of "
+    w << ", and of each of the " << (n_grips - kWrenchBuiltins.size()) << " shape files with a feasible grip (of "
       << o.shapes.size() << ") at one mu, 0.3, 0.8 and 1.5 in turn";
   w << ": a fresh trial to the end of the hold (no shake), "
     << "the LP of TrialResult::wrench_force_n over its contacts, then a force at the centre of mass ramped at "
@@ -370,7 +388,7 @@ void wrenchStudy(const Opts& o, std::ostringstream& md) {
     const std::size_t pairs = it->second[0].ratios.size();
     w << "| " << set << " | " << pairs;
     // Another LP's median over fewer pairs (an LP with no figure for some) says over how many.
-    for (const Pairs& p : it->second)
+    for (const WrenchPairs& p : it->second)
       w << " | " << n(medianOf(p.ratios), 2)
         << (p.ratios.size() != pairs ? " (" + std::to_string(p.ratios.size()) + " pairs)" : "") << " | "
         << (p.ratios.size() > 2 ? n(spearmanCorrelation(p.predicted, p.measured), 2) : "-");
@@ -386,8 +404,18 @@ void wrenchStudy(const Opts& o, std::ostringstream& md) {
       w << " | " << n(lp, 2) << " | " << n(k.r.load_n / lp, 2);
     w << " | " << n(k.r.normal_force_n, 2) << " |\n";
   }
-  io::writeFileAtomic(o.out + "/wrench_validation.md", w.str());
-  md << "\n" << w.str();
+  return w.str();
+}
+
+void wrenchStudy(const Opts& o, std::ostringstream& md) {
+  WrenchGrips grips;
+  std::vector<WrenchCase> cases = wrenchCases(o, &grips);
+  std::fprintf(stderr, "fidelity: wrench ramps, %zu grips x 4 directions (%zu ramps)\n", grips.size(), cases.size());
+  runWrenchCases(o, grips, cases);
+  const WrenchSubsets subsets = writeWrenchCsv(o, cases);
+  const std::string w = wrenchMarkdown(o, cases, subsets, grips.size());
+  io::writeFileAtomic(o.out + "/wrench_validation.md", w);
+  md << "\n" << w;
 }
 
 // One comparison of the probability study, as a table row and a CSV row.
