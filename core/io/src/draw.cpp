@@ -388,6 +388,22 @@ Image drawContactSheet(const Ranking& r, const std::vector<int>& config_ids, int
   return imageOfBgrMat(img);
 }
 
+namespace {
+
+// A vertical axis label, rotated, its left edge at x and its middle at centre_y (left out where
+// it would not fit).
+void verticalLabel(cv::Mat& img, const std::string& s, double fs, int x, double centre_y) {
+  const cv::Size sz = textSize(s, fs);
+  cv::Mat label(sz.height + 8, sz.width + 4, CV_8UC3, kWhite);
+  text(label, s, {2, sz.height + 2}, fs, kBlack);
+  cv::Mat rotated;
+  cv::rotate(label, rotated, cv::ROTATE_90_COUNTERCLOCKWISE);
+  const int y = int(centre_y - rotated.rows / 2.0);
+  if (y >= 0 && y + rotated.rows <= img.rows) rotated.copyTo(img(cv::Rect(x, y, rotated.cols, rotated.rows)));
+}
+
+}  // namespace
+
 Image drawRegionSpace(const Ranking& r, const ClusterResult& clusters, int panel_px) {
   panel_px = std::max(160, panel_px);
   const int n = std::max<int>(1, int(r.regions.size()));
@@ -442,17 +458,7 @@ Image drawRegionSpace(const Ranking& r, const ClusterResult& clusters, int panel
       text(img, s, {ox - 6 - textSize(s, fs * 0.8).width, int(oy + (n - 1 - i + 0.5) * cell + 4)}, fs * 0.8, kContour);
     }
     centredText(img, names[axes[k][0]], {ox + n * cell / 2, oy + n * cell + 28 * fs / 0.45}, fs, kBlack);
-    {
-      // Vertical axis label, rotated.
-      const std::string s = names[axes[k][1]];
-      const cv::Size sz = textSize(s, fs);
-      cv::Mat label(sz.height + 8, sz.width + 4, CV_8UC3, kWhite);
-      text(label, s, {2, sz.height + 2}, fs, kBlack);
-      cv::Mat rotated;
-      cv::rotate(label, rotated, cv::ROTATE_90_COUNTERCLOCKWISE);
-      const int x = k * panel_px + 2, y = int(oy + n * cell / 2 - rotated.rows / 2.0);
-      if (y >= 0 && y + rotated.rows <= img.rows) rotated.copyTo(img(cv::Rect(x, y, rotated.cols, rotated.rows)));
-    }
+    verticalLabel(img, names[axes[k][1]], fs, k * panel_px + 2, oy + n * cell / 2);
     // Ranks: local minima bold red; several configurations in a cell share it.
     for (const auto& [ij, list] : items) {
       struct Token {
