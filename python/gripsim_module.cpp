@@ -732,28 +732,8 @@ void bindResult(py::module_& m) {
       });
 }
 
-}  // namespace
-}  // namespace gripsim::python
-
-PYBIND11_MODULE(_gripsim, m) {
-  using namespace gripsim;
-  using namespace gripsim::python;
-  m.doc() = "gripsim: rank planar three-finger Barrett-hand grips of an object outline (thesis criteria) and "
-            "simulate them in Bullet. Lengths in mm, angles in degrees, forces in N, times in s.";
-  m.attr("__version__") = GRIPSIM_VERSION;
-
-  // Bad input is ValueError with the command line's message "<source>: <problem>".
-  py::register_exception_translator([](std::exception_ptr p) {
-    try {
-      if (p) std::rethrow_exception(p);
-    } catch (const InputError& e) {
-      PyErr_SetString(PyExc_ValueError, pythonTerms(e.what()).c_str());
-    }
-  });
-
-  bindShape(m);
-  bindResult(m);
-
+// gripsim.shapes() and gripsim.load().
+void defineLoad(py::module_& m) {
   m.def("shapes", [] {
     py::dict d;
     for (const auto& n : io::builtinShapeNames()) d[py::str(n)] = io::builtinShapeDescription(n);
@@ -781,7 +761,10 @@ up         the mesh's up axis: "z" (default), "y" or "x" (gripsim --up)
 Returns a Shape (area_mm2, centroid_mm, major_axis_deg, semi_axes_mm, vertices).
 Raises ValueError for a bad outline (NaN, self-intersecting, too few vertices) with the
 command line's message, FileNotFoundError for a missing file, TypeError for a wrong type.)");
+}
 
+// gripsim.rank(), its defaults the thesis's selection parameters.
+void defineRank(py::module_& m) {
   const SelectionParams d;
   m.def("rank",
         [](const py::object& shape, const py::object& mu, const py::object& pos_error_mm, const py::object& weight,
@@ -834,7 +817,10 @@ Every number may be a Python or NumPy scalar. Returns a RankResult: .configurati
 best first), .best (a dict of the best configuration), .counts, .notes, .to_pandas().
 A wrong type is a TypeError, a bad value a ValueError, both naming the keyword. The GIL is
 released while ranking.)");
+}
 
+// gripsim.simulate().
+void defineSimulate(py::module_& m) {
   m.def("simulate",
         [](const py::object& shape, const py::object& config, const py::object& mu, const py::object& weight,
            const py::object& pos_error_mm, const py::object& yaw_error_deg, const py::object& seed,
@@ -886,7 +872,10 @@ drop_time_s, com displacements mm, rotation_out_of_plane_deg, finger_slide_mm,
 contact_force_n, contact_error_mm (three per finger, None where a finger never touched), ...,
 engine, conditions and physics. The GIL is released during the trial: threads run trials in parallel
 with the same results as one thread.)");
+}
 
+// gripsim.select().
+void defineSelect(py::module_& m) {
   m.def("select",
         [](const py::object& shape, const py::object& mu, const py::object& weight, const py::object& pos_error_mm,
            const py::object& yaw_error_deg, const py::object& candidates, const py::object& budget,
@@ -917,7 +906,10 @@ Returns the dict of select --json: status ("selected" or "no_candidate_holds"), 
 rank, quality, p_clean with p_clean_lo and p_clean_hi, trials, runner_up, candidates,
 rounds, the variation model, and the chosen grip's pose (object_from_palm, 4x4 in m) and
 joints (pre-shape and closing angles by URDF joint name). The GIL is released.)");
+}
 
+// gripsim.snapshot().
+void defineSnapshot(py::module_& m) {
   m.def("snapshot",
         [](const py::object& shape, const py::object& config, const py::object& moments, const py::object& camera,
            const py::object& width, const py::object& height, const py::object& samples,
@@ -960,11 +952,44 @@ width, height   pixels, 16..8192
 samples     multisampling per pixel, 1..16
 
 Returns {moment: (height, width, 3) uint8 RGB array}, top row first.)");
+}
 
+// gripsim.read_campaign().
+void defineReadCampaign(py::module_& m) {
   m.def("read_campaign", [](const py::object& db) { return readCampaign(pathArg(db, "db")); }, "db"_a,
         R"(Every trial of a campaign database as a structured array, the rows and columns of
 gripsim export (ordered by shape, config_id, condition_index, repeat_index, engine; NaN where
 the export's field is empty). pandas.DataFrame(gripsim.read_campaign(db)) gives a DataFrame.
 Raises FileNotFoundError for a missing file, ValueError for a file that is not a campaign
 database.)");
+}
+
+}  // namespace
+}  // namespace gripsim::python
+
+PYBIND11_MODULE(_gripsim, m) {
+  using namespace gripsim;
+  using namespace gripsim::python;
+  m.doc() = "gripsim: rank planar three-finger Barrett-hand grips of an object outline (thesis criteria) and "
+            "simulate them in Bullet. Lengths in mm, angles in degrees, forces in N, times in s.";
+  m.attr("__version__") = GRIPSIM_VERSION;
+
+  // Bad input is ValueError with the command line's message "<source>: <problem>".
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const InputError& e) {
+      PyErr_SetString(PyExc_ValueError, pythonTerms(e.what()).c_str());
+    }
+  });
+
+  bindShape(m);
+  bindResult(m);
+
+  defineLoad(m);
+  defineRank(m);
+  defineSimulate(m);
+  defineSelect(m);
+  defineSnapshot(m);
+  defineReadCampaign(m);
 }
