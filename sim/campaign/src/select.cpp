@@ -78,6 +78,122 @@ std::string variationProblem(const VariationModel& m, std::uint64_t seed, int tr
   return {};
 }
 
+namespace {
+
+// One trial of a round: (candidate, trial index), its outcome in its own slot.
+struct SelectJob {
+  int candidate, k;
+  physics::TrialOutcome outcome = physics::TrialOutcome::Dropped;
+};
+
+// The round's trials on up to threads_max threads, in a fixed order of slots; on_done(done) after
+// each, under a lock; the first exception (of a trial or of on_done) stops the round and is rethrown.
+void runRound(std::vector<SelectJob>& jobs, int threads_max,
+              const std::function<physics::TrialOutcome(const SelectJob&)>& trial,
+              const std::function<void(int)>& on_done) {
+  std::mutex progress_mutex;
+  std::atomic<std::size_t> next{0};
+  std::exception_ptr error;
+  int done = 0;
+  auto work = [&] {
+    for (std::size_t i; (i = next++) < jobs.size();) {
+      try {
+        SelectJob& j = jobs[i];
+        j.outcome = trial(j);
+        std::lock_guard<std::mutex> lock(progress_mutex);
+        ++done;
+        on_done(done);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(progress_mutex);
+        if (!error) error = std::current_exception();
+        next = jobs.size();
+      }
+    }
+  };
+  const int threads = std::clamp(threads_max, 1, static_cast<int>(jobs.size()));
+  if (threads == 1) {
+    work();
+  } else {
+    std::vector<std::thread> pool;
+    for (int t = 0; t < threads; ++t) pool.emplace_back(work);
+    for (auto& t : pool) t.join();
+  }
+  if (error) std::rethrow_exception(error);
+}
+
+// After round r of the m candidates in `alive`: 1. the leader; 2. the Wilson elimination; 4. the
+// better half goes on. Returns the survivors in the leader's order (the leader first);
+// *wilson_left_one: the elimination alone left the leader.
+std::vector<int> eliminate(SelectResult& res, std::vector<int> alive, int r, int rounds, int m,
+                           const SelectOptions& options, bool* wilson_left_one) {
+  std::sort(alive.begin(), alive.end(), [&](int a, int b) {
+    return ahead(res.candidates[static_cast<std::size_t>(a)], res.candidates[static_cast<std::size_t>(b)]);
+  });
+  const int leader = alive.front();
+  const SelectCandidate& lead = res.candidates[static_cast<std::size_t>(leader)];
+  std::vector<int> kept{leader};
+  for (std::size_t i = 1; i < alive.size(); ++i) {
+    SelectCandidate& c = res.candidates[static_cast<std::size_t>(alive[i])];
+    if (options.evaluate == 0 && c.clean.hi < lead.clean.lo) {  // evaluating: no drops
+      c.dropped_round = r;
+      c.dropped_why = "round " + std::to_string(r) + ": its interval " + interval(c.clean) +
+                      " lies below the leader's (config " + std::to_string(lead.config_id) + ", " +
+                      interval(lead.clean) + ")";
+    } else {
+      kept.push_back(alive[i]);
+    }
+  }
+  *wilson_left_one = kept.size() == 1;
+  // 4. The better half goes on (kept is in the leader's order).
+  const std::size_t half = static_cast<std::size_t>((m + 1) / 2);
+  if (r < rounds && kept.size() > half) {
+    for (std::size_t i = half; i < kept.size(); ++i) {
+      SelectCandidate& c = res.candidates[static_cast<std::size_t>(kept[i])];
+      c.dropped_round = r;
+      c.dropped_why = "round " + std::to_string(r) + ": in the worse half (" + std::to_string(c.clean.successes) +
+                      " clean of " + std::to_string(c.clean.trials) + " against the leader's " +
+                      std::to_string(lead.clean.successes) +
+                      (c.clean.successes == lead.clean.successes ? "; ties go by held-or-clean, then rank)" : ")");
+    }
+    kept.resize(half);
+  }
+  return kept;
+}
+
+// The runner-up: of the others, the one that lasted longest, then by the leader's order; and why
+// it was not chosen.
+void chooseRunnerUp(SelectResult& res, int n, int rounds) {
+  const int leader = res.chosen;
+  const SelectCandidate& chosen = res.candidates[static_cast<std::size_t>(leader)];
+  for (int i = 0; i < n; ++i) {
+    if (i == leader) continue;
+    if (res.runner_up < 0) {
+      res.runner_up = i;
+      continue;
+    }
+    const SelectCandidate &a = res.candidates[static_cast<std::size_t>(i)],
+                          &b = res.candidates[static_cast<std::size_t>(res.runner_up)];
+    const int ra = a.dropped_round == 0 ? rounds + 1 : a.dropped_round, rb = b.dropped_round == 0 ? rounds + 1 : b.dropped_round;
+    if (ra > rb || (ra == rb && ahead(a, b))) res.runner_up = i;
+  }
+  if (res.runner_up >= 0) {
+    const SelectCandidate& ru = res.candidates[static_cast<std::size_t>(res.runner_up)];
+    if (!ru.dropped_why.empty()) {
+      res.runner_up_why = "dropped after " + ru.dropped_why;
+    } else if (ru.clean.successes < chosen.clean.successes) {
+      res.runner_up_why = "fewer clean trials in the last round: " + interval(ru.clean) + " against " + interval(chosen.clean);
+    } else if (ru.held_or_clean.successes < chosen.held_or_clean.successes) {
+      res.runner_up_why = "as many clean trials, fewer held: p_held_or_clean " + fixed3(ru.held_or_clean.p) + " against " +
+                          fixed3(chosen.held_or_clean.p);
+    } else {
+      res.runner_up_why = "tied; the ranking puts the chosen grip first (rank " + std::to_string(chosen.rank) + " against " +
+                          std::to_string(ru.rank) + ")";
+    }
+  }
+}
+
+}  // namespace
+
 SelectResult selectGrip(const Ranking& ranking, const VariationModel& model, const physics::PhysicsSettings& physics,
                         const SelectOptions& options, const std::function<void(const SelectProgress&)>& progress,
                         const SelectTrialFn& trial_fn) {
@@ -110,7 +226,6 @@ SelectResult selectGrip(const Ranking& ranking, const VariationModel& model, con
     return physics::runTrial(ranking.contour, rc.config, c, physics).outcome;
   });
   const int threads_max = options.jobs > 0 ? options.jobs : std::max(1, int(std::thread::hardware_concurrency()));
-  std::mutex progress_mutex;
   std::vector<int> alive(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) alive[static_cast<std::size_t>(i)] = i;
   int used = 0;
@@ -127,81 +242,28 @@ SelectResult selectGrip(const Ranking& ranking, const VariationModel& model, con
       break;
     }
     // The round's trials: (candidate, trial index) in a fixed order, each into its own slot.
-    struct Job {
-      int candidate, k;
-      physics::TrialOutcome outcome = physics::TrialOutcome::Dropped;
-    };
-    std::vector<Job> jobs;
+    std::vector<SelectJob> jobs;
     for (const int c : alive) {
       const int k0 = static_cast<int>(res.candidates[static_cast<std::size_t>(c)].outcomes.size());
       for (int k = k0; k < k0 + each; ++k) jobs.push_back({c, k});
     }
-    std::atomic<std::size_t> next{0};
-    std::exception_ptr error;
-    int done = 0;
-    auto work = [&] {
-      for (std::size_t i; (i = next++) < jobs.size();) {
-        try {
-          Job& j = jobs[i];
+    runRound(
+        jobs, threads_max,
+        [&](const SelectJob& j) {
           const RankedConfiguration& rc = ranking.configs[static_cast<std::size_t>(res.candidates[static_cast<std::size_t>(j.candidate)].config_id)];
-          j.outcome = run(rc, selectTrialConditions(model, options.seed, j.k));
-          std::lock_guard<std::mutex> lock(progress_mutex);
-          ++done;
+          return run(rc, selectTrialConditions(model, options.seed, j.k));
+        },
+        [&](int done) {
           if (progress) progress({r, rounds, used + done, budget, m});
-        } catch (...) {
-          std::lock_guard<std::mutex> lock(progress_mutex);
-          if (!error) error = std::current_exception();
-          next = jobs.size();
-        }
-      }
-    };
-    const int threads = std::clamp(threads_max, 1, static_cast<int>(jobs.size()));
-    if (threads == 1) {
-      work();
-    } else {
-      std::vector<std::thread> pool;
-      for (int t = 0; t < threads; ++t) pool.emplace_back(work);
-      for (auto& t : pool) t.join();
-    }
-    if (error) std::rethrow_exception(error);
-    for (const Job& j : jobs) res.candidates[static_cast<std::size_t>(j.candidate)].outcomes.push_back(j.outcome);
+        });
+    for (const SelectJob& j : jobs) res.candidates[static_cast<std::size_t>(j.candidate)].outcomes.push_back(j.outcome);
     used += static_cast<int>(jobs.size());
     for (const int c : alive) tally(res.candidates[static_cast<std::size_t>(c)]);
 
-    // 1. The leader; 2. the Wilson elimination.
-    std::sort(alive.begin(), alive.end(), [&](int a, int b) {
-      return ahead(res.candidates[static_cast<std::size_t>(a)], res.candidates[static_cast<std::size_t>(b)]);
-    });
+    bool wilson_left_one = false;
+    alive = eliminate(res, alive, r, rounds, m, options, &wilson_left_one);
     leader = alive.front();
-    const SelectCandidate& lead = res.candidates[static_cast<std::size_t>(leader)];
-    std::vector<int> kept{leader};
-    for (std::size_t i = 1; i < alive.size(); ++i) {
-      SelectCandidate& c = res.candidates[static_cast<std::size_t>(alive[i])];
-      if (options.evaluate == 0 && c.clean.hi < lead.clean.lo) {  // evaluating: no drops
-        c.dropped_round = r;
-        c.dropped_why = "round " + std::to_string(r) + ": its interval " + interval(c.clean) +
-                        " lies below the leader's (config " + std::to_string(lead.config_id) + ", " +
-                        interval(lead.clean) + ")";
-      } else {
-        kept.push_back(alive[i]);
-      }
-    }
-    const bool wilson_left_one = kept.size() == 1;
-    // 4. The better half goes on (kept is in the leader's order).
-    const std::size_t half = static_cast<std::size_t>((m + 1) / 2);
-    if (r < rounds && kept.size() > half) {
-      for (std::size_t i = half; i < kept.size(); ++i) {
-        SelectCandidate& c = res.candidates[static_cast<std::size_t>(kept[i])];
-        c.dropped_round = r;
-        c.dropped_why = "round " + std::to_string(r) + ": in the worse half (" + std::to_string(c.clean.successes) +
-                        " clean of " + std::to_string(c.clean.trials) + " against the leader's " +
-                        std::to_string(lead.clean.successes) +
-                        (c.clean.successes == lead.clean.successes ? "; ties go by held-or-clean, then rank)" : ")");
-      }
-      kept.resize(half);
-    }
-    alive = kept;
-    res.rounds.push_back({r, m, each, lead.config_id});
+    res.rounds.push_back({r, m, each, res.candidates[static_cast<std::size_t>(leader)].config_id});
     if (alive.size() == 1 && n > 1) {
       res.stop = wilson_left_one ? "separated" : "one left";
       break;
@@ -213,32 +275,7 @@ SelectResult selectGrip(const Ranking& ranking, const VariationModel& model, con
   const SelectCandidate& chosen = res.candidates[static_cast<std::size_t>(leader)];
   res.holds = chosen.clean.successes > 0;
   res.separated = res.stop == "separated";
-  // The runner-up: of the others, the one that lasted longest, then by the leader's order.
-  for (int i = 0; i < n; ++i) {
-    if (i == leader) continue;
-    if (res.runner_up < 0) {
-      res.runner_up = i;
-      continue;
-    }
-    const SelectCandidate &a = res.candidates[static_cast<std::size_t>(i)],
-                          &b = res.candidates[static_cast<std::size_t>(res.runner_up)];
-    const int ra = a.dropped_round == 0 ? rounds + 1 : a.dropped_round, rb = b.dropped_round == 0 ? rounds + 1 : b.dropped_round;
-    if (ra > rb || (ra == rb && ahead(a, b))) res.runner_up = i;
-  }
-  if (res.runner_up >= 0) {
-    const SelectCandidate& ru = res.candidates[static_cast<std::size_t>(res.runner_up)];
-    if (!ru.dropped_why.empty()) {
-      res.runner_up_why = "dropped after " + ru.dropped_why;
-    } else if (ru.clean.successes < chosen.clean.successes) {
-      res.runner_up_why = "fewer clean trials in the last round: " + interval(ru.clean) + " against " + interval(chosen.clean);
-    } else if (ru.held_or_clean.successes < chosen.held_or_clean.successes) {
-      res.runner_up_why = "as many clean trials, fewer held: p_held_or_clean " + fixed3(ru.held_or_clean.p) + " against " +
-                          fixed3(chosen.held_or_clean.p);
-    } else {
-      res.runner_up_why = "tied; the ranking puts the chosen grip first (rank " + std::to_string(chosen.rank) + " against " +
-                          std::to_string(ru.rank) + ")";
-    }
-  }
+  chooseRunnerUp(res, n, rounds);
   res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return res;
 }
