@@ -6,9 +6,13 @@
 // thread-local (Debian builds it with TLS), so campaign threads each solve their own.
 #include "gripsim/physics/grip_wrench.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <sstream>
+#include <vector>
 
 #include <Eigen/Geometry>
 #include <glpk.h>
@@ -37,6 +41,174 @@ Eigen::Vector3d perpendicular(const Eigen::Vector3d& n, const Eigen::Vector3d& p
   return t.normalized();
 }
 
+// The joint rows, proximal F1..F3 then distal F1..F3, added for the joints some contact loads,
+// their bounds from the drives; the rows' indices (0: none).
+std::array<int, 6> addJointRows(glp_prob* P, const GripWrenchInput& in, const Eigen::Vector3d& force,
+                                const Eigen::Vector3d& torque) {
+  std::array<int, 6> joint_row{};
+  for (const auto& c : in.contacts) {
+    if (c.finger < 0 || c.finger > 2) continue;
+    if (c.segment == FingerSegment::Proximal || c.segment == FingerSegment::Distal) joint_row[c.finger] = -1;
+    if (c.segment == FingerSegment::Distal) joint_row[3 + c.finger] = -1;
+  }
+  // Whether the load moves the object into finger f (its ratchets then hold): the object's
+  // motion under the load at each of the finger's contacts (the load's direction, or the
+  // rotation's velocity about the centre of mass) against the contact's normal, their mean.
+  auto pushedInto = [&](int f) {
+    double sum = 0;
+    int count = 0;
+    for (const auto& c : in.contacts) {
+      if (c.finger != f) continue;
+      Eigen::Vector3d v = force;
+      if (torque.norm() > 0) v = torque.cross(c.point_m - in.com_m);
+      if (v.norm() < 1e-12) continue;
+      sum += v.normalized().dot(c.normal.normalized());
+      ++count;
+    }
+    return count > 0 && sum / count < -kPushedIntoCos;
+  };
+  for (int j = 0; j < 6; ++j) {
+    if (joint_row[j] == 0) continue;
+    const WrenchJoint& jt = j < 3 ? in.proximal[j] : in.distal[j - 3];
+    joint_row[j] = glp_add_rows(P, 1);
+    // The drive's closing torque is minus the row (the contacts' torque on the finger):
+    // the row lies in [-most, -least].
+    const double hold_nmm = std::max(0.0, jt.hold_nm) * kMToMm;
+    const double tol = std::max(1.0, jt.push_tolerance);
+    double least_nmm = -hold_nmm, most_nmm = hold_nmm;
+    if (!std::isnan(jt.push_nm)) {
+      least_nmm = jt.push_nm * kMToMm / tol;
+      most_nmm = jt.ratchet && !pushedInto(j % 3) ? jt.push_nm * kMToMm * tol
+                                                   : std::max(hold_nmm, jt.push_nm * kMToMm * tol);
+    }
+    if (!std::isfinite(hold_nmm))
+      glp_set_row_bnds(P, joint_row[j], std::isfinite(least_nmm) ? GLP_UP : GLP_FR, 0, -least_nmm);
+    else if (most_nmm > least_nmm)
+      glp_set_row_bnds(P, joint_row[j], GLP_DB, -most_nmm, -least_nmm);
+    else
+      glp_set_row_bnds(P, joint_row[j], GLP_FX, -most_nmm, -most_nmm);
+  }
+  return joint_row;
+}
+
+// Columns: each contact's cone generators (their weight is a share of its normal force, N).
+void addContactColumns(glp_prob* P, const GripWrenchInput& in, const Eigen::Vector3d& pz, int facets,
+                       const std::array<int, 6>& joint_row) {
+  std::vector<int> ind(1);  // GLPK's arrays are 1-based
+  std::vector<double> val(1);
+  for (const auto& c : in.contacts) {
+    const Eigen::Vector3d n = c.normal.normalized();
+    const Eigen::Vector3d t1 = perpendicular(n, pz), t2 = n.cross(t1);
+    const Eigen::Vector3d r_mm = (c.point_m - in.com_m) * kMToMm;
+    for (int j = 0; j < facets; ++j) {
+      const double phi = 2 * kPi * j / facets;
+      const Eigen::Vector3d g = n + in.mu * (std::cos(phi) * t1 + std::sin(phi) * t2);
+      const Eigen::Vector3d m = r_mm.cross(g);
+      ind.resize(1);
+      val.resize(1);
+      for (int k = 0; k < 3; ++k) {
+        ind.push_back(1 + k), val.push_back(g[k]);
+        ind.push_back(4 + k), val.push_back(m[k]);
+      }
+      auto jointLoad = [&](int row, const WrenchJoint& jt) {
+        if (row <= 0) return;
+        // The force on the finger is -g: its torque about the joint's axis.
+        const Eigen::Vector3d arm_mm = (c.point_m - jt.origin_m) * kMToMm;
+        ind.push_back(row), val.push_back(arm_mm.cross(-g).dot(jt.axis.normalized()));
+      };
+      if (c.finger >= 0 && c.finger <= 2 && c.segment != FingerSegment::Other) {
+        jointLoad(joint_row[c.finger], in.proximal[c.finger]);
+        if (c.segment == FingerSegment::Distal) jointLoad(joint_row[3 + c.finger], in.distal[c.finger]);
+      }
+      // Rounding's residues (cos(pi / 2) = 6e-17) as exact zeros: GLPK's primal simplex was
+      // seen to stop at a wrong optimum (s = 0) over such a near-degenerate matrix.
+      for (std::size_t e = 1; e < val.size(); ++e)
+        if (std::abs(val[e]) < 1e-12) val[e] = 0;
+      const int col = glp_add_cols(P, 1);
+      glp_set_col_bnds(P, col, GLP_LO, 0, 0);
+      glp_set_mat_col(P, col, int(ind.size()) - 1, ind.data(), val.data());
+    }
+  }
+}
+
+// The load's column: its multiple s, the objective.
+void addLoadColumn(glp_prob* P, const Eigen::Vector3d& force, const Eigen::Vector3d& torque) {
+  const int s_col = glp_add_cols(P, 1);
+  glp_set_col_bnds(P, s_col, GLP_LO, 0, 0);
+  glp_set_obj_coef(P, s_col, 1);
+  int sind[7];
+  double sval[7];
+  for (int a = 0; a < 3; ++a) {
+    sind[1 + a] = 1 + a, sval[1 + a] = std::abs(force[a]) < 1e-12 ? 0.0 : force[a];
+    sind[4 + a] = 4 + a, sval[4 + a] = std::abs(torque[a]) < 1e-12 ? 0.0 : torque[a];
+  }
+  glp_set_mat_col(P, s_col, 6, sind, sval);
+}
+
+// The LP of one load: the largest multiple s of (force, torque) the contacts balance with the
+// weight, within their cones and the drives' joint loads. A fresh problem per load: re-solving
+// one problem with the load's column changed in place (warm or from an advanced basis) was seen
+// to stop at a wrong optimum after an unbounded solve; these LPs take microseconds to build.
+std::unique_ptr<glp_prob, ProbDeleter> buildLp(const GripWrenchInput& in, const Eigen::Vector3d& pz, int facets,
+                                               const Eigen::Vector3d& force, const Eigen::Vector3d& torque) {
+  std::unique_ptr<glp_prob, ProbDeleter> lp(glp_create_prob());
+  glp_prob* P = lp.get();
+  glp_set_obj_dir(P, GLP_MAX);
+
+  // Rows 1-3 force balance (N), 4-6 torque balance about the centre of mass (N mm).
+  glp_add_rows(P, 6);
+  const Eigen::Vector3d weight = in.mass_kg * in.gravity_mps2;
+  for (int k = 0; k < 3; ++k) {
+    glp_set_row_bnds(P, 1 + k, GLP_FX, -weight[k], -weight[k]);
+    glp_set_row_bnds(P, 4 + k, GLP_FX, 0, 0);
+  }
+  const std::array<int, 6> joint_row = addJointRows(P, in, force, torque);
+  addContactColumns(P, in, pz, facets, joint_row);
+  addLoadColumn(P, force, torque);
+  return lp;
+}
+
+// Each LP twice, by the primal simplex from an advanced basis and by the dual then primal
+// simplex from the standard one: GLPK's simplex was seen to report an optimum at s = 0 on a
+// near-degenerate problem that the other start solved. Every optimum it reports is a
+// feasible load, so the larger of the two is kept (and an unbounded answer from either).
+// NaN when neither solved it (*infeasible, or the reason in notes); infinity when unbounded.
+double solveLp(const GripWrenchInput& in, const Eigen::Vector3d& pz, int facets, const Eigen::Vector3d& force,
+               const Eigen::Vector3d& torque, bool* infeasible, bool* unbounded, std::ostringstream& notes) {
+  double best = kNaN;
+  int status = 0, rc = 0;
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    auto lp = buildLp(in, pz, facets, force, torque);
+    glp_prob* P = lp.get();
+    glp_scale_prob(P, GLP_SF_AUTO);
+    glp_smcp parm;
+    glp_init_smcp(&parm);
+    parm.msg_lev = GLP_MSG_OFF;
+    parm.it_lim = in.iteration_limit;
+    if (attempt == 0) {
+      glp_adv_basis(P, 0);
+      parm.meth = GLP_PRIMAL;
+    } else {
+      glp_std_basis(P);
+      parm.meth = GLP_DUALP;
+    }
+    rc = glp_simplex(P, &parm);
+    if (rc != 0) continue;
+    status = glp_get_status(P);
+    if (status == GLP_UNBND) {
+      *unbounded = true;
+      return std::numeric_limits<double>::infinity();
+    }
+    if (status == GLP_OPT) best = std::isnan(best) ? glp_get_obj_val(P) : std::max(best, glp_get_obj_val(P));
+  }
+  if (!std::isnan(best)) return best;
+  if (status == GLP_NOFEAS) *infeasible = true;
+  else if (rc == GLP_EITLIM) notes << "GLPK simplex stopped at its iteration limit " << in.iteration_limit << "; ";
+  else if (rc != 0) notes << "GLPK simplex error " << rc << "; ";
+  else notes << "GLPK status " << status << "; ";
+  return kNaN;
+}
+
 }  // namespace
 
 GripWrench gripWrench(const GripWrenchInput& in) {
@@ -56,155 +228,11 @@ GripWrench gripWrench(const GripWrenchInput& in) {
   const int facets = std::max(3, in.cone_facets);
 
   glp_term_out(GLP_OFF);
-  // A fresh problem per load: re-solving one problem with the load's column changed in place
-  // (warm or from an advanced basis) was seen to stop at a wrong optimum after an unbounded
-  // solve; these LPs take microseconds to build.
-  auto build = [&](const Eigen::Vector3d& force, const Eigen::Vector3d& torque) {
-    std::unique_ptr<glp_prob, ProbDeleter> lp(glp_create_prob());
-    glp_prob* P = lp.get();
-    glp_set_obj_dir(P, GLP_MAX);
-
-    // Rows 1-3 force balance (N), 4-6 torque balance about the centre of mass (N mm).
-    glp_add_rows(P, 6);
-    const Eigen::Vector3d weight = in.mass_kg * in.gravity_mps2;
-    for (int k = 0; k < 3; ++k) {
-      glp_set_row_bnds(P, 1 + k, GLP_FX, -weight[k], -weight[k]);
-      glp_set_row_bnds(P, 4 + k, GLP_FX, 0, 0);
-    }
-    // Joint rows: proximal F1..F3, distal F1..F3, added for joints some contact loads.
-    std::array<int, 6> joint_row{};
-    for (const auto& c : in.contacts) {
-      if (c.finger < 0 || c.finger > 2) continue;
-      if (c.segment == FingerSegment::Proximal || c.segment == FingerSegment::Distal) joint_row[c.finger] = -1;
-      if (c.segment == FingerSegment::Distal) joint_row[3 + c.finger] = -1;
-    }
-    // Whether the load moves the object into finger f (its ratchets then hold): the object's
-    // motion under the load at each of the finger's contacts (the load's direction, or the
-    // rotation's velocity about the centre of mass) against the contact's normal, their mean.
-    auto pushedInto = [&](int f) {
-      double sum = 0;
-      int count = 0;
-      for (const auto& c : in.contacts) {
-        if (c.finger != f) continue;
-        Eigen::Vector3d v = force;
-        if (torque.norm() > 0) v = torque.cross(c.point_m - in.com_m);
-        if (v.norm() < 1e-12) continue;
-        sum += v.normalized().dot(c.normal.normalized());
-        ++count;
-      }
-      return count > 0 && sum / count < -kPushedIntoCos;
-    };
-    for (int j = 0; j < 6; ++j) {
-      if (joint_row[j] == 0) continue;
-      const WrenchJoint& jt = j < 3 ? in.proximal[j] : in.distal[j - 3];
-      joint_row[j] = glp_add_rows(P, 1);
-      // The drive's closing torque is minus the row (the contacts' torque on the finger):
-      // the row lies in [-most, -least].
-      const double hold_nmm = std::max(0.0, jt.hold_nm) * kMToMm;
-      const double tol = std::max(1.0, jt.push_tolerance);
-      double least_nmm = -hold_nmm, most_nmm = hold_nmm;
-      if (!std::isnan(jt.push_nm)) {
-        least_nmm = jt.push_nm * kMToMm / tol;
-        most_nmm = jt.ratchet && !pushedInto(j % 3) ? jt.push_nm * kMToMm * tol
-                                                     : std::max(hold_nmm, jt.push_nm * kMToMm * tol);
-      }
-      if (!std::isfinite(hold_nmm))
-        glp_set_row_bnds(P, joint_row[j], std::isfinite(least_nmm) ? GLP_UP : GLP_FR, 0, -least_nmm);
-      else if (most_nmm > least_nmm)
-        glp_set_row_bnds(P, joint_row[j], GLP_DB, -most_nmm, -least_nmm);
-      else
-        glp_set_row_bnds(P, joint_row[j], GLP_FX, -most_nmm, -most_nmm);
-    }
-
-    // Columns: each contact's cone generators (their weight is a share of its normal force, N).
-    std::vector<int> ind(1);  // GLPK's arrays are 1-based
-    std::vector<double> val(1);
-    for (const auto& c : in.contacts) {
-      const Eigen::Vector3d n = c.normal.normalized();
-      const Eigen::Vector3d t1 = perpendicular(n, pz), t2 = n.cross(t1);
-      const Eigen::Vector3d r_mm = (c.point_m - in.com_m) * kMToMm;
-      for (int j = 0; j < facets; ++j) {
-        const double phi = 2 * kPi * j / facets;
-        const Eigen::Vector3d g = n + in.mu * (std::cos(phi) * t1 + std::sin(phi) * t2);
-        const Eigen::Vector3d m = r_mm.cross(g);
-        ind.resize(1);
-        val.resize(1);
-        for (int k = 0; k < 3; ++k) {
-          ind.push_back(1 + k), val.push_back(g[k]);
-          ind.push_back(4 + k), val.push_back(m[k]);
-        }
-        auto jointLoad = [&](int row, const WrenchJoint& jt) {
-          if (row <= 0) return;
-          // The force on the finger is -g: its torque about the joint's axis.
-          const Eigen::Vector3d arm_mm = (c.point_m - jt.origin_m) * kMToMm;
-          ind.push_back(row), val.push_back(arm_mm.cross(-g).dot(jt.axis.normalized()));
-        };
-        if (c.finger >= 0 && c.finger <= 2 && c.segment != FingerSegment::Other) {
-          jointLoad(joint_row[c.finger], in.proximal[c.finger]);
-          if (c.segment == FingerSegment::Distal) jointLoad(joint_row[3 + c.finger], in.distal[c.finger]);
-        }
-        // Rounding's residues (cos(pi / 2) = 6e-17) as exact zeros: GLPK's primal simplex was
-        // seen to stop at a wrong optimum (s = 0) over such a near-degenerate matrix.
-        for (std::size_t e = 1; e < val.size(); ++e)
-          if (std::abs(val[e]) < 1e-12) val[e] = 0;
-        const int col = glp_add_cols(P, 1);
-        glp_set_col_bnds(P, col, GLP_LO, 0, 0);
-        glp_set_mat_col(P, col, int(ind.size()) - 1, ind.data(), val.data());
-      }
-    }
-    const int s_col = glp_add_cols(P, 1);
-    glp_set_col_bnds(P, s_col, GLP_LO, 0, 0);
-    glp_set_obj_coef(P, s_col, 1);
-    int sind[7];
-    double sval[7];
-    for (int a = 0; a < 3; ++a) {
-      sind[1 + a] = 1 + a, sval[1 + a] = std::abs(force[a]) < 1e-12 ? 0.0 : force[a];
-      sind[4 + a] = 4 + a, sval[4 + a] = std::abs(torque[a]) < 1e-12 ? 0.0 : torque[a];
-    }
-    glp_set_mat_col(P, s_col, 6, sind, sval);
-    return lp;
-  };
-
   std::ostringstream notes;
   bool infeasible = false, unbounded = false;
   // One LP per load.
-  // Each LP twice, by the primal simplex from an advanced basis and by the dual then primal
-  // simplex from the standard one: GLPK's simplex was seen to report an optimum at s = 0 on a
-  // near-degenerate problem that the other start solved. Every optimum it reports is a
-  // feasible load, so the larger of the two is kept (and an unbounded answer from either).
   auto solve = [&](const Eigen::Vector3d& force, const Eigen::Vector3d& torque) {
-    double best = kNaN;
-    int status = 0, rc = 0;
-    for (int attempt = 0; attempt < 2; ++attempt) {
-      auto lp = build(force, torque);
-      glp_prob* P = lp.get();
-      glp_scale_prob(P, GLP_SF_AUTO);
-      glp_smcp parm;
-      glp_init_smcp(&parm);
-      parm.msg_lev = GLP_MSG_OFF;
-      parm.it_lim = in.iteration_limit;
-      if (attempt == 0) {
-        glp_adv_basis(P, 0);
-        parm.meth = GLP_PRIMAL;
-      } else {
-        glp_std_basis(P);
-        parm.meth = GLP_DUALP;
-      }
-      rc = glp_simplex(P, &parm);
-      if (rc != 0) continue;
-      status = glp_get_status(P);
-      if (status == GLP_UNBND) {
-        unbounded = true;
-        return std::numeric_limits<double>::infinity();
-      }
-      if (status == GLP_OPT) best = std::isnan(best) ? glp_get_obj_val(P) : std::max(best, glp_get_obj_val(P));
-    }
-    if (!std::isnan(best)) return best;
-    if (status == GLP_NOFEAS) infeasible = true;
-    else if (rc == GLP_EITLIM) notes << "GLPK simplex stopped at its iteration limit " << in.iteration_limit << "; ";
-    else if (rc != 0) notes << "GLPK simplex error " << rc << "; ";
-    else notes << "GLPK status " << status << "; ";
-    return kNaN;
+    return solveLp(in, pz, facets, force, torque, &infeasible, &unbounded, notes);
   };
   const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
   for (int k = 0; k < dirs; ++k) {
