@@ -67,66 +67,49 @@ def bootstrap(values, rng):
     return sum(values) / n, means[int(0.025 * REPLICATES)], means[int(0.975 * REPLICATES) - 1]
 
 
-def main():
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-    ap.add_argument("--gripsim", default=os.path.join(root, "build", "gripsim"))
-    ap.add_argument("--out", default=os.path.join(root, "results", "select"))
-    ap.add_argument("--shapes", nargs="*", help="built-in names or files (default: built-ins and MPEG-7)")
-    ap.add_argument("--candidates", type=int, default=10)
-    ap.add_argument("--budget", type=int, default=100)
-    ap.add_argument("--eval-trials", type=int, default=24)
-    ap.add_argument("--jobs", type=int, default=0)
-    ap.add_argument("--mu", default="0.3:0.8")
-    ap.add_argument("--weight", default="1")
-    ap.add_argument("--pos-error-mm", default="1")
-    ap.add_argument("--yaw-error-deg", default="2")
-    args = ap.parse_args()
-    if args.eval_trials < 24:
-        sys.exit("bench_select.py: --eval-trials must be at least 24")
-    shapes = args.shapes or builtin_shapes(args.gripsim) + mpeg7_shapes(root)
-    os.makedirs(args.out, exist_ok=True)
+def shape_row(args, i, shapes, shape, infeasible):
+    """One shape: select's choice and the evaluation of every candidate (None without a feasible grip,
+    noted in infeasible)."""
+    name = os.path.splitext(os.path.basename(shape))[0] if os.path.sep in shape else shape
+    sel, why = run_select(args.gripsim, shape, ["--seed", "1", "--budget", str(args.budget)], args)
+    if sel is None:
+        infeasible.append((name, why))
+        print(f"[{i + 1}/{len(shapes)}] {name}: {why}", file=sys.stderr)
+        return None
+    ev, _ = run_select(args.gripsim, shape, ["--seed", str(EVAL_SEED), "--evaluate", str(args.eval_trials)], args)
+    rate = {c["config_id"]: c["p_clean"] for c in ev["candidates"]}
+    # Split halves of the evaluation: the oracle chosen on its first half of trials (ties: the
+    # better rank), scored on the second.
+    half = args.eval_trials // 2
+    clean = lambda seq: sum(o == "clean" for o in seq) / max(1, len(seq))
+    first = {c["config_id"]: (clean(c["outcomes"][:half]), -c["rank"]) for c in ev["candidates"]}
+    second = {c["config_id"]: clean(c["outcomes"][half:]) for c in ev["candidates"]}
+    split_oracle = second[max(first, key=lambda k: first[k])]
+    rank1 = min(ev["candidates"], key=lambda c: c["rank"])["config_id"]
+    row = {
+        "shape": name,
+        "candidates": len(ev["candidates"]),
+        "chosen_config": sel["config_id"],
+        "chosen_rank": sel["rank"],
+        "select_p_clean": sel["p_clean"],
+        "select_trials": sel["total_trials"],
+        "status": sel["status"],
+        "chosen_eval": rate[sel["config_id"]],
+        "rank1_config": rank1,
+        "rank1_eval": rate[rank1],
+        "oracle_config": max(rate, key=lambda k: (rate[k], -k)),
+        "oracle_eval": max(rate.values()),
+        "oracle_split_half": split_oracle,
+        "eval_trials": args.eval_trials,
+    }
+    print(f"[{i + 1}/{len(shapes)}] {name}: chosen {row['chosen_config']} (rank {row['chosen_rank']}) "
+          f"{row['chosen_eval']:.2f}, rank-1 {row['rank1_eval']:.2f}, oracle {row['oracle_eval']:.2f}, "
+          f"{row['select_trials']} trials", file=sys.stderr)
+    return row
 
-    rows, infeasible = [], []
-    t0 = time.time()
-    for i, shape in enumerate(shapes):
-        name = os.path.splitext(os.path.basename(shape))[0] if os.path.sep in shape else shape
-        sel, why = run_select(args.gripsim, shape, ["--seed", "1", "--budget", str(args.budget)], args)
-        if sel is None:
-            infeasible.append((name, why))
-            print(f"[{i + 1}/{len(shapes)}] {name}: {why}", file=sys.stderr)
-            continue
-        ev, _ = run_select(args.gripsim, shape, ["--seed", str(EVAL_SEED), "--evaluate", str(args.eval_trials)], args)
-        rate = {c["config_id"]: c["p_clean"] for c in ev["candidates"]}
-        # Split halves of the evaluation: the oracle chosen on its first half of trials (ties: the
-        # better rank), scored on the second.
-        half = args.eval_trials // 2
-        clean = lambda seq: sum(o == "clean" for o in seq) / max(1, len(seq))
-        first = {c["config_id"]: (clean(c["outcomes"][:half]), -c["rank"]) for c in ev["candidates"]}
-        second = {c["config_id"]: clean(c["outcomes"][half:]) for c in ev["candidates"]}
-        split_oracle = second[max(first, key=lambda k: first[k])]
-        rank1 = min(ev["candidates"], key=lambda c: c["rank"])["config_id"]
-        row = {
-            "shape": name,
-            "candidates": len(ev["candidates"]),
-            "chosen_config": sel["config_id"],
-            "chosen_rank": sel["rank"],
-            "select_p_clean": sel["p_clean"],
-            "select_trials": sel["total_trials"],
-            "status": sel["status"],
-            "chosen_eval": rate[sel["config_id"]],
-            "rank1_config": rank1,
-            "rank1_eval": rate[rank1],
-            "oracle_config": max(rate, key=lambda k: (rate[k], -k)),
-            "oracle_eval": max(rate.values()),
-            "oracle_split_half": split_oracle,
-            "eval_trials": args.eval_trials,
-        }
-        rows.append(row)
-        print(f"[{i + 1}/{len(shapes)}] {name}: chosen {row['chosen_config']} (rank {row['chosen_rank']}) "
-              f"{row['chosen_eval']:.2f}, rank-1 {row['rank1_eval']:.2f}, oracle {row['oracle_eval']:.2f}, "
-              f"{row['select_trials']} trials", file=sys.stderr)
 
+def write_results(args, rows, infeasible, t0):
+    """per_shape.csv, summary.json and summary.md in args.out; the summary printed."""
     with open(os.path.join(args.out, "per_shape.csv"), "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(rows[0].keys()) if rows else ["shape"])
         w.writeheader()
@@ -186,6 +169,36 @@ def main():
     with open(os.path.join(args.out, "summary.md"), "w") as f:
         f.write("\n".join(lines) + "\n")
     print("\n".join(lines))
+
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    ap.add_argument("--gripsim", default=os.path.join(root, "build", "gripsim"))
+    ap.add_argument("--out", default=os.path.join(root, "results", "select"))
+    ap.add_argument("--shapes", nargs="*", help="built-in names or files (default: built-ins and MPEG-7)")
+    ap.add_argument("--candidates", type=int, default=10)
+    ap.add_argument("--budget", type=int, default=100)
+    ap.add_argument("--eval-trials", type=int, default=24)
+    ap.add_argument("--jobs", type=int, default=0)
+    ap.add_argument("--mu", default="0.3:0.8")
+    ap.add_argument("--weight", default="1")
+    ap.add_argument("--pos-error-mm", default="1")
+    ap.add_argument("--yaw-error-deg", default="2")
+    args = ap.parse_args()
+    if args.eval_trials < 24:
+        sys.exit("bench_select.py: --eval-trials must be at least 24")
+    shapes = args.shapes or builtin_shapes(args.gripsim) + mpeg7_shapes(root)
+    os.makedirs(args.out, exist_ok=True)
+
+    rows, infeasible = [], []
+    t0 = time.time()
+    for i, shape in enumerate(shapes):
+        row = shape_row(args, i, shapes, shape, infeasible)
+        if row is not None:
+            rows.append(row)
+    write_results(args, rows, infeasible, t0)
 
 
 if __name__ == "__main__":
