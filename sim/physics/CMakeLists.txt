@@ -12,6 +12,8 @@ add_library(gripsim_physics
   src/object_model.cpp
   src/physics_settings.cpp
   src/trial.cpp
+  src/trial_geometry.cpp
+  src/trial_measures.cpp
   src/trial_fields.cpp
   src/trial_frontend.cpp
   src/trial_samples.cpp

@@ -65,7 +65,7 @@ struct TrialResult {
   // The disturbance phase (NaN when off, or the object was not held): the smallest over 8
   // in-plane directions of the largest force at the centre of mass resisted before the object
   // moved 5 mm or 5 deg in the hand, and the smaller of the two senses for a torque about the
-  // vertical axis. A value at the ramp's cap (kDisturb* in trial.cpp) means "at least".
+  // vertical axis. A value at the ramp's cap (kDisturb* in trial_internal.hpp) means "at least".
   double resisted_force_n = std::numeric_limits<double>::quiet_NaN();
   double resisted_torque_nmm = std::numeric_limits<double>::quiet_NaN();
   // The grip's wrench space at the end of the hold, before the shake (grip_wrench.hpp): an
