@@ -2,7 +2,7 @@
 # suite in ctest (it compares the module with build/gripsim, so it depends on it).
 # The package build/python/gripsim/: __init__.py (which refuses, at import, an interpreter the
 # module was not built for, naming the one to use) and the compiled _gripsim*.so.
-pybind11_add_module(gripsim_python gripsim_module.cpp)
+pybind11_add_module(gripsim_python gripsim_module.cpp gripsim_bindings.cpp)
 set(GRIPSIM_PYTHON_DIR ${PROJECT_BINARY_DIR}/python/gripsim CACHE PATH "where the gripsim package is built")
 set_target_properties(gripsim_python PROPERTIES OUTPUT_NAME _gripsim
   LIBRARY_OUTPUT_DIRECTORY ${GRIPSIM_PYTHON_DIR})
