@@ -12,6 +12,8 @@ add_library(gripsim_physics
   src/object_model.cpp
   src/physics_settings.cpp
   src/trial.cpp
+  src/trial_geometry.cpp
+  src/trial_measures.cpp
   src/trial_fields.cpp
   src/trial_frontend.cpp
   src/trial_samples.cpp
@@ -20,6 +22,7 @@ add_library(gripsim_physics
   bullet/src/object_body.cpp
   bullet/src/scene.cpp
   mujoco/mujoco_engine.cpp
+  mujoco/mujoco_mjcf.cpp
 )
 target_include_directories(gripsim_physics PUBLIC include bullet/include)
 target_link_libraries(gripsim_physics PUBLIC gripsim_core PkgConfig::BULLET nlohmann_json::nlohmann_json
