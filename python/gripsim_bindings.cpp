@@ -270,15 +270,17 @@ void defineSelect(py::module_& m) {
   m.def("select",
         [](const py::object& shape, const py::object& mu, const py::object& weight, const py::object& pos_error_mm,
            const py::object& yaw_error_deg, const py::object& candidates, const py::object& budget,
-           const py::object& seed, const py::object& jobs, const py::object& engine, const py::object& physics) {
+           const py::object& seed, const py::object& jobs, const py::object& engine, const py::object& physics,
+           const py::object& object_height_mm, const py::object& mass_kg, const py::object& density_kg_m3) {
           return select(shape, mu, weight, pos_error_mm, yaw_error_deg, candidates, budget, seed, jobs,
-                        optionalText(engine, "engine"), physics);
+                        optionalText(engine, "engine"), physics, objectSize(object_height_mm, mass_kg, density_kg_m3));
         },
         "shape"_a, "mu"_a = physics::TrialConditions{}.mu, "weight"_a = physics::TrialConditions{}.weight,
         "pos_error_mm"_a = physics::TrialConditions{}.pos_error_mm,
         "yaw_error_deg"_a = physics::TrialConditions{}.yaw_error_deg, "candidates"_a = campaign::SelectOptions{}.candidates,
         "budget"_a = campaign::SelectOptions{}.budget, "seed"_a = 1, "jobs"_a = py::none(), "engine"_a = py::none(),
-        "physics"_a = py::none(),
+        "physics"_a = py::none(), "object_height_mm"_a = py::none(), "mass_kg"_a = py::none(),
+        "density_kg_m3"_a = py::none(),
         R"(The grip that holds, chosen in physics (gripsim select --json): the ranking's best
 `candidates` configurations tried under the variation model by successive halving, up to
 `budget` trials, and the one with the highest estimated probability of a clean grip.
@@ -292,6 +294,8 @@ budget         trials at most (default 100)
 seed           every draw; the same seed gives the same choice on any number of threads
 jobs           threads (default: every core)
 engine, physics  as simulate()
+object_height_mm, mass_kg, density_kg_m3
+               the object's size as simulate() takes it (default: a mesh's own height)
 
 Returns the dict of select --json: status ("selected" or "no_candidate_holds"), config_id,
 rank, quality, p_clean with p_clean_lo and p_clean_hi, trials, runner_up, candidates,

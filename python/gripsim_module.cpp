@@ -497,7 +497,7 @@ campaign::ConditionDistribution distributionArg(const py::handle& v, const std::
 py::dict select(const py::handle& shape, const py::handle& mu, const py::handle& weight, const py::handle& pos_error_mm,
                 const py::handle& yaw_error_deg, const py::handle& candidates, const py::handle& budget,
                 const py::handle& seed, const py::handle& jobs, const std::optional<std::string>& engine,
-                const py::handle& physics_overrides) {
+                const py::handle& physics_overrides, const physics::ObjectSize& size) {
   campaign::VariationModel model;
   model.mu = distributionArg(mu, "mu");
   model.weight = distributionArg(weight, "weight");
@@ -516,6 +516,7 @@ py::dict select(const py::handle& shape, const py::handle& mu, const py::handle&
   const Result res = asResult(shape);
   const Ranking& r = *res.ranking;
   if (r.config_order.empty()) throw InputError(r.contour.name, "no feasible configuration to select from");
+  applyObject(r.contour, size, p);
   nlohmann::json j;
   {
     py::gil_scoped_release unlocked;

@@ -107,7 +107,7 @@ campaign::ConditionDistribution distributionArg(const py::handle& v, const std::
 py::dict select(const py::handle& shape, const py::handle& mu, const py::handle& weight, const py::handle& pos_error_mm,
                 const py::handle& yaw_error_deg, const py::handle& candidates, const py::handle& budget,
                 const py::handle& seed, const py::handle& jobs, const std::optional<std::string>& engine,
-                const py::handle& physics_overrides);
+                const py::handle& physics_overrides, const physics::ObjectSize& size);
 py::dict snapshot(const py::handle& shape, const py::handle& config, const std::optional<std::vector<std::string>>& moments,
                   const std::string& camera, int width, int height, int samples, bool overlay_contacts,
                   bool overlay_planned, double mu, double weight, double pos_error_mm, double yaw_error_deg,

@@ -169,3 +169,15 @@ def test_select_equals_json(run):
     assert len(got["pose"]["object_from_palm"]) == 4
     with pytest.raises(ValueError, match="mu"):
         gripsim.select("calliper", mu="abc")
+
+
+def test_select_sizes_a_mesh_as_the_cli(tmp_path, run):
+    box_obj(tmp_path / "box.obj", 1)
+    for extra, kwargs, height in (([], {}, "20 mm"), (["--object-height-mm", "35"], {"object_height_mm": 35}, "35 mm")):
+        expected = json.loads(run("select", str(tmp_path / "box.obj"), "--json", "--candidates", "1", "--budget", "2",
+                                  *extra))
+        got = gripsim.select(tmp_path / "box.obj", candidates=1, budget=2, jobs=1, **kwargs)
+        for d in (expected, got):
+            d.pop("wall_s")
+        assert got == expected
+        assert height in got["pose"]["object_frame"]
