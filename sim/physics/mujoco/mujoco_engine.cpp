@@ -174,6 +174,8 @@ private:
   btTransform bodyPose(int body) const { return transformOf(d_->xpos + 3 * body, d_->xmat + 9 * body); }
   bool diverged() const;
 
+  // One step: mj_step1, the controllers and the load, mj_step2, the new state's link poses.
+  void advance(const btVector3& load_n, const btVector3& load_nm);
   // The controllers, once per step after mj_step1 (state-derived quantities are current).
   void control();
   double servoTimeConstant(double tau) const { return std::max(tau, kMinServoSteps * m_->opt.timestep); }
@@ -431,12 +433,26 @@ bool MujocoEngine::diverged() const {
 void MujocoEngine::step(const btVector3& load_n, const btVector3& load_nm) {
   ++steps_;
   if (diverged_) return;  // the data were reset: nothing left to simulate
-  const bool profiling = stepProfilingEnabled();
-  const double t0 = profiling ? profileClockS() : 0;
+  if (!stepProfilingEnabled()) {
+    advance(load_n, load_nm);
+    return;
+  }
+  // MuJoCo's timers accumulate over the data's life: this step's share is the difference.
   const mjTimerStat* timer = d_->timer;
-  const double collision0 = timer[mjTIMER_POS_COLLISION].duration,
-               make0 = timer[mjTIMER_POS_MAKE].duration + timer[mjTIMER_POS_PROJECT].duration,
+  const auto make = [timer] { return timer[mjTIMER_POS_MAKE].duration + timer[mjTIMER_POS_PROJECT].duration; };
+  const double t0 = profileClockS(), collision0 = timer[mjTIMER_POS_COLLISION].duration, make0 = make(),
                solve0 = timer[mjTIMER_CONSTRAINT].duration;
+  advance(load_n, load_nm);
+  profile_.step_s += profileClockS() - t0;
+  profile_.collision_s += timer[mjTIMER_POS_COLLISION].duration - collision0;
+  profile_.constraints_s += make() - make0;
+  profile_.solver_s += timer[mjTIMER_CONSTRAINT].duration - solve0;
+  ++profile_.steps;
+  profile_.contacts += d_->ncon;
+  profile_.rows += d_->nefc;
+}
+
+void MujocoEngine::advance(const btVector3& load_n, const btVector3& load_nm) {
   mj_step1(m_.get(), d_.get());
   control();
   mjtNum* xfrc = d_->xfrc_applied + 6 * object_body_;
@@ -447,16 +463,6 @@ void MujocoEngine::step(const btVector3& load_n, const btVector3& load_nm) {
   mj_step2(m_.get(), d_.get());
   diverged_ = diverged();
   mj_kinematics(m_.get(), d_.get());  // link poses of the new state for the accessors
-  if (profiling) {
-    profile_.step_s += profileClockS() - t0;
-    profile_.collision_s += timer[mjTIMER_POS_COLLISION].duration - collision0;
-    profile_.constraints_s +=
-        timer[mjTIMER_POS_MAKE].duration + timer[mjTIMER_POS_PROJECT].duration - make0;
-    profile_.solver_s += timer[mjTIMER_CONSTRAINT].duration - solve0;
-    ++profile_.steps;
-    profile_.contacts += d_->ncon;
-    profile_.rows += d_->nefc;
-  }
 }
 
 // Effective inertia of a joint: 1 / (M^-1)_ii, the inertia it shows when every other joint is
