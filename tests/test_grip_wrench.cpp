@@ -182,3 +182,34 @@ TEST(GripWrench, ARatchetHoldsOnlyWhenTheLoadPushesIntoItsFinger) {
   EXPECT_NEAR(w.direction_force_n[0], 2 * kP - kP / 1.25, 1e-6);
   EXPECT_NEAR(w.direction_force_n[4], 2 * kMu * 1.25 * kP, 1e-6);  // the x balance: both at most 1.25 P
 }
+
+// A finger that has closed onto its joint's stop (as on an object turned in the hand) presses
+// with anything from nothing up to its push: the stop takes the rest. Two opposed fingers whose
+// motors push P and 2P cannot balance each other off their stops (the one pushes at most
+// 1.25 P, the other at least 2P / 1.25); with the stronger one on its stop they can.
+TEST(GripWrench, AFingerOnItsClosingStopPressesAnythingUpToItsPush) {
+  constexpr double kP = 6;  // N
+  GripWrenchInput in = opposed();
+  in.mass_kg = 0;
+  in.proximal[2].axis = -Eigen::Vector3d::UnitY();  // the finger at -x closes the other way
+  for (int f : {0, 2}) {
+    WrenchJoint& j = in.proximal[static_cast<std::size_t>(f)];
+    j.push_nm = (f == 0 ? 1 : 2) * kP * kH;
+    j.hold_nm = 2 * j.push_nm;
+    j.push_tolerance = 1.25;
+    j.ratchet = true;
+  }
+  GripWrench w = gripWrench(in);
+  EXPECT_TRUE(std::isnan(w.force_n));
+  EXPECT_NE(w.note.find("cannot balance"), std::string::npos) << w.note;
+  in.proximal[2].at_closing_stop = true;
+  w = gripWrench(in);
+  ASSERT_TRUE(w.note.empty()) << w.note;
+  // Along the tangent: both fingers at the weaker one's most, 1.25 P.
+  EXPECT_NEAR(w.direction_force_n[4], 2 * kMu * 1.25 * kP, 1e-6);
+  // Into the weaker finger (+x): its ratchet holds 2P, the finger on its stop may press nothing.
+  EXPECT_NEAR(w.direction_force_n[0], 2 * kP, 1e-6);
+  // Into the finger on its stop (-x): the load opens it, off its stop, onto its ratchet's 4P
+  // hold, less the other finger's push, at least P / 1.25.
+  EXPECT_NEAR(w.direction_force_n[8], 4 * kP - kP / 1.25, 1e-6);
+}

@@ -81,12 +81,16 @@ std::array<int, 6> addJointRows(glp_prob* P, const GripWrenchInput& in, const Ei
       most_nmm = jt.ratchet && !pushedInto(j % 3) ? jt.push_nm * kMToMm * tol
                                                    : std::max(hold_nmm, jt.push_nm * kMToMm * tol);
     }
-    if (!std::isfinite(hold_nmm))
-      glp_set_row_bnds(P, joint_row[j], std::isfinite(least_nmm) ? GLP_UP : GLP_FR, 0, -least_nmm);
-    else if (most_nmm > least_nmm)
-      glp_set_row_bnds(P, joint_row[j], GLP_DB, -most_nmm, -least_nmm);
+    if (jt.at_closing_stop) least_nmm = -std::numeric_limits<double>::infinity();
+    const double lb = -most_nmm, ub = -least_nmm;
+    if (!std::isfinite(lb))
+      glp_set_row_bnds(P, joint_row[j], std::isfinite(ub) ? GLP_UP : GLP_FR, 0, ub);
+    else if (!std::isfinite(ub))
+      glp_set_row_bnds(P, joint_row[j], GLP_LO, lb, 0);
+    else if (ub > lb)
+      glp_set_row_bnds(P, joint_row[j], GLP_DB, lb, ub);
     else
-      glp_set_row_bnds(P, joint_row[j], GLP_FX, -most_nmm, -most_nmm);
+      glp_set_row_bnds(P, joint_row[j], GLP_FX, lb, lb);
   }
   return joint_row;
 }

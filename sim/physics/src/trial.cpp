@@ -296,6 +296,7 @@ void TrialRun::setUp() {
   for (int f = 0; f < 3; ++f) {  // hand_model.hpp: joints[i] has child links[i + 1]
     proximal_link_[f] = model_->jointIndex(kProximalJointNames[f]) + 1;
     distal_link_[f] = model_->jointIndex(kDistalJointNames[f]) + 1;
+    distal_upper_rad_[f] = model_->joints[static_cast<std::size_t>(distal_link_[f] - 1)].upper_rad;
   }
 
   // Positioning error: every draw comes from the trial's seed, always in the same order.

@@ -212,6 +212,7 @@ private:
   std::array<double, 6> load_sum_{};
   long load_next_ = 0;
   std::array<int, 3> proximal_link_{}, distal_link_{};  // indices into Engine::linkTransforms()
+  std::array<double, 3> distal_upper_rad_{};            // each distal joint's closing limit
   void sampleDriveLoads();
   // The wrench space's inputs over the hold's last kWrenchWindowS, and its LP at the hold's end.
   double grip_force_sum_ = 0;

@@ -115,16 +115,20 @@ void TrialRun::sampleWrench() {
 // backdrives it onto the catch. The distal joint is a position servo on the mimic relation
 // holding kDistalHoldTorques T in either sense; once broken away a torque-limited motor pushing
 // T. A push is T within the factor kJamRatio either way, the allowance the jam rule makes for
-// the solver's tolerance on a drive's bound (and the links' own weight loads the joints too);
-// MechanismExact, for comparison, the pushes exactly T. Hold (the first version): every joint's load within
-// its hold in either sense, as if every finger could push with what its ratchet holds. Closing:
-// every joint within T in either sense.
+// the solver's tolerance on a drive's bound (and the links' own weight loads the joints too).
+// A joint on its closing limit (within kOnCatchRad: a finger closed onto its stop, as on an
+// object turned in the hand) pushes anything up to that, the stop taking the rest: without
+// this, such grips, held in the trial, could not balance their weight in the LP.
+// MechanismExact, for comparison: the pushes exactly T. Hold (the first version): every
+// joint's load within its hold in either sense, as if every finger could push with what its
+// ratchet holds. Closing: every joint within T in either sense.
 void TrialRun::setWrenchDrives(WrenchDrives drives, GripWrenchInput* in) const {
   for (int f = 0; f < 3; ++f) {
     WrenchJoint& p = in->proximal[static_cast<std::size_t>(f)];
     WrenchJoint& d = in->distal[static_cast<std::size_t>(f)];
     p.push_nm = d.push_nm = kNaN;
     p.ratchet = d.ratchet = false;
+    p.at_closing_stop = d.at_closing_stop = false;
     switch (drives) {
       case WrenchDrives::Mechanism:
       case WrenchDrives::MechanismExact:
@@ -133,6 +137,8 @@ void TrialRun::setWrenchDrives(WrenchDrives drives, GripWrenchInput* in) const {
         p.push_tolerance = drives == WrenchDrives::Mechanism ? kJamRatio : 1.0;
         // A finger already on its catch at the end of the hold holds under any load.
         p.ratchet = engine_->proximalAngle(f) > ratchet_catch_rad_[f] + kOnCatchRad;
+        p.at_closing_stop = engine_->proximalAngle(f) > joint_upper_rad_[f] - kOnCatchRad;
+        d.at_closing_stop = engine_->distalAngle(f) > distal_upper_rad_[f] - kOnCatchRad;
         d.hold_nm = distalHoldNm(f);
         if (engine_->brokenAway(f)) {
           d.push_nm = torque_nm_[f];

@@ -59,6 +59,11 @@ struct WrenchJoint {
   double push_nm = std::numeric_limits<double>::quiet_NaN();
   double push_tolerance = 1;
   bool ratchet = false;
+  // The joint rests on its closing limit: the stop takes whatever the drive's push does not,
+  // so the contacts may load it in the closing sense without bound and in the opening sense
+  // up to the push, not at least the push (a finger closed onto its stop, as on an object
+  // that has turned in the hand, presses the object with anything from nothing to its push).
+  bool at_closing_stop = false;
 };
 
 struct GripWrenchInput {
