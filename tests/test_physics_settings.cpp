@@ -20,7 +20,7 @@ namespace {
 // The `physics:` keys of the campaign file format (scenes/campaigns/README.md), in the order
 // of the canonical text.
 const std::vector<std::string> kCampaignKeys = {
-    "object_height_mm", "base_mass_kg", "time_step_s", "solver_iterations", "lift_mm", "hold_s",
+    "object_height_mm", "base_mass_kg", "time_step_s", "solver_iterations", "lift_mm", "lift_s", "hold_s",
     "shake_accel_mps2", "shake_frequency_hz", "finger_torque_nm", "thumb_torque_nm", "close_velocity_radps",
     "pad_patch_radius_mm", "clean_tilt_deg", "clean_shift_mm", "clean_shove_mm", "judge_window_s", "success_is_clean", "disturbance", "hand_urdf", "engine"};
 
@@ -31,6 +31,7 @@ const std::map<std::string, std::function<std::string(const PhysicsSettings&)>> 
     {"time_step_s", [](const PhysicsSettings& p) { return std::to_string(p.time_step_s); }},
     {"solver_iterations", [](const PhysicsSettings& p) { return std::to_string(p.solver_iterations); }},
     {"lift_mm", [](const PhysicsSettings& p) { return std::to_string(p.lift_mm); }},
+    {"lift_s", [](const PhysicsSettings& p) { return std::to_string(p.lift_s); }},
     {"hold_s", [](const PhysicsSettings& p) { return std::to_string(p.hold_s); }},
     {"shake_accel_mps2", [](const PhysicsSettings& p) { return std::to_string(p.shake_accel_mps2); }},
     {"shake_frequency_hz", [](const PhysicsSettings& p) { return std::to_string(p.shake_frequency_hz); }},
@@ -55,6 +56,7 @@ const std::map<std::string, std::string> kProblems = {
     {"time_step_s", "time_step_s must be in (0, 0.01]"},
     {"solver_iterations", "solver_iterations must be in [1, 1000]"},
     {"lift_mm", "lift_mm must be in [0, 500]"},
+    {"lift_s", "lift_s must be in (0, 10]"},
     {"hold_s", "hold_s must be in [0, 60]"},
     {"shake_accel_mps2", "shake_accel_mps2 must be in [0, 100]"},
     {"shake_frequency_hz", "shake_frequency_hz must be in (0, 50]"},

@@ -12,5 +12,3 @@ conditions:
   weight: [0.5, 2]
   pos_error_mm: [2]
   repeats: 1
-physics:
-  hold_s: 0.5

@@ -19,5 +19,3 @@ conditions:
   pos_error_mm: [2]            # spread of the palm's positioning error, drawn per trial
   repeats: 1
 engines: [bullet, mujoco]
-physics:
-  hold_s: 0.5

@@ -401,7 +401,7 @@ bool TrialRun::close() {
   return true;
 }
 
-// Lift by lift_mm at a steady speed. Half-cosine profile: no velocity step (a step jerks the
+// Lift by lift_mm in lift_s. Half-cosine profile: no velocity step (a step jerks the
 // object out of the grasp); peak acceleration lift * pi^2 / (2 T^2), 3.1 m/s^2 for 100 mm in 0.4 s.
 bool TrialRun::lift() {
   close_end_s_ = engine_->timeS();
@@ -411,7 +411,7 @@ bool TrialRun::lift() {
   judge_ring_.assign(static_cast<std::size_t>(physics_.judge_window_s > 0 ? steps(physics_.judge_window_s) : 1),
                      JudgeSample{});
   load_ring_.assign(static_cast<std::size_t>(steps(kDriveLoadWindowS)), {});
-  const double lift_m = physics_.lift_mm * kMmToM, T = kLiftS;
+  const double lift_m = physics_.lift_mm * kMmToM, T = physics_.lift_s;
   const long n = physics_.lift_mm > 0 ? steps(T) : 0;
   for (long i = 1; i <= n && !gone_; ++i) {
     const double t = i * dt_;

@@ -23,15 +23,14 @@ using Clock = std::chrono::steady_clock;
 constexpr double kRigid = std::numeric_limits<double>::infinity();  // Engine::setProximalBounds
 const btVector3 kAtRest(0, 0, 0);  // a palm target's feed-forward velocity
 
-// Protocol constants (s, mm, rad/s): short phases keep a trial near 1.7 simulated seconds
-// (hold 0.5 s; the disturbance phase adds up to 4.2 s).
+// Protocol constants (s, mm, rad/s): short phases keep a trial near 1.5 simulated seconds
+// (with PhysicsSettings' lift 0.4 s and hold 0.25 s; the disturbance phase adds up to 4.2 s).
 constexpr double kSettleS = 0.02;            // the object is placed at rest: a few steps suffice
 constexpr double kApproachHeightMm = 40;     // the open hand starts this far above the grasp height
 constexpr double kApproachS = 0.12;
 constexpr double kApproachRestS = 0.04;
 constexpr double kCloseMinS = 0.1, kCloseMaxS = 1.2;
 constexpr double kStallRad = 0.01, kStallS = 0.04;  // all proximal joints moved less than this, this long
-constexpr double kLiftS = 0.4;
 constexpr double kSlipMm = 10;               // TrialResult::slip_time_s
 constexpr double kDropMm = 40;               // object this far from its grasped pose in the palm: dropped
 constexpr double kLostContactS = 0.1;        // or no finger touching it this long: dropped

@@ -33,7 +33,8 @@ struct PhysicsSettings {
   double time_step_s = kDefaultTimeStepS;
   int solver_iterations = kDefaultSolverIterations;
   double lift_mm = 100.0;
-  double hold_s = 0.5;
+  double lift_s = 0.4;
+  double hold_s = 0.25;
   double shake_accel_mps2 = 5.0;
   double shake_frequency_hz = 3.0;
   double finger_torque_nm = 1.0;
@@ -90,6 +91,12 @@ inline const std::vector<PhysicsField>& physicsFields() {
       {"solver_iterations", "constraint solver iterations per step (count)", &P::solver_iterations,
        R::closed(1, 1000)},
       {"lift_mm", "height the hand lifts the object after closing (mm)", &P::lift_mm, R::closed(0, 500)},
+      // 0.4 s: at 0.3 s (5.5 m/s^2) marginal grips at mu 0.3 dropped on both engines.
+      {"lift_s", "time of the lift, a half-cosine in height: peak acceleration lift pi^2 / (2 T^2) (s)", &P::lift_s,
+       R::leftOpen(0, 10)},
+      // 0.25 s: on the convergence study's 252 trials every label was the one at 0.5 s, on both
+      // engines (and at 0.1 s on Bullet; docs/design.md §Trial protocol). The wrench LP reads
+      // its last 0.1 s.
       {"hold_s", "time the lifted object is held still (s)", &P::hold_s, R::closed(0, 60)},
       {"shake_accel_mps2", "peak acceleration of the shake after the hold, 0: none (m/s^2)", &P::shake_accel_mps2,
        R::closed(0, 100)},
