@@ -140,7 +140,7 @@ TEST(HandModel, UrdfHasTheBarrettStructure) {
     EXPECT_NEAR(dist.mimic_offset_rad, 42 * kDeg, 1e-9);
     EXPECT_NEAR(dist.lower_rad, 42 * kDeg, 1e-8);
     EXPECT_NEAR(dist.upper_rad, (42 + 140.0 / 3) * kDeg, 1e-8);
-    EXPECT_NEAR(dist.origin.getOrigin().x() * 1e3, g.proximal_mm, 1e-6);
+    EXPECT_NEAR(dist.origin.translation.x() * 1e3, g.proximal_mm, 1e-6);
   }
 }
 
@@ -196,20 +196,20 @@ TEST(HandModel, LinkFramesInPalmAreWhereTheEnginesPutTheLinks) {
   physics::EngineSetup setup;
   setup.hand = &model();
   setup.object = &object;
-  const btVector3 centre(0.12, -0.05, 0.3);
+  const physics::Vec3 centre(0.12f, -0.05f, 0.3f);
   const double yaw = 0.7, spread = 50 * kDeg;
   const std::array<double, 3> proximal = {0.3, 0.9, 1.4};
-  const std::vector<btTransform> frames = physics::linkFramesInPalm(model(), spread, proximal);
-  const btTransform palm(btQuaternion(btVector3(0, 0, 1), btScalar(yaw)), centre);
+  const std::vector<physics::Transform> frames = physics::linkFramesInPalm(model(), spread, proximal);
+  const physics::Transform palm(physics::Quat::axisAngle(physics::Vec3(0, 0, 1), physics::Real(yaw)), centre);
   for (physics::EngineKind kind : {physics::EngineKind::Bullet, physics::EngineKind::Mujoco}) {
     SCOPED_TRACE(physics::engineName(kind));
     auto engine = physics::makeEngine(kind, setup);
     engine->placePalm(centre, yaw, spread, proximal);
     for (const auto& [name, t] : engine->linkTransforms()) {
       SCOPED_TRACE(name);
-      const btTransform mine = palm * frames[model().linkIndex(name)];
-      EXPECT_LT((mine.getOrigin() - t.getOrigin()).length() * 1e3, 0.01);
-      EXPECT_LT(mine.getRotation().angleShortestPath(t.getRotation()), 1e-5);
+      const physics::Transform mine = palm * frames[model().linkIndex(name)];
+      EXPECT_LT(physics::length(mine.translation - t.translation) * 1e3, 0.01);
+      EXPECT_LT((mine.rotation.m - t.rotation.m).cwiseAbs().maxCoeff(), 1e-5);  // about 1e-5 rad
     }
   }
 }

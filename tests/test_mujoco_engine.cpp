@@ -11,6 +11,8 @@
 #include <thread>
 #include <vector>
 
+#include <Eigen/Geometry>
+
 #include "gripsim/error.hpp"
 #include "gripsim/physics/engine.hpp"
 #include "gripsim/physics/hand_model.hpp"
@@ -54,9 +56,9 @@ struct World {
     s.gravity_mps2 = gravity;
     engine = makeMujocoEngine(s);
   }
-  void run(double seconds, const btVector3& load = btVector3(0, 0, 0)) {
+  void run(double seconds, const Vec3& load = Vec3(0, 0, 0)) {
     const long n = std::lround(seconds / kDt);
-    for (long i = 0; i < n; ++i) engine->step(load, btVector3(0, 0, 0));
+    for (long i = 0; i < n; ++i) engine->step(load, Vec3(0, 0, 0));
   }
 };
 
@@ -65,7 +67,7 @@ struct World {
 // pad meets its end about 104 mm below its knuckle at proximal 55 deg (F1, F2) and 52.5 deg
 // (thumb): the palm at 138.8 mm puts the pads at the brick's mid-height. The fingers start
 // 0.2 rad short of those angles (as the trial pre-shapes them).
-const btVector3 kBrickPalm(-0.002604, 0, 0.1388);
+const Vec3 kBrickPalm(-0.002604, 0, 0.1388);
 constexpr double kBrickYaw = -kPi / 2;
 const std::array<double, 3> kBrickPreshape = {55 * kDeg - 0.2, 55 * kDeg - 0.2, 52.5 * kDeg - 0.2};
 const std::array<double, 3> kBrickTorques = {1.0, 1.0, 2.0};  // the thumb against two fingers
@@ -87,19 +89,19 @@ std::array<double, 3> contactMoments(const Engine& e) {
     const std::string name = std::string("f") + char('1' + c.finger) + "_proximal_link";
     for (const auto& [n, t] : links)
       if (n == name) {
-        const btVector3 axis = t.getBasis().getColumn(1);  // the knuckle turns about its link's y
+        const Vec3 axis = t.rotation.column(1);  // the knuckle turns about its link's y
         // The force on the finger is the reaction of the one on the object.
-        out[c.finger] += -(c.point_world - t.getOrigin()).cross(-c.normal_force).dot(axis);
+        out[c.finger] += -(c.point_world - t.translation).cross(-c.normal_force).dot(axis);
       }
   }
   return out;
 }
 
-btTransform linkWorld(const Engine& e, const std::string& name) {
+Transform linkWorld(const Engine& e, const std::string& name) {
   for (const auto& [n, t] : e.linkTransforms())
     if (n == name) return t;
   ADD_FAILURE() << "no link " << name;
-  return btTransform::getIdentity();
+  return Transform();
 }
 
 }  // namespace
@@ -107,24 +109,24 @@ btTransform linkWorld(const Engine& e, const std::string& name) {
 // Placed at rest on the table, the object stays: no corner of it moves 0.1 mm in a second.
 TEST(MujocoEngine, ObjectAtRestStaysAtRest) {
   World w(lShape(), 0.3, 0.5);
-  w.engine->placePalm(btVector3(0, 0, 0.4), 0, 0, {});
-  std::vector<btVector3> corners;  // contour frame, m
+  w.engine->placePalm(Vec3(0, 0, 0.4), 0, 0, {});
+  std::vector<Vec3> corners;  // contour frame, m
   for (const Vec2& v : lShape().vertices)
-    for (double z : {0.0, 0.05}) corners.emplace_back(btScalar(v.x() * 1e-3), btScalar(v.y() * 1e-3), btScalar(z));
-  const btTransform start = w.engine->objectContourFrame();
+    for (double z : {0.0, 0.05}) corners.emplace_back(Real(v.x() * 1e-3), Real(v.y() * 1e-3), Real(z));
+  const Transform start = w.engine->objectContourFrame();
   double worst_mm = 0;
   for (int i = 0; i < 500; ++i) {
     w.run(kDt);
     for (const auto& c : corners)
-      worst_mm = std::max(worst_mm, double((w.engine->objectContourFrame() * c - start * c).length()) * 1e3);
+      worst_mm = std::max(worst_mm, double((w.engine->objectContourFrame() * c - start * c).norm()) * 1e3);
   }
-  const btTransform end = w.engine->objectContourFrame();
+  const Transform end = w.engine->objectContourFrame();
   std::printf("rest: worst corner %.4f mm, centre %.4f mm (sink %.4f mm), speed %.2e m/s\n", worst_mm,
-              (end.getOrigin() - start.getOrigin()).length() * 1e3, (start.getOrigin().z() - end.getOrigin().z()) * 1e3,
-              w.engine->objectLinearVelocity().length());
+              (end.translation - start.translation).norm() * 1e3, (start.translation.z() - end.translation.z()) * 1e3,
+              w.engine->objectLinearVelocity().norm());
   EXPECT_LT(worst_mm, 0.1);
-  EXPECT_LT(w.engine->objectLinearVelocity().length(), 1e-3);
-  EXPECT_LT(w.engine->objectAngularVelocity().length(), 1e-2);
+  EXPECT_LT(w.engine->objectLinearVelocity().norm(), 1e-3);
+  EXPECT_LT(w.engine->objectAngularVelocity().norm(), 1e-2);
   EXPECT_TRUE(w.engine->handContacts().empty());
 }
 
@@ -136,22 +138,22 @@ TEST(MujocoEngine, HandKinematicsMatchTheCore) {
   const auto links = w.engine->linkTransforms();
   ASSERT_EQ(links.size(), hand().links.size());
   for (std::size_t i = 0; i < links.size(); ++i) EXPECT_EQ(links[i].first, hand().links[i].name);
-  const btVector3 centre(0.12, -0.05, 0.4);
+  const Vec3 centre(0.12, -0.05, 0.4);
   const double yaw = 0.7;
   for (double spread_deg : {0.0, 30.0, 60.0, 90.0}) {
     SCOPED_TRACE(spread_deg);
     w.engine->placePalm(centre, yaw, spread_deg * kDeg, {});
-    const btTransform palm = w.engine->palmTransform();
-    EXPECT_LT((palm.getOrigin() - centre).length() * 1e3, 1e-3);
-    EXPECT_NEAR(palm.getBasis().getColumn(2).z(), 1.0, 1e-9);
-    EXPECT_NEAR(std::atan2(palm.getBasis().getColumn(0).y(), palm.getBasis().getColumn(0).x()), yaw, 1e-6);
+    const Transform palm = w.engine->palmTransform();
+    EXPECT_LT((palm.translation - centre).norm() * 1e3, 1e-3);
+    EXPECT_NEAR(palm.rotation.column(2).z(), 1.0, 1e-9);
+    EXPECT_NEAR(std::atan2(palm.rotation.column(0).y(), palm.rotation.column(0).x()), yaw, 1e-6);
     for (int f = 0; f < 3; ++f) {
       const std::string finger = std::string("f") + char('1' + f);
       const FingerLine line = fingerLine(g, f, spread_deg * kDeg);
-      const btTransform knuckle = palm.inverse() * linkWorld(*w.engine, finger + "_proximal_link");
-      EXPECT_NEAR(knuckle.getOrigin().x() * 1e3, line.knuckle_mm.x(), 0.1) << finger;
-      EXPECT_NEAR(knuckle.getOrigin().y() * 1e3, line.knuckle_mm.y(), 0.1) << finger;
-      const btVector3 out = knuckle.getBasis().getColumn(0);
+      const Transform knuckle = palm.inverse() * linkWorld(*w.engine, finger + "_proximal_link");
+      EXPECT_NEAR(knuckle.translation.x() * 1e3, line.knuckle_mm.x(), 0.1) << finger;
+      EXPECT_NEAR(knuckle.translation.y() * 1e3, line.knuckle_mm.y(), 0.1) << finger;
+      const Vec3 out = knuckle.rotation.column(0);
       EXPECT_LT(angleBetween(Vec2(out.x(), out.y()), -line.push), 0.1 * kDeg) << finger;
       EXPECT_NEAR(w.engine->proximalAngle(f), 0.0, 1e-9);
       EXPECT_NEAR(w.engine->distalAngle(f), g.distal_offset_rad, 1e-9);
@@ -164,7 +166,7 @@ TEST(MujocoEngine, HandKinematicsMatchTheCore) {
 TEST(MujocoEngine, FingersClosingOnNothingReachTheirLimits) {
   World w(lShape(), 0.3, 0.5);
   const BarrettGeometry g;
-  const btVector3 centre(0.05, 0.02, 0.5);
+  const Vec3 centre(0.05, 0.02, 0.5);
   w.engine->placePalm(centre, 0.3, 45 * kDeg, {});
   w.engine->closeFingers(1.5, {2.0, 2.0, 4.0});
   double worst_mimic_deg = 0;
@@ -178,10 +180,10 @@ TEST(MujocoEngine, FingersClosingOnNothingReachTheirLimits) {
   }
   std::printf("proximal %.3f %.3f %.3f deg; worst distal mimic error %.3f deg; palm sag %.4f mm\n",
               w.engine->proximalAngle(0) / kDeg, w.engine->proximalAngle(1) / kDeg, w.engine->proximalAngle(2) / kDeg,
-              worst_mimic_deg, (w.engine->palmTransform().getOrigin() - centre).length() * 1e3);
+              worst_mimic_deg, (w.engine->palmTransform().translation - centre).norm() * 1e3);
   EXPECT_LT(worst_mimic_deg, 2.0);
   for (int f = 0; f < 3; ++f) EXPECT_NEAR(w.engine->proximalAngle(f) / kDeg, 140.0, 0.5) << f;
-  EXPECT_LT((w.engine->palmTransform().getOrigin() - centre).length() * 1e3, 1.0);
+  EXPECT_LT((w.engine->palmTransform().translation - centre).norm() * 1e3, 1.0);
   EXPECT_TRUE(w.engine->handContacts().empty());
 }
 
@@ -191,34 +193,33 @@ TEST(MujocoEngine, FingersClosingOnNothingReachTheirLimits) {
 TEST(MujocoEngine, ObjectCarriesTheExactMassProperties) {
   World w(lShape(), 0.24, 0.5, 0.0);  // no gravity: the object floats once pushed off the table
   const PrismMassProperties& mp = w.object.mass;
-  const btTransform body = w.engine->objectTransform();
-  EXPECT_NEAR(body.getOrigin().x() * 1e3, mp.centre_mm.x(), 1e-4);
-  EXPECT_NEAR(body.getOrigin().y() * 1e3, mp.centre_mm.y(), 1e-4);
-  EXPECT_NEAR(body.getOrigin().z() * 1e3, 25.0, 1e-4);
-  const btVector3 x_axis = body.getBasis().getColumn(0);
+  const Transform body = w.engine->objectTransform();
+  EXPECT_NEAR(body.translation.x() * 1e3, mp.centre_mm.x(), 1e-4);
+  EXPECT_NEAR(body.translation.y() * 1e3, mp.centre_mm.y(), 1e-4);
+  EXPECT_NEAR(body.translation.z() * 1e3, 25.0, 1e-4);
+  const Vec3 x_axis = body.rotation.column(0);
   EXPECT_NEAR(std::atan2(x_axis.y(), x_axis.x()), mp.principal_angle_rad, 1e-6);
   ASSERT_GT(std::abs(mp.principal_angle_rad), 0.1);  // the L's axes are not the contour's
-  const btTransform contour = w.engine->objectContourFrame();
-  EXPECT_LT(contour.getOrigin().length() * 1e3, 1e-4);
-  EXPECT_NEAR(contour.getBasis().getColumn(0).x(), 1.0, 1e-6);
+  const Transform contour = w.engine->objectContourFrame();
+  EXPECT_LT(contour.translation.norm() * 1e3, 1e-4);
+  EXPECT_NEAR(contour.rotation.column(0).x(), 1.0, 1e-6);
 
-  w.engine->placePalm(btVector3(0, 0, 0.4), 0, 0, {});
-  w.run(0.1, btVector3(0, 0, 0.5));  // up off the table, then coast
+  w.engine->placePalm(Vec3(0, 0, 0.4), 0, 0, {});
+  w.run(0.1, Vec3(0, 0, 0.5));  // up off the table, then coast
   w.run(0.1);
-  ASSERT_GT(w.engine->objectTransform().getOrigin().z() - 0.025, 0.005);
-  const btVector3 v0 = w.engine->objectLinearVelocity(), w0 = w.engine->objectAngularVelocity();
-  const btVector3 force(0.3, -0.2, 0.4), torque(0.004, -0.003, 0.002);
+  ASSERT_GT(w.engine->objectTransform().translation.z() - 0.025, 0.005);
+  const Vec3 v0 = w.engine->objectLinearVelocity(), w0 = w.engine->objectAngularVelocity();
+  const Vec3 force(0.3, -0.2, 0.4), torque(0.004, -0.003, 0.002);
   w.engine->step(force, torque);
-  const btVector3 dv = w.engine->objectLinearVelocity() - v0;
-  const btVector3 dw = w.engine->objectAngularVelocity() - w0;
+  const Vec3 dv = w.engine->objectLinearVelocity() - v0;
+  const Vec3 dw = w.engine->objectAngularVelocity() - w0;
   for (int i = 0; i < 3; ++i) EXPECT_NEAR(dv[i], force[i] / mp.mass_kg * kDt, 1e-6) << i;
-  const btMatrix3x3 R = w.engine->objectTransform().getBasis();
-  const btVector3 in_body = R.transpose() * torque;
-  const btVector3 expected =
-      R * btVector3(btScalar(in_body.x() / (mp.principal_kgmm2.x() * 1e-6)),
-                    btScalar(in_body.y() / (mp.principal_kgmm2.y() * 1e-6)),
-                    btScalar(in_body.z() / (mp.principal_kgmm2.z() * 1e-6))) * btScalar(kDt);
-  for (int i = 0; i < 3; ++i) EXPECT_NEAR(dw[i], expected[i], 1e-3 * expected.length()) << i;
+  const Rotation R = w.engine->objectTransform().rotation;
+  const Vec3 in_body = R.transposed() * torque;
+  const Vec3 expected =
+      R * Vec3(Real(in_body.x() / (mp.principal_kgmm2.x() * 1e-6)), Real(in_body.y() / (mp.principal_kgmm2.y() * 1e-6)),
+               Real(in_body.z() / (mp.principal_kgmm2.z() * 1e-6))) * Real(kDt);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(dw[i], expected[i], 1e-3 * expected.norm()) << i;
 }
 
 // Closed on the brick standing on the table, every finger stalls with its motor torque: the
@@ -233,18 +234,18 @@ TEST(MujocoEngine, ClosingOnABrickStallsAtTheMotorTorques) {
                 w.engine->proximalAngle(f) / kDeg, moments[f], kBrickTorques[f]);
     EXPECT_NEAR(moments[f] / kBrickTorques[f], 1.0, 0.05) << "F" << f + 1;
   }
-  const btVector3 centre = w.engine->objectTransform().getOrigin();
+  const Vec3 centre = w.engine->objectTransform().translation;
   std::array<int, 3> on{};
   for (const auto& c : w.engine->handContacts()) {
     ++on[c.finger];
     EXPECT_EQ(c.segment, FingerSegment::Distal);
-    EXPECT_NEAR(c.normal_force.length() / c.normal_n, 1.0, 1e-6);
+    EXPECT_NEAR(c.normal_force.norm() / c.normal_n, 1.0, 1e-6);
     const double inwards = c.point_world.x() < centre.x() ? 1 : -1;  // on the brick's ends: along x, inwards
     EXPECT_GT(inwards * c.normal_force.x(), 0.999 * c.normal_n);
     EXPECT_NEAR(std::abs(c.point_world.x()), 0.0605, 0.001);  // the ends, x = +-60 mm, within the margin
   }
   for (int f = 0; f < 3; ++f) EXPECT_GT(on[f], 0) << "F" << f + 1;
-  EXPECT_LT((centre - btVector3(0, 0, 0.025)).length() * 1e3, 1.0);  // not shoved
+  EXPECT_LT((centre - Vec3(0, 0, 0.025)).norm() * 1e3, 1.0);  // not shoved
 }
 
 // Friction is the trial's mu exactly, also above 1 (no combine rule): closed on the brick and
@@ -261,9 +262,9 @@ TEST(MujocoEngine, HandContactsTakeTheTrialsMuExactly) {
       w.engine->setProximalBounds(f, q, q, std::numeric_limits<double>::infinity());
     }
     const double weight = 0.1 * 9.81, rate = 10;  // N, N/s
-    std::array<btVector3, 3> start;
+    std::array<Vec3, 3> start;
     auto inDistal = [&](int f) {
-      return w.engine->distalTransform(f).inverse() * w.engine->objectTransform().getOrigin();
+      return w.engine->distalTransform(f).inverse() * w.engine->objectTransform().translation;
     };
     for (int f = 0; f < 3; ++f) start[f] = inDistal(f);
     std::vector<double> normals;  // the pads' total normal force, step by step
@@ -273,9 +274,9 @@ TEST(MujocoEngine, HandContactsTakeTheTrialsMuExactly) {
       for (const auto& c : w.engine->handContacts()) sum += c.normal_n;
       normals.push_back(sum);
       const double load = rate * i * kDt;
-      w.engine->step(btVector3(0, 0, btScalar(load)), btVector3(0, 0, 0));
+      w.engine->step(Vec3(0, 0, Real(load)), Vec3(0, 0, 0));
       double slid = 0;
-      for (int f = 0; f < 3; ++f) slid += (inDistal(f) - start[f]).length() / 3;
+      for (int f = 0; f < 3; ++f) slid += (inDistal(f) - start[f]).norm() / 3;
       if (slid > 0.001) slip_load = load;
     }
     ASSERT_GT(slip_load, 0) << "never slid";
@@ -295,7 +296,7 @@ TEST(MujocoEngine, HandContactsTakeTheTrialsMuExactly) {
 TEST(MujocoEngine, ProximalBoundsAndBreakaway) {
   World w(lShape(), 0.3, 0.5);
   const BarrettGeometry g;
-  w.engine->placePalm(btVector3(0, 0, 0.5), 0, 0, {});
+  w.engine->placePalm(Vec3(0, 0, 0.5), 0, 0, {});
   w.engine->closeFingers(1.5, {1.0, 1.0, 1.0});
   const double infinity = std::numeric_limits<double>::infinity();
   w.engine->setProximalBounds(0, 0, 50 * kDeg, infinity);
@@ -328,13 +329,13 @@ TEST(MujocoEngine, IdenticalRunsAreBitIdentical) {
   auto run = [] {
     World w(brick(), 0.3, 0.6);
     closeOnBrick(w);
-    w.engine->setPalmTarget(kBrickPalm + btVector3(0, 0, 0.02), kBrickYaw, btVector3(0, 0, 0));
+    w.engine->setPalmTarget(kBrickPalm + Vec3(0, 0, 0.02), kBrickYaw, Vec3(0, 0, 0));
     w.run(0.2);
     std::vector<double> state;
-    const btTransform t = w.engine->objectTransform();
-    for (int i = 0; i < 3; ++i) state.push_back(t.getOrigin()[i]);
-    const btQuaternion q = t.getRotation();
-    for (double v : {q.x(), q.y(), q.z(), q.w()}) state.push_back(v);
+    const Transform t = w.engine->objectTransform();
+    for (int i = 0; i < 3; ++i) state.push_back(t.translation[i]);
+    const Quat q = t.quat();
+    for (double v : {q.x, q.y, q.z, q.w}) state.push_back(v);
     for (int f = 0; f < 3; ++f) {
       state.push_back(w.engine->proximalAngle(f));
       state.push_back(w.engine->distalAngle(f));
@@ -360,11 +361,11 @@ TEST(MujocoEngine, DivergenceReadsAsNonFinite) {
     World w(brick(), 0.3, 0.5);
     w.engine->placePalm(kBrickPalm, kBrickYaw, 0, {});
     w.run(0.01);
-    w.engine->step(btVector3(0, 0, 1e12f), btVector3(0, 0, 0));  // qacc beyond MuJoCo's bound
-    EXPECT_FALSE(std::isfinite(w.engine->objectLinearVelocity().length()));
-    EXPECT_FALSE(std::isfinite(w.engine->objectAngularVelocity().length()));
+    w.engine->step(Vec3(0, 0, 1e12f), Vec3(0, 0, 0));  // qacc beyond MuJoCo's bound
+    EXPECT_FALSE(std::isfinite(w.engine->objectLinearVelocity().norm()));
+    EXPECT_FALSE(std::isfinite(w.engine->objectAngularVelocity().norm()));
     w.run(0.01);
-    EXPECT_FALSE(std::isfinite(w.engine->objectLinearVelocity().length()));
+    EXPECT_FALSE(std::isfinite(w.engine->objectLinearVelocity().norm()));
     EXPECT_TRUE(w.engine->handContacts().empty());
     EXPECT_EQ(w.engine->steps(), 11);
   }
@@ -373,10 +374,10 @@ TEST(MujocoEngine, DivergenceReadsAsNonFinite) {
     w.engine->placePalm(kBrickPalm, kBrickYaw, 0, {});
     w.run(0.01);
     const double nan = std::numeric_limits<double>::quiet_NaN();
-    w.engine->setObjectLinearVelocity(btVector3(btScalar(nan), 0, 0));
-    EXPECT_FALSE(std::isfinite(w.engine->objectLinearVelocity().length()));
+    w.engine->setObjectLinearVelocity(Vec3(Real(nan), 0, 0));
+    EXPECT_FALSE(std::isfinite(w.engine->objectLinearVelocity().norm()));
     w.run(kDt);
-    EXPECT_FALSE(std::isfinite(w.engine->objectLinearVelocity().length()));
+    EXPECT_FALSE(std::isfinite(w.engine->objectLinearVelocity().norm()));
   }
 }
 

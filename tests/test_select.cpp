@@ -230,13 +230,15 @@ TEST(Select, GraspPosePutsThePadsOnThePlannedContacts) {
       const Configuration& cfg = r.configs[static_cast<std::size_t>(r.config_order[i])].config;
       const physics::GraspPose pose = physics::graspPose(contour, cfg, settings);
       const auto& m = pose.object_from_palm_m;  // column-major
-      auto b = [&](int i) { return btScalar(m[static_cast<std::size_t>(i)]); };
-      const btTransform object_from_palm(btMatrix3x3(b(0), b(4), b(8), b(1), b(5), b(9), b(2), b(6), b(10)),
-                                         btVector3(b(12), b(13), b(14)));
+      physics::Rotation::Matrix rotation;
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) rotation(r, c) = physics::Real(m[static_cast<std::size_t>(4 * c + r)]);
+      const physics::Transform object_from_palm{
+          physics::Rotation(rotation), physics::Vec3(physics::Real(m[12]), physics::Real(m[13]), physics::Real(m[14]))};
       EXPECT_NEAR(std::atan2(m[1], m[0]), pose.yaw_rad, 1e-12);
       EXPECT_DOUBLE_EQ(m[10], 1.0);  // the palm's z axis vertical
       EXPECT_NEAR(pose.object_from_palm_m[14] * 1e3, pose.palm_z_mm, 1e-9);
-      const std::vector<btTransform> frames = physics::linkFramesInPalm(hand, pose.spread_rad, pose.closing_rad);
+      const std::vector<physics::Transform> frames = physics::linkFramesInPalm(hand, pose.spread_rad, pose.closing_rad);
       // An engine's hand placed at the pose: its link frames are the URDF's.
       physics::EngineSetup s;
       s.hand = &hand;
@@ -246,8 +248,8 @@ TEST(Select, GraspPosePutsThePadsOnThePlannedContacts) {
       s.time_step_s = settings.time_step_s;
       s.gravity_mps2 = 9.81;
       const auto engine = physics::makeEngine(physics::EngineKind::Bullet, s);
-      engine->placePalm(object_from_palm.getOrigin(), pose.yaw_rad, pose.spread_rad, pose.closing_rad);
-      std::map<std::string, btTransform> placed;
+      engine->placePalm(object_from_palm.translation, pose.yaw_rad, pose.spread_rad, pose.closing_rad);
+      std::map<std::string, physics::Transform> placed;
       for (const auto& [link, t] : engine->linkTransforms()) placed[link] = t;
       for (int f = 0; f < 3; ++f) {
         // Where the pad meets a wall across the finger's push at the planned contact: the
@@ -258,19 +260,20 @@ TEST(Select, GraspPosePutsThePadsOnThePlannedContacts) {
         const physics::HandModel::Link& l = hand.links[static_cast<std::size_t>(link)];
         ASSERT_TRUE(l.collision);
         const FingerLine line = fingerLine(g, f, cfg.spread_rad);
-        const btVector3 push = object_from_palm.getBasis() * btVector3(btScalar(line.push.x()), btScalar(line.push.y()), 0);
-        const btTransform t = object_from_palm * frames[static_cast<std::size_t>(link)] * l.collision_origin;
-        std::vector<btVector3> v;
+        const physics::Vec3 push =
+            object_from_palm.rotation * physics::Vec3(physics::Real(line.push.x()), physics::Real(line.push.y()), 0);
+        const physics::Transform t = object_from_palm * frames[static_cast<std::size_t>(link)] * l.collision_origin;
+        std::vector<physics::Vec3> v;
         double far = -1e9;
         for (const auto& p : l.collision->vertices_m) {
-          v.push_back(t * btVector3(p[0], p[1], p[2]));
-          far = std::max(far, double(v.back().dot(push)));
+          v.push_back(t * physics::Vec3(p[0], p[1], p[2]));
+          far = std::max(far, double(physics::dot(v.back(), push)));
         }
-        btVector3 pad(0, 0, 0);
+        physics::Vec3 pad = physics::Vec3::Zero();
         int k = 0;
         for (const auto& p : v)
-          if (p.dot(push) > far - 0.2e-3) pad += p, ++k;
-        pad /= btScalar(k);
+          if (physics::dot(p, push) > far - 0.2e-3) pad += p, ++k;
+        pad /= physics::Real(k);
         const Vec2 planned = cfg.contacts_mm[f];
         EXPECT_LT(std::hypot(pad.x() * 1e3 - planned.x(), pad.y() * 1e3 - planned.y()), 2.0)
             << name << " config " << cfg.id << " finger " << f << " pad at z " << pad.z() * 1e3;
@@ -278,8 +281,8 @@ TEST(Select, GraspPosePutsThePadsOnThePlannedContacts) {
         EXPECT_LT(pad.z() * 1e3, settings.object_height_mm);
         // The engine's hand, placed there, has the same link frame.
         ASSERT_TRUE(placed.count(joint.child));
-        const btTransform urdf = object_from_palm * frames[static_cast<std::size_t>(link)];
-        EXPECT_LT((placed[joint.child].getOrigin() - urdf.getOrigin()).length() * 1e3, 0.5)
+        const physics::Transform urdf = object_from_palm * frames[static_cast<std::size_t>(link)];
+        EXPECT_LT(physics::length(placed[joint.child].translation - urdf.translation) * 1e3, 0.5)
             << name << " config " << cfg.id << " finger " << f;
         ++checked;
       }

@@ -378,16 +378,16 @@ TEST_P(EnginePhysics, ObjectOnTheTableStaysPut) {
   s.hand = &hand;
   s.object = &object;
   const auto engine = makeEngine(GetParam(), s);
-  engine->placePalm(btVector3(0, 0, 0.5), 0, 0, {});
-  const btVector3 p0 = engine->objectTransform().getOrigin();
-  for (int i = 0; i < static_cast<int>(5.0 / s.time_step_s); ++i) engine->step(btVector3(0, 0, 0), btVector3(0, 0, 0));
-  const btVector3 p1 = engine->objectTransform().getOrigin();
+  engine->placePalm(Vec3(0, 0, 0.5f), 0, 0, {});
+  const Vec3 p0 = engine->objectTransform().translation;
+  for (int i = 0; i < static_cast<int>(5.0 / s.time_step_s); ++i) engine->step(Vec3::Zero(), Vec3::Zero());
+  const Vec3 p1 = engine->objectTransform().translation;
   std::printf("%s: drift %.4f mm, sink %.4f mm\n", engineName(GetParam()),
               std::hypot(p1.x() - p0.x(), p1.y() - p0.y()) * 1e3, (p0.z() - p1.z()) * 1e3);
   EXPECT_LT(std::hypot(p1.x() - p0.x(), p1.y() - p0.y()) * 1e3, 0.1) << "horizontal drift, mm";
   EXPECT_LT(std::abs(p1.z() - p0.z()) * 1e3, 0.5) << "sink, mm";
-  EXPECT_GT(engine->objectTransform().getBasis().getColumn(2).z(), 0.99999);
-  EXPECT_LT(engine->objectLinearVelocity().length(), 1e-3);
+  EXPECT_GT(engine->objectTransform().rotation.column(2).z(), 0.99999);
+  EXPECT_LT(length(engine->objectLinearVelocity()), 1e-3);
 }
 
 // The graded outcome follows its documented settings: a clean grip is held but not clean

@@ -115,11 +115,15 @@ mjtNum profileClockS() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-btTransform transformOf(const mjtNum* pos, const mjtNum* mat) {
-  return btTransform(btMatrix3x3(btScalar(mat[0]), btScalar(mat[1]), btScalar(mat[2]), btScalar(mat[3]),
-                                 btScalar(mat[4]), btScalar(mat[5]), btScalar(mat[6]), btScalar(mat[7]),
-                                 btScalar(mat[8])),
-                     btVector3(btScalar(pos[0]), btScalar(pos[1]), btScalar(pos[2])));
+// MuJoCo's double-precision state in the interface's Real (rigid.hpp), rounded once here.
+Vec3 vec3Of(const mjtNum* v) { return Vec3(Real(v[0]), Real(v[1]), Real(v[2])); }
+
+// A frame from its position and its row-major rotation matrix.
+Transform transformOf(const mjtNum* pos, const mjtNum* mat) {
+  Rotation::Matrix m;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) m(r, c) = Real(mat[3 * r + c]);
+  return Transform(Rotation(m), vec3Of(pos));
 }
 
 class MujocoEngine final : public Engine {
@@ -127,21 +131,21 @@ public:
   explicit MujocoEngine(const EngineSetup& setup);
 
   void setSolverIterations(int iterations) override { m_->opt.iterations = iterations; }
-  void step(const btVector3& load_n, const btVector3& load_nm) override;
+  void step(const Vec3& load_n, const Vec3& load_nm) override;
   long steps() const override { return steps_; }
   StepProfile stepProfile() const override { return profile_; }
   double timeStepS() const override { return m_->opt.timestep; }
-  btTransform tableTransform() const override;
+  Transform tableTransform() const override;
 
-  btTransform objectTransform() const override;
-  btTransform objectContourFrame() const override { return objectTransform() * body_from_contour_; }
-  btVector3 objectLinearVelocity() const override;
-  btVector3 objectAngularVelocity() const override;
-  void setObjectLinearVelocity(const btVector3& v) override;
+  Transform objectTransform() const override;
+  Transform objectContourFrame() const override { return objectTransform() * body_from_contour_; }
+  Vec3 objectLinearVelocity() const override;
+  Vec3 objectAngularVelocity() const override;
+  void setObjectLinearVelocity(const Vec3& v) override;
 
-  void placePalm(const btVector3& centre_m, double yaw_rad, double spread_rad,
+  void placePalm(const Vec3& centre_m, double yaw_rad, double spread_rad,
                  const std::array<double, 3>& proximal_rad) override;
-  void setPalmTarget(const btVector3& centre_m, double yaw_rad, const btVector3& velocity_mps) override;
+  void setPalmTarget(const Vec3& centre_m, double yaw_rad, const Vec3& velocity_mps) override;
   void closeFingers(double velocity_radps, const std::array<double, 3>& torque_nm) override;
   void breakAway(int finger) override { broken_away_.at(finger) = closing_; }
   bool brokenAway(int finger) const override { return broken_away_.at(finger); }
@@ -149,9 +153,9 @@ public:
 
   double proximalAngle(int finger) const override { return q(proximal_.at(finger)); }
   double distalAngle(int finger) const override { return q(distal_.at(finger)); }
-  btTransform palmTransform() const override { return bodyPose(link_body_[0]); }
-  btTransform distalTransform(int finger) const override;
-  std::vector<std::pair<std::string, btTransform>> linkTransforms() const override;
+  Transform palmTransform() const override { return bodyPose(link_body_[0]); }
+  Transform distalTransform(int finger) const override;
+  std::vector<std::pair<std::string, Transform>> linkTransforms() const override;
   std::vector<HandContact> handContacts() const override;
 
 private:
@@ -171,11 +175,11 @@ private:
   Joint joint(const std::string& mjcf_name, int model_joint) const;
   double q(const Joint& j) const { return d_->qpos[j.qpos]; }
   double qd(const Joint& j) const { return d_->qvel[j.dof]; }
-  btTransform bodyPose(int body) const { return transformOf(d_->xpos + 3 * body, d_->xmat + 9 * body); }
+  Transform bodyPose(int body) const { return transformOf(d_->xpos + 3 * body, d_->xmat + 9 * body); }
   bool diverged() const;
 
   // One step: mj_step1, the controllers and the load, mj_step2, the new state's link poses.
-  void advance(const btVector3& load_n, const btVector3& load_nm);
+  void advance(const Vec3& load_n, const Vec3& load_nm);
   // The controllers, once per step after mj_step1 (state-derived quantities are current).
   void control();
   double servoTimeConstant(double tau) const { return std::max(tau, kMinServoSteps * m_->opt.timestep); }
@@ -199,7 +203,7 @@ private:
 
   // The scene's indices.
   int object_body_ = -1, object_qpos_ = 0, object_dof_ = 0;
-  btTransform body_from_contour_;
+  Transform body_from_contour_;
   std::vector<int> link_body_;   // model link -> MuJoCo body
   std::vector<int> geom_link_;   // MuJoCo geom -> model link, or -1
   std::vector<bool> geom_object_;  // MuJoCo geom -> an object piece
@@ -233,10 +237,10 @@ MujocoEngine::MujocoEngine(const EngineSetup& setup)
     : hand_(handOf(setup)), joints_(findBarrettJoints(hand_, setup.geometry)) {
   installHandlers();
   const auto& mp = setup.object->mass;
-  btTransform world_from_body;  // as ObjectBody's: at rest on the table, contour frame = world frame
-  world_from_body.setOrigin(btVector3(btScalar(mp.centre_mm.x() * kMmToM), btScalar(mp.centre_mm.y() * kMmToM),
-                                      btScalar(mp.centre_mm.z() * kMmToM)));
-  world_from_body.setBasis(btMatrix3x3(btQuaternion(btVector3(0, 0, 1), btScalar(mp.principal_angle_rad))));
+  // As ObjectBody's: at rest on the table, contour frame = world frame.
+  const Transform world_from_body(
+      Quat::axisAngle(Vec3(0, 0, 1), Real(mp.principal_angle_rad)),
+      Vec3(Real(mp.centre_mm.x() * kMmToM), Real(mp.centre_mm.y() * kMmToM), Real(mp.centre_mm.z() * kMmToM)));
   body_from_contour_ = world_from_body.inverse();
 
   m_ = compile(sceneMjcf(setup, hand_, body_from_contour_), hand_);
@@ -266,7 +270,7 @@ MujocoEngine::MujocoEngine(const EngineSetup& setup)
   findJoints();
   unit_.assign(static_cast<std::size_t>(m_->nv), 0);
   column_.assign(static_cast<std::size_t>(m_->nv), 0);
-  placePalm(btVector3(0, 0, 0), 0.0, 0.0, {});
+  placePalm(Vec3::Zero(), 0.0, 0.0, {});
 }
 
 MujocoEngine::Joint MujocoEngine::joint(const std::string& mjcf_name, int model_joint) const {
@@ -306,44 +310,40 @@ void MujocoEngine::findJoints() {
   }
 }
 
-btTransform MujocoEngine::tableTransform() const {
-  btTransform t = btTransform::getIdentity();  // the Bullet table's 2 m x 2 m x 0.1 m box frame
-  t.setOrigin(btVector3(0, 0, -0.05f));
-  return t;
+Transform MujocoEngine::tableTransform() const {
+  return Transform(Rotation(), Vec3(0, 0, -0.05f));  // the Bullet table's 2 m x 2 m x 0.1 m box frame
 }
 
-btTransform MujocoEngine::objectTransform() const {
+// A free joint's qpos: the position, then the quaternion w x y z.
+Transform MujocoEngine::objectTransform() const {
   const mjtNum* p = d_->qpos + object_qpos_;
-  return btTransform(btQuaternion(btScalar(p[4]), btScalar(p[5]), btScalar(p[6]), btScalar(p[3])),
-                     btVector3(btScalar(p[0]), btScalar(p[1]), btScalar(p[2])));
+  return Transform(Quat{Real(p[4]), Real(p[5]), Real(p[6]), Real(p[3])}, vec3Of(p));
 }
 
 // A diverged world (MuJoCo reset its data) reads as a non-finite object: the protocol's
 // watchdog reports the trial unstable instead of going on from the reset state.
-btVector3 MujocoEngine::objectLinearVelocity() const {
-  if (diverged_) return btVector3(btScalar(kNaN), btScalar(kNaN), btScalar(kNaN));
-  const mjtNum* v = d_->qvel + object_dof_;
-  return btVector3(btScalar(v[0]), btScalar(v[1]), btScalar(v[2]));
+Vec3 MujocoEngine::objectLinearVelocity() const {
+  if (diverged_) return Vec3::Constant(Real(kNaN));
+  return vec3Of(d_->qvel + object_dof_);
 }
 
 // A free joint's angular velocity is in the body frame.
-btVector3 MujocoEngine::objectAngularVelocity() const {
-  if (diverged_) return btVector3(btScalar(kNaN), btScalar(kNaN), btScalar(kNaN));
-  const mjtNum* w = d_->qvel + object_dof_ + 3;
-  return objectTransform().getBasis() * btVector3(btScalar(w[0]), btScalar(w[1]), btScalar(w[2]));
+Vec3 MujocoEngine::objectAngularVelocity() const {
+  if (diverged_) return Vec3::Constant(Real(kNaN));
+  return objectTransform().rotation * vec3Of(d_->qvel + object_dof_ + 3);
 }
 
-void MujocoEngine::setObjectLinearVelocity(const btVector3& v) {
+void MujocoEngine::setObjectLinearVelocity(const Vec3& v) {
   for (int i = 0; i < 3; ++i) d_->qvel[object_dof_ + i] = v[i];
 }
 
-void MujocoEngine::placePalm(const btVector3& centre_m, double yaw_rad, double spread_rad,
+void MujocoEngine::placePalm(const Vec3& centre_m, double yaw_rad, double spread_rad,
                              const std::array<double, 3>& proximal_rad) {
   for (int i = 0; i < m_->nv; ++i) {
     if (i >= object_dof_ && i < object_dof_ + 6) continue;
     d_->qvel[i] = 0;
   }
-  setPalmTarget(centre_m, yaw_rad, btVector3(0, 0, 0));
+  setPalmTarget(centre_m, yaw_rad, Vec3::Zero());
   for (int k = 0; k < 4; ++k) d_->qpos[mount_[k].qpos] = mount_target_[k];
   spread_target_ = spread_rad;
   for (int f = 0; f < 2; ++f)
@@ -362,7 +362,7 @@ void MujocoEngine::placePalm(const btVector3& centre_m, double yaw_rad, double s
   mj_kinematics(m_.get(), d_.get());
 }
 
-void MujocoEngine::setPalmTarget(const btVector3& centre_m, double yaw_rad, const btVector3& velocity_mps) {
+void MujocoEngine::setPalmTarget(const Vec3& centre_m, double yaw_rad, const Vec3& velocity_mps) {
   mount_target_ = {centre_m.x(), centre_m.y(), centre_m.z(), yaw_rad};
   mount_velocity_ = {velocity_mps.x(), velocity_mps.y(), velocity_mps.z(), 0.0};
 }
@@ -387,13 +387,13 @@ void MujocoEngine::setProximalBounds(int finger, double lower_rad, double upper_
   m_->jnt_range[2 * p.id + 1] = rigid ? std::min(p.upper, upper_rad) : p.upper;
 }
 
-btTransform MujocoEngine::distalTransform(int finger) const {
+Transform MujocoEngine::distalTransform(int finger) const {
   // hand_model.hpp: joints[i] has child links[i + 1].
   return bodyPose(link_body_[static_cast<std::size_t>(distal_.at(finger).model + 1)]);
 }
 
-std::vector<std::pair<std::string, btTransform>> MujocoEngine::linkTransforms() const {
-  std::vector<std::pair<std::string, btTransform>> out;
+std::vector<std::pair<std::string, Transform>> MujocoEngine::linkTransforms() const {
+  std::vector<std::pair<std::string, Transform>> out;
   for (std::size_t i = 0; i < hand_.links.size(); ++i) out.emplace_back(hand_.links[i].name, bodyPose(link_body_[i]));
   return out;
 }
@@ -416,10 +416,10 @@ std::vector<HandContact> MujocoEngine::handContacts() const {
     mjtNum f[6];
     mj_contactForce(m_.get(), d_.get(), i, f);
     if (!(f[0] > 0)) continue;
-    const btVector3 normal(btScalar(c.frame[0]), btScalar(c.frame[1]), btScalar(c.frame[2]));
-    const btVector3 away = object_first ? normal : -normal;  // from the object towards the finger
-    const btVector3 point(btScalar(c.pos[0]), btScalar(c.pos[1]), btScalar(c.pos[2]));
-    out.push_back({finger, link_segment_[static_cast<std::size_t>(link)], point, -away * btScalar(f[0]), double(f[0])});
+    const Vec3 normal = vec3Of(c.frame);
+    const Vec3 away = object_first ? normal : Vec3(-normal);  // from the object towards the finger
+    out.push_back({finger, link_segment_[static_cast<std::size_t>(link)], vec3Of(c.pos), -away * Real(f[0]),
+                   double(f[0])});
   }
   return out;
 }
@@ -430,7 +430,7 @@ bool MujocoEngine::diverged() const {
   return false;
 }
 
-void MujocoEngine::step(const btVector3& load_n, const btVector3& load_nm) {
+void MujocoEngine::step(const Vec3& load_n, const Vec3& load_nm) {
   ++steps_;
   if (diverged_) return;  // the data were reset: nothing left to simulate
   if (!stepProfilingEnabled()) {
@@ -452,7 +452,7 @@ void MujocoEngine::step(const btVector3& load_n, const btVector3& load_nm) {
   profile_.rows += d_->nefc;
 }
 
-void MujocoEngine::advance(const btVector3& load_n, const btVector3& load_nm) {
+void MujocoEngine::advance(const Vec3& load_n, const Vec3& load_nm) {
   mj_step1(m_.get(), d_.get());
   control();
   mjtNum* xfrc = d_->xfrc_applied + 6 * object_body_;

@@ -65,20 +65,20 @@ public:
     out_ << v;
     return *this;
   }
-  Xml& vec(const btVector3& v) {
+  Xml& vec(const Vec3& v) {
     out_ << double(v.x()) << ' ' << double(v.y()) << ' ' << double(v.z());
     return *this;
   }
   // MuJoCo's quaternions are w x y z.
-  Xml& quat(const btQuaternion& q) {
-    out_ << double(q.w()) << ' ' << double(q.x()) << ' ' << double(q.y()) << ' ' << double(q.z());
+  Xml& quat(const Quat& q) {
+    out_ << double(q.w) << ' ' << double(q.x) << ' ' << double(q.y) << ' ' << double(q.z);
     return *this;
   }
-  Xml& pose(const btTransform& t) {
+  Xml& pose(const Transform& t) {
     out_ << " pos='";
-    vec(t.getOrigin());
+    vec(t.translation);
     out_ << "' quat='";
-    quat(t.getRotation());
+    quat(t.quat());
     out_ << "'";
     return *this;
   }
@@ -93,7 +93,7 @@ struct Scene {
   const EngineSetup& s;
   const ObjectModel& obj;
   const HandModel& hand;
-  const btTransform& body_from_contour;
+  const Transform& body_from_contour;
 };
 
 // The compiler, the solver's options, the room for contacts and the defaults.
@@ -136,7 +136,7 @@ std::map<const TriangleMesh*, int> writeAssets(Xml& x, const Scene& sc) {
     x << "<mesh name='piece" << k << "' vertex='";
     for (double z : {m_mm, obj.height_mm - m_mm})
       for (const auto& v : obj.pieces_mm[k]) {
-        x.vec(sc.body_from_contour * btVector3(btScalar(v.x() * kMmToM), btScalar(v.y() * kMmToM), btScalar(z * kMmToM)));
+        x.vec(sc.body_from_contour * Vec3(Real(v.x() * kMmToM), Real(v.y() * kMmToM), Real(z * kMmToM)));
         x << ' ';
       }
     x << "'/>\n";
@@ -234,7 +234,7 @@ void writeContacts(Xml& x, const Scene& sc) {
 
 }  // namespace
 
-std::string sceneMjcf(const EngineSetup& s, const HandModel& hand, const btTransform& body_from_contour) {
+std::string sceneMjcf(const EngineSetup& s, const HandModel& hand, const Transform& body_from_contour) {
   const Scene sc{s, *s.object, hand, body_from_contour};
   Xml x;
   writeOptions(x, sc);

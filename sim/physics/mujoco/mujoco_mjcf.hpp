@@ -16,6 +16,6 @@ namespace gripsim::physics {
 // contour frame). Every name is ours (link<i>, j<i>, piece<k>, mount_x ... mount_yaw,
 // carriage<k>, object, table), never one from the URDF, so that no description can make the
 // text invalid.
-std::string sceneMjcf(const EngineSetup& s, const HandModel& hand, const btTransform& body_from_contour);
+std::string sceneMjcf(const EngineSetup& s, const HandModel& hand, const Transform& body_from_contour);
 
 }  // namespace gripsim::physics

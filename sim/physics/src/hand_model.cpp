@@ -23,9 +23,9 @@
 namespace gripsim::physics {
 namespace {
 
-btTransform toBt(const urdf::Pose& p) {
-  return btTransform(btQuaternion(p.rotation.x, p.rotation.y, p.rotation.z, p.rotation.w),
-                     btVector3(p.position.x, p.position.y, p.position.z));
+Transform transformOf(const urdf::Pose& p) {
+  return Transform(Quat{Real(p.rotation.x), Real(p.rotation.y), Real(p.rotation.z), Real(p.rotation.w)},
+                   Vec3(Real(p.position.x), Real(p.position.y), Real(p.position.z)));
 }
 
 std::string directoryOf(const std::string& path) {
@@ -102,10 +102,9 @@ void setInertial(HandModel::Link& out, const urdf::Inertial& in, const std::stri
     throw InputError(urdf_path, "link " + out.name + ": inertia tensor is not positive definite");
   out.mass_kg = in.mass;
   out.inertia_diag_kgm2 = {moments[0], moments[1], moments[2]};
-  const btTransform origin = toBt(in.origin);
-  const btMatrix3x3 principal(axes(0, 0), axes(0, 1), axes(0, 2), axes(1, 0), axes(1, 1), axes(1, 2),
-                              axes(2, 0), axes(2, 1), axes(2, 2));
-  out.inertial_origin = btTransform(origin.getBasis() * principal, origin.getOrigin());
+  const Transform origin = transformOf(in.origin);
+  const Rotation principal(axes.cast<Real>());
+  out.inertial_origin = Transform(origin.rotation * principal, origin.translation);
 }
 
 }  // namespace
@@ -164,12 +163,12 @@ HandModel loadHandModel(const std::string& urdf_path) {
     if (l.visual)
       if (const urdf::Mesh* m = meshOf(l.visual->geometry)) {
         link.visual = meshes.load(l.name, *m);
-        link.visual_origin = toBt(l.visual->origin);
+        link.visual_origin = transformOf(l.visual->origin);
       }
     if (l.collision)
       if (const urdf::Mesh* m = meshOf(l.collision->geometry)) {
         link.collision = meshes.load(l.name, *m);
-        link.collision_origin = toBt(l.collision->origin);
+        link.collision_origin = transformOf(l.collision->origin);
       }
     model.links.push_back(std::move(link));
   };
@@ -188,11 +187,11 @@ HandModel loadHandModel(const std::string& urdf_path) {
         case urdf::Joint::FIXED: joint.type = HandModel::Joint::Type::Fixed; break;
         default: throw InputError(urdf_path, "joint " + j->name + ": only revolute, continuous, prismatic and fixed joints are supported");
       }
-      joint.origin = toBt(j->parent_to_joint_origin_transform);
-      btVector3 axis(j->axis.x, j->axis.y, j->axis.z);
+      joint.origin = transformOf(j->parent_to_joint_origin_transform);
+      Vec3 axis(Real(j->axis.x), Real(j->axis.y), Real(j->axis.z));
       if (joint.type != HandModel::Joint::Type::Fixed) {
-        if (!(axis.length() > 1e-9)) throw InputError(urdf_path, "joint " + j->name + " has a zero axis");
-        axis.normalize();
+        if (!(length(axis) > 1e-9)) throw InputError(urdf_path, "joint " + j->name + " has a zero axis");
+        axis = normalized(axis);
       }
       joint.axis = axis;
       if (j->limits) {
@@ -233,14 +232,14 @@ namespace {
 std::string disagreement(const HandModel& model, const BarrettGeometry& g) {
   std::ostringstream why;
   for (double spread : {0.0, kPi / 3}) {
-    const std::vector<btTransform> frames = linkFramesInPalm(model, spread, {});
+    const std::vector<Transform> frames = linkFramesInPalm(model, spread, {});
     for (int f = 0; f < 3; ++f) {
       const std::string prox = kProximalJointNames[f];
       const HandModel::Joint& pj = model.joints[model.jointIndex(prox)];
-      const btTransform knuckle = frames[model.linkIndex(pj.parent)] * pj.origin;
+      const Transform knuckle = frames[model.linkIndex(pj.parent)] * pj.origin;
       const FingerLine line = fingerLine(g, f, spread);
-      const double error_mm = std::hypot(knuckle.getOrigin().x() * 1e3 - line.knuckle_mm.x(),
-                                         knuckle.getOrigin().y() * 1e3 - line.knuckle_mm.y());
+      const double error_mm = std::hypot(knuckle.translation.x() * 1e3 - line.knuckle_mm.x(),
+                                         knuckle.translation.y() * 1e3 - line.knuckle_mm.y());
       if (error_mm > 0.1) {
         why << prox << " sits " << error_mm << " mm from BarrettGeometry's knuckle";
         return why.str();
@@ -249,7 +248,7 @@ std::string disagreement(const HandModel& model, const BarrettGeometry& g) {
   }
   for (int f = 0; f < 3; ++f) {
     const HandModel::Joint& d = model.joints[model.jointIndex(kDistalJointNames[f])];
-    if (std::abs(d.origin.getOrigin().length() * 1e3 - g.proximal_mm) > 0.1)
+    if (std::abs(length(d.origin.translation) * 1e3 - g.proximal_mm) > 0.1)
       return std::string(kDistalJointNames[f]) + " is not proximal_mm from its knuckle";
     if (std::abs(d.mimic_multiplier - g.distal_coupling) > 1e-6 || std::abs(d.mimic_offset_rad - g.distal_offset_rad) > 1e-6)
       return std::string(kDistalJointNames[f]) + "'s mimic is not BarrettGeometry's distal coupling";
@@ -274,15 +273,15 @@ std::vector<double> jointAngles(const HandModel& model, double spread_rad, const
   return q;
 }
 
-std::vector<btTransform> linkFramesInPalm(const HandModel& model, double spread_rad,
-                                          const std::array<double, 3>& proximal_rad) {
+std::vector<Transform> linkFramesInPalm(const HandModel& model, double spread_rad,
+                                        const std::array<double, 3>& proximal_rad) {
   const std::vector<double> q = jointAngles(model, spread_rad, proximal_rad);
-  std::vector<btTransform> frames(model.links.size(), btTransform::getIdentity());
+  std::vector<Transform> frames(model.links.size());
   for (std::size_t j = 0; j < model.joints.size(); ++j) {  // tree order: a parent comes first
     const HandModel::Joint& jt = model.joints[j];
-    btTransform motion = btTransform::getIdentity();
-    if (jt.type == HandModel::Joint::Type::Prismatic) motion.setOrigin(jt.axis * btScalar(q[j]));
-    else if (jt.type != HandModel::Joint::Type::Fixed) motion.setRotation(btQuaternion(jt.axis, btScalar(q[j])));
+    Transform motion;
+    if (jt.type == HandModel::Joint::Type::Prismatic) motion.translation = jt.axis * Real(q[j]);
+    else if (jt.type != HandModel::Joint::Type::Fixed) motion.rotation = Rotation(Quat::axisAngle(jt.axis, Real(q[j])));
     frames[j + 1] = frames[model.linkIndex(jt.parent)] * jt.origin * motion;
   }
   return frames;

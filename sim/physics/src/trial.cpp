@@ -103,8 +103,8 @@ void TrialRun::advanceGuides(double closing_s) {
                                kRigid);
 }
 
-btVector3 TrialRun::objectInPalm() const {
-  return engine_->palmTransform().inverse() * engine_->objectTransform().getOrigin();
+Vec3 TrialRun::objectInPalm() const {
+  return engine_->palmTransform().inverse() * engine_->objectTransform().translation;
 }
 
 void TrialRun::moment(const std::string& name) {
@@ -122,16 +122,16 @@ void TrialRun::moment(const std::string& name) {
 }
 
 bool TrialRun::unstable() {
-  const btVector3 p = engine_->objectTransform().getOrigin(), v = engine_->objectLinearVelocity(),
-                  w = engine_->objectAngularVelocity();
-  const btVector3 palm = engine_->palmTransform().getOrigin();
+  const Vec3 p = engine_->objectTransform().translation, v = engine_->objectLinearVelocity(),
+             w = engine_->objectAngularVelocity();
+  const Vec3 palm = engine_->palmTransform().translation;
   std::ostringstream why;
-  if (!std::isfinite(p.length2() + v.length2() + w.length2() + palm.length2()))
+  if (!std::isfinite(dot(p, p) + dot(v, v) + dot(w, w) + dot(palm, palm)))
     why << "non-finite object or palm state";
-  else if (v.length() > kMaxSpeedMps)
-    why << "object speed " << v.length() << " m/s";
-  else if (w.length() > kMaxSpinRadps)
-    why << "object spin " << w.length() << " rad/s";
+  else if (length(v) > kMaxSpeedMps)
+    why << "object speed " << length(v) << " m/s";
+  else if (length(w) > kMaxSpinRadps)
+    why << "object spin " << length(w) << " rad/s";
   else if (std::abs(p.x()) > 2 || std::abs(p.y()) > 2 || p.z() < -0.1 || p.z() > 2)
     why << "object left the scene";
   else
@@ -146,23 +146,23 @@ bool TrialRun::unstable() {
   return true;
 }
 
-void TrialRun::step(const btVector3& load_n, const btVector3& load_nm) {
+void TrialRun::step(const Vec3& load_n, const Vec3& load_nm) {
   advanceGuides(engine_->timeS() + dt_ - close_start_s_);
   engine_->step(load_n, load_nm);
   if (engine_->steps() == faults_.nan_object_velocity_at_step)
-    engine_->setObjectLinearVelocity(btVector3(btScalar(kNaN), 0, 0));
+    engine_->setObjectLinearVelocity(Vec3(Real(kNaN), 0, 0));
   last_contacts_ = engine_->handContacts();
   // Each finger's contact: the force-weighted centre of its contact points, object frame.
   std::array<double, 3> force{};
-  std::array<btVector3, 3> centre{btVector3(0, 0, 0), btVector3(0, 0, 0), btVector3(0, 0, 0)};
-  const btTransform contour_from_world = engine_->objectContourFrame().inverse();
+  std::array<Vec3, 3> centre{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
+  const Transform contour_from_world = engine_->objectContourFrame().inverse();
   for (const auto& c : last_contacts_) {
     force[c.finger] += c.normal_n;
-    centre[c.finger] += contour_from_world * c.point_world * btScalar(c.normal_n);
+    centre[c.finger] += (contour_from_world * c.point_world) * Real(c.normal_n);
   }
   for (int f = 0; f < 3; ++f)
     if (force[f] > 0) {
-      last_contact_obj_[f] = centre[f] / btScalar(force[f]);
+      last_contact_obj_[f] = divided(centre[f], Real(force[f]));
     }
   if (!last_contacts_.empty()) last_touch_s_ = engine_->timeS();
   if (held_) {
@@ -182,13 +182,13 @@ void TrialRun::step(const btVector3& load_n, const btVector3& load_nm) {
     sampleDriveLoads();
   }
   if (watch_shove_)
-    r_.shove_mm = std::max(r_.shove_mm, double((engine_->objectTransform().getOrigin() - settled_m_).length()) / kMmToM);
+    r_.shove_mm = std::max(r_.shove_mm, double(length(engine_->objectTransform().translation - settled_m_)) / kMmToM);
 }
 
 // After closing: the object has left the hand (too far from its grasped pose in the palm, or
 // untouched for a while). Also records the first slip.
 bool TrialRun::dropped(double since_s) {
-  const double shift_mm = (objectInPalm() - grasped_in_palm_).length() / kMmToM;
+  const double shift_mm = length(objectInPalm() - grasped_in_palm_) / kMmToM;
   if (shift_mm > kSlipMm && r_.slip_time_s < 0) r_.slip_time_s = engine_->timeS();
   const bool gone = shift_mm > kDropMm || engine_->timeS() - std::max(last_touch_s_, since_s) > kLostContactS;
   if (gone && r_.drop_time_s < 0) {
@@ -309,11 +309,10 @@ void TrialRun::setUp() {
   const double z_palm_mm = graspHeightFor(*model_, geometry_, config_, om.height_mm, &planned_rad_);
   const Vec2 centre_mm = config_.palm.centre_mm + Vec2(ex, ey);
   yaw_ = config_.palm.yaw_rad + eyaw;
-  grasp_m_ = btVector3(btScalar(centre_mm.x() * kMmToM), btScalar(centre_mm.y() * kMmToM),
-                       btScalar(z_palm_mm * kMmToM));
-  above_m_ = grasp_m_ + btVector3(0, 0, btScalar(kApproachHeightMm * kMmToM));
+  grasp_m_ = Vec3(Real(centre_mm.x() * kMmToM), Real(centre_mm.y() * kMmToM), Real(z_palm_mm * kMmToM));
+  above_m_ = grasp_m_ + Vec3(0, 0, Real(kApproachHeightMm * kMmToM));
 
-  const btTransform palm(btQuaternion(btVector3(0, 0, 1), btScalar(yaw_)), grasp_m_);
+  const Transform palm(Quat::axisAngle(Vec3(0, 0, 1), Real(yaw_)), grasp_m_);
   const std::array<double, 3> preshape =
       preshapeFor(*model_, config_.spread_rad, planned_rad_, palm, om.height_mm, om.pieces_mm);
   engine_->placePalm(above_m_, yaw_, config_.spread_rad, preshape);
@@ -326,7 +325,7 @@ bool TrialRun::settle() {
   for (long i = 0; i < steps(kSettleS); ++i)
     if (stepOrStop()) return false;
   endPhase(1);
-  settled_m_ = engine_->objectTransform().getOrigin();
+  settled_m_ = engine_->objectTransform().translation;
   watch_shove_ = true;
   return true;
 }
@@ -334,9 +333,9 @@ bool TrialRun::settle() {
 // Straight down onto the grasp height, then let the mount come to rest.
 bool TrialRun::approach() {
   const long n = steps(kApproachS);
-  const btVector3 v = (grasp_m_ - above_m_) / btScalar(kApproachS);
+  const Vec3 v = divided(grasp_m_ - above_m_, Real(kApproachS));
   for (long i = 1; i <= n; ++i) {
-    engine_->setPalmTarget(above_m_ + (grasp_m_ - above_m_) * btScalar(double(i) / n), yaw_, v);
+    engine_->setPalmTarget(above_m_ + (grasp_m_ - above_m_) * Real(double(i) / n), yaw_, v);
     if (stepOrStop()) return false;
   }
   engine_->setPalmTarget(grasp_m_, yaw_, kAtRest);
@@ -416,14 +415,14 @@ bool TrialRun::lift() {
     const double t = i * dt_;
     const double z = lift_m * (1 - std::cos(kPi * t / T)) / 2;
     const double vz = lift_m * kPi / (2 * T) * std::sin(kPi * t / T);
-    engine_->setPalmTarget(grasp_m_ + btVector3(0, 0, btScalar(z)), yaw_, btVector3(0, 0, btScalar(vz)));
+    engine_->setPalmTarget(grasp_m_ + Vec3(0, 0, Real(z)), yaw_, Vec3(0, 0, Real(vz)));
     if (stepOrStop()) return false;
   }
-  lifted_m_ = grasp_m_ + btVector3(0, 0, btScalar(physics_.lift_mm * kMmToM));
+  lifted_m_ = grasp_m_ + Vec3(0, 0, Real(physics_.lift_mm * kMmToM));
   engine_->setPalmTarget(lifted_m_, yaw_, kAtRest);
   endPhase(4);
   lifted_in_palm_ = objectInPalm();
-  r_.com_displacement_grasp_mm = (lifted_in_palm_ - grasped_in_palm_).length() / kMmToM;
+  r_.com_displacement_grasp_mm = length(lifted_in_palm_ - grasped_in_palm_) / kMmToM;
   if (!gone_) moment("lifted");
   return true;
 }
@@ -453,9 +452,9 @@ bool TrialRun::shake() {
     for (int axis = 0; axis < 2 && !gone_; ++axis)
       for (long i = 1; i <= n && !gone_; ++i) {
         const double t = i * dt_;
-        btVector3 off(0, 0, 0), vel(0, 0, 0);
-        off[axis] = btScalar(amp_m * (1 - std::cos(w * t)));
-        vel[axis] = btScalar(amp_m * w * std::sin(w * t));
+        Vec3 off = Vec3::Zero(), vel = Vec3::Zero();
+        off[axis] = Real(amp_m * (1 - std::cos(w * t)));
+        vel[axis] = Real(amp_m * w * std::sin(w * t));
         engine_->setPalmTarget(lifted_m_ + off, yaw_, vel);
         if (stepOrStop()) return false;
       }

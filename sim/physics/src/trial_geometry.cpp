@@ -39,11 +39,11 @@ const std::vector<std::vector<Vec2>>& cachedPartition(const Contour& c) {
 // Palm-frame z (mm) of each finger's proximal axis: the URDF joint chain from the palm at
 // q = 0 (spread joints turn about the palm normal and leave it unchanged).
 std::array<double, 3> knuckleHeightsMm(const HandModel& model) {
-  const std::vector<btTransform> frames = linkFramesInPalm(model, 0, {});
+  const std::vector<Transform> frames = linkFramesInPalm(model, 0, {});
   std::array<double, 3> out{};
   for (int f = 0; f < 3; ++f) {
     const HandModel::Joint& j = model.joints[model.jointIndex(kProximalJointNames[f])];
-    out[f] = (frames[model.linkIndex(j.parent)] * j.origin).getOrigin().z() / kMmToM;
+    out[f] = (frames[model.linkIndex(j.parent)] * j.origin).translation.z() / kMmToM;
   }
   return out;
 }
@@ -70,12 +70,11 @@ double padDepthMm(const BarrettGeometry& g, double q) {
   return g.proximal_mm * std::sin(q) + g.distal_mm * std::sin(q + g.distal_offset_rad + g.distal_coupling * q);
 }
 
-std::array<double, 16> columnMajorMm(const btTransform& t) {
+std::array<double, 16> columnMajorMm(const Transform& t) {
   std::array<double, 16> m{};
-  const btMatrix3x3& b = t.getBasis();
   for (int c = 0; c < 3; ++c)
-    for (int r = 0; r < 3; ++r) m[c * 4 + r] = b[r][c];
-  for (int r = 0; r < 3; ++r) m[12 + r] = t.getOrigin()[r] / kMmToM;
+    for (int r = 0; r < 3; ++r) m[c * 4 + r] = t.rotation.m(r, c);
+  for (int r = 0; r < 3; ++r) m[12 + r] = t.translation[r] / kMmToM;
   m[15] = 1;
   return m;
 }
@@ -85,24 +84,24 @@ std::array<double, 16> columnMajorMm(const btTransform& t) {
 // down, so a link meets it exactly when the part of the link's hull below the object's top,
 // seen from above, overlaps the outline: that shadow against each convex piece.
 bool fingerOverObject(const HandModel& model, double spread_rad, int finger, const std::array<double, 3>& proximal_rad,
-                      const btTransform& palm, double height_mm, const std::vector<std::vector<Vec2>>& pieces_mm) {
-  const std::vector<btTransform> frames = linkFramesInPalm(model, spread_rad, proximal_rad);
+                      const Transform& palm, double height_mm, const std::vector<std::vector<Vec2>>& pieces_mm) {
+  const std::vector<Transform> frames = linkFramesInPalm(model, spread_rad, proximal_rad);
   const double top_m = (height_mm + kPreshapeClearanceMm) * kMmToM;
   for (const char* joint : {kProximalJointNames[finger], kDistalJointNames[finger]}) {
     const int link_index = model.linkIndex(model.joints[model.jointIndex(joint)].child);
     const HandModel::Link& link = model.links[link_index];
     if (!link.collision) continue;
-    const btTransform t = palm * frames[link_index] * link.collision_origin;
-    std::vector<btVector3> v;
-    for (const auto& p : link.collision->vertices_m) v.push_back(t * btVector3(p[0], p[1], p[2]));
+    const Transform t = palm * frames[link_index] * link.collision_origin;
+    std::vector<Vec3> v;
+    for (const auto& p : link.collision->vertices_m) v.push_back(t * Vec3(p[0], p[1], p[2]));
     std::vector<Vec2> shadow_mm;
-    auto add = [&](const btVector3& p) { shadow_mm.emplace_back(p.x() / kMmToM, p.y() / kMmToM); };
-    for (const btVector3& p : v)
+    auto add = [&](const Vec3& p) { shadow_mm.emplace_back(p.x() / kMmToM, p.y() / kMmToM); };
+    for (const Vec3& p : v)
       if (p.z() <= top_m) add(p);
     for (const auto& tri : link.collision->triangles)
       for (int e = 0; e < 3; ++e) {
-        const btVector3 &a = v[tri[e]], &b = v[tri[(e + 1) % 3]];
-        if ((a.z() - top_m) * (b.z() - top_m) < 0) add(a + (b - a) * ((top_m - a.z()) / (b.z() - a.z())));
+        const Vec3 &a = v[tri[e]], &b = v[tri[(e + 1) % 3]];
+        if ((a.z() - top_m) * (b.z() - top_m) < 0) add(a + (b - a) * Real((top_m - a.z()) / (b.z() - a.z())));
       }
     if (shadow_mm.empty()) continue;
     const std::vector<Vec2> shadow = convexHull(shadow_mm);
@@ -134,7 +133,7 @@ double graspHeightFor(const HandModel& model, const BarrettGeometry& geometry, c
 // The pre-shape: each finger kPreshapeRad short of its planned angle, opened on while its links
 // at the grasp pose `palm` (world from palm) would come down onto the object.
 std::array<double, 3> preshapeFor(const HandModel& model, double spread_rad, const std::array<double, 3>& planned_rad,
-                                  const btTransform& palm, double height_mm,
+                                  const Transform& palm, double height_mm,
                                   const std::vector<std::vector<Vec2>>& pieces_mm) {
   std::array<double, 3> preshape{};
   for (int f = 0; f < 3; ++f) {
@@ -164,10 +163,10 @@ double padContactAngle(const HandModel& model, const BarrettGeometry& g, const C
   auto reach = [&](double q) {  // the mesh's farthest point along the push, palm frame, mm
     std::array<double, 3> angles = planned_rad;
     angles[f] = q;
-    const btTransform t = linkFramesInPalm(model, cfg.spread_rad, angles)[link_index] * link.collision_origin;
+    const Transform t = linkFramesInPalm(model, cfg.spread_rad, angles)[link_index] * link.collision_origin;
     double best = -std::numeric_limits<double>::infinity();
     for (const auto& p : link.collision->vertices_m) {
-      const btVector3 v = t * btVector3(p[0], p[1], p[2]);
+      const Vec3 v = t * Vec3(p[0], p[1], p[2]);
       best = std::max(best, (v.x() * line.push.x() + v.y() * line.push.y()) / kMmToM);
     }
     return best;
@@ -194,9 +193,9 @@ GraspPose graspPose(const Contour& contour, const Configuration& config, const P
   GraspPose pose;
   std::array<double, 3> planned{};
   const double z_mm = graspHeightFor(*model, geometry, config, physics.object_height_mm, &planned);
-  const btVector3 centre_m(btScalar(config.palm.centre_mm.x() * kMmToM), btScalar(config.palm.centre_mm.y() * kMmToM),
-                           btScalar(z_mm * kMmToM));
-  const btTransform palm(btQuaternion(btVector3(0, 0, 1), btScalar(config.palm.yaw_rad)), centre_m);
+  const Vec3 centre_m(Real(config.palm.centre_mm.x() * kMmToM), Real(config.palm.centre_mm.y() * kMmToM),
+                      Real(z_mm * kMmToM));
+  const Transform palm(Quat::axisAngle(Vec3(0, 0, 1), Real(config.palm.yaw_rad)), centre_m);
   pose.preshape_rad = preshapeFor(*model, config.spread_rad, planned, palm, physics.object_height_mm,
                                   cachedPartition(contour));
   pose.planned_rad = planned;
@@ -206,7 +205,7 @@ GraspPose graspPose(const Contour& contour, const Configuration& config, const P
   pose.palm_z_mm = z_mm;
   pose.yaw_rad = config.palm.yaw_rad;
   pose.spread_rad = config.spread_rad;
-  // In double precision (the btTransform above is the trial's own, in Bullet's scalar).
+  // In double precision (the Transform above is the trial's own, in the engines' Real).
   const double c = std::cos(pose.yaw_rad), s = std::sin(pose.yaw_rad);
   pose.object_from_palm_m = {c, s, 0, 0, -s, c, 0, 0, 0, 0, 1, 0,
                              pose.palm_x_mm * kMmToM, pose.palm_y_mm * kMmToM, z_mm * kMmToM, 1};

@@ -21,7 +21,7 @@ namespace gripsim::physics::detail {
 
 using Clock = std::chrono::steady_clock;
 constexpr double kRigid = std::numeric_limits<double>::infinity();  // Engine::setProximalBounds
-const btVector3 kAtRest(0, 0, 0);  // a palm target's feed-forward velocity
+const Vec3 kAtRest = Vec3::Zero();  // a palm target's feed-forward velocity
 
 // Protocol constants (s, mm, rad/s): short phases keep a trial near 1.7 simulated seconds
 // (hold 0.5 s; the disturbance phase adds up to 4.2 s).
@@ -110,14 +110,14 @@ double contactProximalAngle(const BarrettGeometry& g, const Configuration& cfg, 
 // Depth of the pad's middle below the proximal axis (mm) at proximal angle q.
 double padDepthMm(const BarrettGeometry& g, double q);
 
-std::array<double, 16> columnMajorMm(const btTransform& t);
+std::array<double, 16> columnMajorMm(const Transform& t);
 
 // Whether finger f's links, at the grasp pose with these proximal angles, come within
 // kPreshapeClearanceMm of the object. The prism stands on the table and the hand comes straight
 // down, so a link meets it exactly when the part of the link's hull below the object's top,
 // seen from above, overlaps the outline: that shadow against each convex piece.
 bool fingerOverObject(const HandModel& model, double spread_rad, int finger, const std::array<double, 3>& proximal_rad,
-                      const btTransform& palm, double height_mm, const std::vector<std::vector<Vec2>>& pieces_mm);
+                      const Transform& palm, double height_mm, const std::vector<std::vector<Vec2>>& pieces_mm);
 
 // Grasp height (palm frame's origin above the table, mm), from each finger's closing angle at
 // its planned contact (*planned_rad): the pads' middles centred on the prism's mid-height, but
@@ -129,7 +129,7 @@ double graspHeightFor(const HandModel& model, const BarrettGeometry& geometry, c
 // The pre-shape: each finger kPreshapeRad short of its planned angle, opened on while its links
 // at the grasp pose `palm` (world from palm) would come down onto the object.
 std::array<double, 3> preshapeFor(const HandModel& model, double spread_rad, const std::array<double, 3>& planned_rad,
-                                  const btTransform& palm, double height_mm,
+                                  const Transform& palm, double height_mm,
                                   const std::vector<std::vector<Vec2>>& pieces_mm);
 
 int fingerCount(const std::array<bool, 3>& on);
@@ -164,16 +164,16 @@ private:
   void slipRamp(SlipDirection direction, int wrench_direction, SlipRampResult* out);
   // One ramp of the disturbance phase: force (N) along `direction`, or torque (N mm) about it.
   // Returns the load resisted; false in `ok` when the trial became unstable.
-  double ramp(const btVector3& direction, bool torque, bool* ok);
+  double ramp(const Vec3& direction, bool torque, bool* ok);
   void breakAwayBlockedFingers(const std::vector<std::array<double, 6>>& history, long window);
 
   bool stepOrStop();
   // One step; load_n and load_nm: a force and torque on the object's centre of mass.
-  void step(const btVector3& load_n = btVector3(0, 0, 0), const btVector3& load_nm = btVector3(0, 0, 0));
+  void step(const Vec3& load_n = Vec3::Zero(), const Vec3& load_nm = Vec3::Zero());
   bool unstable();
   bool dropped(double since_s);
   std::array<bool, 3> fingersTouching() const;
-  btVector3 objectInPalm() const;
+  Vec3 objectInPalm() const;
   void moment(const std::string& name);
   long steps(double s) const;
   void endPhase(int index);
@@ -197,7 +197,7 @@ private:
   double dt_ = 0;
   std::array<double, 3> planned_rad_{};     // proximal angle of each finger at its planned contact
   double yaw_ = 0;                          // palm yaw, drawn error included
-  btVector3 above_m_, grasp_m_, lifted_m_;  // palm targets: approach start, grasp, lifted
+  Vec3 above_m_, grasp_m_, lifted_m_;  // palm targets: approach start, grasp, lifted
   std::vector<HandContact> last_contacts_;
   // The outcome's window (PhysicsSettings::judge_window_s): the last samples before the judgement.
   struct JudgeSample {
@@ -226,9 +226,9 @@ private:
   double proximalHoldNm(int finger) const;
   double distalHoldNm(int finger) const;
   double last_touch_s_ = 0;
-  btVector3 grasped_in_palm_;           // object centre in the palm frame at "closed"
-  std::array<btVector3, 3> closed_contact_obj_{};  // per finger, object contour frame, m
-  std::array<btVector3, 3> last_contact_obj_{};
+  Vec3 grasped_in_palm_;                // object centre in the palm frame at "closed"
+  std::array<Vec3, 3> closed_contact_obj_{};  // per finger, object contour frame, m
+  std::array<Vec3, 3> last_contact_obj_{};
   std::array<bool, 3> touched_at_close_{};
   std::array<double, 3> force_sum_{};
   long force_steps_ = 0;
@@ -236,13 +236,13 @@ private:
   std::array<double, 3> force_window_sum_{};
   long force_window_next_ = 0;
   std::array<double, 3> peak_force_n_{};             // largest window mean per finger, from the lift on
-  btVector3 settled_m_;                              // object centre after settling, world
+  Vec3 settled_m_;                                   // object centre after settling, world
   bool watch_shove_ = false;                         // approach and closing: shove_mm is tracked
   bool held_ = false;          // from the lift on: contact forces are averaged, drops watched
   bool gone_ = false;          // the object has left the hand
   int drop_phase_ = 0;         // index into trialPhaseNames() of the phase it left in
   double close_end_s_ = 0;     // the fingers stalled: the lift starts
-  btVector3 lifted_in_palm_;   // object centre in the palm frame at "lifted"
+  Vec3 lifted_in_palm_;   // object centre in the palm frame at "lifted"
   // Bounds on each proximal joint (Engine::setProximalBounds), driven by the trial. While closing, its upper bound
   // paces the fingers so that all three reach their planned contact angles together (the
   // real hand is commanded per finger; a finger arriving early would push a light object off

@@ -17,10 +17,10 @@ namespace gripsim::physics::detail {
 void TrialRun::sampleJudgeWindow() {
   JudgeSample& js = judge_ring_[static_cast<std::size_t>(judge_next_++ % long(judge_ring_.size()))];
   js.on = fingersTouching();
-  const btVector3 obj_up = engine_->objectTransform().getBasis().getColumn(2);
-  const btVector3 palm_up = engine_->palmTransform().getBasis().getColumn(2);
-  js.tilt_deg = std::acos(std::clamp<double>(obj_up.dot(palm_up), -1, 1)) * 180 / kPi;
-  js.shift_mm = (objectInPalm() - grasped_in_palm_).length() / kMmToM;
+  const Vec3 obj_up = engine_->objectTransform().rotation.column(2);
+  const Vec3 palm_up = engine_->palmTransform().rotation.column(2);
+  js.tilt_deg = std::acos(std::clamp<double>(dot(obj_up, palm_up), -1, 1)) * 180 / kPi;
+  js.shift_mm = length(objectInPalm() - grasped_in_palm_) / kMmToM;
 }
 
 // Each finger's contacts' torque on its proximal and distal joints at this step (the force on
@@ -37,10 +37,10 @@ void TrialRun::sampleDriveLoads() {
       if (c.segment == FingerSegment::Other) continue;
       for (int k = 0; k < (c.segment == FingerSegment::Distal ? 2 : 1); ++k) {
         const int link = k == 0 ? proximal_link_[c.finger] : distal_link_[c.finger];
-        const btTransform& t = links[static_cast<std::size_t>(link)].second;
-        const btVector3 axis = t.getBasis() * model_->joints[static_cast<std::size_t>(link - 1)].axis;
+        const Transform& t = links[static_cast<std::size_t>(link)].second;
+        const Vec3 axis = t.rotation * model_->joints[static_cast<std::size_t>(link - 1)].axis;
         load[static_cast<std::size_t>(3 * k + c.finger)] +=
-            (c.point_world - t.getOrigin()).cross(-c.normal_force).dot(axis);
+            dot(cross(c.point_world - t.translation, -c.normal_force), axis);
       }
     }
   }
@@ -80,7 +80,7 @@ void TrialRun::sampleWrench() {
   if (fingers < wrench_fingers_ || last_contacts_.empty()) return;
   wrench_fingers_ = fingers;
   GripWrenchInput& in = wrench_in_;
-  auto v3 = [](const btVector3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); };
+  auto v3 = [](const Vec3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); };
   in.contacts.clear();
   for (const auto& c : last_contacts_) {
     if (!(c.normal_n > 0)) continue;
@@ -96,15 +96,15 @@ void TrialRun::sampleWrench() {
     for (int k = 0; k < 2; ++k) {
       // As sampleDriveLoads: a URDF joint's frame is its child link's frame; the axis is in it.
       const int link = k == 0 ? proximal_link_[f] : distal_link_[f];
-      const btTransform& t = links[static_cast<std::size_t>(link)].second;
+      const Transform& t = links[static_cast<std::size_t>(link)].second;
       WrenchJoint& j = k == 0 ? in.proximal[static_cast<std::size_t>(f)] : in.distal[static_cast<std::size_t>(f)];
-      j.origin_m = v3(t.getOrigin());
-      j.axis = v3(t.getBasis() * model_->joints[static_cast<std::size_t>(link - 1)].axis);
+      j.origin_m = v3(t.translation);
+      j.axis = v3(t.rotation * model_->joints[static_cast<std::size_t>(link - 1)].axis);
     }
-  in.com_m = v3(engine_->objectTransform().getOrigin());
-  const btMatrix3x3 palm = engine_->palmTransform().getBasis();
-  in.plane_x = v3(palm.getColumn(0));
-  in.plane_y = v3(palm.getColumn(1));
+  in.com_m = v3(engine_->objectTransform().translation);
+  const Rotation palm = engine_->palmTransform().rotation;
+  in.plane_x = v3(palm.column(0));
+  in.plane_y = v3(palm.column(1));
 }
 
 // The drives' bounds in the wrench LP (grip_wrench.hpp's WrenchJoint). Mechanism, the default:
@@ -176,7 +176,7 @@ void TrialRun::measureWrench() {
 
 // Measures at the end of the shake (or at the drop), and the graded outcome (trial.hpp).
 void TrialRun::measure() {
-  r_.com_displacement_transport_mm = (objectInPalm() - lifted_in_palm_).length() / kMmToM;
+  r_.com_displacement_transport_mm = length(objectInPalm() - lifted_in_palm_) / kMmToM;
   // Over the judge window: the mean tilt and shift, and a finger on the object when it touched
   // it in at least half the window's steps (one step's contact flicker changes nothing).
   if (faults_.flicker_finger >= 0 && judge_next_ > 0)
@@ -197,12 +197,12 @@ void TrialRun::measure() {
   r_.in_hand_shift_mm = samples > 0 ? shift_sum / double(samples) : 0;
   for (int f = 0; f < 3; ++f) {
     r_.finger_slide_mm[f] = touched_at_close_[f]
-        ? (last_contact_obj_[f] - closed_contact_obj_[f]).length() / kMmToM : kNaN;
+        ? length(last_contact_obj_[f] - closed_contact_obj_[f]) / kMmToM : kNaN;
     r_.contact_force_n[f] = force_steps_ > 0 ? force_sum_[f] / force_steps_ : 0;
   }
   measureForces();
   const double rise_mm =
-      (engine_->objectTransform().getOrigin().z() / kMmToM) - object_model_.mass.centre_mm.z();
+      (engine_->objectTransform().translation.z() / kMmToM) - object_model_.mass.centre_mm.z();
   const int fingers_now = fingerCount(on);
   const bool held = !gone_ && fingers_now >= 2 && rise_mm > 0.5 * physics_.lift_mm;
   std::ostringstream why;  // the first reason it is not clean
@@ -246,15 +246,15 @@ void TrialRun::slipRamp(SlipDirection direction, int wrench_direction, SlipRampR
   constexpr double kSlipRampRateNps = 20, kSlipRampMm = 2, kSlipRampMaxN = 400;
   out->held = !gone_ && fingerCount(fingersTouching()) >= 2;
   if (!out->held) return;
-  const btVector3 weight(0, 0, btScalar(-object_model_.mass.mass_kg * kGravityMps2));
-  const btVector3 palm_x = engine_->palmTransform().getBasis().getColumn(0);
-  btVector3 along = direction == SlipDirection::Down ? btVector3(0, 0, -1)
-                    : direction == SlipDirection::Up ? btVector3(0, 0, 1)
-                    : direction == SlipDirection::PalmPlusX ? palm_x : -palm_x;
+  const Vec3 weight(0, 0, Real(-object_model_.mass.mass_kg * kGravityMps2));
+  const Vec3 palm_x = engine_->palmTransform().rotation.column(0);
+  Vec3 along = direction == SlipDirection::Down ? Vec3(0, 0, -1)
+               : direction == SlipDirection::Up ? Vec3(0, 0, 1)
+               : direction == SlipDirection::PalmPlusX ? palm_x : Vec3(-palm_x);
   if (wrench_direction >= 0) {
     const double a = 2 * kPi * wrench_direction / double(wrench_in_.directions);
-    const btVector3 palm_y = engine_->palmTransform().getBasis().getColumn(1);
-    along = palm_x * btScalar(std::cos(a)) + palm_y * btScalar(std::sin(a));
+    const Vec3 palm_y = engine_->palmTransform().rotation.column(1);
+    along = palm_x * Real(std::cos(a)) + palm_y * Real(std::sin(a));
     if (static_cast<std::size_t>(wrench_direction) < wrench_.direction_force_n.size())
       out->predicted_n = wrench_.direction_force_n[static_cast<std::size_t>(wrench_direction)];
     auto alternative = [&](WrenchDrives drives) {
@@ -272,15 +272,15 @@ void TrialRun::slipRamp(SlipDirection direction, int wrench_direction, SlipRampR
   // Sliding is the object's travel against the pads (the fingers' own give is not a slip):
   // the mean over the touching fingers of its centre's shift in each distal link's frame.
   const std::array<bool, 3> on = fingersTouching();
-  std::array<btVector3, 3> start{};
+  std::array<Vec3, 3> start{};
   auto centreIn = [&](int f) {
-    return engine_->distalTransform(f).inverse() * engine_->objectTransform().getOrigin();
+    return engine_->distalTransform(f).inverse() * engine_->objectTransform().translation;
   };
   for (int f = 0; f < 3; ++f) start[f] = centreIn(f);
   auto slid_mm = [&] {
     double sum = 0;
     for (int f = 0; f < 3; ++f)
-      if (on[f]) sum += (centreIn(f) - start[f]).length() / kMmToM;
+      if (on[f]) sum += length(centreIn(f) - start[f]) / kMmToM;
     return sum / fingerCount(on);
   };
   const long n = steps(kSlipRampMaxN / kSlipRampRateNps);
@@ -288,11 +288,11 @@ void TrialRun::slipRamp(SlipDirection direction, int wrench_direction, SlipRampR
   for (long i = 1; i <= n; ++i) {
     const double force_n = kSlipRampMaxN * double(i) / double(n);
     before_n = (force_window_sum_[0] + force_window_sum_[1] + force_window_sum_[2]) / double(force_window_.size());
-    step(along * btScalar(force_n));
+    step(along * Real(force_n));
     if (unstable()) return;
     if (slid_mm() > kSlipRampMm) {
       out->load_n = kSlipRampMaxN * double(i - 1) / double(n);
-      out->slip_load_n = (weight + along * btScalar(out->load_n)).length();
+      out->slip_load_n = length(weight + along * Real(out->load_n));
       out->normal_force_n = before_n;
       out->coulomb_n = cond_.mu * before_n;
       return;
@@ -312,10 +312,10 @@ bool TrialRun::disturb() {
     // first one (the phase is path dependent; a fresh trial per direction costs 8 times more).
     for (int k = 0; k < kDisturbDirections && ok; ++k) {
       const double a = kPi * (k % 2) + 2 * kPi * (k / 2) / kDisturbDirections;
-      force = std::min(force, ramp(btVector3(btScalar(std::cos(a)), btScalar(std::sin(a)), 0), false, &ok));
+      force = std::min(force, ramp(Vec3(Real(std::cos(a)), Real(std::sin(a)), 0), false, &ok));
     }
     for (double sense : {1.0, -1.0})
-      if (ok) torque = std::min(torque, ramp(btVector3(0, 0, btScalar(sense)), true, &ok));
+      if (ok) torque = std::min(torque, ramp(Vec3(0, 0, Real(sense)), true, &ok));
     if (!ok) return false;
     r_.resisted_force_n = force;
     r_.resisted_torque_nmm = torque;
@@ -324,21 +324,21 @@ bool TrialRun::disturb() {
   return true;
 }
 
-double TrialRun::ramp(const btVector3& direction, bool torque, bool* ok) {
+double TrialRun::ramp(const Vec3& direction, bool torque, bool* ok) {
   for (long i = 0; i < steps(kDisturbRestS); ++i)
     if (stepOrStop()) return *ok = false, 0.0;
-  const btTransform start = engine_->palmTransform().inverse() * engine_->objectTransform();
+  const Transform start = engine_->palmTransform().inverse() * engine_->objectTransform();
   const double cap = torque ? kDisturbTorqueCapNmm : kDisturbForceCapN;
   const double rate = torque ? kDisturbTorqueRateNmmps : kDisturbForceRateNps;
   const long n = steps(cap / rate);
   for (long i = 1; i <= n; ++i) {
     const double load = cap * double(i) / double(n);  // N, or N mm
-    const btVector3 v = direction * btScalar(torque ? load * kMmToM : load);
-    step(torque ? btVector3(0, 0, 0) : v, torque ? v : btVector3(0, 0, 0));
+    const Vec3 v = direction * Real(torque ? load * kMmToM : load), none = Vec3::Zero();
+    step(torque ? none : v, torque ? v : none);
     if (unstable()) return *ok = false, 0.0;
-    const btTransform now = engine_->palmTransform().inverse() * engine_->objectTransform();
-    const double moved_mm = (now.getOrigin() - start.getOrigin()).length() / kMmToM;
-    const double turned_deg = (start.getRotation().inverse() * now.getRotation()).getAngleShortestPath() * 180 / kPi;
+    const Transform now = engine_->palmTransform().inverse() * engine_->objectTransform();
+    const double moved_mm = length(now.translation - start.translation) / kMmToM;
+    const double turned_deg = (start.quat().inverse() * now.quat()).angleShortestPath() * 180 / kPi;
     if (moved_mm > kDisturbMoveMm || turned_deg > kDisturbTurnDeg) return cap * double(i - 1) / double(n);
   }
   return cap;

@@ -35,12 +35,13 @@ Mat4d multiply(const Mat4d& a, const Mat4d& b) {
   return c;
 }
 
-Mat4d toMat4dMm(const btTransform& t_m) {
-  btScalar m[16];
-  t_m.getOpenGLMatrix(m);
-  Mat4d out;
-  for (int i = 0; i < 16; ++i) out[i] = m[i];
-  for (int i = 12; i < 15; ++i) out[i] *= 1000.0;  // metres to mm
+// Column-major, the translation in mm.
+Mat4d toMat4dMm(const physics::Transform& t_m) {
+  Mat4d out{};
+  for (int c = 0; c < 3; ++c)
+    for (int r = 0; r < 3; ++r) out[c * 4 + r] = t_m.rotation.m(r, c);
+  for (int r = 0; r < 3; ++r) out[12 + r] = t_m.translation[r] * 1000.0;  // metres to mm
+  out[15] = 1;
   return out;
 }
 

@@ -12,6 +12,7 @@
 #include <BulletDynamics/Featherstone/btMultiBodyJointLimitConstraint.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 
+#include "gripsim/physics/bullet/bullet_math.hpp"
 #include "gripsim/physics/bullet/hand_instance.hpp"
 #include "gripsim/physics/bullet/object_body.hpp"
 #include "gripsim/physics/bullet/scene.hpp"
@@ -47,30 +48,30 @@ public:
 
   void setSolverIterations(int iterations) override { scene_->setSolverIterations(iterations); }
 
-  void step(const btVector3& load_n, const btVector3& load_nm) override {
+  void step(const Vec3& load_n, const Vec3& load_nm) override {
     hand_->preStep(scene_->settings().time_step_s);
     // Bullet clears applied loads after every step.
-    if (!load_n.isZero()) object_->body()->applyCentralForce(load_n);
-    if (!load_nm.isZero()) object_->body()->applyTorque(load_nm);
+    if (const btVector3 f = toBt(load_n); !f.isZero()) object_->body()->applyCentralForce(f);
+    if (const btVector3 t = toBt(load_nm); !t.isZero()) object_->body()->applyTorque(t);
     scene_->step();
   }
   long steps() const override { return scene_->steps(); }
   StepProfile stepProfile() const override { return scene_->profile(); }
   double timeStepS() const override { return scene_->settings().time_step_s; }
-  btTransform tableTransform() const override { return scene_->table().getWorldTransform(); }
+  Transform tableTransform() const override { return fromBt(scene_->table().getWorldTransform()); }
 
-  btTransform objectTransform() const override { return object_->body()->getWorldTransform(); }
-  btTransform objectContourFrame() const override { return object_->contourFrame(); }
-  btVector3 objectLinearVelocity() const override { return object_->body()->getLinearVelocity(); }
-  btVector3 objectAngularVelocity() const override { return object_->body()->getAngularVelocity(); }
-  void setObjectLinearVelocity(const btVector3& v) override { object_->body()->setLinearVelocity(v); }
+  Transform objectTransform() const override { return fromBt(object_->body()->getWorldTransform()); }
+  Transform objectContourFrame() const override { return fromBt(object_->contourFrame()); }
+  Vec3 objectLinearVelocity() const override { return fromBt(object_->body()->getLinearVelocity()); }
+  Vec3 objectAngularVelocity() const override { return fromBt(object_->body()->getAngularVelocity()); }
+  void setObjectLinearVelocity(const Vec3& v) override { object_->body()->setLinearVelocity(toBt(v)); }
 
-  void placePalm(const btVector3& centre_m, double yaw_rad, double spread_rad,
+  void placePalm(const Vec3& centre_m, double yaw_rad, double spread_rad,
                  const std::array<double, 3>& proximal_rad) override {
-    hand_->placePalm(centre_m, yaw_rad, spread_rad, proximal_rad);
+    hand_->placePalm(toBt(centre_m), yaw_rad, spread_rad, proximal_rad);
   }
-  void setPalmTarget(const btVector3& centre_m, double yaw_rad, const btVector3& velocity_mps) override {
-    hand_->setPalmTarget(centre_m, yaw_rad, velocity_mps);
+  void setPalmTarget(const Vec3& centre_m, double yaw_rad, const Vec3& velocity_mps) override {
+    hand_->setPalmTarget(toBt(centre_m), yaw_rad, toBt(velocity_mps));
   }
   void closeFingers(double velocity_radps, const std::array<double, 3>& torque_nm) override {
     hand_->closeFingers(velocity_radps, torque_nm);
@@ -97,9 +98,13 @@ public:
 
   double proximalAngle(int finger) const override { return hand_->proximalAngle(finger); }
   double distalAngle(int finger) const override { return hand_->distalAngle(finger); }
-  btTransform palmTransform() const override { return hand_->palmTransform(); }
-  btTransform distalTransform(int finger) const override { return hand_->distalTransform(finger); }
-  std::vector<std::pair<std::string, btTransform>> linkTransforms() const override { return hand_->linkTransforms(); }
+  Transform palmTransform() const override { return fromBt(hand_->palmTransform()); }
+  Transform distalTransform(int finger) const override { return fromBt(hand_->distalTransform(finger)); }
+  std::vector<std::pair<std::string, Transform>> linkTransforms() const override {
+    std::vector<std::pair<std::string, Transform>> out;
+    for (const auto& [name, t] : hand_->linkTransforms()) out.emplace_back(name, fromBt(t));
+    return out;
+  }
 
   // Bullet's manifold points with a positive impulse; impulse / dt is the force (split impulse
   // is off on the multibody path, so it includes the penetration push-out: docs/toolchain.md
@@ -124,7 +129,8 @@ public:
         const double n = p.getAppliedImpulse() / dt;
         const btVector3 dir = obj_is_a ? p.m_normalWorldOnB : -p.m_normalWorldOnB;
         out.push_back({finger, hand_->segmentOfLink(col->m_link),
-                       obj_is_a ? p.getPositionWorldOnA() : p.getPositionWorldOnB(), dir * btScalar(n), n});
+                       fromBt(obj_is_a ? p.getPositionWorldOnA() : p.getPositionWorldOnB()),
+                       fromBt(dir * btScalar(n)), n});
       }
     }
     return out;

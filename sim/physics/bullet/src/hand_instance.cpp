@@ -15,6 +15,7 @@
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 
 #include "gripsim/error.hpp"
+#include "gripsim/physics/bullet/bullet_math.hpp"
 #include "gripsim/physics/bullet/scene.hpp"
 
 namespace gripsim::physics {
@@ -92,7 +93,7 @@ struct HandInstance::Impl {
     const int mb = mbLinkOfModelLink(i);
     const btTransform com(body->localFrameToWorld(mb, btMatrix3x3::getIdentity()),
                           body->localPosToWorld(mb, btVector3(0, 0, 0)));
-    return com * model.links[i].inertial_origin.inverse();
+    return com * toBt(model.links[i].inertial_origin).inverse();
   }
 };
 
@@ -115,7 +116,7 @@ void HandInstance::Impl::buildBody() {
     return btVector3(I[0], I[1], I[2]);
   };
   {
-    const btTransform& Ip = model.links[0].inertial_origin;
+    const btTransform Ip = toBt(model.links[0].inertial_origin);
     const btMatrix3x3 Rt = Ip.getBasis().transpose();
     mb.setupRevolute(3, model.links[0].mass_kg, inertiaOf(0), 2, rotationOf(Ip.getBasis()).inverse(),
                      Rt * btVector3(0, 0, 1), zero, Rt * Ip.getOrigin(), true);
@@ -124,13 +125,14 @@ void HandInstance::Impl::buildBody() {
     const HandModel::Joint& jt = model.joints[j];
     const int child = static_cast<int>(j) + 1;
     const int parent = model.linkIndex(jt.parent);
-    const btTransform& Ip = model.links[parent].inertial_origin;
-    const btTransform& Ic = model.links[child].inertial_origin;
-    const btMatrix3x3 zero_rot = Ip.getBasis().transpose() * jt.origin.getBasis() * Ic.getBasis();
+    const btTransform Ip = toBt(model.links[parent].inertial_origin);
+    const btTransform Ic = toBt(model.links[child].inertial_origin);
+    const btTransform origin = toBt(jt.origin);
+    const btMatrix3x3 zero_rot = Ip.getBasis().transpose() * origin.getBasis() * Ic.getBasis();
     const btQuaternion rot_parent_to_this = rotationOf(zero_rot).inverse();
-    const btVector3 parent_com_to_pivot = Ip.inverse() * jt.origin.getOrigin();
+    const btVector3 parent_com_to_pivot = Ip.inverse() * origin.getOrigin();
     const btVector3 pivot_to_com = Ic.getBasis().transpose() * Ic.getOrigin();
-    const btVector3 axis = Ic.getBasis().transpose() * jt.axis;
+    const btVector3 axis = Ic.getBasis().transpose() * toBt(jt.axis);
     const int i = mbLinkOfModelLink(child), p = mbLinkOfModelLink(parent);
     const double m = model.links[child].mass_kg;
     switch (jt.type) {
@@ -168,7 +170,7 @@ void HandInstance::Impl::addLinkColliders() {
   for (std::size_t i = 0; i < model.links.size(); ++i) {
     const HandModel::Link& link = model.links[i];
     if (!link.collision) continue;
-    const btTransform com_from_mesh = link.inertial_origin.inverse() * link.collision_origin;
+    const btTransform com_from_mesh = toBt(link.inertial_origin).inverse() * toBt(link.collision_origin);
     auto shape = std::make_unique<btConvexHullShape>();
     for (const auto& v : link.collision->vertices_m)
       shape->addPoint(com_from_mesh * btVector3(v[0], v[1], v[2]), false);

@@ -5,8 +5,8 @@
 // measures and the outcome; an engine only builds its scene and steps it. One adapter per
 // engine: bullet/ (the default) and mujoco/.
 //
-// SI units (m, kg, s, N, rad). Poses and vectors are LinearMath's (Bullet's header-only math,
-// which HandModel already uses); the MuJoCo adapter converts at its boundary.
+// SI units (m, kg, s, N, rad). Poses and vectors are the physics' own (rigid.hpp); each adapter
+// converts its engine's at its boundary.
 #pragma once
 
 #include <array>
@@ -15,10 +15,9 @@
 #include <utility>
 #include <vector>
 
-#include <LinearMath/btTransform.h>
-
 #include "gripsim/barrett.hpp"
 #include "gripsim/physics/physics_settings.hpp"
+#include "gripsim/physics/rigid.hpp"
 #include "gripsim/physics/step_profile.hpp"
 
 namespace gripsim::physics {
@@ -72,8 +71,8 @@ enum class FingerSegment { Other, Proximal, Distal };
 struct HandContact {
   int finger = 0;                              // 0 = F1, 1 = F2, 2 = F3
   FingerSegment segment = FingerSegment::Other;
-  btVector3 point_world{0, 0, 0};              // on the object, m
-  btVector3 normal_force{0, 0, 0};             // normal force on the object, N (pushes it away from the finger)
+  Vec3 point_world = Vec3::Zero();             // on the object, m
+  Vec3 normal_force = Vec3::Zero();            // normal force on the object, N (pushes it away from the finger)
   double normal_n = 0;                         // its magnitude
 };
 
@@ -87,28 +86,28 @@ public:
   virtual void setSolverIterations(int iterations) = 0;
   // One fixed time step; load_n (N) and load_nm (N m) act at the object's centre of mass
   // during this step only.
-  virtual void step(const btVector3& load_n, const btVector3& load_nm) = 0;
+  virtual void step(const Vec3& load_n, const Vec3& load_nm) = 0;
   virtual long steps() const = 0;
   double timeS() const { return double(steps()) * timeStepS(); }
   virtual double timeStepS() const = 0;
-  virtual btTransform tableTransform() const = 0;  // the table's box frame (top at z = 0)
+  virtual Transform tableTransform() const = 0;  // the table's box frame (top at z = 0)
   // The steps' profile since the world was built (zero unless enableStepProfiling()).
   virtual StepProfile stepProfile() const = 0;
 
   // --- The object
-  virtual btTransform objectTransform() const = 0;     // body frame (centre of mass, principal axes) in the world
-  virtual btTransform objectContourFrame() const = 0;  // the contour's frame (z = 0 at its base) in the world
-  virtual btVector3 objectLinearVelocity() const = 0;  // m/s
-  virtual btVector3 objectAngularVelocity() const = 0; // rad/s
-  virtual void setObjectLinearVelocity(const btVector3& v) = 0;  // fault injection (tests only)
+  virtual Transform objectTransform() const = 0;     // body frame (centre of mass, principal axes) in the world
+  virtual Transform objectContourFrame() const = 0;  // the contour's frame (z = 0 at its base) in the world
+  virtual Vec3 objectLinearVelocity() const = 0;       // m/s
+  virtual Vec3 objectAngularVelocity() const = 0;      // rad/s
+  virtual void setObjectLinearVelocity(const Vec3& v) = 0;  // fault injection (tests only)
 
   // --- The hand
   // Puts the palm (centre m, yaw rad), the spread and the proximal joints (the distal ones by
   // their coupling) there at once, at rest, and makes it the mount's target. Before the first step.
-  virtual void placePalm(const btVector3& centre_m, double yaw_rad, double spread_rad,
+  virtual void placePalm(const Vec3& centre_m, double yaw_rad, double spread_rad,
                          const std::array<double, 3>& proximal_rad) = 0;
   // The mount's target, with a feed-forward velocity (m/s) for moving targets.
-  virtual void setPalmTarget(const btVector3& centre_m, double yaw_rad, const btVector3& velocity_mps) = 0;
+  virtual void setPalmTarget(const Vec3& centre_m, double yaw_rad, const Vec3& velocity_mps) = 0;
   // Torque-limited velocity drives on the proximal joints (stall at contact), torque per
   // finger {F1, F2, F3} capped at the URDF effort; the distal joints follow the URDF coupling
   // with a servo that holds at most twice the closing torque.
@@ -124,10 +123,10 @@ public:
 
   virtual double proximalAngle(int finger) const = 0;  // rad
   virtual double distalAngle(int finger) const = 0;    // rad, the distal joint's own angle
-  virtual btTransform palmTransform() const = 0;       // the palm link's frame in the world
-  virtual btTransform distalTransform(int finger) const = 0;
+  virtual Transform palmTransform() const = 0;         // the palm link's frame in the world
+  virtual Transform distalTransform(int finger) const = 0;
   // Every hand link's frame in the world, palm first, names as in the URDF (for renderers).
-  virtual std::vector<std::pair<std::string, btTransform>> linkTransforms() const = 0;
+  virtual std::vector<std::pair<std::string, Transform>> linkTransforms() const = 0;
   // The finger-object contacts after the last step.
   virtual std::vector<HandContact> handContacts() const = 0;
 };

@@ -8,9 +8,8 @@
 #include <string>
 #include <vector>
 
-#include <LinearMath/btTransform.h>
-
 #include "gripsim/barrett.hpp"
+#include "gripsim/physics/rigid.hpp"
 
 namespace gripsim::physics {
 
@@ -27,17 +26,17 @@ struct HandModel {
     std::string name;
     double mass_kg = 0;
     std::array<double, 3> inertia_diag_kgm2{};  // principal moments about the link's centre of mass
-    btTransform inertial_origin = btTransform::getIdentity();  // centre-of-mass (principal axes) frame in the link frame
+    Transform inertial_origin;                  // centre-of-mass (principal axes) frame in the link frame
     std::shared_ptr<const TriangleMesh> visual;    // for rendering
     std::shared_ptr<const TriangleMesh> collision; // convex pieces' source (hull of it)
-    btTransform visual_origin = btTransform::getIdentity(), collision_origin = btTransform::getIdentity();
+    Transform visual_origin, collision_origin;
   };
   struct Joint {
     enum class Type { Revolute, Continuous, Prismatic, Fixed };
     Type type = Type::Revolute;
     std::string name, parent, child;
-    btTransform origin = btTransform::getIdentity();  // child frame in the parent frame at q = 0
-    btVector3 axis;                      // in the child frame
+    Transform origin;                    // child frame in the parent frame at q = 0
+    Vec3 axis = Vec3::Zero();            // in the child frame
     double lower_rad = 0, upper_rad = 0, effort_nm = 0, velocity_radps = 0;  // m, N, m/s if prismatic
     std::string mimic_of;                // URDF mimic: q = multiplier * q(mimic_of) + offset
     double mimic_multiplier = 1, mimic_offset_rad = 0;
@@ -71,8 +70,8 @@ BarrettJoints findBarrettJoints(const HandModel& model, const BarrettGeometry& g
 // Every link's frame in the palm frame (links order), the joints where Engine::placePalm puts
 // them: f1_spread at spread_rad, the proximal joints at proximal_rad, every mimic joint (f2_spread,
 // the distal joints) by its URDF relation, any other joint at 0.
-std::vector<btTransform> linkFramesInPalm(const HandModel& model, double spread_rad,
-                                          const std::array<double, 3>& proximal_rad);
+std::vector<Transform> linkFramesInPalm(const HandModel& model, double spread_rad,
+                                        const std::array<double, 3>& proximal_rad);
 // Every joint's angle in that placement (joints order; rad, m if prismatic).
 std::vector<double> jointAngles(const HandModel& model, double spread_rad, const std::array<double, 3>& proximal_rad);
 // Finger (0..2) a link belongs to by its name's prefix f1_, f2_, f3_, or -1 (the palm).
