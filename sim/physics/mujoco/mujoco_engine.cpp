@@ -35,12 +35,9 @@ namespace {
 // kp = I / tau^2, kd = 2 I / tau, tau never below two steps. Gravity and velocity-product
 // forces (qfrc_bias) are fed forward and position servos have integral action (time 4 tau):
 // like Bullet's rigid motors they hold their target without a steady error up to their cap.
-// The time constants and caps are the Bullet hand's (bullet/src/hand_instance.cpp).
-constexpr double kMountTimeConstantS = 0.01;   // mount position servos
-constexpr double kJointTimeConstantS = 0.005;  // spread, distal and proximal servos, bounds
+// The time constants and caps are every engine's (engine.hpp).
 constexpr double kMinServoSteps = 2;
 constexpr double kIntegralFactor = 4;
-constexpr double kMountForceN = 400, kMountTorqueNm = 40;
 
 // MuJoCo's default handlers print, append to MUJOCO_LOG.TXT in the working directory and exit.
 // Warnings are read from mjData instead (a diverged step is the watchdog's unstable trial);
@@ -310,9 +307,7 @@ void MujocoEngine::findJoints() {
   }
 }
 
-Transform MujocoEngine::tableTransform() const {
-  return Transform(Rotation(), Vec3(0, 0, -0.05f));  // the Bullet table's 2 m x 2 m x 0.1 m box frame
-}
+Transform MujocoEngine::tableTransform() const { return tableBoxFrame(); }
 
 // A free joint's qpos: the position, then the quaternion w x y z.
 Transform MujocoEngine::objectTransform() const {

@@ -52,10 +52,6 @@ constexpr double kFingerArmatureKgm2 = 5e-4;
 //   pulled in by it, ObjectModel::margin_m); a MuJoCo pair margin of the two margins' sum makes
 //   the same surfaces touch. The table's box has its margin inside.
 
-// The mount's x, y and z carriages below the palm's yaw joint: light, so that the mount servos
-// move the palm.
-constexpr double kCarriageMassKg = 0.05, kCarriageInertiaKgm2 = 1e-5;
-
 // Numbers in the MJCF at full precision.
 class Xml {
 public:
@@ -240,9 +236,10 @@ std::string sceneMjcf(const EngineSetup& s, const HandModel& hand, const Transfo
   writeOptions(x, sc);
   const auto mesh_id = writeAssets(x, sc);
   x << "<worldbody>\n";
-  // The table top is the plane z = 0 (a plane's size only draws it): MuJoCo's plane-convex
-  // collider gives a piece resting on it several support points, a box would give one.
-  x << "<geom name='table' type='plane' size='1 1 0.05'/>\n";
+  // The table top is the plane z = 0 (a plane's size only draws it: half sizes and the grid's
+  // spacing): MuJoCo's plane-convex collider gives a piece resting on it several support
+  // points, a box would give one.
+  x << "<geom name='table' type='plane' size='" << kTableHalfSizeM[0] << ' ' << kTableHalfSizeM[1] << " 0.05'/>\n";
   writeObject(x, sc);
   writeHand(x, sc, mesh_id);
   x << "</worldbody>\n<contact>\n";

@@ -21,13 +21,8 @@
 namespace gripsim::physics {
 namespace {
 
-constexpr int kMountLinks = 3;             // x, y, z carriages; the palm is multibody link 3
-constexpr double kCarriageMassKg = 0.05;   // small, so the mount adds little inertia
-constexpr double kCarriageInertia = 1e-5;  // kg m^2
-constexpr double kMountForceN = 400;       // per translation axis: holds hand and object
-constexpr double kMountTorqueNm = 40;      // yaw
-constexpr double kMountTimeConstantS = 0.01;    // mount position servo
-constexpr double kJointTimeConstantS = 0.005;   // spread and distal position servos
+// The mount's figures and the servos' time constants are every engine's (engine.hpp).
+constexpr int kMountLinks = 3;  // x, y, z carriages; the palm is multibody link 3
 
 btQuaternion rotationOf(const btMatrix3x3& m) {
   btQuaternion q;
@@ -102,7 +97,7 @@ void HandInstance::Impl::buildBody() {
   const int n_links = kMountLinks + static_cast<int>(model.links.size());
   body = std::make_unique<btMultiBody>(n_links, 0.0, btVector3(0, 0, 0), true, false);
   btMultiBody& mb = *body;
-  const btVector3 carriage_inertia(kCarriageInertia, kCarriageInertia, kCarriageInertia);
+  const btVector3 carriage_inertia(kCarriageInertiaKgm2, kCarriageInertiaKgm2, kCarriageInertiaKgm2);
   const btVector3 zero(0, 0, 0);
   const btQuaternion identity = btQuaternion::getIdentity();
   mb.setupPrismatic(0, kCarriageMassKg, carriage_inertia, -1, identity, btVector3(1, 0, 0), zero, zero, true);

@@ -21,6 +21,7 @@
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 #include <LinearMath/btQuickprof.h>
 
+#include "gripsim/physics/bullet/bullet_math.hpp"
 #include "gripsim/physics/step_profile.hpp"
 
 namespace gripsim::physics {
@@ -142,12 +143,11 @@ Scene::Scene(const SceneSettings& settings) : settings_(settings) {
                                          SOLVER_USE_ARTICULATED_WARMSTARTING;
   world_->getSolverInfo().m_articulatedWarmstartingFactor = btScalar(kArticulatedWarmstartingFactor);
 
-  // Table: a static 2 m x 2 m slab whose top face is z = 0 (a box's margin is inside it).
-  table_shape_ = std::make_unique<btBoxShape>(btVector3(1, 1, 0.05f));
-  btTransform t = btTransform::getIdentity();
-  t.setOrigin(btVector3(0, 0, -0.05f));
+  // Table: the slab of engine.hpp (a box's margin is inside it).
+  table_shape_ = std::make_unique<btBoxShape>(
+      btVector3(btScalar(kTableHalfSizeM[0]), btScalar(kTableHalfSizeM[1]), btScalar(kTableHalfSizeM[2])));
   btRigidBody::btRigidBodyConstructionInfo info(0, nullptr, table_shape_.get());
-  info.m_startWorldTransform = t;
+  info.m_startWorldTransform = toBt(tableBoxFrame());
   table_ = std::make_unique<btRigidBody>(info);
   setFixedFriction(*table_, kTableFriction);
   world_->addRigidBody(table_.get());

@@ -52,6 +52,27 @@ constexpr double kPadContactDampingNspm = 50;
 // hold (a servo at the URDF effort squeezed objects caught between the two links with 170 N).
 constexpr double kDistalHoldTorques = 2;
 
+// The table: a static slab 2 m x 2 m (wider than any trial's scene) and 0.1 m thick, its top
+// face the plane z = 0; Engine::tableTransform() is its centre. Half sizes, m.
+constexpr double kTableHalfSizeM[3] = {1, 1, 0.05};
+inline Transform tableBoxFrame() { return Transform(Rotation(), Vec3(0, 0, -Real(kTableHalfSizeM[2]))); }
+
+// The hand's mount and drives (docs/design.md §Hand), the same figures in every engine; each
+// engine makes them its own way (Bullet's joint motors, MuJoCo's controllers).
+// The mount's x, y and z carriages below the palm's yaw joint: light, so that the mount adds
+// little inertia to the hand and its servos move the palm rather than themselves.
+constexpr double kCarriageMassKg = 0.05, kCarriageInertiaKgm2 = 1e-5;
+// The mount stands in for a robot arm that never gives way: its servos' caps, per translation
+// axis and about the vertical, are far above the weight of the hand and any object it grips.
+constexpr double kMountForceN = 400, kMountTorqueNm = 40;
+// The time constants the position servos reach their targets with: the mount's 10 ms, the
+// finger joints' 5 ms (spread, distal, an open proximal one, MuJoCo's bounds, and the closing
+// speed's taper at the upper limit). Several
+// default steps long, so a servo is stable, and short beside the protocol's motions (a 0.12 s
+// approach, a 0.4 s lift, a 3 Hz shake), so the palm and the fingers keep up with them.
+constexpr double kMountTimeConstantS = 0.01;
+constexpr double kJointTimeConstantS = 0.005;
+
 // Everything an engine needs to build one trial's world.
 struct EngineSetup {
   const HandModel* hand = nullptr;      // parsed URDF, shared and immutable
