@@ -1,5 +1,6 @@
-# The determinism golden campaign (issue 8): a fixed small set of real physics trials whose
-# exported CSV hash is tests/data/golden/golden.fnv1a64, for every --jobs. After a deliberate
+# The determinism golden campaign (docs/design.md §Determinism): a fixed small set of real
+# physics trials whose exported CSV, the same for every --jobs, hashes to
+# tests/data/golden/golden.fnv1a64. After a deliberate
 # change of the physics or the ranking, regenerate the hash with
 #   GRIPSIM_UPDATE_GOLDEN=1 <build>/tests/test_determinism_golden
 # and say why in the commit message.
