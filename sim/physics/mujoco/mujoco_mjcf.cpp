@@ -52,10 +52,6 @@ constexpr double kFingerArmatureKgm2 = 5e-4;
 //   pulled in by it, ObjectModel::margin_m); a MuJoCo pair margin of the two margins' sum makes
 //   the same surfaces touch. The table's box has its margin inside.
 
-// The mount's x, y and z carriages below the palm's yaw joint: light, so that the mount servos
-// move the palm.
-constexpr double kCarriageMassKg = 0.05, kCarriageInertiaKgm2 = 1e-5;
-
 // Numbers in the MJCF at full precision.
 class Xml {
 public:
@@ -65,20 +61,20 @@ public:
     out_ << v;
     return *this;
   }
-  Xml& vec(const btVector3& v) {
+  Xml& vec(const Vec3& v) {
     out_ << double(v.x()) << ' ' << double(v.y()) << ' ' << double(v.z());
     return *this;
   }
   // MuJoCo's quaternions are w x y z.
-  Xml& quat(const btQuaternion& q) {
-    out_ << double(q.w()) << ' ' << double(q.x()) << ' ' << double(q.y()) << ' ' << double(q.z());
+  Xml& quat(const Quat& q) {
+    out_ << double(q.w) << ' ' << double(q.x) << ' ' << double(q.y) << ' ' << double(q.z);
     return *this;
   }
-  Xml& pose(const btTransform& t) {
+  Xml& pose(const Transform& t) {
     out_ << " pos='";
-    vec(t.getOrigin());
+    vec(t.translation);
     out_ << "' quat='";
-    quat(t.getRotation());
+    quat(t.quat());
     out_ << "'";
     return *this;
   }
@@ -93,7 +89,7 @@ struct Scene {
   const EngineSetup& s;
   const ObjectModel& obj;
   const HandModel& hand;
-  const btTransform& body_from_contour;
+  const Transform& body_from_contour;
 };
 
 // The compiler, the solver's options, the room for contacts and the defaults.
@@ -136,7 +132,7 @@ std::map<const TriangleMesh*, int> writeAssets(Xml& x, const Scene& sc) {
     x << "<mesh name='piece" << k << "' vertex='";
     for (double z : {m_mm, obj.height_mm - m_mm})
       for (const auto& v : obj.pieces_mm[k]) {
-        x.vec(sc.body_from_contour * btVector3(btScalar(v.x() * kMmToM), btScalar(v.y() * kMmToM), btScalar(z * kMmToM)));
+        x.vec(sc.body_from_contour * Vec3(Real(v.x() * kMmToM), Real(v.y() * kMmToM), Real(z * kMmToM)));
         x << ' ';
       }
     x << "'/>\n";
@@ -234,15 +230,16 @@ void writeContacts(Xml& x, const Scene& sc) {
 
 }  // namespace
 
-std::string sceneMjcf(const EngineSetup& s, const HandModel& hand, const btTransform& body_from_contour) {
+std::string sceneMjcf(const EngineSetup& s, const HandModel& hand, const Transform& body_from_contour) {
   const Scene sc{s, *s.object, hand, body_from_contour};
   Xml x;
   writeOptions(x, sc);
   const auto mesh_id = writeAssets(x, sc);
   x << "<worldbody>\n";
-  // The table top is the plane z = 0 (a plane's size only draws it): MuJoCo's plane-convex
-  // collider gives a piece resting on it several support points, a box would give one.
-  x << "<geom name='table' type='plane' size='1 1 0.05'/>\n";
+  // The table top is the plane z = 0 (a plane's size only draws it: half sizes and the grid's
+  // spacing): MuJoCo's plane-convex collider gives a piece resting on it several support
+  // points, a box would give one.
+  x << "<geom name='table' type='plane' size='" << kTableHalfSizeM[0] << ' ' << kTableHalfSizeM[1] << " 0.05'/>\n";
   writeObject(x, sc);
   writeHand(x, sc, mesh_id);
   x << "</worldbody>\n<contact>\n";
