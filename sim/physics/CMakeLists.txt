@@ -23,6 +23,7 @@ add_library(gripsim_physics
   bullet/src/scene.cpp
   mujoco/mujoco_engine.cpp
   mujoco/mujoco_mjcf.cpp
+  mujoco/mujoco_model.cpp
 )
 target_include_directories(gripsim_physics PUBLIC include bullet/include)
 target_link_libraries(gripsim_physics PUBLIC gripsim_core PkgConfig::BULLET nlohmann_json::nlohmann_json

@@ -1,18 +1,16 @@
 // The MuJoCo adapter behind physics::Engine (docs/design.md §Engines): the trial's table, object
 // and Barrett hand as one MJCF model written in memory from the shared descriptions (HandModel
 // from the URDF, ObjectModel from the contour's convex pieces; mujoco_mjcf.cpp writes it and
-// states MuJoCo's contact model), compiled by MuJoCo 2.2, and the hand's drives as controllers
-// evaluated inside step(). SI inside, like the interface.
+// states MuJoCo's contact model, mujoco_model.cpp compiles it once per object), and the hand's
+// drives as controllers evaluated inside step(). SI inside, like the interface.
 #include <mujoco/mujoco.h>
 
 #include <algorithm>
 #include <array>
-#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <limits>
 #include <memory>
 #include <mutex>
@@ -24,7 +22,7 @@
 #include "gripsim/physics/hand_model.hpp"
 #include "gripsim/physics/object_model.hpp"
 #include "gripsim/units.hpp"
-#include "mujoco_mjcf.hpp"
+#include "mujoco_model.hpp"
 
 namespace gripsim::physics {
 namespace {
@@ -61,50 +59,9 @@ void installHandlers() {
 constexpr int kDivergenceWarnings[] = {mjWARN_BADQPOS, mjWARN_BADQVEL, mjWARN_BADQACC, mjWARN_CONTACTFULL,
                                        mjWARN_CNSTRFULL};
 
-struct ModelDeleter {
-  void operator()(mjModel* m) const { mj_deleteModel(m); }
-};
 struct DataDeleter {
   void operator()(mjData* d) const { mj_deleteData(d); }
 };
-
-// Compiles MJCF text from memory (an mjVFS: nothing is written to disk). mj_loadXML reports
-// its problems in a buffer, never through mju_error; the parser is guarded all the same. A
-// rejection is the description's (InputError naming it), on one line, our element names
-// (link<i>) given as the URDF's.
-std::unique_ptr<mjModel, ModelDeleter> compile(const std::string& xml, const HandModel& hand) {
-  const std::string& source = hand.urdf_path;
-  static std::mutex parser;
-  std::lock_guard<std::mutex> lock(parser);
-  const std::unique_ptr<mjVFS> vfs(new mjVFS);  // about 2 MB: off the stack, not zeroed
-  mj_defaultVFS(vfs.get());
-  const char* name = "gripsim.xml";
-  if (mj_makeEmptyFileVFS(vfs.get(), name, static_cast<int>(xml.size())) != 0)
-    throw InputError(source, "MuJoCo: cannot hold the scene's model in memory");
-  std::memcpy(vfs->filedata[mj_findFileVFS(vfs.get(), name)], xml.data(), xml.size());
-  char error[1000] = "";
-  mjModel* m = mj_loadXML(name, vfs.get(), error, sizeof error);
-  mj_deleteVFS(vfs.get());
-  if (!m) {
-    std::string why;
-    for (const char* c = error; *c;) {
-      if (std::strncmp(c, "link", 4) == 0 && std::isdigit(static_cast<unsigned char>(c[4]))) {
-        char* end = nullptr;
-        const unsigned long i = std::strtoul(c + 4, &end, 10);
-        if (i < hand.links.size()) {
-          why += "link " + hand.links[i].name;
-          c = end;
-          continue;
-        }
-      }
-      if (*c != '\n') why += *c;
-      else if (c[1]) why += "; ";
-      ++c;
-    }
-    throw InputError(source, "MuJoCo rejected the scene: " + why);
-  }
-  return std::unique_ptr<mjModel, ModelDeleter>(m);
-}
 
 // MuJoCo times its stages (mjData::timer) only through this process-wide callback, in the
 // callback's unit: seconds here.
@@ -193,7 +150,7 @@ private:
   const HandModel& hand_;
   StepProfile profile_;  // while step profiling is on
   BarrettJoints joints_;
-  std::unique_ptr<mjModel, ModelDeleter> m_;
+  MujocoModel m_;
   std::unique_ptr<mjData, DataDeleter> d_;
   long steps_ = 0;
   bool diverged_ = false;
@@ -240,7 +197,7 @@ MujocoEngine::MujocoEngine(const EngineSetup& setup)
       Vec3(Real(mp.centre_mm.x() * kMmToM), Real(mp.centre_mm.y() * kMmToM), Real(mp.centre_mm.z() * kMmToM)));
   body_from_contour_ = world_from_body.inverse();
 
-  m_ = compile(sceneMjcf(setup, hand_, body_from_contour_), hand_);
+  m_ = sceneModel(setup, hand_, body_from_contour_);
   d_.reset(mj_makeData(m_.get()));
   GRIPSIM_DEMAND(d_ != nullptr);
 
