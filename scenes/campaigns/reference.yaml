@@ -4,8 +4,8 @@
 # (so that bad grips are tried too), under three friction coefficients and two weights with a
 # 2 mm palm positioning error, on both engines. Five silhouettes have no feasible configuration
 # at that size (brick-1, brick-2, guitar-1, watch-1, watch-2: no trials), several only a few:
-# 2124 trials per engine (the previous reference had 2688 Bullet trials, about 15 minutes on
-# two cores), so about 12 minutes per engine.
+# 2124 trials per engine, 4248 in all: 16 minutes on two cores with another build running
+# beside it (the previous single-engine reference, 2688 Bullet trials, took about 15).
 name: reference
 seed: 20261212
 shapes:
