@@ -13,6 +13,7 @@
 #include "gripsim/io/weights_file.hpp"
 #include "gripsim/learned_weights.hpp"
 #include "gripsim/campaign/select.hpp"
+#include "gripsim/physics/engine.hpp"
 #include "gripsim/render/snapshot.hpp"
 #include "gripsim_module.hpp"
 
@@ -210,26 +211,18 @@ A wrong type is a TypeError, a bad value a ValueError, both naming the keyword. 
 released while ranking.)");
 }
 
-// gripsim.simulate().
-void defineSimulate(py::module_& m) {
-  m.def("simulate",
-        [](const py::object& shape, const py::object& config, const py::object& mu, const py::object& weight,
-           const py::object& pos_error_mm, const py::object& yaw_error_deg, const py::object& seed,
-           const py::object& engine, const py::object& physics, const py::object& object_height_mm,
-           const py::object& mass_kg, const py::object& density_kg_m3, const py::object& samples) {
-          return simulate(shape, config, number(mu, "mu"), number(weight, "weight"),
-                          number(pos_error_mm, "pos_error_mm"), number(yaw_error_deg, "yaw_error_deg"),
-                          seedArg(seed), optionalText(engine, "engine"), physics,
-                          objectSize(object_height_mm, mass_kg, density_kg_m3),
-                          samples.is_none() ? std::optional<long long>() : integer(samples, "samples"));
-        },
-        "shape"_a, "config"_a = "best", "mu"_a = physics::TrialConditions{}.mu,
-        "weight"_a = physics::TrialConditions{}.weight, "pos_error_mm"_a = physics::TrialConditions{}.pos_error_mm,
-        "yaw_error_deg"_a = physics::TrialConditions{}.yaw_error_deg, "seed"_a = 1, "engine"_a = py::none(),
-        "physics"_a = py::none(),
-        "object_height_mm"_a = py::none(), "mass_kg"_a = py::none(), "density_kg_m3"_a = py::none(),
-        "samples"_a = py::none(),
-        R"(One physics trial of a ranked configuration (gripsim simulate --json): the Barrett hand
+// The engines as the docstrings name them: "bullet" (default) or "mujoco".
+std::string engineDocText() {
+  std::string s;
+  const auto& rows = physics::engineRegistry();
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    s += std::string(i == 0 ? "" : i + 1 == rows.size() ? " or " : ", ") + '"' + rows[i].name + '"' +
+         (i == 0 ? " (default)" : "");
+  return s;
+}
+
+const char* simulateDoc() {
+  static const std::string doc = R"(One physics trial of a ranked configuration (gripsim simulate --json): the Barrett hand
 closes on the extruded object, lifts, holds and shakes it, then loads it in the grasp plane.
 
 shape          a RankResult (its configuration ids), or a Shape or anything gripsim.load()
@@ -240,7 +233,7 @@ weight         weight index of the object: mass = base_mass_kg x weight, (0, 100
 pos_error_mm   spread (std dev) of the palm's xy positioning error, mm, [0, 100]
 yaw_error_deg  spread (std dev) of the palm's yaw error, degrees, [0, 90]
 seed           seed of every random draw of the trial
-engine         the physics engine, "bullet" (default) or "mujoco" (as --engine, or
+engine         the physics engine, )" + engineDocText() + R"( (as --engine, or
                physics={"engine": ...}; given both ways, they must agree)
 physics        {setting: value} overrides, keyed like a campaign file's physics: block
                (object_height_mm, base_mass_kg, time_step_s, solver_iterations, hold_s,
@@ -262,7 +255,30 @@ wrench_force_n, wrench_torque_nmm, grip_force_n, wrench_force_ratio, wrench_note
 drop_time_s, com displacements mm, rotation_out_of_plane_deg, finger_slide_mm,
 contact_force_n, contact_error_mm (three per finger, None where a finger never touched), ...,
 engine, conditions and physics. The GIL is released during the trial: threads run trials in parallel
-with the same results as one thread.)");
+with the same results as one thread.)";
+  return doc.c_str();
+}
+
+// gripsim.simulate().
+void defineSimulate(py::module_& m) {
+  m.def("simulate",
+        [](const py::object& shape, const py::object& config, const py::object& mu, const py::object& weight,
+           const py::object& pos_error_mm, const py::object& yaw_error_deg, const py::object& seed,
+           const py::object& engine, const py::object& physics, const py::object& object_height_mm,
+           const py::object& mass_kg, const py::object& density_kg_m3, const py::object& samples) {
+          return simulate(shape, config, number(mu, "mu"), number(weight, "weight"),
+                          number(pos_error_mm, "pos_error_mm"), number(yaw_error_deg, "yaw_error_deg"),
+                          seedArg(seed), optionalText(engine, "engine"), physics,
+                          objectSize(object_height_mm, mass_kg, density_kg_m3),
+                          samples.is_none() ? std::optional<long long>() : integer(samples, "samples"));
+        },
+        "shape"_a, "config"_a = "best", "mu"_a = physics::TrialConditions{}.mu,
+        "weight"_a = physics::TrialConditions{}.weight, "pos_error_mm"_a = physics::TrialConditions{}.pos_error_mm,
+        "yaw_error_deg"_a = physics::TrialConditions{}.yaw_error_deg, "seed"_a = 1, "engine"_a = py::none(),
+        "physics"_a = py::none(),
+        "object_height_mm"_a = py::none(), "mass_kg"_a = py::none(), "density_kg_m3"_a = py::none(),
+        "samples"_a = py::none(),
+        simulateDoc());
 }
 
 // gripsim.select().

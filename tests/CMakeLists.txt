@@ -66,10 +66,11 @@ if(NOT GRIPSIM_CORE_ONLY)
   endif()
 endif()
 
-# Physics trials: the settings' table of keys, the physics' own math, the extruded object, the
-# scene, the friction law, whole trials.
+# Physics trials: the settings' table of keys, the engines' registry, the physics' own math, the
+# extruded object, the scene, the friction law, whole trials.
 if(NOT GRIPSIM_CORE_ONLY)
   gripsim_test(test_physics_settings gripsim_physics)
+  gripsim_test(test_engine gripsim_physics)
   gripsim_test(test_rigid gripsim_physics)
   gripsim_test(test_object_body gripsim_physics gripsim_io)
   gripsim_test(test_object_model gripsim_physics)

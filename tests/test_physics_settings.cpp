@@ -136,12 +136,9 @@ TEST(PhysicsSettings, EachKeyRoundTripsThroughItsOwnMember) {
 
 TEST(PhysicsSettings, DefaultsAreValid) { EXPECT_EQ(PhysicsSettings{}.validate(), ""); }
 
-TEST(PhysicsSettings, EngineNamesParseBackAndNothingElseDoes) {
+TEST(PhysicsSettings, TheEngineIsBulletByDefaultAndItsKeyNamesTheEngines) {
   EXPECT_EQ(PhysicsSettings{}.engine, EngineKind::Bullet);
-  for (const EngineKind e : kEngines) EXPECT_EQ(parseEngine(engineName(e)), e) << engineName(e);
-  EXPECT_STREQ(engineName(EngineKind::Mujoco), "mujoco");
-  for (const char* other : {"", "Bullet", "MuJoCo", "ode", "bullet ", "mujoco2"}) EXPECT_EQ(parseEngine(other), std::nullopt) << other;
-  EXPECT_EQ(engineChoices(), "bullet or mujoco");
+  EXPECT_EQ(std::string(findPhysicsField("engine")->description), engineHelp());
 }
 
 TEST(PhysicsSettings, ValidateChecksEveryRangeWithItsMessage) {

@@ -7,6 +7,7 @@
 
 #include "commands.hpp"
 #include "gripsim/error.hpp"
+#include "gripsim/physics/engine.hpp"
 #include "gripsim/report/report.hpp"
 
 namespace gripsim::cli {
@@ -34,8 +35,8 @@ void addReportCommand(CLI::App& app) {
         if (!o->report.engine)
           throw InputError("--engine", "unknown engine '" + name + "' (expected " + physics::engineChoices() + ")");
       },
-      "the engine whose trials the tables use (default: bullet when the database holds it); a database of both "
-      "engines also gets the Two engines section");
+      "the engine whose trials the tables use (default: " + std::string(physics::engineRegistry().front().name) +
+          " when the database holds it); a database of both engines also gets the Two engines section");
   cmd->add_option("--disagreements", o->report.disagreements, "trials listed in engines_disagreements")
       ->check(CLI::Range(0, 100000))->capture_default_str();
   cmd->add_option("--python", o->report.python, "Python with matplotlib (default $GRIPSIM_PYTHON or /usr/bin/python3)");

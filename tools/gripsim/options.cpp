@@ -77,7 +77,7 @@ void addEngineOption(CLI::App& cmd, physics::PhysicsSettings& p) {
              throw InputError("--engine", "unknown engine '" + name + "' (expected " + physics::engineChoices() + ")");
            p.engine = *e;
          },
-         "physics engine of the trial: " + physics::engineChoices())
+         physics::engineHelp())
       ->default_str(physics::engineName(p.engine));
 }
 

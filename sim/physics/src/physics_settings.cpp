@@ -8,21 +8,6 @@
 
 namespace gripsim::physics {
 
-const char* engineName(EngineKind e) { return e == EngineKind::Mujoco ? "mujoco" : "bullet"; }
-
-std::optional<EngineKind> parseEngine(std::string_view name) {
-  if (name == "bullet") return EngineKind::Bullet;
-  if (name == "mujoco") return EngineKind::Mujoco;
-  return std::nullopt;
-}
-
-std::string engineChoices() {
-  std::string s;
-  for (std::size_t i = 0; i < kEngines.size(); ++i)
-    s += std::string(i == 0 ? "" : i + 1 == kEngines.size() ? " or " : ", ") + engineName(kEngines[i]);
-  return s;
-}
-
 bool ValueRange::contains(double v) const {
   return std::isfinite(v) && (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
 }

@@ -11,6 +11,7 @@
 
 #include "gripsim/error.hpp"
 #include "gripsim/format.hpp"
+#include "gripsim/physics/engine.hpp"
 #include "report_internal.hpp"
 
 namespace gripsim::report {
@@ -119,18 +120,18 @@ Report computeReport(const ReportData& all, const ReportOptions& opt) {
   rep.db_path = all.db_path;
   rep.campaign = all.campaign;
   // One engine's trials for every table but the Two engines section: never pooled.
-  const std::array<ReportData, 2> by_engine{engineData(all, physics::kEngines[0]),
-                                            engineData(all, physics::kEngines[1])};
+  const std::array<ReportData, 2> by_engine{engineData(all, physics::engineRegistry()[0].kind),
+                                            engineData(all, physics::engineRegistry()[1].kind)};
   std::string present;
   for (std::size_t k = 0; k < 2; ++k)
     if (!by_engine[k].trials.empty()) {
-      rep.engine_trials.emplace_back(physics::engineName(physics::kEngines[k]),
+      rep.engine_trials.emplace_back(physics::engineName(physics::engineRegistry()[k].kind),
                                      static_cast<long>(by_engine[k].trials.size()));
       present += (present.empty() ? "" : ", ") + rep.engine_trials.back().first;
     }
   const std::size_t primary =
-      opt.engine ? (*opt.engine == physics::kEngines[0] ? 0 : 1) : (by_engine[0].trials.empty() ? 1 : 0);
-  rep.engine = physics::engineName(physics::kEngines[primary]);
+      opt.engine ? (*opt.engine == physics::engineRegistry()[0].kind ? 0 : 1) : (by_engine[0].trials.empty() ? 1 : 0);
+  rep.engine = physics::engineName(physics::engineRegistry()[primary].kind);
   const ReportData& data = by_engine[primary];
   if (data.trials.empty())
     throw InputError(all.db_path, "holds no " + rep.engine + " trials (its engines: " + present + ")");

@@ -13,6 +13,7 @@
 #include "gripsim/campaign/fidelity.hpp"
 #include "gripsim/error.hpp"
 #include "gripsim/format.hpp"
+#include "gripsim/physics/engine.hpp"
 
 namespace gripsim::report::detail {
 
@@ -70,8 +71,8 @@ struct EnginePair {
 };
 
 struct EnginePairs {
-  std::array<std::string, 2> names{physics::engineName(physics::kEngines[0]),
-                                   physics::engineName(physics::kEngines[1])};
+  std::array<std::string, 2> names{physics::engineName(physics::engineRegistry()[0].kind),
+                                   physics::engineName(physics::engineRegistry()[1].kind)};
   std::vector<std::string> shape_names;       // of the pairs, sorted
   std::vector<EnginePair> pairs;              // in trial-key order
   std::vector<std::vector<int>> shape_used;   // per shape: the pairs whose trials were both used
@@ -148,7 +149,7 @@ ReportTable enginesTable(const std::array<const ReportData*, 2>& data, const std
       held += heldLabel(r);
     }
     const double u = static_cast<double>(used);
-    t.rows.push_back({physics::engineName(physics::kEngines[k]), static_cast<long>(data[k]->trials.size()), n["clean"],
+    t.rows.push_back({physics::engineName(physics::engineRegistry()[k].kind), static_cast<long>(data[k]->trials.size()), n["clean"],
                       n["held"], n["dropped"], n["unstable"], n["error"], used ? clean / u : kNaN,
                       used ? held / u : kNaN});
   }

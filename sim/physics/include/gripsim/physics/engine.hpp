@@ -158,4 +158,19 @@ std::unique_ptr<Engine> makeEngine(EngineKind kind, const EngineSetup& setup);
 std::unique_ptr<Engine> makeBulletEngine(const EngineSetup& setup);
 std::unique_ptr<Engine> makeMujocoEngine(const EngineSetup& setup);
 
+// One engine: what every front end, the store and the report know of it.
+struct EngineEntry {
+  EngineKind kind;
+  const char* name;         // campaign files, --engine, the store's engine column, report columns
+  const char* description;  // one line, for help texts
+  std::unique_ptr<Engine> (*make)(const EngineSetup&);
+};
+
+// The registry of engines, one row each, in EngineKind's order: the order in which campaigns
+// run them, the report lists them and pairs them (the first of a pair is the reference, a
+// difference is the second minus the first). The first row is the default. engineName,
+// parseEngine, engineChoices, engineHelp and makeEngine read it.
+const std::vector<EngineEntry>& engineRegistry();
+const EngineEntry& engineEntry(EngineKind kind);
+
 }  // namespace gripsim::physics

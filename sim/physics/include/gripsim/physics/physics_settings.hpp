@@ -3,7 +3,6 @@
 // are all generated from it, so a new setting is a member here plus one row of the table.
 #pragma once
 
-#include <array>
 #include <limits>
 #include <optional>
 #include <string>
@@ -13,12 +12,15 @@
 
 namespace gripsim::physics {
 
-// The physics engine of a trial (engine.hpp): Bullet is the default, MuJoCo the cross-check.
+// The physics engine of a trial: Bullet is the default, MuJoCo the cross-check. Each one's
+// name, description and factory are its row of the registry (engine.hpp engineRegistry()),
+// which these read.
 enum class EngineKind { Bullet, Mujoco };
-inline constexpr std::array<EngineKind, 2> kEngines{EngineKind::Bullet, EngineKind::Mujoco};  // in enum order
 const char* engineName(EngineKind e);                   // "bullet", "mujoco"
 std::optional<EngineKind> parseEngine(std::string_view name);  // nullopt for another name
 std::string engineChoices();                            // "bullet or mujoco", for messages
+// "physics engine of the trial: bullet (<its description>) or mujoco (<its description>)"
+const std::string& engineHelp();
 
 // The solver's defaults, from the convergence study (docs/design.md §Fidelity): every default of
 // a time step or an iteration count (PhysicsSettings, EngineSetup, the Bullet SceneSettings) is
@@ -132,7 +134,7 @@ inline const std::vector<PhysicsField>& physicsFields() {
       // Not on the canonical text's physics line: a campaign's engines (this key, or its
       // top-level `engines: [...]`) are a line of their own, written only when not bullet alone,
       // so that campaigns written before engines existed keep their identity.
-      {"engine", "physics engine of the trial: bullet (the default) or mujoco", &P::engine, std::nullopt},
+      {"engine", engineHelp().c_str(), &P::engine, std::nullopt},
   };
   return fields;
 }
