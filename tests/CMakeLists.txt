@@ -117,6 +117,9 @@ if(NOT GRIPSIM_CORE_ONLY)
   target_compile_definitions(test_loop_compare PRIVATE GRIPSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gripsim_test(test_compare_trials gripsim_core)  # tools/compare_trials.py (make demo)
   target_compile_definitions(test_compare_trials PRIVATE GRIPSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gripsim_test(test_report_engines gripsim_report)
+  # The section's pair logic, through the report's private vocabulary.
+  target_include_directories(test_report_engines PRIVATE ${PROJECT_SOURCE_DIR}/sim/report/src)
   gripsim_test(test_report gripsim_report gripsim_campaign SQLite::SQLite3)
   add_dependencies(test_report gripsim)  # runs gripsim report
   gripsim_test(test_engine_snapshots gripsim_campaign)  # tools/engine_snapshots.py

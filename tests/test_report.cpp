@@ -702,8 +702,9 @@ TEST(ReportEngines, AgreementKappaBlandAltmanAndAucMatchTheHandComputedFigures) 
   EXPECT_EQ(rep.engine_trials, (std::vector<std::pair<std::string, long>>{{"bullet", 8}, {"mujoco", 8}}));
   EXPECT_EQ(rep.trials, 8);  // the single-engine tables: Bullet's trials only
   EXPECT_EQ(rep.used, 8);
-  ASSERT_TRUE(rep.engines);
-  const EngineComparison& c = *rep.engines;
+  ASSERT_EQ(rep.engine_pairs.size(), 1u);
+  const EngineComparison& c = rep.engine_pairs.front();
+  EXPECT_EQ(c.tables, "");
   EXPECT_EQ(c.engines, (std::array<std::string, 2>{"bullet", "mujoco"}));
   EXPECT_EQ(c.pairs, 6);
   EXPECT_NEAR(c.clean_agreement, 4.0 / 6, 1e-12);
@@ -716,7 +717,7 @@ TEST(ReportEngines, AgreementKappaBlandAltmanAndAucMatchTheHandComputedFigures) 
   EXPECT_NEAR(c.quality_delta, -2.0 / 9, 1e-12);
 
   // The section's tables, last and in order.
-  const auto& names = twoEngineTableNames();
+  const auto& names = engineSectionTableNames();
   ASSERT_GE(rep.tables.size(), names.size());
   for (std::size_t i = 0; i < names.size(); ++i)
     EXPECT_EQ(rep.tables[rep.tables.size() - names.size() + i].name, names[i]);
@@ -839,11 +840,11 @@ TEST(ReportEngines, TheSingleEngineTablesAreOneEnginesOwn) {
   const ReportOptions opt = fastOptions();
   const Report two = computeReport(loadReportData(syntheticTwoEngineDb(dir, &bullet)), opt);
   const Report one = computeReport(loadReportData(syntheticDb(dir)), opt);
-  EXPECT_FALSE(one.engines);
+  EXPECT_TRUE(one.engine_pairs.empty());
   EXPECT_TRUE(one.engine_snapshots.empty());
   EXPECT_EQ(one.engine, "bullet");
-  for (const auto& name : twoEngineTableNames()) EXPECT_FALSE(one.table(name)) << name;
-  ASSERT_EQ(two.tables.size(), one.tables.size() + twoEngineTableNames().size());
+  for (const auto& name : engineSectionTableNames()) EXPECT_FALSE(one.table(name)) << name;
+  ASSERT_EQ(two.tables.size(), one.tables.size() + engineSectionTableNames().size());
   for (const auto& t : one.tables) {
     const ReportTable* u = two.table(t.name);
     ASSERT_TRUE(u) << t.name;
@@ -860,8 +861,8 @@ TEST(ReportEngines, TheSingleEngineTablesAreOneEnginesOwn) {
   EXPECT_EQ(m.engine, "mujoco");
   EXPECT_GT(m.predictor("c5")->auc, 0.95);
   EXPECT_NEAR(m.predictor("c3")->auc, 0.5, 0.1);
-  ASSERT_TRUE(m.engines);
-  EXPECT_EQ(m.engines->clean_kappa, two.engines->clean_kappa);  // the section does not depend on it
+  ASSERT_EQ(m.engine_pairs.size(), 1u);
+  EXPECT_EQ(m.engine_pairs[0].clean_kappa, two.engine_pairs[0].clean_kappa);  // the section does not depend on it
   // The AUC of each deciding criterion under each engine, and their difference.
   const ReportTable& auc = *two.table("engines_auc");
   const auto& c3 = rowWhere(auc, "predictor", "c3", "label", "clean");
@@ -881,7 +882,7 @@ TEST(ReportEngines, PagesShowTheSectionAndTheSnapshotsWhenRendered) {
   const Report rep = computeReport(loadReportData(twoEngineDb(dir)), opt);
   const fs::path out = dir / "out";
   writeReport(rep, out.string(), opt);
-  for (const auto& name : twoEngineTableNames()) EXPECT_TRUE(fs::is_regular_file(out / (name + ".csv"))) << name;
+  for (const auto& name : engineSectionTableNames()) EXPECT_TRUE(fs::is_regular_file(out / (name + ".csv"))) << name;
   const auto rows = readCsv(out / "engines_disagreements.csv");
   ASSERT_EQ(rows.size(), 1 + 8u);  // every pair, fewer than the default 20
   EXPECT_EQ(rows[0].back(), "snapshot_mujoco");
@@ -909,7 +910,7 @@ TEST(ReportEngines, PagesShowTheSectionAndTheSnapshotsWhenRendered) {
 
   // A one-engine report into the same folder leaves no table of the section behind.
   writeReport(computeReport(loadReportData(syntheticDb(dir)), opt), out.string(), opt);
-  for (const auto& name : twoEngineTableNames()) EXPECT_FALSE(fs::exists(out / (name + ".csv"))) << name;
+  for (const auto& name : engineSectionTableNames()) EXPECT_FALSE(fs::exists(out / (name + ".csv"))) << name;
   page = slurp(out / "index.html");
   EXPECT_EQ(page.find("Two engines"), std::string::npos);
   EXPECT_EQ(page.find("bullet trials only"), std::string::npos);

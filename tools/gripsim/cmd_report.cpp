@@ -36,7 +36,8 @@ void addReportCommand(CLI::App& app) {
           throw InputError("--engine", "unknown engine '" + name + "' (expected " + physics::engineChoices() + ")");
       },
       "the engine whose trials the tables use (default: " + std::string(physics::engineRegistry().front().name) +
-          " when the database holds it); a database of both engines also gets the Two engines section");
+          " when the database holds it, else the first engine it holds); a database of several engines also gets the "
+          "Two engines section, over each pair of them");
   cmd->add_option("--disagreements", o->report.disagreements, "trials listed in engines_disagreements")
       ->check(CLI::Range(0, 100000))->capture_default_str();
   cmd->add_option("--python", o->report.python, "Python with matplotlib (default $GRIPSIM_PYTHON or /usr/bin/python3)");
@@ -86,14 +87,12 @@ void addReportCommand(CLI::App& app) {
                   "(negative: better grips resist more)\n",
                   q->spearman_force, q->force_lo, q->force_hi, q->spearman_torque, q->torque_lo, q->torque_hi,
                   q->n_resisted);
-    if (rep.engines) {
-      const report::EngineComparison& c = *rep.engines;
+    for (const report::EngineComparison& c : rep.engine_pairs)
       std::printf("engines %s and %s: %ld paired trials; clean label agreement %.3f, kappa %.3f [%.3f, %.3f]; "
                   "held-or-clean kappa %.3f; quality AUC %.3f and %.3f, difference %.3f [%.3f, %.3f]\n",
                   c.engines[0].c_str(), c.engines[1].c_str(), c.pairs, c.clean_agreement, c.clean_kappa,
                   c.clean_kappa_lo, c.clean_kappa_hi, c.held_kappa, c.quality_auc[0], c.quality_auc[1],
                   c.quality_delta, c.quality_delta_lo, c.quality_delta_hi);
-    }
     std::printf("written to %s/index.html%s\n", o->out.c_str(), plots.ok ? "" : " (without plots)");
   });
 }

@@ -5,7 +5,6 @@
 #include "gripsim/report/report.hpp"
 
 #include <algorithm>
-#include <array>
 #include <string>
 #include <vector>
 
@@ -108,11 +107,15 @@ const ReportTable* Report::table(const std::string& name) const {
   return nullptr;
 }
 
-const std::vector<std::string>& twoEngineTableNames() {
+const std::vector<std::string>& engineSectionTableNames() {
   static const std::vector<std::string> names{"engines",     "engines_headline", "engines_outcomes", "engines_agreement",
                                               "engines_bland_altman", "engines_wrench", "engines_auc", "engines_disagreements",
                                               "engines_pairs"};
   return names;
+}
+
+bool inEngineSection(const std::string& table) {
+  return table == "engines" || table.compare(0, std::string("engines_").size(), "engines_") == 0;
 }
 
 Report computeReport(const ReportData& all, const ReportOptions& opt) {
@@ -120,30 +123,33 @@ Report computeReport(const ReportData& all, const ReportOptions& opt) {
   rep.db_path = all.db_path;
   rep.campaign = all.campaign;
   // One engine's trials for every table but the Two engines section: never pooled.
-  const std::array<ReportData, 2> by_engine{engineData(all, physics::engineRegistry()[0].kind),
-                                            engineData(all, physics::engineRegistry()[1].kind)};
+  std::vector<EngineTrials> by_engine;  // the registry's engines whose trials the store holds
   std::string present;
-  for (std::size_t k = 0; k < 2; ++k)
-    if (!by_engine[k].trials.empty()) {
-      rep.engine_trials.emplace_back(physics::engineName(physics::engineRegistry()[k].kind),
-                                     static_cast<long>(by_engine[k].trials.size()));
-      present += (present.empty() ? "" : ", ") + rep.engine_trials.back().first;
-    }
-  const std::size_t primary =
-      opt.engine ? (*opt.engine == physics::engineRegistry()[0].kind ? 0 : 1) : (by_engine[0].trials.empty() ? 1 : 0);
-  rep.engine = physics::engineName(physics::engineRegistry()[primary].kind);
-  const ReportData& data = by_engine[primary];
-  if (data.trials.empty())
+  for (const auto& e : physics::engineRegistry()) {
+    ReportData d = engineData(all, e.kind);
+    if (d.trials.empty()) continue;
+    rep.engine_trials.emplace_back(e.name, static_cast<long>(d.trials.size()));
+    present += (present.empty() ? "" : ", ") + rep.engine_trials.back().first;
+    by_engine.push_back({e.name, std::move(d)});
+  }
+  rep.engine = opt.engine               ? physics::engineName(*opt.engine)
+               : by_engine.empty()      ? physics::engineRegistry().front().name
+                                        : by_engine.front().name;
+  const auto primary = std::find_if(by_engine.begin(), by_engine.end(),
+                                    [&](const EngineTrials& e) { return e.name == rep.engine; });
+  if (primary == by_engine.end())
     throw InputError(all.db_path, "holds no " + rep.engine + " trials (its engines: " + present + ")");
-  const bool two_engines = rep.engine_trials.size() == 2;
+  const ReportData& data = primary->data;
+  const bool several_engines = by_engine.size() > 1;
   rep.trials = static_cast<long>(data.trials.size());
-  const Prepared prep = prepare(data, opt, two_engines ? rep.engine + " " : "");
+  const Prepared prep = prepare(data, opt, several_engines ? rep.engine + " " : "");
   summarise(rep, prep, data, opt);
 
   const std::vector<Selection> selections = selectPerShape(prep, opt);
   const SelectionTest test = learnedSelectionTest(selections, opt);
   addTables(rep, prep, data, selections, test, opt);
-  if (two_engines) addTwoEngineSection(rep, by_engine, primary, prep, opt);
+  if (several_engines)
+    addEngineSection(rep, by_engine, static_cast<std::size_t>(primary - by_engine.begin()), prep, opt);
   rep.verdict = verdictSentences(rep, test, *std::find_if(selections.begin(), selections.end(),
                                                           [](const Selection& s) { return s.predictor == "quality"; }));
   return rep;

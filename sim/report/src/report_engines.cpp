@@ -1,6 +1,7 @@
-// The report's Two engines section: the same trials run by both engines, paired by key; their
-// outcomes, label agreement, measures (Bland-Altman), wrench spaces, every predictor's AUC under
-// each engine's labels and the largest disagreements. Engines are never pooled.
+// The report's Two engines section: every engine's trials counted, then, for each pair of the
+// store's engines, the same trials run by both, paired by key; their outcomes, label agreement,
+// measures (Bland-Altman), wrench spaces, every predictor's AUC under each engine's labels and
+// the largest disagreements. Engines are never pooled.
 #include "report_internal.hpp"
 
 #include <algorithm>
@@ -13,7 +14,6 @@
 #include "gripsim/campaign/fidelity.hpp"
 #include "gripsim/error.hpp"
 #include "gripsim/format.hpp"
-#include "gripsim/physics/engine.hpp"
 
 namespace gripsim::report::detail {
 
@@ -62,7 +62,7 @@ const std::array<EngineMeasure, 5> kEngineMeasures{{
     {"resisted_force_n", [](const TrialRecord& r) { return r.result.resisted_force_n; }},
 }};
 
-// One trial (shape, configuration, condition, repeat) that both engines ran; [0] Bullet's.
+// One trial (shape, configuration, condition, repeat) that both engines of a pair ran; [0] the first's.
 struct EnginePair {
   std::array<const TrialRecord*, 2> trial{};
   std::array<int, 2> used{-1, -1};  // into each engine's Prepared::used; -1: unstable or an error
@@ -71,8 +71,7 @@ struct EnginePair {
 };
 
 struct EnginePairs {
-  std::array<std::string, 2> names{physics::engineName(physics::engineRegistry()[0].kind),
-                                   physics::engineName(physics::engineRegistry()[1].kind)};
+  std::array<std::string, 2> names;
   std::vector<std::string> shape_names;       // of the pairs, sorted
   std::vector<EnginePair> pairs;              // in trial-key order
   std::vector<std::vector<int>> shape_used;   // per shape: the pairs whose trials were both used
@@ -90,10 +89,12 @@ struct EnginePairs {
   }
 };
 
-// Pairs the two engines' trials by key. prep[k]: engine k's prepared trials, nullptr when it
-// has no used trial.
-EnginePairs pairEngines(const std::array<const ReportData*, 2>& data, const std::array<const Prepared*, 2>& prep) {
+// Pairs two engines' trials by key. prep[k]: engine k's prepared trials, nullptr when it has
+// no used trial.
+EnginePairs pairEngines(const std::array<const EngineTrials*, 2>& engines, const std::array<const Prepared*, 2>& prep) {
   EnginePairs ep;
+  ep.names = {engines[0]->name, engines[1]->name};
+  const std::array<const ReportData*, 2> data{&engines[0]->data, &engines[1]->data};
   std::array<std::map<const TrialRecord*, int>, 2> used_index;
   for (int k = 0; k < 2; ++k)
     if (prep[static_cast<std::size_t>(k)])
@@ -130,7 +131,7 @@ EnginePairs pairEngines(const std::array<const ReportData*, 2>& data, const std:
 }
 
 // Every stored trial by engine.
-ReportTable enginesTable(const std::array<const ReportData*, 2>& data, const std::string& primary) {
+ReportTable enginesTable(const std::vector<EngineTrials>& engines, const std::string& primary) {
   ReportTable t{"engines", "Two engines",
                 "The same trials (shape, configuration, conditions and seed) run by both engines. Every stored trial "
                 "by engine and graded outcome; the rates are over the trials that succeeded or failed. Every table "
@@ -139,17 +140,17 @@ ReportTable enginesTable(const std::array<const ReportData*, 2>& data, const std
                 {"engine", "n_trials", "n_clean", "n_held", "n_dropped", "n_unstable", "n_error", "clean_rate",
                  "held_or_clean_rate"},
                 {}};
-  for (std::size_t k = 0; k < 2; ++k) {
+  for (const EngineTrials& e : engines) {
     std::map<std::string, long> n;
     long used = 0, clean = 0, held = 0;
-    for (const auto& r : data[k]->trials) {
+    for (const auto& r : e.data.trials) {
       n[outcomeText(r)] += 1;
       used += usedTrial(r);
       clean += cleanLabel(r);
       held += heldLabel(r);
     }
     const double u = static_cast<double>(used);
-    t.rows.push_back({physics::engineName(physics::engineRegistry()[k].kind), static_cast<long>(data[k]->trials.size()), n["clean"],
+    t.rows.push_back({e.name, static_cast<long>(e.data.trials.size()), n["clean"],
                       n["held"], n["dropped"], n["unstable"], n["error"], used ? clean / u : kNaN,
                       used ? held / u : kNaN});
   }
@@ -622,7 +623,7 @@ ReportTable engineDisagreementsTable(const EnginePairs& ep, const ReportOptions&
                                 formatShortest(c.pos_error_mm) + " mm / " + formatShortest(c.yaw_error_deg) +
                                 " deg, seed " + std::to_string(c.seed) + ": " + a + " " + outcomeText(*p.trial[0]) +
                                 ", " + b + " " + outcomeText(*p.trial[1]);
-    snapshots->push_back({caption, files});
+    snapshots->push_back({caption, files, t.name, {a, b}});
   }
   return t;
 }
@@ -661,23 +662,13 @@ ReportTable enginePairsTable(const EnginePairs& ep) {
   return t;
 }
 
-}  // namespace
-
-
-void addTwoEngineSection(Report& rep, const std::array<ReportData, 2>& by_engine, std::size_t primary,
-                         const Prepared& prep, const ReportOptions& opt) {
-  // The other engine's predictors (its own learned fit), when it has used trials.
-  const std::size_t other = 1 - primary;
-  std::optional<Prepared> other_prep;
-  if (std::any_of(by_engine[other].trials.begin(), by_engine[other].trials.end(), usedTrial))
-    other_prep = prepare(by_engine[other], opt);
-  std::array<const Prepared*, 2> preps{};
-  preps[primary] = &prep;
-  preps[other] = other_prep ? &*other_prep : nullptr;
-  const EnginePairs ep = pairEngines({&by_engine[0], &by_engine[1]}, preps);
+// The tables of one pair of engines appended to rep.tables (and its disagreements' snapshots
+// to rep.engine_snapshots); their headline figures.
+EngineComparison addPairTables(Report& rep, const std::array<const EngineTrials*, 2>& engines,
+                               const std::array<const Prepared*, 2>& preps, const ReportOptions& opt) {
+  const EnginePairs ep = pairEngines(engines, preps);
   EngineComparison cmp;
   cmp.engines = ep.names;
-  rep.tables.push_back(enginesTable({&by_engine[0], &by_engine[1]}, rep.engine));
   rep.tables.push_back(engineHeadlineTable(preps, ep.names, opt, &cmp));
   rep.tables.push_back(engineOutcomesTable(ep));
   rep.tables.push_back(engineAgreementTable(ep, opt, &cmp));
@@ -686,7 +677,53 @@ void addTwoEngineSection(Report& rep, const std::array<ReportData, 2>& by_engine
   rep.tables.push_back(engineAucTable(ep, preps, opt, &cmp));
   rep.tables.push_back(engineDisagreementsTable(ep, opt, &rep.engine_snapshots));
   rep.tables.push_back(enginePairsTable(ep));
-  rep.engines = cmp;
+  return cmp;
+}
+
+// With more than one pair, each pair's tables are told apart by the pair's names: in the
+// table's name, its title and the names its snapshots and headline point to.
+void namePairTables(Report& rep, std::size_t first_table, std::size_t first_snapshot, EngineComparison& cmp) {
+  const std::string prefix = "Two engines";
+  cmp.tables = "_" + cmp.engines[0] + "_" + cmp.engines[1];
+  for (std::size_t i = first_table; i < rep.tables.size(); ++i) {
+    ReportTable& t = rep.tables[i];
+    t.name += cmp.tables;
+    if (t.title.compare(0, prefix.size(), prefix) == 0)
+      t.title.insert(prefix.size(), ", " + cmp.engines[0] + " and " + cmp.engines[1]);
+  }
+  for (std::size_t i = first_snapshot; i < rep.engine_snapshots.size(); ++i) rep.engine_snapshots[i].table += cmp.tables;
+}
+
+}  // namespace
+
+std::vector<std::pair<std::size_t, std::size_t>> enginePairIndices(std::size_t n) {
+  std::vector<std::pair<std::size_t, std::size_t>> pairs;
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 1; j < n; ++j) pairs.emplace_back(i, j);
+  return pairs;
+}
+
+void addEngineSection(Report& rep, const std::vector<EngineTrials>& engines, std::size_t primary, const Prepared& prep,
+                      const ReportOptions& opt) {
+  // Each other engine's predictors (its own learned fit), when it has used trials.
+  std::vector<std::optional<Prepared>> own(engines.size());
+  std::vector<const Prepared*> preps(engines.size(), nullptr);
+  for (std::size_t k = 0; k < engines.size(); ++k) {
+    if (k == primary) {
+      preps[k] = &prep;
+    } else if (std::any_of(engines[k].data.trials.begin(), engines[k].data.trials.end(), usedTrial)) {
+      own[k] = prepare(engines[k].data, opt);
+      preps[k] = &*own[k];
+    }
+  }
+  rep.tables.push_back(enginesTable(engines, rep.engine));
+  const auto pairs = enginePairIndices(engines.size());
+  for (const auto& [i, j] : pairs) {
+    const std::size_t first_table = rep.tables.size(), first_snapshot = rep.engine_snapshots.size();
+    EngineComparison cmp = addPairTables(rep, {&engines[i], &engines[j]}, {preps[i], preps[j]}, opt);
+    if (pairs.size() > 1) namePairTables(rep, first_table, first_snapshot, cmp);
+    rep.engine_pairs.push_back(cmp);
+  }
 }
 
 }  // namespace gripsim::report::detail

@@ -209,10 +209,18 @@ ReportTable statusTable(const Prepared& prep);
 
 // The store's trials of one engine, as report data of their own.
 ReportData engineData(const ReportData& data, physics::EngineKind e);
-// The Two engines section's tables appended to rep.tables, rep.engines and rep.engine_snapshots
-// set: by_engine[k] the store's trials of engine k, prep its prepared trials (engine `primary`).
-void addTwoEngineSection(Report& rep, const std::array<ReportData, 2>& by_engine, std::size_t primary,
-                         const Prepared& prep, const ReportOptions& opt);
+// One engine's trials, under its name.
+struct EngineTrials {
+  std::string name;
+  ReportData data;
+};
+// The pairs (i, j), i < j, of n engines, in order: (0, 1), (0, 2), ..., (1, 2), ...
+std::vector<std::pair<std::size_t, std::size_t>> enginePairIndices(std::size_t n);
+// The Two engines section's tables appended to rep.tables, rep.engine_pairs and
+// rep.engine_snapshots set: engines[k] the trials of the store's engine k (two or more, in
+// registry order), prep the prepared trials of engines[primary].
+void addEngineSection(Report& rep, const std::vector<EngineTrials>& engines, std::size_t primary, const Prepared& prep,
+                      const ReportOptions& opt);
 
 // ---- The verdict (report_verdict.cpp) ----
 

@@ -115,19 +115,17 @@ std::vector<std::string> verdictSentences(const Report& rep, const SelectionTest
                                   : "Not both intervals lie above zero: the learned weights are NOT recommended over "
                                     "the plain sum (weights.json is written, for trying them)."));
   }
-  if (rep.engines) {
-    const EngineComparison& c = *rep.engines;
+  for (const EngineComparison& c : rep.engine_pairs)
     v.push_back("The two engines, " + c.engines[0] + " and " + c.engines[1] + ", give different clean labels to " +
                 fmt(100 * (1 - c.clean_agreement), 1) + " % of the " + std::to_string(c.pairs) + " paired trials (kappa " +
                 withInterval(c.clean_kappa, c.clean_kappa_lo, c.clean_kappa_hi) +
                 "); the merged quality's within-shape AUC is " + fmt(c.quality_within[0]) + " under " +
                 c.engines[0] + " and " + fmt(c.quality_within[1]) + " under " + c.engines[1] + " (difference " +
                 withInterval(c.within_delta, c.within_delta_lo, c.within_delta_hi, true) + "; every headline "
-                "figure under each engine is in the engines_headline table). Every other figure here is " +
+                "figure under each engine is in the engines_headline" + c.tables + " table). Every other figure here is " +
                 rep.engine + "'s.");
-  } else {
+  if (rep.engine_pairs.empty())
     v.push_back("One engine, " + rep.engine + ", ran every trial of this store: no second engine to compare with.");
-  }
   if (!rep.intervals_meaningful)
     v.push_back("With " + std::to_string(rep.shapes) + (rep.shapes == 1 ? " shape" : " shapes") + " (fewer than " +
                 std::to_string(kMinBootstrapShapes) +

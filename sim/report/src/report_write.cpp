@@ -33,7 +33,7 @@ struct Figure {
   const char* file;
   const char* caption;
   bool wide = false;
-  bool two_engines = false;  // drawn for a store whose trials both engines ran
+  bool two_engines = false;  // drawn for a store whose trials two engines ran (from engines_pairs)
 };
 const Figure kFigures[] = {
     {"auc.png",
@@ -86,7 +86,8 @@ const Figure kFigures[] = {
      true, true},
 };
 
-bool drawn(const Figure& f, const Report& rep) { return !f.two_engines || rep.engines.has_value(); }
+// The plotting script reads the section's tables of two engines: of more, each pair's names differ.
+bool drawn(const Figure& f, const Report& rep) { return !f.two_engines || rep.table("engines_pairs"); }
 
 // CSV: six significant digits, empty where undefined. Pages: three decimals, "-" where undefined.
 std::string reportCsvCell(const ReportCell& c) {
@@ -269,9 +270,8 @@ std::string engineScope(const Report& rep) {
          " stored): the engines are never pooled (gripsim report --engine ENGINE reports another engine's).";
 }
 
-// The Two engines section's headline, for both pages.
-std::string enginesHeadline(const Report& rep) {
-  const EngineComparison& c = *rep.engines;
+// The Two engines section's headline of one pair of engines, for both pages.
+std::string enginesHeadline(const EngineComparison& c) {
   return "Two engines, " + c.engines[0] + " and " + c.engines[1] + ": over the " + std::to_string(c.pairs) +
          " trials both ran and both graded, the clean label agrees in " + pageText(c.clean_agreement) +
          " of them, Cohen's kappa " + interval(c.clean_kappa, c.clean_kappa_lo, c.clean_kappa_hi) +
@@ -290,22 +290,25 @@ std::string pictureNote(const fs::path& dir, const std::string& png) {
   return line;
 }
 
-// The rendered end states of the listed disagreements that tools/engine_snapshots.py wrote.
-std::string snapshotGallery(const Report& rep, const fs::path& dir) {
+// The rendered end states of the disagreements a table lists that tools/engine_snapshots.py wrote.
+std::string snapshotGallery(const Report& rep, const ReportTable& table, const fs::path& dir) {
   std::ostringstream o;
-  o << "<h3 id=\"engine_snapshots\">End states of the listed trials</h3>\n";
+  const std::string pair = table.name.substr(std::string("engines_disagreements").size());  // "" or "_<a>_<b>"
+  o << "<h3 id=\"engine_snapshots" << html(pair) << "\">End states of the listed trials</h3>\n";
   int shown = 0;
   for (const auto& s : rep.engine_snapshots) {
+    if (s.table != table.name) continue;
+    const auto& names = s.engines;
     std::error_code ec;
     if (!fs::is_regular_file(dir / s.files[0], ec) && !fs::is_regular_file(dir / s.files[1], ec)) continue;
     ++shown;
     o << "<figure class=\"pair\">";
     for (std::size_t k = 0; k < 2; ++k)
       if (fs::is_regular_file(dir / s.files[k], ec))
-        o << "<img src=\"" << html(s.files[k]) << "\" alt=\"" << html(rep.engines->engines[k]) << " end state\">";
-    o << "<figcaption>" << html(s.caption) << " (left " << html(rep.engines->engines[0]);
+        o << "<img src=\"" << html(s.files[k]) << "\" alt=\"" << html(names[k]) << " end state\">";
+    o << "<figcaption>" << html(s.caption) << " (left " << html(names[0]);
     if (const std::string note = pictureNote(dir, s.files[0]); !note.empty()) o << ": " << html(note);
-    o << "; right " << html(rep.engines->engines[1]);
+    o << "; right " << html(names[1]);
     if (const std::string note = pictureNote(dir, s.files[1]); !note.empty()) o << ": " << html(note);
     o << ")</figcaption></figure>\n";
   }
@@ -379,15 +382,16 @@ std::string summaryMarkdown(const Report& rep, const PlotOutcome& plots) {
   md << "## Verdict\n\n";
   for (const auto& sentence : rep.verdict) md << "- " << sentence << "\n";
   md << "\n" << qualityHeadline(rep) << "\n\n" << oracleHeadline(rep) << "\n\n" << learnedHeadline(rep) << "\n\n";
-  if (rep.engines) md << enginesHeadline(rep) << "\n\n";
+  for (const auto& c : rep.engine_pairs) md << enginesHeadline(c) << "\n\n";
   for (const auto& w : rep.warnings) md << "**Warning:** " << w << ".\n\n";
   md << "Sign convention: " << rep.tables.front().note << "\n\n";
   std::vector<std::string> md_tables{"criteria",          "criteria_legend",  "shapes",       "outcomes",
                                      "labels",            "resistance",       "wrench",           "baselines",    "selection_summary",
                                      "selection_shapes",  "learned_selection", "calibration", "learned_weights",
                                      "learned_folds"};
-  for (const auto& name : twoEngineTableNames())
-    if (name != "engines_pairs" && rep.table(name)) md_tables.push_back(name);  // the pairs: CSV only
+  for (const auto& t : rep.tables)  // the pairs: CSV only
+    if (inEngineSection(t.name) && t.name.compare(0, std::string("engines_pairs").size(), "engines_pairs") != 0)
+      md_tables.push_back(t.name);
   for (const auto& name : md_tables) {
     const ReportTable* t = rep.table(name);
     md << "## " << t->title << "\n\n";
@@ -422,7 +426,7 @@ std::string indexHtml(const Report& rep, const PlotOutcome& plots, const fs::pat
   for (const auto& sentence : rep.verdict) h << "<li>" << html(sentence) << "</li>\n";
   h << "</ul>\n<p>" << html(qualityHeadline(rep)) << "</p>\n<p>" << html(oracleHeadline(rep)) << "</p>\n<p>"
     << html(learnedHeadline(rep)) << "</p>\n";
-  if (rep.engines) h << "<p>" << html(enginesHeadline(rep)) << "</p>\n";
+  for (const auto& c : rep.engine_pairs) h << "<p>" << html(enginesHeadline(c)) << "</p>\n";
   for (const auto& w : rep.warnings) h << "<p class=\"warn\">Warning: " << html(w) << ".</p>\n";
   h << "<p>" << html(rep.tables.front().note) << "</p>\n<h2>Figures</h2>\n";
   if (!plots.ok) h << "<p class=\"warn\">Plots are missing: " << html(plots.problem) << ".</p>\n";
@@ -432,7 +436,8 @@ std::string indexHtml(const Report& rep, const PlotOutcome& plots, const fs::pat
         << html(f.caption) << "\"><figcaption>" << html(f.caption) << "</figcaption></figure>\n";
   for (const auto& t : rep.tables) {
     h << toHtml(t);
-    if (t.name == "engines_disagreements") h << snapshotGallery(rep, dir);
+    if (t.name.compare(0, std::string("engines_disagreements").size(), "engines_disagreements") == 0)
+      h << snapshotGallery(rep, t, dir);
     if (t.name == "gallery") h << gripGallery(rep, dir);
   }
   h << "<p>Written by <code>gripsim report</code>; summary in <a href=\"summary.md\">summary.md</a>.</p>\n</body></html>\n";
@@ -448,8 +453,12 @@ PlotOutcome writeReport(const Report& rep, const std::string& out_dir, const Rep
   if (!fs::is_directory(dir, ec)) throw InputError(out_dir, "cannot create the output folder");
   for (const auto& t : rep.tables) writeFile(dir / (t.name + ".csv"), toCsv(t));
   // A Two engines table of an earlier report in this folder would be plotted and read as this one's.
-  for (const auto& name : twoEngineTableNames())
-    if (!rep.table(name)) fs::remove(dir / (name + ".csv"), ec);
+  std::vector<fs::path> stale;
+  for (const auto& entry : fs::directory_iterator(dir, ec))
+    if (entry.path().extension() == ".csv" && inEngineSection(entry.path().stem().string()) &&
+        !rep.table(entry.path().stem().string()))
+      stale.push_back(entry.path());
+  for (const auto& f : stale) fs::remove(f, ec);
   // No fit, no file: a stale weights.json would read as this campaign's.
   if (rep.learned_fitted) writeFile(dir / "weights.json", io::weightsJson(rep.learned));
   else fs::remove(dir / "weights.json", ec);

@@ -2,9 +2,9 @@
 // which grips really hold? Reads a campaign database, computes the tables (discrimination of
 // every criterion under the clean and the held-or-clean label, in-plane resistance, outcomes,
 // baselines, selection, calibration, conditions, learned weights, measures) over the trials of
-// one engine, and, for a store whose trials both engines ran, the Two engines section (label
-// agreement, Bland-Altman limits of the measures, every predictor's AUC under each engine, the
-// largest disagreements); writes them as CSV, a Markdown summary and an HTML page with matplotlib
+// one engine, and, for a store whose trials several engines ran, the Two engines section over
+// each pair of them (label agreement, Bland-Altman limits of the measures, every predictor's
+// AUC under each engine, the largest disagreements); writes them as CSV, a Markdown summary and an HTML page with matplotlib
 // plots beside it.
 #pragma once
 
@@ -40,8 +40,9 @@ constexpr long kMinLearnOutcome = 20;  // clean trials and not-clean trials, eac
 constexpr int kMinBootstrapShapes = 5;
 
 struct ReportOptions {
-  // The engine whose trials every table but the Two engines section uses; none: Bullet when
-  // the store holds Bullet trials, else its one engine. Engines are never pooled.
+  // The engine whose trials every table but the Two engines section uses; none: the first
+  // engine of the registry (physics::engineRegistry(), Bullet first) whose trials the store
+  // holds. Engines are never pooled.
   std::optional<physics::EngineKind> engine;
   int disagreements = 20;         // trials listed in engines_disagreements
   int bootstrap = 1000;           // bootstrap replicates (resampling shapes)
@@ -107,9 +108,11 @@ struct PredictorStats {
   double spearman_torque = kNaN, torque_lo = kNaN, torque_hi = kNaN;
 };
 
-// The Two engines section's headline (Bullet first, differences MuJoCo minus Bullet).
+// The Two engines section's headline of one pair of engines (in registry order: Bullet
+// first; differences the second minus the first).
 struct EngineComparison {
   std::array<std::string, 2> engines;  // "bullet", "mujoco"
+  std::string tables;                  // the pair's tables: <section name><tables> (report_engines.cpp)
   long pairs = 0;                      // trials both engines ran, both used (not unstable, not errors)
   double clean_agreement = kNaN, clean_kappa = kNaN, clean_kappa_lo = kNaN, clean_kappa_hi = kNaN;
   double held_agreement = kNaN, held_kappa = kNaN, held_kappa_lo = kNaN, held_kappa_hi = kNaN;
@@ -123,7 +126,9 @@ struct EngineComparison {
 // A listed disagreement's end states, as tools/engine_snapshots.py renders them.
 struct EngineSnapshot {
   std::string caption;
-  std::array<std::string, 2> files;  // relative to the report's folder, Bullet's first
+  std::array<std::string, 2> files;  // relative to the report's folder, the pair's first engine's first
+  std::string table;                 // the engines_disagreements table that lists it
+  std::array<std::string, 2> engines;  // the pair's names, files' order
 };
 
 // A grip of the gallery: its 2D drawing and a rendered end of one of its trials, as
@@ -136,9 +141,9 @@ struct GalleryGrip {
 struct Report {
   std::string db_path, campaign;
   std::string engine;  // the engine of every table but the Two engines section
-  std::vector<std::pair<std::string, long>> engine_trials;  // stored trials per engine, in enum order
-  std::optional<EngineComparison> engines;  // a store whose trials both engines ran
-  std::vector<EngineSnapshot> engine_snapshots;  // of engines_disagreements, in its order
+  std::vector<std::pair<std::string, long>> engine_trials;  // stored trials per engine, in registry order
+  std::vector<EngineComparison> engine_pairs;  // each pair of the store's engines, in registry order
+  std::vector<EngineSnapshot> engine_snapshots;  // of the engines_disagreements tables, in their order
   std::vector<GalleryGrip> gallery;               // of the gallery table, in its order
   long trials = 0, used = 0, unstable = 0, errors = 0, successes = 0;
   long held_or_clean = 0;  // used trials whose outcome is clean or held
@@ -156,9 +161,13 @@ struct Report {
   const ReportTable* table(const std::string& name) const;
 };
 
-// The tables of the Two engines section, in page order (a report of a store without both
-// engines has none of them; the writer removes stale ones).
-const std::vector<std::string>& twoEngineTableNames();
+// The tables of the Two engines section, in page order: "engines" over every engine of the
+// store, then the tables of each pair of engines, named as here when the store holds two
+// engines and with "_<first>_<second>" appended when it holds more. A report of a store of
+// one engine has none of them; the writer removes stale ones.
+const std::vector<std::string>& engineSectionTableNames();
+// Whether a table (by name) belongs to the Two engines section.
+bool inEngineSection(const std::string& table);
 
 // Throws InputError(db_path, ...) when the store holds no trial of opt.engine.
 Report computeReport(const ReportData& data, const ReportOptions& opt);
