@@ -43,7 +43,7 @@ TEST(ObjectBody, BulletBodyCarriesTheExactMassProperties) {
   gripsim::Contour c;
   c.vertices = lShape();
   const auto model = gripsim::physics::makeObjectModel(c, 30, 0.24);
-  gripsim::physics::ObjectBody obj(model, 0.5);
+  gripsim::physics::ObjectBody obj(model);
   const btRigidBody& b = *obj.body();
   EXPECT_NEAR(1.0 / b.getInvMass(), 0.24, 1e-6);
   const btVector3 inv = b.getInvInertiaDiagLocal();

@@ -15,7 +15,9 @@
 #include <memory>
 #include <vector>
 
+#include <BulletCollision/BroadphaseCollision/btDispatcher.h>
 #include <BulletCollision/CollisionShapes/btBoxShape.h>
+#include <BulletCollision/NarrowPhaseCollision/btPersistentManifold.h>
 #include <BulletDynamics/Dynamics/btRigidBody.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 #include <LinearMath/btDefaultMotionState.h>
@@ -68,7 +70,7 @@ PinchOutcome pinch(double mu, double force_n, double mass_kg, double hold_s) {
   Scene scene(kSceneChecks);
   const double w = 60, d = 40, h = 40, lift = 200;  // mm
   ObjectModel model = makeObjectModel(brick(w, d), h, mass_kg);
-  ObjectBody obj(model, mu);
+  ObjectBody obj(model);
   btTransform t = obj.body()->getWorldTransform();
   t.getOrigin().setZ(t.getOrigin().z() + btScalar(lift * 1e-3));
   obj.body()->setWorldTransform(t);
@@ -83,7 +85,7 @@ PinchOutcome pinch(double mu, double force_n, double mass_kg, double hold_s) {
     btRigidBody::btRigidBodyConstructionInfo info(0.2f, nullptr, &pad_shape, btVector3(1e-4f, 1e-4f, 1e-4f));
     info.m_startWorldTransform = pt;
     auto pad = std::make_unique<btRigidBody>(info);
-    setHandLink(*pad);  // the pads play the fingers: contacts take the brick's mu
+    scene.setPairFriction(*pad, *obj.body(), {mu, 0});  // the pads play the fingers
     pad->setLinearFactor(btVector3(1, 0, 0));
     pad->setAngularFactor(btVector3(0, 0, 0));
     pad->setActivationState(DISABLE_DEACTIVATION);
@@ -105,30 +107,53 @@ PinchOutcome pinch(double mu, double force_n, double mass_kg, double hold_s) {
 
 }  // namespace
 
-TEST(Scene, HandContactsTakeTheObjectsFrictionExactlyAndTheTableItsOwn) {
-  installFrictionRule();
-  btCollisionObject hand, object, other, table;
-  setHandLink(hand);
-  hand.setFriction(0.1f);  // a hand link's own coefficient never matters
-  setFixedFriction(table, kTableFriction);
+TEST(Scene, EachPairTakesItsAssignedFrictionExactlyAndTheTableItsOwn) {
+  Scene scene(kSceneChecks);
+  btCollisionObject hand, object, other;
+  const btCollisionObject& table = scene.table();
+  hand.setFriction(0.1f);  // a body's own coefficient never matters to an assigned pair
+  scene.setTableFriction(hand);
+  scene.setTableFriction(object);
   for (double mu : {0.05, 0.37, 1.0, 1.2, 2.0, 4.0}) {
-    object.setFriction(btScalar(mu));
-    object.setSpinningFriction(btScalar(padTorsionM(mu, 0.006)));
-    EXPECT_FLOAT_EQ(combinedFriction(hand, object), float(mu));
-    EXPECT_FLOAT_EQ(combinedFriction(object, hand), float(mu));
-    EXPECT_FLOAT_EQ(combinedSpinningFriction(hand, object), float(padTorsionM(mu, 0.006)));
-    EXPECT_FLOAT_EQ(combinedFriction(object, table), float(kTableFriction));
-    EXPECT_FLOAT_EQ(combinedSpinningFriction(object, table), 0.0f);
+    scene.setPairFriction(hand, object, {mu, padTorsionM(mu, 0.006)});
+    for (const auto& [a, b] : {std::pair(&hand, &object), std::pair(&object, &hand)}) {
+      EXPECT_EQ(scene.pairFriction(*a, *b).friction, mu);
+      EXPECT_EQ(scene.pairFriction(*a, *b).spinning_m, padTorsionM(mu, 0.006));
+    }
+    EXPECT_EQ(scene.pairFriction(object, table).friction, kTableFriction);
+    EXPECT_EQ(scene.pairFriction(table, object).spinning_m, 0.0);
   }
+  EXPECT_EQ(scene.pairFriction(table, hand).friction, kTableFriction);
+  // A pair without an assignment: the smaller of the bodies' own coefficients, no torsion.
   object.setFriction(0.5f);
   other.setFriction(0.3f);
-  EXPECT_FLOAT_EQ(combinedFriction(object, other), 0.3f);
-  EXPECT_FLOAT_EQ(combinedFriction(table, hand), float(kTableFriction));
+  EXPECT_FLOAT_EQ(scene.pairFriction(object, other).friction, 0.3f);
+  EXPECT_EQ(scene.pairFriction(object, other).spinning_m, 0.0);
+}
+
+// The pair friction reaches Bullet's contacts: the points a step makes carry the pair's
+// coefficients, converted once to Bullet's scalar.
+TEST(Scene, ContactsOfAStepCarryTheirPairsFriction) {
+  Scene scene(kSceneChecks);
+  ObjectBody obj(makeObjectModel(lShape(), 50, 0.3));
+  scene.addObject(obj);
+  scene.step();
+  int points = 0;
+  btDispatcher* d = scene.world().getDispatcher();
+  for (int i = 0; i < d->getNumManifolds(); ++i) {
+    const btPersistentManifold* m = d->getManifoldByIndexInternal(i);
+    for (int c = 0; c < m->getNumContacts(); ++c, ++points) {
+      EXPECT_EQ(m->getContactPoint(c).m_combinedFriction, btScalar(kTableFriction));
+      EXPECT_EQ(m->getContactPoint(c).m_combinedSpinningFriction, btScalar(0));
+    }
+  }
+  EXPECT_GT(points, 0);
+  scene.removeObject(obj);
 }
 
 TEST(Scene, ObjectOnTheTableNeitherDriftsNorSinksOverFiveSeconds) {
   Scene scene(kSceneChecks);
-  ObjectBody obj(makeObjectModel(lShape(), 50, 0.3), 0.5);
+  ObjectBody obj(makeObjectModel(lShape(), 50, 0.3));
   scene.addObject(obj);
   const btVector3 p0 = obj.body()->getCenterOfMassPosition();
   for (int i = 0; i < static_cast<int>(5.0 / scene.settings().time_step_s); ++i) scene.step();

@@ -31,10 +31,14 @@ public:
       : model_(*s.hand),
         joints_(findBarrettJoints(model_, s.geometry)),  // throws before any body is in a world
         scene_(std::make_unique<Scene>(SceneSettings{s.time_step_s, s.solver_iterations, s.gravity_mps2})),
-        object_(std::make_unique<ObjectBody>(*s.object, s.mu)) {
-    object_->body()->setSpinningFriction(btScalar(s.pad_torsion_m));
+        object_(std::make_unique<ObjectBody>(*s.object)) {
     scene_->addObject(*object_);
     hand_ = std::make_unique<HandInstance>(scene_->world(), model_, s.geometry);
+    // The friction law (scene.hpp): each hand link against the object and against the table.
+    for (const btCollisionObject* link : hand_->linkColliders()) {
+      scene_->setPairFriction(*link, *object_->body(), {s.mu, s.pad_torsion_m});
+      scene_->setTableFriction(*link);
+    }
   }
   // Bodies leave the world before they, and then the world, are freed.
   ~BulletEngine() override {

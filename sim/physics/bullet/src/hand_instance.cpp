@@ -174,7 +174,6 @@ void HandInstance::Impl::addLinkColliders() {
     const int mb_link = mbLinkOfModelLink(static_cast<int>(i));
     auto col = std::make_unique<btMultiBodyLinkCollider>(&mb, mb_link);
     col->setCollisionShape(shape.get());
-    setHandLink(*col);  // the scene's combine rules give its contacts the object's friction
     col->setRestitution(0.0);
     col->setContactStiffnessAndDamping(btScalar(kPadContactStiffnessNpm), btScalar(kPadContactDampingNspm));
     col->setActivationState(DISABLE_DEACTIVATION);
@@ -360,6 +359,13 @@ void HandInstance::preStep(double dt_s) {
 }
 
 btMultiBody* HandInstance::body() const { return impl_->body.get(); }
+
+std::vector<const btCollisionObject*> HandInstance::linkColliders() const {
+  std::vector<const btCollisionObject*> out;
+  for (int l = kMountLinks; l < impl_->body->getNumLinks(); ++l)
+    if (const btCollisionObject* c = impl_->body->getLink(l).m_collider) out.push_back(c);
+  return out;
+}
 
 btTransform HandInstance::palmTransform() const { return impl_->modelLinkWorld(0); }
 

@@ -14,7 +14,7 @@
 
 namespace gripsim::physics {
 
-ObjectBody::ObjectBody(const ObjectModel& model, double friction) : model_(model) {
+ObjectBody::ObjectBody(const ObjectModel& model) : model_(model) {
   const auto& mp = model_.mass;
   btTransform world_from_body;  // at rest on the table, contour frame = world frame
   world_from_body.setOrigin(btVector3(btScalar(mp.centre_mm.x() * kMmToM), btScalar(mp.centre_mm.y() * kMmToM),
@@ -42,7 +42,6 @@ ObjectBody::ObjectBody(const ObjectModel& model, double friction) : model_(model
   const btVector3 inertia(btScalar(mp.principal_kgmm2.x() * 1e-6), btScalar(mp.principal_kgmm2.y() * 1e-6),
                           btScalar(mp.principal_kgmm2.z() * 1e-6));
   btRigidBody::btRigidBodyConstructionInfo info(btScalar(mp.mass_kg), motion_.get(), compound_.get(), inertia);
-  info.m_friction = btScalar(friction);
   info.m_restitution = 0;
   body_ = std::make_unique<btRigidBody>(info);
   body_->setActivationState(DISABLE_DEACTIVATION);

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstring>
+#include <functional>
 #include <mutex>
 #include <vector>
 
@@ -27,16 +28,48 @@
 namespace gripsim::physics {
 namespace {
 
-// userIndex3 tags: a collision object whose own friction applies to all its contacts (the
-// table), and a hand link, whose contacts take the other body's coefficients.
-constexpr int kFixedFrictionTag = 0x7ab1e;
-constexpr int kHandLinkTag = 0x4a4d;
+// The scene stepping on this thread: Bullet's combine callbacks, process-wide and called with
+// the two bodies only, read that scene's pair friction (campaigns step one scene per thread).
+thread_local const Scene* t_stepping = nullptr;
 
+// A pair without an assignment, or a contact made outside a scene's step.
+PairFriction unassigned(const btCollisionObject& a, const btCollisionObject& b) {
+  return {std::min(a.getFriction(), b.getFriction()), 0};
+}
+
+PairFriction steppingPairFriction(const btCollisionObject* a, const btCollisionObject* b) {
+  return t_stepping ? t_stepping->pairFriction(*a, *b) : unassigned(*a, *b);
+}
 btScalar frictionRule(const btCollisionObject* a, const btCollisionObject* b) {
-  return btScalar(combinedFriction(*a, *b));
+  return btScalar(steppingPairFriction(a, b).friction);
 }
 btScalar spinningRule(const btCollisionObject* a, const btCollisionObject* b) {
-  return btScalar(combinedSpinningFriction(*a, *b));
+  return btScalar(steppingPairFriction(a, b).spinning_m);
+}
+
+void installFrictionRule() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    gCalculateCombinedFrictionCallback = &frictionRule;
+    gCalculateCombinedSpinningFrictionCallback = &spinningRule;
+  });
+}
+
+// While alive, the scene is the one stepping on this thread.
+class Stepping {
+public:
+  explicit Stepping(const Scene* s) : previous_(t_stepping) { t_stepping = s; }
+  ~Stepping() { t_stepping = previous_; }
+  Stepping(const Stepping&) = delete;
+  Stepping& operator=(const Stepping&) = delete;
+
+private:
+  const Scene* previous_;
+};
+
+std::pair<const btCollisionObject*, const btCollisionObject*> pairKey(const btCollisionObject& a,
+                                                                     const btCollisionObject& b) {
+  return std::less<const btCollisionObject*>()(&a, &b) ? std::make_pair(&a, &b) : std::make_pair(&b, &a);
 }
 
 // The step profile (step_profile.hpp) from Bullet's own profile zones (BT_PROFILE, compiled
@@ -90,35 +123,16 @@ void enableBulletProfiling() {
   btSetCustomLeaveProfileZoneFunc(&leaveZone);
 }
 
-double combinedFriction(const btCollisionObject& a, const btCollisionObject& b) {
-  if (a.getUserIndex3() == kFixedFrictionTag) return a.getFriction();
-  if (b.getUserIndex3() == kFixedFrictionTag) return b.getFriction();
-  if (a.getUserIndex3() == kHandLinkTag) return b.getFriction();
-  if (b.getUserIndex3() == kHandLinkTag) return a.getFriction();
-  return std::min(a.getFriction(), b.getFriction());
+void Scene::setPairFriction(const btCollisionObject& a, const btCollisionObject& b, const PairFriction& f) {
+  pair_friction_[pairKey(a, b)] = f;
 }
 
-double combinedSpinningFriction(const btCollisionObject& a, const btCollisionObject& b) {
-  if (a.getUserIndex3() == kFixedFrictionTag || b.getUserIndex3() == kFixedFrictionTag) return 0;
-  if (a.getUserIndex3() == kHandLinkTag) return b.getSpinningFriction();
-  if (b.getUserIndex3() == kHandLinkTag) return a.getSpinningFriction();
-  return 0;
-}
+void Scene::setTableFriction(const btCollisionObject& o) { setPairFriction(*table_, o, {kTableFriction, 0}); }
 
-void installFrictionRule() {
-  static std::once_flag once;
-  std::call_once(once, [] {
-    gCalculateCombinedFrictionCallback = &frictionRule;
-    gCalculateCombinedSpinningFrictionCallback = &spinningRule;
-  });
+PairFriction Scene::pairFriction(const btCollisionObject& a, const btCollisionObject& b) const {
+  const auto it = pair_friction_.find(pairKey(a, b));
+  return it != pair_friction_.end() ? it->second : unassigned(a, b);
 }
-
-void setFixedFriction(btCollisionObject& o, double friction) {
-  o.setFriction(btScalar(friction));
-  o.setUserIndex3(kFixedFrictionTag);
-}
-
-void setHandLink(btCollisionObject& o) { o.setUserIndex3(kHandLinkTag); }
 
 Scene::Scene(const SceneSettings& settings) : settings_(settings) {
   installFrictionRule();
@@ -149,7 +163,6 @@ Scene::Scene(const SceneSettings& settings) : settings_(settings) {
   btRigidBody::btRigidBodyConstructionInfo info(0, nullptr, table_shape_.get());
   info.m_startWorldTransform = toBt(tableBoxFrame());
   table_ = std::make_unique<btRigidBody>(info);
-  setFixedFriction(*table_, kTableFriction);
   world_->addRigidBody(table_.get());
 }
 
@@ -163,7 +176,10 @@ Scene::~Scene() {
     world_->removeCollisionObject(world_->getCollisionObjectArray()[i]);
 }
 
-void Scene::addObject(ObjectBody& object) { world_->addRigidBody(object.body()); }
+void Scene::addObject(ObjectBody& object) {
+  setTableFriction(*object.body());
+  world_->addRigidBody(object.body());
+}
 void Scene::removeObject(ObjectBody& object) { world_->removeRigidBody(object.body()); }
 void Scene::addRigidBody(btRigidBody& body) { world_->addRigidBody(&body); }
 void Scene::removeRigidBody(btRigidBody& body) { world_->removeRigidBody(&body); }
@@ -171,6 +187,7 @@ void Scene::removeRigidBody(btRigidBody& body) { world_->removeRigidBody(&body);
 void Scene::setSolverIterations(int iterations) { world_->getSolverInfo().m_numIterations = iterations; }
 
 void Scene::step() {
+  const Stepping stepping(this);
   // maxSubSteps = 0: exactly one step of time_step_s, no interpolation (deterministic).
   if (!stepProfilingEnabled()) {
     world_->stepSimulation(btScalar(settings_.time_step_s), 0);

@@ -13,6 +13,7 @@
 #include "gripsim/physics/engine.hpp"
 #include "gripsim/physics/hand_model.hpp"
 
+class btCollisionObject;
 class btMultiBody;
 class btMultiBodyDynamicsWorld;
 
@@ -57,6 +58,8 @@ public:
   void preStep(double dt_s);
 
   btMultiBody* body() const;
+  // The colliders of the palm and the fingers' links (the mount's touch nothing), palm first.
+  std::vector<const btCollisionObject*> linkColliders() const;
   btVector3 palmCentre() const;                      // m, world
   btTransform palmTransform() const;                 // palm link frame in the world
   double proximalAngle(int finger) const;            // rad, finger 0 = F1, 1 = F2, 2 = F3

@@ -21,7 +21,8 @@ namespace gripsim::physics {
 // principal axes, standing on z = 0 at the contour's own xy position. Per-trial state.
 class ObjectBody {
 public:
-  ObjectBody(const ObjectModel& model, double friction);
+  // Its friction is each contact pair's (scene.hpp), not the body's.
+  explicit ObjectBody(const ObjectModel& model);
   ~ObjectBody();
   ObjectBody(const ObjectBody&) = delete;
   ObjectBody& operator=(const ObjectBody&) = delete;

@@ -2,7 +2,9 @@
 // the object on it, SI units inside (millimetres are converted once, at this boundary).
 #pragma once
 
+#include <map>
 #include <memory>
+#include <utility>
 
 #include "gripsim/physics/bullet/object_body.hpp"
 #include "gripsim/physics/engine.hpp"
@@ -28,20 +30,16 @@ struct SceneSettings {
   double gravity_mps2 = kGravityMps2;
 };
 
-// Friction law of every scene (engine.hpp). Bullet multiplies the two bodies' coefficients by
-// default; gripsim installs a combine rule instead: a contact with a hand link takes the other
-// body's coefficient, exactly (any mu, no cap), and table contacts always use kTableFriction.
-// Other pairs take the smaller coefficient. Hand contacts take the other body's spinning
-// coefficient (padTorsionM); table contacts none.
-// Installs the combine rules (idempotent, thread-safe; every Scene calls it).
-void installFrictionRule();
-// The coefficients the installed rules give a contact between a and b.
-double combinedFriction(const btCollisionObject& a, const btCollisionObject& b);
-double combinedSpinningFriction(const btCollisionObject& a, const btCollisionObject& b);
-// Marks a collision object as using its own friction against everything (the table).
-void setFixedFriction(btCollisionObject& o, double friction);
-// Marks a collision object as a hand link: its contacts take the other body's coefficients.
-void setHandLink(btCollisionObject& o);
+// Friction law of every scene (engine.hpp), assigned per pair of bodies as MuJoCo's explicit
+// contact pairs are (Bullet would multiply the two bodies' own coefficients): the object and a
+// hand link take the trial's mu exactly (any mu, no cap) and the pad's torsion (padTorsionM);
+// the table and a body touching it kTableFriction, no torsion (addObject and
+// setTableFriction). A pair without an assignment takes the smaller of the two bodies' own
+// coefficients, no torsion.
+struct PairFriction {
+  double friction = 0;
+  double spinning_m = 0;  // torsional coefficient (m): torque about the normal <= it times N
+};
 
 class Scene {
 public:
@@ -53,11 +51,19 @@ public:
   btMultiBodyDynamicsWorld& world() { return *world_; }
   const SceneSettings& settings() const { return settings_; }
 
-  // Puts the object's body into the world (the scene does not own it).
+  // Puts the object's body into the world (the scene does not own it); its contacts with the
+  // table take the table's friction.
   void addObject(ObjectBody& object);
   void removeObject(ObjectBody& object);
   void addRigidBody(btRigidBody& body);
   void removeRigidBody(btRigidBody& body);
+
+  // The friction of every contact between a and b (either order) made from the next step on.
+  void setPairFriction(const btCollisionObject& a, const btCollisionObject& b, const PairFriction& f);
+  // Contacts between o and the table take kTableFriction, no torsion.
+  void setTableFriction(const btCollisionObject& o);
+  // What a contact between a and b takes.
+  PairFriction pairFriction(const btCollisionObject& a, const btCollisionObject& b) const;
 
   // Solver effort where it matters: few iterations while nothing touches the hand.
   void setSolverIterations(int iterations);
@@ -78,6 +84,8 @@ private:
   std::unique_ptr<btMultiBodyDynamicsWorld> world_;
   std::unique_ptr<btCollisionShape> table_shape_;
   std::unique_ptr<btRigidBody> table_;
+  // Keyed by the pair's objects, the lower address first.
+  std::map<std::pair<const btCollisionObject*, const btCollisionObject*>, PairFriction> pair_friction_;
   long steps_ = 0;
   StepProfile profile_;
 };
