@@ -593,7 +593,7 @@ py::array readCampaign(const std::string& db) {
   for (const auto& f : fields) {
     py::list col;
     for (const auto& t : stored.trials) {
-      const physics::FieldValue v = f.get(t);
+      const CellValue v = f.get(t);
       switch (f.type) {
         case physics::FieldType::Integer: col.append(std::get<long long>(v)); break;
         case physics::FieldType::Unsigned: col.append(static_cast<std::uint64_t>(std::get<long long>(v))); break;

@@ -62,7 +62,7 @@ TEST(StepProfile, OffByDefaultThenEachStageWithinTheStepAndTheResultUnchanged) {
     // Profiling changes no measure.
     const TrialResult& off = engine == EngineKind::Bullet ? bullet_off : mujoco_off;
     for (const auto& f : resultFields()) {
-      const FieldValue a = f.get(off), b = f.get(on);
+      const CellValue a = f.get(off), b = f.get(on);
       const auto* x = std::get_if<double>(&a);
       if (x && std::isnan(*x)) EXPECT_TRUE(std::isnan(std::get<double>(b))) << f.name;
       else EXPECT_EQ(a, b) << f.name;

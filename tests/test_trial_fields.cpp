@@ -8,6 +8,7 @@
 
 #include "gripsim/physics/trial_fields.hpp"
 
+using gripsim::CellValue;
 using namespace gripsim::physics;
 
 namespace {
@@ -58,7 +59,7 @@ TEST(TrialFields, EveryResultFieldWritesBackWhatItReads) {
   TrialResult copy;
   for (const auto& f : resultFields()) f.set(copy, f.get(filled));
   for (const auto& f : resultFields()) {
-    const FieldValue a = f.get(filled), b = f.get(copy);
+    const CellValue a = f.get(filled), b = f.get(copy);
     if (const auto* x = std::get_if<double>(&a); x && std::isnan(*x)) EXPECT_TRUE(std::isnan(std::get<double>(b))) << f.name;
     else EXPECT_EQ(a, b) << f.name;
   }

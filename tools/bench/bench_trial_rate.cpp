@@ -83,7 +83,7 @@ Round runRound(const std::vector<Case>& cases, const TrialConditions& cond, cons
   return r;
 }
 
-std::string text(const FieldValue& v) {
+std::string text(const CellValue& v) {
   if (const auto* s = std::get_if<std::string>(&v)) return *s;
   if (const auto* n = std::get_if<long long>(&v)) return std::to_string(*n);
   std::ostringstream o;

@@ -51,11 +51,10 @@ int configId(const Ranking& ranking, const std::string& text) {
 }
 
 using physics::FieldType;
-using physics::FieldValue;
 
 // A field's printed text: NaN (a finger that never touched) as "-", a negative time as the
 // field's word for never ("none").
-std::string printed(const physics::FieldInfo& f, const FieldValue& v) {
+std::string printed(const physics::FieldInfo& f, const CellValue& v) {
   if (const auto* s = std::get_if<std::string>(&v)) return *s;
   if (const auto* n = std::get_if<long long>(&v)) return f.type == FieldType::Boolean ? (*n ? "yes" : "no") : std::to_string(*n);
   const double x = std::get<double>(v);

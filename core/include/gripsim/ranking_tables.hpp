@@ -5,16 +5,14 @@
 
 #include <functional>
 #include <string>
-#include <variant>
 #include <vector>
 
+#include "gripsim/cell_value.hpp"
 #include "gripsim/ranking.hpp"
 
 namespace gripsim {
 
-enum class ColumnType { Integer, Real, Text };
-// A cell: Integer as long long, Real as double (NaN: no value), Text as string.
-using CellValue = std::variant<long long, double, std::string>;
+enum class ColumnType { Integer, Real, Text };  // a CellValue's long long, double, string
 
 struct RankingColumn {
   std::string name;  // CSV header, unit last ("palm_x_mm", "spread_deg")

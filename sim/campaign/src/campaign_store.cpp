@@ -22,7 +22,6 @@ namespace {
 
 using physics::Field;
 using physics::FieldType;
-using physics::FieldValue;
 
 constexpr const char* kErrorStatus = "error";
 constexpr const char* kNotACampaignDb = "not a gripsim campaign database";
@@ -35,12 +34,12 @@ Field<TrialRecord> partField(const Field<Part>& f, Access part) {
   Field<TrialRecord> g;
   static_cast<physics::FieldInfo&>(g) = f;
   g.get = [get = f.get, part](const TrialRecord& r) { return get(part(r)); };
-  g.set = [set = f.set, part](TrialRecord& r, const FieldValue& v) { set(part(r), v); };
+  g.set = [set = f.set, part](TrialRecord& r, const CellValue& v) { set(part(r), v); };
   return g;
 }
 
-Field<TrialRecord> recordField(std::string name, FieldType type, std::function<FieldValue(const TrialRecord&)> get,
-                               std::function<void(TrialRecord&, const FieldValue&)> set) {
+Field<TrialRecord> recordField(std::string name, FieldType type, std::function<CellValue(const TrialRecord&)> get,
+                               std::function<void(TrialRecord&, const CellValue&)> set) {
   Field<TrialRecord> f;
   f.name = std::move(name);
   f.type = type;
@@ -51,18 +50,18 @@ Field<TrialRecord> recordField(std::string name, FieldType type, std::function<F
 
 Field<TrialRecord> integer(std::string name, int PlannedTrial::*m) {
   return recordField(
-      std::move(name), FieldType::Integer, [m](const TrialRecord& r) { return FieldValue(static_cast<long long>(r.trial.*m)); },
-      [m](TrialRecord& r, const FieldValue& v) { r.trial.*m = static_cast<int>(std::get<long long>(v)); });
+      std::move(name), FieldType::Integer, [m](const TrialRecord& r) { return CellValue(static_cast<long long>(r.trial.*m)); },
+      [m](TrialRecord& r, const CellValue& v) { r.trial.*m = static_cast<int>(std::get<long long>(v)); });
 }
 Field<TrialRecord> keyInteger(std::string name, int TrialKey::*m) {
   return recordField(
-      std::move(name), FieldType::Integer, [m](const TrialRecord& r) { return FieldValue(static_cast<long long>(r.trial.key.*m)); },
-      [m](TrialRecord& r, const FieldValue& v) { r.trial.key.*m = static_cast<int>(std::get<long long>(v)); });
+      std::move(name), FieldType::Integer, [m](const TrialRecord& r) { return CellValue(static_cast<long long>(r.trial.key.*m)); },
+      [m](TrialRecord& r, const CellValue& v) { r.trial.key.*m = static_cast<int>(std::get<long long>(v)); });
 }
 Field<TrialRecord> real(std::string name, double PlannedTrial::*m) {
   return recordField(
-      std::move(name), FieldType::Real, [m](const TrialRecord& r) { return FieldValue(r.trial.*m); },
-      [m](TrialRecord& r, const FieldValue& v) { r.trial.*m = std::get<double>(v); });
+      std::move(name), FieldType::Real, [m](const TrialRecord& r) { return CellValue(r.trial.*m); },
+      [m](TrialRecord& r, const CellValue& v) { r.trial.*m = std::get<double>(v); });
 }
 
 // One column of the trials table: a field of the record, whether the export shows it, and for
@@ -78,27 +77,27 @@ struct Column {
 // The planned trial's columns: the key, then the configuration and its criteria.
 void addPlannedTrialColumns(std::vector<Column>& c) {
   c.push_back({recordField(
-      "shape", FieldType::Text, [](const TrialRecord& r) { return FieldValue(r.trial.key.shape); },
-      [](TrialRecord& r, const FieldValue& v) { r.trial.key.shape = std::get<std::string>(v); })});
+      "shape", FieldType::Text, [](const TrialRecord& r) { return CellValue(r.trial.key.shape); },
+      [](TrialRecord& r, const CellValue& v) { r.trial.key.shape = std::get<std::string>(v); })});
   c.push_back({keyInteger("config_id", &TrialKey::config_id)});
   c.push_back({keyInteger("condition_index", &TrialKey::condition)});
   c.push_back({keyInteger("repeat_index", &TrialKey::repeat)});
   c.push_back({integer("rank", &PlannedTrial::rank)});
   c.push_back({integer("grasp_id", &PlannedTrial::grasp_id)});
   c.push_back({recordField(
-      "two_finger", FieldType::Boolean, [](const TrialRecord& r) { return FieldValue(r.trial.two_finger ? 1LL : 0LL); },
-      [](TrialRecord& r, const FieldValue& v) { r.trial.two_finger = std::get<long long>(v) != 0; })});
+      "two_finger", FieldType::Boolean, [](const TrialRecord& r) { return CellValue(r.trial.two_finger ? 1LL : 0LL); },
+      [](TrialRecord& r, const CellValue& v) { r.trial.two_finger = std::get<long long>(v) != 0; })});
   c.push_back({real("quality", &PlannedTrial::quality)});
   c.push_back({real("grasp_quality", &PlannedTrial::grasp_quality)});
   for (int k = 0; k < kNumCriteria; ++k) {
     const auto i = static_cast<std::size_t>(k);
     c.push_back({recordField(
-        criterionName(k), FieldType::Real, [i](const TrialRecord& r) { return FieldValue(r.trial.criteria[i]); },
-        [i](TrialRecord& r, const FieldValue& v) { r.trial.criteria[i] = std::get<double>(v); })});
+        criterionName(k), FieldType::Real, [i](const TrialRecord& r) { return CellValue(r.trial.criteria[i]); },
+        [i](TrialRecord& r, const CellValue& v) { r.trial.criteria[i] = std::get<double>(v); })});
   }
   c.push_back({recordField(
-      "epsilon", FieldType::Real, [](const TrialRecord& r) { return FieldValue(r.trial.epsilon.value_or(NAN)); },
-      [](TrialRecord& r, const FieldValue& v) {
+      "epsilon", FieldType::Real, [](const TrialRecord& r) { return CellValue(r.trial.epsilon.value_or(NAN)); },
+      [](TrialRecord& r, const CellValue& v) {
         const double e = std::get<double>(v);
         r.trial.epsilon = std::isnan(e) ? std::nullopt : std::optional<double>(e);
       })});
@@ -116,16 +115,16 @@ void addResultColumns(std::vector<Column>& c) {
     if (isObjectColumn(f.name)) continue;  // after the engine (columns())
     Field<TrialRecord> g = partField(f, [](auto& r) -> auto& { return r.result; });
     if (f.name == "status") {
-      g.get = [get = g.get](const TrialRecord& r) { return r.error.empty() ? get(r) : FieldValue(std::string(kErrorStatus)); };
-      g.set = [set = g.set](TrialRecord& r, const FieldValue& v) {
+      g.get = [get = g.get](const TrialRecord& r) { return r.error.empty() ? get(r) : CellValue(std::string(kErrorStatus)); };
+      g.set = [set = g.set](TrialRecord& r, const CellValue& v) {
         if (std::get<std::string>(v) == kErrorStatus) r.error = kErrorStatus;
         else set(r, v);
       };
     } else if (f.name == "success") {
-      g.get = [get = g.get](const TrialRecord& r) { return r.error.empty() ? get(r) : FieldValue(0LL); };
+      g.get = [get = g.get](const TrialRecord& r) { return r.error.empty() ? get(r) : CellValue(0LL); };
     } else if (f.name == "failure_reason") {
-      g.get = [get = g.get](const TrialRecord& r) { return r.error.empty() ? get(r) : FieldValue(r.error); };
-      g.set = [set = g.set](TrialRecord& r, const FieldValue& v) {
+      g.get = [get = g.get](const TrialRecord& r) { return r.error.empty() ? get(r) : CellValue(r.error); };
+      g.set = [set = g.set](TrialRecord& r, const CellValue& v) {
         if (r.error.empty()) set(r, v);
         else r.error = std::get<std::string>(v);
       };
@@ -151,15 +150,15 @@ const std::vector<Column>& columns() {
     addResultColumns(c);
     // Wall-clock time: for benchmarks only, never exported (exports must be reproducible).
     c.push_back({recordField(
-                     "wall_s", FieldType::Real, [](const TrialRecord& r) { return FieldValue(r.wall_s); },
-                     [](TrialRecord& r, const FieldValue& v) { r.wall_s = std::get<double>(v); }),
+                     "wall_s", FieldType::Real, [](const TrialRecord& r) { return CellValue(r.wall_s); },
+                     [](TrialRecord& r, const CellValue& v) { r.wall_s = std::get<double>(v); }),
                  false});
     // The engine, part of the key, last in the table and the export: columns readers index by
     // position keep their places. Every trial before engines was a Bullet trial.
     const auto engine_of = [](const TrialRecord& r) {
-      return FieldValue(std::string(physics::engineName(r.trial.key.engine)));
+      return CellValue(std::string(physics::engineName(r.trial.key.engine)));
     };
-    const auto set_engine = [](TrialRecord& r, const FieldValue& v) {
+    const auto set_engine = [](TrialRecord& r, const CellValue& v) {
       r.trial.key.engine = engineOf(std::get<std::string>(v));
     };
     c.push_back({recordField("engine", FieldType::Text, engine_of, set_engine), true, "'bullet'"});
@@ -181,7 +180,7 @@ const char* sqlType(FieldType t) {
   return "REAL";
 }
 
-void bindValue(sqlite3_stmt* s, int i, const FieldValue& v) {
+void bindValue(sqlite3_stmt* s, int i, const CellValue& v) {
   if (const auto* n = std::get_if<long long>(&v)) {
     sqlite3_bind_int64(s, i, *n);
   } else if (const auto* x = std::get_if<double>(&v)) {
@@ -194,10 +193,10 @@ void bindValue(sqlite3_stmt* s, int i, const FieldValue& v) {
 }
 
 // Column i of the current row as the field's value (NULL reals read as NaN).
-FieldValue columnValue(sqlite3_stmt* s, int i, FieldType type) {
+CellValue columnValue(sqlite3_stmt* s, int i, FieldType type) {
   switch (type) {
     case FieldType::Real:
-      return sqlite3_column_type(s, i) == SQLITE_NULL ? FieldValue(NAN) : FieldValue(sqlite3_column_double(s, i));
+      return sqlite3_column_type(s, i) == SQLITE_NULL ? CellValue(NAN) : CellValue(sqlite3_column_double(s, i));
     case FieldType::Text: return columnText(s, i);
     case FieldType::Integer:
     case FieldType::Unsigned:

@@ -14,8 +14,8 @@ Field<R> real(std::string name, std::string unit, double R::*m, std::string labe
   f.name = std::move(name);
   f.unit = std::move(unit);
   f.type = FieldType::Real;
-  f.get = [m](const R& r) { return FieldValue(r.*m); };
-  f.set = [m](R& r, const FieldValue& v) { r.*m = std::get<double>(v); };
+  f.get = [m](const R& r) { return CellValue(r.*m); };
+  f.set = [m](R& r, const CellValue& v) { r.*m = std::get<double>(v); };
   f.label = std::move(label);
   f.decimals = decimals;
   return f;
@@ -26,8 +26,8 @@ Field<R> text(std::string name, std::string R::*m, std::string label) {
   Field<R> f;
   f.name = std::move(name);
   f.type = FieldType::Text;
-  f.get = [m](const R& r) { return FieldValue(r.*m); };
-  f.set = [m](R& r, const FieldValue& v) { r.*m = std::get<std::string>(v); };
+  f.get = [m](const R& r) { return CellValue(r.*m); };
+  f.set = [m](R& r, const CellValue& v) { r.*m = std::get<std::string>(v); };
   f.label = std::move(label);
   return f;
 }
@@ -37,8 +37,8 @@ Field<R> boolean(std::string name, bool R::*m, std::string label) {
   Field<R> f;
   f.name = std::move(name);
   f.type = FieldType::Boolean;
-  f.get = [m](const R& r) { return FieldValue(r.*m ? 1LL : 0LL); };
-  f.set = [m](R& r, const FieldValue& v) { r.*m = std::get<long long>(v) != 0; };
+  f.get = [m](const R& r) { return CellValue(r.*m ? 1LL : 0LL); };
+  f.set = [m](R& r, const CellValue& v) { r.*m = std::get<long long>(v) != 0; };
   f.label = std::move(label);
   return f;
 }
@@ -50,8 +50,8 @@ Field<R> enumText(std::string name, E R::*m, const char* (*nameOf)(E), bool (*pa
   Field<R> f;
   f.name = std::move(name);
   f.type = FieldType::Text;
-  f.get = [m, nameOf](const R& r) { return FieldValue(std::string(nameOf(r.*m))); };
-  f.set = [m, parse](R& r, const FieldValue& v) { parse(std::get<std::string>(v), &(r.*m)); };
+  f.get = [m, nameOf](const R& r) { return CellValue(std::string(nameOf(r.*m))); };
+  f.set = [m, parse](R& r, const CellValue& v) { parse(std::get<std::string>(v), &(r.*m)); };
   f.label = std::move(label);
   return f;
 }
@@ -64,8 +64,8 @@ Field<TrialResult> fingerField(const std::string& stem, const std::string& suffi
   f.unit = std::move(unit);
   f.type = FieldType::Real;
   const auto i = static_cast<std::size_t>(k);
-  f.get = [m, i](const TrialResult& r) { return FieldValue((r.*m)[i]); };
-  f.set = [m, i](TrialResult& r, const FieldValue& v) { (r.*m)[i] = std::get<double>(v); };
+  f.get = [m, i](const TrialResult& r) { return CellValue((r.*m)[i]); };
+  f.set = [m, i](TrialResult& r, const CellValue& v) { (r.*m)[i] = std::get<double>(v); };
   f.label = std::move(label);
   f.group = stem + "_" + suffix;
   f.finger = k;
@@ -126,8 +126,8 @@ const std::vector<Field<TrialConditions>>& conditionFields() {
     Field<C> seed;
     seed.name = "seed";
     seed.type = FieldType::Unsigned;
-    seed.get = [](const C& c) { return FieldValue(static_cast<long long>(c.seed)); };
-    seed.set = [](C& c, const FieldValue& v) { c.seed = static_cast<std::uint64_t>(std::get<long long>(v)); };
+    seed.get = [](const C& c) { return CellValue(static_cast<long long>(c.seed)); };
+    seed.set = [](C& c, const CellValue& v) { c.seed = static_cast<std::uint64_t>(std::get<long long>(v)); };
     f.push_back(std::move(seed));
     return f;
   }();
@@ -175,8 +175,8 @@ const std::vector<Field<TrialResult>>& resultFields() {
     Field<R> steps;
     steps.name = "steps";
     steps.type = FieldType::Integer;
-    steps.get = [](const R& r) { return FieldValue(static_cast<long long>(r.steps)); };
-    steps.set = [](R& r, const FieldValue& v) { r.steps = static_cast<long>(std::get<long long>(v)); };
+    steps.get = [](const R& r) { return CellValue(static_cast<long long>(r.steps)); };
+    steps.set = [](R& r, const CellValue& v) { r.steps = static_cast<long>(std::get<long long>(v)); };
     steps.label = "steps";
     f.push_back(std::move(steps));
     f.push_back(real("simulated_s", "s", &R::simulated_s, "simulated", 3));

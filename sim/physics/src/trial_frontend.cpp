@@ -11,7 +11,7 @@ namespace {
 
 // NaN is not JSON: a measure that does not exist (a finger that never touched) is null.
 template <class Field>
-nlohmann::json toJsonValue(const Field& f, const FieldValue& v) {
+nlohmann::json toJsonValue(const Field& f, const CellValue& v) {
   switch (f.type) {
     case FieldType::Integer: return std::get<long long>(v);
     case FieldType::Unsigned: return static_cast<std::uint64_t>(std::get<long long>(v));

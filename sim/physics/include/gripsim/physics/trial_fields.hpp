@@ -11,6 +11,7 @@
 #include <variant>
 #include <vector>
 
+#include "gripsim/cell_value.hpp"
 #include "gripsim/error.hpp"
 #include "gripsim/physics/trial.hpp"
 
@@ -23,8 +24,8 @@ enum class FieldType {
   Real,      // REAL; NaN and infinities are stored as NULL, null in JSON
   Text,      // TEXT
 };
-// A field's value: Integer, Unsigned (its bits) and Boolean as long long, Real as double.
-using FieldValue = std::variant<long long, double, std::string>;
+// A field's value is a CellValue (cell_value.hpp): Integer, Unsigned (its bits) and Boolean as
+// its long long, Real as its double, Text as its string.
 
 // What a field is, whatever record holds it.
 struct FieldInfo {
@@ -42,8 +43,8 @@ struct FieldInfo {
 // One field of a record type (TrialConditions, TrialResult, or a campaign's records).
 template <class Record>
 struct Field : FieldInfo {
-  std::function<FieldValue(const Record&)> get;
-  std::function<void(Record&, const FieldValue&)> set;
+  std::function<CellValue(const Record&)> get;
+  std::function<void(Record&, const CellValue&)> set;
 };
 
 // A condition a trial varies, described once: the TrialConditions member, its name (the campaign
