@@ -66,10 +66,11 @@ if(NOT GRIPSIM_CORE_ONLY)
   endif()
 endif()
 
-# Physics trials: the settings' table of keys, the physics' own math, the extruded object, the
-# scene, the friction law, whole trials.
+# Physics trials: the settings' table of keys, the engines' registry, the physics' own math, the
+# extruded object, the scene, the friction law, whole trials.
 if(NOT GRIPSIM_CORE_ONLY)
   gripsim_test(test_physics_settings gripsim_physics)
+  gripsim_test(test_engine gripsim_physics)
   gripsim_test(test_rigid gripsim_physics)
   gripsim_test(test_object_body gripsim_physics gripsim_io)
   gripsim_test(test_object_model gripsim_physics)
@@ -120,6 +121,9 @@ if(NOT GRIPSIM_CORE_ONLY)
   target_compile_definitions(test_loop_compare PRIVATE GRIPSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gripsim_test(test_compare_trials gripsim_core)  # tools/compare_trials.py (make demo)
   target_compile_definitions(test_compare_trials PRIVATE GRIPSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gripsim_test(test_report_engines gripsim_report)
+  # The section's pair logic, through the report's private vocabulary.
+  target_include_directories(test_report_engines PRIVATE ${PROJECT_SOURCE_DIR}/sim/report/src)
   gripsim_test(test_report gripsim_report gripsim_campaign SQLite::SQLite3)
   add_dependencies(test_report gripsim)  # runs gripsim report
   gripsim_test(test_engine_snapshots gripsim_campaign)  # tools/engine_snapshots.py
