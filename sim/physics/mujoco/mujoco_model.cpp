@@ -49,7 +49,10 @@ MujocoModel compileMjcf(const std::string& xml, const HandModel& hand) {
 
 namespace {
 
-constexpr std::size_t kCachedObjects = 8;  // a campaign's threads work on a few objects at a time
+// A model is 30-100 KB (32 KB for a two-piece outline): 64 objects' models are a few MB, more
+// than a campaign's threads work on at a time, and a round over many objects (a benchmark's,
+// a fidelity study's) still finds its models.
+constexpr std::size_t kCachedObjects = 64;
 
 // The scene's text with the trial's own values standing in: mu and the pads' torsion as 1 or
 // 0 (a zero changes the pairs' condim), the object's mass and inertia as 1. The object's

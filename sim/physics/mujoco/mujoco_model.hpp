@@ -26,7 +26,7 @@ MujocoModel compileMjcf(const std::string& xml, const HandModel& hand);
 // compiling that text gives. Compiling costs about 5 ms, 8 % of a trial, and a campaign's
 // trials of one object differ only in mu and the object's mass: each object's model is
 // compiled once (with those values standing in) and copied, the trial's values set in the copy
-// and MuJoCo's derived constants recomputed (mj_setConst). The cache holds the last few
+// and MuJoCo's derived constants recomputed (mj_setConst). The cache holds the last 64
 // objects' models, shared by every thread.
 MujocoModel sceneModel(const EngineSetup& s, const HandModel& hand, const Transform& body_from_contour);
 
