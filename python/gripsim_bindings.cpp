@@ -228,10 +228,6 @@ closes on the extruded object, lifts, holds and shakes it, then loads it in the 
 shape          a RankResult (its configuration ids), or a Shape or anything gripsim.load()
                takes, ranked with the thesis's selection parameters (as gripsim rank)
 config         "best" or a configuration id (config_id of the configurations table)
-mu             friction coefficient of the trial's finger contacts, (0, 10)
-weight         weight index of the object: mass = base_mass_kg x weight, (0, 100]
-pos_error_mm   spread (std dev) of the palm's xy positioning error, mm, [0, 100]
-yaw_error_deg  spread (std dev) of the palm's yaw error, degrees, [0, 90]
 seed           seed of every random draw of the trial
 engine         the physics engine, )" + engineDocText() + R"( (as --engine, or
                physics={"engine": ...}; given both ways, they must agree)
@@ -247,7 +243,8 @@ samples        K: the verdict as a probability instead, K trials each slightly p
                0.5 mm and yaw 0.5 deg added, mu and mass x (1 +- 5 %)), returning the dict of
                simulate --samples K --json: outcomes, p_clean, p_clean_lo, p_clean_hi,
                p_held_or_clean (with _lo, _hi, Wilson 95 %), perturbation, trials
-
+**conditions   the trial's conditions (as simulate's flags), each a number:
+)" + conditionsDoc("  ") + R"(
 Returns a dict with the keys of simulate --json: outcome (clean, held, dropped, unstable),
 status, success (clean by default), failure_reason, slip_time_s, shove_mm, in_hand_shift_mm,
 peak_pad_force_n, jam, resisted_force_n, resisted_torque_nmm,
@@ -262,49 +259,25 @@ with the same results as one thread.)";
 // gripsim.simulate().
 void defineSimulate(py::module_& m) {
   m.def("simulate",
-        [](const py::object& shape, const py::object& config, const py::object& mu, const py::object& weight,
-           const py::object& pos_error_mm, const py::object& yaw_error_deg, const py::object& seed,
-           const py::object& engine, const py::object& physics, const py::object& object_height_mm,
-           const py::object& mass_kg, const py::object& density_kg_m3, const py::object& samples) {
-          return simulate(shape, config, number(mu, "mu"), number(weight, "weight"),
-                          number(pos_error_mm, "pos_error_mm"), number(yaw_error_deg, "yaw_error_deg"),
-                          seedArg(seed), optionalText(engine, "engine"), physics,
-                          objectSize(object_height_mm, mass_kg, density_kg_m3),
+        [](const py::object& shape, const py::object& config, const py::object& seed, const py::object& engine,
+           const py::object& physics, const py::object& object_height_mm, const py::object& mass_kg,
+           const py::object& density_kg_m3, const py::object& samples, const py::kwargs& given) {
+          return simulate(shape, config, conditions("simulate", given, seedArg(seed)), optionalText(engine, "engine"),
+                          physics, objectSize(object_height_mm, mass_kg, density_kg_m3),
                           samples.is_none() ? std::optional<long long>() : integer(samples, "samples"));
         },
-        "shape"_a, "config"_a = "best", "mu"_a = physics::TrialConditions{}.mu,
-        "weight"_a = physics::TrialConditions{}.weight, "pos_error_mm"_a = physics::TrialConditions{}.pos_error_mm,
-        "yaw_error_deg"_a = physics::TrialConditions{}.yaw_error_deg, "seed"_a = 1, "engine"_a = py::none(),
-        "physics"_a = py::none(),
+        "shape"_a, "config"_a = "best", "seed"_a = 1, "engine"_a = py::none(), "physics"_a = py::none(),
         "object_height_mm"_a = py::none(), "mass_kg"_a = py::none(), "density_kg_m3"_a = py::none(),
-        "samples"_a = py::none(),
-        simulateDoc());
+        "samples"_a = py::none(), simulateDoc());
 }
 
 // gripsim.select().
 void defineSelect(py::module_& m) {
-  m.def("select",
-        [](const py::object& shape, const py::object& mu, const py::object& weight, const py::object& pos_error_mm,
-           const py::object& yaw_error_deg, const py::object& candidates, const py::object& budget,
-           const py::object& seed, const py::object& jobs, const py::object& engine, const py::object& physics,
-           const py::object& object_height_mm, const py::object& mass_kg, const py::object& density_kg_m3) {
-          return select(shape, mu, weight, pos_error_mm, yaw_error_deg, candidates, budget, seed, jobs,
-                        optionalText(engine, "engine"), physics, objectSize(object_height_mm, mass_kg, density_kg_m3));
-        },
-        "shape"_a, "mu"_a = physics::TrialConditions{}.mu, "weight"_a = physics::TrialConditions{}.weight,
-        "pos_error_mm"_a = physics::TrialConditions{}.pos_error_mm,
-        "yaw_error_deg"_a = physics::TrialConditions{}.yaw_error_deg, "candidates"_a = campaign::SelectOptions{}.candidates,
-        "budget"_a = campaign::SelectOptions{}.budget, "seed"_a = 1, "jobs"_a = py::none(), "engine"_a = py::none(),
-        "physics"_a = py::none(), "object_height_mm"_a = py::none(), "mass_kg"_a = py::none(),
-        "density_kg_m3"_a = py::none(),
-        R"(The grip that holds, chosen in physics (gripsim select --json): the ranking's best
+  static const std::string doc = R"(The grip that holds, chosen in physics (gripsim select --json): the ranking's best
 `candidates` configurations tried under the variation model by successive halving, up to
 `budget` trials, and the one with the highest estimated probability of a clean grip.
 
 shape          as simulate() takes it
-mu, weight, pos_error_mm, yaw_error_deg
-               each a number, a (lo, hi) pair (uniform) or a distribution's text as a campaign
-               file writes it ("normal:0.8,0.1", "choice:0.3,0.8")
 candidates     the best N of the ranking (default 10)
 budget         trials at most (default 100)
 seed           every draw; the same seed gives the same choice on any number of threads
@@ -312,22 +285,45 @@ jobs           threads (default: every core)
 engine, physics  as simulate()
 object_height_mm, mass_kg, density_kg_m3
                the object's size as simulate() takes it (default: a mesh's own height)
-
+**conditions   the variation model: each condition a number, a (lo, hi) pair (uniform) or a
+               distribution's text as a campaign file writes it ("normal:0.8,0.1",
+               "choice:0.3,0.8"):
+)" + conditionsDoc("  ") + R"(
 Returns the dict of select --json: status ("selected" or "no_candidate_holds"), config_id,
 rank, quality, p_clean with p_clean_lo and p_clean_hi, trials, runner_up, candidates,
 rounds, the variation model, and the chosen grip's pose (object_from_palm, 4x4 in m) and
-joints (pre-shape and closing angles by URDF joint name). The GIL is released.)");
+joints (pre-shape and closing angles by URDF joint name). The GIL is released.)";
+  m.def("select",
+        [](const py::object& shape, const py::object& candidates, const py::object& budget, const py::object& seed,
+           const py::object& jobs, const py::object& engine, const py::object& physics,
+           const py::object& object_height_mm, const py::object& mass_kg, const py::object& density_kg_m3,
+           const py::kwargs& given) {
+          return select(shape, variationModel("select", given), candidates, budget, seed, jobs,
+                        optionalText(engine, "engine"), physics, objectSize(object_height_mm, mass_kg, density_kg_m3));
+        },
+        "shape"_a, "candidates"_a = campaign::SelectOptions{}.candidates, "budget"_a = campaign::SelectOptions{}.budget,
+        "seed"_a = 1, "jobs"_a = py::none(), "engine"_a = py::none(), "physics"_a = py::none(),
+        "object_height_mm"_a = py::none(), "mass_kg"_a = py::none(), "density_kg_m3"_a = py::none(), doc.c_str());
 }
 
 // gripsim.snapshot().
 void defineSnapshot(py::module_& m) {
+  static const std::string doc = R"(Rendered key moments of one trial (gripsim snapshot).
+
+shape, config, seed, engine, physics, object_height_mm, mass_kg, density_kg_m3   as simulate()
+moments     a list of before_closing, closed, lifted, end (default: all)
+camera      "top", "oblique" or "side"
+width, height   pixels, 16..8192
+samples     multisampling per pixel, 1..16
+**conditions   the trial's conditions, as simulate():
+)" + conditionsDoc("  ") + R"(
+Returns {moment: (height, width, 3) uint8 RGB array}, top row first.)";
   m.def("snapshot",
         [](const py::object& shape, const py::object& config, const py::object& moments, const py::object& camera,
            const py::object& width, const py::object& height, const py::object& samples,
-           const py::object& overlay_contacts, const py::object& overlay_planned, const py::object& mu,
-           const py::object& weight, const py::object& pos_error_mm, const py::object& yaw_error_deg,
-           const py::object& seed, const py::object& engine, const py::object& physics,
-           const py::object& object_height_mm, const py::object& mass_kg, const py::object& density_kg_m3) {
+           const py::object& overlay_contacts, const py::object& overlay_planned, const py::object& seed,
+           const py::object& engine, const py::object& physics, const py::object& object_height_mm,
+           const py::object& mass_kg, const py::object& density_kg_m3, const py::kwargs& given) {
           std::optional<std::vector<std::string>> names;
           if (!moments.is_none()) {
             if (py::isinstance<py::str>(moments) || !py::isinstance<py::iterable>(moments))
@@ -342,27 +338,14 @@ void defineSnapshot(py::module_& m) {
           return snapshot(shape, config, names, text(camera, "camera"), pixels(width, "width"),
                           pixels(height, "height"), pixels(samples, "samples"),
                           flag(overlay_contacts, "overlay_contacts"), flag(overlay_planned, "overlay_planned"),
-                          number(mu, "mu"), number(weight, "weight"), number(pos_error_mm, "pos_error_mm"),
-                          number(yaw_error_deg, "yaw_error_deg"), seedArg(seed), optionalText(engine, "engine"),
-                          physics, objectSize(object_height_mm, mass_kg, density_kg_m3));
+                          conditions("snapshot", given, seedArg(seed)), optionalText(engine, "engine"), physics,
+                          objectSize(object_height_mm, mass_kg, density_kg_m3));
         },
         "shape"_a, "config"_a = "best", "moments"_a = py::none(), "camera"_a = "oblique", "width"_a = 640,
         "height"_a = 480, "samples"_a = render::SnapshotOptions{}.samples, "overlay_contacts"_a = false,
-        "overlay_planned"_a = false, "mu"_a = physics::TrialConditions{}.mu, "weight"_a = physics::TrialConditions{}.weight,
-        "pos_error_mm"_a = physics::TrialConditions{}.pos_error_mm,
-        "yaw_error_deg"_a = physics::TrialConditions{}.yaw_error_deg, "seed"_a = 1,
+        "overlay_planned"_a = false, "seed"_a = 1,
         "engine"_a = py::none(), "physics"_a = py::none(), "object_height_mm"_a = py::none(),
-        "mass_kg"_a = py::none(), "density_kg_m3"_a = py::none(),
-        R"(Rendered key moments of one trial (gripsim snapshot).
-
-shape, config, mu, weight, pos_error_mm, yaw_error_deg, seed, engine, physics,
-object_height_mm, mass_kg, density_kg_m3   as simulate()
-moments     a list of before_closing, closed, lifted, end (default: all)
-camera      "top", "oblique" or "side"
-width, height   pixels, 16..8192
-samples     multisampling per pixel, 1..16
-
-Returns {moment: (height, width, 3) uint8 RGB array}, top row first.)");
+        "mass_kg"_a = py::none(), "density_kg_m3"_a = py::none(), doc.c_str());
 }
 
 // gripsim.read_campaign().

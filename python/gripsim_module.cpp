@@ -16,7 +16,6 @@
 #include <map>
 #include <memory>
 #include <string>
-#include <type_traits>
 #include <vector>
 
 #include "gripsim/campaign/campaign_store.hpp"
@@ -338,16 +337,51 @@ physics::EngineKind engineArg(const std::string& source, const std::string& name
   return *e;
 }
 
-physics::TrialConditions conditions(double mu, double weight, double pos_error_mm, double yaw_error_deg,
-                                    std::uint64_t seed) {
+namespace {
+
+// The condition of each keyword, a TypeError for a keyword that is none (as Python's own).
+template <class Each>
+void forEachCondition(const char* function, const py::kwargs& given, Each each) {
+  const auto& fields = physics::conditionFields();
+  for (const auto& [key, value] : given) {
+    const std::string name = py::str(key);
+    const auto at = std::find_if(fields.begin(), fields.end(), [&](const auto& f) { return f.name == name; });
+    if (at == fields.end())
+      throw py::type_error(std::string(function) + "() got an unexpected keyword argument '" + name + "'");
+    each(static_cast<std::size_t>(at - fields.begin()), name, value);
+  }
+}
+
+}  // namespace
+
+physics::TrialConditions conditions(const char* function, const py::kwargs& given, std::uint64_t seed) {
   physics::TrialConditions c;
-  c.mu = mu;
-  c.weight = weight;
-  c.pos_error_mm = pos_error_mm;
-  c.yaw_error_deg = yaw_error_deg;
   c.seed = seed;
+  forEachCondition(function, given, [&](std::size_t i, const std::string& name, const py::handle& value) {
+    physics::conditionFields()[i].set(c, number(value, name));
+  });
   if (const ParamProblem p = physics::conditionsProblem(c); !p.empty()) throw InputError(p.field, p.problem);
   return c;
+}
+
+campaign::VariationModel variationModel(const char* function, const py::kwargs& given) {
+  campaign::VariationModel model;
+  forEachCondition(function, given, [&](std::size_t i, const std::string& name, const py::handle& value) {
+    model.conditions[i] = distributionArg(value, name);
+  });
+  return model;
+}
+
+std::string conditionsDoc(const char* indent) {
+  std::string doc;
+  const physics::TrialConditions defaults;
+  for (const auto& f : physics::conditionFields()) {
+    std::string line = f.name;
+    line.resize(std::max<std::size_t>(line.size() + 1, 15), ' ');
+    doc += indent + line + f.help + ", " + f.range->text() + ", default " +
+           formatShortest(std::get<double>(f.get(defaults))) + "\n";
+  }
+  return doc;
 }
 
 // Physics settings from a dict keyed like the campaign file's `physics:` (physicsFields), the
@@ -365,28 +399,28 @@ physics::PhysicsSettings physicsSettings(const py::handle& physics_arg, const st
       if (!py::isinstance<py::str>(key)) wrongType("physics", "setting names (str) as keys", key);
       const std::string name = py::str(key);
       const std::string where = "physics['" + name + "']";
-      const physics::PhysicsField* f = physics::findPhysicsField(name);
+      const auto* f = physics::findPhysicsField(name);
       if (!f) throw InputError("physics", "unknown setting '" + name + "'");
-      std::visit(
-          [&](auto member) {
-            using T = std::decay_t<decltype(p.*member)>;
-            if constexpr (std::is_same_v<T, physics::EngineKind>) {
-              p.*member = engineArg("physics", text(value, where));
-              engine_in_dict = true;
-            } else if constexpr (std::is_same_v<T, double>) {
-              p.*member = number(value, where);
-            } else if constexpr (std::is_same_v<T, bool>) {
-              p.*member = flag(value, where);
-            } else if constexpr (std::is_same_v<T, int>) {
-              const long long v = integer(value, where);
-              if (v < INT_MIN || v > INT_MAX) throw InputError(where, "out of range");
-              p.*member = static_cast<int>(v);
-            } else {
-              static_assert(std::is_same_v<T, std::string>);
-              p.*member = pathArg(value, where);
-            }
-          },
-          f->member);
+      if (name == "engine") {
+        p.engine = engineArg("physics", text(value, where));
+        engine_in_dict = true;
+        continue;
+      }
+      switch (f->type) {
+        case physics::FieldType::Real: f->set(p, number(value, where)); break;
+        case physics::FieldType::Boolean: f->set(p, flag(value, where) ? 1LL : 0LL); break;
+        case physics::FieldType::Integer: {
+          const long long v = integer(value, where);
+          if (v < INT_MIN || v > INT_MAX) throw InputError(where, "out of range");
+          f->set(p, v);
+          break;
+        }
+        case physics::FieldType::Unsigned:
+        case physics::FieldType::Text:
+          GRIPSIM_DEMAND(f->path);  // the one text setting, hand_urdf
+          f->set(p, pathArg(value, where));
+          break;
+      }
     }
   }
   if (engine) {
@@ -452,13 +486,11 @@ void applyObject(const Contour& contour, const physics::ObjectSize& size, physic
   if (const std::string problem = p.validate(); !problem.empty()) throw InputError("physics", problem);
 }
 
-py::dict simulate(const py::handle& shape, const py::handle& config, double mu, double weight, double pos_error_mm,
-                  double yaw_error_deg, std::uint64_t seed, const std::optional<std::string>& engine,
-                  const py::handle& physics_overrides, const physics::ObjectSize& object,
-                  std::optional<long long> samples) {
+py::dict simulate(const py::handle& shape, const py::handle& config, const physics::TrialConditions& c,
+                  const std::optional<std::string>& engine, const py::handle& physics_overrides,
+                  const physics::ObjectSize& object, std::optional<long long> samples) {
   if (samples && (*samples < 1 || *samples > 100000))
     throw InputError("samples", "must be 1..100000, got " + std::to_string(*samples));
-  const physics::TrialConditions c = conditions(mu, weight, pos_error_mm, yaw_error_deg, seed);
   physics::PhysicsSettings p = physicsSettings(physics_overrides, engine);
   const Result res = asResult(shape);
   const Ranking& r = *res.ranking;
@@ -494,15 +526,10 @@ campaign::ConditionDistribution distributionArg(const py::handle& v, const std::
   return campaign::parseConditionDistribution(text, name);
 }
 
-py::dict select(const py::handle& shape, const py::handle& mu, const py::handle& weight, const py::handle& pos_error_mm,
-                const py::handle& yaw_error_deg, const py::handle& candidates, const py::handle& budget,
-                const py::handle& seed, const py::handle& jobs, const std::optional<std::string>& engine,
-                const py::handle& physics_overrides, const physics::ObjectSize& size) {
-  campaign::VariationModel model;
-  model.mu = distributionArg(mu, "mu");
-  model.weight = distributionArg(weight, "weight");
-  model.pos_error_mm = distributionArg(pos_error_mm, "pos_error_mm");
-  model.yaw_error_deg = distributionArg(yaw_error_deg, "yaw_error_deg");
+py::dict select(const py::handle& shape, const campaign::VariationModel& model, const py::handle& candidates,
+                const py::handle& budget, const py::handle& seed, const py::handle& jobs,
+                const std::optional<std::string>& engine, const py::handle& physics_overrides,
+                const physics::ObjectSize& size) {
   campaign::SelectOptions options;
   options.candidates = static_cast<int>(integer(candidates, "candidates"));
   options.budget = static_cast<int>(integer(budget, "budget"));
@@ -531,9 +558,8 @@ py::dict select(const py::handle& shape, const py::handle& mu, const py::handle&
 
 py::dict snapshot(const py::handle& shape, const py::handle& config, const std::optional<std::vector<std::string>>& moments,
                   const std::string& camera, int width, int height, int samples, bool overlay_contacts,
-                  bool overlay_planned, double mu, double weight, double pos_error_mm, double yaw_error_deg,
-                  std::uint64_t seed, const std::optional<std::string>& engine, const py::handle& physics_overrides,
-                  const physics::ObjectSize& object) {
+                  bool overlay_planned, const physics::TrialConditions& c, const std::optional<std::string>& engine,
+                  const py::handle& physics_overrides, const physics::ObjectSize& object) {
   render::SnapshotOptions snap;
   if (width < 16 || width > 8192) throw InputError("width", "must be 16..8192 pixels, got " + std::to_string(width));
   if (height < 16 || height > 8192) throw InputError("height", "must be 16..8192 pixels, got " + std::to_string(height));
@@ -551,7 +577,6 @@ py::dict snapshot(const py::handle& shape, const py::handle& config, const std::
       throw InputError("moments", "unknown moment '" + m + "' (before_closing, closed, lifted, end)");
     snap.moments.push_back(m);
   }
-  const physics::TrialConditions c = conditions(mu, weight, pos_error_mm, yaw_error_deg, seed);
   physics::PhysicsSettings p = physicsSettings(physics_overrides, engine);
   const Result res = asResult(shape);
   const Ranking& r = *res.ranking;

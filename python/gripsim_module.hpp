@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "gripsim/campaign/campaign.hpp"
+#include "gripsim/campaign/select.hpp"
 #include "gripsim/contour.hpp"
 #include "gripsim/error.hpp"
 #include "gripsim/io/shape_source.hpp"
@@ -85,8 +86,13 @@ Result rankAny(const py::handle& shape, const SelectionParams& params);
 Result asResult(const py::handle& shape);
 int configId(const Ranking& ranking, const py::handle& config);
 physics::EngineKind engineArg(const std::string& source, const std::string& name);
-physics::TrialConditions conditions(double mu, double weight, double pos_error_mm, double yaw_error_deg,
-                                    std::uint64_t seed);
+// The trial's conditions from the keywords of `function` (one per row of physics::conditionFields,
+// its default when not given), range-checked; TypeError for a keyword that is no condition.
+physics::TrialConditions conditions(const char* function, const py::kwargs& given, std::uint64_t seed);
+// select()'s variation model from its condition keywords (distributionArg each).
+campaign::VariationModel variationModel(const char* function, const py::kwargs& given);
+// A docstring's lines of the condition keywords: name, help, range, default.
+std::string conditionsDoc(const char* indent);
 // Physics settings from a dict keyed like the campaign file's `physics:` (physicsFields), the
 // engine by its name; `engine` (the engine= keyword) when given, which must agree with the dict's.
 physics::PhysicsSettings physicsSettings(const py::handle& physics_arg, const std::optional<std::string>& engine);
@@ -97,21 +103,20 @@ std::uint64_t seedArg(const py::handle& v);
 physics::ObjectSize objectSize(const py::handle& height_mm, const py::handle& mass_kg, const py::handle& density_kg_m3);
 // The shape's own prism into the settings, errors named by the keywords.
 void applyObject(const Contour& contour, const physics::ObjectSize& size, physics::PhysicsSettings& p);
-py::dict simulate(const py::handle& shape, const py::handle& config, double mu, double weight, double pos_error_mm,
-                  double yaw_error_deg, std::uint64_t seed, const std::optional<std::string>& engine,
-                  const py::handle& physics_overrides, const physics::ObjectSize& object,
-                  std::optional<long long> samples);
+py::dict simulate(const py::handle& shape, const py::handle& config, const physics::TrialConditions& conditions,
+                  const std::optional<std::string>& engine, const py::handle& physics_overrides,
+                  const physics::ObjectSize& object, std::optional<long long> samples);
 // A condition of the variation model as select's command line writes it: a number, a (lo, hi)
 // pair (uniform), or the text of a distribution ("normal:0.8,0.1", "choice:0.3,0.8").
 campaign::ConditionDistribution distributionArg(const py::handle& v, const std::string& name);
-py::dict select(const py::handle& shape, const py::handle& mu, const py::handle& weight, const py::handle& pos_error_mm,
-                const py::handle& yaw_error_deg, const py::handle& candidates, const py::handle& budget,
-                const py::handle& seed, const py::handle& jobs, const std::optional<std::string>& engine,
-                const py::handle& physics_overrides, const physics::ObjectSize& size);
+py::dict select(const py::handle& shape, const campaign::VariationModel& model, const py::handle& candidates,
+                const py::handle& budget, const py::handle& seed, const py::handle& jobs,
+                const std::optional<std::string>& engine, const py::handle& physics_overrides,
+                const physics::ObjectSize& size);
 py::dict snapshot(const py::handle& shape, const py::handle& config, const std::optional<std::vector<std::string>>& moments,
                   const std::string& camera, int width, int height, int samples, bool overlay_contacts,
-                  bool overlay_planned, double mu, double weight, double pos_error_mm, double yaw_error_deg,
-                  std::uint64_t seed, const std::optional<std::string>& engine, const py::handle& physics_overrides,
+                  bool overlay_planned, const physics::TrialConditions& conditions,
+                  const std::optional<std::string>& engine, const py::handle& physics_overrides,
                   const physics::ObjectSize& object);
 py::array readCampaign(const std::string& db);
 

@@ -69,6 +69,7 @@ endif()
 # Physics trials: the settings' table of keys, the engines' registry, the physics' own math, the
 # extruded object, the scene, the friction law, whole trials.
 if(NOT GRIPSIM_CORE_ONLY)
+  gripsim_test(test_field gripsim_physics)
   gripsim_test(test_physics_settings gripsim_physics)
   gripsim_test(test_engine gripsim_physics)
   gripsim_test(test_rigid gripsim_physics)

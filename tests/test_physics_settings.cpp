@@ -71,21 +71,23 @@ const std::map<std::string, std::string> kProblems = {
 };
 
 // The value of a field through the table, as text.
-std::string throughTable(const PhysicsSettings& p, const PhysicsField& f) {
-  if (const auto* d = std::get_if<double PhysicsSettings::*>(&f.member)) return std::to_string(p.*(*d));
-  if (const auto* i = std::get_if<int PhysicsSettings::*>(&f.member)) return std::to_string(p.*(*i));
-  if (const auto* b = std::get_if<bool PhysicsSettings::*>(&f.member)) return p.*(*b) ? "true" : "false";
-  if (const auto* e = std::get_if<EngineKind PhysicsSettings::*>(&f.member)) return engineName(p.*(*e));
-  return p.*std::get<std::string PhysicsSettings::*>(f.member);
+std::string throughTable(const PhysicsSettings& p, const Field<PhysicsSettings>& f) {
+  const gripsim::CellValue v = f.get(p);
+  switch (f.type) {
+    case FieldType::Real: return std::to_string(std::get<double>(v));
+    case FieldType::Integer: return std::to_string(std::get<long long>(v));
+    case FieldType::Boolean: return std::get<long long>(v) ? "true" : "false";
+    default: return std::get<std::string>(v);
+  }
 }
 
 // Sets a numeric field through the table (integer fields get v rounded down).
-void setNumber(PhysicsSettings* p, const PhysicsField& f, double v) {
-  if (const auto* d = std::get_if<double PhysicsSettings::*>(&f.member)) (*p).*(*d) = v;
-  else (*p).*std::get<int PhysicsSettings::*>(f.member) = static_cast<int>(std::floor(v));
+void setNumber(PhysicsSettings* p, const Field<PhysicsSettings>& f, double v) {
+  if (f.type == FieldType::Real) f.set(*p, v);
+  else f.set(*p, static_cast<long long>(std::floor(v)));
 }
 
-bool isInteger(const PhysicsField& f) { return std::holds_alternative<int PhysicsSettings::*>(f.member); }
+bool isInteger(const Field<PhysicsSettings>& f) { return f.type == FieldType::Integer; }
 
 }  // namespace
 
@@ -93,7 +95,7 @@ TEST(PhysicsSettings, TableListsEveryCampaignKeyOnceInOrder) {
   std::vector<std::string> names;
   for (const auto& f : physicsFields()) {
     names.push_back(f.name);
-    EXPECT_GT(std::string(f.description).size(), 10u) << f.name;
+    EXPECT_GT(f.help.size(), 10u) << f.name;
     EXPECT_EQ(findPhysicsField(f.name), &f) << f.name;
   }
   EXPECT_EQ(names, kCampaignKeys);
@@ -110,14 +112,14 @@ TEST(PhysicsSettings, EachKeyRoundTripsThroughItsOwnMember) {
     EXPECT_EQ(throughTable(defaults, f), kDirect.at(f.name)(defaults)) << f.name;
     PhysicsSettings p;
     std::string written;
-    if (const auto* s = std::get_if<std::string PhysicsSettings::*>(&f.member)) {
+    if (f.path) {
       written = "hand_" + std::to_string(++n) + ".urdf";
-      p.*(*s) = written;
-    } else if (const auto* b = std::get_if<bool PhysicsSettings::*>(&f.member)) {
-      p.*(*b) = !(p.*(*b));
-      written = p.*(*b) ? "true" : "false";
-    } else if (const auto* e = std::get_if<EngineKind PhysicsSettings::*>(&f.member)) {
-      p.*(*e) = EngineKind::Mujoco;  // not the default
+      f.set(p, written);
+    } else if (f.type == FieldType::Boolean) {
+      written = std::get<long long>(f.get(p)) ? "false" : "true";
+      f.set(p, std::get<long long>(f.get(p)) ? 0LL : 1LL);
+    } else if (f.type == FieldType::Text) {
+      f.set(p, std::string("mujoco"));  // the engine, not the default
       written = "mujoco";
     } else {
       setNumber(&p, f, 7 + ++n);
@@ -138,7 +140,8 @@ TEST(PhysicsSettings, DefaultsAreValid) { EXPECT_EQ(PhysicsSettings{}.validate()
 
 TEST(PhysicsSettings, TheEngineIsBulletByDefaultAndItsKeyNamesTheEngines) {
   EXPECT_EQ(PhysicsSettings{}.engine, EngineKind::Bullet);
-  EXPECT_EQ(std::string(findPhysicsField("engine")->description), engineHelp());
+  EXPECT_EQ(findPhysicsField("engine")->help, engineHelp());
+  EXPECT_EQ(findPhysicsField("engine")->choices, (std::vector<std::string>{"bullet", "mujoco"}));
 }
 
 TEST(PhysicsSettings, ValidateChecksEveryRangeWithItsMessage) {
@@ -206,17 +209,4 @@ TEST(PhysicsSettings, FirstFieldOutOfRangeIsReported) {
   p.lift_mm = -1;
   p.time_step_s = 1;
   EXPECT_EQ(p.validate(), "time_step_s must be in (0, 0.01]");
-}
-
-TEST(ValueRange, ContainsAndText) {
-  EXPECT_EQ(ValueRange::leftOpen(0, 0.01).text(), "(0, 0.01]");
-  EXPECT_EQ(ValueRange::closed(1, 1000).text(), "[1, 1000]");
-  EXPECT_EQ(ValueRange::positive().text(), "(0, inf)");
-  EXPECT_FALSE(ValueRange::leftOpen(0, 1).contains(0));
-  EXPECT_TRUE(ValueRange::leftOpen(0, 1).contains(1));
-  EXPECT_TRUE(ValueRange::closed(0, 1).contains(0));
-  EXPECT_FALSE(ValueRange::closed(0, 1).contains(1.0000001));
-  EXPECT_TRUE(ValueRange::positive().contains(1e300));
-  EXPECT_FALSE(ValueRange::positive().contains(std::numeric_limits<double>::infinity()));
-  EXPECT_FALSE(ValueRange::closed(0, 1).contains(std::numeric_limits<double>::quiet_NaN()));
 }

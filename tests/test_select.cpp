@@ -20,6 +20,7 @@
 #include "gripsim/campaign/select.hpp"
 #include "gripsim/error.hpp"
 #include "gripsim/io/shape_source.hpp"
+#include "gripsim/physics/trial_fields.hpp"
 #include "gripsim/physics/engine.hpp"
 #include "gripsim/physics/hand_model.hpp"
 #include "gripsim/physics/object_model.hpp"
@@ -181,11 +182,11 @@ TEST(Select, BadOptionsAndEmptyRankingsAreInputErrors) {
 // conditions from (seed, k) alone, inside the range, with the perturbation on top.
 TEST(Select, VariationModelDrawsFromTheSeedAndTheTrialIndex) {
   VariationModel m;
-  m.mu = campaign::parseConditionDistribution("0.3:0.8", "--mu");
-  m.weight = campaign::parseConditionDistribution("choice:0.5,2", "--weight");
-  m.pos_error_mm = campaign::parseConditionDistribution("1.5", "--pos-error-mm");
-  m.yaw_error_deg = campaign::parseConditionDistribution("normal:2,1,0,3", "--yaw-error-deg");
-  EXPECT_EQ(m.mu.kind, campaign::ConditionDistribution::Uniform);
+  m["mu"] = campaign::parseConditionDistribution("0.3:0.8", "--mu");
+  m["weight"] = campaign::parseConditionDistribution("choice:0.5,2", "--weight");
+  m["pos_error_mm"] = campaign::parseConditionDistribution("1.5", "--pos-error-mm");
+  m["yaw_error_deg"] = campaign::parseConditionDistribution("normal:2,1,0,3", "--yaw-error-deg");
+  EXPECT_EQ(m["mu"].kind, campaign::ConditionDistribution::Uniform);
   std::set<std::uint64_t> seeds;
   std::set<double> weights;
   for (int k = 0; k < 40; ++k) {
@@ -209,9 +210,12 @@ TEST(Select, VariationModelDrawsFromTheSeedAndTheTrialIndex) {
   EXPECT_THROW(campaign::parseConditionDistribution("abc", "--mu"), InputError);
   EXPECT_THROW(campaign::parseConditionDistribution("normal:1", "--mu"), InputError);
   VariationModel bad;
-  bad.mu = campaign::parseConditionDistribution("-0.5:0.5", "--mu");
+  bad["mu"] = campaign::parseConditionDistribution("-0.5:0.5", "--mu");
   EXPECT_NE(campaign::variationProblem(bad, 1, 100).find("mu"), std::string::npos);
   EXPECT_TRUE(campaign::variationProblem(m, 1, 100).empty());
+  EXPECT_THROW(m["gravity"], InputError);  // a condition the table does not have
+  EXPECT_EQ(VariationModel{}.conditions.size(), physics::conditionFields().size());
+  EXPECT_EQ(VariationModel{}["mu"].values, std::vector<double>{physics::TrialConditions{}.mu});
 }
 
 // The pose a robot executes: the URDF hand placed at graspPose's palm transform with the closing

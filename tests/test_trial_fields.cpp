@@ -50,7 +50,7 @@ void expectUniqueNamesWithUnitLast(const std::vector<Field<Record>>& fields) {
 }  // namespace
 
 TEST(TrialFields, NamesAreUniqueAndEndInTheirUnit) {
-  expectUniqueNamesWithUnitLast(conditionFields());
+  expectUniqueNamesWithUnitLast(conditionColumns());
   expectUniqueNamesWithUnitLast(resultFields());
 }
 
@@ -88,7 +88,7 @@ TEST(TrialFields, ConditionsRoundTripIncludingTheWholeSeedRange) {
   c.yaw_error_deg = 4;
   c.seed = 0xffffffffffffffffULL;
   TrialConditions copy;
-  for (const auto& f : conditionFields()) f.set(copy, f.get(c));
+  for (const auto& f : conditionColumns()) f.set(copy, f.get(c));
   EXPECT_EQ(copy.mu, 1.25);
   EXPECT_EQ(copy.weight, 2);
   EXPECT_EQ(copy.pos_error_mm, 3);
@@ -107,23 +107,23 @@ TEST(TrialFields, StatusTextParsesBack) {
   EXPECT_EQ(untouched, TrialStatus::Success);
 }
 
-// The condition table: one row per condition, its flag the name's, its default inside its range,
-// and the one range check refusing each end as the commands report it.
+// The condition table: one row per condition, each a number with its help and its default inside
+// its range, and the one range check refusing each end as the commands report it.
 TEST(TrialFields, ConditionTableIsTheOneRangeCheck) {
-  const auto& table = conditionTable();
+  const auto& table = conditionFields();
   ASSERT_EQ(table.size(), 4u);
   const TrialConditions defaults;
   for (const auto& f : table) {
-    std::string flag = std::string("--") + f.name;
-    for (char& ch : flag) ch = ch == '_' ? '-' : ch;
-    EXPECT_EQ(flag, f.flag);
-    EXPECT_TRUE(f.range.contains(defaults.*f.member)) << f.name;
+    EXPECT_EQ(f.type, FieldType::Real) << f.name;
+    ASSERT_TRUE(f.range) << f.name;
+    EXPECT_FALSE(f.help.empty()) << f.name;
+    EXPECT_TRUE(f.range->contains(std::get<double>(f.get(defaults)))) << f.name;
   }
   // The store's columns are the table's rows, then the seed.
-  const auto& fields = conditionFields();
-  ASSERT_EQ(fields.size(), table.size() + 1);
-  for (std::size_t i = 0; i < table.size(); ++i) EXPECT_EQ(fields[i].name, table[i].name);
-  EXPECT_EQ(fields.back().name, "seed");
+  const auto& columns = conditionColumns();
+  ASSERT_EQ(columns.size(), table.size() + 1);
+  for (std::size_t i = 0; i < table.size(); ++i) EXPECT_EQ(columns[i].name, table[i].name);
+  EXPECT_EQ(columns.back().name, "seed");
 
   EXPECT_TRUE(conditionsProblem(defaults).empty());
   const auto problem = [](double TrialConditions::*m, double v) {

@@ -85,6 +85,20 @@ def test_parameters_out_of_range_name_the_keyword():
         gripsim.rank("duck", mu="high")
 
 
+# The condition keywords are the trial's condition table: each documented with its range and
+# default, and a keyword that is no condition refused as Python refuses an unknown keyword.
+def test_condition_keywords_come_from_the_condition_table():
+    for name in ("mu", "weight", "pos_error_mm", "yaw_error_deg"):
+        for function in (gripsim.simulate, gripsim.select, gripsim.snapshot):
+            assert name in function.__doc__, (function.__name__, name)
+    assert "(0, 10), default 0.5" in gripsim.simulate.__doc__
+    for function in (gripsim.simulate, gripsim.select, gripsim.snapshot):
+        with pytest.raises(TypeError, match=rf"^{function.__name__}\(\) got an unexpected keyword argument 'gravity'$"):
+            function("duck", gravity=1)
+    with pytest.raises(ValueError, match=r"^yaw_error_deg: must be in \[0, 90\] deg, got 91$"):
+        gripsim.simulate("duck", yaw_error_deg=91)
+
+
 def test_an_unknown_engine_names_the_accepted_ones(exe):
     with pytest.raises(ValueError, match=r"^engine: unknown engine 'ode' \(expected bullet or mujoco\)$"):
         gripsim.simulate("duck", engine="ode")

@@ -10,6 +10,7 @@ add_library(gripsim_physics
   src/grip_wrench.cpp
   src/hand_model.cpp
   src/object_model.cpp
+  src/field.cpp
   src/physics_settings.cpp
   src/trial.cpp
   src/trial_geometry.cpp

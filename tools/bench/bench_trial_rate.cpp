@@ -189,14 +189,10 @@ int main(int argc, char** argv) {
 
   std::printf("\n| setting | value |\n|---|---|\n");
   for (const auto& f : physicsFields()) {
-    std::ostringstream v;
-    v << std::boolalpha;
-    std::visit([&](auto member) {
-      if constexpr (std::is_same_v<decltype(physics.*member), const EngineKind&>) v << engineName(physics.*member);
-      else v << physics.*member;
-    }, f.member);
-    std::printf("| %s | %s |\n", f.name, v.str().empty() ? "(default)" : v.str().c_str());
+    const CellValue cell = f.get(physics);
+    const std::string v = f.type == FieldType::Boolean ? (std::get<long long>(cell) ? "true" : "false") : text(cell);
+    std::printf("| %s | %s |\n", f.name.c_str(), v.empty() ? "(default)" : v.c_str());
   }
-  for (const auto& f : conditionFields()) std::printf("| %s | %s |\n", f.name.c_str(), text(f.get(cond)).c_str());
+  for (const auto& f : conditionColumns()) std::printf("| %s | %s |\n", f.name.c_str(), text(f.get(cond)).c_str());
   return 0;
 }

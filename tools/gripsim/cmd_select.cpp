@@ -15,6 +15,7 @@
 #include "gripsim/error.hpp"
 #include "gripsim/format.hpp"
 #include "gripsim/physics/trial.hpp"
+#include "gripsim/physics/trial_fields.hpp"
 #include "options.hpp"
 #include "snapshot_cli.hpp"
 
@@ -23,7 +24,7 @@ namespace {
 
 struct SelectCliOptions {
   ShapeOptions shape;
-  std::string mu = "0.5", weight = "1", pos_error_mm = "0", yaw_error_deg = "0";
+  std::vector<std::string> conditions;  // one distribution's text per row of physics::conditionFields
   campaign::SelectOptions select;
   bool json = false;
   std::string snapshot;  // --snapshot DIR
@@ -43,10 +44,12 @@ void printAnswer(const std::string& shape, const Ranking& ranking, const campaig
                  const physics::GraspPose& pose, int budget) {
   std::printf("%s: the %zu best of %zu configurations (ranked by %s), tried in %s\n", shape.c_str(), r.candidates.size(),
               ranking.config_order.size(), learned ? "learned_score" : "quality", physics::engineName(physics.engine));
-  std::printf("variation: mu %s, weight %s, palm error %s mm / %s deg (std dev); every trial perturbed by palm %.3g mm, "
-              "yaw %.3g deg, mu and mass x (1 +- %.3g / %.3g)\n\n",
-              m.mu.text().c_str(), m.weight.text().c_str(), m.pos_error_mm.text().c_str(), m.yaw_error_deg.text().c_str(),
-              m.perturbation.palm_mm, m.perturbation.yaw_deg, m.perturbation.mu_rel, m.perturbation.mass_rel);
+  std::string variation;
+  for (std::size_t a = 0; a < m.conditions.size(); ++a)
+    variation += (a ? ", " : "") + physics::conditionFields()[a].name + " " + m.conditions[a].text();
+  std::printf("variation: %s; every trial perturbed by palm %.3g mm, yaw %.3g deg, mu and mass x (1 +- %.3g / %.3g)\n\n",
+              variation.c_str(), m.perturbation.palm_mm, m.perturbation.yaw_deg, m.perturbation.mu_rel,
+              m.perturbation.mass_rel);
   const campaign::SelectCandidate& c = r.candidates[static_cast<std::size_t>(r.chosen)];
   if (!r.holds)
     std::printf("no candidate holds: the best p_clean %s (Wilson 95 %%) over %d trials, configuration %d (rank %d), "
@@ -90,10 +93,9 @@ void printAnswer(const std::string& shape, const Ranking& ranking, const campaig
 
 void run(SelectCliOptions& o) {
   campaign::VariationModel model;
-  model.mu = campaign::parseConditionDistribution(o.mu, "--mu");
-  model.weight = campaign::parseConditionDistribution(o.weight, "--weight");
-  model.pos_error_mm = campaign::parseConditionDistribution(o.pos_error_mm, "--pos-error-mm");
-  model.yaw_error_deg = campaign::parseConditionDistribution(o.yaw_error_deg, "--yaw-error-deg");
+  for (std::size_t a = 0; a < model.conditions.size(); ++a)
+    model.conditions[a] =
+        campaign::parseConditionDistribution(o.conditions[a], flagOf("", physics::conditionFields()[a].name));
   if (const std::string p = campaign::variationProblem(model, o.select.seed, o.select.budget); !p.empty()) {
     const std::string axis = p.substr(0, p.find(':'));
     throw InputError(flagOf("", axis), p.substr(p.find(':') + 2));
@@ -146,13 +148,13 @@ void addSelectCommand(CLI::App& app) {
   addShapeOptions(*cmd, o->shape, "select-");
   addWeightsOption(*cmd, o->shape);
   const std::string dist = " (VALUE, LO:HI uniform, normal:MEAN,SD[,MIN,MAX] or choice:V1,V2,...: as a campaign file's)";
-  cmd->add_option("--mu", o->mu, "friction coefficient of the trials' finger contacts" + dist)->capture_default_str();
-  cmd->add_option("--weight", o->weight, "weight index of the object (mass = base mass x weight)" + dist)
-      ->capture_default_str();
-  cmd->add_option("--pos-error-mm", o->pos_error_mm, "spread (std dev) of the palm's xy positioning error, mm" + dist)
-      ->capture_default_str();
-  cmd->add_option("--yaw-error-deg", o->yaw_error_deg, "spread (std dev) of the palm's yaw error, degrees" + dist)
-      ->capture_default_str();
+  const physics::TrialConditions defaults;
+  const auto& fields = physics::conditionFields();
+  o->conditions.resize(fields.size());
+  for (std::size_t a = 0; a < fields.size(); ++a) {
+    o->conditions[a] = formatShortest(std::get<double>(fields[a].get(defaults)));
+    cmd->add_option(flagOf("", fields[a].name), o->conditions[a], fields[a].help + dist)->capture_default_str();
+  }
   cmd->add_option("--candidates", o->select.candidates, "the best N configurations of the ranking are tried")
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();

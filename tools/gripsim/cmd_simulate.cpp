@@ -22,7 +22,7 @@ namespace {
 
 struct SimulateOptions {
   ShapeOptions shape;
-  physics::TrialConditions conditions;  // --mu, --weight, --pos-error-mm, --yaw-error-deg (conditionTable)
+  physics::TrialConditions conditions;  // --mu, --weight, --pos-error-mm, --yaw-error-deg (conditionFields)
   std::string config = "best";
   std::uint64_t seed = 1;
   bool json = false;
@@ -67,14 +67,25 @@ std::string rowName(const physics::FieldInfo& f) {
   return f.unit.empty() ? f.label : f.label + " (" + f.unit + ")";
 }
 
+// "conditions: mu 0.5, weight 1, pos_error_mm 0, yaw_error_deg 0, seed 1" (physics::conditionColumns).
+std::string conditionsLine(const physics::TrialConditions& c) {
+  std::string line = "conditions:";
+  for (const auto& f : physics::conditionColumns()) {
+    const CellValue v = f.get(c);
+    line += (&f == &physics::conditionColumns().front() ? " " : ", ") + f.name + " " +
+            (f.type == FieldType::Real ? formatSignificant(std::get<double>(v), 3)
+                                       : std::to_string(static_cast<std::uint64_t>(std::get<long long>(v))));
+  }
+  return line;
+}
+
 // The measures as rows (physics::resultFields): scalars first, empty texts left out, then one
 // row per finger group.
 void printTable(const std::string& shape, const RankedConfiguration& rc, const physics::TrialConditions& c,
                 const physics::TrialResult& r) {
   std::printf("%s, configuration %d (rank %d, quality %.3f, %s, spread %.1f deg)\n", shape.c_str(), rc.config.id,
               rc.rank, rc.quality, rc.config.two_finger ? "two-finger" : "three-finger", rc.config.spread_rad * 180 / kPi);
-  std::printf("conditions: mu %.3g, weight %.3g, palm error spread %.3g mm / %.3g deg, seed %llu\n\n", c.mu, c.weight,
-              c.pos_error_mm, c.yaw_error_deg, static_cast<unsigned long long>(c.seed));
+  std::printf("%s\n\n", conditionsLine(c).c_str());
   std::vector<std::string> groups;
   std::map<std::string, std::array<std::string, 3>> finger_cells;
   std::map<std::string, std::string> group_rows;
@@ -101,8 +112,7 @@ void printSampled(const std::string& shape, const RankedConfiguration& rc, const
                   const physics::SamplePerturbation& pert, const physics::SampledVerdict& v) {
   std::printf("%s, configuration %d (rank %d, quality %.3f, %s, spread %.1f deg)\n", shape.c_str(), rc.config.id,
               rc.rank, rc.quality, rc.config.two_finger ? "two-finger" : "three-finger", rc.config.spread_rad * 180 / kPi);
-  std::printf("conditions: mu %.3g, weight %.3g, palm error spread %.3g mm / %.3g deg, seed %llu\n", c.mu, c.weight,
-              c.pos_error_mm, c.yaw_error_deg, static_cast<unsigned long long>(c.seed));
+  std::printf("%s\n", conditionsLine(c).c_str());
   std::printf("%zu trials, each perturbed: palm %.3g mm and yaw %.3g deg (std dev, added), mu x (1 +- %.3g), "
               "mass x (1 +- %.3g)\n\n",
               v.trials.size(), pert.palm_mm, pert.yaw_deg, pert.mu_rel, pert.mass_rel);

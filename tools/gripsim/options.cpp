@@ -96,7 +96,7 @@ void applyPhysicsOptions(const std::vector<std::string>& items, physics::Physics
     const auto eq = item.find('=');
     if (eq == std::string::npos) throw InputError("--physics", "expected KEY=VALUE, got '" + item + "'");
     const std::string key = item.substr(0, eq);
-    const physics::PhysicsField* f = physics::findPhysicsField(key);
+    const auto* f = physics::findPhysicsField(key);
     if (!f) throw InputError("--physics", "unknown key '" + key + "' (the keys of a campaign file's physics:)");
     if (const std::string problem = physics::setFieldFromText(p, *f, item.substr(eq + 1)); !problem.empty())
       throw InputError("--physics", key + ": " + problem);
@@ -104,8 +104,10 @@ void applyPhysicsOptions(const std::vector<std::string>& items, physics::Physics
 }
 
 void addConditionOptions(CLI::App& cmd, physics::TrialConditions& conditions) {
-  for (const physics::ConditionField& f : physics::conditionTable())
-    cmd.add_option(f.flag, conditions.*f.member, f.help)->capture_default_str();
+  for (const auto& f : physics::conditionFields())
+    cmd.add_option_function<double>(
+           flagOf("", f.name), [&conditions, &f](double v) { f.set(conditions, v); }, f.help)
+        ->default_str(formatShortest(std::get<double>(f.get(conditions))));
 }
 
 void addObjectSizeOptions(CLI::App& cmd, physics::ObjectSize& size) {

@@ -49,7 +49,7 @@ void addPhysicsOption(CLI::App& cmd, std::vector<std::string>& items);
 // Throws InputError("--physics", ...) for an item that is not KEY=VALUE of a known key.
 void applyPhysicsOptions(const std::vector<std::string>& items, physics::PhysicsSettings& physics);
 
-// Adds a flag per row of the trial's condition table (physics::conditionTable: --mu, --weight,
+// Adds a flag per row of the trial's condition table (physics::conditionFields: --mu, --weight,
 // --pos-error-mm, --yaw-error-deg), each with its help and its default (simulate, snapshot).
 void addConditionOptions(CLI::App& cmd, physics::TrialConditions& conditions);
 

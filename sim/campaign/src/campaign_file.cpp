@@ -260,7 +260,7 @@ std::set<std::string> physicsKeys() {
 }
 
 // An integer key refuses a value below its range where it is written; validate() the rest.
-long lowestInteger(const physics::PhysicsField& f) {
+long lowestInteger(const physics::Field<physics::PhysicsSettings>& f) {
   if (!f.range || !std::isfinite(f.range->lo)) return std::numeric_limits<long>::min();
   return static_cast<long>(f.range->lo_open ? std::floor(f.range->lo) + 1 : std::ceil(f.range->lo));
 }
@@ -268,26 +268,28 @@ long lowestInteger(const physics::PhysicsField& f) {
 // *engine_given: whether `engine:` is among the keys.
 void readPhysics(const Reader& r, const YAML::Node& key, const YAML::Node& v, const std::string& base_dir,
                  Campaign* c, bool* engine_given) {
-  using physics::PhysicsSettings;
-  PhysicsSettings& p = c->physics;
+  physics::PhysicsSettings& p = c->physics;
   r.forEach(v, "physics", physicsKeys(), [&](const std::string& k, const YAML::Node& kk, const YAML::Node& vv) {
-    const physics::PhysicsField& f = *physics::findPhysicsField(k);
-    if (const auto* engine = std::get_if<physics::EngineKind PhysicsSettings::*>(&f.member)) {
-      p.*(*engine) = r.engine(kk, k, vv);
-      c->engines = {p.*(*engine)};
+    const auto& f = *physics::findPhysicsField(k);
+    if (k == "engine") {  // also the campaign's engines
+      p.engine = r.engine(kk, k, vv);
+      c->engines = {p.engine};
       *engine_given = true;
-    } else if (const auto* path = std::get_if<std::string PhysicsSettings::*>(&f.member)) {
-      // The one path key, hand_urdf: resolved here, kept as written for the canonical text.
-      c->hand_urdf_as_written = r.text(kk, k, vv);
-      std::string& resolved = p.*(*path);
-      resolved = joinPath(base_dir, c->hand_urdf_as_written);
-      if (!fileExists(resolved)) r.fail(kk, k, "file not found: " + resolved);
-    } else if (const auto* integer = std::get_if<int PhysicsSettings::*>(&f.member)) {
-      p.*(*integer) = static_cast<int>(r.integer(kk, k, vv, lowestInteger(f)));
-    } else if (const auto* flag = std::get_if<bool PhysicsSettings::*>(&f.member)) {
-      p.*(*flag) = r.boolean(kk, k, vv);
-    } else {
-      p.*std::get<double PhysicsSettings::*>(f.member) = r.number(kk, k, vv);
+      return;
+    }
+    switch (f.type) {
+      case physics::FieldType::Real: f.set(p, r.number(kk, k, vv)); break;
+      case physics::FieldType::Integer: f.set(p, static_cast<long long>(r.integer(kk, k, vv, lowestInteger(f)))); break;
+      case physics::FieldType::Boolean: f.set(p, r.boolean(kk, k, vv) ? 1LL : 0LL); break;
+      case physics::FieldType::Unsigned:
+      case physics::FieldType::Text: {
+        GRIPSIM_DEMAND(f.path);  // the one text key, hand_urdf: resolved here, kept as written for the canonical text
+        c->hand_urdf_as_written = r.text(kk, k, vv);
+        const std::string resolved = joinPath(base_dir, c->hand_urdf_as_written);
+        if (!fileExists(resolved)) r.fail(kk, k, "file not found: " + resolved);
+        f.set(p, resolved);
+        break;
+      }
     }
   });
   const std::string problem = p.validate();
@@ -419,14 +421,9 @@ void readShapes(const Reader& r, const Section& s, const ConfigSelection& defaul
   }
 }
 
-// The condition axes, in grid order (mu outermost): the rows of the trial's condition table
-// (physics::conditionTable: name, range), whose order ConditionSet's members follow.
-constexpr int kAxes = 4;
-const physics::ConditionField& axisField(int a) {
-  const auto& table = physics::conditionTable();
-  GRIPSIM_DEMAND(table.size() == std::size_t(kAxes));
-  return table[static_cast<std::size_t>(a)];
-}
+// The condition axes, in grid order (the first outermost): the rows of the trial's condition
+// table (physics::conditionFields: name, range, default).
+const std::vector<physics::Field<ConditionSet>>& axisFields() { return physics::conditionFields(); }
 
 // The conditions section as written.
 struct ConditionSpec {
@@ -438,19 +435,23 @@ struct ConditionSpec {
 ConditionSpec readConditionSpec(const Reader& r, const Section& s, int* repeats) {
   ConditionSpec spec;
   const ConditionSet defaults;
-  const double def[kAxes] = {defaults.mu, defaults.weight, defaults.pos_error_mm, defaults.yaw_error_deg};
-  spec.axes.resize(kAxes);
+  const auto& fields = axisFields();
   std::set<std::string> keys = {"samples", "repeats"};
-  for (int i = 0; i < kAxes; ++i) spec.axes[i].values = {def[i]}, spec.axes[i].name = axisField(i).name;
-  for (int i = 0; i < kAxes; ++i) keys.insert(axisField(i).name);
+  for (const auto& f : fields) {
+    Axis a;
+    a.values = {std::get<double>(f.get(defaults))};
+    a.name = f.name;
+    spec.axes.push_back(a);
+    keys.insert(f.name);
+  }
   if (!s.given) return spec;
   r.forEach(s.value, "conditions", keys,
             [&](const std::string& k, const YAML::Node& key, const YAML::Node& v) {
               if (k == "repeats") *repeats = static_cast<int>(r.integer(key, k, v, 1));
               else if (k == "samples") spec.samples = r.integer(key, k, v, 1), spec.samples_key = key;
               else
-                for (int i = 0; i < kAxes; ++i)
-                  if (k == axisField(i).name) spec.axes[i] = readAxis(r, k, key, v, def[i]);
+                for (std::size_t i = 0; i < fields.size(); ++i)
+                  if (k == fields[i].name) spec.axes[i] = readAxis(r, k, key, v, spec.axes[i].values[0]);
             });
   return spec;
 }
@@ -474,39 +475,48 @@ long checkedSamples(const Reader& r, const Section& s, const ConditionSpec& spec
   return samples;
 }
 
-// Every combination of the list axes, `samples` draws of the distribution axes each.
+// Every combination of the list axes (the first axis outermost), `samples` draws of the
+// distribution axes each; draw `index` counts the sets in that order.
 std::vector<ConditionSet> expandConditions(const std::vector<Axis>& axes, long samples, std::uint64_t seed) {
+  const auto& fields = axisFields();
   std::vector<ConditionSet> out;
+  std::vector<std::size_t> at(axes.size(), 0);  // the grid point, an odometer with its last digit fastest
   std::uint64_t index = 0;
-  for (std::size_t i0 = 0; i0 < gridSize(axes[0]); ++i0)
-    for (std::size_t i1 = 0; i1 < gridSize(axes[1]); ++i1)
-      for (std::size_t i2 = 0; i2 < gridSize(axes[2]); ++i2)
-        for (std::size_t i3 = 0; i3 < gridSize(axes[3]); ++i3)
-          for (long s = 0; s < samples; ++s, ++index) {
-            const std::size_t at[kAxes] = {i0, i1, i2, i3};
-            double v[kAxes];
-            for (int a = 0; a < kAxes; ++a)
-              v[a] = axes[a].kind == Axis::List ? axes[a].values[at[a]] : axes[a].draw(seed, index, a);
-            out.push_back({v[0], v[1], v[2], v[3]});
-          }
+  for (bool more = true; more;) {
+    for (long s = 0; s < samples; ++s, ++index) {
+      ConditionSet cs;
+      for (std::size_t a = 0; a < axes.size(); ++a)
+        fields[a].set(cs, axes[a].kind == Axis::List ? axes[a].values[at[a]]
+                                                     : axes[a].draw(seed, index, static_cast<int>(a)));
+      out.push_back(cs);
+    }
+    more = false;
+    for (std::size_t a = axes.size(); a-- > 0;) {
+      if (++at[a] < gridSize(axes[a])) {
+        more = true;
+        break;
+      }
+      at[a] = 0;
+    }
+  }
   return out;
 }
 
-// The trial's ranges (physics::conditionTable), checked on the values the trials will get (drawn
+// The trial's ranges (physics::conditionFields), checked on the values the trials will get (drawn
 // ones included), so that a campaign is refused when it is read, not trial by trial.
 void checkConditionValues(const Reader& r, const std::vector<Axis>& axes, const std::vector<ConditionSet>& sets) {
-  for (const auto& cs : sets) {
-    const double v[kAxes] = {cs.mu, cs.weight, cs.pos_error_mm, cs.yaw_error_deg};
-    for (int a = 0; a < kAxes; ++a) {
-      const physics::ConditionField& f = axisField(a);
-      if (f.range.contains(v[a])) continue;
+  const auto& fields = axisFields();
+  for (const auto& cs : sets)
+    for (std::size_t a = 0; a < axes.size(); ++a) {
+      const auto& f = fields[a];
+      const double v = std::get<double>(f.get(cs));
+      if (f.range->contains(v)) continue;
       std::ostringstream m;
-      m << (axes[a].kind == Axis::List ? "value " : "drew ") << v[a] << ", which is not in " << f.range.text()
-        << (*f.unit ? " " : "") << f.unit;
-      if (axes[a].kind == Axis::Normal) m << (v[a] < f.range.lo ? " (clamp with 'min')" : " (clamp with 'max')");
+      m << (axes[a].kind == Axis::List ? "value " : "drew ") << v << ", which is not in " << f.range->text()
+        << (f.unit.empty() ? "" : " ") << f.unit;
+      if (axes[a].kind == Axis::Normal) m << (v < f.range->lo ? " (clamp with 'min')" : " (clamp with 'max')");
       r.fail(axes[a].key, f.name, m.str());
     }
-  }
 }
 
 // Conditions: the grid of the list axes, times `samples` draws of the distribution axes.
@@ -687,14 +697,19 @@ std::string Campaign::canonical() const {
   if (weights) o << "ranking " << ranking() << "\n";
   o << "physics";
   for (const auto& f : physics::physicsFields()) {
-    // The engine is the engines line's.
-    if (std::holds_alternative<physics::EngineKind physics::PhysicsSettings::*>(f.member)) continue;
+    if (f.name == "engine") continue;  // the engines line's
     o << " " << f.name << "=";
-    if (const auto* d = std::get_if<double physics::PhysicsSettings::*>(&f.member)) o << n(physics.*(*d));
-    else if (const auto* i = std::get_if<int physics::PhysicsSettings::*>(&f.member)) o << physics.*(*i);
-    else if (const auto* b = std::get_if<bool physics::PhysicsSettings::*>(&f.member))
-      o << (physics.*(*b) ? "true" : "false");
-    else o << hand_urdf_as_written;  // as written: the resolved path depends on where it was loaded from
+    const CellValue v = f.get(physics);
+    switch (f.type) {
+      case physics::FieldType::Real: o << n(std::get<double>(v)); break;
+      case physics::FieldType::Integer: o << std::get<long long>(v); break;
+      case physics::FieldType::Boolean: o << (std::get<long long>(v) ? "true" : "false"); break;
+      case physics::FieldType::Unsigned:
+      case physics::FieldType::Text:
+        GRIPSIM_DEMAND(f.path);  // the one text key, hand_urdf
+        o << hand_urdf_as_written;  // as written: the resolved path depends on where it was loaded from
+        break;
+    }
   }
   o << "\n";
   // Only when not Bullet alone, so that campaigns written before engines keep their identity.
@@ -705,9 +720,9 @@ std::string Campaign::canonical() const {
   }
   o << "repeats " << repeats << "\n";
   for (std::size_t i = 0; i < conditions.size(); ++i) {
-    const auto& cs = conditions[i];
-    o << "condition " << i << " mu=" << n(cs.mu) << " weight=" << n(cs.weight)
-      << " pos_error_mm=" << n(cs.pos_error_mm) << " yaw_error_deg=" << n(cs.yaw_error_deg) << "\n";
+    o << "condition " << i;
+    for (const auto& f : physics::conditionFields()) o << " " << f.name << "=" << n(std::get<double>(f.get(conditions[i])));
+    o << "\n";
   }
   return o.str();
 }

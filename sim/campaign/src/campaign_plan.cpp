@@ -11,6 +11,7 @@
 #include "gripsim/error.hpp"
 #include "gripsim/format.hpp"
 #include "gripsim/campaign/campaign.hpp"
+#include "gripsim/physics/trial_fields.hpp"
 
 namespace gripsim::campaign {
 
@@ -104,11 +105,7 @@ Plan buildPlan(const Campaign& c, std::vector<Ranking> rankings, bool with_epsil
           for (const physics::EngineKind engine : c.engines) {
             PlannedTrial t = base;
             t.key = {shape.name, id, static_cast<int>(ci), rep, engine};
-            const ConditionSet& cs = c.conditions[ci];
-            t.conditions.mu = cs.mu;
-            t.conditions.weight = cs.weight;
-            t.conditions.pos_error_mm = cs.pos_error_mm;
-            t.conditions.yaw_error_deg = cs.yaw_error_deg;
+            t.conditions = c.conditions[ci];
             t.conditions.seed = trialSeed(c.seed, t.key);
             plan.trials.push_back(std::move(t));
           }
@@ -129,9 +126,9 @@ std::string planFingerprint(const Plan& plan) {
     if (t.key.engine != physics::EngineKind::Bullet) s += std::string(" engine=") + physics::engineName(t.key.engine);
     for (double v : t.criteria) s += " " + formatShortest(v);
     s += " " + formatShortest(t.quality) + " " + formatShortest(t.grasp_quality) + " " +
-         (t.epsilon ? formatShortest(*t.epsilon) : "-") + " " + formatShortest(t.conditions.mu) + " " +
-         formatShortest(t.conditions.weight) + " " + formatShortest(t.conditions.pos_error_mm) + " " +
-         formatShortest(t.conditions.yaw_error_deg) + " " + std::to_string(t.conditions.seed);
+         (t.epsilon ? formatShortest(*t.epsilon) : "-");
+    for (const auto& f : physics::conditionFields()) s += " " + formatShortest(std::get<double>(f.get(t.conditions)));
+    s += " " + std::to_string(t.conditions.seed);
     h = splitmix64(h ^ fnv1a64(s));
   }
   char buf[64];

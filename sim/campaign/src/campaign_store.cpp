@@ -145,7 +145,7 @@ const std::vector<Column>& columns() {
   static const std::vector<Column> cols = [] {
     std::vector<Column> c;
     addPlannedTrialColumns(c);
-    for (const auto& f : physics::conditionFields())
+    for (const auto& f : physics::conditionColumns())
       c.push_back({partField(f, [](auto& r) -> auto& { return r.trial.conditions; })});
     addResultColumns(c);
     // Wall-clock time: for benchmarks only, never exported (exports must be reproducible).

@@ -10,6 +10,7 @@
 #include <mutex>
 #include <sstream>
 #include <thread>
+#include <utility>
 
 #include "campaign_util.hpp"
 #include "gripsim/error.hpp"
@@ -49,14 +50,28 @@ void tally(SelectCandidate& c) {
 
 }  // namespace
 
+VariationModel::VariationModel() {
+  const physics::TrialConditions defaults;
+  for (const auto& f : physics::conditionFields()) conditions.push_back({{std::get<double>(f.get(defaults))}});
+}
+
+const ConditionDistribution& VariationModel::operator[](const std::string& name) const {
+  const auto& fields = physics::conditionFields();
+  for (std::size_t i = 0; i < fields.size(); ++i)
+    if (fields[i].name == name) return conditions.at(i);
+  throw InputError("variation model", "no condition named '" + name + "'");
+}
+
+ConditionDistribution& VariationModel::operator[](const std::string& name) {
+  return const_cast<ConditionDistribution&>(std::as_const(*this)[name]);
+}
+
 physics::TrialConditions selectTrialConditions(const VariationModel& m, std::uint64_t seed, int k) {
   const std::uint64_t s = splitmix64(seed ^ kSelectStream);
   const auto index = static_cast<std::uint64_t>(k);
   physics::TrialConditions c;
-  c.mu = m.mu.draw(s, index, 0);
-  c.weight = m.weight.draw(s, index, 1);
-  c.pos_error_mm = m.pos_error_mm.draw(s, index, 2);
-  c.yaw_error_deg = m.yaw_error_deg.draw(s, index, 3);
+  const auto& fields = physics::conditionFields();
+  for (std::size_t a = 0; a < fields.size(); ++a) fields[a].set(c, m.conditions[a].draw(s, index, static_cast<int>(a)));
   c.seed = splitmix64(s + splitmix64(index + 1)) >> 1;
   // The trial's own seed and its perturbation: sample 0 of that seed (trial_samples.hpp).
   return physics::sampleConditions(c, m.perturbation, 0);
@@ -64,15 +79,15 @@ physics::TrialConditions selectTrialConditions(const VariationModel& m, std::uin
 
 std::string variationProblem(const VariationModel& m, std::uint64_t seed, int trials) {
   const std::uint64_t s = splitmix64(seed ^ kSelectStream);
-  const ConditionDistribution* axes[4] = {&m.mu, &m.weight, &m.pos_error_mm, &m.yaw_error_deg};
-  const char* names[4] = {"mu", "weight", "pos_error_mm", "yaw_error_deg"};
+  const auto& fields = physics::conditionFields();
   for (int k = 0; k < trials; ++k)
-    for (int a = 0; a < 4; ++a) {
+    for (std::size_t a = 0; a < fields.size(); ++a) {
       physics::TrialConditions c;
-      const double v = axes[a]->draw(s, static_cast<std::uint64_t>(k), a);
-      (a == 0 ? c.mu : a == 1 ? c.weight : a == 2 ? c.pos_error_mm : c.yaw_error_deg) = v;
+      const ConditionDistribution& axis = m.conditions[a];
+      const double v = axis.draw(s, static_cast<std::uint64_t>(k), static_cast<int>(a));
+      fields[a].set(c, v);
       if (const ParamProblem p = physics::conditionsProblem(c); !p.empty())
-        return std::string(names[a]) + ": " + (axes[a]->kind == ConditionDistribution::List ? "" : "drew " + formatShortest(v) + ", ") +
+        return fields[a].name + ": " + (axis.kind == ConditionDistribution::List ? "" : "drew " + formatShortest(v) + ", ") +
                p.problem;
     }
   return {};
@@ -374,15 +389,12 @@ nlohmann::json selectJson(const std::string& shape, const Ranking& ranking, cons
     rounds.push_back({{"round", r.round}, {"survivors", r.survivors}, {"trials_each", r.trials_each},
                       {"leader_config", r.leader_config}});
   j["rounds"] = rounds;
-  j["variation"] = {{"mu", model.mu.text()},
-                    {"weight", model.weight.text()},
-                    {"pos_error_mm", model.pos_error_mm.text()},
-                    {"yaw_error_deg", model.yaw_error_deg.text()},
-                    {"perturbation",
-                     {{"palm_mm", model.perturbation.palm_mm},
-                      {"yaw_deg", model.perturbation.yaw_deg},
-                      {"mu_rel", model.perturbation.mu_rel},
-                      {"mass_rel", model.perturbation.mass_rel}}}};
+  for (std::size_t a = 0; a < model.conditions.size(); ++a)
+    j["variation"][physics::conditionFields()[a].name] = model.conditions[a].text();
+  j["variation"]["perturbation"] = {{"palm_mm", model.perturbation.palm_mm},
+                                    {"yaw_deg", model.perturbation.yaw_deg},
+                                    {"mu_rel", model.perturbation.mu_rel},
+                                    {"mass_rel", model.perturbation.mass_rel}};
   j["pose"] = graspPoseFramesJson(physics);
   j["pose"].update(graspPoseJson(pose));
   j["joints"] = j["pose"]["joints"];  // docs/design.md §Contract: `pose` and `joints`

@@ -1,7 +1,6 @@
 #include "gripsim/physics/trial_frontend.hpp"
 
 #include <cmath>
-#include <type_traits>
 
 #include "gripsim/format.hpp"
 #include "gripsim/physics/trial_fields.hpp"
@@ -36,15 +35,7 @@ void addFields(nlohmann::json& j, const Fields& fields, const Record& record) {
 // Every physics setting, as the campaign file's `physics:` keys name them.
 nlohmann::json physicsJson(const PhysicsSettings& p) {
   nlohmann::json settings;
-  for (const auto& f : physicsFields())
-    std::visit(
-        [&](auto member) {
-          if constexpr (std::is_same_v<decltype(member), EngineKind PhysicsSettings::*>)
-            settings[f.name] = engineName(p.*member);
-          else
-            settings[f.name] = p.*member;
-        },
-        f.member);
+  addFields(settings, physicsFields(), p);
   return settings;
 }
 
@@ -59,7 +50,7 @@ nlohmann::json trialJson(const std::string& shape, const RankedConfiguration& rc
   j["quality"] = rc.quality;
   j["engine"] = engineName(p.engine);  // beside the key, as the campaign store's engine column
   addFields(j, resultFields(), r);
-  addFields(j["conditions"], conditionFields(), c);
+  addFields(j["conditions"], conditionColumns(), c);
   j["physics"] = physicsJson(p);
   return j;
 }
@@ -86,13 +77,13 @@ nlohmann::json sampledJson(const std::string& shape, const RankedConfiguration& 
   };
   rate("p_clean", v.clean);
   rate("p_held_or_clean", v.held_or_clean);
-  addFields(j["conditions"], conditionFields(), c);
+  addFields(j["conditions"], conditionColumns(), c);
   j["physics"] = physicsJson(p);
   nlohmann::json& trials = j["trials"];
   trials = nlohmann::json::array();
   for (const auto& t : v.trials) {
     nlohmann::json one;
-    addFields(one, conditionFields(), t.conditions);
+    addFields(one, conditionColumns(), t.conditions);
     one["outcome"] = outcomeName(t.result.outcome);
     one["failure_reason"] = t.result.failure_reason;
     trials.push_back(std::move(one));

@@ -571,10 +571,11 @@ ReportTable engineDisagreementsTable(const EnginePairs& ep, const ReportOptions&
                     "it), then by trial key. reason: why the trial was not clean. The snapshot columns name each "
                     "engine's rendered end state in this folder: tools/engine_snapshots.py DB DIR renders them "
                     "(gripsim snapshot) and rewrites the pages with them.",
-                {"shape", "config_id", "rank", "condition_index", "repeat_index", "mu", "weight", "pos_error_mm",
-                 "yaw_error_deg", "seed", "outcome_" + a, "reason_" + a, "outcome_" + b, "reason_" + b,
-                 "labels_differing", "largest_z", "largest_z_measure", "snapshot_" + a, "snapshot_" + b},
+                {"shape", "config_id", "rank", "condition_index", "repeat_index"},
                 {}};
+  addConditionColumns(t.columns);
+  t.columns.insert(t.columns.end(), {"outcome_" + a, "reason_" + a, "outcome_" + b, "reason_" + b, "labels_differing",
+                                     "largest_z", "largest_z_measure", "snapshot_" + a, "snapshot_" + b});
   std::array<stats::BlandAltman, kEngineMeasures.size()> all;
   for (std::size_t m = 0; m < kEngineMeasures.size(); ++m) {
     const auto v = measurePairs(ep, kEngineMeasures[m], false);
@@ -614,10 +615,11 @@ ReportTable engineDisagreementsTable(const EnginePairs& ep, const ReportOptions&
                              std::to_string(pt.key.config_id) + "_c" + std::to_string(pt.key.condition) + "_r" +
                              std::to_string(pt.key.repeat) + "_";
     const std::array<std::string, 2> files{stem + a + ".png", stem + b + ".png"};
-    t.rows.push_back({pt.key.shape, pt.key.config_id, pt.rank, pt.key.condition, pt.key.repeat, c.mu, c.weight,
-                      c.pos_error_mm, c.yaw_error_deg, std::to_string(c.seed), outcomeText(*p.trial[0]),
-                      reasonText(*p.trial[0]), outcomeText(*p.trial[1]), reasonText(*p.trial[1]), s.labels, s.z,
-                      s.measure, files[0], files[1]});
+    std::vector<ReportCell> row = {pt.key.shape, pt.key.config_id, pt.rank, pt.key.condition, pt.key.repeat};
+    addConditionCells(row, c);
+    row.insert(row.end(), {outcomeText(*p.trial[0]), reasonText(*p.trial[0]), outcomeText(*p.trial[1]),
+                           reasonText(*p.trial[1]), s.labels, s.z, s.measure, files[0], files[1]});
+    t.rows.push_back(std::move(row));
     const std::string caption = pt.key.shape + " config " + std::to_string(pt.key.config_id) + ", mu " +
                                 formatShortest(c.mu) + ", weight " + formatShortest(c.weight) + ", palm error " +
                                 formatShortest(c.pos_error_mm) + " mm / " + formatShortest(c.yaw_error_deg) +

@@ -37,6 +37,10 @@ double median(std::vector<double> v);
 std::string fileStem(const std::string& shape);
 // Fixed digits, "-" for NaN.
 std::string fmt(double x, int digits = 3);
+// A trial's conditions as table columns (physics::conditionColumns: mu ... seed, the seed as text)
+// appended to a header or a row.
+void addConditionColumns(std::vector<std::string>& columns);
+void addConditionCells(std::vector<ReportCell>& row, const physics::TrialConditions& c);
 
 // ---- The trials and the predictors (report_prepare.cpp) ----
 

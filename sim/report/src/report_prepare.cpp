@@ -6,12 +6,14 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdint>
 #include <map>
 #include <numeric>
 
 #include "gripsim/analysis.hpp"
 #include "gripsim/error.hpp"
 #include "gripsim/format.hpp"
+#include "gripsim/physics/trial_fields.hpp"
 
 namespace gripsim::report::detail {
 
@@ -152,6 +154,18 @@ WithinShapes withinShapes(const Predictor& p, const std::vector<double>& config_
 }
 
 std::string fmt(double x, int digits) { return std::isfinite(x) ? formatFixed(x, digits) : "-"; }
+
+void addConditionColumns(std::vector<std::string>& columns) {
+  for (const auto& f : physics::conditionColumns()) columns.push_back(f.name);
+}
+
+void addConditionCells(std::vector<ReportCell>& row, const physics::TrialConditions& c) {
+  for (const auto& f : physics::conditionColumns()) {
+    const CellValue v = f.get(c);
+    if (f.type == physics::FieldType::Real) row.emplace_back(std::get<double>(v));
+    else row.emplace_back(std::to_string(static_cast<std::uint64_t>(std::get<long long>(v))));  // the seed
+  }
+}
 
 namespace {
 

@@ -340,9 +340,10 @@ ReportTable galleryTable(const Prepared& prep, std::vector<GalleryGrip>* gallery
                 "that a dropped object shows below the lifted height (gripsim snapshot --camera side). "
                 "tools/gallery.py DB DIR renders both into this folder and rewrites the pages with them.",
                 {"shape", "pick", "config_id", "rank", "quality", "n_trials", "n_clean", "clean_rate",
-                 "condition_index", "repeat_index", "mu", "weight", "pos_error_mm", "yaw_error_deg", "seed",
-                 "outcome", "engine", "drawing", "snapshot"},
+                 "condition_index", "repeat_index"},
                 {}};
+  addConditionColumns(t.columns);
+  t.columns.insert(t.columns.end(), {"outcome", "engine", "drawing", "snapshot"});
   t.page_rows = 0;  // the section below shows the pictures
   const auto cq = configValues(prep.predictor("quality"), g);
   for (int s = 0; s < prep.shapes(); ++s) {
@@ -377,9 +378,11 @@ ReportTable galleryTable(const Prepared& prep, std::vector<GalleryGrip>* gallery
       const std::string stem = "gallery/" + fileStem(k.shape) + "_config" + std::to_string(k.config_id);
       const std::array<std::string, 2> files{stem + "_drawing.png", stem + "_end.png"};
       const std::string outcome = physics::outcomeName(tr.result.outcome);
-      t.rows.push_back({k.shape, pick, k.config_id, tr.trial.rank, tr.trial.quality, n, clean, rate, k.condition,
-                        k.repeat, cond.mu, cond.weight, cond.pos_error_mm, cond.yaw_error_deg,
-                        std::to_string(cond.seed), outcome, physics::engineName(k.engine), files[0], files[1]});
+      std::vector<ReportCell> row = {k.shape, pick, k.config_id, tr.trial.rank, tr.trial.quality, n, clean, rate,
+                                     k.condition, k.repeat};
+      addConditionCells(row, cond);
+      row.insert(row.end(), {outcome, physics::engineName(k.engine), files[0], files[1]});
+      t.rows.push_back(std::move(row));
       gallery->push_back({k.shape,
                           k.shape + ", " + pick + ": config " + std::to_string(k.config_id) + " (rank " +
                               std::to_string(tr.trial.rank) + ", quality " + fmt(tr.trial.quality, 2) + "), clean in " +

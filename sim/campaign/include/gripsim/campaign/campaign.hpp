@@ -35,7 +35,7 @@ struct CampaignShape {
   ConfigSelection configs;
 };
 
-// A condition axis of a campaign file (conditions: mu, weight, pos_error_mm, yaw_error_deg):
+// A condition axis of a campaign file (conditions: a row of physics::conditionFields each):
 // a number, a list (a grid axis), or a seeded distribution, uniform [a, b], normal (mean a,
 // sd b, clamped to [lo, hi]) or a choice among `values`. gripsim select takes the same as its
 // variation model.
@@ -44,7 +44,8 @@ struct ConditionDistribution {
   enum Kind { List, Uniform, Normal, Choice } kind = List;
   double a = 0, b = 0;           // uniform bounds or normal mean and sd
   double lo = -INFINITY, hi = INFINITY;  // clamp of normal draws
-  // Draw number `index` of axis `axis_index` (0..3) under `seed`: a function of these alone.
+  // Draw number `index` of axis `axis_index` (its row in physics::conditionFields) under `seed`:
+  // a function of these alone.
   // A list draws its first value.
   double draw(std::uint64_t seed, std::uint64_t index, int axis_index) const;
   // "0.5", "0.5 (uniform 0.3..0.8)" ...
@@ -54,14 +55,9 @@ struct ConditionDistribution {
 // throws InputError(what, ...) on anything else.
 ConditionDistribution parseConditionDistribution(const std::string& text, const std::string& what);
 
-// One point of the condition list (the seed is per trial, see trialSeed): the conditions in
-// physics::conditionTable()'s order, with TrialConditions' defaults.
-struct ConditionSet {
-  double mu = physics::TrialConditions{}.mu;
-  double weight = physics::TrialConditions{}.weight;
-  double pos_error_mm = physics::TrialConditions{}.pos_error_mm;
-  double yaw_error_deg = physics::TrialConditions{}.yaw_error_deg;
-};
+// One point of the condition list: a value of every condition (physics::conditionFields), with
+// TrialConditions' defaults. Its seed is not used: each trial has its own (trialSeed).
+using ConditionSet = physics::TrialConditions;
 
 struct Campaign {
   std::string file;               // the campaign file as given (error messages)

@@ -40,12 +40,16 @@ namespace gripsim::campaign {
 // The conditions a grip must hold under: each axis as a campaign file describes it (a value or a
 // distribution), plus the small perturbations of trial_samples.hpp on top of every draw.
 struct VariationModel {
-  ConditionDistribution mu{{0.5}}, weight{{1.0}}, pos_error_mm{{0.0}}, yaw_error_deg{{0.0}};
+  VariationModel();  // every condition at its TrialConditions default
+  // One per row of physics::conditionFields, in its order.
+  std::vector<ConditionDistribution> conditions;
   physics::SamplePerturbation perturbation;
+  ConditionDistribution& operator[](const std::string& name);  // the axis of that condition; throws if none
+  const ConditionDistribution& operator[](const std::string& name) const;
 };
 
-// Trial k's conditions under `seed`: axis draws (campaign order mu, weight, pos_error_mm,
-// yaw_error_deg) and the trial's seed from (seed, k), then sampleConditions' perturbation.
+// Trial k's conditions under `seed`: axis draws (in physics::conditionFields' order) and the
+// trial's seed from (seed, k), then sampleConditions' perturbation.
 physics::TrialConditions selectTrialConditions(const VariationModel& model, std::uint64_t seed, int k);
 // The first draw out of the trial's range within the first `trials` trials, named by its axis
 // ("mu: drew -0.1, which is not > 0"); empty when every draw is valid.

@@ -18,8 +18,8 @@
 
 namespace gripsim::physics {
 
-// The conditions of one trial; every random draw comes from `seed`. Each condition's unit, range,
-// flag and help: its row of conditionTable() (trial_fields.hpp); the defaults are these.
+// The conditions of one trial; every random draw comes from `seed`. Each condition's unit, range
+// and help: its row of conditionFields() (trial_fields.hpp); the defaults are these.
 struct TrialConditions {
   double mu = 0.5;                     // finger-object friction coefficient (exact, see scene)
   double weight = 1.0;                 // weight index: mass = base_mass_kg * weight
