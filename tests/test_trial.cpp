@@ -306,10 +306,11 @@ TEST_P(EnginePhysics, PadTorsionResistsTheTwistOfAnOffCentrePinch) {
               outcomeName(without.outcome));
   ASSERT_TRUE(heldOrClean(with.outcome)) << with.failure_reason;
   ASSERT_TRUE(heldOrClean(without.outcome)) << without.failure_reason;
-  // Measured: Bullet 1.4 against 3.9 deg, MuJoCo 1.0 against 3.3 deg (with the implicit cone
-  // off, Bullet gave the same twist for both).
+  // Measured: Bullet 0.74 against 3.79 deg, MuJoCo 1.60 against 2.88 deg (3.49 without torsion
+  // before MuJoCo's thumb ratchet was its rigid limit; with the implicit cone off, Bullet gave
+  // the same twist for both).
   EXPECT_LT(with.rotation_out_of_plane_deg, 0.6 * without.rotation_out_of_plane_deg);
-  EXPECT_GT(without.rotation_out_of_plane_deg - with.rotation_out_of_plane_deg, 1.5);
+  EXPECT_GT(without.rotation_out_of_plane_deg - with.rotation_out_of_plane_deg, 1.0);
 }
 
 // Regressions of two closing bugs: a 60 deg tripod with the thumb at twice the fingers' torque
@@ -596,6 +597,29 @@ TEST_P(EnginePhysics, WrenchSpaceFollowsMuAndNotTheDriveTorques) {
   EXPECT_LT(weak.grip_force_n, 0.7 * at[1].grip_force_n);
   EXPECT_NEAR(weak.wrench_force_n / weak.grip_force_n, at[1].wrench_force_n / at[1].grip_force_n,
               0.15 * at[1].wrench_force_n / at[1].grip_force_n);
+}
+
+// The non-backdrivable drive holds: a load ramped across the brick's grip (palm +y and -y, into
+// the thumb and into F1 and F2; drive-limited directions, at mu 0.3 too) is held by the motors
+// and their ratchets, rigid up to their strength, to about the LP's limit, well beyond what the
+// motors alone hold (the closing-torque LP). With MuJoCo's ratchet a soft push of its own
+// (40 N m/rad) the ramp into the thumb slid at 8.6 N, 0.4 of the LP and under the motors' 14.8 N.
+TEST_P(EnginePhysics, ALoadAcrossTheGripIsHeldByTheRatchets) {
+  const Grip g = bestGrip("brick");
+  PhysicsSettings p = physics();
+  p.disturbance = false;
+  TrialConditions c;
+  c.mu = 0.3;
+  for (int direction : {4, 12}) {
+    SCOPED_TRACE("direction " + std::to_string(direction));
+    const SlipRampResult r = runWrenchRamp(g.contour, g.config, c, p, direction);
+    ASSERT_TRUE(r.held) << r.trial.failure_reason;
+    std::printf("ramp across the grip %s, direction %d: slid at %.2f N, LP %.2f N, motors alone %.2f N\n",
+                engineName(GetParam()), direction, r.load_n, r.predicted_n, r.predicted_motor_n);
+    EXPECT_GT(r.load_n, 1.15 * r.predicted_motor_n);
+    EXPECT_GT(r.load_n / r.predicted_n, 0.8);
+    EXPECT_LT(r.load_n / r.predicted_n, 1.25);
+  }
 }
 
 // A trial that drops the object before the end of the hold has no wrench space, and says why.

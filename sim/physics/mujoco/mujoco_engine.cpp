@@ -119,10 +119,14 @@ private:
     double lower = 0, upper = 0, effort = 0;  // URDF limits and effort
     double mimic_multiplier = 1, mimic_offset = 0;
   };
-  // A finger's bounds beyond its URDF limits (setProximalBounds).
+  // A finger's bounds beyond its URDF limits (setProximalBounds): held by the joint's limit
+  // constraint (its range) up to max_torque; overloaded, the limit is released and the bound
+  // pushes back with max_torque until the joint is within it again, as Bullet's limit
+  // constraint with its impulse capped does.
   struct Bounds {
     double lower = -std::numeric_limits<double>::infinity(), upper = std::numeric_limits<double>::infinity();
     double max_torque = std::numeric_limits<double>::infinity();
+    bool overloaded = false;
   };
 
   void findJoints();
@@ -144,8 +148,14 @@ private:
   // runs ahead at speed but never more than cap / kp ahead of the joint, so the drive stalls
   // with exactly cap against an obstacle.
   double drive(const Joint& j, double speed, double upper, double cap, double tau, double* ref) const;
-  // A bound of finite strength: pushes back once the joint is beyond it, at most max_torque.
-  double bound(const Joint& j, const Bounds& b) const;
+  // The joint's range for its bounds: the bounds within the URDF range, or the URDF range alone
+  // while an overloaded bound pushes by itself.
+  void setRange(int finger);
+  // After a step: a finite bound whose limit carried more than its strength is overloaded, and
+  // one whose joint is back within it holds by its limit again.
+  void updateBounds();
+  // An overloaded bound's push (control()), max_torque towards the bound; 0 otherwise.
+  double overloadPush(int finger) const;
 
   const HandModel& hand_;
   StepProfile profile_;  // while step profiling is on
@@ -329,14 +339,50 @@ void MujocoEngine::closeFingers(double velocity_radps, const std::array<double, 
   }
 }
 
-// A rigid bound is the joint's range (a limit constraint, built by the next step's mj_step1); a
-// bounded one a push of its own (control()) within the URDF range.
+// A bound is the joint's range, a limit constraint built by the next step's mj_step1. A soft
+// push of the controller's own (kp of the joint's servo) gave the thumb's ratchet 40 N m/rad:
+// it had to yield 0.05 rad, 5 mm at the pad, before it held the closing torque, and a wrench
+// ramp into the thumb slid at 0.4 of the LP's limit where Bullet's rigid ratchet held 0.9.
 void MujocoEngine::setProximalBounds(int finger, double lower_rad, double upper_rad, double max_torque_nm) {
-  bounds_.at(finger) = {lower_rad, upper_rad, max_torque_nm};
+  bounds_.at(finger) = {lower_rad, upper_rad, max_torque_nm, false};
+  setRange(finger);
+}
+
+void MujocoEngine::setRange(int finger) {
   const Joint& p = proximal_[finger];
-  const bool rigid = std::isinf(max_torque_nm);
-  m_->jnt_range[2 * p.id] = rigid ? std::max(p.lower, lower_rad) : p.lower;
-  m_->jnt_range[2 * p.id + 1] = rigid ? std::min(p.upper, upper_rad) : p.upper;
+  const Bounds& b = bounds_[finger];
+  m_->jnt_range[2 * p.id] = b.overloaded ? p.lower : std::max(p.lower, b.lower);
+  m_->jnt_range[2 * p.id + 1] = b.overloaded ? p.upper : std::min(p.upper, b.upper);
+}
+
+void MujocoEngine::updateBounds() {
+  for (int f = 0; f < 3; ++f) {
+    Bounds& b = bounds_[f];
+    if (std::isinf(b.max_torque)) continue;
+    const Joint& p = proximal_[f];
+    if (b.overloaded) {
+      if (q(p) < b.lower || q(p) > b.upper) continue;
+      b.overloaded = false;
+    } else {
+      // The push of the limit row of the bound's side this step (a row per active side; the URDF
+      // limit beyond the bound is not the bound's).
+      const bool lower_side = q(p) < 0.5 * (b.lower + b.upper);
+      if (lower_side ? !(b.lower > p.lower) : !(b.upper < p.upper)) continue;
+      double push = 0;
+      for (int i = 0; i < d_->nefc; ++i)
+        if (d_->efc_type[i] == mjCNSTR_LIMIT_JOINT && d_->efc_id[i] == p.id) push += d_->efc_force[i];
+      if (push <= b.max_torque) continue;
+      b.overloaded = true;
+    }
+    setRange(f);
+  }
+}
+
+double MujocoEngine::overloadPush(int finger) const {
+  const Bounds& b = bounds_[finger];
+  if (!b.overloaded) return 0;
+  const double qj = q(proximal_[finger]);
+  return qj < b.lower ? b.max_torque : qj > b.upper ? -b.max_torque : 0.0;
 }
 
 Transform MujocoEngine::distalTransform(int finger) const {
@@ -413,6 +459,7 @@ void MujocoEngine::advance(const Vec3& load_n, const Vec3& load_nm) {
     xfrc[3 + i] = load_nm[i];
   }
   mj_step2(m_.get(), d_.get());
+  updateBounds();
   diverged_ = diverged();
   mj_kinematics(m_.get(), d_.get());  // link poses of the new state for the accessors
 }
@@ -443,15 +490,6 @@ double MujocoEngine::drive(const Joint& j, double speed, double upper, double ca
   return std::clamp(d_->qfrc_bias[j.dof] + kp * (*ref - qj) + kd * (v - qd(j)), -cap, cap);
 }
 
-double MujocoEngine::bound(const Joint& j, const Bounds& b) const {
-  const double tau = servoTimeConstant(kJointTimeConstantS);
-  const double I = inertia(j), kp = I / (tau * tau), kd = 2 * I / tau;
-  const double qj = q(j);
-  if (qj < b.lower) return std::clamp(kp * (b.lower - qj) - kd * qd(j), 0.0, b.max_torque);
-  if (qj > b.upper) return std::clamp(kp * (b.upper - qj) - kd * qd(j), -b.max_torque, 0.0);
-  return 0;
-}
-
 // Every drive of the hand, as HandInstance::preStep (bullet/src/hand_instance.cpp) drives Bullet's.
 void MujocoEngine::control() {
   std::fill(d_->qfrc_applied, d_->qfrc_applied + m_->nv, 0.0);
@@ -467,8 +505,7 @@ void MujocoEngine::control() {
   for (int f = 0; f < 3; ++f) {
     const Joint& p = proximal_[f];
     const Joint& dj = distal_[f];
-    const Bounds& b = bounds_[f];
-    double u = std::isinf(b.max_torque) ? 0.0 : bound(p, b);  // a rigid bound is the joint's range
+    double u = overloadPush(f);  // a bound that holds is the joint's range
     // Closing: a torque-limited velocity drive that stalls at contact; open: a position servo
     // on the pre-shape.
     if (closing_)
