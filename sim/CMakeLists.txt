@@ -3,7 +3,7 @@
 # Sources are listed one by one (no glob).
 
 # Single-precision Bullet (bullet.pc), not bullet-float64: faster per step on a hand-and-object
-# scene (docs/toolchain.md §Bullet precision), trials are short and everything
+# scene (docs/libraries.md §Bullet precision), trials are short and everything
 # is metre-sized, so float's 1e-7 relative resolution is sub-micron. Every user of the physics
 # headers gets the matching BT_USE_DOUBLE_PRECISION setting (none) from the imported target.
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet)

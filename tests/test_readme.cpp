@@ -143,7 +143,7 @@ TEST(Readme, NoUserFacingTextPointsOutsideTheRepositoryOrToAnIssue) {
   std::vector<std::pair<std::string, std::string>> texts;  // (where, text)
   for (const char* doc : {"README.md", "scenes/campaigns/README.md", "models/objects/README.md",
                           "models/barrett/README.md", "sim/README.md", "docs/design.md",
-                          "docs/toolchain.md"})
+                          "docs/libraries.md"})
     if (fs::exists(kSource / doc)) texts.emplace_back(doc, slurp(kSource / doc));
   ASSERT_GE(texts.size(), 3u);
   int code = 0;

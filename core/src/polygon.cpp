@@ -170,7 +170,7 @@ std::vector<std::vector<Vec2>> convexPartition(const std::vector<Vec2>& ccw_poly
   return out;
 }
 
-// Exact moments of a uniform prism from the polygon's area moments (docs/toolchain.md
+// Exact moments of a uniform prism from the polygon's area moments (docs/libraries.md
 // §Bullet inertia: Bullet's AABB estimate is far off for off-centre hulls).
 PrismMassProperties prismMassProperties(const std::vector<Vec2>& polygon_mm, double height_mm,
                                         double mass_kg) {

@@ -1,4 +1,4 @@
-# Off-screen rendering: the OSMesa renderer (never libGL, toolchain note; PNGs via gripsim_io)
+# Off-screen rendering: the OSMesa renderer (never libGL: docs/libraries.md §OSMesa; PNGs via gripsim_io)
 # and the snapshots of a trial's moments fed to it.
 add_library(gripsim_render
   src/renderer.cpp

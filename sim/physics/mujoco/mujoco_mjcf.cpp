@@ -16,7 +16,7 @@ namespace gripsim::physics {
 namespace {
 
 // ---- MuJoCo's contact model, fixed once from physical reasoning (not tuned to agree with
-// Bullet; the first two were measured on a grasp-and-lift trial: docs/toolchain.md §MuJoCo):
+// Bullet; the first two were measured on a grasp-and-lift trial: docs/libraries.md §MuJoCo):
 // * The friction cone is elliptic: the Coulomb cone itself. MuJoCo's default pyramid is soft,
 //   and under a steady tangential load that trial's grasp crept 12 mm in 2 s.
 // * impratio 10: the friction rows of a contact ten times stiffer than its normal row, so

@@ -35,7 +35,7 @@ std::string directoryOf(const std::string& path) {
 
 // Loads every mesh of a file (OBJ, STL, ... through assimp) as one triangle soup, scaled by the
 // URDF's scale (the committed meshes are in mm with scale 0.001). No GenNormals: it splits
-// shared vertices (docs/toolchain.md §assimp).
+// shared vertices (docs/libraries.md §assimp).
 class MeshCache {
 public:
   MeshCache(std::string urdf_path) : urdf_path_(std::move(urdf_path)) {}

@@ -54,7 +54,7 @@ namespace detail {
 // Torques whose pad forces balance in the plan (thesis 2.3's force directions): F1 and F2 push
 // equally at the spread angle to the thumb line, so the thumb must push 2 cos(spread) times
 // as hard; each force is its torque over the pad's depth below the knuckle (the lever of a
-// horizontal push). At spread 0 this is thumb_torque = 2 finger_torque (docs/toolchain.md §Bullet
+// horizontal push). At spread 0 this is thumb_torque = 2 finger_torque (docs/libraries.md §Bullet
 // drives); unbalanced torques shove a light object across the table before the ratchets engage.
 std::array<double, 3> TrialRun::closingTorques(const std::array<double, 3>& planned_rad) const {
   std::array<double, 3> lever_mm{};

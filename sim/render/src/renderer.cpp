@@ -1,6 +1,6 @@
 // OSMesa renderer: fixed-function GL (two lights, smooth shading, depth test), a 4x
 // multisampled framebuffer object blitted into the OSMesa buffer, planar shadows on a
-// checkered table, x-ray overlay markers. Link libOSMesa only (toolchain note): it exports
+// checkered table, x-ray overlay markers. Link libOSMesa only (docs/libraries.md §OSMesa): it exports
 // the gl* entry points itself.
 #include "gripsim/render/renderer.hpp"
 

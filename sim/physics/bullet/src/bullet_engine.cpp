@@ -111,7 +111,7 @@ public:
   }
 
   // Bullet's manifold points with a positive impulse; impulse / dt is the force (split impulse
-  // is off on the multibody path, so it includes the penetration push-out: docs/toolchain.md
+  // is off on the multibody path, so it includes the penetration push-out: docs/libraries.md
   // §Bullet contact forces).
   std::vector<HandContact> handContacts() const override {
     std::vector<HandContact> out;

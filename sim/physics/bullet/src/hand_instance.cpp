@@ -170,7 +170,7 @@ void HandInstance::Impl::addLinkColliders() {
     for (const auto& v : link.collision->vertices_m)
       shape->addPoint(com_from_mesh * btVector3(v[0], v[1], v[2]), false);
     shape->setMargin(kCollisionMarginM);
-    shape->recalcLocalAabb();  // after setMargin (docs/toolchain.md §Bullet inertia)
+    shape->recalcLocalAabb();  // after setMargin (docs/libraries.md §Bullet inertia)
     const int mb_link = mbLinkOfModelLink(static_cast<int>(i));
     auto col = std::make_unique<btMultiBodyLinkCollider>(&mb, mb_link);
     col->setCollisionShape(shape.get());
@@ -322,7 +322,7 @@ void HandInstance::preStep(double dt_s) {
     const auto& prox = d.joint(d.proximal_joint[f]);
     btMultiBodyJointMotor* motor = d.proximal_motor[f];
     if (d.closing) {
-      // Torque-limited velocity motor: stalls at contact like the real hand's (docs/toolchain.md
+      // Torque-limited velocity motor: stalls at contact like the real hand's (docs/libraries.md
       // §Bullet drives). The commanded speed tapers to zero at the upper limit (the real hand's
       // motor stops there) instead of pressing the soft limit constraint, which then gives about
       // 1 deg.

@@ -1,4 +1,4 @@
-// The Bullet world of a trial (docs/design.md §Friction, docs/toolchain.md §Bullet's solver):
+// The Bullet world of a trial (docs/design.md §Friction, docs/libraries.md §Bullet's solver):
 // world, solver, table, friction law.
 #include "gripsim/physics/bullet/scene.hpp"
 
@@ -144,7 +144,7 @@ Scene::Scene(const SceneSettings& settings) : settings_(settings) {
                                                       config_.get());
   world_->setGravity(btVector3(0, 0, btScalar(-settings_.gravity_mps2)));
   world_->getSolverInfo().m_numIterations = settings_.solver_iterations;
-  // The contact solve (measured in results/fidelity/, why in docs/toolchain.md §Bullet's solver):
+  // The contact solve (measured in results/fidelity/, why in docs/libraries.md §Bullet's solver):
   // - SOLVER_USE_ARTICULATED_WARMSTARTING: the multibody solver starts each step's contact
   //   and drive rows from the previous step's impulses (scaled by the factor); without it they
   //   restart from zero every step, and 50 iterations leave the force sharing between the

@@ -34,7 +34,7 @@ constexpr double kTableFriction = 0.6;
 constexpr double kGravityMps2 = 9.81;  // along -z
 // The collision margin of every hull, the hand's links and the object's pieces, in every engine
 // (Bullet adds it outside each hull; MuJoCo's contact pairs take the same): Bullet's default
-// 0.04 m wrecks small parts (docs/toolchain.md §Bullet collision margin).
+// 0.04 m wrecks small parts (docs/libraries.md §Bullet collision margin).
 constexpr double kCollisionMarginM = 0.001;
 // The torsional coefficient (m) of a soft pad at friction coefficient mu: torque <= it times N.
 constexpr double padTorsionM(double mu, double patch_radius_m) { return 2.0 / 3.0 * mu * patch_radius_m; }
