@@ -4,8 +4,9 @@
 # (so that bad grips are tried too), under three friction coefficients and two weights with a
 # 2 mm palm positioning error, on both engines. Five silhouettes have no feasible configuration
 # at that size (brick-1, brick-2, guitar-1, watch-1, watch-2: no trials), several only a few:
-# 2124 trials per engine, 4248 in all: 16 minutes on two cores with another build running
-# beside it (the previous single-engine reference, 2688 Bullet trials, took about 15).
+# 2124 trials per engine, 4248 in all: 9 minutes on two quiet cores (8.0 trials/s; `make
+# reference` 11.4 min with its report; the previous single-engine reference, 2688 Bullet
+# trials, took about 15).
 name: reference
 seed: 20261212
 shapes:
