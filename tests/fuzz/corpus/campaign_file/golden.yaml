@@ -1,4 +1,4 @@
-# The determinism golden campaign (issue 8): a fixed small set of real physics trials whose
+# The determinism golden campaign: a fixed small set of real physics trials whose
 # exported CSV hash is tests/data/golden/golden.fnv1a64, for every --jobs. After a deliberate
 # change of the physics or the ranking, regenerate the hash with
 #   GRIPSIM_UPDATE_GOLDEN=1 <build>/tests/test_determinism_golden
