@@ -345,10 +345,9 @@ void forEachCondition(const char* function, const py::kwargs& given, Each each) 
   const auto& fields = physics::conditionFields();
   for (const auto& [key, value] : given) {
     const std::string name = py::str(key);
-    const auto at = std::find_if(fields.begin(), fields.end(), [&](const auto& f) { return f.name == name; });
-    if (at == fields.end())
-      throw py::type_error(std::string(function) + "() got an unexpected keyword argument '" + name + "'");
-    each(static_cast<std::size_t>(at - fields.begin()), name, value);
+    const auto* field = physics::findField(fields, name);
+    if (!field) throw py::type_error(std::string(function) + "() got an unexpected keyword argument '" + name + "'");
+    each(static_cast<std::size_t>(field - fields.data()), name, value);
   }
 }
 

@@ -449,9 +449,10 @@ ConditionSpec readConditionSpec(const Reader& r, const Section& s, int* repeats)
             [&](const std::string& k, const YAML::Node& key, const YAML::Node& v) {
               if (k == "repeats") *repeats = static_cast<int>(r.integer(key, k, v, 1));
               else if (k == "samples") spec.samples = r.integer(key, k, v, 1), spec.samples_key = key;
-              else
-                for (std::size_t i = 0; i < fields.size(); ++i)
-                  if (k == fields[i].name) spec.axes[i] = readAxis(r, k, key, v, spec.axes[i].values[0]);
+              else {
+                Axis& a = spec.axes[static_cast<std::size_t>(physics::findField(fields, k) - fields.data())];
+                a = readAxis(r, k, key, v, a.values[0]);
+              }
             });
   return spec;
 }

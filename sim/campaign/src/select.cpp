@@ -57,9 +57,9 @@ VariationModel::VariationModel() {
 
 const ConditionDistribution& VariationModel::operator[](const std::string& name) const {
   const auto& fields = physics::conditionFields();
-  for (std::size_t i = 0; i < fields.size(); ++i)
-    if (fields[i].name == name) return conditions.at(i);
-  throw InputError("variation model", "no condition named '" + name + "'");
+  const auto* field = physics::findField(fields, name);
+  if (!field) throw InputError("variation model", "no condition named '" + name + "'");
+  return conditions.at(static_cast<std::size_t>(field - fields.data()));
 }
 
 ConditionDistribution& VariationModel::operator[](const std::string& name) {

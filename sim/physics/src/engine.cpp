@@ -37,11 +37,9 @@ namespace {
 // "a, b or c" of each row's text.
 template <class Text>
 std::string listed(Text text) {
-  const auto& rows = engineRegistry();
-  std::string s;
-  for (std::size_t i = 0; i < rows.size(); ++i)
-    s += std::string(i == 0 ? "" : i + 1 == rows.size() ? " or " : ", ") + text(rows[i]);
-  return s;
+  std::vector<std::string> texts;
+  for (const auto& e : engineRegistry()) texts.push_back(text(e));
+  return orList(texts);
 }
 
 }  // namespace
