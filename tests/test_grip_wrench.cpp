@@ -112,6 +112,29 @@ TEST(GripWrench, FrictionlessContactsCannotHoldTheWeight) {
   EXPECT_NE(w.note.find("weight"), std::string::npos) << w.note;
 }
 
+// Two contacts on a line that misses the centre of mass by d: the weight's moment about that
+// line (m g d) has only the pads' torsion about their normals to resist it. Without torsion the
+// LP cannot balance the weight; with enough of it, it can.
+// At unit normal force the polytope's pole carries a torsion t, its 45 deg ring c mu vertical
+// and c t torsion (c = sqrt 1/2): with both fingers at their bound N, the ring balances the
+// weight and its moment when 2 c mu N >= m g and 2 c t N >= m g d.
+TEST(GripWrench, PadTorsionBalancesTheWeightsMomentAboutTheContactLine) {
+  GripWrenchInput in = opposed();
+  const double d = 0.01;
+  in.com_m = Eigen::Vector3d(0, d, 0);
+  const GripWrench none = gripWrench(in);
+  EXPECT_TRUE(std::isnan(none.force_n));
+  EXPECT_NE(none.note.find("weight"), std::string::npos) << none.note;
+  const double c = std::sqrt(0.5);
+  in.torsion_m = 1.5 * kMass * kG * d / (2 * c * kMaxN);  // half as much again as it takes
+  const GripWrench w = gripWrench(in);
+  ASSERT_TRUE(w.note.empty()) << w.note;
+  EXPECT_GT(w.force_n, 0);
+  // Less torsion than the poles need at the drives' bound (2 t N < m g d): infeasible again.
+  in.torsion_m = 0.9 * kMass * kG * d / (2 * kMaxN);
+  EXPECT_TRUE(std::isnan(gripWrench(in).force_n));
+}
+
 TEST(GripWrench, NoContactsIsNaNWithAReason) {
   GripWrenchInput in = opposed();
   in.contacts.clear();

@@ -95,7 +95,38 @@ std::array<int, 6> addJointRows(glp_prob* P, const GripWrenchInput& in, const Ei
   return joint_row;
 }
 
-// Columns: each contact's cone generators (their weight is a share of its normal force, N).
+// A contact's friction law at a unit normal force, as generators: the force each puts on the
+// object and its torsional moment about the normal (N mm). Without torsion, `facets` on the
+// cone's rim. With it, the engines' soft-pad law (MuJoCo's condim 4: (f_t / mu)^2 +
+// (tau / torsion)^2 <= f_n^2; Bullet's separate bound |tau| <= torsion f_n contains it) as an
+// inscribed polytope of that ellipsoid: the rim, two rings at +-45 deg of latitude and the two
+// poles (conservative by a few per cent between its points, as the inscribed cone is).
+// The torsion matters where the grip's contacts lie near one line: the weight's moment about
+// that line has nothing else to resist it.
+struct Generator {
+  Eigen::Vector3d force, moment_nmm;
+};
+std::vector<Generator> contactGenerators(const Eigen::Vector3d& n, const Eigen::Vector3d& t1,
+                                         const Eigen::Vector3d& t2, double mu, double torsion_nmm, int facets) {
+  std::vector<Generator> out;
+  auto ring = [&](double tangent, double twist) {
+    for (int j = 0; j < facets; ++j) {
+      const double phi = 2 * kPi * j / facets;
+      out.push_back({n + tangent * (std::cos(phi) * t1 + std::sin(phi) * t2), twist * n});
+    }
+  };
+  ring(mu, 0);
+  if (torsion_nmm > 0) {
+    const double c = std::sqrt(0.5);
+    ring(c * mu, c * torsion_nmm);
+    ring(c * mu, -c * torsion_nmm);
+    out.push_back({n, torsion_nmm * n});
+    out.push_back({n, -torsion_nmm * n});
+  }
+  return out;
+}
+
+// Columns: each contact's generators (their weight is a share of its normal force, N).
 void addContactColumns(glp_prob* P, const GripWrenchInput& in, const Eigen::Vector3d& pz, int facets,
                        const std::array<int, 6>& joint_row) {
   std::vector<int> ind(1);  // GLPK's arrays are 1-based
@@ -104,10 +135,9 @@ void addContactColumns(glp_prob* P, const GripWrenchInput& in, const Eigen::Vect
     const Eigen::Vector3d n = c.normal.normalized();
     const Eigen::Vector3d t1 = perpendicular(n, pz), t2 = n.cross(t1);
     const Eigen::Vector3d r_mm = (c.point_m - in.com_m) * kMToMm;
-    for (int j = 0; j < facets; ++j) {
-      const double phi = 2 * kPi * j / facets;
-      const Eigen::Vector3d g = n + in.mu * (std::cos(phi) * t1 + std::sin(phi) * t2);
-      const Eigen::Vector3d m = r_mm.cross(g);
+    for (const Generator& gen : contactGenerators(n, t1, t2, in.mu, in.torsion_m * kMToMm, facets)) {
+      const Eigen::Vector3d& g = gen.force;
+      const Eigen::Vector3d m = r_mm.cross(g) + gen.moment_nmm;
       ind.resize(1);
       val.resize(1);
       for (int k = 0; k < 3; ++k) {
@@ -116,9 +146,10 @@ void addContactColumns(glp_prob* P, const GripWrenchInput& in, const Eigen::Vect
       }
       auto jointLoad = [&](int row, const WrenchJoint& jt) {
         if (row <= 0) return;
-        // The force on the finger is -g: its torque about the joint's axis.
+        // The finger takes -g at the contact and the torsion's -moment: their torque about
+        // the joint's axis.
         const Eigen::Vector3d arm_mm = (c.point_m - jt.origin_m) * kMToMm;
-        ind.push_back(row), val.push_back(arm_mm.cross(-g).dot(jt.axis.normalized()));
+        ind.push_back(row), val.push_back((arm_mm.cross(-g) - gen.moment_nmm).dot(jt.axis.normalized()));
       };
       if (c.finger >= 0 && c.finger <= 2 && c.segment != FingerSegment::Other) {
         jointLoad(joint_row[c.finger], in.proximal[c.finger]);

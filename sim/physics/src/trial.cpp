@@ -289,6 +289,7 @@ void TrialRun::setUp() {
   setup.object = &om;
   setup.mu = cond_.mu;
   setup.pad_torsion_m = padTorsionM(cond_.mu, physics_.pad_patch_radius_mm * kMmToM);
+  wrench_in_.torsion_m = setup.pad_torsion_m;  // the wrench LP's contact law is the engines'
   setup.time_step_s = dt_;
   setup.solver_iterations = physics_.solver_iterations;
   setup.gravity_mps2 = kGravityMps2;

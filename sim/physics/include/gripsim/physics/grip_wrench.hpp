@@ -9,7 +9,8 @@
 //   maximise s >= 0 subject to
 //   - each contact force inside its friction cone, linearised by `cone_facets` generators on
 //     the cone's surface, n + mu (cos phi t1 + sin phi t2) (an inscribed pyramid: conservative
-//     by at most 1 - cos(pi / facets), 7.6 % at 8);
+//     by at most 1 - cos(pi / facets), 7.6 % at 8); with torsion_m, the engines' soft-pad law
+//     of a torsional moment about the normal with it (grip_wrench.cpp's contactGenerators);
 //   - full 3D force and torque balance of the object: the contact forces, its weight (mass
 //     times gravity, at the centre of mass) and the load s d (or the torque s z) sum to zero;
 //   - for each finger, the torque its contacts' forces put on its proximal joint (all of the
@@ -73,6 +74,9 @@ struct GripWrenchInput {
   Eigen::Vector3d com_m = Eigen::Vector3d::Zero();
   Eigen::Vector3d gravity_mps2{0, 0, -9.81};
   double mu = 0.5;
+  // The contacts' torsional friction coefficient (m): a moment about the normal up to torsion_m
+  // times the normal force, as the engines' pads have (EngineSetup::pad_torsion_m); 0: none.
+  double torsion_m = 0;
   // The grasp plane's axes (unit, orthogonal): the palm's x and y.
   Eigen::Vector3d plane_x = Eigen::Vector3d::UnitX(), plane_y = Eigen::Vector3d::UnitY();
   int directions = 16;
