@@ -391,7 +391,7 @@ std::string wrenchMarkdown(const Opts& o, const std::vector<WrenchCase>& cases, 
     for (const WrenchPairs& p : it->second)
       w << " | " << n(medianOf(p.ratios), 2)
         << (p.ratios.size() != pairs ? " (" + std::to_string(p.ratios.size()) + " pairs)" : "") << " | "
-        << (p.ratios.size() > 2 ? n(spearmanCorrelation(p.predicted, p.measured), 2) : "-");
+        << (p.ratios.size() > 2 ? n(spearmanCorrelation(p.predicted, p.measured), 3) : "-");
     w << " |\n";
   }
   w << "\n| shape | mu | direction deg | slip load N | LP N | ratio | LP, exact N | ratio | LP, holds N | ratio | "
