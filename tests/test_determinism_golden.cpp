@@ -4,10 +4,11 @@
 // committed tests/data/golden/golden.fnv1a64.
 // After a deliberate change of the physics or the ranking:
 //   GRIPSIM_UPDATE_GOLDEN=1 <build>/tests/test_determinism_golden
-// rewrites the hash file (commit it, saying why). Last regenerated after the wrench LP's drive
-// bounds changed (each motor pushing its closing torque, a ratchet holding more only on its
-// catch or under a load into its finger): only wrench_force_n, wrench_torque_nmm,
-// wrench_weakest_deg and wrench_force_ratio changed. Before that, after the contact solve's
+// rewrites the hash file (commit it, saying why). Last regenerated after the wrench LP took the
+// pads' torsional friction about each contact's normal: only wrench_force_n, wrench_torque_nmm,
+// wrench_weakest_deg and wrench_force_ratio changed. Before that, after its drive bounds
+// changed (each motor pushing its closing torque, a ratchet holding more only on its catch or
+// under a load into its finger): the same four. Before that, after the contact solve's
 // change (articulated warm starting, the implicit friction cone, soft pads, the judge window,
 // the drive-load jam rule), the wrench space's columns (wrench_force_n ... wrench_note) and the
 // prism simulated (object_height_mm, object_mass_kg). Before that: the export's last column
