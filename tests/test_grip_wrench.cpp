@@ -114,25 +114,29 @@ TEST(GripWrench, FrictionlessContactsCannotHoldTheWeight) {
 
 // Two contacts on a line that misses the centre of mass by d: the weight's moment about that
 // line (m g d) has only the pads' torsion about their normals to resist it. Without torsion the
-// LP cannot balance the weight; with enough of it, it can.
-// At unit normal force the polytope's pole carries a torsion t, its 45 deg ring c mu vertical
-// and c t torsion (c = sqrt 1/2): with both fingers at their bound N, the ring balances the
-// weight and its moment when 2 c mu N >= m g and 2 c t N >= m g d.
+// LP cannot balance the weight; with enough of it, it can. At the drives' bound N per contact,
+// the rim's vertical generator (friction mu N, no torsion) and the poles (torsion t N, no
+// friction) mixed as lambda and 1 - lambda carry the weight and its moment when
+// m g / (2 mu N) + m g d / (2 t N) <= 1: just above that torsion the weight is balanced, just
+// below it is not (a law with friction and torsion bounded apart, Bullet's, would balance it
+// there too: the LP keeps to MuJoCo's stricter ellipsoid).
 TEST(GripWrench, PadTorsionBalancesTheWeightsMomentAboutTheContactLine) {
   GripWrenchInput in = opposed();
-  const double d = 0.01;
+  const double d = 0.01, weight = kMass * kG;
   in.com_m = Eigen::Vector3d(0, d, 0);
   const GripWrench none = gripWrench(in);
   EXPECT_TRUE(std::isnan(none.force_n));
   EXPECT_NE(none.note.find("weight"), std::string::npos) << none.note;
-  const double c = std::sqrt(0.5);
-  in.torsion_m = 1.5 * kMass * kG * d / (2 * c * kMaxN);  // half as much again as it takes
+  const double friction_share = weight / (2 * kMu * kMaxN);  // 0.2: what the weight takes of the rim
+  const double least_torsion_m = weight * d / (2 * kMaxN * (1 - friction_share));
+  in.torsion_m = 1.05 * least_torsion_m;
   const GripWrench w = gripWrench(in);
   ASSERT_TRUE(w.note.empty()) << w.note;
-  EXPECT_GT(w.force_n, 0);
-  // Less torsion than the poles need at the drives' bound (2 t N < m g d): infeasible again.
-  in.torsion_m = 0.9 * kMass * kG * d / (2 * kMaxN);
-  EXPECT_TRUE(std::isnan(gripWrench(in).force_n));
+  EXPECT_GE(w.force_n, 0);
+  in.torsion_m = 0.95 * least_torsion_m;
+  const GripWrench short_of_it = gripWrench(in);
+  EXPECT_TRUE(std::isnan(short_of_it.force_n));
+  EXPECT_NE(short_of_it.note.find("weight"), std::string::npos) << short_of_it.note;
 }
 
 TEST(GripWrench, NoContactsIsNaNWithAReason) {
