@@ -113,30 +113,29 @@ TEST(GripWrench, FrictionlessContactsCannotHoldTheWeight) {
 }
 
 // Two contacts on a line that misses the centre of mass by d: the weight's moment about that
-// line (m g d) has only the pads' torsion about their normals to resist it. Without torsion the
-// LP cannot balance the weight; with enough of it, it can. At the drives' bound N per contact,
-// the rim's vertical generator (friction mu N, no torsion) and the poles (torsion t N, no
-// friction) mixed as lambda and 1 - lambda carry the weight and its moment when
-// m g / (2 mu N) + m g d / (2 t N) <= 1: just above that torsion the weight is balanced, just
-// below it is not (a law with friction and torsion bounded apart, Bullet's, would balance it
-// there too: the LP keeps to MuJoCo's stricter ellipsoid).
+// line (m g d) has only the pads' torsion about their normals to resist it. With both fingers
+// at their drives' bound N, each contact must carry a = m g / (2 mu N) of its friction and
+// b = m g d / (2 t N) of its torsion: MuJoCo's law (the ellipsoid) allows it when
+// a^2 + b^2 <= 1, a law with the two bounded apart (Bullet's) when a <= 1 and b <= 1. Without
+// torsion the LP cannot balance the weight; at a = 0.2, b = 0.5 it can; at a = 0.6, b = 0.9,
+// which only the looser law allows, and with b > 1, which no law allows, it cannot.
 TEST(GripWrench, PadTorsionBalancesTheWeightsMomentAboutTheContactLine) {
   GripWrenchInput in = opposed();
-  const double d = 0.01, weight = kMass * kG;
+  const double d = 0.01;
   in.com_m = Eigen::Vector3d(0, d, 0);
   const GripWrench none = gripWrench(in);
   EXPECT_TRUE(std::isnan(none.force_n));
   EXPECT_NE(none.note.find("weight"), std::string::npos) << none.note;
-  const double friction_share = weight / (2 * kMu * kMaxN);  // 0.2: what the weight takes of the rim
-  const double least_torsion_m = weight * d / (2 * kMaxN * (1 - friction_share));
-  in.torsion_m = 1.05 * least_torsion_m;
-  const GripWrench w = gripWrench(in);
-  ASSERT_TRUE(w.note.empty()) << w.note;
-  EXPECT_GE(w.force_n, 0);
-  in.torsion_m = 0.95 * least_torsion_m;
-  const GripWrench short_of_it = gripWrench(in);
-  EXPECT_TRUE(std::isnan(short_of_it.force_n));
-  EXPECT_NE(short_of_it.note.find("weight"), std::string::npos) << short_of_it.note;
+  auto balanced = [&](double a, double b) {
+    in.mass_kg = a * 2 * kMu * kMaxN / kG;
+    in.torsion_m = in.mass_kg * kG * d / (2 * b * kMaxN);
+    const GripWrench w = gripWrench(in);
+    EXPECT_EQ(std::isnan(w.force_n), w.note.find("weight") != std::string::npos) << w.note;
+    return !std::isnan(w.force_n);
+  };
+  EXPECT_TRUE(balanced(0.2, 0.5));
+  EXPECT_FALSE(balanced(0.6, 0.9));
+  EXPECT_FALSE(balanced(0.2, 1.05));
 }
 
 TEST(GripWrench, NoContactsIsNaNWithAReason) {

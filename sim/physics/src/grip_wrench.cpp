@@ -99,24 +99,30 @@ std::array<int, 6> addJointRows(glp_prob* P, const GripWrenchInput& in, const Ei
 // object and its torsional moment about the normal (N mm). Without torsion, `facets` on the
 // cone's rim. With it, the engines' soft-pad law (MuJoCo's condim 4: (f_t / mu)^2 +
 // (tau / torsion)^2 <= f_n^2; Bullet's separate bound |tau| <= torsion f_n contains it) by an
-// inscribed bipyramid: the rim and the two poles of that ellipsoid. Exact where one of the two
-// frictions acts alone, conservative by up to 1 - 1/sqrt(2) (29 %) where both are at their
-// limit. Two rings at +-45 deg of latitude, which bring that within the rim's 7.6 %, tripled the
-// LP's time and left its agreement with the validation ramps where it was (Bullet's, in
-// results/fidelity/: Spearman 0.795 over 131 pairs with them, 0.796 over 132 without). The
-// torsion matters where the grip's contacts lie near one line:
-// the weight's moment about that line has nothing else to resist it.
+// inscribed polytope of that ellipsoid: the rim, two rings at +-45 deg of latitude and the two
+// poles, conservative by a few per cent between its points as the faceted cone is. The rim and
+// the poles alone (a bipyramid, a third of the LP's time) fall short by up to 1 - 1/sqrt(2),
+// 29 %, where both frictions are at their limit; against the validation ramps (results/fidelity/)
+// they gave Spearman 0.796 in Bullet and 0.793 in MuJoCo where these rings give 0.795 and 0.801.
+// The torsion matters where the grip's contacts lie near one line: the weight's moment about
+// that line has nothing else to resist it.
 struct Generator {
   Eigen::Vector3d force, moment_nmm;
 };
 std::vector<Generator> contactGenerators(const Eigen::Vector3d& n, const Eigen::Vector3d& t1,
                                          const Eigen::Vector3d& t2, double mu, double torsion_nmm, int facets) {
   std::vector<Generator> out;
-  for (int j = 0; j < facets; ++j) {
-    const double phi = 2 * kPi * j / facets;
-    out.push_back({n + mu * (std::cos(phi) * t1 + std::sin(phi) * t2), Eigen::Vector3d::Zero()});
-  }
+  auto ring = [&](double tangent, double twist) {
+    for (int j = 0; j < facets; ++j) {
+      const double phi = 2 * kPi * j / facets;
+      out.push_back({n + tangent * (std::cos(phi) * t1 + std::sin(phi) * t2), twist * n});
+    }
+  };
+  ring(mu, 0);
   if (torsion_nmm > 0) {
+    const double c = std::sqrt(0.5);
+    ring(c * mu, c * torsion_nmm);
+    ring(c * mu, -c * torsion_nmm);
     out.push_back({n, torsion_nmm * n});
     out.push_back({n, -torsion_nmm * n});
   }
@@ -205,7 +211,7 @@ std::unique_ptr<glp_prob, ProbDeleter> buildLp(const GripWrenchInput& in, const 
 // to report an optimum at s = 0 on a near-degenerate problem that the other start solved. Every
 // optimum it reports is a feasible load, so the larger of the two is kept (and an unbounded
 // answer from either). Solving every LP both ways, as before, gave the same figures within a
-// relative 1e-4 over the 462 Bullet trials of scenes/campaigns/engines.yaml, and identical ones
+// relative 1e-5 over the 462 Bullet trials of scenes/campaigns/engines.yaml, and identical ones
 // over the validation ramps' LPs, at twice the time.
 // NaN when neither solved it (*infeasible, or the reason in notes); infinity when unbounded.
 double solveLp(const GripWrenchInput& in, const Eigen::Vector3d& pz, int facets, const Eigen::Vector3d& force,
