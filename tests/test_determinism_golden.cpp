@@ -7,9 +7,10 @@
 // rewrites the hash file (commit it, saying why). Last regenerated after the wrench LP took the
 // pads' torsional friction about each contact's normal, and solved each LP a second way only
 // when the first found no positive optimum (which moved its figures in their sixth digit): only
-// wrench_force_n, wrench_torque_nmm, wrench_weakest_deg and wrench_force_ratio changed. Before that, after its drive bounds
-// changed (each motor pushing its closing torque, a ratchet holding more only on its catch or
-// under a load into its finger): the same four. Before that, after the contact solve's
+// wrench_force_n, wrench_torque_nmm, wrench_weakest_deg and wrench_force_ratio changed. Before
+// that, after its drive bounds changed (each motor pushing its closing torque, a ratchet holding
+// more only on its catch or under a load into its finger): the same four. Before that, after
+// the contact solve's
 // change (articulated warm starting, the implicit friction cone, soft pads, the judge window,
 // the drive-load jam rule), the wrench space's columns (wrench_force_n ... wrench_note) and the
 // prism simulated (object_height_mm, object_mass_kg). Before that: the export's last column

@@ -9,8 +9,9 @@
 //   maximise s >= 0 subject to
 //   - each contact force inside its friction cone, linearised by `cone_facets` generators on
 //     the cone's surface, n + mu (cos phi t1 + sin phi t2) (an inscribed pyramid: conservative
-//     by at most 1 - cos(pi / facets), 7.6 % at 8); with torsion_m, the engines' soft-pad law
-//     of a torsional moment about the normal with it (grip_wrench.cpp's contactGenerators);
+//     by at most 1 - cos(pi / facets), 7.6 % at 8); with torsion_m > 0, a torsional moment
+//     about the normal too, as the engines' soft pads have (an inscribed polytope of MuJoCo's
+//     law, which Bullet's contains: grip_wrench.cpp's contactGenerators);
 //   - full 3D force and torque balance of the object: the contact forces, its weight (mass
 //     times gravity, at the centre of mass) and the load s d (or the torque s z) sum to zero;
 //   - for each finger, the torque its contacts' forces put on its proximal joint (all of the
